@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.22)
+project(uwbsim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(UWB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UWB_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(UWB_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+add_compile_options(-Wall -Wextra)
+if(UWB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+
+# Repository root, so tools can find scenes/, robots/ and ../shared/data at run time.
+set(UWB_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(model)
+add_subdirectory(localization)
+add_subdirectory(renders)
+add_subdirectory(apps)
+
+if(UWB_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # uwb_add_test(NAME <name> SOURCES <files...> LIBS <targets...>)
+  # One helper for every test binary; each links its own module plus uwb::testing.
+  function(uwb_add_test)
+    cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+    add_executable(${T_NAME} ${T_SOURCES})
+    target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} uwb::testing GTest::gtest GTest::gtest_main)
+    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY "${UWB_SOURCE_DIR}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "UWB_SOURCE_DIR=${UWB_SOURCE_DIR};UWBSIM_BIN=$<TARGET_FILE:uwbsim>")
+  endfunction()
+  add_subdirectory(tests)
+endif()
+
+if(UWB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,8 @@
+find_package(CLI11 REQUIRED)
+add_executable(uwbsim
+  main.cc
+  generate_command.cc
+)
+target_include_directories(uwbsim PRIVATE "${PROJECT_SOURCE_DIR}")
+target_link_libraries(uwbsim PRIVATE uwb::core uwb::sim CLI11::CLI11)
+target_compile_definitions(uwbsim PRIVATE UWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,10 @@
+#pragma once
+// Each uwbsim subcommand registers itself on the top-level CLI11 app. Callbacks throw
+// uwb::core::InputError for bad input; main() turns it into one line on stderr and exit code 2.
+#include <CLI/CLI.hpp>
+
+namespace uwb::apps {
+
+void AddGenerateCommand(CLI::App& app);  // generate_command.cc
+
+}  // namespace uwb::apps

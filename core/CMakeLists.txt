@@ -1,0 +1,11 @@
+add_library(uwb_core
+  atomic_file.cc
+  csv.cc
+  error.cc
+  measurement.cc
+  measurement_csv.cc
+  range_std.cc
+)
+add_library(uwb::core ALIAS uwb_core)
+target_include_directories(uwb_core PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(uwb_core PUBLIC Eigen3::Eigen)

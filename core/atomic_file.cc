@@ -1,0 +1,64 @@
+#include "core/atomic_file.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace uwb::core {
+namespace {
+
+std::string TempPathFor(const std::string& final_path) {
+  static std::atomic<int> counter{0};
+  const size_t slash = final_path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? std::string() : final_path.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? final_path : final_path.substr(slash + 1);
+  return dir + "." + name + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::string final_path)
+    : final_path_(std::move(final_path)), temp_path_(TempPathFor(final_path_)) {
+  file_ = std::fopen(temp_path_.c_str(), "wb");
+  if (file_ == nullptr) {
+    ThrowInputError(final_path_, std::string("cannot create output file: ") + std::strerror(errno));
+  }
+  // A large buffer: generate streams millions of short rows.
+  std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+}
+
+AtomicFile::~AtomicFile() {
+  if (file_ != nullptr) std::fclose(file_);
+  if (!committed_) std::remove(temp_path_.c_str());
+}
+
+void AtomicFile::Write(std::string_view bytes) {
+  UWB_CHECK(file_ != nullptr);
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
+    ThrowInputError(final_path_, std::string("write failed: ") + std::strerror(errno));
+  }
+}
+
+void AtomicFile::Commit() {
+  UWB_CHECK(file_ != nullptr && !committed_);
+  const bool flushed = std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!flushed || !closed) ThrowInputError(final_path_, std::string("write failed: ") + std::strerror(errno));
+  if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
+    ThrowInputError(final_path_, std::string("cannot rename output into place: ") + std::strerror(errno));
+  }
+  committed_ = true;
+}
+
+void WriteFileAtomically(const std::string& path, std::string_view contents) {
+  AtomicFile file(path);
+  file.Write(contents);
+  file.Commit();
+}
+
+}  // namespace uwb::core

@@ -1,0 +1,38 @@
+#pragma once
+// Write-then-rename output files: a file appears under its final name only when complete.
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace uwb::core {
+
+// Opens "<dir>/.<name>.tmp.<pid>.<n>" next to `final_path`. Commit() flushes, fsyncs and renames it onto
+// `final_path`; destroying an uncommitted AtomicFile removes the temporary. Throws InputError when the
+// directory is not writable.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string final_path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // Appends bytes; throws InputError on a write failure (disk full, ...).
+  void Write(std::string_view bytes);
+  // Completes the file under its final name. Further writes are invalid.
+  void Commit();
+
+  const std::string& final_path() const { return final_path_; }
+  const std::string& temp_path() const { return temp_path_; }
+  std::FILE* handle() { return file_; }
+
+ private:
+  std::string final_path_;
+  std::string temp_path_;
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
+};
+
+// Writes `contents` to `path` atomically (AtomicFile + Commit).
+void WriteFileAtomically(const std::string& path, std::string_view contents);
+
+}  // namespace uwb::core

@@ -1,0 +1,146 @@
+#include "core/csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace uwb::core {
+namespace {
+
+// Reads one line (without the trailing '\n' / '\r\n'). Returns false at EOF with nothing read.
+bool ReadLine(std::FILE* file, std::string* line) {
+  line->clear();
+  char buffer[4096];
+  bool any = false;
+  while (std::fgets(buffer, sizeof(buffer), file) != nullptr) {
+    any = true;
+    line->append(buffer);
+    if (!line->empty() && line->back() == '\n') break;
+  }
+  while (!line->empty() && (line->back() == '\n' || line->back() == '\r')) line->pop_back();
+  return any;
+}
+
+void Split(std::string_view text, std::vector<std::string_view>* fields) {
+  fields->clear();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    if (comma == std::string_view::npos) {
+      fields->push_back(text.substr(start));
+      return;
+    }
+    fields->push_back(text.substr(start, comma - start));
+    start = comma + 1;
+  }
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+}  // namespace
+
+CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
+  file_ = std::fopen(path_.c_str(), "rb");
+  if (file_ == nullptr) ThrowInputError(path_, std::string("cannot open file: ") + std::strerror(errno));
+  std::string header_line;
+  if (!ReadLine(file_, &header_line)) ThrowInputError(path_, "file is empty, expected a CSV header line");
+  line_ = 1;
+  // Strip a UTF-8 byte-order mark, as spreadsheets write one.
+  if (header_line.rfind("\xEF\xBB\xBF", 0) == 0) header_line.erase(0, 3);
+  std::vector<std::string_view> names;
+  Split(header_line, &names);
+  for (std::string_view name : names) {
+    header_.emplace_back(Trim(name));
+    if (header_.back().empty()) ThrowInputError(path_ + ":1", "empty column name in the header");
+    if (!index_.emplace(header_.back(), static_cast<int>(header_.size()) - 1).second) {
+      ThrowInputError(path_ + ":1", "duplicate column '" + header_.back() + "' in the header");
+    }
+  }
+}
+
+CsvReader::~CsvReader() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+int CsvReader::ColumnIndex(std::string_view name) const {
+  const auto it = index_.find(std::string(name));
+  return it == index_.end() ? -1 : it->second;
+}
+
+bool CsvReader::Next() {
+  while (ReadLine(file_, &line_text_)) {
+    ++line_;
+    if (Trim(line_text_).empty()) continue;
+    Split(line_text_, &fields_);
+    if (fields_.size() != header_.size()) {
+      ThrowInputError(Where(), "expected " + std::to_string(header_.size()) + " fields as in the header, got " +
+                                   std::to_string(fields_.size()));
+    }
+    return true;
+  }
+  return false;
+}
+
+std::string_view CsvReader::Field(int column) const {
+  UWB_CHECK(column >= 0 && column < static_cast<int>(fields_.size()));
+  return Trim(fields_[column]);
+}
+
+std::string CsvReader::Where() const { return path_ + ":" + std::to_string(line_); }
+
+void CsvReader::Fail(int column, const std::string& expected) const {
+  ThrowInputError(Where(), "column '" + header_[column] + "': expected " + expected + ", got '" +
+                               std::string(Field(column)) + "'");
+}
+
+double CsvReader::Number(int column) const {
+  const std::string_view text = Field(column);
+  double value = 0.0;
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (!text.empty() && *begin == '+') ++begin;
+  const auto result = std::from_chars(begin, end, value);
+  if (text.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) {
+    Fail(column, "a finite number");
+  }
+  return value;
+}
+
+double CsvReader::NumberOrEmpty(int column) const {
+  return Field(column).empty() ? std::nan("") : Number(column);
+}
+
+long CsvReader::Integer(int column) const {
+  const std::string_view text = Field(column);
+  long value = 0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+    Fail(column, "an integer");
+  }
+  return value;
+}
+
+void AppendFixed(std::string* out, double value, int decimals) {
+  if (std::isnan(value)) return;
+  char buffer[64];
+  auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::fixed, decimals);
+  UWB_CHECK(result.ec == std::errc());
+  std::string_view text(buffer, result.ptr - buffer);
+  // Normalise negative zero so that output bytes don't depend on the sign of a rounded-away value.
+  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string_view::npos) text.remove_prefix(1);
+  out->append(text);
+}
+
+void AppendInt(std::string* out, long value) {
+  char buffer[32];
+  auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, result.ptr - buffer);
+}
+
+}  // namespace uwb::core

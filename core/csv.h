@@ -1,0 +1,62 @@
+#pragma once
+// A small strict reader for numeric CSV files with a header line, and number formatting for writers.
+#include <cstdio>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace uwb::core {
+
+// Reads a comma-separated file with a header row, one record per line (no quoting: every uwbsim and
+// real log we read is plain numeric/word CSV). Errors are InputError naming "file:line" and the column.
+class CsvReader {
+ public:
+  // Opens `path` and reads the header. Throws InputError when it cannot be opened or has no header.
+  explicit CsvReader(std::string path);
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+
+  const std::vector<std::string>& header() const { return header_; }
+  // Index of a header column, or -1 when absent.
+  int ColumnIndex(std::string_view name) const;
+
+  // Advances to the next non-blank record. Returns false at end of file. Throws InputError when the
+  // record has a different number of fields than the header.
+  bool Next();
+
+  // Raw text of field `column` in the current record.
+  std::string_view Field(int column) const;
+  // Field as a finite double. Throws InputError "file:line: column 'name': expected a finite number, got 'x'".
+  double Number(int column) const;
+  // Like Number, but an empty field gives NaN (for optional values). "nan"/"inf" text is still an error.
+  double NumberOrEmpty(int column) const;
+  // Field as an integer. Throws InputError when it is not one.
+  long Integer(int column) const;
+
+  // 1-based line number of the current record.
+  int line() const { return line_; }
+  const std::string& path() const { return path_; }
+  // "file:line" of the current record, for messages.
+  std::string Where() const;
+
+ private:
+  [[noreturn]] void Fail(int column, const std::string& expected) const;
+
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::vector<std::string> header_;
+  std::unordered_map<std::string, int> index_;
+  std::string line_text_;
+  std::vector<std::string_view> fields_;
+  int line_ = 0;
+};
+
+// Appends `value` with exactly `decimals` digits after the point ("-0.000" is written as "0.000").
+// Uses std::to_chars: locale-independent and fast. NaN is written as an empty field.
+void AppendFixed(std::string* out, double value, int decimals);
+// Appends an integer.
+void AppendInt(std::string* out, long value);
+
+}  // namespace uwb::core

@@ -1,0 +1,17 @@
+#include "core/error.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace uwb::core {
+
+void ThrowInputError(const std::string& where, const std::string& message) {
+  throw InputError(where + ": " + message);
+}
+
+void CheckFailed(const char* file, int line, const char* condition, const std::string& message) {
+  std::fprintf(stderr, "uwbsim: internal check failed at %s:%d: %s %s\n", file, line, condition, message.c_str());
+  std::abort();
+}
+
+}  // namespace uwb::core

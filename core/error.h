@@ -1,0 +1,32 @@
+#pragma once
+// Errors for uwbsim: InputError for bad user input, UWB_CHECK for internal invariants.
+#include <stdexcept>
+#include <string>
+
+namespace uwb::core {
+
+// Bad user input: a scene file, URDF, CSV, model file or CLI flag that is not what was expected.
+// what() is one line: "<where>: <field>: expected <...>, got <...>" (the pieces that apply).
+// The CLI prints it on stderr and exits with code 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws InputError("<where>: <message>"). `where` is usually "file:line" or "file: field".
+[[noreturn]] void ThrowInputError(const std::string& where, const std::string& message);
+
+// Aborts the process with file:line and the message. For invariants only, never for user input.
+[[noreturn]] void CheckFailed(const char* file, int line, const char* condition, const std::string& message);
+
+}  // namespace uwb::core
+
+#define UWB_CHECK(cond)                                                     \
+  do {                                                                      \
+    if (!(cond)) ::uwb::core::CheckFailed(__FILE__, __LINE__, #cond, ""); \
+  } while (false)
+
+#define UWB_CHECK_MSG(cond, msg)                                             \
+  do {                                                                       \
+    if (!(cond)) ::uwb::core::CheckFailed(__FILE__, __LINE__, #cond, (msg)); \
+  } while (false)

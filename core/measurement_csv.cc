@@ -1,0 +1,174 @@
+#include "core/measurement_csv.h"
+
+#include "core/csv.h"
+#include "core/error.h"
+
+namespace uwb::core {
+
+const char* const kMeasurementCsvHeader =
+    "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,rssd_db,range_std_m,los,condition,true_range_m,"
+    "anchor_x,anchor_y,anchor_z,tag_x,tag_y,tag_z,tag_yaw,refl_x,refl_y,refl_z";
+
+namespace {
+
+// First present column among the names, or -1.
+int FindColumn(const CsvReader& csv, std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    if (const int i = csv.ColumnIndex(name); i >= 0) return i;
+  }
+  return -1;
+}
+
+// Index of x,y,z columns with a common prefix ("anchor_" -> anchor_x, anchor_y, anchor_z); all or none.
+bool FindXyz(const CsvReader& csv, const std::string& prefix, int xyz[3]) {
+  int found = 0;
+  const char* axes[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    xyz[k] = csv.ColumnIndex(prefix + axes[k]);
+    found += xyz[k] >= 0;
+  }
+  if (found != 0 && found != 3) {
+    ThrowInputError(csv.path() + ":1", "columns " + prefix + "x/y/z: expected all three or none");
+  }
+  return found == 3;
+}
+
+Eigen::Vector3d ReadXyz(const CsvReader& csv, const int xyz[3]) {
+  return {csv.NumberOrEmpty(xyz[0]), csv.NumberOrEmpty(xyz[1]), csv.NumberOrEmpty(xyz[2])};
+}
+
+}  // namespace
+
+MeasurementLog ReadMeasurementCsv(const std::string& path) {
+  CsvReader csv(path);
+  MeasurementLog log;
+  log.source = path;
+
+  const int c_range = csv.ColumnIndex("range_m");
+  if (c_range < 0) ThrowInputError(path + ":1", "missing required column 'range_m'");
+  const int c_t = csv.ColumnIndex("t_s");
+  const int c_id = csv.ColumnIndex("anchor_id");
+  const int c_rx = csv.ColumnIndex("rx_rssi_dbm");
+  const int c_fp = csv.ColumnIndex("fp_rssi_dbm");
+  const int c_std = csv.ColumnIndex("range_std_m");
+  const int c_los = csv.ColumnIndex("los");
+  const int c_nlos = c_los >= 0 ? -1 : csv.ColumnIndex("nlos");
+  const int c_cond = csv.ColumnIndex("condition");
+  const int c_true = FindColumn(csv, {"true_range_m", "gt_range_m"});
+  const int c_yaw = csv.ColumnIndex("tag_yaw");
+  int c_anchor[3], c_tag[3];
+  const bool has_anchor = FindXyz(csv, "anchor_", c_anchor);
+  const bool has_tag = FindXyz(csv, "tag_", c_tag) || FindXyz(csv, "gt_", c_tag);
+
+  MeasurementColumns& cols = log.columns;
+  cols.range_m = true;
+  cols.t_s = c_t >= 0;
+  cols.anchor_id = c_id >= 0;
+  cols.rx_rssi_dbm = c_rx >= 0;
+  cols.fp_rssi_dbm = c_fp >= 0;
+  cols.range_std_m = c_std >= 0;
+  cols.anchor_position = has_anchor;
+  cols.los = c_los >= 0 || c_nlos >= 0;
+  cols.condition = c_cond >= 0;
+  cols.true_range_m = c_true >= 0;
+  cols.tag_position = has_tag;
+  cols.tag_yaw = c_yaw >= 0;
+
+  while (csv.Next()) {
+    Measurement m;
+    GroundTruth g;
+    m.range_m = csv.Number(c_range);
+    if (c_t >= 0) m.t_s = csv.Number(c_t);
+    if (c_id >= 0) m.anchor_id = static_cast<int>(csv.Integer(c_id));
+    if (c_rx >= 0) m.rx_rssi_dbm = csv.Number(c_rx);
+    if (c_fp >= 0) m.fp_rssi_dbm = csv.Number(c_fp);
+    if (c_std >= 0) m.range_std_m = csv.NumberOrEmpty(c_std);
+    if (has_anchor) m.p_WA = ReadXyz(csv, c_anchor);
+    const int c_label = c_los >= 0 ? c_los : c_nlos;
+    if (c_label >= 0) {
+      const long label = csv.Integer(c_label);
+      if (label != 0 && label != 1) ThrowInputError(csv.Where(), "column '" + csv.header()[c_label] + "': expected 0 or 1, got '" + std::string(csv.Field(c_label)) + "'");
+      g.los = c_los >= 0 ? static_cast<int>(label) : static_cast<int>(1 - label);
+    }
+    if (c_cond >= 0 && !ParseCondition(std::string(csv.Field(c_cond)), &g.condition)) {
+      ThrowInputError(csv.Where(), "column 'condition': expected los, nlos_soft or nlos_hard, got '" +
+                                       std::string(csv.Field(c_cond)) + "'");
+    }
+    if (c_true >= 0) g.true_range_m = csv.NumberOrEmpty(c_true);
+    if (has_tag) g.p_WT = ReadXyz(csv, c_tag);
+    if (c_yaw >= 0) g.tag_yaw_rad = csv.NumberOrEmpty(c_yaw);
+    log.measurements.push_back(m);
+    log.truth.push_back(g);
+  }
+  if (log.measurements.empty()) ThrowInputError(path, "no data rows after the header");
+  return log;
+}
+
+void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTruth& g,
+                          const Eigen::Vector3d& refl) {
+  std::string& s = *out;
+  AppendFixed(&s, m.t_s, 3);
+  s += ',';
+  AppendInt(&s, m.anchor_id);
+  s += ',';
+  AppendFixed(&s, m.range_m, 3);  // 1 mm, as LinkTrack reports
+  s += ',';
+  AppendFixed(&s, m.rx_rssi_dbm, 1);  // 0.5 dB steps
+  s += ',';
+  AppendFixed(&s, m.fp_rssi_dbm, 1);
+  s += ',';
+  AppendFixed(&s, m.rssd_db(), 1);
+  s += ',';
+  AppendFixed(&s, m.range_std_m, 4);
+  s += ',';
+  if (g.los >= 0) AppendInt(&s, g.los);
+  s += ',';
+  s += ConditionName(g.condition);
+  s += ',';
+  AppendFixed(&s, g.true_range_m, 4);
+  for (int k = 0; k < 3; ++k) {
+    s += ',';
+    AppendFixed(&s, m.p_WA[k], 3);
+  }
+  for (int k = 0; k < 3; ++k) {
+    s += ',';
+    AppendFixed(&s, g.p_WT[k], 4);
+  }
+  s += ',';
+  AppendFixed(&s, g.tag_yaw_rad, 4);
+  for (int k = 0; k < 3; ++k) {
+    s += ',';
+    AppendFixed(&s, refl[k], 3);
+  }
+}
+
+std::string FormatMeasurementRow(const Measurement& m, const GroundTruth& g, const Eigen::Vector3d& refl) {
+  std::string s;
+  AppendMeasurementRow(&s, m, g, refl);
+  return s;
+}
+
+MeasurementCsvWriter::MeasurementCsvWriter(const std::string& path) : file_(path) {
+  buffer_.reserve(1 << 16);
+  buffer_ += kMeasurementCsvHeader;
+  buffer_ += '\n';
+}
+
+void MeasurementCsvWriter::Write(const Measurement& m, const GroundTruth& truth, const Eigen::Vector3d& refl) {
+  AppendMeasurementRow(&buffer_, m, truth, refl);
+  buffer_ += '\n';
+  ++rows_;
+  if (buffer_.size() > (1 << 16) - 256) Flush();
+}
+
+void MeasurementCsvWriter::Flush() {
+  file_.Write(buffer_);
+  buffer_.clear();
+}
+
+void MeasurementCsvWriter::Commit() {
+  Flush();
+  file_.Commit();
+}
+
+}  // namespace uwb::core

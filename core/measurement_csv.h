@@ -1,0 +1,54 @@
+#pragma once
+// The measurement CSV: uwbsim's own schema (written by `generate`), and the real logs we read.
+#include <memory>
+#include <string>
+
+#include "core/atomic_file.h"
+#include "core/measurement.h"
+
+namespace uwb::core {
+
+// The columns `uwbsim generate` writes, in order:
+// t_s, anchor_id, range_m, rx_rssi_dbm, fp_rssi_dbm, rssd_db, range_std_m, los, condition, true_range_m,
+// anchor_x, anchor_y, anchor_z, tag_x, tag_y, tag_z, tag_yaw, refl_x, refl_y, refl_z
+// (refl_* is the reflection point of an nlos_hard path, empty otherwise).
+extern const char* const kMeasurementCsvHeader;
+
+// Reads a measurement CSV. Recognised columns (any order; unknown columns are ignored):
+//   required: range_m
+//   optional: t_s, anchor_id, rx_rssi_dbm, fp_rssi_dbm, range_std_m, anchor_x/y/z,
+//             los (1 = LOS) or nlos (1 = NLOS, the eWINE convention), condition,
+//             true_range_m or gt_range_m, tag_x/y/z or gt_x/y/z, tag_yaw
+// This covers uwbsim's own output, ../shared/data/ewine_features.csv and hanyang_*.csv.
+// Throws InputError naming file:line and column for a missing required column, a non-finite number
+// (NaN or inf never enters a log), a label other than 0/1, or a file with no data rows.
+MeasurementLog ReadMeasurementCsv(const std::string& path);
+
+// Writes rows in the schema above to a temporary file and renames it onto `path` on Commit().
+// Memory use is constant: rows are formatted into a buffer and streamed.
+class MeasurementCsvWriter {
+ public:
+  explicit MeasurementCsvWriter(const std::string& path);
+  // Appends one row. `reflection_W` is the reflection point for nlos_hard rows (NaN otherwise).
+  void Write(const Measurement& m, const GroundTruth& truth,
+             const Eigen::Vector3d& reflection_W = Eigen::Vector3d::Constant(kNaN));
+  // Completes the file under its final name.
+  void Commit();
+  long rows_written() const { return rows_; }
+
+ private:
+  void Flush();
+  AtomicFile file_;
+  std::string buffer_;
+  long rows_ = 0;
+};
+
+// Appends one row (no trailing newline) to *out.
+void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTruth& truth,
+                          const Eigen::Vector3d& reflection_W = Eigen::Vector3d::Constant(kNaN));
+
+// Formats one row exactly as MeasurementCsvWriter does (no trailing newline).
+std::string FormatMeasurementRow(const Measurement& m, const GroundTruth& truth,
+                                 const Eigen::Vector3d& reflection_W = Eigen::Vector3d::Constant(kNaN));
+
+}  // namespace uwb::core

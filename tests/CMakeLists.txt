@@ -1,0 +1,13 @@
+# A small library shared by the test binaries: paths to the repo and to ../shared/data.
+add_library(uwb_testing STATIC testing/testing.cc)
+add_library(uwb::testing ALIAS uwb_testing)
+target_include_directories(uwb_testing PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_compile_definitions(uwb_testing PRIVATE UWB_SOURCE_DIR="${UWB_SOURCE_DIR}")
+target_link_libraries(uwb_testing PUBLIC GTest::gtest)
+
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(model)
+add_subdirectory(localization)
+add_subdirectory(renders)
+add_subdirectory(apps)

@@ -1,0 +1,46 @@
+#include "core/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include "core/error.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::core {
+namespace {
+
+bool Exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+TEST(AtomicFile, FinalNameAppearsOnlyAfterCommit) {
+  const std::string path = testing::MakeTempDir() + "/out.csv";
+  AtomicFile file(path);
+  file.Write("hello\n");
+  EXPECT_FALSE(Exists(path));
+  EXPECT_TRUE(Exists(file.temp_path()));
+  file.Commit();
+  EXPECT_TRUE(Exists(path));
+  EXPECT_FALSE(Exists(file.temp_path()));
+  EXPECT_EQ(testing::ReadFile(path), "hello\n");
+}
+
+TEST(AtomicFile, AbandonedFileLeavesNothing) {
+  const std::string dir = testing::MakeTempDir();
+  std::string temp;
+  {
+    AtomicFile file(dir + "/out.csv");
+    file.Write("partial");
+    temp = file.temp_path();
+  }
+  EXPECT_FALSE(Exists(dir + "/out.csv"));
+  EXPECT_FALSE(Exists(temp));
+}
+
+TEST(AtomicFile, UnwritableDirectoryIsInputError) {
+  EXPECT_THROW(AtomicFile("/nonexistent_dir_uwbsim/out.csv"), InputError);
+}
+
+}  // namespace
+}  // namespace uwb::core

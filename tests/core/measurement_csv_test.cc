@@ -1,0 +1,147 @@
+#include "core/measurement_csv.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::core {
+namespace {
+
+Measurement SampleMeasurement() {
+  Measurement m;
+  m.t_s = 1.24;
+  m.anchor_id = 7;
+  m.range_m = 4.567;
+  m.rx_rssi_dbm = -80.5;
+  m.fp_rssi_dbm = -90.0;
+  m.range_std_m = 0.0123;
+  m.p_WA = {1.0, -2.0, 2.5};
+  return m;
+}
+
+GroundTruth SampleTruth() {
+  GroundTruth g;
+  g.los = 0;
+  g.condition = Condition::kNlosHard;
+  g.true_range_m = 4.1234;
+  g.p_WT = {0.5, 0.25, 0.3};
+  g.tag_yaw_rad = 1.5708;
+  return g;
+}
+
+TEST(MeasurementCsv, RoundTripPreservesEveryColumn) {
+  const std::string path = testing::MakeTempDir() + "/m.csv";
+  MeasurementCsvWriter writer(path);
+  writer.Write(SampleMeasurement(), SampleTruth(), Eigen::Vector3d(3.0, 4.0, 1.5));
+  Measurement los = SampleMeasurement();
+  GroundTruth los_truth = SampleTruth();
+  los_truth.los = 1;
+  los_truth.condition = Condition::kLos;
+  writer.Write(los, los_truth);
+  writer.Commit();
+  EXPECT_EQ(writer.rows_written(), 2);
+
+  const MeasurementLog log = ReadMeasurementCsv(path);
+  ASSERT_EQ(log.measurements.size(), 2u);
+  const Measurement& m = log.measurements[0];
+  EXPECT_DOUBLE_EQ(m.t_s, 1.24);
+  EXPECT_EQ(m.anchor_id, 7);
+  EXPECT_DOUBLE_EQ(m.range_m, 4.567);
+  EXPECT_DOUBLE_EQ(m.rx_rssi_dbm, -80.5);
+  EXPECT_DOUBLE_EQ(m.fp_rssi_dbm, -90.0);
+  EXPECT_DOUBLE_EQ(m.range_std_m, 0.0123);
+  EXPECT_EQ(m.p_WA, Eigen::Vector3d(1.0, -2.0, 2.5));
+  const GroundTruth& g = log.truth[0];
+  EXPECT_EQ(g.los, 0);
+  EXPECT_EQ(g.condition, Condition::kNlosHard);
+  EXPECT_DOUBLE_EQ(g.true_range_m, 4.1234);
+  EXPECT_EQ(g.p_WT, Eigen::Vector3d(0.5, 0.25, 0.3));
+  EXPECT_EQ(log.truth[1].los, 1);
+  EXPECT_EQ(log.truth[1].condition, Condition::kLos);
+  EXPECT_TRUE(log.columns.tag_position);
+}
+
+TEST(MeasurementCsv, HeaderMatchesDocumentedSchema) {
+  const std::string path = testing::MakeTempDir() + "/m.csv";
+  MeasurementCsvWriter writer(path);
+  writer.Commit();
+  const std::string text = testing::ReadFile(path);
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,rssd_db,range_std_m,los,condition,true_range_m,"
+            "anchor_x,anchor_y,anchor_z,tag_x,tag_y,tag_z,tag_yaw,refl_x,refl_y,refl_z");
+}
+
+TEST(MeasurementCsv, FormatsAtModuleResolution) {
+  EXPECT_EQ(FormatMeasurementRow(SampleMeasurement(), SampleTruth()),
+            "1.240,7,4.567,-80.5,-90.0,9.5,0.0123,0,nlos_hard,4.1234,1.000,-2.000,2.500,0.5000,0.2500,0.3000,"
+            "1.5708,,,");
+}
+
+TEST(MeasurementCsv, ReadsEwineConventionNlosColumn) {
+  const std::string path = testing::MakeTempDir() + "/e.csv";
+  testing::WriteFile(path, "part,row,nlos,range_m,fp_rssi_dbm,rx_rssi_dbm,rssd_db\n0,0,1,3.5,-99,-90,9\n0,1,0,2,-85,-81,4\n");
+  const MeasurementLog log = ReadMeasurementCsv(path);
+  ASSERT_EQ(log.truth.size(), 2u);
+  EXPECT_EQ(log.truth[0].los, 0);
+  EXPECT_EQ(log.truth[1].los, 1);
+  EXPECT_FALSE(log.columns.t_s);
+}
+
+struct BadCsv {
+  const char* name;
+  const char* contents;
+  const char* expected;  // substring of the error
+};
+
+class MeasurementCsvBad : public ::testing::TestWithParam<BadCsv> {};
+
+TEST_P(MeasurementCsvBad, RejectsWithFileLineAndColumn) {
+  const std::string path = testing::MakeTempDir() + "/bad.csv";
+  testing::WriteFile(path, GetParam().contents);
+  try {
+    ReadMeasurementCsv(path);
+    FAIL() << "expected InputError for " << GetParam().name;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(GetParam().expected), std::string::npos) << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, MeasurementCsvBad,
+    ::testing::Values(BadCsv{"empty", "", "file is empty"},
+                      BadCsv{"header_only", "t_s,range_m\n", "no data rows"},
+                      BadCsv{"missing_range", "t_s,rx_rssi_dbm\n0,-80\n", "missing required column 'range_m'"},
+                      BadCsv{"nan", "t_s,range_m\n0,1\n0.1,nan\n", ":3: column 'range_m': expected a finite number, got 'nan'"},
+                      BadCsv{"inf", "t_s,range_m,rx_rssi_dbm\n0,1,inf\n", "column 'rx_rssi_dbm': expected a finite number"},
+                      BadCsv{"text", "t_s,range_m\n0,abc\n", "got 'abc'"},
+                      BadCsv{"short_row", "t_s,range_m\n0\n", "expected 2 fields"},
+                      BadCsv{"bad_label", "range_m,los\n1,2\n", "column 'los': expected 0 or 1"},
+                      BadCsv{"bad_condition", "range_m,condition\n1,foggy\n", "column 'condition'"},
+                      BadCsv{"partial_xyz", "range_m,anchor_x,anchor_y\n1,2,3\n", "expected all three or none"}),
+    [](const ::testing::TestParamInfo<BadCsv>& info) { return std::string(info.param.name); });
+
+TEST(MeasurementCsv, ReadsRealEwineFile) {
+  const std::string path = testing::SharedDataPath("ewine_features.csv");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/ewine_features.csv is missing; cannot check the real file";
+  const MeasurementLog log = ReadMeasurementCsv(path);
+  EXPECT_EQ(log.measurements.size(), 37573u);
+  long los = 0;
+  for (const auto& g : log.truth) los += g.los;
+  EXPECT_EQ(los, 19432);  // figures from ../shared/data/README.md
+}
+
+TEST(MeasurementCsv, ReadsRealHanyangFile) {
+  const std::string path = testing::SharedDataPath("hanyang_los_trajA_case1.csv");
+  if (path.empty()) GTEST_SKIP() << "../shared/data/hanyang_los_trajA_case1.csv is missing";
+  const MeasurementLog log = ReadMeasurementCsv(path);
+  EXPECT_EQ(log.measurements.size(), 8389u);
+  EXPECT_TRUE(log.columns.anchor_position);
+  EXPECT_TRUE(log.columns.tag_position);
+  EXPECT_TRUE(log.columns.true_range_m);
+}
+
+}  // namespace
+}  // namespace uwb::core
