@@ -1,6 +1,7 @@
 find_package(CLI11 REQUIRED)
 add_executable(uwbsim
   main.cc
+  data_input.cc
   generate_command.cc
 )
 target_include_directories(uwbsim PRIVATE "${PROJECT_SOURCE_DIR}")
