@@ -1,11 +1,16 @@
 #pragma once
 // The UWB channel model: path geometry in, what a DW1000 / LinkTrack module reports out. Pure: no Bullet.
 // (Interface agreed between the world and the channel work; see sim/README.md for every parameter.)
+//
+// All powers below are in the *reported* domain: what the module's own power estimate prints (DW1000 User
+// Manual §4.7.1-4.7.2 formulas, A = 121.74 at PRF 64 MHz), not the power at the antenna. The module's
+// estimate compresses (slope well under the free-space 2.0 per decade), so the log-distance slopes here are
+// fitted to what real DWM1000s report (../shared/data/ewine_features.csv, tools/fit_channel.py).
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "core/measurement.h"
@@ -15,15 +20,77 @@
 namespace uwb::sim {
 
 // Every tunable number of the model, with its default, unit and source documented in sim/README.md.
+// Defaults marked "fit" come from tools/fit_channel.py on ../shared/data; "assumption" values say why.
 struct ChannelOptions {
-  // ... fields defined in channel_model.h by the channel work ...
+  // ---- Range ----
+  // White + AR(1) range noise sigma by condition at 0 m, metres; total sigma(d) = sigma_<cond>_m +
+  // sigma_per_m * d.
+  double sigma_los_m = 0.045;
+  double sigma_nlos_soft_m = 0.10;
+  double sigma_nlos_hard_m = 0.15;
+  double sigma_per_m = 0.002;  // growth of sigma with path length, metres of sigma per metre of range
+  // Share of the noise variance that is time-correlated (AR(1)), 0..1, and its correlation time, seconds.
+  double ar1_variance_fraction = 0.6;
+  double ar1_tau_s = 0.3;
+  // Positive NLOS excess bias, log-normal: median_m * exp(shape * N(0,1)), metres (heavy right tail).
+  double nlos_soft_bias_median_m = 0.08;
+  double nlos_soft_bias_shape = 0.8;
+  double nlos_hard_bias_median_m = 0.20;
+  double nlos_hard_bias_shape = 1.0;
+  // Global scale on everything NLOS adds to the range (material delay + excess bias), unitless >= 0.
+  double nlos_bias_scale = 1.0;
+  // Scale on the material delay thickness * (sqrt(eps_r) - 1) of every crossing, unitless >= 0.
+  double material_delay_scale = 1.0;
+  // Constant range offset per anchor id, metres (key "anchor_offset.<id>"), e.g. an antenna delay error.
+  std::map<int, double> anchor_offset_m;
+  // Reported range resolution, metres (LinkTrack: 1 mm).
+  double range_quantum_m = 0.001;
+  // Beyond this path length nothing is heard, metres (LinkTrack datasheet range, also the paper: 100 m).
+  double max_range_m = 100.0;
+
+  // ---- Powers (reported domain, dBm; "10log10(d)" with d in metres, clamped to min_distance_m) ----
+  // First-path power under LOS: fp_ref_dbm - fp_slope * 10 log10(d).
+  double fp_ref_dbm = -83.3;
+  double fp_slope = 0.84;
+  // Diffuse multipath energy under LOS: mp_ref_dbm - mp_slope * 10 log10(d); rx = fp (+) mp (power sum).
+  double mp_ref_dbm = -81.2;
+  double mp_slope = 0.60;
+  // Of the dB a crossing or reflection removes from the first path, the share the multipath energy also
+  // loses (the rest of the energy goes around the obstacle), 0..1.
+  double mp_loss_fraction = 0.4;
+  // Extra first-path loss of an obstructed (NLOS) path per metre of length, dB/m: makes RSSD grow with
+  // range under NLOS as in eWINE.
+  double nlos_fp_loss_db_per_m = 0.8;
+  // Extra first-path loss for a reflection (on top of the material's reflection_loss_db), dB.
+  double hard_fp_extra_loss_db = 0.0;
+  // Shadowing (per-report Gaussian) on fp and on the multipath energy, dB, by LOS / NLOS.
+  double fp_sigma_los_db = 3.0;
+  double fp_sigma_nlos_db = 5.0;
+  double mp_sigma_los_db = 1.5;
+  double mp_sigma_nlos_db = 3.0;
+  // Module estimate saturation (highest values reported), dBm.
+  double fp_ceiling_dbm = -80.0;
+  double rx_ceiling_dbm = -77.5;
+  // Lowest values the module reports (clip), dBm.
+  double fp_floor_dbm = -118.5;
+  double rx_floor_dbm = -105.5;
+  // A range is lost when the first path (after shadowing) is under this, dBm.
+  double fp_detection_floor_dbm = -118.5;
+  // Reported power resolution, dB (LinkTrack: 0.5 dB).
+  double power_quantum_db = 0.5;
+  // Distances under this are treated as this in the path-loss law (near field), metres.
+  double min_distance_m = 0.1;
+
+  // ---- Loss ----
+  // Random packet loss probability per report, 0..1, on top of the floor.
+  double packet_loss_probability = 0.0;
 
   // Checks ranges (sigma >= 0, probabilities in [0, 1], ...). Returns false and sets *why.
   bool IsValid(std::string* why) const;
   // Sets one parameter from text, e.g. Set("nlos_bias_scale", "2.0"). Returns false and sets *why
-  // for an unknown key or a value that is not a number.
+  // for an unknown key or a value that is not a number. "anchor_offset.<id>" sets one anchor's offset.
   bool Set(const std::string& key, const std::string& value, std::string* why);
-  // All keys Set accepts, for --help and error messages.
+  // All keys Set accepts, for --help and error messages ("anchor_offset.<id>" as a pattern).
   static std::vector<std::string> Keys();
 };
 
@@ -36,10 +103,11 @@ struct ChannelOutput {
 };
 
 // Stateful per anchor (AR(1) range error), deterministic for a given seed and call sequence.
+// Not thread-safe; use one model per thread.
 class ChannelModel {
  public:
   // `materials` is the scene's table (Crossing::material_index refers into it). Precondition:
-  // options.IsValid().
+  // options.IsValid() (checked; aborts otherwise).
   ChannelModel(ChannelOptions options, std::vector<Material> materials, uint64_t seed);
 
   // True when the first path along the direct ray is above the detection floor (mean power, no noise).
@@ -48,8 +116,43 @@ class ChannelModel {
 
   // The report for `anchor_id` at `t_s`, or nullopt when the packet is lost (first path under the floor,
   // out of range, or random loss). `reflection` is null when none was found or none is needed.
+  // Calls for one anchor should come in increasing t_s (the AR(1) state uses the time step).
   std::optional<ChannelOutput> Measure(double t_s, int anchor_id, const DirectPath& direct,
                                        const ReflectedPath* reflection);
+
+  // Mean (noise-free, unclipped) first-path power along the direct path, dBm. For tests and tools.
+  double MeanDirectFpDbm(const DirectPath& direct) const;
+
+  const ChannelOptions& options() const { return options_; }
+
+ private:
+  struct AnchorState {
+    int anchor_id = 0;
+    double last_t_s = 0.0;
+    double z = 0.0;         // AR(1) state, unit variance
+    double offset_m = 0.0;  // constant per-anchor offset
+  };
+  struct MaterialCache {
+    double delay_m_per_m = 0.0;  // sqrt(eps_r) - 1
+    double attenuation_db_per_m = 0.0;
+    double reflection_loss_db = 0.0;
+  };
+
+  AnchorState& StateFor(int anchor_id, double t_s, bool* fresh);
+  double Normal();
+  double Uniform();  // [0, 1)
+  const MaterialCache& MaterialAt(int index) const;
+  double CrossingLossDb(const DirectPath& direct) const;
+
+  ChannelOptions options_;
+  std::vector<MaterialCache> materials_;
+  std::mt19937_64 rng_;
+  bool has_spare_normal_ = false;
+  double spare_normal_ = 0.0;
+  std::vector<AnchorState> anchors_;     // dense, in first-seen order
+  std::vector<int> slot_of_small_id_;    // anchor id in [0, kSmallIds) -> index into anchors_, -1 if none
+  double cached_dt_s_ = -1.0;
+  double cached_ar1_a_ = 0.0;
 };
 
 }  // namespace uwb::sim

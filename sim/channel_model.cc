@@ -1,0 +1,353 @@
+#include "sim/channel_model.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace uwb::sim {
+namespace {
+
+// Anchor ids below this get an O(1) slot lookup; others fall back to a linear scan (rare).
+constexpr int kSmallIds = 1024;
+constexpr double kLn10Over10 = 0.23025850929940458;  // ln(10) / 10: 10^(x/10) == exp(x * kLn10Over10)
+constexpr double k10OverLn10 = 4.3429448190325175;   // 10 / ln(10): 10 log10(x) == k10OverLn10 * ln(x)
+
+enum class Range { kAny, kNonNegative, kPositive, kProbability };
+
+struct Field {
+  const char* key;
+  double ChannelOptions::*member;
+  Range range;
+};
+
+// The one table behind Set, Keys and IsValid, so a new parameter cannot be settable but unchecked.
+const Field kFields[] = {
+    {"sigma_los_m", &ChannelOptions::sigma_los_m, Range::kNonNegative},
+    {"sigma_nlos_soft_m", &ChannelOptions::sigma_nlos_soft_m, Range::kNonNegative},
+    {"sigma_nlos_hard_m", &ChannelOptions::sigma_nlos_hard_m, Range::kNonNegative},
+    {"sigma_per_m", &ChannelOptions::sigma_per_m, Range::kNonNegative},
+    {"ar1_variance_fraction", &ChannelOptions::ar1_variance_fraction, Range::kProbability},
+    {"ar1_tau_s", &ChannelOptions::ar1_tau_s, Range::kPositive},
+    {"nlos_soft_bias_median_m", &ChannelOptions::nlos_soft_bias_median_m, Range::kNonNegative},
+    {"nlos_soft_bias_shape", &ChannelOptions::nlos_soft_bias_shape, Range::kNonNegative},
+    {"nlos_hard_bias_median_m", &ChannelOptions::nlos_hard_bias_median_m, Range::kNonNegative},
+    {"nlos_hard_bias_shape", &ChannelOptions::nlos_hard_bias_shape, Range::kNonNegative},
+    {"nlos_bias_scale", &ChannelOptions::nlos_bias_scale, Range::kNonNegative},
+    {"material_delay_scale", &ChannelOptions::material_delay_scale, Range::kNonNegative},
+    {"range_quantum_m", &ChannelOptions::range_quantum_m, Range::kNonNegative},
+    {"max_range_m", &ChannelOptions::max_range_m, Range::kPositive},
+    {"fp_ref_dbm", &ChannelOptions::fp_ref_dbm, Range::kAny},
+    {"fp_slope", &ChannelOptions::fp_slope, Range::kNonNegative},
+    {"mp_ref_dbm", &ChannelOptions::mp_ref_dbm, Range::kAny},
+    {"mp_slope", &ChannelOptions::mp_slope, Range::kNonNegative},
+    {"mp_loss_fraction", &ChannelOptions::mp_loss_fraction, Range::kProbability},
+    {"nlos_fp_loss_db_per_m", &ChannelOptions::nlos_fp_loss_db_per_m, Range::kNonNegative},
+    {"hard_fp_extra_loss_db", &ChannelOptions::hard_fp_extra_loss_db, Range::kNonNegative},
+    {"fp_sigma_los_db", &ChannelOptions::fp_sigma_los_db, Range::kNonNegative},
+    {"fp_sigma_nlos_db", &ChannelOptions::fp_sigma_nlos_db, Range::kNonNegative},
+    {"mp_sigma_los_db", &ChannelOptions::mp_sigma_los_db, Range::kNonNegative},
+    {"mp_sigma_nlos_db", &ChannelOptions::mp_sigma_nlos_db, Range::kNonNegative},
+    {"fp_ceiling_dbm", &ChannelOptions::fp_ceiling_dbm, Range::kAny},
+    {"rx_ceiling_dbm", &ChannelOptions::rx_ceiling_dbm, Range::kAny},
+    {"fp_floor_dbm", &ChannelOptions::fp_floor_dbm, Range::kAny},
+    {"rx_floor_dbm", &ChannelOptions::rx_floor_dbm, Range::kAny},
+    {"fp_detection_floor_dbm", &ChannelOptions::fp_detection_floor_dbm, Range::kAny},
+    {"power_quantum_db", &ChannelOptions::power_quantum_db, Range::kNonNegative},
+    {"min_distance_m", &ChannelOptions::min_distance_m, Range::kPositive},
+    {"packet_loss_probability", &ChannelOptions::packet_loss_probability, Range::kProbability},
+};
+
+constexpr const char kAnchorOffsetPrefix[] = "anchor_offset.";
+
+// Parses the whole of `text` as a finite double.
+bool ParseDouble(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(begin, &end);
+  if (end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value)) return false;
+  *out = value;
+  return true;
+}
+
+// Parses the whole of `text` as a decimal int.
+bool ParseInt(const std::string& text, int* out) {
+  if (text.empty()) return false;
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(begin, &end, 10);
+  if (end == begin || *end != '\0' || errno == ERANGE || value < std::numeric_limits<int>::min() ||
+      value > std::numeric_limits<int>::max()) {
+    return false;
+  }
+  *out = static_cast<int>(value);
+  return true;
+}
+
+std::string Describe(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+double Quantize(double value, double quantum) {
+  if (quantum <= 0.0) return value;
+  return std::round(value / quantum) * quantum;
+}
+
+}  // namespace
+
+bool ChannelOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  for (const Field& field : kFields) {
+    const double value = this->*field.member;
+    const std::string key = field.key;
+    if (!std::isfinite(value)) return fail(key + ": expected a finite number, got " + Describe(value));
+    switch (field.range) {
+      case Range::kAny:
+        break;
+      case Range::kNonNegative:
+        if (value < 0.0) return fail(key + ": expected a value >= 0, got " + Describe(value));
+        break;
+      case Range::kPositive:
+        if (value <= 0.0) return fail(key + ": expected a value > 0, got " + Describe(value));
+        break;
+      case Range::kProbability:
+        if (value < 0.0 || value > 1.0) {
+          return fail(key + ": expected a probability in [0, 1], got " + Describe(value));
+        }
+        break;
+    }
+  }
+  for (const auto& [id, offset] : anchor_offset_m) {
+    if (!std::isfinite(offset)) {
+      return fail(std::string(kAnchorOffsetPrefix) + std::to_string(id) + ": expected a finite number");
+    }
+  }
+  if (fp_floor_dbm >= fp_ceiling_dbm) {
+    return fail("fp_floor_dbm: expected a value below fp_ceiling_dbm (" + Describe(fp_ceiling_dbm) +
+                "), got " + Describe(fp_floor_dbm));
+  }
+  if (rx_floor_dbm >= rx_ceiling_dbm) {
+    return fail("rx_floor_dbm: expected a value below rx_ceiling_dbm (" + Describe(rx_ceiling_dbm) +
+                "), got " + Describe(rx_floor_dbm));
+  }
+  return true;
+}
+
+bool ChannelOptions::Set(const std::string& key, const std::string& value, std::string* why) {
+  auto fail = [why](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  double number = 0.0;
+  if (key.compare(0, sizeof(kAnchorOffsetPrefix) - 1, kAnchorOffsetPrefix) == 0) {
+    int id = 0;
+    const std::string id_text = key.substr(sizeof(kAnchorOffsetPrefix) - 1);
+    if (!ParseInt(id_text, &id)) {
+      return fail(key + ": expected anchor_offset.<integer anchor id>, got id '" + id_text + "'");
+    }
+    if (!ParseDouble(value, &number)) return fail(key + ": expected a number (metres), got '" + value + "'");
+    anchor_offset_m[id] = number;
+    return true;
+  }
+  for (const Field& field : kFields) {
+    if (key == field.key) {
+      if (!ParseDouble(value, &number)) return fail(key + ": expected a number, got '" + value + "'");
+      this->*field.member = number;
+      return true;
+    }
+  }
+  std::string known;
+  for (const std::string& k : Keys()) known += (known.empty() ? "" : ", ") + k;
+  return fail("unknown channel parameter '" + key + "' (known: " + known + ")");
+}
+
+std::vector<std::string> ChannelOptions::Keys() {
+  std::vector<std::string> keys;
+  for (const Field& field : kFields) keys.emplace_back(field.key);
+  keys.emplace_back(std::string(kAnchorOffsetPrefix) + "<id>");
+  return keys;
+}
+
+ChannelModel::ChannelModel(ChannelOptions options, std::vector<Material> materials, uint64_t seed)
+    : options_(std::move(options)), rng_(seed), slot_of_small_id_(kSmallIds, -1) {
+  std::string why;
+  UWB_CHECK_MSG(options_.IsValid(&why), why);
+  materials_.reserve(materials.size());
+  for (const Material& m : materials) {
+    MaterialCache c;
+    // Delay: a slab of index n = sqrt(eps_r) lengthens the optical path by t (n - 1).
+    c.delay_m_per_m = std::sqrt(std::max(1.0, m.relative_permittivity)) - 1.0;
+    c.attenuation_db_per_m = m.attenuation_db_per_m;
+    c.reflection_loss_db = m.reflection_loss_db;
+    materials_.push_back(c);
+  }
+  anchors_.reserve(16);
+}
+
+const ChannelModel::MaterialCache& ChannelModel::MaterialAt(int index) const {
+  UWB_CHECK_MSG(index >= 0 && index < static_cast<int>(materials_.size()),
+                "Crossing/ReflectedPath material_index out of the scene's material table");
+  return materials_[index];
+}
+
+double ChannelModel::CrossingLossDb(const DirectPath& direct) const {
+  double loss_db = 0.0;
+  for (const Crossing& c : direct.crossings) loss_db += MaterialAt(c.material_index).attenuation_db_per_m * c.thickness_m;
+  if (!direct.crossings.empty()) loss_db += options_.nlos_fp_loss_db_per_m * direct.length_m;
+  return loss_db;
+}
+
+double ChannelModel::MeanDirectFpDbm(const DirectPath& direct) const {
+  const double d = std::max(direct.length_m, options_.min_distance_m);
+  return options_.fp_ref_dbm - options_.fp_slope * k10OverLn10 * std::log(d) - CrossingLossDb(direct);
+}
+
+bool ChannelModel::DirectPathDetectable(const DirectPath& direct) const {
+  if (direct.length_m > options_.max_range_m) return false;
+  return MeanDirectFpDbm(direct) >= options_.fp_detection_floor_dbm;
+}
+
+double ChannelModel::Uniform() {
+  // 53 random bits -> [0, 1); the same on every platform (std::uniform_real_distribution is not pinned).
+  return static_cast<double>(rng_() >> 11) * (1.0 / 9007199254740992.0);
+}
+
+double ChannelModel::Normal() {
+  // Marsaglia polar method: our own, so the stream is fixed by the seed, not by the standard library.
+  if (has_spare_normal_) {
+    has_spare_normal_ = false;
+    return spare_normal_;
+  }
+  double u, v, s;
+  do {
+    u = 2.0 * Uniform() - 1.0;
+    v = 2.0 * Uniform() - 1.0;
+    s = u * u + v * v;
+  } while (s >= 1.0 || s == 0.0);
+  const double f = std::sqrt(-2.0 * std::log(s) / s);
+  spare_normal_ = v * f;
+  has_spare_normal_ = true;
+  return u * f;
+}
+
+ChannelModel::AnchorState& ChannelModel::StateFor(int anchor_id, double t_s, bool* fresh) {
+  int slot = -1;
+  if (anchor_id >= 0 && anchor_id < kSmallIds) {
+    slot = slot_of_small_id_[anchor_id];
+  } else {
+    for (size_t i = 0; i < anchors_.size(); ++i) {
+      if (anchors_[i].anchor_id == anchor_id) {
+        slot = static_cast<int>(i);
+        break;
+      }
+    }
+  }
+  *fresh = slot < 0;
+  if (slot < 0) {
+    AnchorState state;
+    state.anchor_id = anchor_id;
+    state.last_t_s = t_s;
+    const auto it = options_.anchor_offset_m.find(anchor_id);
+    state.offset_m = it == options_.anchor_offset_m.end() ? 0.0 : it->second;
+    slot = static_cast<int>(anchors_.size());
+    anchors_.push_back(state);
+    if (anchor_id >= 0 && anchor_id < kSmallIds) slot_of_small_id_[anchor_id] = slot;
+  }
+  return anchors_[slot];
+}
+
+std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, const DirectPath& direct,
+                                                   const ReflectedPath* reflection) {
+  const ChannelOptions& o = options_;
+  ChannelOutput out;
+
+  // Which path is the first detectable one, its length, the dB it loses and the delay it picks up.
+  double path_m = direct.length_m;
+  double loss_db = 0.0;
+  double delay_m = 0.0;
+  double bias_median_m = 0.0, bias_shape = 0.0, sigma0_m = o.sigma_los_m;
+  bool nlos = false;
+  const double direct_fp_dbm = MeanDirectFpDbm(direct);
+  if (direct.length_m <= o.max_range_m && direct_fp_dbm >= o.fp_detection_floor_dbm) {
+    loss_db = CrossingLossDb(direct);
+    if (direct.crossings.empty()) {
+      out.condition = core::Condition::kLos;
+    } else {
+      out.condition = core::Condition::kNlosSoft;
+      nlos = true;
+      for (const Crossing& c : direct.crossings) delay_m += MaterialAt(c.material_index).delay_m_per_m * c.thickness_m;
+      bias_median_m = o.nlos_soft_bias_median_m;
+      bias_shape = o.nlos_soft_bias_shape;
+      sigma0_m = o.sigma_nlos_soft_m;
+    }
+  } else if (reflection != nullptr && reflection->length_m <= o.max_range_m) {
+    out.condition = core::Condition::kNlosHard;
+    nlos = true;
+    path_m = reflection->length_m;
+    loss_db = MaterialAt(reflection->material_index).reflection_loss_db + o.hard_fp_extra_loss_db +
+              o.nlos_fp_loss_db_per_m * path_m;
+    bias_median_m = o.nlos_hard_bias_median_m;
+    bias_shape = o.nlos_hard_bias_shape;
+    sigma0_m = o.sigma_nlos_hard_m;
+  } else {
+    return std::nullopt;
+  }
+
+  // Powers in the reported domain: log-distance first path and diffuse energy, shadowed, power-summed.
+  const double log_d = k10OverLn10 * std::log(std::max(path_m, o.min_distance_m));
+  const double fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - loss_db +
+                        (nlos ? o.fp_sigma_nlos_db : o.fp_sigma_los_db) * Normal();
+  const double mp_dbm = o.mp_ref_dbm - o.mp_slope * log_d - o.mp_loss_fraction * loss_db +
+                        (nlos ? o.mp_sigma_nlos_db : o.mp_sigma_los_db) * Normal();
+  if (fp_dbm < o.fp_detection_floor_dbm) return std::nullopt;
+  if (o.packet_loss_probability > 0.0 && Uniform() < o.packet_loss_probability) return std::nullopt;
+  const double hi = std::max(fp_dbm, mp_dbm), lo = std::min(fp_dbm, mp_dbm);
+  const double rx_dbm = hi + k10OverLn10 * std::log1p(std::exp((lo - hi) * kLn10Over10));
+  out.fp_rssi_dbm = Quantize(std::clamp(fp_dbm, o.fp_floor_dbm, o.fp_ceiling_dbm), o.power_quantum_db);
+  out.rx_rssi_dbm = Quantize(std::clamp(rx_dbm, o.rx_floor_dbm, o.rx_ceiling_dbm), o.power_quantum_db);
+
+  // Range: path + NLOS (material delay + heavy-tailed excess) + anchor offset + white + AR(1) noise.
+  bool fresh = false;
+  AnchorState& state = StateFor(anchor_id, t_s, &fresh);
+  if (fresh) {
+    state.z = Normal();
+  } else {
+    const double dt_s = t_s - state.last_t_s;
+    if (dt_s < 0.0) {
+      state.z = Normal();  // time went backwards: restart the process
+    } else if (dt_s > 0.0) {
+      if (dt_s != cached_dt_s_) {
+        cached_dt_s_ = dt_s;
+        cached_ar1_a_ = std::exp(-dt_s / o.ar1_tau_s);
+      }
+      const double a = cached_ar1_a_;
+      state.z = a * state.z + std::sqrt(std::max(0.0, 1.0 - a * a)) * Normal();
+    }
+  }
+  state.last_t_s = t_s;
+  const double sigma_m = sigma0_m + o.sigma_per_m * path_m;
+  const double white_m = sigma_m * std::sqrt(1.0 - o.ar1_variance_fraction) * Normal();
+  const double correlated_m = sigma_m * std::sqrt(o.ar1_variance_fraction) * state.z;
+  double excess_m = 0.0;
+  if (nlos) {
+    const double bias_m = bias_median_m > 0.0 ? bias_median_m * std::exp(bias_shape * Normal()) : 0.0;
+    excess_m = o.nlos_bias_scale * (o.material_delay_scale * delay_m + bias_m);
+  }
+  const double range_m = path_m + excess_m + state.offset_m + white_m + correlated_m;
+  out.range_m = Quantize(std::max(0.0, range_m), o.range_quantum_m);
+  return out;
+}
+
+}  // namespace uwb::sim
