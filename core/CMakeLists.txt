@@ -2,6 +2,7 @@ add_library(uwb_core
   atomic_file.cc
   csv.cc
   error.cc
+  linktrack.cc
   measurement.cc
   measurement_csv.cc
   range_std.cc
@@ -9,3 +10,5 @@ add_library(uwb_core
 add_library(uwb::core ALIAS uwb_core)
 target_include_directories(uwb_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(uwb_core PUBLIC Eigen3::Eigen)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(uwb_core PRIVATE yaml-cpp)
