@@ -3,6 +3,7 @@ add_executable(uwbsim
   main.cc
   data_input.cc
   generate_command.cc
+  linktrack_command.cc
 )
 target_include_directories(uwbsim PRIVATE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(uwbsim PRIVATE uwb::core uwb::sim CLI11::CLI11)

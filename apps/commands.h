@@ -6,5 +6,6 @@
 namespace uwb::apps {
 
 void AddGenerateCommand(CLI::App& app);  // generate_command.cc
+void AddFramesCommand(CLI::App& app);    // linktrack_command.cc
 
 }  // namespace uwb::apps

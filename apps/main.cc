@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "uwbsim 0.1.0");
   uwb::apps::AddGenerateCommand(app);
+  uwb::apps::AddFramesCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
