@@ -1,0 +1,68 @@
+#pragma once
+// The NLOS classifier as the rest of uwbsim sees it: load a model file, check a log can feed it, and
+// get P(LOS) for every measurement. No Eigen type appears here (model/ is built with -march=native
+// kernels kept private; see model/README.md).
+#include <string>
+#include <vector>
+
+#include "core/measurement.h"
+#include "model/features.h"
+#include "model/mlp.h"
+#include "model/standardizer.h"
+
+namespace uwb::model {
+
+// Where a model came from; stored in the model file and printed by `uwbsim classify`.
+struct ModelProvenance {
+  std::vector<std::string> training_data;  // source names of the training logs, in order
+  long training_rows = 0;                  // rows used for fitting (validation rows excluded)
+  std::string train_options;               // "epochs=300 batch=64 lr=0.001 seed=1 threads=2 ..."
+  double val_accuracy = -1.0;              // accuracy on the validation split at the kept epoch, -1 if none
+};
+
+// A trained MLP with the feature list it expects and the input standardization fitted on its training
+// data. Copyable; all methods are const and thread-safe after construction.
+class Classifier {
+ public:
+  Classifier() = default;
+  Classifier(FeatureSpec features, Standardizer standardizer, Mlp mlp, ModelProvenance provenance);
+
+  // Reads a model file (format in model/README.md). Throws core::InputError naming the file and the
+  // field when it cannot be opened, is truncated, fails its checksum, has another version, or is
+  // inconsistent (e.g. input width differs from the number of features).
+  static Classifier Load(const std::string& path);
+  // Writes the model file atomically (temporary file + rename). Throws core::InputError on I/O failure.
+  void Save(const std::string& path) const;
+  // The file's bytes, as Save writes them. Same model => same bytes.
+  std::string Serialize() const;
+  // Parses bytes as Load does; `where` names the source in error messages.
+  static Classifier Deserialize(const std::string& bytes, const std::string& where);
+
+  // Throws core::InputError naming the missing column BEFORE any work when the log cannot provide a
+  // feature the model needs (e.g. the model uses fp and the log has no fp_rssi_dbm column, or it uses
+  // std and the log has neither range_std_m nor t_s + anchor_id to recompute it).
+  void CheckCompatible(const core::MeasurementLog& log) const;
+
+  // P(LOS) in [0, 1] per measurement, in the order of log.measurements. Features are recomputed as
+  // needed (rssd from rx and fp; std over the model's window when the log has no range_std_m).
+  // Throws core::InputError as CheckCompatible does, or naming the row when a feature is NaN or inf.
+  std::vector<double> PredictLos(const core::MeasurementLog& log) const;
+
+  // P(LOS) for raw (unstandardized) feature rows laid out as FeatureMatrix (sample-major).
+  std::vector<float> PredictFeatures(const FeatureMatrix& x) const;
+
+  // Feature names in the model's input order, e.g. {"rx", "fp", "rssd", "std"}.
+  const std::vector<std::string>& feature_names() const { return features_.names; }
+  const FeatureSpec& features() const { return features_; }
+  const Standardizer& standardizer() const { return standardizer_; }
+  const Mlp& mlp() const { return mlp_; }
+  const ModelProvenance& provenance() const { return provenance_; }
+
+ private:
+  FeatureSpec features_;
+  Standardizer standardizer_;
+  Mlp mlp_;
+  ModelProvenance provenance_;
+};
+
+}  // namespace uwb::model

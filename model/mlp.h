@@ -1,0 +1,51 @@
+#pragma once
+// A fully connected network: ReLU hidden layers and one sigmoid output unit giving P(LOS).
+// Parameters live in one flat float32 vector so training can reduce and update them in slices.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace uwb::model {
+
+// Parses "10x300" (10 hidden layers of 300 neurons) or "64,32" (explicit widths). Throws core::InputError
+// naming `where` on anything else. An empty string or "0" gives no hidden layer (logistic regression).
+std::vector<int> ParseHidden(const std::string& text, const std::string& where);
+// "10x300" when all widths are equal, else "64,32".
+std::string FormatHidden(const std::vector<int>& hidden);
+
+class Mlp {
+ public:
+  Mlp() = default;
+  // Zero-initialised network with `inputs` inputs, the given hidden widths, and one output.
+  Mlp(int inputs, std::vector<int> hidden);
+
+  // He-normal weights (std = sqrt(2 / fan_in)) and zero biases, from a 64-bit seed. Deterministic.
+  void InitHe(uint64_t seed);
+
+  // Layer sizes including input and output: {inputs, hidden..., 1}.
+  const std::vector<int>& sizes() const { return sizes_; }
+  int inputs() const { return sizes_.empty() ? 0 : sizes_.front(); }
+  std::vector<int> hidden() const;
+  int num_layers() const { return static_cast<int>(sizes_.size()) - 1; }
+  // Offset of layer l's weights (row-major, sizes[l+1] x sizes[l]) in params(); its biases follow.
+  size_t weight_offset(int l) const { return offsets_[l]; }
+  size_t bias_offset(int l) const { return offsets_[l] + static_cast<size_t>(sizes_[l + 1]) * sizes_[l]; }
+
+  std::vector<float>& params() { return params_; }
+  const std::vector<float>& params() const { return params_; }
+  // Multiply-adds per sample in a forward pass.
+  double MacsPerSample() const;
+
+  // P(LOS) for n standardized samples, x sample-major (x[i * inputs() + j]). Single-threaded.
+  void Predict(const float* x, int n, float* p_los) const;
+  // Same, splitting samples over `threads` threads (OpenMP) when n is large. Results do not depend on
+  // the thread count.
+  void PredictParallel(const float* x, int n, float* p_los, int threads) const;
+
+ private:
+  std::vector<int> sizes_;
+  std::vector<size_t> offsets_;
+  std::vector<float> params_;
+};
+
+}  // namespace uwb::model
