@@ -1,1 +1,20 @@
-# Filled in by the model/ work.
+# uwb::model: features, the MLP, training, metrics and model files. Depends on uwb::core only.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_library(uwb_model
+  classifier.cc
+  dense_kernels.cc
+  features.cc
+  metrics.cc
+  mlp.cc
+  standardizer.cc
+  trainer.cc
+)
+add_library(uwb::model ALIAS uwb_model)
+target_include_directories(uwb_model PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE OpenMP::OpenMP_CXX)
+target_compile_options(uwb_model PRIVATE -O3)
+# Only the GEMM kernels are built for this machine (the build machine is the run machine). Their Eigen is
+# renamed inside dense_kernels.cc, so no AVX-512 Eigen symbol can be mixed with the rest of the program.
+# -Wno-maybe-uninitialized: GCC 12 false positive inside its own avx512fintrin.h (GCC bug 105593).
+set_source_files_properties(dense_kernels.cc PROPERTIES COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized")

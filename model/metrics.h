@@ -1,0 +1,31 @@
+#pragma once
+// Classification metrics (positive class = LOS, as the model outputs P(LOS)) and Spearman's rank
+// correlation for the feature table (paper, Fig. 3).
+#include <string>
+#include <vector>
+
+namespace uwb::model {
+
+struct BinaryMetrics {
+  long tp = 0, fp = 0, tn = 0, fn = 0;  // LOS predicted LOS / NLOS predicted LOS / ...
+  double accuracy = 0.0;
+  double precision = 0.0;  // tp / (tp + fp); 0 when nothing is predicted LOS
+  double recall = 0.0;     // tp / (tp + fn)
+  double f1 = 0.0;
+  double roc_auc = 0.0;    // area under ROC of p_los, ties counted half (Mann-Whitney U)
+};
+
+// Metrics of p_los against labels y (1 LOS, 0 NLOS) at `threshold`. Precondition: same sizes, non-empty.
+BinaryMetrics EvaluateBinary(const std::vector<double>& p_los, const std::vector<float>& y, double threshold = 0.5);
+
+// Mann-Whitney ROC AUC; 0.5 when one class is absent.
+double RocAuc(const std::vector<double>& score, const std::vector<float>& y);
+
+// Average ranks (1-based, ties share their mean rank).
+std::vector<double> Ranks(const std::vector<double>& v);
+
+// Spearman's rho over pairs where both values are finite; sets *n_used. NaN when fewer than 3 pairs or
+// either variable is constant.
+double Spearman(const std::vector<double>& a, const std::vector<double>& b, long* n_used = nullptr);
+
+}  // namespace uwb::model

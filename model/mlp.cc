@@ -1,0 +1,156 @@
+#include "model/mlp.h"
+
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "model/dense_kernels.h"
+
+namespace uwb::model {
+namespace {
+
+// Box-Muller on mt19937_64 bits: unlike std::normal_distribution, the sequence is fixed by the seed alone.
+class NormalSource {
+ public:
+  explicit NormalSource(uint64_t seed) : engine_(seed) {}
+  double Next() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u1 = 0.0;
+    do {
+      u1 = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+    } while (u1 <= 0.0);
+    const double u2 = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2.0 * M_PI * u2);
+    has_spare_ = true;
+    return r * std::cos(2.0 * M_PI * u2);
+  }
+
+ private:
+  std::mt19937_64 engine_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
+// Samples per forward call. Fixed, so that GEMM blocking (and so the float rounding) of a sample never
+// depends on how many threads share the work. Also bounds activation memory (10 x 300 x 1024 floats).
+constexpr int kChunk = 1024;
+
+}  // namespace
+
+std::vector<int> ParseHidden(const std::string& text, const std::string& where) {
+  std::vector<int> hidden;
+  if (text.empty() || text == "0") return hidden;
+  auto parse_int = [&](const std::string& s) {
+    size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || s.empty() || value <= 0 || value > 100000) {
+      core::ThrowInputError(where, "expected LxN (e.g. 10x300) or comma-separated widths (e.g. 64,32), got '" +
+                                       text + "'");
+    }
+    return value;
+  };
+  const size_t x = text.find('x');
+  if (x != std::string::npos) {
+    const int layers = parse_int(text.substr(0, x));
+    const int width = parse_int(text.substr(x + 1));
+    if (layers > 1000) core::ThrowInputError(where, "at most 1000 hidden layers, got " + std::to_string(layers));
+    hidden.assign(layers, width);
+    return hidden;
+  }
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    hidden.push_back(parse_int(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return hidden;
+}
+
+std::string FormatHidden(const std::vector<int>& hidden) {
+  if (hidden.empty()) return "0";
+  bool uniform = true;
+  for (int w : hidden) uniform = uniform && w == hidden.front();
+  if (uniform) return std::to_string(hidden.size()) + "x" + std::to_string(hidden.front());
+  std::string s;
+  for (size_t i = 0; i < hidden.size(); ++i) s += (i ? "," : "") + std::to_string(hidden[i]);
+  return s;
+}
+
+Mlp::Mlp(int inputs, std::vector<int> hidden) {
+  UWB_CHECK(inputs > 0);
+  sizes_.push_back(inputs);
+  for (int w : hidden) {
+    UWB_CHECK(w > 0);
+    sizes_.push_back(w);
+  }
+  sizes_.push_back(1);
+  size_t offset = 0;
+  for (int l = 0; l + 1 < static_cast<int>(sizes_.size()); ++l) {
+    offsets_.push_back(offset);
+    offset += static_cast<size_t>(sizes_[l + 1]) * sizes_[l] + sizes_[l + 1];
+  }
+  params_.assign(offset, 0.0f);
+}
+
+std::vector<int> Mlp::hidden() const {
+  if (sizes_.size() < 2) return {};
+  return std::vector<int>(sizes_.begin() + 1, sizes_.end() - 1);
+}
+
+void Mlp::InitHe(uint64_t seed) {
+  NormalSource normal(seed);
+  for (int l = 0; l < num_layers(); ++l) {
+    const double scale = std::sqrt(2.0 / sizes_[l]);
+    float* w = params_.data() + weight_offset(l);
+    const size_t count = static_cast<size_t>(sizes_[l + 1]) * sizes_[l];
+    for (size_t i = 0; i < count; ++i) w[i] = static_cast<float>(scale * normal.Next());
+    float* b = params_.data() + bias_offset(l);
+    for (int i = 0; i < sizes_[l + 1]; ++i) b[i] = 0.0f;
+  }
+}
+
+double Mlp::MacsPerSample() const {
+  double macs = 0.0;
+  for (int l = 0; l < num_layers(); ++l) macs += static_cast<double>(sizes_[l]) * sizes_[l + 1];
+  return macs;
+}
+
+void Mlp::Predict(const float* x, int n, float* p_los) const {
+  UWB_CHECK(!sizes_.empty());
+  kernels::Workspace ws;
+  for (int start = 0; start < n; start += kChunk) {
+    const int count = std::min(kChunk, n - start);
+    kernels::ForwardLogits(sizes_, offsets_, params_.data(), x + static_cast<size_t>(start) * inputs(), count,
+                           p_los + start, &ws);
+  }
+  for (int i = 0; i < n; ++i) p_los[i] = 1.0f / (1.0f + std::exp(-p_los[i]));
+}
+
+void Mlp::PredictParallel(const float* x, int n, float* p_los, int threads) const {
+  // Each sample's output depends only on its own column, and chunk boundaries are fixed, so the thread
+  // count cannot change the bytes (Predict uses the same chunks).
+  const int chunks = (n + kChunk - 1) / kChunk;
+  if (threads <= 1 || chunks <= 1) {
+    Predict(x, n, p_los);
+    return;
+  }
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int c = 0; c < chunks; ++c) {
+    const int start = c * kChunk;
+    Predict(x + static_cast<size_t>(start) * inputs(), std::min(kChunk, n - start), p_los + start);
+  }
+}
+
+}  // namespace uwb::model

@@ -1,0 +1,257 @@
+#include "model/trainer.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "core/error.h"
+#include "model/dense_kernels.h"
+#include "model/standardizer.h"
+
+namespace uwb::model {
+namespace {
+
+// Fisher-Yates on mt19937_64 with our own bounded draw: std::shuffle's algorithm is unspecified, so the
+// same seed could give another order with another standard library.
+void Shuffle(std::vector<int>* v, std::mt19937_64* rng) {
+  for (size_t i = v->size(); i > 1; --i) {
+    const uint64_t j = (*rng)() % i;  // modulo bias < 2^-40 for our sizes
+    std::swap((*v)[i - 1], (*v)[j]);
+  }
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+bool TrainOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why != nullptr) *why = m;
+    return false;
+  };
+  for (int w : hidden) {
+    if (w <= 0) return fail("hidden: widths must be positive");
+  }
+  if (epochs < 1) return fail("epochs: expected >= 1, got " + std::to_string(epochs));
+  if (batch < 1) return fail("batch: expected >= 1, got " + std::to_string(batch));
+  if (!(lr > 0.0) || !std::isfinite(lr)) return fail("lr: expected a positive number");
+  if (!(beta1 >= 0.0 && beta1 < 1.0) || !(beta2 >= 0.0 && beta2 < 1.0)) return fail("beta1/beta2: expected [0, 1)");
+  if (!(eps > 0.0)) return fail("eps: expected > 0");
+  if (!(val_fraction >= 0.0 && val_fraction <= 0.9)) return fail("val_fraction: expected 0..0.9");
+  if (early_stop_patience < 0) return fail("patience: expected >= 0");
+  if (early_stop_patience > 0 && val_fraction <= 0.0) return fail("patience: early stopping needs a validation split");
+  if (threads < 1 || threads > 256) return fail("threads: expected 1..256, got " + std::to_string(threads));
+  return true;
+}
+
+std::string TrainOptions::Describe() const {
+  std::ostringstream s;
+  s << "hidden=" << FormatHidden(hidden) << " epochs=" << epochs << " batch=" << batch << " lr=" << lr
+    << " seed=" << seed << " val=" << val_fraction << " patience=" << early_stop_patience << " threads=" << threads;
+  return s.str();
+}
+
+LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec) {
+  UWB_CHECK(!logs.empty());
+  // Check every file's columns before computing anything.
+  for (const auto& log : logs) {
+    CheckFeaturesAvailable(log, spec);
+    if (!log.columns.los) {
+      core::ThrowInputError(log.source, "training needs labels: expected a 'los' (1 = LOS) or 'nlos' (1 = NLOS) column");
+    }
+  }
+  LabelledData data;
+  data.x.cols = static_cast<int>(spec.names.size());
+  for (const auto& log : logs) {
+    FeatureMatrix x = ComputeFeatures(log, spec);
+    std::vector<float> y = ExtractLabels(log);
+    data.x.data.insert(data.x.data.end(), x.data.begin(), x.data.end());
+    data.x.rows += x.rows;
+    data.y.insert(data.y.end(), y.begin(), y.end());
+    data.sources.push_back(log.source);
+  }
+  long los = 0;
+  for (float v : data.y) los += v > 0.5f;
+  const long nlos = static_cast<long>(data.y.size()) - los;
+  std::string files;
+  for (const auto& s : data.sources) files += (files.empty() ? "" : ",") + s;
+  if (los == 0 || nlos == 0) {
+    core::ThrowInputError(files, "training data has " + std::to_string(data.y.size()) + " rows but no " +
+                                     (los == 0 ? "LOS (los = 1)" : "NLOS (los = 0)") +
+                                     " rows: expected both classes (the paper records LOS and NLOS separately; "
+                                     "pass both files, e.g. --data los.csv,nlos.csv)");
+  }
+  return data;
+}
+
+RowSplit SplitRows(int n, double val_fraction, uint64_t seed) {
+  std::vector<int> rows(n);
+  for (int i = 0; i < n; ++i) rows[i] = i;
+  std::mt19937_64 rng(seed ^ 0x5eedda7a5eedda7aULL);
+  Shuffle(&rows, &rng);
+  const int n_val = static_cast<int>(std::lround(n * val_fraction));
+  RowSplit split;
+  split.val.assign(rows.begin(), rows.begin() + n_val);
+  split.train.assign(rows.begin() + n_val, rows.end());
+  return split;
+}
+
+Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vector<int>& train,
+             const std::vector<int>& val, const TrainOptions& options, const ProgressFn& progress,
+             TrainResult* result) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("training options", why);
+  if (train.empty()) core::ThrowInputError("training data", "no training rows after the validation split");
+  const int d = x.cols;
+  const int threads = options.threads;
+  Mlp mlp(d, options.hidden);
+  mlp.InitHe(options.seed);
+  const size_t p = mlp.params().size();
+
+  std::vector<std::vector<float>> grads(threads, std::vector<float>(p));
+  std::vector<const float*> grad_ptrs(threads);
+  for (int t = 0; t < threads; ++t) grad_ptrs[t] = grads[t].data();
+  std::vector<float> m(p, 0.0f), v(p, 0.0f);
+  std::vector<kernels::Workspace> ws(threads);
+  const int max_chunk = (options.batch + threads - 1) / threads;
+  std::vector<std::vector<float>> xb(threads, std::vector<float>(static_cast<size_t>(max_chunk) * d));
+  std::vector<std::vector<float>> yb(threads, std::vector<float>(max_chunk));
+  std::vector<double> loss_part(threads);
+
+  // Validation rows gathered once, contiguous.
+  std::vector<float> xv(static_cast<size_t>(val.size()) * d);
+  for (size_t k = 0; k < val.size(); ++k) {
+    std::copy_n(x.data.data() + static_cast<size_t>(val[k]) * d, d, xv.data() + k * d);
+  }
+  std::vector<float> pv(val.size());
+
+  std::vector<int> order = train;
+  std::mt19937_64 rng(options.seed ^ 0x0badc0ffee0ddf00ULL);
+  const std::vector<int>& sizes = mlp.sizes();
+  std::vector<size_t> offsets;
+  for (int l = 0; l < mlp.num_layers(); ++l) offsets.push_back(mlp.weight_offset(l));
+
+  TrainResult local;
+  TrainResult& r = result != nullptr ? *result : local;
+  r = TrainResult();
+  std::vector<float> best_params;
+  double best_val_loss = INFINITY;
+  int since_best = 0;
+  long step = 0;
+  const int n = static_cast<int>(order.size());
+
+  for (int epoch = 1; epoch <= options.epochs; ++epoch) {
+    Shuffle(&order, &rng);
+    const auto start_time = std::chrono::steady_clock::now();
+    double loss_sum = 0.0;
+    for (int start = 0; start < n; start += options.batch) {
+      const int b = std::min(options.batch, n - start);
+      ++step;
+      const float scale = 1.0f / static_cast<float>(b);
+      float* params = mlp.params().data();
+#pragma omp parallel num_threads(threads)
+      {
+        // Logical slices are indexed 0..threads-1 whatever team size OpenMP grants, so the bytes depend only
+        // on options.threads.
+        const int team = omp_get_num_threads();
+        for (int t = omp_get_thread_num(); t < threads; t += team) {
+          const int lo = start + static_cast<int>(static_cast<long>(b) * t / threads);
+          const int hi = start + static_cast<int>(static_cast<long>(b) * (t + 1) / threads);
+          for (int i = lo; i < hi; ++i) {
+            std::copy_n(x.data.data() + static_cast<size_t>(order[i]) * d, d, xb[t].data() + static_cast<size_t>(i - lo) * d);
+            yb[t][i - lo] = y[order[i]];
+          }
+          loss_part[t] = kernels::ForwardBackward(sizes, offsets, params, xb[t].data(), yb[t].data(), hi - lo, scale,
+                                                  grads[t].data(), &ws[t]);
+        }
+#pragma omp barrier
+        for (int t = omp_get_thread_num(); t < threads; t += team) {
+          // Adam on a parameter slice; 16-float aligned boundaries keep slices on separate cache lines.
+          const size_t lo = (p * t / threads) & ~size_t{15};
+          const size_t hi = t + 1 == threads ? p : (p * (t + 1) / threads) & ~size_t{15};
+          kernels::AdamStep(params, grad_ptrs.data(), threads, m.data(), v.data(), lo, hi,
+                            static_cast<float>(options.lr), static_cast<float>(options.beta1),
+                            static_cast<float>(options.beta2), static_cast<float>(options.eps), step);
+        }
+      }
+      for (int t = 0; t < threads; ++t) loss_sum += loss_part[t];
+    }
+    EpochStats s;
+    s.epoch = epoch;
+    s.epochs = options.epochs;
+    s.seconds = Seconds(start_time);
+    s.samples_per_s = n / std::max(s.seconds, 1e-9);
+    s.train_loss = loss_sum / n;
+    if (!std::isfinite(s.train_loss)) {
+      core::ThrowInputError("training", "loss became " + std::to_string(s.train_loss) + " at epoch " +
+                                            std::to_string(epoch) + ": expected a finite loss; try a lower --lr");
+    }
+    if (!val.empty()) {
+      mlp.PredictParallel(xv.data(), static_cast<int>(val.size()), pv.data(), threads);
+      double vl = 0.0;
+      long correct = 0;
+      for (size_t k = 0; k < val.size(); ++k) {
+        const double q = std::clamp(static_cast<double>(pv[k]), 1e-7, 1.0 - 1e-7);
+        const float label = y[val[k]];
+        vl -= label > 0.5f ? std::log(q) : std::log(1.0 - q);
+        correct += (pv[k] >= 0.5f) == (label > 0.5f);
+      }
+      s.val_loss = vl / val.size();
+      s.val_accuracy = static_cast<double>(correct) / val.size();
+    }
+    r.history.push_back(s);
+    r.train_seconds += s.seconds;
+    if (progress) progress(s);
+    if (options.early_stop_patience > 0) {
+      if (s.val_loss < best_val_loss) {
+        best_val_loss = s.val_loss;
+        best_params = mlp.params();
+        r.kept_epoch = epoch;
+        r.val_accuracy = s.val_accuracy;
+        since_best = 0;
+      } else if (++since_best >= options.early_stop_patience) {
+        break;
+      }
+    } else {
+      r.kept_epoch = epoch;
+      r.val_accuracy = s.val_accuracy;
+    }
+  }
+  if (options.early_stop_patience > 0 && !best_params.empty()) mlp.params() = best_params;
+  return mlp;
+}
+
+Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
+                           const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
+                           TrainResult* result) {
+  std::string why;
+  if (!spec.IsValid(&why)) core::ThrowInputError("features", why);
+  UWB_CHECK(data.x.cols == static_cast<int>(spec.names.size()));
+  if (train.empty()) core::ThrowInputError("training data", "no training rows after the validation split");
+  long los = 0;
+  for (int i : train) los += data.y[i] > 0.5f;
+  if (los == 0 || los == static_cast<long>(train.size())) {
+    core::ThrowInputError("training data", std::string("the training split has no ") + (los == 0 ? "LOS" : "NLOS") +
+                                               " rows: expected both classes");
+  }
+  Standardizer standardizer = Standardizer::Fit(data.x, train);
+  FeatureMatrix xs = data.x;
+  standardizer.Apply(&xs);
+  TrainResult local;
+  TrainResult* r = result != nullptr ? result : &local;
+  Mlp mlp = TrainMlp(xs, data.y, train, val, options, progress, r);
+  ModelProvenance provenance;
+  provenance.training_data = data.sources;
+  provenance.training_rows = static_cast<long>(train.size());
+  provenance.train_options = options.Describe();
+  provenance.val_accuracy = r->val_accuracy;
+  return Classifier(spec, std::move(standardizer), std::move(mlp), std::move(provenance));
+}
+
+}  // namespace uwb::model

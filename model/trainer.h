@@ -1,0 +1,86 @@
+#pragma once
+// Training the MLP: He initialization, Adam, binary cross-entropy, shuffled mini-batches, a validation
+// split and optional early stopping. Data-parallel over OpenMP threads: each thread takes a fixed slice
+// of every batch, gradients are summed in thread order, so the model depends only on (seed, threads).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/measurement.h"
+#include "model/classifier.h"
+#include "model/features.h"
+#include "model/mlp.h"
+
+namespace uwb::model {
+
+struct TrainOptions {
+  std::vector<int> hidden = {100, 100, 100};  // paper's best: 10 x 300 (`--hidden 10x300`)
+  int epochs = 20;                             // paper's best: 300
+  int batch = 64;                              // samples per Adam step
+  double lr = 1e-3;                            // Adam step size
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double eps = 1e-8;
+  uint64_t seed = 1;             // He init, split and shuffling
+  double val_fraction = 0.2;     // share of rows held out for validation (0 = none)
+  int early_stop_patience = 0;   // stop after this many epochs without a better val loss (0 = off)
+  int threads = 2;               // OpenMP threads; part of the determinism key
+
+  bool IsValid(std::string* why) const;
+  // "hidden=3x100 epochs=20 batch=64 lr=0.001 seed=1 val=0.2 patience=0 threads=2", stored in models.
+  std::string Describe() const;
+};
+
+// Per-epoch figures, reported to the progress callback.
+struct EpochStats {
+  int epoch = 0;               // 1-based
+  int epochs = 0;              // planned
+  double train_loss = 0.0;     // mean BCE over the epoch's batches
+  double val_loss = -1.0;      // mean BCE on the validation rows, -1 without validation
+  double val_accuracy = -1.0;  // threshold 0.5, -1 without validation
+  double seconds = 0.0;        // wall time of the epoch's training steps (validation excluded)
+  double samples_per_s = 0.0;  // training samples / seconds
+};
+using ProgressFn = std::function<void(const EpochStats&)>;
+
+// Features and labels of one or more logs, concatenated in order.
+struct LabelledData {
+  FeatureMatrix x;                  // raw (unstandardized)
+  std::vector<float> y;             // 1 LOS, 0 NLOS
+  std::vector<std::string> sources;  // log sources, in order
+};
+
+// Computes features (per log, so std windows never span two files) and labels. Throws core::InputError
+// naming the file for missing columns, NaN/inf features, unlabelled rows, or when the data has no rows
+// of one class (naming the missing class).
+LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec);
+
+// Shuffles 0..n-1 with `seed` and puts round(n * val_fraction) rows in `val`, the rest in `train`.
+struct RowSplit {
+  std::vector<int> train;
+  std::vector<int> val;
+};
+RowSplit SplitRows(int n, double val_fraction, uint64_t seed);
+
+struct TrainResult {
+  std::vector<EpochStats> history;
+  int kept_epoch = 0;            // epoch whose weights were kept (last, or best val loss when early stopping)
+  double val_accuracy = -1.0;    // at kept_epoch
+  double train_seconds = 0.0;    // sum of EpochStats::seconds
+};
+
+// Trains an MLP on standardized rows `train` of x (sample-major, x.cols inputs), validating on `val`.
+// Throws core::InputError when options are invalid, `train` is empty, or the loss becomes NaN (too high
+// --lr). Precondition: x is finite and y in {0, 1}.
+Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vector<int>& train,
+             const std::vector<int>& val, const TrainOptions& options, const ProgressFn& progress,
+             TrainResult* result);
+
+// The whole pipeline: standardization fitted on `train` rows, then TrainMlp, packaged as a Classifier
+// with provenance. `train`/`val` index data.x rows.
+Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
+                           const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
+                           TrainResult* result);
+
+}  // namespace uwb::model
