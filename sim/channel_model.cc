@@ -53,7 +53,9 @@ const Field kFields[] = {
     {"mp_sigma_los_db", &ChannelOptions::mp_sigma_los_db, Range::kNonNegative},
     {"mp_sigma_nlos_db", &ChannelOptions::mp_sigma_nlos_db, Range::kNonNegative},
     {"fp_ceiling_dbm", &ChannelOptions::fp_ceiling_dbm, Range::kAny},
+    {"fp_saturation_db", &ChannelOptions::fp_saturation_db, Range::kPositive},
     {"rx_ceiling_dbm", &ChannelOptions::rx_ceiling_dbm, Range::kAny},
+    {"rx_saturation_db", &ChannelOptions::rx_saturation_db, Range::kPositive},
     {"fp_floor_dbm", &ChannelOptions::fp_floor_dbm, Range::kAny},
     {"rx_floor_dbm", &ChannelOptions::rx_floor_dbm, Range::kAny},
     {"fp_detection_floor_dbm", &ChannelOptions::fp_detection_floor_dbm, Range::kAny},
@@ -95,6 +97,13 @@ std::string Describe(double value) {
   std::ostringstream out;
   out << value;
   return out.str();
+}
+
+// The module's compressing power estimate: ~p far under the ceiling, tends to the ceiling above it.
+double Saturate(double p_dbm, double ceiling_dbm, double softness_db) {
+  const double u = (ceiling_dbm - p_dbm) / softness_db;
+  const double softplus = u > 35.0 ? u : std::log1p(std::exp(u));
+  return ceiling_dbm - softness_db * softplus;
 }
 
 double Quantize(double value, double quantum) {
@@ -315,8 +324,10 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
   if (o.packet_loss_probability > 0.0 && Uniform() < o.packet_loss_probability) return std::nullopt;
   const double hi = std::max(fp_dbm, mp_dbm), lo = std::min(fp_dbm, mp_dbm);
   const double rx_dbm = hi + k10OverLn10 * std::log1p(std::exp((lo - hi) * kLn10Over10));
-  out.fp_rssi_dbm = Quantize(std::clamp(fp_dbm, o.fp_floor_dbm, o.fp_ceiling_dbm), o.power_quantum_db);
-  out.rx_rssi_dbm = Quantize(std::clamp(rx_dbm, o.rx_floor_dbm, o.rx_ceiling_dbm), o.power_quantum_db);
+  out.fp_rssi_dbm =
+      Quantize(std::max(Saturate(fp_dbm, o.fp_ceiling_dbm, o.fp_saturation_db), o.fp_floor_dbm), o.power_quantum_db);
+  out.rx_rssi_dbm =
+      Quantize(std::max(Saturate(rx_dbm, o.rx_ceiling_dbm, o.rx_saturation_db), o.rx_floor_dbm), o.power_quantum_db);
 
   // Range: path + NLOS (material delay + heavy-tailed excess) + anchor offset + white + AR(1) noise.
   bool fresh = false;

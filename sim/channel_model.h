@@ -23,19 +23,20 @@ namespace uwb::sim {
 // Defaults marked "fit" come from tools/fit_channel.py on ../shared/data; "assumption" values say why.
 struct ChannelOptions {
   // ---- Range ----
-  // White + AR(1) range noise sigma by condition at 0 m, metres; total sigma(d) = sigma_<cond>_m +
-  // sigma_per_m * d.
-  double sigma_los_m = 0.045;
+  // Range noise sigma (white + AR(1) together) by condition, metres; sigma(d) = sigma_<cond>_m +
+  // sigma_per_m * d. LOS: fit to the Hanyang LOS range errors (tools/fit_channel.py); NLOS: assumption.
+  double sigma_los_m = 0.034;
   double sigma_nlos_soft_m = 0.10;
   double sigma_nlos_hard_m = 0.15;
-  double sigma_per_m = 0.002;  // growth of sigma with path length, metres of sigma per metre of range
-  // Share of the noise variance that is time-correlated (AR(1)), 0..1, and its correlation time, seconds.
-  double ar1_variance_fraction = 0.6;
-  double ar1_tau_s = 0.3;
+  double sigma_per_m = 0.0001;  // growth of sigma with path length, metres of sigma per metre (fit)
+  // Share of the noise variance that is time-correlated (AR(1)), 0..1, and its correlation time, s (fit).
+  double ar1_variance_fraction = 0.99;
+  double ar1_tau_s = 0.63;
   // Positive NLOS excess bias, log-normal: median_m * exp(shape * N(0,1)), metres (heavy right tail).
-  double nlos_soft_bias_median_m = 0.08;
+  // Assumption: the shared data has no NLOS ground truth to fit it (sim/README.md).
+  double nlos_soft_bias_median_m = 0.10;
   double nlos_soft_bias_shape = 0.8;
-  double nlos_hard_bias_median_m = 0.20;
+  double nlos_hard_bias_median_m = 0.25;
   double nlos_hard_bias_shape = 1.0;
   // Global scale on everything NLOS adds to the range (material delay + excess bias), unitless >= 0.
   double nlos_bias_scale = 1.0;
@@ -45,44 +46,48 @@ struct ChannelOptions {
   std::map<int, double> anchor_offset_m;
   // Reported range resolution, metres (LinkTrack: 1 mm).
   double range_quantum_m = 0.001;
-  // Beyond this path length nothing is heard, metres (LinkTrack datasheet range, also the paper: 100 m).
+  // Beyond this path length nothing is heard, metres (the paper: LinkTrack "measures up to 100 metres").
   double max_range_m = 100.0;
 
   // ---- Powers (reported domain, dBm; "10log10(d)" with d in metres, clamped to min_distance_m) ----
-  // First-path power under LOS: fp_ref_dbm - fp_slope * 10 log10(d).
-  double fp_ref_dbm = -83.3;
-  double fp_slope = 0.84;
-  // Diffuse multipath energy under LOS: mp_ref_dbm - mp_slope * 10 log10(d); rx = fp (+) mp (power sum).
-  double mp_ref_dbm = -81.2;
-  double mp_slope = 0.60;
+  // Before the module's compression (below): first path fp_ref_dbm - fp_slope * 10 log10(d) - losses,
+  // diffuse multipath energy mp_ref_dbm - mp_slope * 10 log10(d) - mp_loss_fraction * losses, and the
+  // total received power rx = fp (+) mp (power sum). All fit to eWINE.
+  double fp_ref_dbm = -79.97;
+  double fp_slope = 1.34;
+  double mp_ref_dbm = -80.91;
+  double mp_slope = 0.86;
   // Of the dB a crossing or reflection removes from the first path, the share the multipath energy also
-  // loses (the rest of the energy goes around the obstacle), 0..1.
-  double mp_loss_fraction = 0.4;
-  // Extra first-path loss of an obstructed (NLOS) path per metre of length, dB/m: makes RSSD grow with
-  // range under NLOS as in eWINE.
-  double nlos_fp_loss_db_per_m = 0.8;
-  // Extra first-path loss for a reflection (on top of the material's reflection_loss_db), dB.
+  // loses (the rest arrives around the obstacle), 0..1 (fit).
+  double mp_loss_fraction = 0.58;
+  // Extra first-path loss of an obstructed (NLOS) path per metre of its length, dB/m (fit): makes RSSD
+  // grow with range under NLOS as in eWINE.
+  double nlos_fp_loss_db_per_m = 0.74;
+  // Extra first-path loss for a reflection, on top of the material's reflection_loss_db, dB (assumption).
   double hard_fp_extra_loss_db = 0.0;
-  // Shadowing (per-report Gaussian) on fp and on the multipath energy, dB, by LOS / NLOS.
-  double fp_sigma_los_db = 3.0;
-  double fp_sigma_nlos_db = 5.0;
-  double mp_sigma_los_db = 1.5;
-  double mp_sigma_nlos_db = 3.0;
-  // Module estimate saturation (highest values reported), dBm.
-  double fp_ceiling_dbm = -80.0;
-  double rx_ceiling_dbm = -77.5;
-  // Lowest values the module reports (clip), dBm.
+  // Shadowing (per-report Gaussian) on fp and on the multipath energy, dB, LOS / NLOS (fit).
+  double fp_sigma_los_db = 4.97;
+  double fp_sigma_nlos_db = 7.00;
+  double mp_sigma_los_db = 3.52;
+  double mp_sigma_nlos_db = 4.41;
+  // The module's compressing estimate: reported = ceiling - s * softplus((ceiling - p) / s), which is ~p
+  // well under the ceiling and tends to the ceiling above it; ceiling dBm, softness s dB (fit).
+  double fp_ceiling_dbm = -78.83;
+  double fp_saturation_db = 4.03;
+  double rx_ceiling_dbm = -78.49;
+  double rx_saturation_db = 0.16;
+  // Lowest values the module reports (clip), dBm: the lowest fp in eWINE.
   double fp_floor_dbm = -118.5;
-  double rx_floor_dbm = -105.5;
-  // A range is lost when the first path (after shadowing) is under this, dBm.
+  double rx_floor_dbm = -118.5;
+  // A range is lost when the first path (after shadowing, before compression) is under this, dBm.
   double fp_detection_floor_dbm = -118.5;
   // Reported power resolution, dB (LinkTrack: 0.5 dB).
   double power_quantum_db = 0.5;
-  // Distances under this are treated as this in the path-loss law (near field), metres.
+  // Distances under this are treated as this in the path-loss law (near field), metres (assumption).
   double min_distance_m = 0.1;
 
   // ---- Loss ----
-  // Random packet loss probability per report, 0..1, on top of the floor.
+  // Random packet loss probability per report, 0..1, on top of the floor (assumption: 0, none modelled).
   double packet_loss_probability = 0.0;
 
   // Checks ranges (sigma >= 0, probabilities in [0, 1], ...). Returns false and sets *why.

@@ -1,0 +1,124 @@
+#pragma once
+// The calibration geometry for the eWINE data set (../shared/data/ewine_features.csv) and a reader for
+// that file. Header-only and pure (no Bullet): shared by tools/fit_channel.py's description, the
+// calibration test (tests/sim/channel_calibration_test.cc) and bench/calibration/channel_dump.cc.
+//
+// eWINE does not describe its obstacles, only "LOS" or "NLOS" per row. We reproduce its NLOS class with
+// one crossing of an "eWINE obstruction": a slab of kEwineObstructionThicknessM whose first-path loss
+// kEwineObstructionLossDb is fitted by tools/fit_channel.py together with the model's per-metre NLOS
+// loss (ChannelOptions::nlos_fp_loss_db_per_m). LOS rows get an empty direct path. The path length is
+// the row's measured range_m (eWINE has no ground-truth distance).
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/material.h"
+#include "sim/path_geometry.h"
+
+namespace uwb::sim::ewine {
+
+// Fitted first-path loss of the typical eWINE obstruction, dB (tools/fit_channel.py).
+inline constexpr double kEwineObstructionLossDb = 7.85;
+// Assumption: a 0.2 m slab (an interior wall or a piece of furniture); only loss / thickness matters
+// for the powers.
+inline constexpr double kEwineObstructionThicknessM = 0.2;
+// Assumption: eps_r 4 (brick / dry concrete order of magnitude); it only moves the range, not powers.
+inline constexpr double kEwineObstructionPermittivity = 4.0;
+
+// Distance bins (m) of the per-bin tables, the same as tools/fit_channel.py's BINS.
+inline const std::vector<double>& DistanceBinsM() {
+  static const std::vector<double> bins = {0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0};
+  return bins;
+}
+
+// The material table for EwinePath (index 0: the obstruction).
+inline std::vector<Material> EwineMaterials() {
+  Material m;
+  m.name = "ewine_obstruction";
+  m.relative_permittivity = kEwineObstructionPermittivity;
+  m.attenuation_db_per_m = kEwineObstructionLossDb / kEwineObstructionThicknessM;
+  m.reflection_loss_db = 10.0;
+  return {m};
+}
+
+// The direct path standing for one eWINE row: empty for LOS, one obstruction crossing for NLOS.
+inline DirectPath EwinePath(bool nlos, double distance_m) {
+  DirectPath path;
+  path.length_m = distance_m;
+  if (nlos) {
+    Crossing c;
+    c.material_index = 0;
+    c.thickness_m = kEwineObstructionThicknessM;
+    path.crossings.push_back(c);
+  }
+  return path;
+}
+
+struct EwineRow {
+  bool nlos = false;
+  double range_m = 0.0;
+  double fp_rssi_dbm = 0.0;
+  double rx_rssi_dbm = 0.0;
+  double rssd_db = 0.0;
+};
+
+// Reads ewine_features.csv (header with nlos, range_m, fp_rssi_dbm, rx_rssi_dbm, rssd_db). Throws
+// std::runtime_error naming the file and line when it cannot be opened or a row is malformed.
+inline std::vector<EwineRow> ReadEwine(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file, expected a header");
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) header.push_back(cell);
+  }
+  auto column = [&](const std::string& name) {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    throw std::runtime_error(path + ": header: expected a column '" + name + "'");
+  };
+  const int c_nlos = column("nlos"), c_range = column("range_m"), c_fp = column("fp_rssi_dbm"),
+            c_rx = column("rx_rssi_dbm"), c_rssd = column("rssd_db");
+  std::vector<EwineRow> rows;
+  std::vector<double> cells;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    cells.clear();
+    const char* p = line.c_str();
+    while (true) {
+      char* end = nullptr;
+      cells.push_back(std::strtod(p, &end));
+      if (end == p) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected a number");
+      p = end;
+      if (*p == ',') {
+        ++p;
+      } else {
+        break;
+      }
+    }
+    if (cells.size() != header.size()) {
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected " +
+                               std::to_string(header.size()) + " fields");
+    }
+    EwineRow row;
+    row.nlos = cells[c_nlos] != 0.0;
+    row.range_m = cells[c_range];
+    row.fp_rssi_dbm = cells[c_fp];
+    row.rx_rssi_dbm = cells[c_rx];
+    row.rssd_db = cells[c_rssd];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace uwb::sim::ewine

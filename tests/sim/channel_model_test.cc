@@ -1,0 +1,435 @@
+// Unit tests of the pure channel model (sim/channel_model.h): hand-built paths in, reports out.
+#include "sim/channel_model.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace uwb::sim {
+namespace {
+
+enum MaterialIndex { kConcrete = 0, kDrywall = 1, kMetal = 2, kHuman = 3 };
+
+std::vector<Material> Materials() {
+  std::vector<Material> m(4);
+  m[kConcrete].name = "concrete";
+  m[kConcrete].relative_permittivity = 6.25;  // sqrt = 2.5: delay 1.5 m per m of concrete
+  m[kConcrete].attenuation_db_per_m = 60.0;
+  m[kConcrete].reflection_loss_db = 6.0;
+  m[kDrywall].name = "drywall";
+  m[kDrywall].relative_permittivity = 2.25;  // sqrt = 1.5
+  m[kDrywall].attenuation_db_per_m = 30.0;
+  m[kMetal].name = "metal";
+  m[kMetal].relative_permittivity = 1.0;
+  m[kMetal].attenuation_db_per_m = 1000.0;  // nothing gets through
+  m[kMetal].reflection_loss_db = 1.0;
+  m[kHuman].name = "human";
+  m[kHuman].relative_permittivity = 50.0;
+  m[kHuman].attenuation_db_per_m = 40.0;
+  return m;
+}
+
+DirectPath Path(double length_m, std::vector<Crossing> crossings = {}) {
+  DirectPath p;
+  p.length_m = length_m;
+  p.crossings = std::move(crossings);
+  return p;
+}
+
+Crossing Cross(int material, double thickness_m, bool dynamic = false) {
+  Crossing c;
+  c.material_index = material;
+  c.thickness_m = thickness_m;
+  c.dynamic = dynamic;
+  return c;
+}
+
+struct Stats {
+  double n = 0, sum = 0, sum2 = 0;
+  void Add(double x) {
+    n += 1;
+    sum += x;
+    sum2 += x * x;
+  }
+  double Mean() const { return sum / n; }
+  double Std() const { return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean())); }
+};
+
+// Mean range error over many independent reports (1 s apart, so the AR(1) state decorrelates).
+Stats RangeError(ChannelModel& model, const DirectPath& path, const ReflectedPath* reflection, double true_m,
+                 int count = 4000, int anchor_id = 1) {
+  Stats s;
+  for (int i = 0; i < count; ++i) {
+    const auto out = model.Measure(10.0 * i, anchor_id, path, reflection);
+    if (out) s.Add(out->range_m - true_m);
+  }
+  return s;
+}
+
+TEST(ChannelModel, LosIsUnbiasedOnAverage) {
+  ChannelModel model(ChannelOptions{}, Materials(), 1);
+  const Stats e = RangeError(model, Path(6.0), nullptr, 6.0);
+  ASSERT_EQ(e.n, 4000);
+  EXPECT_NEAR(e.Mean(), 0.0, 0.004);
+  EXPECT_NEAR(e.Std(), ChannelOptions{}.sigma_los_m + ChannelOptions{}.sigma_per_m * 6.0, 0.005);
+}
+
+TEST(ChannelModel, NlosThroughConcreteAddsPositiveBias) {
+  ChannelModel model(ChannelOptions{}, Materials(), 2);
+  const DirectPath path = Path(4.0, {Cross(kConcrete, 0.2)});
+  ASSERT_TRUE(model.DirectPathDetectable(path));
+  const Stats e = RangeError(model, path, nullptr, 4.0);
+  ASSERT_GT(e.n, 3900);
+  // Material delay 0.2 * (2.5 - 1) = 0.30 m, plus a positive log-normal excess (median 0.10 m).
+  EXPECT_GT(e.Mean(), 0.30 + 0.05);
+  EXPECT_LT(e.Mean(), 1.0);
+}
+
+TEST(ChannelModel, NlosBiasHasAHeavyRightTail) {
+  ChannelOptions o;
+  o.sigma_nlos_soft_m = 0.0;
+  o.sigma_per_m = 0.0;
+  ChannelModel model(o, Materials(), 3);
+  std::vector<double> excess;
+  for (int i = 0; i < 4000; ++i) {
+    const auto out = model.Measure(i, 1, Path(3.0, {Cross(kDrywall, 0.1)}), nullptr);
+    ASSERT_TRUE(out);
+    excess.push_back(out->range_m - 3.0 - 0.1 * 0.5);
+  }
+  std::sort(excess.begin(), excess.end());
+  EXPECT_GE(excess.front(), -0.0005);  // never negative (up to the 1 mm quantization)
+  const double median = excess[excess.size() / 2], p99 = excess[excess.size() * 99 / 100];
+  EXPECT_NEAR(median, o.nlos_soft_bias_median_m, 0.01);
+  EXPECT_GT(p99, 4.0 * median);  // log-normal shape 0.8: p99 ~ 6.4 x median
+}
+
+TEST(ChannelModel, NlosBiasScaleZeroRemovesMaterialDelayAndBias) {
+  ChannelOptions o;
+  o.nlos_bias_scale = 0.0;
+  ChannelModel model(o, Materials(), 4);
+  const Stats e = RangeError(model, Path(4.0, {Cross(kConcrete, 0.2)}), nullptr, 4.0);
+  EXPECT_NEAR(e.Mean(), 0.0, 0.01);
+}
+
+TEST(ChannelModel, NlosBiasScaleMultipliesTheExcess) {
+  ChannelOptions o1, o2;
+  o2.nlos_bias_scale = 2.0;
+  ChannelModel m1(o1, Materials(), 5), m2(o2, Materials(), 5);
+  const DirectPath path = Path(4.0, {Cross(kConcrete, 0.2)});
+  const double e1 = RangeError(m1, path, nullptr, 4.0).Mean(), e2 = RangeError(m2, path, nullptr, 4.0).Mean();
+  EXPECT_NEAR(e2 / e1, 2.0, 0.1);
+}
+
+TEST(ChannelModel, MaterialDelayFollowsPermittivity) {
+  ChannelOptions o;
+  o.nlos_soft_bias_median_m = 0.0;  // only the material delay remains
+  ChannelModel model(o, Materials(), 6);
+  const Stats e = RangeError(model, Path(5.0, {Cross(kConcrete, 0.1), Cross(kDrywall, 0.1)}), nullptr, 5.0);
+  EXPECT_NEAR(e.Mean(), 0.1 * 1.5 + 0.1 * 0.5, 0.01);
+  o.material_delay_scale = 0.0;
+  ChannelModel no_delay(o, Materials(), 6);
+  EXPECT_NEAR(RangeError(no_delay, Path(5.0, {Cross(kConcrete, 0.1)}), nullptr, 5.0).Mean(), 0.0, 0.01);
+}
+
+TEST(ChannelModel, AnchorOffsetShiftsOnlyThatAnchor) {
+  ChannelOptions o;
+  std::string why;
+  ASSERT_TRUE(o.Set("anchor_offset.7", "0.05", &why)) << why;
+  ChannelModel model(o, Materials(), 7);
+  EXPECT_NEAR(RangeError(model, Path(3.0), nullptr, 3.0, 4000, 7).Mean(), 0.05, 0.004);
+  EXPECT_NEAR(RangeError(model, Path(3.0), nullptr, 3.0, 4000, 8).Mean(), 0.0, 0.004);
+}
+
+TEST(ChannelModel, RangeIsQuantizedTo1mmAndPowersToHalfDb) {
+  ChannelModel model(ChannelOptions{}, Materials(), 8);
+  int reports = 0;
+  for (int i = 0; i < 500; ++i) {
+    const auto out = model.Measure(0.02 * i, 1, Path(2.0 + 0.0137 * i, {Cross(kDrywall, 0.05)}), nullptr);
+    if (!out) continue;  // a few are lost to shadowing at the far end
+    ++reports;
+    EXPECT_NEAR(out->range_m * 1000.0, std::round(out->range_m * 1000.0), 1e-6);
+    EXPECT_NEAR(out->fp_rssi_dbm * 2.0, std::round(out->fp_rssi_dbm * 2.0), 1e-9);
+    EXPECT_NEAR(out->rx_rssi_dbm * 2.0, std::round(out->rx_rssi_dbm * 2.0), 1e-9);
+  }
+  EXPECT_GT(reports, 450);
+}
+
+TEST(ChannelModel, QuantizationCanBeSwitchedOff) {
+  ChannelOptions o;
+  o.range_quantum_m = 0.0;
+  o.power_quantum_db = 0.0;
+  ChannelModel model(o, Materials(), 9);
+  int off_grid = 0;
+  for (int i = 0; i < 100; ++i) {
+    const auto out = model.Measure(0.02 * i, 1, Path(3.0), nullptr);
+    ASSERT_TRUE(out);
+    if (std::abs(out->fp_rssi_dbm * 2.0 - std::round(out->fp_rssi_dbm * 2.0)) > 1e-6) ++off_grid;
+  }
+  EXPECT_GT(off_grid, 90);
+}
+
+TEST(ChannelModel, PowersAreClippedToTheFloorAndNeverAboveTheCeiling) {
+  ChannelOptions o;
+  o.fp_floor_dbm = -95.0;
+  o.rx_floor_dbm = -92.0;
+  ChannelModel model(o, Materials(), 10);
+  int at_floor = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double d = 0.2 + 0.01 * i;
+    const auto out = model.Measure(0.02 * i, 1, Path(d, {Cross(kDrywall, 0.3)}), nullptr);
+    if (!out) continue;
+    EXPECT_GE(out->fp_rssi_dbm, -95.0);
+    EXPECT_GE(out->rx_rssi_dbm, -92.0);
+    EXPECT_LE(out->fp_rssi_dbm, o.fp_ceiling_dbm + 0.25);
+    EXPECT_LE(out->rx_rssi_dbm, o.rx_ceiling_dbm + 0.25);
+    if (out->fp_rssi_dbm == -95.0) ++at_floor;
+  }
+  EXPECT_GT(at_floor, 100);
+}
+
+TEST(ChannelModel, FirstPathUnderTheFloorIsLost) {
+  ChannelModel model(ChannelOptions{}, Materials(), 11);
+  const DirectPath blocked = Path(5.0, {Cross(kMetal, 0.05)});  // 50 dB
+  EXPECT_FALSE(model.DirectPathDetectable(blocked));
+  for (int i = 0; i < 100; ++i) EXPECT_FALSE(model.Measure(0.02 * i, 1, blocked, nullptr).has_value());
+}
+
+TEST(ChannelModel, WeakButDetectablePathIsSometimesLostByShadowing) {
+  ChannelOptions o;
+  ChannelModel model(o, Materials(), 12);
+  // Choose a concrete thickness (60 dB/m) that puts the mean first path 1 dB above the detection floor.
+  const double clear_dbm = model.MeanDirectFpDbm(Path(5.0)) - o.nlos_fp_loss_db_per_m * 5.0;
+  const double thickness_m = (clear_dbm - o.fp_detection_floor_dbm - 1.0) / 60.0;
+  const DirectPath near_floor = Path(5.0, {Cross(kConcrete, thickness_m)});
+  const double margin = model.MeanDirectFpDbm(near_floor) - o.fp_detection_floor_dbm;
+  ASSERT_NEAR(margin, 1.0, 1e-9);
+  EXPECT_TRUE(model.DirectPathDetectable(near_floor));
+  int lost = 0;
+  for (int i = 0; i < 1000; ++i) lost += model.Measure(0.02 * i, 1, near_floor, nullptr) ? 0 : 1;
+  EXPECT_GT(lost, 50);
+  EXPECT_LT(lost, 950);
+}
+
+TEST(ChannelModel, UndetectableDirectPathUsesTheReflectionAsHardNlos) {
+  ChannelModel model(ChannelOptions{}, Materials(), 13);
+  const DirectPath blocked = Path(5.0, {Cross(kMetal, 0.05)});
+  ReflectedPath bounce;
+  bounce.length_m = 6.5;
+  bounce.material_index = kConcrete;
+  const Stats e = RangeError(model, blocked, &bounce, 5.0, 2000);
+  ASSERT_GT(e.n, 1900);  // the reflection itself is well above the floor
+  EXPECT_GT(e.Mean(), 1.5 + 0.1);  // at least the extra path length plus a positive excess
+  const auto out = model.Measure(1e6, 2, blocked, &bounce);
+  ASSERT_TRUE(out);
+  EXPECT_EQ(out->condition, core::Condition::kNlosHard);
+}
+
+TEST(ChannelModel, ConditionIsLosSoftOrHardFromThePath) {
+  ChannelModel model(ChannelOptions{}, Materials(), 14);
+  ReflectedPath bounce;
+  bounce.length_m = 7.0;
+  bounce.material_index = kConcrete;
+  auto los = model.Measure(0.0, 1, Path(5.0), &bounce);  // a reflection passed in is ignored under LOS
+  auto soft = model.Measure(0.0, 2, Path(5.0, {Cross(kDrywall, 0.1)}), nullptr);
+  auto hard = model.Measure(0.0, 3, Path(5.0, {Cross(kMetal, 0.1)}), &bounce);
+  ASSERT_TRUE(los && soft && hard);
+  EXPECT_EQ(los->condition, core::Condition::kLos);
+  EXPECT_NEAR(los->range_m, 5.0, 0.3);
+  EXPECT_EQ(soft->condition, core::Condition::kNlosSoft);
+  EXPECT_EQ(hard->condition, core::Condition::kNlosHard);
+}
+
+TEST(ChannelModel, PersonCrossingAttenuatesLikeAMaterial) {
+  ChannelModel model(ChannelOptions{}, Materials(), 15);
+  const DirectPath clear = Path(4.0), person = Path(4.0, {Cross(kHuman, 0.3, /*dynamic=*/true)});
+  EXPECT_NEAR(model.MeanDirectFpDbm(clear) - model.MeanDirectFpDbm(person),
+              0.3 * 40.0 + ChannelOptions{}.nlos_fp_loss_db_per_m * 4.0, 1e-9);
+  const auto out = model.Measure(0.0, 1, person, nullptr);
+  ASSERT_TRUE(out);
+  EXPECT_EQ(out->condition, core::Condition::kNlosSoft);
+}
+
+TEST(ChannelModel, RssdIsLargerUnderNlosThanLos) {
+  ChannelModel model(ChannelOptions{}, Materials(), 16);
+  Stats los, nlos;
+  for (int i = 0; i < 3000; ++i) {
+    const auto a = model.Measure(i, 1, Path(5.0), nullptr);
+    const auto b = model.Measure(i, 2, Path(5.0, {Cross(kConcrete, 0.15)}), nullptr);
+    if (a) los.Add(a->rx_rssi_dbm - a->fp_rssi_dbm);
+    if (b) nlos.Add(b->rx_rssi_dbm - b->fp_rssi_dbm);
+  }
+  EXPECT_GT(nlos.Mean(), los.Mean() + 3.0);
+}
+
+TEST(ChannelModel, LosPowersFallWithDistance) {
+  ChannelModel model(ChannelOptions{}, Materials(), 17);
+  Stats fp1, fp6, rx1, rx6;
+  for (int i = 0; i < 3000; ++i) {
+    fp1.Add(model.Measure(i, 1, Path(1.0), nullptr)->fp_rssi_dbm);
+    fp6.Add(model.Measure(i, 2, Path(6.0), nullptr)->fp_rssi_dbm);
+    rx1.Add(model.Measure(i, 1, Path(1.0), nullptr)->rx_rssi_dbm);
+    rx6.Add(model.Measure(i, 2, Path(6.0), nullptr)->rx_rssi_dbm);
+  }
+  // eWINE LOS: fp drops ~6.5 dB and rx ~5.2 dB from 1 m to 6 m (the fitted laws in data/README.md).
+  EXPECT_NEAR(fp1.Mean() - fp6.Mean(), 6.5, 2.0);
+  EXPECT_NEAR(rx1.Mean() - rx6.Mean(), 5.2, 2.0);
+}
+
+TEST(ChannelModel, RangeErrorIsAr1CorrelatedInTime) {
+  ChannelOptions o;
+  o.sigma_per_m = 0.0;
+  ChannelModel model(o, Materials(), 18);
+  const double dt = 0.02;
+  std::vector<double> e;
+  for (int i = 0; i < 20000; ++i) e.push_back(model.Measure(dt * i, 1, Path(10.0), nullptr)->range_m - 10.0);
+  auto corr = [&](int lag) {
+    double sxy = 0, sxx = 0, mean = 0;
+    for (double x : e) mean += x;
+    mean /= e.size();
+    for (size_t i = 0; i + lag < e.size(); ++i) sxy += (e[i] - mean) * (e[i + lag] - mean);
+    for (double x : e) sxx += (x - mean) * (x - mean);
+    return sxy / sxx;
+  };
+  // AR(1) part: rho(k) = fraction * exp(-k dt / tau) (the 1 mm quantization adds a little white noise).
+  EXPECT_NEAR(corr(1), o.ar1_variance_fraction * std::exp(-dt / o.ar1_tau_s), 0.03);
+  EXPECT_NEAR(corr(25), o.ar1_variance_fraction * std::exp(-25 * dt / o.ar1_tau_s), 0.08);
+  // Without the AR(1) share, consecutive errors are uncorrelated.
+  o.ar1_variance_fraction = 0.0;
+  ChannelModel white(o, Materials(), 18);
+  e.clear();
+  for (int i = 0; i < 20000; ++i) e.push_back(white.Measure(dt * i, 1, Path(10.0), nullptr)->range_m - 10.0);
+  EXPECT_NEAR(corr(1), 0.0, 0.03);
+}
+
+TEST(ChannelModel, AnchorsHaveIndependentAr1States) {
+  ChannelModel model(ChannelOptions{}, Materials(), 19);
+  double sxy = 0, sxx = 0, syy = 0;
+  for (int i = 0; i < 5000; ++i) {
+    // Anchor ids beyond the fast-lookup table take the slow path; both must work.
+    const double a = model.Measure(0.5 * i, 3, Path(4.0), nullptr)->range_m - 4.0;
+    const double b = model.Measure(0.5 * i, 100000, Path(4.0), nullptr)->range_m - 4.0;
+    sxy += a * b;
+    sxx += a * a;
+    syy += b * b;
+  }
+  EXPECT_NEAR(sxy / std::sqrt(sxx * syy), 0.0, 0.05);
+}
+
+TEST(ChannelModel, SameSeedGivesTheSameReports) {
+  auto run = [](uint64_t seed) {
+    ChannelModel model(ChannelOptions{}, Materials(), seed);
+    std::vector<double> v;
+    for (int i = 0; i < 300; ++i) {
+      const auto out = model.Measure(0.02 * i, i % 5, Path(1.0 + i * 0.03, {Cross(kDrywall, 0.1 * (i % 2))}), nullptr);
+      if (!out) {
+        v.push_back(-1);
+        continue;
+      }
+      v.insert(v.end(), {out->range_m, out->fp_rssi_dbm, out->rx_rssi_dbm, static_cast<double>(out->condition)});
+    }
+    return v;
+  };
+  EXPECT_EQ(run(42), run(42));
+  EXPECT_NE(run(42), run(43));
+}
+
+TEST(ChannelModel, RandomPacketLossFollowsItsProbability) {
+  ChannelOptions o;
+  o.packet_loss_probability = 0.3;
+  ChannelModel model(o, Materials(), 20);
+  int lost = 0;
+  for (int i = 0; i < 10000; ++i) lost += model.Measure(0.02 * i, 1, Path(3.0), nullptr) ? 0 : 1;
+  EXPECT_NEAR(lost / 10000.0, 0.3, 0.02);
+  o.packet_loss_probability = 1.0;
+  ChannelModel all_lost(o, Materials(), 20);
+  EXPECT_FALSE(all_lost.Measure(0.0, 1, Path(1.0), nullptr).has_value());
+}
+
+TEST(ChannelModel, BeyondMaxRangeNothingIsHeard) {
+  ChannelOptions o;
+  o.max_range_m = 30.0;
+  ChannelModel model(o, Materials(), 21);
+  EXPECT_FALSE(model.DirectPathDetectable(Path(31.0)));
+  EXPECT_FALSE(model.Measure(0.0, 1, Path(31.0), nullptr).has_value());
+  EXPECT_TRUE(model.Measure(0.0, 1, Path(29.0), nullptr).has_value());
+}
+
+TEST(ChannelOptions, DefaultsAreValid) {
+  std::string why;
+  EXPECT_TRUE(ChannelOptions{}.IsValid(&why)) << why;
+}
+
+TEST(ChannelOptions, EveryKeyCanBeSetByName) {
+  for (const std::string& key : ChannelOptions::Keys()) {
+    ChannelOptions o;
+    std::string why;
+    const std::string k = key == "anchor_offset.<id>" ? "anchor_offset.3" : key;
+    EXPECT_TRUE(o.Set(k, "0.5", &why)) << k << ": " << why;
+  }
+  ChannelOptions o;
+  std::string why;
+  ASSERT_TRUE(o.Set("nlos_bias_scale", "2.5", &why));
+  EXPECT_EQ(o.nlos_bias_scale, 2.5);
+  ASSERT_TRUE(o.Set("sigma_los_m", "1e-2", &why));
+  EXPECT_EQ(o.sigma_los_m, 0.01);
+}
+
+TEST(ChannelOptions, SetRejectsUnknownKeysAndNonNumbers) {
+  const struct {
+    const char* key;
+    const char* value;
+    const char* why_contains;
+  } rows[] = {
+      {"nlos_bias_scal", "1", "unknown channel parameter 'nlos_bias_scal'"},
+      {"", "1", "unknown channel parameter"},
+      {"sigma_los_m", "abc", "sigma_los_m: expected a number, got 'abc'"},
+      {"sigma_los_m", "", "expected a number"},
+      {"sigma_los_m", "0.1m", "expected a number, got '0.1m'"},
+      {"sigma_los_m", "nan", "expected a number"},
+      {"sigma_los_m", "inf", "expected a number"},
+      {"anchor_offset.x", "0.1", "anchor_offset.<integer anchor id>"},
+      {"anchor_offset.", "0.1", "anchor_offset.<integer anchor id>"},
+      {"anchor_offset.3", "ten", "expected a number (metres)"},
+  };
+  for (const auto& row : rows) {
+    ChannelOptions o;
+    std::string why;
+    EXPECT_FALSE(o.Set(row.key, row.value, &why)) << row.key << "=" << row.value;
+    EXPECT_NE(why.find(row.why_contains), std::string::npos) << "got: " << why;
+  }
+}
+
+TEST(ChannelOptions, IsValidRejectsOutOfRangeValues) {
+  const struct {
+    const char* key;
+    const char* value;
+    const char* why_contains;
+  } rows[] = {
+      {"sigma_los_m", "-0.01", "sigma_los_m: expected a value >= 0"},
+      {"sigma_nlos_hard_m", "-1", "sigma_nlos_hard_m: expected a value >= 0"},
+      {"fp_sigma_los_db", "-2", "fp_sigma_los_db: expected a value >= 0"},
+      {"packet_loss_probability", "1.5", "packet_loss_probability: expected a probability in [0, 1]"},
+      {"packet_loss_probability", "-0.1", "packet_loss_probability: expected a probability"},
+      {"ar1_variance_fraction", "1.01", "ar1_variance_fraction: expected a probability"},
+      {"mp_loss_fraction", "2", "mp_loss_fraction: expected a probability"},
+      {"ar1_tau_s", "0", "ar1_tau_s: expected a value > 0"},
+      {"max_range_m", "-5", "max_range_m: expected a value > 0"},
+      {"nlos_bias_scale", "-1", "nlos_bias_scale: expected a value >= 0"},
+      {"fp_saturation_db", "0", "fp_saturation_db: expected a value > 0"},
+      {"fp_floor_dbm", "-70", "fp_floor_dbm: expected a value below fp_ceiling_dbm"},
+      {"rx_floor_dbm", "-60", "rx_floor_dbm: expected a value below rx_ceiling_dbm"},
+  };
+  for (const auto& row : rows) {
+    ChannelOptions o;
+    std::string why;
+    ASSERT_TRUE(o.Set(row.key, row.value, &why)) << why;
+    EXPECT_FALSE(o.IsValid(&why)) << row.key << "=" << row.value;
+    EXPECT_NE(why.find(row.why_contains), std::string::npos) << "got: " << why;
+  }
+}
+
+}  // namespace
+}  // namespace uwb::sim

@@ -1,0 +1,259 @@
+#!/usr/bin/python3
+"""Fits the uwbsim channel model (sim/channel_model.{h,cc}) to the real data in ../shared/data.
+
+Reproducible: fixed seed, Debian's python3-numpy and python3-scipy only.
+    /usr/bin/python3 tools/fit_channel.py [--data ../shared/data] [--seed 1]
+
+Two fits:
+  1. Powers (reported domain) against ewine_features.csv (DWM1000, ch 2, PRF 64, 7 indoor sites), per
+     class (LOS / NLOS) and per distance bin: the means and standard deviations of fp, rx and rssd. The
+     model is simulated here with a numpy replica of ChannelModel's power path (same formulas, same
+     order); tests/sim/channel_calibration_test.cc checks the C++ model itself against eWINE, so a
+     replica that drifted from the C++ code would be caught there.
+     eWINE has no ground-truth distance: its measured range_m is used as the path length (under NLOS
+     it contains the NLOS bias, a few decimetres on metres, which we neglect).
+     The NLOS class is reproduced with the calibration geometry of sim/channel_calibration.h: one
+     crossing of an "eWINE obstruction" whose first-path loss L0 is fitted here together with the
+     model's per-metre NLOS loss.
+  2. LOS range noise against hanyang_los_trajA_case1.csv (DWM1001, ch 5, 10 Hz, LOS, RTK ground
+     truth): white + AR(1) split and correlation time from the robust variogram of the range error at
+     short lags (0.1 .. 0.8 s, where the slow ground-truth errors barely contribute), and the growth
+     of sigma with distance from the lag-1 variogram per distance bin.
+  The NLOS range bias cannot be fitted: neither file has ground truth under NLOS. Those defaults are
+  assumptions (see sim/README.md).
+Prints the fitted values, the C++ defaults to paste into sim/channel_model.h, and a replica table.
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+from scipy.optimize import least_squares
+
+# Distance bins (m) used for the per-bin fit and the side-by-side tables (also in bench/calibration).
+BINS = [0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0]
+MIN_BIN_ROWS = 50
+
+# Fixed by the model / data, not fitted (see sim/README.md for the sources).
+FIXED = dict(
+    min_distance_m=0.1,       # assumption: near field, eWINE has ranges down to 0 m
+    fp_floor_dbm=-118.5,      # lowest fp in eWINE (-118.50 dBm)
+    power_quantum_db=0.5,     # LinkTrack reports 0.5 dB steps
+)
+
+# name, initial value, lower bound, upper bound
+POWER_PARAMS = [
+    ("fp_ref_dbm", -80.0, -100.0, -60.0),
+    ("fp_slope", 1.2, 0.0, 4.0),
+    ("mp_ref_dbm", -79.0, -100.0, -60.0),
+    ("mp_slope", 1.0, 0.0, 4.0),
+    ("fp_sigma_los_db", 3.0, 0.0, 15.0),
+    ("mp_sigma_los_db", 2.0, 0.0, 15.0),
+    ("fp_ceiling_dbm", -80.0, -90.0, -70.0),
+    ("fp_saturation_db", 2.0, 0.05, 10.0),
+    ("rx_ceiling_dbm", -77.5, -90.0, -70.0),
+    ("rx_saturation_db", 1.5, 0.05, 10.0),
+    ("ewine_obstruction_loss_db", 5.0, 0.0, 40.0),
+    ("nlos_fp_loss_db_per_m", 1.0, 0.0, 10.0),
+    ("mp_loss_fraction", 0.4, 0.0, 1.0),
+    ("fp_sigma_nlos_db", 6.0, 0.0, 20.0),
+    ("mp_sigma_nlos_db", 4.0, 0.0, 20.0),
+]
+NAMES = [p[0] for p in POWER_PARAMS]
+
+
+def softplus(u):
+    return np.logaddexp(0.0, u)
+
+
+def saturate(x, ceiling, softness):
+    """The module's compressing estimate: ~x well below the ceiling, -> ceiling above it."""
+    return ceiling - softness * softplus((ceiling - x) / softness)
+
+
+def simulate(p, d, nlos, z_fp, z_mp):
+    """numpy replica of ChannelModel's power path. Returns fp, rx (reported) and a detected mask."""
+    log_d = 10.0 * np.log10(np.maximum(d, FIXED["min_distance_m"]))
+    loss = np.where(nlos, p["ewine_obstruction_loss_db"] + p["nlos_fp_loss_db_per_m"] * d, 0.0)
+    fp = p["fp_ref_dbm"] - p["fp_slope"] * log_d - loss + np.where(
+        nlos, p["fp_sigma_nlos_db"], p["fp_sigma_los_db"]) * z_fp
+    mp = p["mp_ref_dbm"] - p["mp_slope"] * log_d - p["mp_loss_fraction"] * loss + np.where(
+        nlos, p["mp_sigma_nlos_db"], p["mp_sigma_los_db"]) * z_mp
+    detected = fp >= FIXED["fp_floor_dbm"]
+    rx = 10.0 * np.logaddexp(fp * np.log(10) / 10, mp * np.log(10) / 10) / np.log(10)
+    q = FIXED["power_quantum_db"]
+    fp_r = np.round(np.maximum(saturate(fp, p["fp_ceiling_dbm"], p["fp_saturation_db"]),
+                               FIXED["fp_floor_dbm"]) / q) * q
+    rx_r = np.round(np.maximum(saturate(rx, p["rx_ceiling_dbm"], p["rx_saturation_db"]),
+                               FIXED["fp_floor_dbm"]) / q) * q
+    return fp_r, rx_r, detected
+
+
+def moments(d, fp, rx):
+    """Per bin: n, then (mean, std) of fp, rx, rssd."""
+    rssd = rx - fp
+    out = []
+    for lo, hi in zip(BINS[:-1], BINS[1:]):
+        s = (d >= lo) & (d < hi)
+        n = int(s.sum())
+        if n < MIN_BIN_ROWS:
+            out.append(None)
+            continue
+        out.append((n, [(v[s].mean(), v[s].std()) for v in (fp, rx, rssd)]))
+    overall = (len(d), [(v.mean(), v.std()) for v in (fp, rx, rssd)])
+    return out, overall
+
+
+def fit_powers(ewine, seed):
+    rng = np.random.default_rng(seed)
+    reps = 2  # common random numbers: the same normals at every evaluation, 2 draws per real row
+    d_all = np.concatenate([ewine["range_m"]] * reps)
+    nlos_all = np.concatenate([ewine["nlos"] == 1] * reps)
+    z_fp = rng.standard_normal(len(d_all))
+    z_mp = rng.standard_normal(len(d_all))
+    real = {}
+    for c in (0, 1):
+        m = ewine["nlos"] == c
+        real[c] = moments(ewine["range_m"][m], ewine["fp_rssi_dbm"][m], ewine["rx_rssi_dbm"][m])
+
+    def residuals(x):
+        p = dict(zip(NAMES, x))
+        fp, rx, ok = simulate(p, d_all, nlos_all, z_fp, z_mp)
+        res = []
+        for c in (0, 1):
+            m = (nlos_all == (c == 1)) & ok
+            syn_bins, syn_all = moments(d_all[m], fp[m], rx[m])
+            n_class = real[c][1][0]
+            for rb, sb in zip(real[c][0], syn_bins):
+                if rb is None:
+                    continue
+                w = np.sqrt(rb[0] / n_class)
+                for (rm, rs), (sm, ss) in zip(rb[1], sb[1] if sb else [(0, 0)] * 3):
+                    res += [w * (sm - rm), w * (ss - rs)]
+            for (rm, rs), (sm, ss) in zip(real[c][1][1], syn_all[1]):
+                res += [2.0 * (sm - rm), 2.0 * (ss - rs)]
+            # Keep the lost share small: eWINE rows are all detections.
+            res.append(10.0 * (1.0 - m.sum() / (nlos_all == (c == 1)).sum()))
+        return np.array(res)
+
+    x0 = np.array([p[1] for p in POWER_PARAMS])
+    lb = np.array([p[2] for p in POWER_PARAMS])
+    ub = np.array([p[3] for p in POWER_PARAMS])
+    result = least_squares(residuals, x0, bounds=(lb, ub), diff_step=1e-3, x_scale="jac", max_nfev=400)
+    p = dict(zip(NAMES, result.x))
+    fp, rx, ok = simulate(p, d_all, nlos_all, z_fp, z_mp)
+    syn = {}
+    for c in (0, 1):
+        m = (nlos_all == (c == 1)) & ok
+        syn[c] = moments(d_all[m], fp[m], rx[m])
+    return p, real, syn, result
+
+
+def robust_var(x):
+    x = x[np.isfinite(x)]
+    return (1.4826 * np.median(np.abs(x - np.median(x)))) ** 2
+
+
+def fit_range_noise(han):
+    """White + AR(1) LOS range noise from the robust variogram of the Hanyang range error."""
+    lags = np.arange(1, 9)
+    dt_nominal = 0.1
+    gamma = np.zeros(len(lags))
+    per_bin = []
+    diffs_by_lag = {k: [] for k in lags}
+    lag1_by_range = []
+    for a in np.unique(han["anchor_id"]):
+        m = han[han["anchor_id"] == a]
+        t, e, r = m["t_s"], m["range_err_m"], m["gt_range_m"]
+        for k in lags:
+            dt = t[k:] - t[:-k]
+            ok = np.abs(dt - k * dt_nominal) < 0.3 * dt_nominal  # regular sampling only
+            diffs_by_lag[k].append((e[k:] - e[:-k])[ok])
+            if k == 1:
+                lag1_by_range.append(np.stack([r[1:][ok], (e[1:] - e[:-1])[ok]], axis=1))
+    for i, k in enumerate(lags):
+        gamma[i] = robust_var(np.concatenate(diffs_by_lag[k])) / 2.0
+    # gamma(k) = s_w^2 + s_a^2 (1 - exp(-k dt / tau)) for k >= 1.
+
+    def res(x):
+        sw2, sa2, tau = x
+        return gamma - (sw2 + sa2 * (1.0 - np.exp(-lags * dt_nominal / tau)))
+
+    sol = least_squares(res, [gamma[0] / 2, gamma[-1], 0.3], bounds=([0, 0, 0.01], [1, 1, 10]))
+    sw2, sa2, tau = sol.x
+    sigma_total = np.sqrt(sw2 + sa2)
+    # Growth of sigma with distance: lag-1 variogram per range bin, scaled to the total sigma.
+    lr = np.concatenate(lag1_by_range)
+    edges = [0, 10, 20, 30, 40, 60]
+    centers, sig = [], []
+    scale = np.sqrt((sw2 + sa2) / gamma[0])
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        s = (lr[:, 0] >= lo) & (lr[:, 0] < hi)
+        if s.sum() < 100:
+            continue
+        centers.append(np.median(lr[s, 0]))
+        sig.append(np.sqrt(robust_var(lr[s, 1]) / 2.0) * scale)
+    slope, intercept = np.polyfit(centers, sig, 1)
+    return dict(sigma_total_m=sigma_total, ar1_variance_fraction=sa2 / (sw2 + sa2), ar1_tau_s=tau,
+                sigma_per_m=max(0.0, slope), sigma_at_0_m=max(0.0, intercept), gamma=gamma,
+                bins=list(zip(centers, sig)))
+
+
+def print_table(real, syn, title):
+    print(f"\n{title}")
+    print("| class | bin (m) | n real | fp real | fp syn | rx real | rx syn | rssd real | rssd syn |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for c in (0, 1):
+        name = "NLOS" if c else "LOS"
+        rows = list(zip(BINS[:-1], BINS[1:], real[c][0], syn[c][0])) + [("all", "", real[c][1], syn[c][1])]
+        for lo, hi, rb, sb in rows:
+            if rb is None or sb is None:
+                continue
+            cells = []
+            for (rm, rs), (sm, ss) in zip(rb[1], sb[1]):
+                cells += [f"{rm:.1f} ± {rs:.1f}", f"{sm:.1f} ± {ss:.1f}"]
+            label = f"{lo}–{hi}" if hi != "" else "all"
+            print(f"| {name} | {label} | {rb[0]} | " + " | ".join(cells) + " |")
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--data", default=os.path.join(here, "..", "..", "shared", "data"))
+    ap.add_argument("--seed", type=int, default=1)
+    args = ap.parse_args()
+    ewine_path = os.path.join(args.data, "ewine_features.csv")
+    han_path = os.path.join(args.data, "hanyang_los_trajA_case1.csv")
+    for path in (ewine_path, han_path):
+        if not os.path.exists(path):
+            sys.exit(f"fit_channel.py: {path}: not found (pass --data DIR)")
+    ewine = np.genfromtxt(ewine_path, delimiter=",", names=True)
+    han = np.genfromtxt(han_path, delimiter=",", names=True)
+
+    p, real, syn, result = fit_powers(ewine, args.seed)
+    noise = fit_range_noise(han)
+
+    print(f"power fit: cost {result.cost:.3f}, {result.nfev} evaluations, status {result.status}")
+    for k in NAMES:
+        print(f"  {k:28s} {p[k]:9.3f}")
+    print("range noise fit (Hanyang LOS):")
+    print("  variogram (m^2) lags 1..8:", " ".join(f"{g:.5f}" for g in noise["gamma"]))
+    for c, s in noise["bins"]:
+        print(f"  sigma at {c:5.1f} m: {s:.4f} m")
+    for k in ("sigma_total_m", "sigma_at_0_m", "sigma_per_m", "ar1_variance_fraction", "ar1_tau_s"):
+        print(f"  {k:28s} {noise[k]:9.4f}")
+    print("\nC++ defaults (sim/channel_model.h):")
+    for k in NAMES:
+        if k == "ewine_obstruction_loss_db":
+            print(f"  // calibration geometry (sim/channel_calibration.h): kEwineObstructionLossDb = {p[k]:.2f}")
+        else:
+            print(f"  double {k} = {p[k]:.2f};")
+    print(f"  double sigma_los_m = {noise['sigma_at_0_m']:.3f};")
+    print(f"  double sigma_per_m = {noise['sigma_per_m']:.4f};")
+    print(f"  double ar1_variance_fraction = {noise['ar1_variance_fraction']:.2f};")
+    print(f"  double ar1_tau_s = {noise['ar1_tau_s']:.2f};")
+    print_table(real, syn, "Replica (numpy) vs eWINE, mean ± std, dBm / dB:")
+
+
+if __name__ == "__main__":
+    main()
