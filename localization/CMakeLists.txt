@@ -1,1 +1,13 @@
-# Filled in by the localization/ work.
+find_package(Ceres REQUIRED)
+
+add_library(uwb_localization
+  epoch_solver.cc
+  epochs.cc
+  error_statistics.cc
+  localizer.cc
+  method.cc
+  results_csv.cc
+)
+add_library(uwb::localization ALIAS uwb_localization)
+target_include_directories(uwb_localization PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(uwb_localization PUBLIC uwb::core PRIVATE Ceres::ceres)

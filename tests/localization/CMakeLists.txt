@@ -1,1 +1,8 @@
-
+uwb_add_test(NAME localization_tests
+  SOURCES
+    epoch_solver_test.cc
+    epochs_test.cc
+    error_statistics_test.cc
+    localizer_test.cc
+    results_csv_test.cc
+  LIBS uwb::localization)

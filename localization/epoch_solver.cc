@@ -1,0 +1,303 @@
+#include "localization/epoch_solver.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "core/error.h"
+
+namespace uwb::localization {
+namespace {
+
+// The residuals r_k = s_k (t_k - |x - X_k|) for anchors [begin, begin + count) of an epoch, with the
+// analytic Jacobian -s_k (x - X_k) / |x - X_k|. Analytic rather than AutoDiff: one square root per
+// residual and no Jet arithmetic, which matters at ~10 us per epoch (bench/localization).
+class RangeResiduals final : public ceres::CostFunction {
+ public:
+  RangeResiduals(int dims, const Eigen::Vector3d* p_WA, const double* target_m, const double* scale,
+                 const double* tag_z_m, int begin, int count)
+      : dims_(dims), p_WA_(p_WA), target_m_(target_m), scale_(scale), tag_z_m_(tag_z_m), begin_(begin) {
+    set_num_residuals(count);
+    mutable_parameter_block_sizes()->push_back(dims);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    const int count = num_residuals();
+    for (int k = 0; k < count; ++k) {
+      const int i = begin_ + k;
+      const Eigen::Vector3d& a = p_WA_[i];
+      const double dx = x[0] - a.x();
+      const double dy = x[1] - a.y();
+      const double dz = (dims_ == 3 ? x[2] : *tag_z_m_) - a.z();
+      const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double s = scale_[i];
+      residuals[k] = s * (target_m_[i] - rho);
+      if (jacobians != nullptr && jacobians[0] != nullptr) {
+        double* row = jacobians[0] + k * dims_;
+        // At the anchor itself the range is not differentiable; a zero row lets the other anchors move x.
+        const double g = rho > 1e-12 ? -s / rho : 0.0;
+        row[0] = g * dx;
+        row[1] = g * dy;
+        if (dims_ == 3) row[2] = g * dz;
+      }
+    }
+    return true;
+  }
+
+ private:
+  int dims_;
+  const Eigen::Vector3d* p_WA_;
+  const double* target_m_;
+  const double* scale_;
+  const double* tag_z_m_;
+  int begin_;
+};
+
+// Per-anchor residual target t_i and scale s_i for a method (see Objective in the header).
+void ResidualForm(Method method, const EpochProblem& problem, const SolverOptions& options,
+                  std::vector<double>* target_m, std::vector<double>* scale) {
+  const size_t n = problem.range_m.size();
+  target_m->resize(n);
+  scale->resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double d = problem.range_m[i];
+    switch (method) {
+      case Method::kNwls:
+      case Method::kRobust:
+        (*target_m)[i] = d;
+        (*scale)[i] = 1.0;
+        break;
+      case Method::kWlsPaper:
+        // The paper's equation scales the range itself: beta_i * d_i - |x - X_i|.
+        (*target_m)[i] = problem.beta[i] * d;
+        (*scale)[i] = 1.0;
+        break;
+      case Method::kWls:
+      case Method::kOracle:
+        (*target_m)[i] = d;
+        (*scale)[i] = std::sqrt(std::max(problem.beta[i], options.weight_floor));
+        break;
+    }
+  }
+}
+
+bool UsesWeights(Method method) { return method == Method::kWlsPaper || method == Method::kWls || method == Method::kOracle; }
+
+void CheckProblem(Method method, const EpochProblem& problem) {
+  UWB_CHECK_MSG(problem.p_WA.size() == problem.range_m.size(), "one range per anchor");
+  if (UsesWeights(method)) {
+    UWB_CHECK_MSG(problem.beta.size() == problem.range_m.size(), "one weight per range for weighted methods");
+  }
+}
+
+// sigma_min / sigma_max of the centred anchor coordinates in the solved dimensions (0 for coincident anchors).
+double AnchorSpreadRatio(const EpochProblem& problem, int dims) {
+  const int n = static_cast<int>(problem.p_WA.size());
+  Eigen::MatrixXd centred(n, dims);
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(dims);
+  for (int i = 0; i < n; ++i) mean += problem.p_WA[i].head(dims);
+  mean /= n;
+  for (int i = 0; i < n; ++i) centred.row(i) = (problem.p_WA[i].head(dims) - mean).transpose();
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(centred).singularValues();
+  if (!(sv(0) > 0.0)) return 0.0;
+  return sv(dims - 1) / sv(0);
+}
+
+}  // namespace
+
+bool SolverOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  if (dims != 2 && dims != 3) return fail("dims: expected 2 or 3, got " + std::to_string(dims));
+  if (!(weight_floor > 0.0 && weight_floor <= 1.0)) return fail("weight_floor: expected a value in (0, 1]");
+  if (!(robust_scale_m > 0.0 && std::isfinite(robust_scale_m))) return fail("robust_scale_m: expected > 0");
+  if (max_iterations < 1) return fail("max_iterations: expected >= 1");
+  if (!(function_tolerance > 0.0) || !(gradient_tolerance > 0.0) || !(parameter_tolerance > 0.0)) {
+    return fail("tolerances: expected > 0");
+  }
+  if (!(max_condition_number > 1.0)) return fail("max_condition_number: expected > 1");
+  if (!(min_anchor_spread_ratio >= 0.0 && min_anchor_spread_ratio < 1.0)) {
+    return fail("min_anchor_spread_ratio: expected a value in [0, 1)");
+  }
+  return true;
+}
+
+struct EpochSolver::Impl {
+  SolverOptions options;
+  ceres::Solver::Options ceres_options;
+  std::unique_ptr<ceres::LossFunction> loss;
+  // Scratch reused between epochs; the cost functions point into these.
+  std::vector<Eigen::Vector3d> p_WA;
+  std::vector<double> target_m;
+  std::vector<double> scale;
+  double tag_z_m = 0.0;
+  std::vector<std::unique_ptr<RangeResiduals>> costs;
+};
+
+EpochSolver::EpochSolver(const SolverOptions& options) : impl_(std::make_unique<Impl>()) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("solver options", why);
+  impl_->options = options;
+  ceres::Solver::Options& o = impl_->ceres_options;
+  // Levenberg-Marquardt is Ceres' trust-region strategy; the paper used SciPy's trust-region reflective.
+  o.minimizer_type = ceres::TRUST_REGION;
+  o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  o.linear_solver_type = ceres::DENSE_QR;
+  o.max_num_iterations = options.max_iterations;
+  o.function_tolerance = options.function_tolerance;
+  o.gradient_tolerance = options.gradient_tolerance;
+  o.parameter_tolerance = options.parameter_tolerance;
+  o.num_threads = 1;
+  o.minimizer_progress_to_stdout = false;
+  o.logging_type = ceres::SILENT;
+  if (options.robust_loss == RobustLoss::kHuber) {
+    impl_->loss = std::make_unique<ceres::HuberLoss>(options.robust_scale_m);
+  } else {
+    impl_->loss = std::make_unique<ceres::CauchyLoss>(options.robust_scale_m);
+  }
+}
+
+EpochSolver::~EpochSolver() = default;
+
+const SolverOptions& EpochSolver::options() const { return impl_->options; }
+
+EpochSolution EpochSolver::Solve(Method method, const EpochProblem& problem, const Eigen::Vector3d& p_WT_initial) {
+  CheckProblem(method, problem);
+  Impl& im = *impl_;
+  const int dims = im.options.dims;
+  const int n = static_cast<int>(problem.range_m.size());
+  EpochSolution solution;
+  solution.n_anchors = n;
+  if (n < dims + 1) {
+    solution.status = SolveStatus::kTooFewAnchors;
+    return solution;
+  }
+  if (AnchorSpreadRatio(problem, dims) < im.options.min_anchor_spread_ratio) {
+    solution.status = SolveStatus::kDegenerate;
+    return solution;
+  }
+
+  im.p_WA = problem.p_WA;
+  im.tag_z_m = problem.tag_z_m;
+  ResidualForm(method, problem, im.options, &im.target_m, &im.scale);
+
+  // A robust loss acts per residual, so it needs one residual block per anchor; the other methods use one
+  // block holding every residual, which is cheaper for Ceres to evaluate.
+  const bool robust = method == Method::kRobust;
+  im.costs.clear();
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  double x[3] = {p_WT_initial.x(), p_WT_initial.y(), dims == 3 ? p_WT_initial.z() : problem.tag_z_m};
+  if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) {
+    UWB_CHECK_MSG(false, "initial guess must be finite");
+  }
+  if (robust) {
+    for (int i = 0; i < n; ++i) {
+      im.costs.push_back(std::make_unique<RangeResiduals>(dims, im.p_WA.data(), im.target_m.data(),
+                                                          im.scale.data(), &im.tag_z_m, i, 1));
+      ceres_problem.AddResidualBlock(im.costs.back().get(), im.loss.get(), x);
+    }
+  } else {
+    im.costs.push_back(std::make_unique<RangeResiduals>(dims, im.p_WA.data(), im.target_m.data(), im.scale.data(),
+                                                        &im.tag_z_m, 0, n));
+    ceres_problem.AddResidualBlock(im.costs.back().get(), nullptr, x);
+  }
+
+  ceres::Solver::Summary summary;
+  ceres::Solve(im.ceres_options, &ceres_problem, &summary);
+  solution.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  const Eigen::Vector3d p_WT(x[0], x[1], dims == 3 ? x[2] : problem.tag_z_m);
+  if (summary.termination_type != ceres::CONVERGENCE || !p_WT.allFinite()) {
+    solution.status = SolveStatus::kNotConverged;
+    return solution;
+  }
+
+  // Conditioning of the fix: singular values of the weighted range Jacobian at the solution.
+  Eigen::MatrixXd jacobian(n, dims);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d diff = p_WT - problem.p_WA[i];
+    const double rho = diff.norm();
+    const Eigen::VectorXd u = rho > 1e-12 ? Eigen::VectorXd(diff.head(dims) / rho) : Eigen::VectorXd::Zero(dims);
+    jacobian.row(i) = im.scale[i] * u.transpose();
+  }
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(jacobian).singularValues();
+  solution.condition_number = sv(dims - 1) > 0.0 ? sv(0) / sv(dims - 1) : std::numeric_limits<double>::infinity();
+  solution.objective = Objective(method, problem, p_WT, im.options);
+  if (!(solution.condition_number <= im.options.max_condition_number)) {
+    solution.status = SolveStatus::kDegenerate;
+    return solution;
+  }
+  solution.status = SolveStatus::kOk;
+  solution.p_WT = p_WT;
+  return solution;
+}
+
+double Objective(Method method, const EpochProblem& problem, const Eigen::Vector3d& p_WT, const SolverOptions& options) {
+  CheckProblem(method, problem);
+  std::vector<double> target_m;
+  std::vector<double> scale;
+  ResidualForm(method, problem, options, &target_m, &scale);
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (method == Method::kRobust) {
+    if (options.robust_loss == RobustLoss::kHuber) {
+      loss = std::make_unique<ceres::HuberLoss>(options.robust_scale_m);
+    } else {
+      loss = std::make_unique<ceres::CauchyLoss>(options.robust_scale_m);
+    }
+  }
+  Eigen::Vector3d x = p_WT;
+  if (options.dims == 2) x.z() = problem.tag_z_m;
+  double sum = 0.0;
+  for (size_t i = 0; i < target_m.size(); ++i) {
+    const double r = scale[i] * (target_m[i] - (x - problem.p_WA[i]).norm());
+    if (loss) {
+      double rho[3];
+      loss->Evaluate(r * r, rho);
+      sum += 2.0 * rho[0];
+    } else {
+      sum += r * r;
+    }
+  }
+  return sum;
+}
+
+bool LinearizedMultilateration(const EpochProblem& problem, int dims, Eigen::Vector3d* p_WT) {
+  UWB_CHECK(dims == 2 || dims == 3);
+  UWB_CHECK(problem.p_WA.size() == problem.range_m.size());
+  const int n = static_cast<int>(problem.range_m.size());
+  if (n < dims + 1) return false;
+  // |x - X_i|^2 = D_i^2 with D_i^2 = d_i^2 - (z - Z_i)^2 in 2-D (known z); subtracting the mean equation
+  // cancels |x|^2: 2 (X_i - Xbar) . x = (|X_i|^2 - mean|X|^2) - (D_i^2 - mean D^2).
+  Eigen::MatrixXd anchors(n, dims);
+  Eigen::VectorXd d2(n);
+  for (int i = 0; i < n; ++i) {
+    anchors.row(i) = problem.p_WA[i].head(dims).transpose();
+    const double dz = dims == 2 ? problem.tag_z_m - problem.p_WA[i].z() : 0.0;
+    d2(i) = problem.range_m[i] * problem.range_m[i] - dz * dz;
+  }
+  const Eigen::RowVectorXd mean = anchors.colwise().mean();
+  const Eigen::VectorXd norms = anchors.rowwise().squaredNorm();
+  const Eigen::MatrixXd a = 2.0 * (anchors.rowwise() - mean);
+  const Eigen::VectorXd b = (norms.array() - norms.mean()).matrix() - (d2.array() - d2.mean()).matrix();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  if (!(sv(0) > 0.0) || sv(dims - 1) < 1e-9 * sv(0)) return false;
+  const Eigen::VectorXd x = svd.solve(b);
+  if (!x.allFinite()) return false;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  p.head(dims) = x;
+  if (dims == 2) p.z() = problem.tag_z_m;
+  *p_WT = p;
+  return true;
+}
+
+}  // namespace uwb::localization
