@@ -1,1 +1,2 @@
 
+uwb_add_test(NAME linktrack_cli_test SOURCES linktrack_cli_test.cc ${PROJECT_SOURCE_DIR}/apps/data_input.cc LIBS uwb::core)

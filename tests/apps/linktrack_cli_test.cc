@@ -1,0 +1,162 @@
+// LinkTrack NodeFrame2 input at the application level: apps::LoadMeasurementLog and `uwbsim frames`.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <string>
+
+#include "apps/data_input.h"
+#include "core/error.h"
+#include "core/linktrack.h"
+#include "core/measurement_csv.h"
+#include "tests/testing/testing.h"
+
+namespace uwb {
+namespace {
+
+core::NodeFrame2 Frame(std::uint32_t time_ms, int node_count) {
+  core::NodeFrame2 f;
+  f.system_time_ms = time_ms;
+  f.local_time_ms = time_ms;
+  for (int i = 0; i < node_count; ++i) {
+    core::NodeFrame2Node n;
+    n.id = static_cast<std::uint8_t>(i);
+    n.dis_m = 1.5 + i;
+    n.fp_rssi_dbm = -90.0 + i;
+    n.rx_rssi_dbm = -80.5;
+    f.nodes.push_back(n);
+  }
+  return f;
+}
+
+std::string Garbage(unsigned seed, int n) {
+  std::mt19937 rng(seed);
+  std::string s;
+  for (int i = 0; i < n; ++i) s.push_back(static_cast<char>(rng() & 0xFF));
+  return s;
+}
+
+// Three good frames (4 + 4 + 2 nodes), one frame with a broken checksum, and garbage.
+std::string MixedStream() {
+  std::string broken = core::EncodeNodeFrame2(Frame(200, 3));
+  broken[20] = static_cast<char>(broken[20] ^ 0x01);
+  std::string s = "\x01\x02\x03";
+  s += core::EncodeNodeFrame2(Frame(100, 4));
+  s += broken;
+  s += core::EncodeNodeFrame2(Frame(300, 4));
+  s += "noise";
+  s += core::EncodeNodeFrame2(Frame(400, 2));
+  return s;
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+TEST(LoadMeasurementLog, BinFileIsDecodedAsNodeFrame2WithSidecarAnchors) {
+  const std::string path = testing::MakeTempDir() + "/log.bin";
+  testing::WriteFile(path, MixedStream());
+  core::WriteLinkTrackAnchors(core::LinkTrackAnchorsPath(path),
+                              {{0, {0, 0, 2}}, {1, {4, 0, 2}}, {2, {4, 4, 2}}, {3, {0, 4, 2}}});
+  const core::MeasurementLog log = apps::LoadMeasurementLog(path);
+  ASSERT_EQ(log.measurements.size(), 10u);
+  EXPECT_EQ(log.truth.size(), 10u);
+  EXPECT_TRUE(log.columns.anchor_position);
+  EXPECT_DOUBLE_EQ(log.measurements[0].t_s, 0.1);
+  EXPECT_DOUBLE_EQ(log.measurements[4].t_s, 0.3);  // the broken frame at 0.2 s was skipped
+  EXPECT_DOUBLE_EQ(log.measurements[9].range_m, 2.5);
+  EXPECT_EQ(log.measurements[2].p_WA, Eigen::Vector3d(4, 4, 2));
+}
+
+TEST(LoadMeasurementLog, HeaderBytesMakeAFrameFileWhateverItsName) {
+  const std::string path = testing::MakeTempDir() + "/capture.dat";
+  testing::WriteFile(path, core::EncodeNodeFrame2(Frame(5, 3)));
+  EXPECT_TRUE(apps::IsLinkTrackFile(path));
+  EXPECT_EQ(apps::LoadMeasurementLog(path).measurements.size(), 3u);
+}
+
+TEST(LoadMeasurementLog, GarbageBinGivesAnEmptyLogNotAnError) {
+  const std::string path = testing::MakeTempDir() + "/garbage.bin";
+  testing::WriteFile(path, Garbage(1, 2000));
+  const core::MeasurementLog log = apps::LoadMeasurementLog(path);
+  EXPECT_TRUE(log.measurements.empty());
+}
+
+TEST(LoadMeasurementLog, EmptyBinIsAnInputErrorNamingTheFile) {
+  const std::string path = testing::MakeTempDir() + "/empty.bin";
+  testing::WriteFile(path, "");
+  try {
+    apps::LoadMeasurementLog(path);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadMeasurementLog, CsvIsStillReadAsAMeasurementCsv) {
+  const std::string path = testing::MakeTempDir() + "/m.csv";
+  testing::WriteFile(path, "t_s,anchor_id,range_m\n0.5,3,2.25\n");
+  EXPECT_FALSE(apps::IsLinkTrackFile(path));
+  const core::MeasurementLog log = apps::LoadMeasurementLog(path);
+  ASSERT_EQ(log.measurements.size(), 1u);
+  EXPECT_DOUBLE_EQ(log.measurements[0].range_m, 2.25);
+}
+
+class FramesCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    bin_ = testing::UwbsimBinary();
+    if (bin_.empty()) GTEST_SKIP() << "UWBSIM_BIN not set (run through ctest)";
+    dir_ = testing::MakeTempDir();
+  }
+  std::string bin_, dir_;
+};
+
+TEST_F(FramesCommand, CountsFramesAndWritesTheRowsAsCsv) {
+  const std::string in = dir_ + "/log.bin", out = dir_ + "/log.csv";
+  testing::WriteFile(in, MixedStream());
+  std::string output;
+  ASSERT_EQ(testing::RunCommand(Quote(bin_) + " frames --in " + Quote(in) + " --out " + Quote(out), &output), 0)
+      << output;
+  EXPECT_NE(output.find("3 frames read, 1 rejected"), std::string::npos) << output;
+  EXPECT_NE(output.find("10 rows"), std::string::npos) << output;
+  // Checked as text: frames carry no ground truth, so the truth columns are empty.
+  const std::string csv = testing::ReadFile(out);
+  EXPECT_EQ(csv.rfind(core::kMeasurementCsvHeader, 0), 0u) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 11) << csv;  // header + 10 rows
+  EXPECT_NE(csv.find("\n0.100,0,1.500,-80.5,-90.0,9.5,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n0.400,1,2.500,-80.5,-89.0,8.5,"), std::string::npos) << csv;
+}
+
+TEST_F(FramesCommand, PureGarbageExitsZeroWithZeroRowsAndASkipCount) {
+  const std::string in = dir_ + "/garbage.bin";
+  testing::WriteFile(in, Garbage(9, 5000));
+  std::string output;
+  ASSERT_EQ(testing::RunCommand(Quote(bin_) + " frames --in " + Quote(in), &output), 0) << output;
+  EXPECT_NE(output.find("0 frames read"), std::string::npos) << output;
+  EXPECT_NE(output.find("5000 of 5000 bytes skipped"), std::string::npos) << output;
+  EXPECT_NE(output.find("0 rows"), std::string::npos) << output;
+}
+
+// Table: bad input and a piece of the one-line error it must give, with exit code 2.
+TEST_F(FramesCommand, BadInputExitsTwoWithOneClearLine) {
+  testing::WriteFile(dir_ + "/empty.bin", "");
+  testing::WriteFile(dir_ + "/ok.bin", core::EncodeNodeFrame2(Frame(1, 1)));
+  testing::WriteFile(dir_ + "/ok.bin.anchors.yaml", "anchors:\n  - {id: 0, p_WA: [1, 2]}\n");
+  struct Row {
+    std::string args;
+    std::string message;
+  };
+  const Row rows[] = {
+      {"frames --in " + Quote(dir_ + "/empty.bin"), dir_ + "/empty.bin: empty file"},
+      {"frames --in " + Quote(dir_ + "/missing.bin"), dir_ + "/missing.bin: cannot open"},
+      {"frames --in " + Quote(dir_ + "/ok.bin"), "ok.bin.anchors.yaml:2"},
+      {"frames", "--in is required"},
+  };
+  for (const Row& row : rows) {
+    std::string output;
+    EXPECT_EQ(testing::RunCommand(Quote(bin_) + " " + row.args, &output), 2) << row.args << "\n" << output;
+    EXPECT_NE(output.find(row.message), std::string::npos) << "expected '" << row.message << "' in: " << output;
+  }
+}
+
+}  // namespace
+}  // namespace uwb
