@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -394,6 +395,21 @@ TEST(LinkTrackNodeFrame2Stream, RandomAndMutatedInputNeverCrashes) {
     if (round % 3 != 0) {
       EXPECT_GE(frames.size(), 1u) << round;  // at most 40 edits in 20 frames
     }
+    // Fed in random pieces, the reader reaches the same frames and counts as in one piece.
+    NodeFrame2StreamReader reader;
+    long pieced = 0;
+    NodeFrame2 f;
+    for (std::size_t pos = 0; pos < input.size();) {
+      const std::size_t n = std::min<std::size_t>(1 + rng() % 700, input.size() - pos);
+      reader.Append(std::string_view(input).substr(pos, n));
+      pos += n;
+      while (reader.Next(&f)) ++pieced;
+    }
+    reader.Finish();
+    while (reader.Next(&f)) ++pieced;
+    ASSERT_EQ(pieced, stats.frames_read) << round;
+    ASSERT_EQ(reader.stats().frames_rejected, stats.frames_rejected) << round;
+    ASSERT_EQ(reader.stats().bytes_skipped, stats.bytes_skipped) << round;
   }
 }
 
