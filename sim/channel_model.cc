@@ -214,13 +214,13 @@ const ChannelModel::MaterialCache& ChannelModel::MaterialAt(int index) const {
 double ChannelModel::CrossingLossDb(const DirectPath& direct) const {
   double loss_db = 0.0;
   for (const Crossing& c : direct.crossings) loss_db += MaterialAt(c.material_index).attenuation_db_per_m * c.thickness_m;
-  if (!direct.crossings.empty()) loss_db += options_.nlos_fp_loss_db_per_m * direct.length_m;
   return loss_db;
 }
 
 double ChannelModel::MeanDirectFpDbm(const DirectPath& direct) const {
   const double d = std::max(direct.length_m, options_.min_distance_m);
-  return options_.fp_ref_dbm - options_.fp_slope * k10OverLn10 * std::log(d) - CrossingLossDb(direct);
+  const double per_m_db = direct.crossings.empty() ? 0.0 : options_.nlos_fp_loss_db_per_m * direct.length_m;
+  return options_.fp_ref_dbm - options_.fp_slope * k10OverLn10 * std::log(d) - CrossingLossDb(direct) - per_m_db;
 }
 
 bool ChannelModel::DirectPathDetectable(const DirectPath& direct) const {
@@ -282,20 +282,22 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
   const ChannelOptions& o = options_;
   ChannelOutput out;
 
-  // Which path is the first detectable one, its length, the dB it loses and the delay it picks up.
+  // Which path is the first detectable one, its length, the dB it loses (material_db hits the
+  // multipath energy too, in part; per_m_db only the first path) and the delay it picks up.
   double path_m = direct.length_m;
-  double loss_db = 0.0;
+  double material_db = 0.0, per_m_db = 0.0;
   double delay_m = 0.0;
   double bias_median_m = 0.0, bias_shape = 0.0, sigma0_m = o.sigma_los_m;
   bool nlos = false;
   const double direct_fp_dbm = MeanDirectFpDbm(direct);
   if (direct.length_m <= o.max_range_m && direct_fp_dbm >= o.fp_detection_floor_dbm) {
-    loss_db = CrossingLossDb(direct);
     if (direct.crossings.empty()) {
       out.condition = core::Condition::kLos;
     } else {
       out.condition = core::Condition::kNlosSoft;
       nlos = true;
+      material_db = CrossingLossDb(direct);
+      per_m_db = o.nlos_fp_loss_db_per_m * path_m;
       for (const Crossing& c : direct.crossings) delay_m += MaterialAt(c.material_index).delay_m_per_m * c.thickness_m;
       bias_median_m = o.nlos_soft_bias_median_m;
       bias_shape = o.nlos_soft_bias_shape;
@@ -305,8 +307,8 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
     out.condition = core::Condition::kNlosHard;
     nlos = true;
     path_m = reflection->length_m;
-    loss_db = MaterialAt(reflection->material_index).reflection_loss_db + o.hard_fp_extra_loss_db +
-              o.nlos_fp_loss_db_per_m * path_m;
+    material_db = MaterialAt(reflection->material_index).reflection_loss_db + o.hard_fp_extra_loss_db;
+    per_m_db = o.nlos_fp_loss_db_per_m * path_m;
     bias_median_m = o.nlos_hard_bias_median_m;
     bias_shape = o.nlos_hard_bias_shape;
     sigma0_m = o.sigma_nlos_hard_m;
@@ -316,9 +318,9 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
 
   // Powers in the reported domain: log-distance first path and diffuse energy, shadowed, power-summed.
   const double log_d = k10OverLn10 * std::log(std::max(path_m, o.min_distance_m));
-  const double fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - loss_db +
+  const double fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - material_db - per_m_db +
                         (nlos ? o.fp_sigma_nlos_db : o.fp_sigma_los_db) * Normal();
-  const double mp_dbm = o.mp_ref_dbm - o.mp_slope * log_d - o.mp_loss_fraction * loss_db +
+  const double mp_dbm = o.mp_ref_dbm - o.mp_slope * log_d - o.mp_loss_fraction * material_db +
                         (nlos ? o.mp_sigma_nlos_db : o.mp_sigma_los_db) * Normal();
   if (fp_dbm < o.fp_detection_floor_dbm) return std::nullopt;
   if (o.packet_loss_probability > 0.0 && Uniform() < o.packet_loss_probability) return std::nullopt;

@@ -53,29 +53,30 @@ struct ChannelOptions {
   // Before the module's compression (below): first path fp_ref_dbm - fp_slope * 10 log10(d) - losses,
   // diffuse multipath energy mp_ref_dbm - mp_slope * 10 log10(d) - mp_loss_fraction * losses, and the
   // total received power rx = fp (+) mp (power sum). All fit to eWINE.
-  double fp_ref_dbm = -79.97;
-  double fp_slope = 1.34;
-  double mp_ref_dbm = -80.91;
-  double mp_slope = 0.86;
+  double fp_ref_dbm = -80.82;
+  double fp_slope = 1.13;
+  double mp_ref_dbm = -80.02;
+  double mp_slope = 1.00;
   // Of the dB a crossing or reflection removes from the first path, the share the multipath energy also
   // loses (the rest arrives around the obstacle), 0..1 (fit).
-  double mp_loss_fraction = 0.58;
-  // Extra first-path loss of an obstructed (NLOS) path per metre of its length, dB/m (fit): makes RSSD
-  // grow with range under NLOS as in eWINE.
-  double nlos_fp_loss_db_per_m = 0.74;
+  double mp_loss_fraction = 0.62;
+  // Extra first-path loss of an obstructed (NLOS) path per metre of its length, dB/m (fit). It hits
+  // the first path only (the diffuse energy arrives around the obstacle), so RSSD grows with range
+  // under NLOS as in eWINE.
+  double nlos_fp_loss_db_per_m = 0.33;
   // Extra first-path loss for a reflection, on top of the material's reflection_loss_db, dB (assumption).
   double hard_fp_extra_loss_db = 0.0;
   // Shadowing (per-report Gaussian) on fp and on the multipath energy, dB, LOS / NLOS (fit).
-  double fp_sigma_los_db = 4.97;
-  double fp_sigma_nlos_db = 7.00;
-  double mp_sigma_los_db = 3.52;
-  double mp_sigma_nlos_db = 4.41;
+  double fp_sigma_los_db = 5.30;
+  double fp_sigma_nlos_db = 6.59;
+  double mp_sigma_los_db = 3.59;
+  double mp_sigma_nlos_db = 4.25;
   // The module's compressing estimate: reported = ceiling - s * softplus((ceiling - p) / s), which is ~p
   // well under the ceiling and tends to the ceiling above it; ceiling dBm, softness s dB (fit).
-  double fp_ceiling_dbm = -78.83;
-  double fp_saturation_db = 4.03;
-  double rx_ceiling_dbm = -78.49;
-  double rx_saturation_db = 0.16;
+  double fp_ceiling_dbm = -80.55;
+  double fp_saturation_db = 2.53;
+  double rx_ceiling_dbm = -79.16;
+  double rx_saturation_db = 0.06;
   // Lowest values the module reports (clip), dBm: the lowest fp in eWINE.
   double fp_floor_dbm = -118.5;
   double rx_floor_dbm = -118.5;

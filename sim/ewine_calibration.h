@@ -5,9 +5,10 @@
 //
 // eWINE does not describe its obstacles, only "LOS" or "NLOS" per row. We reproduce its NLOS class with
 // one crossing of an "eWINE obstruction": a slab of kEwineObstructionThicknessM whose first-path loss
-// kEwineObstructionLossDb is fitted by tools/fit_channel.py together with the model's per-metre NLOS
-// loss (ChannelOptions::nlos_fp_loss_db_per_m). LOS rows get an empty direct path. The path length is
+// kEwineObstructionLossDb (reached beyond kEwineObstructionRampM, proportionally less below) is fitted
+// by tools/fit_channel.py together with the model's power parameters. LOS rows get an empty direct path. The path length is
 // the row's measured range_m (eWINE has no ground-truth distance).
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -22,7 +23,10 @@
 namespace uwb::sim::ewine {
 
 // Fitted first-path loss of the typical eWINE obstruction, dB (tools/fit_channel.py).
-inline constexpr double kEwineObstructionLossDb = 7.85;
+inline constexpr double kEwineObstructionLossDb = 11.23;
+// Fitted: under this distance the crossing is proportionally thinner (eWINE's short NLOS ranges are
+// lighter, partial obstructions: their fp is within ~2 dB of LOS under 1 m), metres.
+inline constexpr double kEwineObstructionRampM = 2.72;
 // Assumption: a 0.2 m slab (an interior wall or a piece of furniture); only loss / thickness matters
 // for the powers.
 inline constexpr double kEwineObstructionThicknessM = 0.2;
@@ -52,7 +56,7 @@ inline DirectPath EwinePath(bool nlos, double distance_m) {
   if (nlos) {
     Crossing c;
     c.material_index = 0;
-    c.thickness_m = kEwineObstructionThicknessM;
+    c.thickness_m = kEwineObstructionThicknessM * std::min(1.0, distance_m / kEwineObstructionRampM);
     path.crossings.push_back(c);
   }
   return path;

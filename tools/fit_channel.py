@@ -12,9 +12,10 @@ Two fits:
      replica that drifted from the C++ code would be caught there.
      eWINE has no ground-truth distance: its measured range_m is used as the path length (under NLOS
      it contains the NLOS bias, a few decimetres on metres, which we neglect).
-     The NLOS class is reproduced with the calibration geometry of sim/channel_calibration.h: one
-     crossing of an "eWINE obstruction" whose first-path loss L0 is fitted here together with the
-     model's per-metre NLOS loss.
+     The NLOS class is reproduced with the calibration geometry of sim/ewine_calibration.h: one
+     crossing of an "eWINE obstruction" whose full first-path loss and the distance over which it
+     ramps up (lighter, partial obstructions at short range) are fitted here together with the model's
+     per-metre NLOS first-path loss.
   2. LOS range noise against hanyang_los_trajA_case1.csv (DWM1001, ch 5, 10 Hz, LOS, RTK ground
      truth): white + AR(1) split and correlation time from the robust variogram of the range error at
      short lags (0.1 .. 0.8 s, where the slow ground-truth errors barely contribute), and the growth
@@ -54,6 +55,7 @@ POWER_PARAMS = [
     ("rx_ceiling_dbm", -77.5, -90.0, -70.0),
     ("rx_saturation_db", 1.5, 0.05, 10.0),
     ("ewine_obstruction_loss_db", 5.0, 0.0, 40.0),
+    ("ewine_obstruction_ramp_m", 2.0, 0.1, 10.0),
     ("nlos_fp_loss_db_per_m", 1.0, 0.0, 10.0),
     ("mp_loss_fraction", 0.4, 0.0, 1.0),
     ("fp_sigma_nlos_db", 6.0, 0.0, 20.0),
@@ -74,10 +76,14 @@ def saturate(x, ceiling, softness):
 def simulate(p, d, nlos, z_fp, z_mp):
     """numpy replica of ChannelModel's power path. Returns fp, rx (reported) and a detected mask."""
     log_d = 10.0 * np.log10(np.maximum(d, FIXED["min_distance_m"]))
-    loss = np.where(nlos, p["ewine_obstruction_loss_db"] + p["nlos_fp_loss_db_per_m"] * d, 0.0)
-    fp = p["fp_ref_dbm"] - p["fp_slope"] * log_d - loss + np.where(
+    # Calibration geometry (sim/ewine_calibration.h): the obstruction's crossing, and so its loss, ramps
+    # up linearly with distance until ewine_obstruction_ramp_m.
+    material = np.where(nlos, p["ewine_obstruction_loss_db"] *
+                        np.minimum(1.0, d / p["ewine_obstruction_ramp_m"]), 0.0)
+    per_m = np.where(nlos, p["nlos_fp_loss_db_per_m"] * d, 0.0)  # first path only
+    fp = p["fp_ref_dbm"] - p["fp_slope"] * log_d - material - per_m + np.where(
         nlos, p["fp_sigma_nlos_db"], p["fp_sigma_los_db"]) * z_fp
-    mp = p["mp_ref_dbm"] - p["mp_slope"] * log_d - p["mp_loss_fraction"] * loss + np.where(
+    mp = p["mp_ref_dbm"] - p["mp_slope"] * log_d - p["mp_loss_fraction"] * material + np.where(
         nlos, p["mp_sigma_nlos_db"], p["mp_sigma_los_db"]) * z_mp
     detected = fp >= FIXED["fp_floor_dbm"]
     rx = 10.0 * np.logaddexp(fp * np.log(10) / 10, mp * np.log(10) / 10) / np.log(10)
@@ -244,8 +250,8 @@ def main():
         print(f"  {k:28s} {noise[k]:9.4f}")
     print("\nC++ defaults (sim/channel_model.h):")
     for k in NAMES:
-        if k == "ewine_obstruction_loss_db":
-            print(f"  // calibration geometry (sim/channel_calibration.h): kEwineObstructionLossDb = {p[k]:.2f}")
+        if k.startswith("ewine_obstruction"):
+            print(f"  // calibration geometry (sim/ewine_calibration.h): {k} = {p[k]:.2f}")
         else:
             print(f"  double {k} = {p[k]:.2f};")
     print(f"  double sigma_los_m = {noise['sigma_at_0_m']:.3f};")
