@@ -1,1 +1,3 @@
 
+# Channel calibration against eWINE (issue 3): bench/calibration/run.sh.
+add_subdirectory(calibration)
