@@ -1,1 +1,18 @@
-# Filled in by the renders/ work.
+# uwb::renders: off-screen frames (OSMesa, PRIVATE), video/PNG output, gnuplot figures. Depends on core only.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_library(uwb_renders
+  frame_renderer.cc
+  gl_frame_renderer.cc
+  gl_text.cc
+  plots.cc
+  render_inputs.cc
+  subprocess.cc
+  video_output.cc
+)
+add_library(uwb::renders ALIAS uwb_renders)
+target_include_directories(uwb_renders PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(uwb_renders
+  PUBLIC uwb::core
+  PRIVATE PkgConfig::OSMESA PkgConfig::STB)

@@ -1,0 +1,79 @@
+#include "renders/frame_renderer.h"
+
+#include <cstdlib>
+#include <string>
+
+#include "core/error.h"
+
+namespace uwb::renders {
+
+const char* ViewName(View view) {
+  switch (view) {
+    case View::kTop: return "top";
+    case View::k3d: return "3d";
+    case View::kBoth: return "both";
+  }
+  return "top";
+}
+
+bool ParseView(const std::string& name, View* view) {
+  if (name == "top") *view = View::kTop;
+  else if (name == "3d") *view = View::k3d;
+  else if (name == "both") *view = View::kBoth;
+  else return false;
+  return true;
+}
+
+void ParseSize(const std::string& text, const std::string& flag, int* width_px, int* height_px) {
+  const size_t x = text.find('x');
+  auto parse = [&](const std::string& part, int* out) {
+    if (part.empty() || part.size() > 9) return false;
+    for (char c : part) {
+      if (c < '0' || c > '9') return false;
+    }
+    *out = std::atoi(part.c_str());
+    return true;
+  };
+  if (x == std::string::npos || !parse(text.substr(0, x), width_px) || !parse(text.substr(x + 1), height_px)) {
+    core::ThrowInputError(flag, "expected WIDTHxHEIGHT in pixels (e.g. 1280x720), got '" + text + "'");
+  }
+}
+
+bool RenderOptions::IsValid(std::string* why) const {
+  // 8192 is far above any video we make and keeps one frame under 256 MB; 16 leaves room for a pane.
+  if (width_px < 16 || width_px > 8192 || height_px < 16 || height_px > 8192) {
+    *why = "size: expected 16..8192 x 16..8192 pixels, got " + std::to_string(width_px) + "x" +
+           std::to_string(height_px);
+    return false;
+  }
+  if (width_px % 2 != 0 || height_px % 2 != 0) {
+    // H.264 with yuv420p needs even dimensions.
+    *why = "size: expected even width and height (H.264 yuv420p), got " + std::to_string(width_px) + "x" +
+           std::to_string(height_px);
+    return false;
+  }
+  if (!(font_px >= 6.0 && font_px <= 200.0)) {
+    *why = "font_px: expected 6..200, got " + std::to_string(font_px);
+    return false;
+  }
+  if (font_path.empty()) {
+    *why = "font_path: expected a TrueType file, got ''";
+    return false;
+  }
+  return true;
+}
+
+Eigen::Vector4f RayColor(core::Condition condition, bool lost) {
+  if (lost) return {0.50f, 0.50f, 0.53f, 1.f};
+  switch (condition) {
+    case core::Condition::kLos: return {0.10f, 0.72f, 0.22f, 1.f};
+    case core::Condition::kNlosSoft: return {1.00f, 0.55f, 0.00f, 1.f};
+    case core::Condition::kNlosHard: return {0.85f, 0.05f, 0.60f, 1.f};
+    case core::Condition::kUnknown: break;
+  }
+  return {0.30f, 0.45f, 0.95f, 1.f};
+}
+
+Eigen::Vector4f BackgroundColor() { return {0.80f, 0.83f, 0.87f, 1.f}; }
+
+}  // namespace uwb::renders

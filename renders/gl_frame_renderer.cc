@@ -1,0 +1,774 @@
+// The OSMesa backend of FrameRenderer: legacy fixed-function GL, which llvmpipe runs fast enough for
+// 1280x720 at well over video rate. Static geometry lives in display lists built once; per frame only
+// the robot, people, rays, trails and text are issued.
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "renders/frame_renderer.h"
+#include "renders/gl_text.h"
+
+namespace uwb::renders {
+namespace {
+
+using core::ShapeSnapshot;
+using Eigen::Matrix4d;
+using Eigen::Vector3d;
+using Eigen::Vector4f;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kSlices = 24;  // around cylinders and spheres: smooth at 720p, cheap on llvmpipe
+constexpr int kStacks = 12;
+
+Matrix4d Ortho(double l, double r, double b, double t, double n, double f) {
+  Matrix4d m = Matrix4d::Zero();
+  m(0, 0) = 2 / (r - l);
+  m(1, 1) = 2 / (t - b);
+  m(2, 2) = -2 / (f - n);
+  m(0, 3) = -(r + l) / (r - l);
+  m(1, 3) = -(t + b) / (t - b);
+  m(2, 3) = -(f + n) / (f - n);
+  m(3, 3) = 1;
+  return m;
+}
+
+Matrix4d Perspective(double fovy_rad, double aspect, double n, double f) {
+  const double c = 1.0 / std::tan(fovy_rad / 2);
+  Matrix4d m = Matrix4d::Zero();
+  m(0, 0) = c / aspect;
+  m(1, 1) = c;
+  m(2, 2) = (f + n) / (n - f);
+  m(2, 3) = 2 * f * n / (n - f);
+  m(3, 2) = -1;
+  return m;
+}
+
+// World-to-camera transform (camera looks along -z, y up), as gluLookAt builds it.
+Matrix4d LookAt(const Vector3d& eye, const Vector3d& target, const Vector3d& up) {
+  const Vector3d f = (target - eye).normalized();
+  const Vector3d s = f.cross(up).normalized();
+  const Vector3d u = s.cross(f);
+  Matrix4d m = Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m;
+}
+
+// Transform of a unit mesh (box of side 1, cylinder of radius 1 and length 1, sphere of radius 1)
+// into the shape's extents.
+Matrix4d ScaledPose(const Eigen::Isometry3d& X, const Vector3d& scale) {
+  Matrix4d m = X.matrix();
+  m.block<3, 3>(0, 0) = m.block<3, 3>(0, 0) * scale.asDiagonal();
+  return m;
+}
+
+void Color(const Vector4f& c) { glColor4f(c[0], c[1], c[2], c[3]); }
+
+// A quad (-u-v, +u-v, +u+v, -u+v) around n/2; counter-clockwise seen from outside when u x v = n.
+void BoxFace(const Vector3d& n, const Vector3d& u, const Vector3d& v) {
+  glNormal3d(n.x(), n.y(), n.z());
+  const Vector3d c = 0.5 * n;
+  for (const auto& [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+    const Vector3d p = c + 0.5 * (a * u + b * v);
+    glVertex3d(p.x(), p.y(), p.z());
+  }
+}
+
+void EmitUnitBox() {
+  const Vector3d X = Vector3d::UnitX(), Y = Vector3d::UnitY(), Z = Vector3d::UnitZ();
+  glBegin(GL_QUADS);
+  BoxFace(X, Y, Z);
+  BoxFace(-X, Z, Y);
+  BoxFace(Y, Z, X);
+  BoxFace(-Y, X, Z);
+  BoxFace(Z, X, Y);
+  BoxFace(-Z, Y, X);
+  glEnd();
+}
+
+void EmitUnitBoxEdges() {
+  glBegin(GL_LINES);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int a : {-1, 1}) {
+      for (int b : {-1, 1}) {
+        Vector3d p0, p1;
+        p0[axis] = -0.5;
+        p1[axis] = 0.5;
+        p0[(axis + 1) % 3] = p1[(axis + 1) % 3] = 0.5 * a;
+        p0[(axis + 2) % 3] = p1[(axis + 2) % 3] = 0.5 * b;
+        glVertex3d(p0.x(), p0.y(), p0.z());
+        glVertex3d(p1.x(), p1.y(), p1.z());
+      }
+    }
+  }
+  glEnd();
+}
+
+void EmitUnitCylinder() {
+  glBegin(GL_QUADS);
+  for (int i = 0; i < kSlices; ++i) {
+    const double a0 = 2 * kPi * i / kSlices, a1 = 2 * kPi * (i + 1) / kSlices;
+    const double c0 = std::cos(a0), s0 = std::sin(a0), c1 = std::cos(a1), s1 = std::sin(a1);
+    glNormal3d(c0, s0, 0); glVertex3d(c0, s0, -0.5);
+    glNormal3d(c1, s1, 0); glVertex3d(c1, s1, -0.5);
+    glNormal3d(c1, s1, 0); glVertex3d(c1, s1, 0.5);
+    glNormal3d(c0, s0, 0); glVertex3d(c0, s0, 0.5);
+  }
+  glEnd();
+  for (int side : {1, -1}) {
+    glBegin(GL_TRIANGLE_FAN);
+    glNormal3d(0, 0, side);
+    glVertex3d(0, 0, 0.5 * side);
+    for (int i = 0; i <= kSlices; ++i) {
+      const double a = side * 2 * kPi * i / kSlices;
+      glVertex3d(std::cos(a), std::sin(a), 0.5 * side);
+    }
+    glEnd();
+  }
+}
+
+void EmitUnitCircles() {
+  for (double z : {-0.5, 0.5}) {
+    glBegin(GL_LINE_LOOP);
+    for (int i = 0; i < kSlices; ++i) {
+      const double a = 2 * kPi * i / kSlices;
+      glVertex3d(std::cos(a), std::sin(a), z);
+    }
+    glEnd();
+  }
+}
+
+void EmitUnitSphere() {
+  glBegin(GL_QUADS);
+  for (int j = 0; j < kStacks; ++j) {
+    const double l0 = -kPi / 2 + kPi * j / kStacks, l1 = -kPi / 2 + kPi * (j + 1) / kStacks;
+    for (int i = 0; i < kSlices; ++i) {
+      const double a0 = 2 * kPi * i / kSlices, a1 = 2 * kPi * (i + 1) / kSlices;
+      for (const auto& [lat, lon] : {std::pair{l0, a0}, {l0, a1}, {l1, a1}, {l1, a0}}) {
+        const double x = std::cos(lat) * std::cos(lon), y = std::cos(lat) * std::sin(lon), z = std::sin(lat);
+        glNormal3d(x, y, z);
+        glVertex3d(x, y, z);
+      }
+    }
+  }
+  glEnd();
+}
+
+// Picks a label step (1, 2, 5, 10, ... metres) so that consecutive labels are at least `min_px` apart.
+double NiceStep(double px_per_m, double min_px) {
+  for (double step : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
+    if (step * px_per_m >= min_px) return step;
+  }
+  return 100.0;
+}
+
+struct Pane {
+  View kind = View::kTop;
+  int x = 0, y = 0, w = 0, h = 0;  // GL window coordinates (y up from the bottom of the frame)
+  Matrix4d projection = Matrix4d::Identity();
+  Matrix4d view = Matrix4d::Identity();
+  Vector3d eye_W = Vector3d::Zero();
+  double label_step_m = 1.0;
+  GLuint walls_list = 0;  // translucent walls and obstacles, sorted back to front for this camera
+};
+
+class GlFrameRenderer final : public FrameRenderer {
+ public:
+  GlFrameRenderer(const RenderOptions& options, SceneContent content)
+      : options_(options), content_(std::move(content)) {
+    std::string why;
+    if (!options_.IsValid(&why)) core::ThrowInputError("render options", why);
+    const int w = options_.width_px, h = options_.height_px;
+    pixels_.assign(static_cast<size_t>(w) * h * 4, 0);
+    context_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    if (context_ == nullptr) core::ThrowInputError("render", "OSMesa: cannot create an off-screen GL context");
+    if (!OSMesaMakeCurrent(context_, pixels_.data(), GL_UNSIGNED_BYTE, w, h)) {
+      OSMesaDestroyContext(context_);
+      context_ = nullptr;
+      core::ThrowInputError("render", "OSMesa: cannot bind a " + std::to_string(w) + "x" + std::to_string(h) +
+                                          " buffer (too large for this GL?)");
+    }
+    // Top row first in memory, as PNG and ffmpeg's rawvideo expect: no flip on read-back.
+    OSMesaPixelStore(OSMESA_Y_UP, 0);
+    try {
+      font_ = std::make_unique<internal::GlFont>(options_.font_path, static_cast<float>(options_.font_px));
+    } catch (...) {
+      OSMesaDestroyContext(context_);
+      context_ = nullptr;
+      throw;
+    }
+    FixBounds();
+    BuildUnitMeshes();
+    BuildStaticLists();
+    BuildPanes();
+    BuildLegend();
+    hud_.reserve(512);
+  }
+
+  ~GlFrameRenderer() override {
+    if (context_ != nullptr) {
+      OSMesaMakeCurrent(context_, pixels_.data(), GL_UNSIGNED_BYTE, options_.width_px, options_.height_px);
+      font_.reset();
+      OSMesaDestroyContext(context_);
+    }
+  }
+
+  int width_px() const override { return options_.width_px; }
+  int height_px() const override { return options_.height_px; }
+
+  bool ProjectToPixel(View pane_kind, const Vector3d& p_W, Eigen::Vector2d* px) const override {
+    for (const Pane& pane : panes_) {
+      if (pane.kind != pane_kind) continue;
+      const Eigen::Vector4d clip = pane.projection * pane.view * p_W.homogeneous();
+      if (clip.w() <= 1e-9) return false;
+      const double nx = clip.x() / clip.w(), ny = clip.y() / clip.w();
+      const double wx = pane.x + (nx + 1) / 2 * pane.w;
+      const double wy = pane.y + (ny + 1) / 2 * pane.h;
+      *px = Eigen::Vector2d(wx, options_.height_px - wy);
+      return true;
+    }
+    return false;
+  }
+
+  const std::vector<std::uint8_t>& Render(const core::FrameSnapshot& frame, const FrameText& text) override {
+    OSMesaMakeCurrent(context_, pixels_.data(), GL_UNSIGNED_BYTE, options_.width_px, options_.height_px);
+    OSMesaPixelStore(OSMESA_Y_UP, 0);
+    const Vector4f bg = BackgroundColor();
+    glViewport(0, 0, options_.width_px, options_.height_px);
+    glDisable(GL_SCISSOR_TEST);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClearColor(bg[0], bg[1], bg[2], 1.f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    // Keep destination alpha at 1 so blended pixels stay opaque in PNGs.
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
+    for (const Pane& pane : panes_) DrawPane(pane, frame);
+    DrawOverlay(frame, text);
+    glFinish();
+    return pixels_;
+  }
+
+ private:
+  void FixBounds() {
+    Eigen::AlignedBox3d& b = content_.scene.bounds_W;
+    for (const auto& a : content_.scene.anchors) b.extend(a.p_WA);
+    if (b.isEmpty() || !b.min().allFinite() || !b.max().allFinite()) {
+      b = Eigen::AlignedBox3d(Vector3d(-5, -5, 0), Vector3d(5, 5, 3));
+    }
+    if (b.sizes().z() < 0.5) b.extend(Vector3d(b.min().x(), b.min().y(), b.min().z() + 2.5));
+  }
+
+  void BuildUnitMeshes() {
+    box_ = glGenLists(5);
+    box_edges_ = box_ + 1;
+    cylinder_ = box_ + 2;
+    circles_ = box_ + 3;
+    sphere_ = box_ + 4;
+    glNewList(box_, GL_COMPILE); EmitUnitBox(); glEndList();
+    glNewList(box_edges_, GL_COMPILE); EmitUnitBoxEdges(); glEndList();
+    glNewList(cylinder_, GL_COMPILE); EmitUnitCylinder(); glEndList();
+    glNewList(circles_, GL_COMPILE); EmitUnitCircles(); glEndList();
+    glNewList(sphere_, GL_COMPILE); EmitUnitSphere(); glEndList();
+  }
+
+  void DrawShape(const ShapeSnapshot& s, const Eigen::Isometry3d& X_WP) const {
+    const Eigen::Isometry3d X = X_WP * s.X_PS;
+    const Vector3d& e = s.size_m;
+    glPushMatrix();
+    switch (s.kind) {
+      case ShapeSnapshot::Kind::kBox:
+        glMultMatrixd(ScaledPose(X, e).data());
+        glCallList(box_);
+        break;
+      case ShapeSnapshot::Kind::kCylinder:
+        glMultMatrixd(ScaledPose(X, Vector3d(e.x(), e.x(), e.z())).data());
+        glCallList(cylinder_);
+        break;
+      case ShapeSnapshot::Kind::kSphere:
+        glMultMatrixd(ScaledPose(X, Vector3d::Constant(e.x())).data());
+        glCallList(sphere_);
+        break;
+      case ShapeSnapshot::Kind::kCapsule: {
+        const double r = e.x(), half = e.z() / 2;
+        glMultMatrixd(X.matrix().data());
+        glPushMatrix();
+        glScaled(r, r, e.z());
+        glCallList(cylinder_);
+        glPopMatrix();
+        for (double z : {-half, half}) {
+          glPushMatrix();
+          glTranslated(0, 0, z);
+          glScaled(r, r, r);
+          glCallList(sphere_);
+          glPopMatrix();
+        }
+        break;
+      }
+    }
+    glPopMatrix();
+  }
+
+  void DrawShapeEdges(const ShapeSnapshot& s) const {
+    const Vector3d& e = s.size_m;
+    glPushMatrix();
+    if (s.kind == ShapeSnapshot::Kind::kBox) {
+      glMultMatrixd(ScaledPose(s.X_PS, e).data());
+      glCallList(box_edges_);
+    } else if (s.kind == ShapeSnapshot::Kind::kCylinder) {
+      glMultMatrixd(ScaledPose(s.X_PS, Vector3d(e.x(), e.x(), e.z())).data());
+      glCallList(circles_);
+    }
+    glPopMatrix();
+  }
+
+  void BuildStaticLists() {
+    const auto& sc = content_.scene;
+    const Eigen::AlignedBox3d& b = sc.bounds_W;
+    const double x0 = std::floor(b.min().x()), x1 = std::ceil(b.max().x());
+    const double y0 = std::floor(b.min().y()), y1 = std::ceil(b.max().y());
+    grid_min_ = Vector3d(x0, y0, 0);
+    grid_max_ = Vector3d(x1, y1, 0);
+    floor_ = glGenLists(1);
+    glNewList(floor_, GL_COMPILE);
+    glDisable(GL_LIGHTING);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.f, 1.f);
+    glColor4f(0.96f, 0.96f, 0.94f, 1.f);
+    glBegin(GL_QUADS);
+    glVertex3d(x0, y0, 0); glVertex3d(x1, y0, 0); glVertex3d(x1, y1, 0); glVertex3d(x0, y1, 0);
+    glEnd();
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    // One line per metre, darker every five metres.
+    for (int pass = 0; pass < 2; ++pass) {
+      glLineWidth(pass == 0 ? 1.f : 2.f);
+      if (pass == 0) glColor4f(0.78f, 0.79f, 0.80f, 1.f);
+      else glColor4f(0.55f, 0.56f, 0.58f, 1.f);
+      glBegin(GL_LINES);
+      for (double x = x0; x <= x1 + 1e-9; x += 1) {
+        if ((std::fmod(std::fabs(x), 5.0) < 1e-9) != (pass == 1)) continue;
+        glVertex3d(x, y0, 0); glVertex3d(x, y1, 0);
+      }
+      for (double y = y0; y <= y1 + 1e-9; y += 1) {
+        if ((std::fmod(std::fabs(y), 5.0) < 1e-9) != (pass == 1)) continue;
+        glVertex3d(x0, y, 0); glVertex3d(x1, y, 0);
+      }
+      glEnd();
+    }
+    glLineWidth(1.f);
+    glEndList();
+
+    anchors_ = glGenLists(1);
+    glNewList(anchors_, GL_COMPILE);
+    glEnable(GL_LIGHTING);
+    for (const auto& a : sc.anchors) {
+      ShapeSnapshot s;
+      s.kind = ShapeSnapshot::Kind::kBox;
+      s.X_PS.translation() = a.p_WA;
+      s.size_m = Vector3d(0.16, 0.16, 0.22);
+      Color(Vector4f(0.08f, 0.15f, 0.45f, 1.f));
+      DrawShape(s, Eigen::Isometry3d::Identity());
+    }
+    glDisable(GL_LIGHTING);
+    glEndList();
+
+    robot_ = glGenLists(1);
+    glNewList(robot_, GL_COMPILE);
+    for (const auto& s : content_.robot_shapes_R) {
+      Color(s.rgba);
+      DrawShape(s, Eigen::Isometry3d::Identity());
+    }
+    glEndList();
+  }
+
+  // Translucent solids for one camera, sorted far to near so blending composes correctly.
+  GLuint BuildWallsList(const Pane& pane) {
+    struct Item { const ShapeSnapshot* s; double key; float max_alpha; };
+    std::vector<Item> items;
+    const auto& sc = content_.scene;
+    // Walls at most 55 % opaque and obstacles 70 %, so rays stay visible through them.
+    for (const auto& s : sc.walls) items.push_back({&s, 0.0, 0.55f});
+    for (const auto& s : sc.obstacles) items.push_back({&s, 0.0, 0.70f});
+    for (auto& it : items) {
+      const Vector3d c = it.s->X_PS.translation();
+      it.key = pane.kind == View::kTop ? -(c.z() + it.s->size_m.z() / 2) : (c - pane.eye_W).norm();
+    }
+    std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key > b.key; });
+    const GLuint list = glGenLists(1);
+    glNewList(list, GL_COMPILE);
+    glEnable(GL_LIGHTING);
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glDepthMask(GL_FALSE);
+    for (const auto& it : items) {
+      Vector4f c = it.s->rgba;
+      c[3] = std::min(c[3], it.max_alpha);
+      Color(c);
+      DrawShape(*it.s, Eigen::Isometry3d::Identity());
+    }
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_LIGHTING);
+    glLineWidth(1.f);
+    for (const auto& it : items) {
+      const Vector4f& c = it.s->rgba;
+      glColor4f(0.55f * c[0], 0.55f * c[1], 0.55f * c[2], 0.9f);
+      DrawShapeEdges(*it.s);
+    }
+    glDepthMask(GL_TRUE);
+    glEndList();
+    return list;
+  }
+
+  void BuildPanes() {
+    const int W = options_.width_px, H = options_.height_px;
+    hud_line_px_ = static_cast<int>(std::ceil(options_.font_px * 1.45));
+    hud_h_ = 2 * hud_line_px_ + 8;
+    const int ph = std::max(8, H - hud_h_);
+    std::vector<std::pair<View, int>> kinds;
+    if (options_.view == View::kBoth) {
+      kinds = {{View::kTop, 0}, {View::k3d, W / 2}};
+    } else {
+      kinds = {{options_.view, 0}};
+    }
+    const int pw = options_.view == View::kBoth ? W / 2 : W;
+    const Eigen::AlignedBox3d& b = content_.scene.bounds_W;
+    const Vector3d c = b.center();
+    for (const auto& [kind, x] : kinds) {
+      Pane p;
+      p.kind = kind;
+      p.x = x;
+      p.y = 0;
+      p.w = pw;
+      p.h = ph;
+      const double aspect = static_cast<double>(pw) / ph;
+      if (kind == View::kTop) {
+        // Room around the scene for the metre labels.
+        const double margin = 0.08 * std::max(b.sizes().x(), b.sizes().y()) + 0.6;
+        const double wx = b.sizes().x() + 2 * margin, wy = b.sizes().y() + 2 * margin;
+        const double half_w = std::max(wx, wy * aspect) / 2, half_h = half_w / aspect;
+        p.eye_W = Vector3d(c.x(), c.y(), b.max().z() + 10);
+        p.view = LookAt(p.eye_W, Vector3d(c.x(), c.y(), 0), Vector3d::UnitY());
+        p.projection = Ortho(-half_w, half_w, -half_h, half_h, 0.1, b.max().z() - b.min().z() + 30);
+        p.label_step_m = NiceStep(pw / (2 * half_w), 3.2 * options_.font_px);
+      } else {
+        const double fovy = 40 * kPi / 180;
+        const double fov = std::min(fovy, 2 * std::atan(std::tan(fovy / 2) * aspect));
+        const double radius = 0.5 * Vector3d(b.sizes().x(), b.sizes().y(), 0.5 * b.sizes().z()).norm();
+        const double dist = 0.92 * radius / std::sin(fov / 2);
+        const double az = -112 * kPi / 180, el = 48 * kPi / 180;
+        const Vector3d target(c.x(), c.y(), b.min().z() + 0.15 * b.sizes().z());
+        p.eye_W = target + dist * Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        p.view = LookAt(p.eye_W, target, Vector3d::UnitZ());
+        p.projection = Perspective(fovy, aspect, 0.05 * dist, 4 * dist);
+        const double extent = std::max(b.sizes().x(), b.sizes().y());
+        p.label_step_m = extent <= 14 ? 1 : extent <= 30 ? 2 : extent <= 70 ? 5 : 10;
+      }
+      p.walls_list = BuildWallsList(p);
+      panes_.push_back(p);
+    }
+  }
+
+  void BuildLegend() {
+    legend_ = {
+        {"LOS", RayColor(core::Condition::kLos, false), false},
+        {"NLOS through wall", RayColor(core::Condition::kNlosSoft, false), false},
+        {"NLOS via reflection", RayColor(core::Condition::kNlosHard, false), false},
+        {"lost", RayColor(core::Condition::kUnknown, true), true},
+    };
+    for (const auto& t : content_.trails) legend_.push_back({t.name + " trail", t.rgba, false});
+    // Put the legend in the frame corner that hides the least of the scene.
+    const float lh = 1.35f * static_cast<float>(options_.font_px);
+    float lw = 0.f;
+    for (const auto& e : legend_) lw = std::max(lw, font_->Width(e.name));
+    const float box_w = lw + 3.4f * static_cast<float>(options_.font_px);
+    const float box_h = lh * legend_.size() + 0.6f * lh;
+    const float W = static_cast<float>(options_.width_px), H = static_cast<float>(options_.height_px);
+    const float m = 10.f, top = static_cast<float>(hud_h_) + m;
+    const std::pair<float, float> corners[] = {
+        {m, H - m - box_h}, {W - m - box_w, H - m - box_h}, {m, top}, {W - m - box_w, top}};
+    std::vector<Eigen::AlignedBox2d> covered;
+    const auto& b = content_.scene.bounds_W;
+    for (const Pane& pane : panes_) {
+      Eigen::AlignedBox2d box;
+      for (int k = 0; k < 8; ++k) {
+        Eigen::Vector2d px;
+        if (ProjectToPixel(pane.kind, b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)), &px)) box.extend(px);
+      }
+      covered.push_back(box);
+    }
+    double best = 1e300;
+    for (const auto& [x, y] : corners) {
+      const Eigen::AlignedBox2d legend(Eigen::Vector2d(x, y), Eigen::Vector2d(x + box_w, y + box_h));
+      double overlap = 0;
+      for (const auto& c : covered) {
+        if (!c.isEmpty() && c.intersects(legend)) overlap += c.intersection(legend).volume();
+      }
+      if (overlap < best - 1e-6) {
+        best = overlap;
+        legend_x_ = x;
+        legend_y_ = y;
+      }
+    }
+  }
+
+  void SetupLights() const {
+    glEnable(GL_NORMALIZE);
+    glEnable(GL_COLOR_MATERIAL);
+    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    const float ambient[4] = {0.45f, 0.45f, 0.45f, 1.f};
+    const float diffuse[4] = {0.62f, 0.62f, 0.62f, 1.f};
+    const float zero[4] = {0.f, 0.f, 0.f, 1.f};
+    // Directional light from above, slightly in front-left: vertical faces get distinct shades.
+    const float dir[4] = {-0.35f, -0.55f, 0.76f, 0.f};
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, zero);
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+    glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+    glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+    glLightfv(GL_LIGHT0, GL_SPECULAR, zero);
+    glLightfv(GL_LIGHT0, GL_POSITION, dir);
+    glEnable(GL_LIGHT0);
+  }
+
+  void DrawPane(const Pane& pane, const core::FrameSnapshot& frame) {
+    glViewport(pane.x, pane.y, pane.w, pane.h);
+    glScissor(pane.x, pane.y, pane.w, pane.h);
+    glEnable(GL_SCISSOR_TEST);
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixd(pane.projection.data());
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixd(pane.view.data());
+    SetupLights();
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glShadeModel(GL_SMOOTH);
+
+    glCallList(floor_);
+    glCallList(anchors_);
+
+    glEnable(GL_LIGHTING);
+    glPushMatrix();
+    glMultMatrixd(frame.X_WR.matrix().data());
+    glCallList(robot_);
+    glPopMatrix();
+    for (const auto& person : frame.people) {
+      Color(person.rgba);
+      DrawShape(person, Eigen::Isometry3d::Identity());
+    }
+    glDisable(GL_LIGHTING);
+
+    // Trails, drawn up to the frame's time.
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glLineWidth(2.5f);
+    for (const auto& trail : content_.trails) {
+      const auto end = std::upper_bound(trail.t_s.begin(), trail.t_s.end(), frame.t_s);
+      const int n = static_cast<int>(end - trail.t_s.begin());
+      if (n < 2) continue;
+      Color(trail.rgba);
+      glVertexPointer(3, GL_DOUBLE, sizeof(Vector3d), trail.points_W.data());
+      glDrawArrays(GL_LINE_STRIP, 0, n);
+    }
+    glDisableClientState(GL_VERTEX_ARRAY);
+
+    // Rays, one per anchor.
+    glLineWidth(3.f);
+    for (const auto& ray : frame.rays) {
+      Color(RayColor(ray.condition, ray.lost));
+      if (ray.lost) {
+        glEnable(GL_LINE_STIPPLE);
+        glLineStipple(3, 0x0F0F);
+      }
+      glBegin(GL_LINE_STRIP);
+      glVertex3d(ray.p_WT.x(), ray.p_WT.y(), ray.p_WT.z());
+      if (!ray.lost && ray.condition == core::Condition::kNlosHard && ray.p_WReflection.allFinite()) {
+        glVertex3d(ray.p_WReflection.x(), ray.p_WReflection.y(), ray.p_WReflection.z());
+      }
+      glVertex3d(ray.p_WA.x(), ray.p_WA.y(), ray.p_WA.z());
+      glEnd();
+      if (ray.lost) glDisable(GL_LINE_STIPPLE);
+    }
+    glLineWidth(1.f);
+
+    glCallList(pane.walls_list);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_SCISSOR_TEST);
+  }
+
+  // Switches to a pixel projection over the whole frame: x right, y down, origin at the top left.
+  void PixelProjection() const {
+    glViewport(0, 0, options_.width_px, options_.height_px);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    glOrtho(0, options_.width_px, options_.height_px, 0, -1, 1);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity();
+    glDisable(GL_LIGHTING);
+    glDisable(GL_DEPTH_TEST);
+    glEnable(GL_BLEND);
+  }
+
+  static void Rect(float x0, float y0, float x1, float y1, const float rgba[4]) {
+    glColor4fv(rgba);
+    glBegin(GL_QUADS);
+    glVertex2f(x0, y0); glVertex2f(x1, y0); glVertex2f(x1, y1); glVertex2f(x0, y1);
+    glEnd();
+  }
+
+  void Label(float x, float y, const char* s, const float fg[4], const float bg[4]) const {
+    const float w = font_->Width(s), h = font_->pixel_height();
+    Rect(x - 2, y - 0.8f * h, x + w + 2, y + 0.28f * h, bg);
+    font_->Draw(x, y, s, fg);
+  }
+
+  void DrawOverlay(const core::FrameSnapshot& frame, const FrameText& text) {
+    PixelProjection();
+    const float dark[4] = {0.10f, 0.10f, 0.12f, 1.f};
+    const float halo[4] = {1.f, 1.f, 1.f, 0.72f};
+    const float none[4] = {0.f, 0.f, 0.f, 0.f};
+    char buf[160];
+    const auto& sc = content_.scene;
+    for (const Pane& pane : panes_) {
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(pane.x, pane.y, pane.w, pane.h);
+      Eigen::Vector2d px;
+      // Metre labels along the grid's near edges.
+      const double step = pane.label_step_m;
+      for (double x = std::ceil(grid_min_.x() / step) * step; x <= grid_max_.x() + 1e-9; x += step) {
+        if (!ProjectToPixel(pane.kind, Vector3d(x, grid_min_.y(), 0), &px)) continue;
+        std::snprintf(buf, sizeof buf, "%g", x);
+        font_->Draw(static_cast<float>(px.x() - font_->Width(buf) / 2),
+                    static_cast<float>(px.y() + 1.1 * options_.font_px), buf, dark);
+      }
+      for (double y = std::ceil(grid_min_.y() / step) * step; y <= grid_max_.y() + 1e-9; y += step) {
+        if (!ProjectToPixel(pane.kind, Vector3d(grid_min_.x(), y, 0), &px)) continue;
+        std::snprintf(buf, sizeof buf, "%g", y);
+        font_->Draw(static_cast<float>(px.x() - font_->Width(buf) - 0.5 * options_.font_px),
+                    static_cast<float>(px.y() + 0.35 * options_.font_px), buf, dark);
+      }
+      if (ProjectToPixel(pane.kind, Vector3d(grid_max_.x(), grid_min_.y(), 0), &px)) {
+        std::snprintf(buf, sizeof buf, "%g", grid_max_.x());
+        font_->Draw(static_cast<float>(px.x() + font_->Width(buf) / 2 + 0.7 * options_.font_px),
+                    static_cast<float>(px.y() + 1.1 * options_.font_px), "x [m]", dark);
+      }
+      if (ProjectToPixel(pane.kind, Vector3d(grid_min_.x(), grid_max_.y(), 0), &px)) {
+        font_->Draw(static_cast<float>(px.x() - 1.2 * options_.font_px),
+                    static_cast<float>(px.y() - 0.6 * options_.font_px), "y [m]", dark);
+      }
+      for (const auto& a : sc.anchors) {
+        if (!ProjectToPixel(pane.kind, a.p_WA, &px)) continue;
+        std::snprintf(buf, sizeof buf, "A%d", a.id);
+        Label(static_cast<float>(px.x() + 0.6 * options_.font_px), static_cast<float>(px.y() - 0.4 * options_.font_px),
+              buf, dark, halo);
+      }
+      glDisable(GL_SCISSOR_TEST);
+    }
+    if (panes_.size() == 2) {
+      const float line[4] = {0.35f, 0.36f, 0.40f, 1.f};
+      const float x = static_cast<float>(panes_[1].x);
+      Rect(x - 1, static_cast<float>(hud_h_), x + 1, static_cast<float>(options_.height_px), line);
+    }
+    (void)none;
+
+    // Heads-up lines: time and each method's error; P(LOS) per anchor.
+    const float band[4] = {0.12f, 0.13f, 0.16f, 0.92f};
+    const float white[4] = {0.97f, 0.97f, 0.97f, 1.f};
+    const float grey[4] = {0.70f, 0.72f, 0.76f, 1.f};
+    Rect(0, 0, static_cast<float>(options_.width_px), static_cast<float>(hud_h_), band);
+    const float pad = 0.6f * static_cast<float>(options_.font_px);
+    const float y1 = 4.f + 0.95f * hud_line_px_, y2 = y1 + hud_line_px_;
+    hud_.clear();
+    std::snprintf(buf, sizeof buf, "t = %7.2f s", frame.t_s);
+    hud_ += buf;
+    for (const auto& e : text.errors) {
+      if (std::isfinite(e.error_m)) std::snprintf(buf, sizeof buf, "    %s error %.2f m", e.method.c_str(), e.error_m);
+      else std::snprintf(buf, sizeof buf, "    %s error -", e.method.c_str());
+      hud_ += buf;
+    }
+    font_->Draw(pad, y1, hud_, white);
+    std::snprintf(buf, sizeof buf, "%s  |  anchors: %s", sc.scene_name.c_str(), sc.layout_name.c_str());
+    font_->Draw(options_.width_px - pad - font_->Width(buf), y1, buf, grey);
+    hud_.clear();
+    hud_ += "P(LOS)";
+    bool any_p = false;
+    for (const auto& ray : frame.rays) {
+      if (ray.lost) {
+        std::snprintf(buf, sizeof buf, "   A%d lost", ray.anchor_id);
+      } else if (std::isfinite(ray.p_los)) {
+        std::snprintf(buf, sizeof buf, "   A%d %.2f", ray.anchor_id, ray.p_los);
+        any_p = true;
+      } else {
+        std::snprintf(buf, sizeof buf, "   A%d -", ray.anchor_id);
+      }
+      hud_ += buf;
+    }
+    if (!any_p) hud_ += "   (no classifier output in the data)";
+    font_->Draw(pad, y2, hud_, white);
+
+    // Legend, bottom left.
+    const float lh = 1.35f * static_cast<float>(options_.font_px);
+    float lw = 0.f;
+    for (const auto& e : legend_) lw = std::max(lw, font_->Width(e.name));
+    const float box_w = lw + 3.4f * static_cast<float>(options_.font_px);
+    const float box_h = lh * legend_.size() + 0.6f * lh;
+    const float x0 = legend_x_, y0 = legend_y_;
+    const float panel[4] = {1.f, 1.f, 1.f, 0.82f};
+    Rect(x0, y0, x0 + box_w, y0 + box_h, panel);
+    float y = y0 + 0.3f * lh + 0.5f * lh;
+    for (const auto& e : legend_) {
+      glLineWidth(3.f);
+      if (e.dashed) {
+        glEnable(GL_LINE_STIPPLE);
+        glLineStipple(3, 0x0F0F);
+      }
+      glColor4f(e.rgba[0], e.rgba[1], e.rgba[2], 1.f);
+      glBegin(GL_LINES);
+      glVertex2f(x0 + 8, y);
+      glVertex2f(x0 + 8 + 1.8f * static_cast<float>(options_.font_px), y);
+      glEnd();
+      if (e.dashed) glDisable(GL_LINE_STIPPLE);
+      font_->Draw(x0 + 14 + 1.8f * static_cast<float>(options_.font_px), y + 0.35f * static_cast<float>(options_.font_px),
+                  e.name, dark);
+      y += lh;
+    }
+    glLineWidth(1.f);
+  }
+
+  struct LegendEntry {
+    std::string name;
+    Vector4f rgba;
+    bool dashed;
+  };
+
+  RenderOptions options_;
+  SceneContent content_;
+  std::vector<std::uint8_t> pixels_;
+  OSMesaContext context_ = nullptr;
+  std::unique_ptr<internal::GlFont> font_;
+  GLuint box_ = 0, box_edges_ = 0, cylinder_ = 0, circles_ = 0, sphere_ = 0;
+  GLuint floor_ = 0, anchors_ = 0, robot_ = 0;
+  Vector3d grid_min_ = Vector3d::Zero(), grid_max_ = Vector3d::Zero();
+  std::vector<Pane> panes_;
+  std::vector<LegendEntry> legend_;
+  int hud_h_ = 0, hud_line_px_ = 0;
+  float legend_x_ = 10.f, legend_y_ = 10.f;
+  std::string hud_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameRenderer> MakeFrameRenderer(const RenderOptions& options, SceneContent content) {
+  return std::make_unique<GlFrameRenderer>(options, std::move(content));
+}
+
+}  // namespace uwb::renders

@@ -1,0 +1,60 @@
+#pragma once
+// The paper's figures as PNGs, drawn by gnuplot (pngcairo) from a generated script. Each figure
+// <stem>.png is written beside its data <stem>.csv and its script <stem>.gp (re-runnable from that
+// directory: `gnuplot <stem>.gp`). Every file appears under its final name only when complete.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/measurement.h"
+#include "renders/render_inputs.h"
+
+namespace uwb::renders {
+
+struct PlotOptions {
+  std::string out_dir;                // must exist and be writable
+  std::string scene_name;             // for titles, e.g. "office"
+  std::string layout_name;            // anchor layout, e.g. "default"
+  std::string gnuplot = "gnuplot";    // name on PATH or a path (Debian: gnuplot-nox)
+  int width_px = 1000;                // 200..8000
+  int height_px = 700;                // 200..8000
+  bool IsValid(std::string* why) const;
+};
+
+// Throws core::InputError when gnuplot cannot be found, naming the Debian package.
+void RequireGnuplot(const PlotOptions& options);
+
+// Fig. 7b/8b: empirical CDF of each method's localization error (rows with a finite error_m).
+// Writes error_cdf.{csv,gp,png}; returns the PNG path. Throws core::InputError when no method has an
+// error value, or when gnuplot fails.
+std::string PlotErrorCdf(const std::vector<MethodTrack>& tracks, const PlotOptions& options);
+
+// Fig. 7a/8a: top view of the ground truth (may be empty) against each method, with the anchors.
+// Writes trajectory.{csv,gp,png}; returns the PNG path.
+std::string PlotTrajectory(const std::vector<MethodTrack>& tracks, const std::vector<double>& truth_t_s,
+                           const std::vector<Eigen::Vector3d>& truth_p_W, const std::vector<core::Anchor>& anchors,
+                           const PlotOptions& options);
+
+// Localization error of each method over time. Writes error_over_time.{csv,gp,png}; returns the PNG path.
+std::string PlotErrorOverTime(const std::vector<MethodTrack>& tracks, const PlotOptions& options);
+
+// Spearman's rank correlation between every pair of columns (ties get average ranks; rows where
+// either value is NaN are left out of that pair).
+struct SpearmanMatrix {
+  std::vector<std::string> names;   // column names as read
+  std::vector<std::string> labels;  // display labels with units, e.g. "RxRssi [dBm]"
+  Eigen::MatrixXd rho;              // names.size() square, NaN where fewer than 3 pairs
+  size_t n_rows = 0;
+};
+SpearmanMatrix ComputeSpearman(const std::vector<std::string>& names, const std::vector<std::vector<double>>& columns);
+
+// Reads a features CSV and computes the matrix. A measurement CSV (range_m with true_range_m) gives the
+// paper's Fig. 3 inputs: range, RxRssi, FpRssi, RSSD, STD and the ranging error range_m - true_range_m.
+// Any other CSV: its known feature columns (those names, 'range_error_m' or 'ranging_error_m'), or else
+// every column that is numeric on all rows. Throws core::InputError for fewer than 2 columns or 3 rows.
+SpearmanMatrix SpearmanFromCsv(const std::string& path);
+
+// Fig. 3: heatmap of the matrix. Writes spearman.{csv,gp,png}; returns the PNG path.
+std::string PlotSpearmanHeatmap(const SpearmanMatrix& matrix, const PlotOptions& options);
+
+}  // namespace uwb::renders
