@@ -7,5 +7,9 @@ namespace uwb::apps {
 
 void AddGenerateCommand(CLI::App& app);  // generate_command.cc
 void AddFramesCommand(CLI::App& app);    // linktrack_command.cc
+void AddLocalizeCommand(CLI::App& app);  // localize_commands.cc
+void AddEvaluateCommand(CLI::App& app);  // localize_commands.cc
+void AddRenderCommand(CLI::App& app);    // render_commands.cc
+void AddPlotCommand(CLI::App& app);      // render_commands.cc
 
 }  // namespace uwb::apps

@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "uwbsim 0.1.0");
   uwb::apps::AddGenerateCommand(app);
   uwb::apps::AddFramesCommand(app);
+  uwb::apps::AddLocalizeCommand(app);
+  uwb::apps::AddEvaluateCommand(app);
+  uwb::apps::AddRenderCommand(app);
+  uwb::apps::AddPlotCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
