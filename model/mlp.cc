@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -130,10 +131,13 @@ double Mlp::MacsPerSample() const {
 void Mlp::Predict(const float* x, int n, float* p_los) const {
   UWB_CHECK(!sizes_.empty());
   kernels::Workspace ws;
+  FloatBuffer chunk(static_cast<size_t>(std::min(n, kChunk)) * inputs());
+  FloatBuffer logits(std::min(n, kChunk));
   for (int start = 0; start < n; start += kChunk) {
     const int count = std::min(kChunk, n - start);
-    kernels::ForwardLogits(sizes_, offsets_, params_.data(), x + static_cast<size_t>(start) * inputs(), count,
-                           p_los + start, &ws);
+    std::copy_n(x + static_cast<size_t>(start) * inputs(), static_cast<size_t>(count) * inputs(), chunk.data());
+    kernels::ForwardLogits(sizes_, offsets_, params_.data(), chunk.data(), count, logits.data(), &ws);
+    std::copy_n(logits.data(), count, p_los + start);
   }
   for (int i = 0; i < n; ++i) p_los[i] = 1.0f / (1.0f + std::exp(-p_los[i]));
 }

@@ -1,11 +1,32 @@
 #pragma once
 // A fully connected network: ReLU hidden layers and one sigmoid output unit giving P(LOS).
 // Parameters live in one flat float32 vector so training can reduce and update them in slices.
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <string>
 #include <vector>
 
 namespace uwb::model {
+
+// 64-byte aligned storage. The GEMM kernels peel unaligned heads differently depending on where a buffer
+// starts, which changes float rounding; aligning every buffer they read makes results independent of
+// where malloc happened to put it (so the same seed gives the same bytes in every run).
+template <class T>
+struct AlignedAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  AlignedAllocator() = default;
+  template <class U>
+  AlignedAllocator(const AlignedAllocator<U>&) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, size_t) { ::operator delete(p, kAlignment); }
+  template <class U>
+  bool operator==(const AlignedAllocator<U>&) const { return true; }
+  template <class U>
+  bool operator!=(const AlignedAllocator<U>&) const { return false; }
+};
+using FloatBuffer = std::vector<float, AlignedAllocator<float>>;
 
 // Parses "10x300" (10 hidden layers of 300 neurons) or "64,32" (explicit widths). Throws core::InputError
 // naming `where` on anything else. An empty string or "0" gives no hidden layer (logistic regression).
@@ -31,12 +52,13 @@ class Mlp {
   size_t weight_offset(int l) const { return offsets_[l]; }
   size_t bias_offset(int l) const { return offsets_[l] + static_cast<size_t>(sizes_[l + 1]) * sizes_[l]; }
 
-  std::vector<float>& params() { return params_; }
-  const std::vector<float>& params() const { return params_; }
+  FloatBuffer& params() { return params_; }
+  const FloatBuffer& params() const { return params_; }
   // Multiply-adds per sample in a forward pass.
   double MacsPerSample() const;
 
-  // P(LOS) for n standardized samples, x sample-major (x[i * inputs() + j]). Single-threaded.
+  // P(LOS) for n standardized samples, x sample-major (x[i * inputs() + j]). Single-threaded. Inputs are
+  // copied into aligned chunks, so results do not depend on x's address.
   void Predict(const float* x, int n, float* p_los) const;
   // Same, splitting samples over `threads` threads (OpenMP) when n is large. Results do not depend on
   // the thread count.
@@ -45,7 +67,7 @@ class Mlp {
  private:
   std::vector<int> sizes_;
   std::vector<size_t> offsets_;
-  std::vector<float> params_;
+  FloatBuffer params_;
 };
 
 }  // namespace uwb::model

@@ -114,14 +114,14 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   mlp.InitHe(options.seed);
   const size_t p = mlp.params().size();
 
-  std::vector<std::vector<float>> grads(threads, std::vector<float>(p));
+  std::vector<FloatBuffer> grads(threads, FloatBuffer(p));
   std::vector<const float*> grad_ptrs(threads);
   for (int t = 0; t < threads; ++t) grad_ptrs[t] = grads[t].data();
-  std::vector<float> m(p, 0.0f), v(p, 0.0f);
+  FloatBuffer m(p, 0.0f), v(p, 0.0f);
   std::vector<kernels::Workspace> ws(threads);
   const int max_chunk = (options.batch + threads - 1) / threads;
-  std::vector<std::vector<float>> xb(threads, std::vector<float>(static_cast<size_t>(max_chunk) * d));
-  std::vector<std::vector<float>> yb(threads, std::vector<float>(max_chunk));
+  std::vector<FloatBuffer> xb(threads, FloatBuffer(static_cast<size_t>(max_chunk) * d));
+  std::vector<FloatBuffer> yb(threads, FloatBuffer(max_chunk));
   std::vector<double> loss_part(threads);
 
   // Validation rows gathered once, contiguous.
@@ -140,7 +140,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   TrainResult local;
   TrainResult& r = result != nullptr ? *result : local;
   r = TrainResult();
-  std::vector<float> best_params;
+  FloatBuffer best_params;
   double best_val_loss = INFINITY;
   int since_best = 0;
   long step = 0;

@@ -1,0 +1,48 @@
+#include "model/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace uwb::model {
+namespace {
+
+TEST(Metrics, RanksAverageTies) {
+  EXPECT_EQ(Ranks({10, 20, 20, 5}), (std::vector<double>{2, 3.5, 3.5, 1}));
+}
+
+TEST(Metrics, SpearmanIsOneForMonotonicAndMinusOneForReversed) {
+  const std::vector<double> a = {1, 2, 3, 4, 5};
+  EXPECT_DOUBLE_EQ(Spearman(a, {1, 4, 9, 16, 100}), 1.0);
+  EXPECT_DOUBLE_EQ(Spearman(a, {5, 4, 3, 2, 1}), -1.0);
+  long n = 0;
+  EXPECT_NEAR(Spearman({1, 2, 3, 4, NAN}, {1, 3, 2, 4, 0}, &n), 0.8, 1e-12);
+  EXPECT_EQ(n, 4);
+  EXPECT_TRUE(std::isnan(Spearman({1, 1, 1}, {1, 2, 3})));
+}
+
+TEST(Metrics, ConfusionMatrixAndScores) {
+  // LOS is positive: tp = 2, fn = 1, fp = 1, tn = 2.
+  const std::vector<double> p = {0.9, 0.8, 0.2, 0.7, 0.1, 0.3};
+  const std::vector<float> y = {1, 1, 1, 0, 0, 0};
+  const BinaryMetrics m = EvaluateBinary(p, y);
+  EXPECT_EQ(m.tp, 2);
+  EXPECT_EQ(m.fn, 1);
+  EXPECT_EQ(m.fp, 1);
+  EXPECT_EQ(m.tn, 2);
+  EXPECT_DOUBLE_EQ(m.accuracy, 4.0 / 6.0);
+  EXPECT_DOUBLE_EQ(m.precision, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(m.recall, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(m.f1, 2.0 / 3.0);
+  // Pairs (pos, neg) ranked right: 0.9 beats all 3, 0.8 beats all 3, 0.2 beats 0.1 only -> 7 of 9.
+  EXPECT_DOUBLE_EQ(m.roc_auc, 7.0 / 9.0);
+}
+
+TEST(Metrics, RocAucIsOneWhenSeparatedAndHalfForTies) {
+  EXPECT_DOUBLE_EQ(RocAuc({0.1, 0.2, 0.8, 0.9}, {0, 0, 1, 1}), 1.0);
+  EXPECT_DOUBLE_EQ(RocAuc({0.5, 0.5, 0.5, 0.5}, {0, 0, 1, 1}), 0.5);
+  EXPECT_DOUBLE_EQ(RocAuc({0.1, 0.2}, {1, 1}), 0.5);
+}
+
+}  // namespace
+}  // namespace uwb::model

@@ -1,0 +1,163 @@
+// Model file round trip and the table of bad model files.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <functional>
+
+#include "core/error.h"
+#include "model/classifier.h"
+#include "model/trainer.h"
+#include "tests/model/model_test_util.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::model {
+namespace {
+
+Classifier SmallModel(const std::vector<std::string>& features = {"rx", "fp", "rssd", "std"}) {
+  const core::MeasurementLog log = testing::SeparableLog(600, 1);
+  FeatureSpec spec;
+  spec.names = features;
+  const LabelledData data = BuildLabelledData({log}, spec);
+  const RowSplit split = SplitRows(data.x.rows, 0.2, 1);
+  TrainOptions options;
+  options.hidden = {12, 8};
+  options.epochs = 2;
+  return TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
+}
+
+// Recomputes the trailing CRC so that an edited header reaches the semantic checks.
+std::string Reseal(std::string bytes) {
+  bytes.resize(bytes.size() - 15);
+  // Reuse the writer's CRC by round-tripping through a file with a known-good tail is not possible, so
+  // compute CRC-32 here (same polynomial as zlib).
+  uint32_t crc = 0xFFFFFFFFu;
+  for (unsigned char c : bytes) {
+    crc ^= c;
+    for (int k = 0; k < 8; ++k) crc = (crc & 1) ? 0xEDB88320u ^ (crc >> 1) : crc >> 1;
+  }
+  char tail[32];
+  std::snprintf(tail, sizeof(tail), "crc32 %08x\n", crc ^ 0xFFFFFFFFu);
+  return bytes + tail;
+}
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+TEST(ModelFile, RoundTripGivesIdenticalBytesAndPredictions) {
+  const Classifier model = SmallModel();
+  const std::string dir = uwb::testing::MakeTempDir();
+  const std::string path = dir + "/m.uwbmodel";
+  model.Save(path);
+  const Classifier loaded = Classifier::Load(path);
+  EXPECT_EQ(loaded.Serialize(), model.Serialize());
+  EXPECT_EQ(loaded.feature_names(), model.feature_names());
+  EXPECT_EQ(loaded.standardizer().mean, model.standardizer().mean);
+  EXPECT_EQ(loaded.mlp().params(), model.mlp().params());
+  EXPECT_EQ(loaded.provenance().training_data, std::vector<std::string>{"separable.csv"});
+  EXPECT_EQ(loaded.provenance().training_rows, 480);
+  const core::MeasurementLog test = testing::SeparableLog(300, 99);
+  EXPECT_EQ(loaded.PredictLos(test), model.PredictLos(test));
+}
+
+TEST(ModelFile, HeaderIsSelfDescribing) {
+  const std::string bytes = SmallModel({"rssd", "rx"}).Serialize();
+  for (const char* field : {"uwbsim-nlos-model\nversion: 1\n", "architecture: mlp\n", "layers: 2,12,8,1\n",
+                            "features: rssd,rx\n", "norm_mean: ", "norm_std: ", "training_data: separable.csv\n",
+                            "weights: 149\n", "end_header\n"}) {
+    EXPECT_NE(bytes.find(field), std::string::npos) << field;
+  }
+  EXPECT_EQ(bytes.compare(bytes.size() - 15, 6, "crc32 "), 0);
+}
+
+struct BadFile {
+  const char* name;
+  std::function<std::string(const std::string&)> mutate;
+  const char* error;  // substring the InputError must contain
+};
+
+TEST(ModelFile, BadFilesAreRejectedWithClearMessages) {
+  const std::string good = SmallModel().Serialize();
+  const size_t header_end = good.find("end_header\n") + 11;
+  const std::vector<BadFile> table = {
+      {"empty", [](const std::string&) { return std::string(); }, "expected a uwbsim model file"},
+      {"not a model", [](const std::string&) { return std::string("t_s,range_m\n1,2\n"); }, "expected a uwbsim model file"},
+      {"truncated header", [&](const std::string& s) { return s.substr(0, header_end / 2); }, "no 'end_header'"},
+      {"truncated weights", [&](const std::string& s) { return s.substr(0, header_end + 40); }, "truncated: expected"},
+      {"trailing bytes", [](const std::string& s) { return s + "x"; }, "trailing data"},
+      {"flipped weight byte",
+       [&](const std::string& s) {
+         std::string t = s;
+         t[header_end + 5] ^= 0x10;
+         return t;
+       },
+       "checksum mismatch"},
+      {"corrupted checksum", [](const std::string& s) { return s.substr(0, s.size() - 3) + "zz\n"; }, "corrupted"},
+      {"edited header, old checksum", [](const std::string& s) { return Replace(s, "training_rows: 480", "training_rows: 481"); },
+       "checksum mismatch"},
+      {"wrong version", [](const std::string& s) { return Replace(s, "version: 1\n", "version: 2\n"); },
+       "unsupported model file version 2, expected 1"},
+      {"features do not match the input width",
+       [](const std::string& s) { return Reseal(Replace(s, "features: rx,fp,rssd,std", "features: rx,fp")); },
+       "does not match the 2 features"},
+      {"unknown feature",
+       [](const std::string& s) { return Reseal(Replace(s, "features: rx,fp,rssd,std", "features: rx,fp,rssd,snr")); },
+       "unknown feature 'snr'"},
+      {"layer sizes disagree with the weight count",
+       [](const std::string& s) { return Reseal(Replace(s, "layers: 4,12,8,1", "layers: 4,12,9,1")); }, "need"},
+      {"zero normalization std",
+       [](const std::string& s) {
+         const size_t a = s.find("norm_std: ") + 10;
+         const size_t b = s.find(',', a);
+         std::string t = s;
+         t.replace(a, b - a, "0");
+         return Reseal(t);
+       },
+       "std[0]"},
+      {"missing field", [](const std::string& s) { return Reseal(Replace(s, "std_window_s: ", "std_window: ")); },
+       "missing header field 'std_window_s'"},
+  };
+  for (const BadFile& row : table) {
+    const std::string bytes = row.mutate(good);
+    try {
+      Classifier::Deserialize(bytes, "bad.uwbmodel");
+      ADD_FAILURE() << row.name << ": accepted";
+    } catch (const core::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(row.error), std::string::npos) << row.name << ": " << what;
+      EXPECT_EQ(what.rfind("bad.uwbmodel", 0), 0u) << row.name << ": " << what;
+    }
+  }
+}
+
+TEST(ModelFile, MissingFileNamesThePath) {
+  try {
+    Classifier::Load("/nonexistent/dir/m.uwbmodel");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/m.uwbmodel: cannot open model file"), std::string::npos);
+  }
+}
+
+TEST(ModelFile, ModelNeedingFpRejectsDataWithoutFpBeforeAnyWork) {
+  const Classifier model = SmallModel({"rx", "fp"});
+  core::MeasurementLog log = testing::SeparableLog(30, 5, "no_fp.csv");
+  log.columns.fp_rssi_dbm = false;
+  for (auto& m : log.measurements) m.fp_rssi_dbm = core::kNaN;
+  for (const auto& call : std::vector<std::function<void()>>{[&] { model.CheckCompatible(log); },
+                                                             [&] { model.PredictLos(log); }}) {
+    try {
+      call();
+      ADD_FAILURE() << "accepted a log without fp";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("no_fp.csv: feature 'fp' needs column 'fp_rssi_dbm'"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uwb::model
