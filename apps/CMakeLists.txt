@@ -5,6 +5,7 @@ add_executable(uwbsim
   generate_command.cc
   linktrack_command.cc
   localize_commands.cc
+  model_commands.cc
   render_commands.cc
 )
 target_include_directories(uwbsim PRIVATE "${PROJECT_SOURCE_DIR}")

@@ -11,5 +11,8 @@ void AddLocalizeCommand(CLI::App& app);  // localize_commands.cc
 void AddEvaluateCommand(CLI::App& app);  // localize_commands.cc
 void AddRenderCommand(CLI::App& app);    // render_commands.cc
 void AddPlotCommand(CLI::App& app);      // render_commands.cc
+void AddFeaturesCommand(CLI::App& app);  // model_commands.cc
+void AddTrainCommand(CLI::App& app);     // model_commands.cc
+void AddClassifyCommand(CLI::App& app);  // model_commands.cc
 
 }  // namespace uwb::apps

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   uwb::apps::AddEvaluateCommand(app);
   uwb::apps::AddRenderCommand(app);
   uwb::apps::AddPlotCommand(app);
+  uwb::apps::AddFeaturesCommand(app);
+  uwb::apps::AddTrainCommand(app);
+  uwb::apps::AddClassifyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
