@@ -102,7 +102,10 @@ std::string Describe(double value) {
 // The module's compressing power estimate: ~p far under the ceiling, tends to the ceiling above it.
 double Saturate(double p_dbm, double ceiling_dbm, double softness_db) {
   const double u = (ceiling_dbm - p_dbm) / softness_db;
-  const double softplus = u > 35.0 ? u : std::log1p(std::exp(u));
+  // softplus(u) = u + log(1 + exp(-u)) for u > 0; past u = 20 the correction is < 3e-9 * softness dB.
+  // (log rather than log1p: glibc log1p is several times slower, and 0.5 dB steps hide the difference.)
+  if (u > 20.0) return p_dbm;
+  const double softplus = u > 0.0 ? u + std::log(1.0 + std::exp(-u)) : std::log(1.0 + std::exp(u));
   return ceiling_dbm - softness_db * softplus;
 }
 
@@ -203,6 +206,8 @@ ChannelModel::ChannelModel(ChannelOptions options, std::vector<Material> materia
     materials_.push_back(c);
   }
   anchors_.reserve(16);
+  white_scale_ = std::sqrt(1.0 - options_.ar1_variance_fraction);
+  ar1_scale_ = std::sqrt(options_.ar1_variance_fraction);
 }
 
 const ChannelModel::MaterialCache& ChannelModel::MaterialAt(int index) const {
@@ -284,21 +289,27 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
 
   // Which path is the first detectable one, its length, the dB it loses (material_db hits the
   // multipath energy too, in part; per_m_db only the first path) and the delay it picks up.
+  // Hot path (~450k calls/s in the generator): one log per path, no allocation.
   double path_m = direct.length_m;
-  double material_db = 0.0, per_m_db = 0.0;
-  double delay_m = 0.0;
+  double log_d = k10OverLn10 * std::log(std::max(path_m, o.min_distance_m));
+  double material_db = 0.0, per_m_db = 0.0, delay_m = 0.0;
   double bias_median_m = 0.0, bias_shape = 0.0, sigma0_m = o.sigma_los_m;
   bool nlos = false;
-  const double direct_fp_dbm = MeanDirectFpDbm(direct);
+  if (!direct.crossings.empty()) {
+    for (const Crossing& c : direct.crossings) {
+      const MaterialCache& m = MaterialAt(c.material_index);
+      material_db += m.attenuation_db_per_m * c.thickness_m;
+      delay_m += m.delay_m_per_m * c.thickness_m;
+    }
+    per_m_db = o.nlos_fp_loss_db_per_m * path_m;
+  }
+  const double direct_fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - material_db - per_m_db;
   if (direct.length_m <= o.max_range_m && direct_fp_dbm >= o.fp_detection_floor_dbm) {
     if (direct.crossings.empty()) {
       out.condition = core::Condition::kLos;
     } else {
       out.condition = core::Condition::kNlosSoft;
       nlos = true;
-      material_db = CrossingLossDb(direct);
-      per_m_db = o.nlos_fp_loss_db_per_m * path_m;
-      for (const Crossing& c : direct.crossings) delay_m += MaterialAt(c.material_index).delay_m_per_m * c.thickness_m;
       bias_median_m = o.nlos_soft_bias_median_m;
       bias_shape = o.nlos_soft_bias_shape;
       sigma0_m = o.sigma_nlos_soft_m;
@@ -307,8 +318,10 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
     out.condition = core::Condition::kNlosHard;
     nlos = true;
     path_m = reflection->length_m;
+    log_d = k10OverLn10 * std::log(std::max(path_m, o.min_distance_m));
     material_db = MaterialAt(reflection->material_index).reflection_loss_db + o.hard_fp_extra_loss_db;
     per_m_db = o.nlos_fp_loss_db_per_m * path_m;
+    delay_m = 0.0;  // both legs of the reflection are clear
     bias_median_m = o.nlos_hard_bias_median_m;
     bias_shape = o.nlos_hard_bias_shape;
     sigma0_m = o.sigma_nlos_hard_m;
@@ -317,7 +330,6 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
   }
 
   // Powers in the reported domain: log-distance first path and diffuse energy, shadowed, power-summed.
-  const double log_d = k10OverLn10 * std::log(std::max(path_m, o.min_distance_m));
   const double fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - material_db - per_m_db +
                         (nlos ? o.fp_sigma_nlos_db : o.fp_sigma_los_db) * Normal();
   const double mp_dbm = o.mp_ref_dbm - o.mp_slope * log_d - o.mp_loss_fraction * material_db +
@@ -325,7 +337,8 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
   if (fp_dbm < o.fp_detection_floor_dbm) return std::nullopt;
   if (o.packet_loss_probability > 0.0 && Uniform() < o.packet_loss_probability) return std::nullopt;
   const double hi = std::max(fp_dbm, mp_dbm), lo = std::min(fp_dbm, mp_dbm);
-  const double rx_dbm = hi + k10OverLn10 * std::log1p(std::exp((lo - hi) * kLn10Over10));
+  // Power sum; a term more than 60 dB under the other adds < 1e-6 dB.
+  const double rx_dbm = hi - lo > 60.0 ? hi : hi + k10OverLn10 * std::log(1.0 + std::exp((lo - hi) * kLn10Over10));
   out.fp_rssi_dbm =
       Quantize(std::max(Saturate(fp_dbm, o.fp_ceiling_dbm, o.fp_saturation_db), o.fp_floor_dbm), o.power_quantum_db);
   out.rx_rssi_dbm =
@@ -341,24 +354,22 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
     if (dt_s < 0.0) {
       state.z = Normal();  // time went backwards: restart the process
     } else if (dt_s > 0.0) {
-      if (dt_s != cached_dt_s_) {
+      // Ticks at a fixed rate give the same step up to rounding: reuse exp() across anchors and ticks.
+      if (std::abs(dt_s - cached_dt_s_) > 1e-9 * cached_dt_s_) {
         cached_dt_s_ = dt_s;
         cached_ar1_a_ = std::exp(-dt_s / o.ar1_tau_s);
+        cached_ar1_innovation_ = std::sqrt(std::max(0.0, 1.0 - cached_ar1_a_ * cached_ar1_a_));
       }
-      const double a = cached_ar1_a_;
-      state.z = a * state.z + std::sqrt(std::max(0.0, 1.0 - a * a)) * Normal();
+      state.z = cached_ar1_a_ * state.z + cached_ar1_innovation_ * Normal();
     }
   }
   state.last_t_s = t_s;
   const double sigma_m = sigma0_m + o.sigma_per_m * path_m;
-  const double white_m = sigma_m * std::sqrt(1.0 - o.ar1_variance_fraction) * Normal();
-  const double correlated_m = sigma_m * std::sqrt(o.ar1_variance_fraction) * state.z;
-  double excess_m = 0.0;
+  double range_m = path_m + state.offset_m + sigma_m * (white_scale_ * Normal() + ar1_scale_ * state.z);
   if (nlos) {
     const double bias_m = bias_median_m > 0.0 ? bias_median_m * std::exp(bias_shape * Normal()) : 0.0;
-    excess_m = o.nlos_bias_scale * (o.material_delay_scale * delay_m + bias_m);
+    range_m += o.nlos_bias_scale * (o.material_delay_scale * delay_m + bias_m);
   }
-  const double range_m = path_m + excess_m + state.offset_m + white_m + correlated_m;
   out.range_m = Quantize(std::max(0.0, range_m), o.range_quantum_m);
   return out;
 }

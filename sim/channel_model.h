@@ -157,8 +157,11 @@ class ChannelModel {
   double spare_normal_ = 0.0;
   std::vector<AnchorState> anchors_;     // dense, in first-seen order
   std::vector<int> slot_of_small_id_;    // anchor id in [0, kSmallIds) -> index into anchors_, -1 if none
+  double white_scale_ = 0.0;  // sqrt(1 - ar1_variance_fraction)
+  double ar1_scale_ = 0.0;    // sqrt(ar1_variance_fraction)
   double cached_dt_s_ = -1.0;
   double cached_ar1_a_ = 0.0;
+  double cached_ar1_innovation_ = 0.0;  // sqrt(1 - a^2)
 };
 
 }  // namespace uwb::sim
