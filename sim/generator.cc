@@ -1,0 +1,100 @@
+#include "sim/generator.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace uwb::sim {
+
+bool GeneratorOptions::IsValid(std::string* why) const {
+  if (!(rate_hz > 0.0 && rate_hz <= 10000.0)) {
+    *why = "--rate: expected a tick rate in (0, 10000] Hz";
+    return false;
+  }
+  if (!(duration_s >= 0.0) || !std::isfinite(duration_s)) {
+    *why = "--duration: expected a duration >= 0 s (0 = one lap)";
+    return false;
+  }
+  if (!(std_window_s > 0.0)) {
+    *why = "std window: expected a positive number of seconds";
+    return false;
+  }
+  return true;
+}
+
+Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelOptions& channel,
+                     const GeneratorOptions& options)
+    : scene_(scene), robot_(robot), options_(options), std_tracker_(options.std_window_s > 0 ? options.std_window_s : 0.5) {
+  std::string why;
+  if (!options_.IsValid(&why)) core::ThrowInputError("generate", why);
+  if (!channel.IsValid(&why)) core::ThrowInputError("--set", why);
+  layout_ = &scene.Layout(options_.layout.empty() ? scene.default_layout : options_.layout);
+  trajectory_ = &scene.FindTrajectory(options_.trajectory.empty() ? scene.default_trajectory : options_.trajectory);
+  materials_ = scene.materials;
+  const int robot_material = EnsureRobotMaterial(&materials_);
+  world_ = std::make_unique<World>(scene, &robot, robot_material);
+  channel_ = std::make_unique<ChannelModel>(channel, materials_, options_.seed);
+  follower_ = std::make_unique<TrajectoryFollower>(*trajectory_);
+  duration_s_ = options_.duration_s > 0.0 ? options_.duration_s : follower_->LapDuration();
+  // Ticks at t = k / rate for k = 0 .. floor(duration * rate) - 1 (a tick at exactly `duration` is not
+  // produced), computed from k so that time never accumulates rounding error.
+  num_ticks_ = std::max<long>(1, static_cast<long>(std::floor(duration_s_ * options_.rate_hz + 1e-9)));
+}
+
+Generator::~Generator() = default;
+
+bool Generator::Next(Tick* tick) {
+  if (next_tick_ >= num_ticks_) return false;
+  const double t_s = static_cast<double>(next_tick_) / options_.rate_hz;
+  ++next_tick_;
+
+  const PlanarPose pose = follower_->PoseAt(t_s);
+  tick->t_s = t_s;
+  tick->X_WR = BasePose(pose.p_W, pose.yaw_rad);
+  tick->p_WT = tick->X_WR * robot_.X_RT.translation();
+  tick->rows.clear();
+  tick->lost_anchor_ids.clear();
+  world_->SetRobotPose(tick->X_WR);
+  world_->SetTime(t_s);
+
+  for (const core::Anchor& anchor : layout_->anchors) {
+    const DirectPath direct = world_->CastDirect(tick->p_WT, anchor.p_WA);
+    ReflectedPath reflection;
+    const ReflectedPath* reflection_ptr = nullptr;
+    if (!channel_->DirectPathDetectable(direct) && world_->FindReflection(tick->p_WT, anchor.p_WA, &reflection)) {
+      reflection_ptr = &reflection;
+    }
+    const std::optional<ChannelOutput> out = channel_->Measure(t_s, anchor.id, direct, reflection_ptr);
+    if (!out) {
+      tick->lost_anchor_ids.push_back(anchor.id);
+      ++summary_.lost;
+      ++summary_.lost_by_anchor[anchor.id];
+      continue;
+    }
+    GeneratedRow& row = tick->rows.emplace_back();
+    core::Measurement& m = row.measurement;
+    m.t_s = t_s;
+    m.anchor_id = anchor.id;
+    m.range_m = out->range_m;
+    m.rx_rssi_dbm = out->rx_rssi_dbm;
+    m.fp_rssi_dbm = out->fp_rssi_dbm;
+    m.range_std_m = std_tracker_.Update(anchor.id, t_s, out->range_m);
+    m.p_WA = anchor.p_WA;
+    core::GroundTruth& g = row.truth;
+    g.condition = out->condition;
+    g.los = out->condition == core::Condition::kLos ? 1 : 0;  // the paper labels both NLOS kinds 0
+    g.true_range_m = direct.length_m;
+    g.p_WT = tick->p_WT;
+    g.tag_yaw_rad = pose.yaw_rad;
+    if (out->condition == core::Condition::kNlosHard && reflection_ptr != nullptr) {
+      row.p_WReflection = reflection.p_WBounce;
+    }
+    ++summary_.rows;
+    ++summary_.rows_by_condition[out->condition];
+    ++summary_.rows_by_anchor[anchor.id];
+  }
+  ++summary_.ticks;
+  return true;
+}
+
+}  // namespace uwb::sim

@@ -1,0 +1,94 @@
+#pragma once
+// The tick loop: move the robot and the people, cast every anchor path, run the channel model, and hand
+// out labelled measurements one tick at a time (memory stays flat however long the run).
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/measurement.h"
+#include "core/range_std.h"
+#include "sim/channel_model.h"
+#include "sim/robot.h"
+#include "sim/scene.h"
+#include "sim/trajectory.h"
+#include "sim/world.h"
+
+namespace uwb::sim {
+
+struct GeneratorOptions {
+  std::string layout;        // anchor layout; empty = the scene's default_layout
+  std::string trajectory;    // empty = the scene's default_trajectory
+  double duration_s = 0.0;   // 0 = one lap of a looping trajectory, or the whole path of a non-looping one
+  double rate_hz = 50.0;     // tick rate; the paper's LinkTrack ranges at 50 Hz (Section IV-A1)
+  uint64_t seed = 1;         // channel noise seed; the same seed gives the same output bytes
+  double std_window_s = 0.5; // range_std_m window; the paper's 0.5 s (Section III-B)
+
+  bool IsValid(std::string* why) const;
+};
+
+// One labelled report, as written to the measurement CSV.
+struct GeneratedRow {
+  core::Measurement measurement;
+  core::GroundTruth truth;
+  Eigen::Vector3d p_WReflection = Eigen::Vector3d::Constant(core::kNaN);  // nlos_hard bounce point
+};
+
+// Everything that happened in one tick.
+struct Tick {
+  double t_s = 0.0;
+  Eigen::Isometry3d X_WR = Eigen::Isometry3d::Identity();  // robot base pose
+  Eigen::Vector3d p_WT = Eigen::Vector3d::Zero();          // tag position
+  std::vector<GeneratedRow> rows;                          // anchors heard, in layout order
+  std::vector<int> lost_anchor_ids;                        // anchors not heard this tick
+};
+
+struct GeneratorSummary {
+  long ticks = 0;
+  long rows = 0;
+  long lost = 0;  // anchor-ticks with no signal (nothing detectable, out of range, or random loss)
+  std::map<core::Condition, long> rows_by_condition;
+  std::map<int, long> rows_by_anchor;
+  std::map<int, long> lost_by_anchor;
+};
+
+class Generator {
+ public:
+  // Throws core::InputError for an unknown layout or trajectory, invalid options, or invalid channel
+  // options (naming the offending key). `scene` and `robot` must outlive the generator.
+  Generator(const Scene& scene, const RobotModel& robot, const ChannelOptions& channel,
+            const GeneratorOptions& options);
+  ~Generator();
+
+  // Number of ticks the run will produce.
+  long num_ticks() const { return num_ticks_; }
+  double duration_s() const { return duration_s_; }
+  const AnchorLayout& layout() const { return *layout_; }
+  const Trajectory& trajectory() const { return *trajectory_; }
+  const World& world() const { return *world_; }
+
+  // Produces the next tick into *tick (reusing its storage). Returns false when the run is over.
+  bool Next(Tick* tick);
+
+  const GeneratorSummary& summary() const { return summary_; }
+
+ private:
+  const Scene& scene_;
+  const RobotModel& robot_;
+  GeneratorOptions options_;
+  const AnchorLayout* layout_ = nullptr;
+  const Trajectory* trajectory_ = nullptr;
+  std::vector<Material> materials_;  // scene materials + robot_body
+  std::unique_ptr<World> world_;
+  std::unique_ptr<ChannelModel> channel_;
+  std::unique_ptr<TrajectoryFollower> follower_;
+  core::RangeStdTracker std_tracker_;
+  double duration_s_ = 0.0;
+  long num_ticks_ = 0;
+  long next_tick_ = 0;
+  GeneratorSummary summary_;
+};
+
+}  // namespace uwb::sim

@@ -1,0 +1,409 @@
+#include "sim/scene.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace uwb::sim {
+namespace {
+
+using core::ThrowInputError;
+
+// Where a YAML node sits, for messages: "file:line".
+std::string At(const std::string& source, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  return mark.line >= 0 ? source + ":" + std::to_string(mark.line + 1) : source;
+}
+
+// Reading context: the scene file and the path of the field ("walls[2].thickness").
+struct Ctx {
+  const std::string& source;
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field, const std::string& message) const {
+    ThrowInputError(At(source, node), field + ": " + message);
+  }
+
+  YAML::Node Require(const YAML::Node& parent, const char* key, const std::string& field) const {
+    const YAML::Node child = parent[key];
+    if (!child) Fail(parent, field + (field.empty() ? "" : ".") + key, "missing required field");
+    return child;
+  }
+
+  double Number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) Fail(node, field, "expected a number");
+    double v = 0.0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      Fail(node, field, "expected a number, got '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) Fail(node, field, "expected a finite number, got '" + node.Scalar() + "'");
+    return v;
+  }
+
+  double Positive(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (v <= 0.0) Fail(node, field, "expected a positive number, got '" + node.Scalar() + "'");
+    return v;
+  }
+
+  double NonNegative(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (v < 0.0) Fail(node, field, "expected a number >= 0, got '" + node.Scalar() + "'");
+    return v;
+  }
+
+  std::string String(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) Fail(node, field, "expected a string");
+    return node.Scalar();
+  }
+
+  bool Bool(const YAML::Node& node, const std::string& field) const {
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      Fail(node, field, "expected true or false, got '" + (node.IsScalar() ? node.Scalar() : "") + "'");
+    }
+  }
+
+  Eigen::VectorXd Vector(const YAML::Node& node, const std::string& field, int n) const {
+    if (!node.IsSequence() || static_cast<int>(node.size()) != n) {
+      Fail(node, field, "expected a list of " + std::to_string(n) + " numbers");
+    }
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = Number(node[i], field + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  YAML::Node Sequence(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsSequence()) Fail(node, field, "expected a list");
+    return node;
+  }
+};
+
+int MaterialOrFail(const Ctx& ctx, const Scene& scene, const YAML::Node& node, const std::string& field) {
+  const std::string name = ctx.String(node, field);
+  const int index = scene.MaterialIndex(name);
+  if (index < 0) {
+    std::string known;
+    for (const Material& m : scene.materials) known += (known.empty() ? "" : ", ") + m.name;
+    ctx.Fail(node, field, "unknown material '" + name + "', expected one of: " + known);
+  }
+  return index;
+}
+
+void ParseMaterials(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
+  const YAML::Node materials = ctx.Require(root, "materials", "");
+  if (!materials.IsMap() || materials.size() == 0) ctx.Fail(materials, "materials", "expected a non-empty map of name: {...}");
+  for (const auto& item : materials) {
+    Material m;
+    m.name = item.first.as<std::string>();
+    const std::string f = "materials." + m.name;
+    const YAML::Node& v = item.second;
+    if (!v.IsMap()) ctx.Fail(v, f, "expected a map with relative_permittivity, attenuation_db_per_m, reflection_loss_db");
+    m.relative_permittivity = ctx.Number(ctx.Require(v, "relative_permittivity", f), f + ".relative_permittivity");
+    if (m.relative_permittivity < 1.0) {
+      ctx.Fail(v["relative_permittivity"], f + ".relative_permittivity", "expected a number >= 1 (vacuum is 1)");
+    }
+    m.attenuation_db_per_m = ctx.NonNegative(ctx.Require(v, "attenuation_db_per_m", f), f + ".attenuation_db_per_m");
+    m.reflection_loss_db = ctx.NonNegative(ctx.Require(v, "reflection_loss_db", f), f + ".reflection_loss_db");
+    if (v["color"]) {
+      const Eigen::VectorXd c = ctx.Vector(v["color"], f + ".color", 4);
+      for (int k = 0; k < 4; ++k) {
+        if (c[k] < 0.0 || c[k] > 1.0) ctx.Fail(v["color"], f + ".color", "expected RGBA values in [0, 1]");
+      }
+      m.rgba = c.cast<float>();
+    }
+    scene->materials.push_back(m);
+  }
+}
+
+// A wall given either as a segment {from, to, thickness, height} or as a box {center, size, yaw}.
+Solid ParseWall(const Ctx& ctx, const Scene& scene, const YAML::Node& w, const std::string& f) {
+  Solid s;
+  s.shape = Solid::Shape::kBox;
+  s.name = w["name"] ? ctx.String(w["name"], f + ".name") : f;
+  s.material_index = MaterialOrFail(ctx, scene, ctx.Require(w, "material", f), f + ".material");
+  if (w["from"] || w["to"]) {
+    const Eigen::Vector2d a = ctx.Vector(ctx.Require(w, "from", f), f + ".from", 2);
+    const Eigen::Vector2d b = ctx.Vector(ctx.Require(w, "to", f), f + ".to", 2);
+    const double thickness = ctx.Positive(ctx.Require(w, "thickness", f), f + ".thickness");
+    const double height = ctx.Positive(ctx.Require(w, "height", f), f + ".height");
+    const double length = (b - a).norm();
+    if (length <= 0.0) ctx.Fail(w, f, "expected 'from' and 'to' to differ");
+    const double z0 = w["z"] ? ctx.Number(w["z"], f + ".z") : 0.0;
+    s.center_W << 0.5 * (a + b), z0 + 0.5 * height;
+    s.yaw_rad = std::atan2(b.y() - a.y(), b.x() - a.x());
+    s.size_m << length, thickness, height;
+  } else {
+    s.center_W = ctx.Vector(ctx.Require(w, "center", f), f + ".center", 3);
+    const YAML::Node size = ctx.Require(w, "size", f);
+    s.size_m = ctx.Vector(size, f + ".size", 3);
+    for (int k = 0; k < 3; ++k) {
+      if (s.size_m[k] <= 0.0) ctx.Fail(size, f + ".size", "expected positive extents (thickness, length, height)");
+    }
+    s.yaw_rad = w["yaw"] ? ctx.Number(w["yaw"], f + ".yaw") : 0.0;
+  }
+  return s;
+}
+
+Solid ParseObstacle(const Ctx& ctx, const Scene& scene, const YAML::Node& o, const std::string& f) {
+  Solid s;
+  s.name = o["name"] ? ctx.String(o["name"], f + ".name") : f;
+  const std::string type = ctx.String(ctx.Require(o, "type", f), f + ".type");
+  s.material_index = MaterialOrFail(ctx, scene, ctx.Require(o, "material", f), f + ".material");
+  s.center_W = ctx.Vector(ctx.Require(o, "center", f), f + ".center", 3);
+  s.yaw_rad = o["yaw"] ? ctx.Number(o["yaw"], f + ".yaw") : 0.0;
+  if (type == "box") {
+    s.shape = Solid::Shape::kBox;
+    const YAML::Node size = ctx.Require(o, "size", f);
+    s.size_m = ctx.Vector(size, f + ".size", 3);
+    for (int k = 0; k < 3; ++k) {
+      if (s.size_m[k] <= 0.0) ctx.Fail(size, f + ".size", "expected positive extents");
+    }
+  } else if (type == "cylinder") {
+    s.shape = Solid::Shape::kCylinder;
+    const double r = ctx.Positive(ctx.Require(o, "radius", f), f + ".radius");
+    const double h = ctx.Positive(ctx.Require(o, "height", f), f + ".height");
+    s.size_m << 2.0 * r, 2.0 * r, h;
+  } else {
+    ctx.Fail(o["type"], f + ".type", "expected 'box' or 'cylinder', got '" + type + "'");
+  }
+  return s;
+}
+
+Trajectory ParseTrajectory(const Ctx& ctx, const YAML::Node& t, const std::string& name, const std::string& f,
+                           bool force_loop) {
+  Trajectory traj;
+  traj.name = name;
+  const YAML::Node wps = ctx.Sequence(ctx.Require(t, "waypoints", f), f + ".waypoints");
+  for (size_t i = 0; i < wps.size(); ++i) {
+    traj.waypoints_W.push_back(ctx.Vector(wps[i], f + ".waypoints[" + std::to_string(i) + "]", 2));
+  }
+  if (traj.waypoints_W.size() < 2) ctx.Fail(wps, f + ".waypoints", "expected at least 2 waypoints");
+  for (size_t i = 1; i < traj.waypoints_W.size(); ++i) {
+    if ((traj.waypoints_W[i] - traj.waypoints_W[i - 1]).norm() < 1e-9) {
+      ctx.Fail(wps[i], f + ".waypoints[" + std::to_string(i) + "]", "expected a waypoint different from the previous one");
+    }
+  }
+  traj.speed_mps = ctx.Positive(ctx.Require(t, "speed", f), f + ".speed");
+  traj.loop = force_loop ? true : (t["loop"] ? ctx.Bool(t["loop"], f + ".loop") : false);
+  return traj;
+}
+
+bool PointInsideSolid(const Solid& s, const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d d = p_W - s.center_W;
+  const double c = std::cos(s.yaw_rad), sn = std::sin(s.yaw_rad);
+  const Eigen::Vector3d local(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y(), d.z());
+  if (std::abs(local.z()) > 0.5 * s.size_m.z()) return false;
+  if (s.shape == Solid::Shape::kBox) {
+    return std::abs(local.x()) < 0.5 * s.size_m.x() && std::abs(local.y()) < 0.5 * s.size_m.y();
+  }
+  return local.head<2>().norm() < 0.5 * s.size_m.x();
+}
+
+void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
+  const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
+  if (!layouts.IsMap() || layouts.size() == 0) ctx.Fail(layouts, "anchor_layouts", "expected a non-empty map of layout name: [anchors]");
+  for (const auto& item : layouts) {
+    AnchorLayout layout;
+    layout.name = item.first.as<std::string>();
+    const std::string f = "anchor_layouts." + layout.name;
+    const YAML::Node list = ctx.Sequence(item.second, f);
+    std::set<int> ids;
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string fa = f + "[" + std::to_string(i) + "]";
+      core::Anchor a;
+      const YAML::Node id = ctx.Require(list[i], "id", fa);
+      const double id_value = ctx.Number(id, fa + ".id");
+      if (id_value < 0 || id_value > 255 || id_value != std::floor(id_value)) {
+        ctx.Fail(id, fa + ".id", "expected an integer id in [0, 255] (a LinkTrack node id is one byte)");
+      }
+      a.id = static_cast<int>(id_value);
+      if (!ids.insert(a.id).second) ctx.Fail(id, fa + ".id", "duplicate anchor id " + std::to_string(a.id) + " in the layout");
+      const YAML::Node pos = ctx.Require(list[i], "position", fa);
+      a.p_WA = ctx.Vector(pos, fa + ".position", 3);
+      for (const auto* solids : {&scene->walls, &scene->obstacles}) {
+        for (const Solid& s : *solids) {
+          if (PointInsideSolid(s, a.p_WA)) {
+            ctx.Fail(pos, fa + ".position", "anchor " + std::to_string(a.id) + " is inside " + s.name +
+                                                ", expected a position in free space");
+          }
+        }
+      }
+      layout.anchors.push_back(a);
+    }
+    if (layout.anchors.size() < 3) {
+      ctx.Fail(item.second, f, "expected at least 3 anchors, got " + std::to_string(layout.anchors.size()));
+    }
+    scene->layouts.push_back(layout);
+  }
+}
+
+}  // namespace
+
+int Scene::MaterialIndex(const std::string& material) const {
+  for (size_t i = 0; i < materials.size(); ++i) {
+    if (materials[i].name == material) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const AnchorLayout& Scene::Layout(const std::string& layout) const {
+  std::string known;
+  for (const AnchorLayout& l : layouts) {
+    if (l.name == layout) return l;
+    known += (known.empty() ? "" : ", ") + l.name;
+  }
+  ThrowInputError(source, "anchor layout '" + layout + "' not found, expected one of: " + known);
+}
+
+const Trajectory& Scene::FindTrajectory(const std::string& trajectory) const {
+  std::string known;
+  for (const Trajectory& t : trajectories) {
+    if (t.name == trajectory) return t;
+    known += (known.empty() ? "" : ", ") + t.name;
+  }
+  ThrowInputError(source, "trajectory '" + trajectory + "' not found, expected one of: " + known);
+}
+
+Eigen::AlignedBox3d Scene::Bounds() const {
+  Eigen::AlignedBox3d box;
+  for (const auto* solids : {&walls, &obstacles}) {
+    for (const Solid& s : *solids) {
+      const double r = 0.5 * std::hypot(s.size_m.x(), s.size_m.y());
+      box.extend(s.center_W - Eigen::Vector3d(r, r, 0.5 * s.size_m.z()));
+      box.extend(s.center_W + Eigen::Vector3d(r, r, 0.5 * s.size_m.z()));
+    }
+  }
+  for (const AnchorLayout& l : layouts) {
+    for (const core::Anchor& a : l.anchors) box.extend(a.p_WA);
+  }
+  return box;
+}
+
+std::vector<std::string> BuiltInSceneNames() { return {"office", "lobby", "corridor"}; }
+
+std::string DataDir() {
+  if (const char* env = std::getenv("UWBSIM_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  return UWB_SOURCE_DIR;
+}
+
+Scene ParseScene(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    ThrowInputError(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
+  }
+  const Ctx ctx{source};
+  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, materials, walls, anchor_layouts, trajectories");
+  Scene scene;
+  scene.source = source;
+  scene.name = ctx.String(ctx.Require(root, "name", ""), "name");
+  ParseMaterials(ctx, root, &scene);
+  if (root["walls"]) {
+    const YAML::Node walls = ctx.Sequence(root["walls"], "walls");
+    for (size_t i = 0; i < walls.size(); ++i) {
+      scene.walls.push_back(ParseWall(ctx, scene, walls[i], "walls[" + std::to_string(i) + "]"));
+    }
+  }
+  if (root["obstacles"]) {
+    const YAML::Node obstacles = ctx.Sequence(root["obstacles"], "obstacles");
+    for (size_t i = 0; i < obstacles.size(); ++i) {
+      scene.obstacles.push_back(ParseObstacle(ctx, scene, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+    }
+  }
+  ParseLayouts(ctx, root, &scene);
+  scene.default_layout = root["default_layout"] ? ctx.String(root["default_layout"], "default_layout")
+                                                : scene.layouts.front().name;
+  bool layout_found = false;
+  for (const AnchorLayout& l : scene.layouts) layout_found |= l.name == scene.default_layout;
+  if (!layout_found) ctx.Fail(root["default_layout"], "default_layout", "unknown anchor layout '" + scene.default_layout + "'");
+
+  const YAML::Node trajectories = ctx.Require(root, "trajectories", "");
+  if (!trajectories.IsMap() || trajectories.size() == 0) ctx.Fail(trajectories, "trajectories", "expected a non-empty map of name: {waypoints, speed, loop}");
+  for (const auto& item : trajectories) {
+    const std::string name = item.first.as<std::string>();
+    scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, "trajectories." + name, false));
+  }
+  scene.default_trajectory = root["default_trajectory"] ? ctx.String(root["default_trajectory"], "default_trajectory")
+                                                        : scene.trajectories.front().name;
+  bool trajectory_found = false;
+  for (const Trajectory& t : scene.trajectories) trajectory_found |= t.name == scene.default_trajectory;
+  if (!trajectory_found) {
+    ctx.Fail(root["default_trajectory"], "default_trajectory", "unknown trajectory '" + scene.default_trajectory + "'");
+  }
+
+  if (root["people"]) {
+    const YAML::Node people = ctx.Sequence(root["people"], "people");
+    for (size_t i = 0; i < people.size(); ++i) {
+      const std::string f = "people[" + std::to_string(i) + "]";
+      Person p;
+      p.name = people[i]["name"] ? ctx.String(people[i]["name"], f + ".name") : f;
+      if (people[i]["radius"]) p.radius_m = ctx.Positive(people[i]["radius"], f + ".radius");
+      if (people[i]["height"]) p.height_m = ctx.Positive(people[i]["height"], f + ".height");
+      if (p.height_m < 2.0 * p.radius_m) ctx.Fail(people[i], f + ".height", "expected height >= 2 * radius");
+      p.path = ParseTrajectory(ctx, people[i], p.name, f, /*force_loop=*/true);
+      scene.people.push_back(p);
+    }
+    if (scene.MaterialIndex("human") < 0) {
+      ctx.Fail(root["people"], "materials.human", "scenes with people need a 'human' material");
+    }
+  }
+  return scene;
+}
+
+Scene LoadScene(const std::string& name_or_path) {
+  std::string path = name_or_path;
+  for (const std::string& builtin : BuiltInSceneNames()) {
+    if (name_or_path == builtin) path = DataDir() + "/scenes/" + builtin + ".yaml";
+  }
+  std::ifstream in(path);
+  if (!in) {
+    std::string names;
+    for (const std::string& n : BuiltInSceneNames()) names += (names.empty() ? "" : ", ") + n;
+    ThrowInputError(name_or_path, "no such scene file, expected a YAML path or a built-in scene (" + names + ")");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseScene(text.str(), path);
+}
+
+bool ApplySceneOverride(Scene* scene, const std::string& key, const std::string& value) {
+  if (key.rfind("material.", 0) != 0) return false;
+  const size_t dot = key.rfind('.');
+  const std::string name = key.substr(9, dot - 9);
+  const std::string field = key.substr(dot + 1);
+  if (dot <= 9 || name.empty()) {
+    ThrowInputError("--set " + key, "expected material.<name>.<field>");
+  }
+  const int index = scene->MaterialIndex(name);
+  if (index < 0) ThrowInputError("--set " + key, "unknown material '" + name + "' in scene " + scene->name);
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || *end != '\0' || !std::isfinite(v)) {
+    ThrowInputError("--set " + key, "expected a finite number, got '" + value + "'");
+  }
+  Material& m = scene->materials[index];
+  if (field == "relative_permittivity") {
+    if (v < 1.0) ThrowInputError("--set " + key, "expected a number >= 1, got '" + value + "'");
+    m.relative_permittivity = v;
+  } else if (field == "attenuation_db_per_m" || field == "reflection_loss_db") {
+    if (v < 0.0) ThrowInputError("--set " + key, "expected a number >= 0, got '" + value + "'");
+    (field == "attenuation_db_per_m" ? m.attenuation_db_per_m : m.reflection_loss_db) = v;
+  } else {
+    ThrowInputError("--set " + key,
+                    "unknown material field '" + field +
+                        "', expected relative_permittivity, attenuation_db_per_m or reflection_loss_db");
+  }
+  return true;
+}
+
+}  // namespace uwb::sim

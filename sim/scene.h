@@ -1,0 +1,87 @@
+#pragma once
+// A scene: walls, static obstacles, materials, anchor layouts, trajectories and walking people.
+// Parsed from scenes/*.yaml (schema in scenes/README.md) into plain structs at the edge.
+#include <Eigen/Geometry>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/measurement.h"
+#include "sim/material.h"
+
+namespace uwb::sim {
+
+// A solid box or vertical cylinder. Walls are boxes; obstacles are boxes or cylinders.
+struct Solid {
+  enum class Shape { kBox, kCylinder };
+  Shape shape = Shape::kBox;
+  std::string name;                 // "walls[3]" or the YAML `name`, for messages and renders
+  Eigen::Vector3d center_W = Eigen::Vector3d::Zero();  // centre of the solid, metres
+  double yaw_rad = 0.0;             // rotation about z
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();    // box: full extents; cylinder: (2r, 2r, height)
+  int material_index = -1;          // into Scene::materials
+};
+
+// A polyline the robot (or a person) follows at constant speed.
+struct Trajectory {
+  std::string name;
+  std::vector<Eigen::Vector2d> waypoints_W;  // x, y in W, metres; at least 2
+  double speed_mps = 0.5;
+  bool loop = false;  // true: after the last waypoint, return to the first and go on
+};
+
+// A person walking a closed waypoint loop, modelled as a vertical capsule standing on the floor.
+struct Person {
+  std::string name;
+  double radius_m = 0.25;
+  double height_m = 1.75;  // total capsule height
+  Trajectory path;         // loop is always true
+};
+
+struct AnchorLayout {
+  std::string name;
+  std::vector<core::Anchor> anchors;  // >= 3, ids unique
+};
+
+struct Scene {
+  std::string name;
+  std::string source;  // file it was read from
+  std::vector<Material> materials;
+  std::vector<Solid> walls;
+  std::vector<Solid> obstacles;
+  std::vector<AnchorLayout> layouts;
+  std::string default_layout;
+  std::vector<Trajectory> trajectories;
+  std::string default_trajectory;
+  std::vector<Person> people;
+
+  // Index of a material by name, or -1.
+  int MaterialIndex(const std::string& name) const;
+  // Throws core::InputError naming the scene file and the available names when absent.
+  const AnchorLayout& Layout(const std::string& name) const;
+  const Trajectory& FindTrajectory(const std::string& name) const;
+  // Axis-aligned bounds of walls and obstacles.
+  Eigen::AlignedBox3d Bounds() const;
+};
+
+// Names of the built-in scenes ("office", "lobby", "corridor").
+std::vector<std::string> BuiltInSceneNames();
+
+// Directory holding scenes/ and robots/: $UWBSIM_DATA_DIR if set, else the source tree.
+std::string DataDir();
+
+// Loads a scene from a built-in name or a YAML path. Validates everything; throws core::InputError
+// "<file>:<line>: <field>: expected ..., got ..." for a missing field, an unknown material, a negative
+// thickness or size, an anchor inside a solid, fewer than 3 anchors in a layout, duplicate anchor ids,
+// an unknown default trajectory or layout, and so on.
+Scene LoadScene(const std::string& name_or_path);
+
+// Parses a scene from YAML text (for tests); `source` names it in messages.
+Scene ParseScene(const std::string& yaml_text, const std::string& source);
+
+// Applies a scene override "material.<name>.<field>=<value>" (fields: relative_permittivity,
+// attenuation_db_per_m, reflection_loss_db). Returns false if `key` is not a scene key (so the caller can
+// try the channel's keys); throws core::InputError for a scene key with a bad value or unknown material.
+bool ApplySceneOverride(Scene* scene, const std::string& key, const std::string& value);
+
+}  // namespace uwb::sim

@@ -1,0 +1,113 @@
+#include "sim/generator.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/measurement_csv.h"
+
+namespace uwb::sim {
+namespace {
+
+std::string RunToText(const Scene& scene, const RobotModel& robot, GeneratorOptions options, ChannelOptions channel = {}) {
+  Generator gen(scene, robot, channel, options);
+  Tick tick;
+  std::string text;
+  while (gen.Next(&tick)) {
+    for (const GeneratedRow& row : tick.rows) {
+      core::AppendMeasurementRow(&text, row.measurement, row.truth, row.p_WReflection);
+      text += '\n';
+    }
+  }
+  return text;
+}
+
+class GeneratorTest : public ::testing::Test {
+ protected:
+  Scene office_ = LoadScene("office");
+  RobotModel robot_ = LoadRobot(DefaultRobotPath());
+};
+
+TEST_F(GeneratorTest, SameSeedGivesIdenticalOutputOtherSeedDiffers) {
+  GeneratorOptions options;
+  options.duration_s = 4.0;
+  options.seed = 7;
+  const std::string a = RunToText(office_, robot_, options);
+  const std::string b = RunToText(office_, robot_, options);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  options.seed = 8;
+  EXPECT_NE(a, RunToText(office_, robot_, options));
+}
+
+TEST_F(GeneratorTest, RowsAreConsistentWithTheirGroundTruth) {
+  GeneratorOptions options;
+  options.duration_s = 10.0;
+  Generator gen(office_, robot_, ChannelOptions{}, options);
+  EXPECT_EQ(gen.num_ticks(), 500);  // 10 s at 50 Hz
+  Tick tick;
+  long rows = 0;
+  while (gen.Next(&tick)) {
+    for (const GeneratedRow& row : tick.rows) {
+      const core::Measurement& m = row.measurement;
+      ++rows;
+      EXPECT_EQ(row.truth.los, row.truth.condition == core::Condition::kLos ? 1 : 0);
+      EXPECT_NEAR(row.truth.true_range_m, (m.p_WA - row.truth.p_WT).norm(), 1e-9);
+      EXPECT_GE(m.range_std_m, 0.0);
+      EXPECT_DOUBLE_EQ(m.t_s, tick.t_s);
+      EXPECT_NEAR(m.range_m * 1000.0, std::round(m.range_m * 1000.0), 1e-6);  // 1 mm
+      EXPECT_NEAR(m.fp_rssi_dbm * 2.0, std::round(m.fp_rssi_dbm * 2.0), 1e-9);  // 0.5 dB
+      EXPECT_EQ(row.truth.condition == core::Condition::kNlosHard, !std::isnan(row.p_WReflection.x()));
+    }
+  }
+  EXPECT_EQ(gen.summary().rows, rows);
+  EXPECT_EQ(gen.summary().ticks, 500);
+  EXPECT_EQ(gen.summary().rows + gen.summary().lost, 500 * 5);
+}
+
+TEST_F(GeneratorTest, TrainingTrajectoriesAreLabelledAsTheirNamesSay) {
+  auto los_share = [&](const std::string& trajectory) {
+    GeneratorOptions options;
+    options.trajectory = trajectory;
+    Generator gen(office_, robot_, ChannelOptions{}, options);
+    Tick tick;
+    while (gen.Next(&tick)) {
+    }
+    const auto& s = gen.summary();
+    const long los = s.rows_by_condition.count(core::Condition::kLos) ? s.rows_by_condition.at(core::Condition::kLos) : 0;
+    return static_cast<double>(los) / static_cast<double>(s.rows);
+  };
+  EXPECT_GT(los_share("train_los"), 0.9);
+  EXPECT_LT(los_share("train_nlos"), 0.4);
+}
+
+TEST_F(GeneratorTest, RejectsBadOptions) {
+  GeneratorOptions options;
+  options.rate_hz = 0.0;
+  EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
+  options = GeneratorOptions{};
+  options.trajectory = "moonwalk";
+  EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
+  options = GeneratorOptions{};
+  options.layout = "nope";
+  EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
+}
+
+TEST_F(GeneratorTest, ShadowedRearTagLosesLineOfSight) {
+  // The rear tag sits behind the body: anchors ahead of the robot are shadowed, so it must see far
+  // less LOS than the mast tag on the same run.
+  const RobotModel rear = LoadRobot(DefaultRobotPath(), "uwb_tag_rear");
+  GeneratorOptions options;
+  options.trajectory = "train_los";
+  auto los_rows = [&](const RobotModel& robot) {
+    Generator gen(office_, robot, ChannelOptions{}, options);
+    Tick tick;
+    while (gen.Next(&tick)) {
+    }
+    const auto& by = gen.summary().rows_by_condition;
+    return by.count(core::Condition::kLos) ? by.at(core::Condition::kLos) : 0L;
+  };
+  EXPECT_LT(static_cast<double>(los_rows(rear)), 0.8 * static_cast<double>(los_rows(robot_)));
+}
+
+}  // namespace
+}  // namespace uwb::sim

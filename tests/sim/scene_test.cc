@@ -1,0 +1,165 @@
+#include "sim/scene.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace uwb::sim {
+namespace {
+
+const char* kGoodScene = R"(
+name: box_room
+materials:
+  concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 97.6, reflection_loss_db: 8.1}
+  human: {relative_permittivity: 2.25, attenuation_db_per_m: 24.0, reflection_loss_db: 10.0}
+walls:
+  - {from: [0, 0], to: [10, 0], thickness: 0.2, height: 3.0, material: concrete}
+  - {center: [5, 5, 1.5], size: [0.2, 4, 3], yaw: 0.0, material: concrete}
+obstacles:
+  - {type: cylinder, center: [8, 8, 1.5], radius: 0.3, height: 3.0, material: concrete}
+  - {type: box, center: [2, 8, 0.5], size: [1, 1, 1], material: concrete}
+anchor_layouts:
+  four:
+    - {id: 1, position: [1, 1, 2.5]}
+    - {id: 2, position: [9, 1, 2.5]}
+    - {id: 3, position: [9, 9, 2.5]}
+    - {id: 4, position: [1, 9, 2.5]}
+trajectories:
+  square: {waypoints: [[2, 2], [8, 2], [8, 8]], speed: 0.5, loop: true}
+people:
+  - {name: p, waypoints: [[3, 3], [7, 3]], speed: 1.0}
+)";
+
+TEST(SceneLoader, ParsesEveryPart) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  EXPECT_EQ(scene.name, "box_room");
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_DOUBLE_EQ(scene.materials[0].relative_permittivity, 5.24);
+  ASSERT_EQ(scene.walls.size(), 2u);
+  // Segment wall: centre at the midpoint, length along x, raised by half its height.
+  EXPECT_TRUE(scene.walls[0].center_W.isApprox(Eigen::Vector3d(5, 0, 1.5)));
+  EXPECT_TRUE(scene.walls[0].size_m.isApprox(Eigen::Vector3d(10, 0.2, 3.0)));
+  EXPECT_EQ(scene.obstacles[0].shape, Solid::Shape::kCylinder);
+  EXPECT_DOUBLE_EQ(scene.obstacles[0].size_m.x(), 0.6);
+  EXPECT_EQ(scene.Layout("four").anchors.size(), 4u);
+  EXPECT_EQ(scene.default_layout, "four");
+  EXPECT_EQ(scene.default_trajectory, "square");
+  EXPECT_TRUE(scene.FindTrajectory("square").loop);
+  ASSERT_EQ(scene.people.size(), 1u);
+  EXPECT_TRUE(scene.people[0].path.loop);
+}
+
+TEST(SceneLoader, LoadsBuiltInScenes) {
+  for (const std::string& name : BuiltInSceneNames()) {
+    const Scene scene = LoadScene(name);
+    EXPECT_EQ(scene.name, name);
+    EXPECT_FALSE(scene.walls.empty());
+    EXPECT_FALSE(scene.people.empty()) << name;
+  }
+  const Scene office = LoadScene("office");
+  for (const char* t : {"train_los", "train_nlos", "test"}) EXPECT_NO_THROW(office.FindTrajectory(t));
+  const Scene lobby = LoadScene("lobby");
+  EXPECT_EQ(lobby.Layout(lobby.default_layout).anchors.size(), 5u);
+  for (const char* t : {"train_los", "train_nlos", "test"}) EXPECT_NO_THROW(lobby.FindTrajectory(t));
+  const Scene corridor = LoadScene("corridor");
+  EXPECT_EQ(corridor.Layout("5").anchors.size(), 5u);
+  EXPECT_EQ(corridor.Layout("8").anchors.size(), 8u);
+  EXPECT_EQ(corridor.Layout("9").anchors.size(), 9u);
+  EXPECT_NO_THROW(corridor.FindTrajectory("test"));
+}
+
+TEST(SceneLoader, UnknownTrajectoryAndLayoutNameTheAlternatives) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  try {
+    scene.FindTrajectory("nope");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectory 'nope' not found, expected one of: square"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(scene.Layout("nope"), core::InputError);
+}
+
+TEST(SceneLoader, MaterialOverride) {
+  Scene scene = ParseScene(kGoodScene, "good.yaml");
+  EXPECT_TRUE(ApplySceneOverride(&scene, "material.concrete.relative_permittivity", "6.5"));
+  EXPECT_DOUBLE_EQ(scene.materials[0].relative_permittivity, 6.5);
+  EXPECT_FALSE(ApplySceneOverride(&scene, "sigma_los_m", "0.1"));  // not a scene key
+  EXPECT_THROW(ApplySceneOverride(&scene, "material.unobtainium.relative_permittivity", "2"), core::InputError);
+  EXPECT_THROW(ApplySceneOverride(&scene, "material.concrete.colour", "2"), core::InputError);
+  EXPECT_THROW(ApplySceneOverride(&scene, "material.concrete.attenuation_db_per_m", "-1"), core::InputError);
+}
+
+struct BadScene {
+  const char* name;
+  std::string from;  // substring of kGoodScene to replace
+  std::string to;
+  const char* expected;  // substring of the error
+};
+
+class SceneLoaderBad : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(SceneLoaderBad, RejectsWithFileFieldAndExpectation) {
+  std::string text = kGoodScene;
+  const size_t at = text.find(GetParam().from);
+  ASSERT_NE(at, std::string::npos) << GetParam().from;
+  text.replace(at, GetParam().from.size(), GetParam().to);
+  try {
+    ParseScene(text, "bad.yaml");
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("bad.yaml", 0), 0u) << what;
+    EXPECT_NE(what.find(GetParam().expected), std::string::npos) << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, SceneLoaderBad,
+    ::testing::Values(
+        BadScene{"missing_name", "name: box_room", "title: box_room", "name: missing required field"},
+        BadScene{"missing_thickness", "thickness: 0.2, ", "", "walls[0].thickness: missing required field"},
+        BadScene{"negative_thickness", "thickness: 0.2", "thickness: -0.2", "walls[0].thickness: expected a positive number, got '-0.2'"},
+        BadScene{"unknown_material", "radius: 0.3, height: 3.0, material: concrete", "radius: 0.3, height: 3.0, material: cheese",
+                 "obstacles[0].material: unknown material 'cheese', expected one of: concrete, human"},
+        BadScene{"anchor_in_wall", "{id: 1, position: [1, 1, 2.5]}", "{id: 1, position: [5, 5, 1.0]}",
+                 "anchor_layouts.four[0].position: anchor 1 is inside walls[1]"},
+        BadScene{"two_anchors", "    - {id: 3, position: [9, 9, 2.5]}\n    - {id: 4, position: [1, 9, 2.5]}\n", "",
+                 "anchor_layouts.four: expected at least 3 anchors, got 2"},
+        BadScene{"duplicate_anchor", "{id: 2, position", "{id: 1, position", "duplicate anchor id 1"},
+        BadScene{"unknown_default_trajectory", "trajectories:", "default_trajectory: zigzag\ntrajectories:",
+                 "default_trajectory: unknown trajectory 'zigzag'"},
+        BadScene{"bad_obstacle_type", "type: box", "type: cone", "obstacles[1].type: expected 'box' or 'cylinder'"},
+        BadScene{"one_waypoint", "[[2, 2], [8, 2], [8, 8]]", "[[2, 2]]", "trajectories.square.waypoints: expected at least 2 waypoints"},
+        BadScene{"negative_speed", "speed: 0.5", "speed: -1", "trajectories.square.speed: expected a positive number"},
+        BadScene{"not_a_number", "height: 3.0, material: concrete}\n  - {center", "height: tall, material: concrete}\n  - {center",
+                 "walls[0].height: expected a number, got 'tall'"},
+        BadScene{"bad_vector", "center: [8, 8, 1.5]", "center: [8, 8]", "obstacles[0].center: expected a list of 3 numbers"},
+        BadScene{"people_without_human", "  human: {relative_permittivity: 2.25, attenuation_db_per_m: 24.0, reflection_loss_db: 10.0}\n", "",
+                 "materials.human"},
+        BadScene{"invalid_yaml", "walls:", "walls: [", "not valid YAML"}),
+    [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
+
+TEST(SceneLoader, LineNumberPointsAtTheField) {
+  std::string text = kGoodScene;
+  text.replace(text.find("thickness: 0.2"), 14, "thickness: -1");
+  try {
+    ParseScene(text, "bad.yaml");
+    FAIL();
+  } catch (const core::InputError& e) {
+    // The first wall sits on line 7 of kGoodScene (it starts with a newline).
+    EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:7:", 0), 0u) << e.what();
+  }
+}
+
+TEST(SceneLoader, MissingFileNamesBuiltIns) {
+  try {
+    LoadScene("no_such_scene");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("office, lobby, corridor"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace uwb::sim

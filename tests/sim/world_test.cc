@@ -1,0 +1,159 @@
+#include "sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/robot.h"
+
+namespace uwb::sim {
+namespace {
+
+Solid Box(const Eigen::Vector3d& center, const Eigen::Vector3d& size, int material = 0) {
+  Solid s;
+  s.shape = Solid::Shape::kBox;
+  s.center_W = center;
+  s.size_m = size;
+  s.material_index = material;
+  return s;
+}
+
+Scene BaseScene() {
+  Scene scene;
+  scene.name = "hand_built";
+  Material concrete;
+  concrete.name = "concrete";
+  concrete.relative_permittivity = 5.24;
+  Material human;
+  human.name = "human";
+  scene.materials = {concrete, human};
+  return scene;
+}
+
+TEST(WorldRays, ThroughWallPathRecordsThicknessAndMaterial) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 0, 1.5}, {0.2, 10, 3}));
+  World world(scene, nullptr, -1);
+  const DirectPath path = world.CastDirect({2, 0, 1}, {8, 0, 1});
+  EXPECT_DOUBLE_EQ(path.length_m, 6.0);
+  ASSERT_EQ(path.crossings.size(), 1u);
+  EXPECT_EQ(path.crossings[0].material_index, 0);
+  EXPECT_NEAR(path.crossings[0].thickness_m, 0.2, 1e-12);
+  EXPECT_FALSE(path.crossings[0].dynamic);
+}
+
+TEST(WorldRays, ObliquePathThicknessGrowsAsOneOverCosine) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 0, 1.5}, {0.2, 10, 3}));
+  World world(scene, nullptr, -1);
+  const DirectPath path = world.CastDirect({2, -3, 1}, {8, 3, 1});  // 45 degrees
+  ASSERT_EQ(path.crossings.size(), 1u);
+  EXPECT_NEAR(path.crossings[0].thickness_m, 0.2 * std::sqrt(2.0), 1e-12);
+}
+
+TEST(WorldRays, ClearPathHasNoCrossingsAndWallsAreOrderedFromTheTag) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 0, 1.5}, {0.2, 2, 3}));
+  scene.walls.push_back(Box({3, 0, 1.5}, {0.1, 2, 3}));
+  World world(scene, nullptr, -1);
+  EXPECT_TRUE(world.CastDirect({2, 5, 1}, {8, 5, 1}).crossings.empty());
+  const DirectPath path = world.CastDirect({2, 0, 1}, {8, 0, 1});
+  ASSERT_EQ(path.crossings.size(), 2u);
+  EXPECT_NEAR(path.crossings[0].thickness_m, 0.1, 1e-12);  // the wall at x = 3 comes first
+  EXPECT_NEAR(path.crossings[1].thickness_m, 0.2, 1e-12);
+}
+
+TEST(WorldRays, CylinderChordLength) {
+  Scene scene = BaseScene();
+  Solid pillar;
+  pillar.shape = Solid::Shape::kCylinder;
+  pillar.center_W = {5, 0.3, 1.5};
+  pillar.size_m = {1.0, 1.0, 3.0};  // radius 0.5
+  pillar.material_index = 0;
+  scene.obstacles.push_back(pillar);
+  World world(scene, nullptr, -1);
+  const DirectPath path = world.CastDirect({0, 0, 1}, {10, 0, 1});
+  ASSERT_EQ(path.crossings.size(), 1u);
+  EXPECT_NEAR(path.crossings[0].thickness_m, 2.0 * std::sqrt(0.25 - 0.09), 1e-9);  // chord 0.8 m
+}
+
+TEST(WorldRays, BlockedPathHasTheImageMethodReflection) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 0, 1.5}, {0.2, 2, 3}));     // blocks the direct path
+  scene.walls.push_back(Box({5, 3.1, 1.5}, {20, 0.2, 3}));  // reflecting face at y = 3
+  World world(scene, nullptr, -1);
+  ReflectedPath reflection;
+  ASSERT_TRUE(world.FindReflection({2, 0, 1}, {8, 0, 1}, &reflection));
+  // Anchor image across y = 3 is (8, 6, 1): the bounce is at (5, 3, 1) and the path is 6 * sqrt(2) long.
+  EXPECT_NEAR(reflection.length_m, 6.0 * std::sqrt(2.0), 1e-12);
+  EXPECT_TRUE(reflection.p_WBounce.isApprox(Eigen::Vector3d(5, 3, 1), 1e-12));
+  EXPECT_EQ(reflection.material_index, 0);
+}
+
+TEST(WorldRays, ReflectionWhoseLegIsBlockedIsRejected) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 0, 1.5}, {0.2, 7, 3}));     // tall enough to block both legs
+  scene.walls.push_back(Box({5, 3.1, 1.5}, {20, 0.2, 3}));
+  World world(scene, nullptr, -1);
+  ReflectedPath reflection;
+  EXPECT_FALSE(world.FindReflection({2, 0, 1}, {8, 0, 1}, &reflection));
+}
+
+TEST(WorldRays, WalkingPersonCrossesThePathWhenOnIt) {
+  Scene scene = BaseScene();
+  Person p;
+  p.name = "walker";
+  p.radius_m = 0.25;
+  p.height_m = 1.8;
+  p.path.waypoints_W = {{5, -4}, {5, 4}};
+  p.path.speed_mps = 1.0;
+  p.path.loop = true;
+  scene.people.push_back(p);
+  World world(scene, nullptr, -1);
+  world.SetTime(4.0);  // at (5, 0): on the path
+  DirectPath path = world.CastDirect({2, 0, 1}, {8, 0, 1});
+  ASSERT_EQ(path.crossings.size(), 1u);
+  EXPECT_TRUE(path.crossings[0].dynamic);
+  EXPECT_EQ(path.crossings[0].material_index, 1);
+  EXPECT_NEAR(path.crossings[0].thickness_m, 0.5, 1e-9);
+  world.SetTime(1.0);  // at (5, -3): away from it
+  EXPECT_TRUE(world.CastDirect({2, 0, 1}, {8, 0, 1}).crossings.empty());
+}
+
+TEST(BodyShadowing, TagBehindTheBodyIsShadowedForAnchorsAhead) {
+  const Scene scene = BaseScene();
+  std::vector<Material> materials = scene.materials;
+  const int robot_material = EnsureRobotMaterial(&materials);
+  const RobotModel rear = LoadRobot(DefaultRobotPath(), "uwb_tag_rear");
+  World world(scene, &rear, robot_material);
+  const Eigen::Isometry3d X_WR = BasePose({0, 0}, 0.0);
+  world.SetRobotPose(X_WR);
+  const Eigen::Vector3d p_WT = X_WR * rear.X_RT.translation();
+
+  const DirectPath ahead = world.CastDirect(p_WT, {5, 0, 1.0});
+  ASSERT_EQ(ahead.crossings.size(), 1u);
+  EXPECT_EQ(ahead.crossings[0].material_index, robot_material);
+  EXPECT_GT(ahead.crossings[0].thickness_m, 0.45);  // most of the 0.5 m body
+  EXPECT_TRUE(ahead.crossings[0].dynamic);
+  EXPECT_TRUE(world.CastDirect(p_WT, {-5, 0, 1.0}).crossings.empty());  // anchor behind: clear
+
+  // Turn the robot around: the same anchor is now behind it.
+  const Eigen::Isometry3d turned = BasePose({0, 0}, M_PI);
+  world.SetRobotPose(turned);
+  EXPECT_TRUE(world.CastDirect(turned * rear.X_RT.translation(), {5, 0, 1.0}).crossings.empty());
+}
+
+TEST(BodyShadowing, MastTagSeesOverTheBody) {
+  const Scene scene = BaseScene();
+  std::vector<Material> materials = scene.materials;
+  const int robot_material = EnsureRobotMaterial(&materials);
+  const RobotModel robot = LoadRobot(DefaultRobotPath());
+  World world(scene, &robot, robot_material);
+  const Eigen::Isometry3d X_WR = BasePose({0, 0}, 0.0);
+  world.SetRobotPose(X_WR);
+  const Eigen::Vector3d p_WT = X_WR * robot.X_RT.translation();
+  for (const Eigen::Vector3d& anchor : {Eigen::Vector3d(5, 0, 2.5), Eigen::Vector3d(-5, 0, 2.5), Eigen::Vector3d(0, 5, 2.5)}) {
+    EXPECT_TRUE(world.CastDirect(p_WT, anchor).crossings.empty()) << anchor.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace uwb::sim
