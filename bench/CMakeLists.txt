@@ -1,3 +1,4 @@
 
 # Channel calibration against eWINE (issue 3): bench/calibration/run.sh.
 add_subdirectory(calibration)
+add_subdirectory(model)
