@@ -2,3 +2,4 @@
 # Channel calibration against eWINE (issue 3): bench/calibration/run.sh.
 add_subdirectory(calibration)
 add_subdirectory(model)
+add_subdirectory(localization)

@@ -1,6 +1,7 @@
 #include "localization/epoch_solver.h"
 
 #include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -58,6 +59,40 @@ class RangeResiduals final : public ceres::CostFunction {
   int begin_;
 };
 
+// The same residuals for ceres::TinySolver, Ceres' dense Levenberg-Marquardt for small problems: no Problem,
+// no preprocessing and no allocation once sized, which is what makes a 9-anchor epoch cost ~1 us. The
+// Jacobian is column-major (n x kDims).
+template <int kDims>
+struct TinyRanges {
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = kDims };
+  const Eigen::Vector3d* p_WA = nullptr;
+  const double* target_m = nullptr;
+  const double* scale = nullptr;
+  double tag_z_m = 0.0;
+  int n = 0;
+
+  int NumResiduals() const { return n; }
+  bool operator()(const double* x, double* residuals, double* jacobian) const {
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d& a = p_WA[i];
+      const double dx = x[0] - a.x();
+      const double dy = x[1] - a.y();
+      const double dz = (kDims == 3 ? x[kDims - 1] : tag_z_m) - a.z();
+      const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double s = scale[i];
+      residuals[i] = s * (target_m[i] - rho);
+      if (jacobian != nullptr) {
+        const double g = rho > 1e-12 ? -s / rho : 0.0;
+        jacobian[i] = g * dx;
+        jacobian[n + i] = g * dy;
+        if (kDims == 3) jacobian[(kDims - 1) * n + i] = g * dz;
+      }
+    }
+    return true;
+  }
+};
+
 // Per-anchor residual target t_i and scale s_i for a method (see Objective in the header).
 void ResidualForm(Method method, const EpochProblem& problem, const SolverOptions& options,
                   std::vector<double>* target_m, std::vector<double>* scale) {
@@ -95,17 +130,49 @@ void CheckProblem(Method method, const EpochProblem& problem) {
   }
 }
 
+// sqrt(lambda_min / lambda_max) of the symmetric positive semi-definite top-left dims x dims block of m:
+// the ratio of the smallest to the largest singular value of any A with A^T A = m. Fixed-size, no allocation.
+double SingularValueRatio(const Eigen::Matrix3d& m, int dims) {
+  double lo = 0.0;
+  double hi = 0.0;
+  if (dims == 2) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(m.topLeftCorner<2, 2>(), Eigen::EigenvaluesOnly);
+    lo = es.eigenvalues()(0);
+    hi = es.eigenvalues()(1);
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m, Eigen::EigenvaluesOnly);
+    lo = es.eigenvalues()(0);
+    hi = es.eigenvalues()(2);
+  }
+  if (!(hi > 0.0)) return 0.0;
+  return std::sqrt(std::max(lo, 0.0) / hi);
+}
+
 // sigma_min / sigma_max of the centred anchor coordinates in the solved dimensions (0 for coincident anchors).
-double AnchorSpreadRatio(const EpochProblem& problem, int dims) {
-  const int n = static_cast<int>(problem.p_WA.size());
-  Eigen::MatrixXd centred(n, dims);
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(dims);
-  for (int i = 0; i < n; ++i) mean += problem.p_WA[i].head(dims);
-  mean /= n;
-  for (int i = 0; i < n; ++i) centred.row(i) = (problem.p_WA[i].head(dims) - mean).transpose();
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(centred).singularValues();
-  if (!(sv(0) > 0.0)) return 0.0;
-  return sv(dims - 1) / sv(0);
+double AnchorSpreadRatio(const std::vector<Eigen::Vector3d>& p_WA, int dims) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& a : p_WA) mean += a;
+  mean /= static_cast<double>(p_WA.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& a : p_WA) scatter += (a - mean) * (a - mean).transpose();
+  return SingularValueRatio(scatter, dims);
+}
+
+// sum of squared (or, with a loss, 2 rho of squared) residuals s_i (t_i - |x - X_i|).
+double SumOfSquares(const std::vector<Eigen::Vector3d>& p_WA, const std::vector<double>& target_m,
+                    const std::vector<double>& scale, const ceres::LossFunction* loss, const Eigen::Vector3d& x) {
+  double sum = 0.0;
+  for (size_t i = 0; i < target_m.size(); ++i) {
+    const double r = scale[i] * (target_m[i] - (x - p_WA[i]).norm());
+    if (loss != nullptr) {
+      double rho[3];
+      loss->Evaluate(r * r, rho);
+      sum += 2.0 * rho[0];
+    } else {
+      sum += r * r;
+    }
+  }
+  return sum;
 }
 
 }  // namespace
@@ -139,7 +206,34 @@ struct EpochSolver::Impl {
   std::vector<double> scale;
   double tag_z_m = 0.0;
   std::vector<std::unique_ptr<RangeResiduals>> costs;
+  ceres::TinySolver<TinyRanges<2>> tiny2;
+  ceres::TinySolver<TinyRanges<3>> tiny3;
 };
+
+namespace {
+
+template <typename Tiny>
+void ConfigureTiny(const SolverOptions& options, Tiny* tiny) {
+  tiny->options.max_num_iterations = options.max_iterations + 1;  // its loop counts the first evaluation
+  tiny->options.gradient_tolerance = options.gradient_tolerance;
+  tiny->options.parameter_tolerance = options.parameter_tolerance;
+  // TinySolver's cost-change test is absolute (m^2); convergence is left to the gradient and step tests.
+  tiny->options.function_tolerance = 0.0;
+  tiny->options.cost_threshold = 0.0;
+}
+
+// Runs the small-problem solver from x (in/out). Returns false when it hit the iteration limit.
+template <int kDims>
+bool SolveTiny(ceres::TinySolver<TinyRanges<kDims>>* tiny, const TinyRanges<kDims>& f, double* x, int* iterations) {
+  Eigen::Matrix<double, kDims, 1> p;
+  for (int j = 0; j < kDims; ++j) p[j] = x[j];
+  const auto& summary = tiny->Solve(f, &p);
+  for (int j = 0; j < kDims; ++j) x[j] = p[j];
+  *iterations = summary.iterations;
+  return summary.status != ceres::TinySolver<TinyRanges<kDims>>::HIT_MAX_ITERATIONS;
+}
+
+}  // namespace
 
 EpochSolver::EpochSolver(const SolverOptions& options) : impl_(std::make_unique<Impl>()) {
   std::string why;
@@ -157,6 +251,8 @@ EpochSolver::EpochSolver(const SolverOptions& options) : impl_(std::make_unique<
   o.num_threads = 1;
   o.minimizer_progress_to_stdout = false;
   o.logging_type = ceres::SILENT;
+  ConfigureTiny(options, &impl_->tiny2);
+  ConfigureTiny(options, &impl_->tiny3);
   if (options.robust_loss == RobustLoss::kHuber) {
     impl_->loss = std::make_unique<ceres::HuberLoss>(options.robust_scale_m);
   } else {
@@ -179,7 +275,7 @@ EpochSolution EpochSolver::Solve(Method method, const EpochProblem& problem, con
     solution.status = SolveStatus::kTooFewAnchors;
     return solution;
   }
-  if (AnchorSpreadRatio(problem, dims) < im.options.min_anchor_spread_ratio) {
+  if (AnchorSpreadRatio(problem.p_WA, dims) < im.options.min_anchor_spread_ratio) {
     solution.status = SolveStatus::kDegenerate;
     return solution;
   }
@@ -188,50 +284,62 @@ EpochSolution EpochSolver::Solve(Method method, const EpochProblem& problem, con
   im.tag_z_m = problem.tag_z_m;
   ResidualForm(method, problem, im.options, &im.target_m, &im.scale);
 
-  // A robust loss acts per residual, so it needs one residual block per anchor; the other methods use one
-  // block holding every residual, which is cheaper for Ceres to evaluate.
-  const bool robust = method == Method::kRobust;
-  im.costs.clear();
-  ceres::Problem::Options problem_options;
-  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem ceres_problem(problem_options);
   double x[3] = {p_WT_initial.x(), p_WT_initial.y(), dims == 3 ? p_WT_initial.z() : problem.tag_z_m};
-  if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) {
-    UWB_CHECK_MSG(false, "initial guess must be finite");
-  }
-  if (robust) {
-    for (int i = 0; i < n; ++i) {
-      im.costs.push_back(std::make_unique<RangeResiduals>(dims, im.p_WA.data(), im.target_m.data(),
-                                                          im.scale.data(), &im.tag_z_m, i, 1));
-      ceres_problem.AddResidualBlock(im.costs.back().get(), im.loss.get(), x);
+  UWB_CHECK_MSG(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]), "initial guess must be finite");
+  bool converged = false;
+  if (method != Method::kRobust && im.options.small_problem_solver) {
+    if (dims == 2) {
+      const TinyRanges<2> f{im.p_WA.data(), im.target_m.data(), im.scale.data(), im.tag_z_m, n};
+      converged = SolveTiny(&im.tiny2, f, x, &solution.iterations);
+    } else {
+      const TinyRanges<3> f{im.p_WA.data(), im.target_m.data(), im.scale.data(), im.tag_z_m, n};
+      converged = SolveTiny(&im.tiny3, f, x, &solution.iterations);
     }
   } else {
-    im.costs.push_back(std::make_unique<RangeResiduals>(dims, im.p_WA.data(), im.target_m.data(), im.scale.data(),
-                                                        &im.tag_z_m, 0, n));
-    ceres_problem.AddResidualBlock(im.costs.back().get(), nullptr, x);
+    // A robust loss acts per residual, so it needs one residual block per anchor; the other methods use
+    // one block holding every residual, which is cheaper for Ceres to evaluate.
+    im.costs.clear();
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem ceres_problem(problem_options);
+    if (method == Method::kRobust) {
+      for (int i = 0; i < n; ++i) {
+        im.costs.push_back(std::make_unique<RangeResiduals>(dims, im.p_WA.data(), im.target_m.data(),
+                                                            im.scale.data(), &im.tag_z_m, i, 1));
+        ceres_problem.AddResidualBlock(im.costs.back().get(), im.loss.get(), x);
+      }
+    } else {
+      im.costs.push_back(std::make_unique<RangeResiduals>(dims, im.p_WA.data(), im.target_m.data(),
+                                                          im.scale.data(), &im.tag_z_m, 0, n));
+      ceres_problem.AddResidualBlock(im.costs.back().get(), nullptr, x);
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(im.ceres_options, &ceres_problem, &summary);
+    solution.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    converged = summary.termination_type == ceres::CONVERGENCE;
   }
-
-  ceres::Solver::Summary summary;
-  ceres::Solve(im.ceres_options, &ceres_problem, &summary);
-  solution.iterations = static_cast<int>(summary.iterations.size()) - 1;
   const Eigen::Vector3d p_WT(x[0], x[1], dims == 3 ? x[2] : problem.tag_z_m);
-  if (summary.termination_type != ceres::CONVERGENCE || !p_WT.allFinite()) {
+  if (!converged || !p_WT.allFinite()) {
     solution.status = SolveStatus::kNotConverged;
     return solution;
   }
 
-  // Conditioning of the fix: singular values of the weighted range Jacobian at the solution.
-  Eigen::MatrixXd jacobian(n, dims);
+  // Conditioning of the fix: singular values of the weighted range Jacobian at the solution, from the
+  // eigenvalues of J^T J (fixed size; cond(J) <= 1e4 keeps J^T J well inside double precision).
+  Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d diff = p_WT - problem.p_WA[i];
+    Eigen::Vector3d diff = p_WT - problem.p_WA[i];
     const double rho = diff.norm();
-    const Eigen::VectorXd u = rho > 1e-12 ? Eigen::VectorXd(diff.head(dims) / rho) : Eigen::VectorXd::Zero(dims);
-    jacobian.row(i) = im.scale[i] * u.transpose();
+    if (dims == 2) diff.z() = 0.0;
+    if (rho > 1e-12) {
+      const Eigen::Vector3d row = (im.scale[i] / rho) * diff;
+      jtj += row * row.transpose();
+    }
   }
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(jacobian).singularValues();
-  solution.condition_number = sv(dims - 1) > 0.0 ? sv(0) / sv(dims - 1) : std::numeric_limits<double>::infinity();
-  solution.objective = Objective(method, problem, p_WT, im.options);
+  const double ratio = SingularValueRatio(jtj, dims);
+  solution.condition_number = ratio > 0.0 ? 1.0 / ratio : std::numeric_limits<double>::infinity();
+  solution.objective = SumOfSquares(im.p_WA, im.target_m, im.scale, method == Method::kRobust ? im.loss.get() : nullptr, p_WT);
   if (!(solution.condition_number <= im.options.max_condition_number)) {
     solution.status = SolveStatus::kDegenerate;
     return solution;
@@ -256,18 +364,7 @@ double Objective(Method method, const EpochProblem& problem, const Eigen::Vector
   }
   Eigen::Vector3d x = p_WT;
   if (options.dims == 2) x.z() = problem.tag_z_m;
-  double sum = 0.0;
-  for (size_t i = 0; i < target_m.size(); ++i) {
-    const double r = scale[i] * (target_m[i] - (x - problem.p_WA[i]).norm());
-    if (loss) {
-      double rho[3];
-      loss->Evaluate(r * r, rho);
-      sum += 2.0 * rho[0];
-    } else {
-      sum += r * r;
-    }
-  }
-  return sum;
+  return SumOfSquares(problem.p_WA, target_m, scale, loss.get(), x);
 }
 
 bool LinearizedMultilateration(const EpochProblem& problem, int dims, Eigen::Vector3d* p_WT) {

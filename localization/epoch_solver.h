@@ -19,10 +19,14 @@ struct SolverOptions {
   double weight_floor = 0.05;       // wls / oracle: beta_i is raised to at least this, so no range drops out
   RobustLoss robust_loss = RobustLoss::kHuber;
   double robust_scale_m = 0.3;      // robust: residual (metres) where the loss leaves its quadratic part
-  int max_iterations = 50;          // trust-region iterations per epoch
-  double function_tolerance = 1e-14;   // Ceres: |d cost| / cost below this -> converged
+  int max_iterations = 200;         // trust-region iterations per epoch (wls-paper converges linearly)
+  // nwls / wls-paper / wls / oracle use ceres::TinySolver (Ceres' dense Levenberg-Marquardt for small
+  // problems, ~1 us per epoch); false, or the robust method (which needs a loss function), uses
+  // ceres::Solve with a LEVENBERG_MARQUARDT trust region and DENSE_QR.
+  bool small_problem_solver = true;
+  double function_tolerance = 1e-16;   // ceres::Solve: |d cost| / cost below this -> converged
   double gradient_tolerance = 1e-14;   // Ceres: max-norm of the projected gradient
-  double parameter_tolerance = 1e-12;  // Ceres: |dx| / (|x| + tol), x in metres
+  double parameter_tolerance = 1e-14;  // Ceres: |dx| / (|x| + tol), x in metres
   // Above this condition number of the (weighted) range Jacobian at the solution, the fix is reported as
   // "degenerate": a 1 cm range error would move the estimate by more than max_condition_number cm along
   // the weak direction.

@@ -216,3 +216,28 @@ TEST(LinearizedMultilateration, IsExactOnNoiseFreeRanges) {
 
 }  // namespace
 }  // namespace uwb::localization
+
+namespace uwb::localization {
+namespace {
+
+TEST(EpochSolver, TinySolverAndGeneralCeresSolveReachTheSameMinimum) {
+  EpochProblem problem;
+  problem.p_WA = {{0.0, 0.0, 2.5}, {10.0, 0.0, 0.5}, {10.0, 8.0, 2.5}, {0.0, 8.0, 0.5}, {5.0, -1.0, 1.5}};
+  problem.range_m = {6.4, 10.2, 8.9, 2.6, 7.9};
+  problem.beta = {0.9, 0.1, 0.7, 0.95, 0.3};
+  problem.tag_z_m = 0.2;
+  SolverOptions general_options;
+  general_options.small_problem_solver = false;
+  EpochSolver tiny(SolverOptions{});
+  EpochSolver general(general_options);
+  for (Method method : {Method::kNwls, Method::kWlsPaper, Method::kWls, Method::kOracle}) {
+    const EpochSolution a = tiny.Solve(method, problem, Eigen::Vector3d(3.0, 5.0, 0.0));
+    const EpochSolution b = general.Solve(method, problem, Eigen::Vector3d(3.0, 5.0, 0.0));
+    ASSERT_EQ(a.status, SolveStatus::kOk) << MethodName(method);
+    ASSERT_EQ(b.status, SolveStatus::kOk) << MethodName(method);
+    EXPECT_LT((a.p_WT - b.p_WT).norm(), 1e-7) << MethodName(method);
+  }
+}
+
+}  // namespace
+}  // namespace uwb::localization
