@@ -205,6 +205,32 @@ def fit_range_noise(han):
                 bins=list(zip(centers, sig)))
 
 
+def window_std_check(han, noise, seed):
+    """The 0.5 s STD feature: real Hanyang range errors vs the fitted white + AR(1) noise at 10 Hz."""
+    real = []
+    for a in np.unique(han["anchor_id"]):
+        m = han[han["anchor_id"] == a]
+        t, e = m["t_s"], m["range_err_m"]
+        j = 0
+        for i in range(len(t)):
+            while t[i] - t[j] > 0.5:
+                j += 1
+            if i - j + 1 >= 4:
+                real.append(e[j:i + 1].std())
+    rng = np.random.default_rng(seed)
+    n, f, tau, sigma = 200000, noise["ar1_variance_fraction"], noise["ar1_tau_s"], noise["sigma_at_0_m"]
+    a = np.exp(-0.1 / tau)
+    z = np.empty(n)
+    z[0] = rng.standard_normal()
+    innov = rng.standard_normal(n) * np.sqrt(1 - a * a)
+    for i in range(1, n):
+        z[i] = a * z[i - 1] + innov[i]
+    x = sigma * (np.sqrt(f) * z + np.sqrt(1 - f) * rng.standard_normal(n))
+    x = np.round(x * 1000) / 1000  # 1 mm reports
+    syn = np.lib.stride_tricks.sliding_window_view(x, 6).std(axis=1)  # 6 reports = 0.5 s at 10 Hz
+    return np.percentile(real, [50, 75, 90]), np.percentile(syn, [50, 75, 90])
+
+
 def print_table(real, syn, title):
     print(f"\n{title}")
     print("| class | bin (m) | n real | fp real | fp syn | rx real | rx syn | rssd real | rssd syn |")
@@ -248,6 +274,10 @@ def main():
         print(f"  sigma at {c:5.1f} m: {s:.4f} m")
     for k in ("sigma_total_m", "sigma_at_0_m", "sigma_per_m", "ar1_variance_fraction", "ar1_tau_s"):
         print(f"  {k:28s} {noise[k]:9.4f}")
+    real_w, syn_w = window_std_check(han, noise, args.seed)
+    print("0.5 s STD of the LOS range error at 10 Hz, median / p75 / p90 (m):")
+    print("  Hanyang real: " + " / ".join(f"{v:.4f}" for v in real_w))
+    print("  fitted model: " + " / ".join(f"{v:.4f}" for v in syn_w))
     print("\nC++ defaults (sim/channel_model.h):")
     for k in NAMES:
         if k.startswith("ewine_obstruction"):

@@ -29,7 +29,7 @@ cmake --build "$build" --target channel_dump -j2
 out="$build/calibration"
 mkdir -p "$out"
 echo "== refit (tools/fit_channel.py)"
-"$py" "$repo/tools/fit_channel.py" --data "$data" | sed -n '1,30p'
+"$py" "$repo/tools/fit_channel.py" --data "$data" | sed '/^Replica/,$d'
 echo "== synthetic samples"
 "$build/bench/calibration/channel_dump" --ewine "$ewine" --out "$out/synthetic_ewine_distances.csv" --reps 2 --seed 1
 "$build/bench/calibration/channel_dump" --ewine "$ewine" --out "$out/synthetic_uniform_distances.csv" \
