@@ -242,6 +242,46 @@ TEST(ChannelModel, ConditionIsLosSoftOrHardFromThePath) {
   EXPECT_EQ(hard->condition, core::Condition::kNlosHard);
 }
 
+TEST(ChannelModel, DetectableDirectPathIsNeverReplacedByTheReflection) {
+  ChannelModel model(ChannelOptions{}, Materials(), 22);
+  ReflectedPath bounce;
+  bounce.length_m = 9.0;
+  bounce.material_index = kConcrete;
+  for (double t_m : {0.0, 0.1, 0.2, 0.3, 0.4}) {
+    const DirectPath path = Path(5.0, {Cross(kConcrete, t_m)});
+    const auto out = model.Measure(t_m, 1, path, &bounce);
+    if (model.DirectPathDetectable(path)) {
+      if (out) {
+        EXPECT_NE(out->condition, core::Condition::kNlosHard) << t_m;
+      }
+    } else {
+      ASSERT_TRUE(out) << t_m;
+      EXPECT_EQ(out->condition, core::Condition::kNlosHard) << t_m;
+    }
+  }
+}
+
+TEST(ChannelModel, ReflectionBeyondMaxRangeIsNotHeard) {
+  ChannelOptions o;
+  o.max_range_m = 10.0;
+  ChannelModel model(o, Materials(), 23);
+  ReflectedPath bounce;
+  bounce.length_m = 10.5;
+  bounce.material_index = kMetal;
+  EXPECT_FALSE(model.Measure(0.0, 1, Path(8.0, {Cross(kMetal, 0.1)}), &bounce).has_value());
+}
+
+TEST(ChannelModelDeathTest, MaterialIndexOutsideTheTableAborts) {
+  ChannelModel model(ChannelOptions{}, Materials(), 24);
+  EXPECT_DEATH(model.Measure(0.0, 1, Path(3.0, {Cross(17, 0.1)}), nullptr), "material_index");
+}
+
+TEST(ChannelModelDeathTest, InvalidOptionsAbortTheConstructor) {
+  ChannelOptions o;
+  o.sigma_los_m = -1.0;
+  EXPECT_DEATH(ChannelModel(o, Materials(), 1), "sigma_los_m");
+}
+
 TEST(ChannelModel, PersonCrossingAttenuatesLikeAMaterial) {
   ChannelModel model(ChannelOptions{}, Materials(), 15);
   const DirectPath clear = Path(4.0), person = Path(4.0, {Cross(kHuman, 0.3, /*dynamic=*/true)});
