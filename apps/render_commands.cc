@@ -105,7 +105,6 @@ void RunRender(const RenderArgs& args) {
   truth.name = "truth";
   truth.rgba = Eigen::Vector4f(0.05f, 0.05f, 0.05f, 1.f);
   timeline.TruthTrack(&truth.t_s, &truth.points_W);
-  content.trails.push_back(truth);
   for (size_t i = 0; i < tracks.size(); ++i) {
     renders::Trail trail;
     trail.name = tracks[i].method;
@@ -120,6 +119,7 @@ void RunRender(const RenderArgs& args) {
     }
     content.trails.push_back(std::move(trail));
   }
+  content.trails.push_back(truth);  // last, so the truth is drawn on top of the estimates
 
   const double t0 = timeline.t_begin_s(), t1 = timeline.t_end_s();
   if (snapshot && (args.snapshot_s < t0 - 1e-9 || args.snapshot_s > t1 + 1e-9)) {

@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "core/error.h"
 
 namespace uwb::renders {
@@ -72,6 +74,25 @@ Eigen::Vector4f RayColor(core::Condition condition, bool lost) {
     case core::Condition::kUnknown: break;
   }
   return {0.30f, 0.45f, 0.95f, 1.f};
+}
+
+Eigen::AlignedBox3d SceneExtent(const core::StaticSceneSnapshot& scene) {
+  Eigen::AlignedBox3d box;
+  for (const auto* shapes : {&scene.walls, &scene.obstacles}) {
+    for (const auto& s : *shapes) {
+      Eigen::Vector3d half = 0.5 * s.size_m;
+      if (s.kind != core::ShapeSnapshot::Kind::kBox) half = Eigen::Vector3d(s.size_m.x(), s.size_m.x(), 0.5 * s.size_m.z());
+      if (s.kind == core::ShapeSnapshot::Kind::kSphere) half = Eigen::Vector3d::Constant(s.size_m.x());
+      if (s.kind == core::ShapeSnapshot::Kind::kCapsule) half.z() += s.size_m.x();
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d corner((k & 1) ? half.x() : -half.x(), (k & 2) ? half.y() : -half.y(),
+                                     (k & 4) ? half.z() : -half.z());
+        box.extend(s.X_PS * corner);
+      }
+    }
+  }
+  for (const auto& a : scene.anchors) box.extend(a.p_WA);
+  return box;
 }
 
 Eigen::Vector4f BackgroundColor() { return {0.80f, 0.83f, 0.87f, 1.f}; }

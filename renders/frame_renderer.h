@@ -63,6 +63,10 @@ struct FrameText {
 
 // The colour a ray of `condition` is drawn in (lost = true overrides condition). RGBA 0..1.
 Eigen::Vector4f RayColor(core::Condition condition, bool lost);
+// Tight axis-aligned extent of the walls, obstacles and anchors (from every shape's corners), metres in W.
+// Empty when the scene has none of them.
+Eigen::AlignedBox3d SceneExtent(const core::StaticSceneSnapshot& scene);
+
 // The colour of pixels where nothing is drawn. RGBA 0..1.
 Eigen::Vector4f BackgroundColor();
 

@@ -261,8 +261,9 @@ class GlFrameRenderer final : public FrameRenderer {
 
  private:
   void FixBounds() {
+    // Fit the cameras to the solids themselves: a snapshot's bounds_W may be conservative.
     Eigen::AlignedBox3d& b = content_.scene.bounds_W;
-    for (const auto& a : content_.scene.anchors) b.extend(a.p_WA);
+    b = SceneExtent(content_.scene);
     if (b.isEmpty() || !b.min().allFinite() || !b.max().allFinite()) {
       b = Eigen::AlignedBox3d(Vector3d(-5, -5, 0), Vector3d(5, 5, 3));
     }
@@ -464,7 +465,8 @@ class GlFrameRenderer final : public FrameRenderer {
         const double fovy = 40 * kPi / 180;
         const double fov = std::min(fovy, 2 * std::atan(std::tan(fovy / 2) * aspect));
         const double radius = 0.5 * Vector3d(b.sizes().x(), b.sizes().y(), 0.5 * b.sizes().z()).norm();
-        const double dist = 0.92 * radius / std::sin(fov / 2);
+        // Wide panes crop the near corners less than narrow ones, so they can sit closer.
+        const double dist = (aspect > 1.3 ? 0.92 : 1.08) * radius / std::sin(fov / 2);
         const double az = -112 * kPi / 180, el = 48 * kPi / 180;
         const Vector3d target(c.x(), c.y(), b.min().z() + 0.15 * b.sizes().z());
         p.eye_W = target + dist * Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
@@ -658,8 +660,15 @@ class GlFrameRenderer final : public FrameRenderer {
       }
       if (ProjectToPixel(pane.kind, Vector3d(grid_max_.x(), grid_min_.y(), 0), &px)) {
         std::snprintf(buf, sizeof buf, "%g", grid_max_.x());
-        font_->Draw(static_cast<float>(px.x() + font_->Width(buf) / 2 + 0.7 * options_.font_px),
-                    static_cast<float>(px.y() + 1.1 * options_.font_px), "x [m]", dark);
+        float lx = static_cast<float>(px.x() + font_->Width(buf) / 2 + 0.7 * options_.font_px);
+        float ly = static_cast<float>(px.y() + 1.1 * options_.font_px);
+        const float lw = font_->Width("x [m]");
+        if (lx + lw > pane.x + pane.w - 4) {
+          // No room right of the last number: go below the numbers, inside the pane.
+          lx = static_cast<float>(pane.x + pane.w - 4) - lw;
+          ly += 1.25f * static_cast<float>(options_.font_px);
+        }
+        font_->Draw(lx, ly, "x [m]", dark);
       }
       if (ProjectToPixel(pane.kind, Vector3d(grid_min_.x(), grid_max_.y(), 0), &px)) {
         font_->Draw(static_cast<float>(px.x() - 1.2 * options_.font_px),

@@ -8,6 +8,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/measurement_csv.h"
+#include "renders/frame_renderer.h"
 
 namespace uwb::renders {
 namespace {
@@ -185,20 +186,21 @@ void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderD
                                            ": data recorded with another scene or --anchors layout?");
     }
   }
-  if (!scene.bounds_W.isEmpty()) {
-    Eigen::AlignedBox3d tag_box = scene.bounds_W;
+  const Eigen::AlignedBox3d extent = SceneExtent(scene).isEmpty() ? scene.bounds_W : SceneExtent(scene);
+  if (!extent.isEmpty()) {
+    Eigen::AlignedBox3d tag_box = extent;
     tag_box.min() -= Eigen::Vector3d::Constant(1.0);
     tag_box.max() += Eigen::Vector3d::Constant(1.0);
     for (const auto& r : data.rows) {
       if (!tag_box.contains(r.p_WT)) {
         core::ThrowInputError(data_path, "tag position " + Xyz(r.p_WT) + " at t = " + std::to_string(r.t_s) +
                                              " s is outside scene '" + name + "' (bounds " +
-                                             Xyz(scene.bounds_W.min()) + " .. " + Xyz(scene.bounds_W.max()) +
+                                             Xyz(extent.min()) + " .. " + Xyz(extent.max()) +
                                              "): data recorded in another scene?");
       }
     }
     // Outliers of a bad solve may leave the room; most of a run's estimates may not.
-    Eigen::AlignedBox3d box = scene.bounds_W;
+    Eigen::AlignedBox3d box = extent;
     box.min() -= Eigen::Vector3d(2.0, 2.0, 1e9);
     box.max() += Eigen::Vector3d(2.0, 2.0, 1e9);
     for (const auto& t : results) {
@@ -211,8 +213,8 @@ void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderD
       if (n > 0 && 2 * outside > n) {
         core::ThrowInputError(results_path, "method '" + t.method + "': " + std::to_string(outside) + " of " +
                                                 std::to_string(n) + " positions are outside scene '" + name +
-                                                "' (bounds " + Xyz(scene.bounds_W.min()) + " .. " +
-                                                Xyz(scene.bounds_W.max()) + " + 2 m): results for another scene?");
+                                                "' (bounds " + Xyz(extent.min()) + " .. " +
+                                                Xyz(extent.max()) + " + 2 m): results for another scene?");
       }
     }
   }
