@@ -247,9 +247,11 @@ TEST(ChannelModel, DetectableDirectPathIsNeverReplacedByTheReflection) {
   ReflectedPath bounce;
   bounce.length_m = 9.0;
   bounce.material_index = kConcrete;
-  for (double t_m : {0.0, 0.1, 0.2, 0.3, 0.4}) {
+  int detectable = 0, undetectable = 0;
+  for (double t_m : {0.0, 0.1, 0.2, 0.3, 0.4, 0.6, 0.8}) {
     const DirectPath path = Path(5.0, {Cross(kConcrete, t_m)});
     const auto out = model.Measure(t_m, 1, path, &bounce);
+    ++(model.DirectPathDetectable(path) ? detectable : undetectable);
     if (model.DirectPathDetectable(path)) {
       if (out) {
         EXPECT_NE(out->condition, core::Condition::kNlosHard) << t_m;
@@ -258,7 +260,8 @@ TEST(ChannelModel, DetectableDirectPathIsNeverReplacedByTheReflection) {
       ASSERT_TRUE(out) << t_m;
       EXPECT_EQ(out->condition, core::Condition::kNlosHard) << t_m;
     }
-  }
+  }  EXPECT_GT(detectable, 2);
+  EXPECT_GT(undetectable, 1);
 }
 
 TEST(ChannelModel, ReflectionBeyondMaxRangeIsNotHeard) {
