@@ -20,7 +20,9 @@
 namespace uwb::sim {
 
 // Every tunable number of the model, with its default, unit and source documented in sim/README.md.
-// Defaults marked "fit" come from tools/fit_channel.py on ../shared/data; "assumption" values say why.
+// Defaults marked "fit" come from tools/fit_channel.py on ../shared/data: the range noise from
+// hanyang_los_trajA_case1.csv (DWM1001, LOS, RTK truth), the powers from ewine_features.csv (DWM1000,
+// ch 2, PRF 64, per class and distance bin). "assumption" values say why.
 struct ChannelOptions {
   // ---- Range ----
   // Range noise sigma (white + AR(1) together) by condition, metres; sigma(d) = sigma_<cond>_m +
@@ -29,7 +31,8 @@ struct ChannelOptions {
   double sigma_nlos_soft_m = 0.10;
   double sigma_nlos_hard_m = 0.15;
   double sigma_per_m = 0.0001;  // growth of sigma with path length, metres of sigma per metre (fit)
-  // Share of the noise variance that is time-correlated (AR(1)), 0..1, and its correlation time, s (fit).
+  // Share of the noise variance that is time-correlated (AR(1)), 0..1, and its correlation time, s (fit:
+  // Hanyang variogram at 0.1-0.8 s gives 0.9988 and 0.63 s).
   double ar1_variance_fraction = 0.99;
   double ar1_tau_s = 0.63;
   // Positive NLOS excess bias, log-normal: median_m * exp(shape * N(0,1)), metres (heavy right tail).
