@@ -2,11 +2,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
 #include "core/error.h"
+#include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "sim/channel_model.h"
 #include "sim/generator.h"
@@ -45,6 +47,49 @@ void ApplySets(const std::vector<std::string>& sets, sim::Scene* scene, sim::Cha
   if (!channel->IsValid(&why)) core::ThrowInputError("--set", why);
 }
 
+// Where ticks go: the measurement CSV, or a LinkTrack NodeFrame2 stream with its anchor sidecar.
+class TickSink {
+ public:
+  virtual ~TickSink() = default;
+  virtual void Write(const sim::Tick& tick) = 0;
+  virtual void Commit() = 0;
+};
+
+class CsvSink : public TickSink {
+ public:
+  explicit CsvSink(const std::string& path) : writer_(path) {}
+  void Write(const sim::Tick& tick) override {
+    for (const sim::GeneratedRow& row : tick.rows) writer_.Write(row.measurement, row.truth, row.p_WReflection);
+  }
+  void Commit() override { writer_.Commit(); }
+
+ private:
+  core::MeasurementCsvWriter writer_;
+};
+
+// One frame per tick with the anchors heard as nodes. Frames carry no ground truth: the labels stay
+// in the simulator, as with a real tag.
+class LinkTrackSink : public TickSink {
+ public:
+  LinkTrackSink(const std::string& path, const std::vector<core::Anchor>& anchors) : writer_(path) {
+    writer_.SetAnchors(anchors);
+  }
+  void Write(const sim::Tick& tick) override {
+    measurements_.clear();
+    for (const sim::GeneratedRow& row : tick.rows) measurements_.push_back(row.measurement);
+    writer_.WriteTick(tick.t_s, tick.p_WT, measurements_);
+  }
+  void Commit() override {
+    writer_.Commit();
+    std::fprintf(stderr, "generate: %ld LinkTrack frames, %ld nodes; anchor positions in %s\n", writer_.frames_written(),
+                 writer_.nodes_written(), writer_.sidecar_path().c_str());
+  }
+
+ private:
+  core::LinkTrackWriter writer_;
+  std::vector<core::Measurement> measurements_;
+};
+
 void PrintSummary(const GenerateArgs& args, const sim::Scene& scene, const sim::Generator& gen, double wall_s) {
   const sim::GeneratorSummary& s = gen.summary();
   const long attempts = s.rows + s.lost;
@@ -74,8 +119,8 @@ void PrintSummary(const GenerateArgs& args, const sim::Scene& scene, const sim::
 }
 
 void RunGenerate(const GenerateArgs& args) {
-  if (args.format != "csv") {
-    core::ThrowInputError("--format", "expected csv, got '" + args.format + "'");
+  if (args.format != "csv" && args.format != "linktrack") {
+    core::ThrowInputError("--format", "expected csv or linktrack, got '" + args.format + "'");
   }
   sim::Scene scene = sim::LoadScene(args.scene);
   sim::ChannelOptions channel;
@@ -91,18 +136,23 @@ void RunGenerate(const GenerateArgs& args) {
   sim::Generator gen(scene, robot, channel, options);
 
   const auto start = std::chrono::steady_clock::now();
-  core::MeasurementCsvWriter writer(args.out);
+  std::unique_ptr<TickSink> sink;
+  if (args.format == "csv") {
+    sink = std::make_unique<CsvSink>(args.out);
+  } else {
+    sink = std::make_unique<LinkTrackSink>(args.out, gen.layout().anchors);
+  }
   sim::Tick tick;
   long done = 0;
   const long progress_every = std::max<long>(1, gen.num_ticks() / 10);
   const bool progress = !args.quiet && gen.num_ticks() >= 50000;
   while (gen.Next(&tick)) {
-    for (const sim::GeneratedRow& row : tick.rows) writer.Write(row.measurement, row.truth, row.p_WReflection);
+    sink->Write(tick);
     if (progress && ++done % progress_every == 0) {
       std::fprintf(stderr, "generate: %3.0f %% (t = %.1f s)\n", 100.0 * done / gen.num_ticks(), tick.t_s);
     }
   }
-  writer.Commit();
+  sink->Commit();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!args.quiet) PrintSummary(args, scene, gen, wall_s);
 }
@@ -129,7 +179,8 @@ void AddGenerateCommand(CLI::App& app) {
                   "attenuation_db_per_m|reflection_loss_db>");
   cmd->add_option("--robot", args->robot, "Robot URDF (default: robots/diff_drive.urdf)");
   cmd->add_option("--tag-link", args->tag_link, "URDF link carrying the UWB tag")->capture_default_str();
-  cmd->add_option("--format", args->format, "Output format: csv")->capture_default_str();
+  cmd->add_option("--format", args->format, "Output format: csv (measurements with ground truth) or linktrack\n"
+                  "(NodeFrame2 frames, one per tick; anchor positions go to <out>.anchors.yaml)")->capture_default_str();
   cmd->add_option("--out", args->out, "Output file; written to a temporary name and renamed when complete")->required();
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
   cmd->callback([args] { RunGenerate(*args); });

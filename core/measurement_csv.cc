@@ -85,12 +85,12 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
     if (c_std >= 0) m.range_std_m = csv.NumberOrEmpty(c_std);
     if (has_anchor) m.p_WA = ReadXyz(csv, c_anchor);
     const int c_label = c_los >= 0 ? c_los : c_nlos;
-    if (c_label >= 0) {
+    if (c_label >= 0 && !csv.Field(c_label).empty()) {
       const long label = csv.Integer(c_label);
       if (label != 0 && label != 1) ThrowInputError(csv.Where(), "column '" + csv.header()[c_label] + "': expected 0 or 1, got '" + std::string(csv.Field(c_label)) + "'");
       g.los = c_los >= 0 ? static_cast<int>(label) : static_cast<int>(1 - label);
     }
-    if (c_cond >= 0 && !ParseCondition(std::string(csv.Field(c_cond)), &g.condition)) {
+    if (c_cond >= 0 && !csv.Field(c_cond).empty() && !ParseCondition(std::string(csv.Field(c_cond)), &g.condition)) {
       ThrowInputError(csv.Where(), "column 'condition': expected los, nlos_soft or nlos_hard, got '" +
                                        std::string(csv.Field(c_cond)) + "'");
     }
