@@ -1,7 +1,5 @@
 #include "model/classifier.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -10,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -317,7 +316,8 @@ std::vector<float> Classifier::PredictFeatures(const FeatureMatrix& x) const {
   standardizer_.Apply(&xs);
   std::vector<float> p(x.rows);
   // Large logs use both cores; a 9-anchor tick stays on the calling thread (no fork/join cost).
-  mlp_.PredictParallel(xs.data.data(), x.rows, p.data(), std::max(1, std::min(2, omp_get_max_threads())));
+  mlp_.PredictParallel(xs.data.data(), x.rows, p.data(),
+                       std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency()))));
   return p;
 }
 

@@ -2,6 +2,9 @@
 // compiled for AVX-512 with 64-byte alignment, are distinct symbols from the SSE2 ones elsewhere in the
 // program; otherwise the linker could pick either copy of e.g. Eigen::internal::aligned_malloc.
 #define Eigen uwb_model_native_eigen
+// Threads are ours (trainer.cc splits batches; Mlp::PredictParallel splits samples). Eigen's own OpenMP
+// GEMM would nest inside them, or fork a team for a 9-sample tick; both cost more than they save.
+#define EIGEN_DONT_PARALLELIZE
 #include <Eigen/Core>
 namespace NEigen = uwb_model_native_eigen;
 
@@ -112,13 +115,28 @@ void AdamStep(float* params, const float* const* grads, int num_grads, float* m,
               size_t end, float lr, float beta1, float beta2, float eps, long t) {
   const float c1 = 1.0f / (1.0f - static_cast<float>(std::pow(static_cast<double>(beta1), static_cast<double>(t))));
   const float c2 = 1.0f / (1.0f - static_cast<float>(std::pow(static_cast<double>(beta2), static_cast<double>(t))));
-  const float* g0 = grads[0];
-  for (size_t i = begin; i < end; ++i) {
-    float g = g0[i];
-    for (int k = 1; k < num_grads; ++k) g += grads[k][i];
+  // Specialised for 1, 2 and 4 buffers (1 and 2 training threads) so the loop vectorizes; the sum order
+  // is 0..k-1 in every branch.
+  auto update = [&](size_t i, float g) {
     m[i] = beta1 * m[i] + (1.0f - beta1) * g;
     v[i] = beta2 * v[i] + (1.0f - beta2) * g * g;
     params[i] -= lr * (m[i] * c1) / (std::sqrt(v[i] * c2) + eps);
+  };
+  const float* g0 = grads[0];
+  if (num_grads == 1) {
+    for (size_t i = begin; i < end; ++i) update(i, g0[i]);
+  } else if (num_grads == 2) {
+    const float* g1 = grads[1];
+    for (size_t i = begin; i < end; ++i) update(i, g0[i] + g1[i]);
+  } else if (num_grads == 4) {
+    const float *g1 = grads[1], *g2 = grads[2], *g3 = grads[3];
+    for (size_t i = begin; i < end; ++i) update(i, ((g0[i] + g1[i]) + g2[i]) + g3[i]);
+  } else {
+    for (size_t i = begin; i < end; ++i) {
+      float g = g0[i];
+      for (int k = 1; k < num_grads; ++k) g += grads[k][i];
+      update(i, g);
+    }
   }
 }
 

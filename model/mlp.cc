@@ -1,10 +1,9 @@
 #include "model/mlp.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include "core/error.h"
 #include "model/dense_kernels.h"
@@ -150,11 +149,18 @@ void Mlp::PredictParallel(const float* x, int n, float* p_los, int threads) cons
     Predict(x, n, p_los);
     return;
   }
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (int c = 0; c < chunks; ++c) {
-    const int start = c * kChunk;
-    Predict(x + static_cast<size_t>(start) * inputs(), std::min(kChunk, n - start), p_los + start);
-  }
+  // Chunks are dealt round-robin to threads; each writes only its own outputs.
+  auto work = [&](int t) {
+    for (int c = t; c < chunks; c += threads) {
+      const int start = c * kChunk;
+      Predict(x + static_cast<size_t>(start) * inputs(), std::min(kChunk, n - start), p_los + start);
+    }
+  };
+  threads = std::min(threads, chunks);
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t) helpers.emplace_back(work, t);
+  work(0);
+  for (auto& h : helpers) h.join();
 }
 
 }  // namespace uwb::model

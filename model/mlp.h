@@ -60,7 +60,7 @@ class Mlp {
   // P(LOS) for n standardized samples, x sample-major (x[i * inputs() + j]). Single-threaded. Inputs are
   // copied into aligned chunks, so results do not depend on x's address.
   void Predict(const float* x, int n, float* p_los) const;
-  // Same, splitting samples over `threads` threads (OpenMP) when n is large. Results do not depend on
+  // Same, splitting samples over `threads` threads when n is large (more than one 1024-sample chunk). Results do not depend on
   // the thread count.
   void PredictParallel(const float* x, int n, float* p_los, int threads) const;
 

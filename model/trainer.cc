@@ -1,8 +1,7 @@
 #include "model/trainer.h"
 
-#include <omp.h>
-
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -11,6 +10,7 @@
 #include "core/error.h"
 #include "model/dense_kernels.h"
 #include "model/standardizer.h"
+#include "model/thread_pool.h"
 
 namespace uwb::model {
 namespace {
@@ -114,15 +114,21 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   mlp.InitHe(options.seed);
   const size_t p = mlp.params().size();
 
-  std::vector<FloatBuffer> grads(threads, FloatBuffer(p));
-  std::vector<const float*> grad_ptrs(threads);
-  for (int t = 0; t < threads; ++t) grad_ptrs[t] = grads[t].data();
+  // The batch is cut into `chunks` fixed slices handed out dynamically: a thread descheduled on a busy
+  // machine no longer holds the other back, and since slice k always lands in gradient buffer k and the
+  // buffers are summed in order, the bytes depend only on the chunk count (a function of options.threads).
+  const int chunks = threads == 1 ? 1 : 2 * threads;
+  std::vector<FloatBuffer> grads(chunks, FloatBuffer(p));
+  std::vector<const float*> grad_ptrs(chunks);
+  for (int k = 0; k < chunks; ++k) grad_ptrs[k] = grads[k].data();
   FloatBuffer m(p, 0.0f), v(p, 0.0f);
   std::vector<kernels::Workspace> ws(threads);
-  const int max_chunk = (options.batch + threads - 1) / threads;
+  const int max_chunk = (options.batch + chunks - 1) / chunks;
   std::vector<FloatBuffer> xb(threads, FloatBuffer(static_cast<size_t>(max_chunk) * d));
   std::vector<FloatBuffer> yb(threads, FloatBuffer(max_chunk));
-  std::vector<double> loss_part(threads);
+  std::vector<double> loss_part(chunks);
+  // Adam is element-wise, so its slices may go to any thread.
+  constexpr int kAdamSlices = 16;
 
   // Validation rows gathered once, contiguous.
   std::vector<float> xv(static_cast<size_t>(val.size()) * d);
@@ -131,6 +137,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   }
   std::vector<float> pv(val.size());
 
+  ThreadPool pool(threads);
   std::vector<int> order = train;
   std::mt19937_64 rng(options.seed ^ 0x0badc0ffee0ddf00ULL);
   const std::vector<int>& sizes = mlp.sizes();
@@ -155,32 +162,34 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
       ++step;
       const float scale = 1.0f / static_cast<float>(b);
       float* params = mlp.params().data();
-#pragma omp parallel num_threads(threads)
-      {
-        // Logical slices are indexed 0..threads-1 whatever team size OpenMP grants, so the bytes depend only
-        // on options.threads.
-        const int team = omp_get_num_threads();
-        for (int t = omp_get_thread_num(); t < threads; t += team) {
-          const int lo = start + static_cast<int>(static_cast<long>(b) * t / threads);
-          const int hi = start + static_cast<int>(static_cast<long>(b) * (t + 1) / threads);
+      // Phase 1: slice k of the batch -> gradient buffer k.
+      std::atomic<int> next_chunk{0};
+      pool.Run([&](int t) {
+        for (int k; (k = next_chunk.fetch_add(1)) < chunks;) {
+          const int lo = start + static_cast<int>(static_cast<long>(b) * k / chunks);
+          const int hi = start + static_cast<int>(static_cast<long>(b) * (k + 1) / chunks);
           for (int i = lo; i < hi; ++i) {
-            std::copy_n(x.data.data() + static_cast<size_t>(order[i]) * d, d, xb[t].data() + static_cast<size_t>(i - lo) * d);
+            std::copy_n(x.data.data() + static_cast<size_t>(order[i]) * d, d,
+                        xb[t].data() + static_cast<size_t>(i - lo) * d);
             yb[t][i - lo] = y[order[i]];
           }
-          loss_part[t] = kernels::ForwardBackward(sizes, offsets, params, xb[t].data(), yb[t].data(), hi - lo, scale,
-                                                  grads[t].data(), &ws[t]);
+          loss_part[k] = kernels::ForwardBackward(sizes, offsets, params, xb[t].data(), yb[t].data(), hi - lo, scale,
+                                                  grads[k].data(), &ws[t]);
         }
-#pragma omp barrier
-        for (int t = omp_get_thread_num(); t < threads; t += team) {
-          // Adam on a parameter slice; 16-float aligned boundaries keep slices on separate cache lines.
-          const size_t lo = (p * t / threads) & ~size_t{15};
-          const size_t hi = t + 1 == threads ? p : (p * (t + 1) / threads) & ~size_t{15};
-          kernels::AdamStep(params, grad_ptrs.data(), threads, m.data(), v.data(), lo, hi,
+      });
+      // Phase 2: sum the buffers in order 0..chunks-1 and apply Adam, by parameter slice (boundaries on
+      // 16 floats so slices never share a cache line).
+      std::atomic<int> next_slice{0};
+      pool.Run([&](int) {
+        for (int j; (j = next_slice.fetch_add(1)) < kAdamSlices;) {
+          const size_t lo = (p * j / kAdamSlices) & ~size_t{15};
+          const size_t hi = j + 1 == kAdamSlices ? p : (p * (j + 1) / kAdamSlices) & ~size_t{15};
+          kernels::AdamStep(params, grad_ptrs.data(), chunks, m.data(), v.data(), lo, hi,
                             static_cast<float>(options.lr), static_cast<float>(options.beta1),
                             static_cast<float>(options.beta2), static_cast<float>(options.eps), step);
         }
-      }
-      for (int t = 0; t < threads; ++t) loss_sum += loss_part[t];
+      });
+      for (int k = 0; k < chunks; ++k) loss_sum += loss_part[k];
     }
     EpochStats s;
     s.epoch = epoch;

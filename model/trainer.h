@@ -1,7 +1,9 @@
 #pragma once
 // Training the MLP: He initialization, Adam, binary cross-entropy, shuffled mini-batches, a validation
-// split and optional early stopping. Data-parallel over OpenMP threads: each thread takes a fixed slice
-// of every batch, gradients are summed in thread order, so the model depends only on (seed, threads).
+// split and optional early stopping. Data-parallel over a small thread pool (thread_pool.h): every batch
+// is cut into fixed slices (2 per thread) handed out dynamically, each slice's gradient has its own buffer
+// and the buffers are summed in slice order, so the model depends only on (seed, threads), never on
+// scheduling.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,7 +27,7 @@ struct TrainOptions {
   uint64_t seed = 1;             // He init, split and shuffling
   double val_fraction = 0.2;     // share of rows held out for validation (0 = none)
   int early_stop_patience = 0;   // stop after this many epochs without a better val loss (0 = off)
-  int threads = 2;               // OpenMP threads; part of the determinism key
+  int threads = 2;               // training threads; part of the determinism key
 
   bool IsValid(std::string* why) const;
   // "hidden=3x100 epochs=20 batch=64 lr=0.001 seed=1 val=0.2 patience=0 threads=2", stored in models.
