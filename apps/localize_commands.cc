@@ -36,6 +36,7 @@ struct LocalizeArgs {
   double max_condition_number = 1e4;
   std::string out;
   std::string summary;
+  bool condition_column = false;
   bool quiet = false;
 };
 
@@ -142,7 +143,7 @@ void RunLocalize(const LocalizeArgs& args) {
                  "tick-synchronised: pass --epoch-window S (e.g. 0.05 for 10 Hz ranging)\n");
   }
 
-  localization::WriteResultsCsv(args.out, run.results);
+  localization::WriteResultsCsv(args.out, run.results, args.condition_column);
   const std::vector<localization::MethodSummary> summaries = localization::Summarize(run.results);
   if (!args.summary.empty()) {
     nlohmann::json j = {{"data", args.data},
@@ -207,6 +208,8 @@ void AddLocalizeCommand(CLI::App& app) {
                   "Condition number of the range Jacobian above which a fix is 'degenerate'")->capture_default_str();
   cmd->add_option("--out", args->out, "Results CSV: t_s,method,x,y,z,status,n_anchors,error_m")->required();
   cmd->add_option("--summary", args->summary, "Also write the table's statistics as JSON");
+  cmd->add_flag("--cond-column", args->condition_column,
+                "Append a condition_number column (of the range Jacobian at each fix) to the results CSV");
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
   cmd->callback([args] { RunLocalize(*args); });
 }

@@ -10,8 +10,9 @@ namespace uwb::localization {
 
 const char* const kResultsCsvHeader = "t_s,method,x,y,z,status,n_anchors,error_m";
 
-std::string FormatResultsCsv(const std::vector<EpochResult>& results) {
+std::string FormatResultsCsv(const std::vector<EpochResult>& results, bool condition_column) {
   std::string out = kResultsCsvHeader;
+  if (condition_column) out += ",condition_number";
   out += '\n';
   for (const EpochResult& r : results) {
     core::AppendFixed(&out, r.t_s, 6);
@@ -27,13 +28,17 @@ std::string FormatResultsCsv(const std::vector<EpochResult>& results) {
     core::AppendInt(&out, r.n_anchors);
     out += ',';
     core::AppendFixed(&out, r.error_m, 6);
+    if (condition_column) {
+      out += ',';
+      core::AppendFixed(&out, std::isfinite(r.condition_number) ? r.condition_number : core::kNaN, 3);
+    }
     out += '\n';
   }
   return out;
 }
 
-void WriteResultsCsv(const std::string& path, const std::vector<EpochResult>& results) {
-  core::WriteFileAtomically(path, FormatResultsCsv(results));
+void WriteResultsCsv(const std::string& path, const std::vector<EpochResult>& results, bool condition_column) {
+  core::WriteFileAtomically(path, FormatResultsCsv(results, condition_column));
 }
 
 std::vector<EpochResult> ReadResultsCsv(const std::string& path) {
@@ -46,6 +51,7 @@ std::vector<EpochResult> ReadResultsCsv(const std::string& path) {
       core::ThrowInputError(path, std::string("header: expected column '") + names[j] + "' (" + kResultsCsvHeader + ")");
     }
   }
+  const int cond_col = csv.ColumnIndex("condition_number");
   std::vector<EpochResult> results;
   while (csv.Next()) {
     EpochResult r;
@@ -63,6 +69,7 @@ std::vector<EpochResult> ReadResultsCsv(const std::string& path) {
     }
     r.n_anchors = static_cast<int>(csv.Integer(col[6]));
     r.error_m = csv.NumberOrEmpty(col[7]);
+    if (cond_col >= 0) r.condition_number = csv.NumberOrEmpty(cond_col);
     if (r.status == SolveStatus::kOk && !r.p_WT.allFinite()) {
       core::ThrowInputError(csv.Where(), "x,y,z: expected a position on an 'ok' row");
     }

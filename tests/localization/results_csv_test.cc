@@ -43,6 +43,21 @@ TEST(ResultsCsv, RoundTripsEveryField) {
   EXPECT_TRUE(std::isnan(back[2].error_m));
 }
 
+TEST(ResultsCsv, OptionalConditionColumnRoundTrips) {
+  std::vector<EpochResult> results(2);
+  results[0].p_WT = Eigen::Vector3d(1, 2, 0);
+  results[0].condition_number = 24.5;
+  results[1].status = SolveStatus::kTooFewAnchors;
+  const std::string text = FormatResultsCsv(results, true);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,method,x,y,z,status,n_anchors,error_m,condition_number");
+  const std::string path = uwb::testing::MakeTempDir() + "/results.csv";
+  WriteResultsCsv(path, results, true);
+  const std::vector<EpochResult> back = ReadResultsCsv(path);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_DOUBLE_EQ(back[0].condition_number, 24.5);
+  EXPECT_TRUE(std::isnan(back[1].condition_number));
+}
+
 TEST(ResultsCsv, RefusesMalformedFiles) {
   const std::string header = "t_s,method,x,y,z,status,n_anchors,error_m\n";
   const std::vector<std::pair<std::string, std::string>> table = {
