@@ -97,7 +97,13 @@ FeatureMatrix ComputeFeatures(const core::MeasurementLog& log, const FeatureSpec
   const std::vector<core::Measurement>* rows = &log.measurements;
   std::vector<core::Measurement> with_std;
   const bool wants_std = std::find(spec.names.begin(), spec.names.end(), "std") != spec.names.end();
-  if (wants_std && (!log.columns.range_std_m || spec.recompute_std)) {
+  // An empty range_std_m field (NaN) in a log that can recompute std: recompute the whole column rather
+  // than mix two sources. Without t_s/anchor_id the NaN is reported below, naming the row.
+  bool column_has_gaps = false;
+  if (wants_std && log.columns.range_std_m && CanRecomputeStd(log)) {
+    for (const auto& m : log.measurements) column_has_gaps = column_has_gaps || std::isnan(m.range_std_m);
+  }
+  if (wants_std && (!log.columns.range_std_m || spec.recompute_std || column_has_gaps)) {
     with_std = log.measurements;
     core::FillRangeStd(&with_std, spec.std_window_s, SourceName(log));
     rows = &with_std;

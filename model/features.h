@@ -48,6 +48,8 @@ struct FeatureMatrix {
 void CheckFeaturesAvailable(const core::MeasurementLog& log, const FeatureSpec& spec);
 
 // Computes the features of every measurement, in log order. Calls CheckFeaturesAvailable first.
+// std comes from range_std_m, or is recomputed for the whole log when the column is missing, when
+// spec.recompute_std is set, or when some range_std_m fields are empty and t_s/anchor_id are present.
 // Throws core::InputError naming the source, data row (1-based) and feature when a value is NaN or inf
 // (e.g. an empty range_std_m field), or when recomputing std fails (t_s going backwards).
 FeatureMatrix ComputeFeatures(const core::MeasurementLog& log, const FeatureSpec& spec);

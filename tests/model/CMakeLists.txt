@@ -1,6 +1,7 @@
 uwb_add_test(NAME model_tests
   SOURCES
     classifier_test.cc
+    cli_test.cc
     features_test.cc
     metrics_test.cc
     mlp_test.cc

@@ -33,7 +33,7 @@ TEST(ClassifierTraining, BadCsvFilesGiveErrorsNamingFileAndLineOrColumn) {
        "rx,fp", ":3: column 'rx_rssi_dbm': expected a finite number, got 'nan'"},
       {"inf in a feature", "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,los\n0,1,2,-80,-inf,1\n", "rx,fp",
        ":2: column 'fp_rssi_dbm': expected a finite number"},
-      {"empty std field", "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,range_std_m,los\n0,1,2,-80,-85,0.1,1\n0.1,1,2,-80,-85,,0\n",
+      {"empty std field", "range_m,rx_rssi_dbm,fp_rssi_dbm,range_std_m,los\n2,-80,-85,0.1,1\n2,-80,-85,,0\n",
        "rx,std", "data row 2: feature 'std' is NaN"},
       {"one class only", "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,los\n0,1,2,-80,-85,1\n0.1,1,2,-81,-86,1\n",
        "rx,fp", "no NLOS (los = 0) rows"},

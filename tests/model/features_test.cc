@@ -112,6 +112,7 @@ TEST(Features, MissingFpColumnIsNamed) {
 TEST(Features, NanFeatureIsRefusedNamingTheRow) {
   core::MeasurementLog log = ThreeRowLog();
   log.columns.range_std_m = true;
+  log.columns.t_s = false;  // cannot recompute, so the gap must be reported
   for (auto& m : log.measurements) m.range_std_m = 0.1;
   log.measurements[1].range_std_m = core::kNaN;  // an empty range_std_m field
   FeatureSpec spec;
@@ -122,6 +123,18 @@ TEST(Features, NanFeatureIsRefusedNamingTheRow) {
   log.measurements[2].rx_rssi_dbm = INFINITY;
   spec.names = {"rx"};
   EXPECT_NE(ErrorOf([&] { ComputeFeatures(log, spec); }).find("data row 3: feature 'rx' is not finite"), std::string::npos);
+}
+
+TEST(Features, EmptyStdFieldsAreRecomputedWhenTimeAndAnchorArePresent) {
+  core::MeasurementLog log = ThreeRowLog();
+  log.columns.range_std_m = true;
+  for (auto& m : log.measurements) m.range_std_m = 0.25;
+  log.measurements[0].range_std_m = core::kNaN;
+  FeatureSpec spec;
+  spec.names = {"std"};
+  const FeatureMatrix x = ComputeFeatures(log, spec);
+  EXPECT_FLOAT_EQ(x.at(1, 0), 0.5f);  // recomputed for every row, not only the gap
+  EXPECT_NEAR(x.at(2, 0), std::sqrt(2.0 / 3.0), 1e-6);
 }
 
 TEST(Features, LabelsAndRangingErrors) {

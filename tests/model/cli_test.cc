@@ -1,0 +1,86 @@
+// `uwbsim features / train / classify` end to end (skipped when the uwbsim binary is not built).
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include "core/measurement_csv.h"
+#include "tests/model/model_test_util.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::model {
+namespace {
+
+class ModelCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    bin_ = uwb::testing::UwbsimBinary();
+    struct stat st {};
+    if (bin_.empty() || ::stat(bin_.c_str(), &st) != 0) GTEST_SKIP() << "uwbsim binary not built (UWBSIM_BIN unset)";
+    dir_ = uwb::testing::MakeTempDir();
+    // A labelled log in uwbsim's own schema, with true ranges.
+    core::MeasurementLog log = testing::SeparableLog(900, 7);
+    core::MeasurementCsvWriter writer(dir_ + "/train.csv");
+    for (size_t i = 0; i < log.measurements.size(); ++i) {
+      core::GroundTruth g = log.truth[i];
+      g.true_range_m = log.measurements[i].range_m - (g.los ? 0.02 : 0.5);
+      writer.Write(log.measurements[i], g);
+    }
+    writer.Commit();
+  }
+  int Run(const std::string& args, std::string* out) { return uwb::testing::RunCommand(bin_ + " " + args, out); }
+
+  std::string bin_, dir_;
+};
+
+TEST_F(ModelCli, TrainTwiceGivesTheSameBytesAndClassifyAddsPLos) {
+  std::string out;
+  const std::string train = "train --data " + dir_ + "/train.csv --features rx,fp,rssd,std --hidden 2x16 --epochs 3 --out ";
+  ASSERT_EQ(Run(train + dir_ + "/a.uwbmodel", &out), 0) << out;
+  EXPECT_NE(out.find("epoch  3/3  loss"), std::string::npos) << out;
+  EXPECT_NE(out.find("samples/s"), std::string::npos) << out;
+  ASSERT_EQ(Run(train + dir_ + "/b.uwbmodel", &out), 0) << out;
+  EXPECT_EQ(uwb::testing::ReadFile(dir_ + "/a.uwbmodel"), uwb::testing::ReadFile(dir_ + "/b.uwbmodel"));
+  ASSERT_EQ(Run("classify --model " + dir_ + "/a.uwbmodel --data " + dir_ + "/train.csv --out " + dir_ + "/p.csv", &out), 0)
+      << out;
+  EXPECT_NE(out.find("accuracy"), std::string::npos) << out;
+  EXPECT_NE(out.find("ROC AUC"), std::string::npos) << out;
+  const std::string p = uwb::testing::ReadFile(dir_ + "/p.csv");
+  EXPECT_EQ(p.rfind(std::string(core::kMeasurementCsvHeader) + ",p_los\n", 0), 0u);
+  EXPECT_EQ(std::count(p.begin(), p.end(), '\n'), 901);
+}
+
+TEST_F(ModelCli, FeaturesPrintsSpearmanTableAndWritesCsv) {
+  std::string out;
+  ASSERT_EQ(Run("features --data " + dir_ + "/train.csv --out " + dir_ + "/s.csv", &out), 0) << out;
+  EXPECT_NE(out.find("rssd"), std::string::npos) << out;
+  const std::string csv = uwb::testing::ReadFile(dir_ + "/s.csv");
+  EXPECT_EQ(csv.rfind("feature,spearman_rho,n\nrx,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\nstd,"), std::string::npos) << csv;
+}
+
+TEST_F(ModelCli, BadInputExitsTwoWithOneLineNamingTheProblem) {
+  uwb::testing::WriteFile(dir_ + "/ewine_like.csv", "nlos,range_m,rx_rssi_dbm,fp_rssi_dbm\n0,2,-80,-85\n1,3,-90,-99\n");
+  struct Row {
+    std::string args, error;
+  };
+  const std::vector<Row> rows = {
+      {"train --data " + dir_ + "/ewine_like.csv --features rx,std --out " + dir_ + "/x.uwbmodel",
+       "feature 'std' needs column 'range_std_m'"},
+      {"train --data " + dir_ + "/train.csv --features rx,snr --out " + dir_ + "/x.uwbmodel", "unknown feature 'snr'"},
+      {"train --data " + dir_ + "/train.csv --hidden 10x --out " + dir_ + "/x.uwbmodel", "--hidden"},
+      {"features --data " + dir_ + "/ewine_like.csv", "needs column 'true_range_m'"},
+      {"classify --model " + dir_ + "/missing.uwbmodel --data " + dir_ + "/train.csv --out " + dir_ + "/p.csv",
+       "cannot open model file"},
+  };
+  for (const Row& r : rows) {
+    std::string out;
+    EXPECT_EQ(Run(r.args, &out), 2) << r.args << "\n" << out;
+    EXPECT_NE(out.find(r.error), std::string::npos) << r.args << "\n" << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  }
+  struct stat st {};
+  EXPECT_NE(::stat((dir_ + "/x.uwbmodel").c_str(), &st), 0);  // no half-written model left behind
+}
+
+}  // namespace
+}  // namespace uwb::model
