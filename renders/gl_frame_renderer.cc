@@ -494,29 +494,36 @@ class GlFrameRenderer final : public FrameRenderer {
     for (const auto& e : legend_) lw = std::max(lw, font_->Width(e.name));
     const float box_w = lw + 3.4f * static_cast<float>(options_.font_px);
     const float box_h = lh * legend_.size() + 0.6f * lh;
-    const float W = static_cast<float>(options_.width_px), H = static_cast<float>(options_.height_px);
-    const float m = 10.f, top = static_cast<float>(hud_h_) + m;
-    const std::pair<float, float> corners[] = {
-        {m, H - m - box_h}, {W - m - box_w, H - m - box_h}, {m, top}, {W - m - box_w, top}};
-    std::vector<Eigen::AlignedBox2d> covered;
+    // Candidates: the corners of every pane. Score: how many points sampled over the floor and the
+    // wall tops land under the legend (fewer hides less of the scene).
+    const float m = 10.f;
+    std::vector<std::pair<float, float>> corners;
+    for (const Pane& pane : panes_) {
+      const float x0 = static_cast<float>(pane.x) + m, x1 = static_cast<float>(pane.x + pane.w) - m - box_w;
+      const float y0 = static_cast<float>(hud_h_) + m, y1 = static_cast<float>(options_.height_px) - m - box_h;
+      corners.insert(corners.end(), {{x0, y1}, {x1, y1}, {x0, y0}, {x1, y0}});
+    }
+    std::vector<Eigen::Vector2d> samples;
     const auto& b = content_.scene.bounds_W;
     for (const Pane& pane : panes_) {
-      Eigen::AlignedBox2d box;
-      for (int k = 0; k < 8; ++k) {
-        Eigen::Vector2d px;
-        if (ProjectToPixel(pane.kind, b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)), &px)) box.extend(px);
+      for (int i = 0; i <= 24; ++i) {
+        for (int j = 0; j <= 24; ++j) {
+          for (double z : {b.min().z(), b.max().z()}) {
+            const Vector3d p(b.min().x() + b.sizes().x() * i / 24.0, b.min().y() + b.sizes().y() * j / 24.0, z);
+            Eigen::Vector2d px;
+            if (ProjectToPixel(pane.kind, p, &px)) samples.push_back(px);
+          }
+        }
       }
-      covered.push_back(box);
     }
-    double best = 1e300;
+    long best = -1;
     for (const auto& [x, y] : corners) {
-      const Eigen::AlignedBox2d legend(Eigen::Vector2d(x, y), Eigen::Vector2d(x + box_w, y + box_h));
-      double overlap = 0;
-      for (const auto& c : covered) {
-        if (!c.isEmpty() && c.intersects(legend)) overlap += c.intersection(legend).volume();
+      long covered = 0;
+      for (const auto& px : samples) {
+        covered += (px.x() >= x && px.x() <= x + box_w && px.y() >= y && px.y() <= y + box_h) ? 1 : 0;
       }
-      if (overlap < best - 1e-6) {
-        best = overlap;
+      if (best < 0 || covered < best) {
+        best = covered;
         legend_x_ = x;
         legend_y_ = y;
       }
@@ -648,13 +655,13 @@ class GlFrameRenderer final : public FrameRenderer {
       const double step = pane.label_step_m;
       for (double x = std::ceil(grid_min_.x() / step) * step; x <= grid_max_.x() + 1e-9; x += step) {
         if (!ProjectToPixel(pane.kind, Vector3d(x, grid_min_.y(), 0), &px)) continue;
-        std::snprintf(buf, sizeof buf, "%g", x);
+        std::snprintf(buf, sizeof buf, "%g", x + 0.0);  // + 0.0 turns -0 into 0
         font_->Draw(static_cast<float>(px.x() - font_->Width(buf) / 2),
                     static_cast<float>(px.y() + 1.1 * options_.font_px), buf, dark);
       }
       for (double y = std::ceil(grid_min_.y() / step) * step; y <= grid_max_.y() + 1e-9; y += step) {
         if (!ProjectToPixel(pane.kind, Vector3d(grid_min_.x(), y, 0), &px)) continue;
-        std::snprintf(buf, sizeof buf, "%g", y);
+        std::snprintf(buf, sizeof buf, "%g", y + 0.0);
         font_->Draw(static_cast<float>(px.x() - font_->Width(buf) - 0.5 * options_.font_px),
                     static_cast<float>(px.y() + 0.35 * options_.font_px), buf, dark);
       }

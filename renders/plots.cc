@@ -232,7 +232,7 @@ std::string PlotTrajectory(const std::vector<MethodTrack>& tracks, const std::ve
     csv += ",A" + std::to_string(a.id) + "\n";
   }
   std::string s = ScriptHeader("trajectory", o, Title("Trajectory, top view", o));
-  s += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\nset key outside right top\n";
+  s += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\nset key inside top right\n";
   s += "methods = " + Quote(MethodWords(used)) + "\n";
   std::string plot = "plot ";
   if (!truth_p_W.empty()) {
@@ -401,7 +401,7 @@ std::string PlotSpearmanHeatmap(const SpearmanMatrix& m, const PlotOptions& o) {
   }
   s += "set xtics (" + xt + ") rotate by 30 right\nset ytics (" + xt + ")\n";
   s += "set xrange [-0.5:" + std::to_string(k - 0.5) + "]\nset yrange [" + std::to_string(k - 0.5) + ":-0.5]\n";
-  s += "set size ratio -1\nunset grid\nset tics scale 0\n";
+  s += "set size ratio -1\nunset grid\nunset key\nset tics scale 0\n";
   s += "set xlabel 'Feature'\nset ylabel 'Feature'\n";
   s += "set palette defined (-1 '#3b4cc0', 0 '#f7f7f7', 1 '#b40426')\nset cbrange [-1:1]\n";
   s += "set cblabel \"Spearman's rho (unitless)\"\n";

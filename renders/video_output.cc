@@ -125,6 +125,7 @@ class FfmpegSink final : public FrameSink {
       core::ThrowInputError(final_path_, "cannot rename the finished video onto its final name");
     }
     committed_ = true;
+    ::unlink(log_path_.c_str());
   }
 
   const std::string& final_path() const override { return final_path_; }

@@ -1,1 +1,171 @@
+#include "renders/plots.h"
+
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "renders/video_output.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::renders {
+namespace {
+
+bool IsPng(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || st.st_size < 1000) return false;
+  return uwb::testing::ReadFile(path).substr(1, 3) == "PNG";
+}
+
+std::vector<MethodTrack> TwoMethods() {
+  MethodTrack a, b;
+  a.method = "nwls";
+  b.method = "wls_paper";
+  for (int i = 0; i < 50; ++i) {
+    const double t = 0.1 * i;
+    a.t_s.push_back(t);
+    b.t_s.push_back(t);
+    a.p_W.push_back({1.0 + 0.1 * i, 2.0 + 0.3 * std::sin(t), 0.7});
+    b.p_W.push_back({1.0 + 0.1 * i, 2.0 + 0.1 * std::sin(t), 0.7});
+    a.error_m.push_back(0.3 + 0.2 * std::fabs(std::sin(t)));
+    b.error_m.push_back(0.1 + 0.05 * std::fabs(std::sin(t)));
+  }
+  b.error_m[3] = core::kNaN;  // a failed epoch: left out of the CDF
+  return {a, b};
+}
+
+PlotOptions Options(const std::string& dir) {
+  PlotOptions o;
+  o.out_dir = dir;
+  o.scene_name = "office";
+  o.layout_name = "default";
+  o.width_px = 640;
+  o.height_px = 480;
+  return o;
+}
+
+bool HaveGnuplot() {
+  std::string path;
+  return FindExecutable("gnuplot", &path);
+}
+
+TEST(Plots, WritesEachFigureBesideItsDataAndScript) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  const std::string dir = uwb::testing::MakeTempDir();
+  const PlotOptions o = Options(dir);
+  const auto tracks = TwoMethods();
+  EXPECT_EQ(PlotErrorCdf(tracks, o), dir + "/error_cdf.png");
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 50; ++i) {
+    t.push_back(0.1 * i);
+    p.push_back({1.0 + 0.1 * i, 2.0, 0.7});
+  }
+  PlotTrajectory(tracks, t, p, {{0, {0.5, 0.5, 2.4}}, {1, {6.0, 0.5, 2.4}}}, o);
+  PlotErrorOverTime(tracks, o);
+  for (const char* stem : {"error_cdf", "trajectory", "error_over_time"}) {
+    const std::string base = dir + "/" + stem;
+    EXPECT_TRUE(IsPng(base + ".png")) << stem;
+    const std::string gp = uwb::testing::ReadFile(base + ".gp");
+    EXPECT_NE(gp.find("scene office, anchors default"), std::string::npos) << stem;
+    EXPECT_NE(gp.find("set xlabel"), std::string::npos) << stem;
+    EXPECT_NE(gp.find("[m]"), std::string::npos) << stem;
+  }
+  const std::string cdf = uwb::testing::ReadFile(dir + "/error_cdf.csv");
+  EXPECT_EQ(cdf.rfind("method,error_m,cdf\n", 0), 0u);
+  // 50 nwls errors + origin, 49 finite wls_paper errors + origin.
+  // Each curve starts at the origin and the previous one ends at probability 1.
+  EXPECT_NE(cdf.find("nwls,0.0000,0.0000\n"), std::string::npos);
+  EXPECT_NE(cdf.find(",1.000000\nwls_paper,0.0000,0.0000\n"), std::string::npos);
+  EXPECT_EQ(cdf.substr(cdf.size() - 10), ",1.000000\n");
+  size_t wls_rows = 0;
+  for (size_t pos = cdf.find("wls_paper,"); pos != std::string::npos; pos = cdf.find("wls_paper,", pos + 1)) ++wls_rows;
+  EXPECT_EQ(wls_rows, 50u);
+  const std::string traj = uwb::testing::ReadFile(dir + "/trajectory.csv");
+  EXPECT_NE(traj.find("anchor,,6.000,0.500,A1"), std::string::npos);
+  EXPECT_NE(traj.find("truth,0.000,1.000,2.000,"), std::string::npos);
+}
+
+TEST(Plots, ErrorCdfNeedsSomeErrors) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  const std::string dir = uwb::testing::MakeTempDir();
+  auto tracks = TwoMethods();
+  for (auto& t : tracks) {
+    for (double& e : t.error_m) e = core::kNaN;
+  }
+  EXPECT_THROW(PlotErrorCdf(tracks, Options(dir)), core::InputError);
+  PlotOptions bad = Options(dir + "/missing");
+  EXPECT_THROW(PlotErrorCdf(TwoMethods(), bad), core::InputError);
+  PlotOptions no_gnuplot = Options(dir);
+  no_gnuplot.gnuplot = "/nonexistent/gnuplot";
+  try {
+    PlotErrorCdf(TwoMethods(), no_gnuplot);
+    ADD_FAILURE() << "accepted a missing gnuplot";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Spearman, MonotoneRelationsGivePlusAndMinusOne) {
+  std::vector<double> x, up, down, noise;
+  for (int i = 0; i < 20; ++i) {
+    x.push_back(i);
+    up.push_back(std::exp(0.3 * i));  // monotone, not linear: Spearman 1, Pearson < 1
+    down.push_back(-i * i);
+    noise.push_back((i * 7) % 5);
+  }
+  const SpearmanMatrix m = ComputeSpearman({"x", "up", "down", "noise"}, {x, up, down, noise});
+  EXPECT_NEAR(m.rho(0, 1), 1.0, 1e-12);
+  EXPECT_NEAR(m.rho(0, 2), -1.0, 1e-12);
+  EXPECT_NEAR(m.rho(1, 2), -1.0, 1e-12);
+  EXPECT_NEAR(m.rho(3, 3), 1.0, 1e-12);
+  EXPECT_LT(std::fabs(m.rho(0, 3)), 0.5);
+  EXPECT_DOUBLE_EQ(m.rho(0, 3), m.rho(3, 0));
+}
+
+TEST(Spearman, TiesGetAverageRanks) {
+  // x = 1,2,2,3 and y = 1,2,3,4: ranks of x are 1, 2.5, 2.5, 4 -> rho = 0.9486833 (= 3 / sqrt(10)).
+  const SpearmanMatrix m = ComputeSpearman({"x", "y"}, {{1, 2, 2, 3}, {1, 2, 3, 4}});
+  EXPECT_NEAR(m.rho(0, 1), 3.0 / std::sqrt(10.0), 1e-9);
+}
+
+TEST(Spearman, MeasurementCsvGivesThePapersFeaturesAndRangingError) {
+  const std::string dir = uwb::testing::MakeTempDir();
+  std::string csv = "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,rssd_db,range_std_m,condition,true_range_m\n";
+  for (int i = 0; i < 30; ++i) {
+    const double err = 0.01 * i;  // error grows as FpRssi falls
+    csv += std::to_string(0.02 * i) + ",0," + std::to_string(5 + err) + ",-80," + std::to_string(-85 - i) + "," +
+           std::to_string(5 + i) + ",0.01,los,5\n";
+  }
+  uwb::testing::WriteFile(dir + "/m.csv", csv);
+  const SpearmanMatrix m = SpearmanFromCsv(dir + "/m.csv");
+  ASSERT_EQ(m.names.back(), "range_error_m");
+  EXPECT_EQ(m.labels.back(), "Ranging error [m]");
+  int fp = -1;
+  for (size_t i = 0; i < m.names.size(); ++i) {
+    if (m.names[i] == "fp_rssi_dbm") fp = static_cast<int>(i);
+  }
+  ASSERT_GE(fp, 0);
+  EXPECT_NEAR(m.rho(fp, m.names.size() - 1), -1.0, 1e-9);
+  EXPECT_TRUE(std::isnan(m.rho(0, 1)) || m.names[1] != "rx_rssi_dbm");  // constant RxRssi: undefined
+  if (HaveGnuplot()) {
+    PlotSpearmanHeatmap(m, Options(dir));
+    EXPECT_TRUE(IsPng(dir + "/spearman.png"));
+    EXPECT_NE(uwb::testing::ReadFile(dir + "/spearman.csv").find("fp_rssi_dbm,range_error_m,-1.0000"),
+              std::string::npos);
+  }
+}
+
+TEST(Spearman, RejectsTooLittleData) {
+  const std::string dir = uwb::testing::MakeTempDir();
+  uwb::testing::WriteFile(dir + "/a.csv", "a,b\n1,2\n2,3\n");
+  EXPECT_THROW(SpearmanFromCsv(dir + "/a.csv"), core::InputError);
+  uwb::testing::WriteFile(dir + "/b.csv", "a,name\n1,x\n2,y\n3,z\n");
+  EXPECT_THROW(SpearmanFromCsv(dir + "/b.csv"), core::InputError);
+}
+
+}  // namespace
+}  // namespace uwb::renders

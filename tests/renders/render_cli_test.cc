@@ -1,0 +1,158 @@
+// `uwbsim render` and `uwbsim plot` end to end, through the built binary (UWBSIM_BIN, set by CTest).
+#include <dirent.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "renders/video_output.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::renders {
+namespace {
+
+bool Exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+std::vector<std::string> ListDir(const std::string& dir) {
+  std::vector<std::string> names;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (dirent* e = ::readdir(d)) {
+      const std::string n = e->d_name;
+      if (n != "." && n != "..") names.push_back(n);
+    }
+    ::closedir(d);
+  }
+  return names;
+}
+
+// Results that follow the ground truth of `data_csv` with a constant offset, shifted by (dx, dy) on top.
+std::string ResultsFromTruth(const std::string& data_csv, double dx, double dy) {
+  std::istringstream in(uwb::testing::ReadFile(data_csv));
+  std::string line, out = "t_s,method,x,y,z,status,n_anchors,error_m\n", last_t;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    if (f.size() < 16 || f[0] == last_t) continue;
+    last_t = f[0];
+    const double x = std::atof(f[13].c_str()) + 0.2 + dx, y = std::atof(f[14].c_str()) + dy;
+    out += f[0] + ",nwls," + std::to_string(x) + "," + std::to_string(y) + "," + f[15] + ",ok,5,0.2\n";
+  }
+  return out;
+}
+
+class RenderCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    bin_ = uwb::testing::UwbsimBinary();
+    if (bin_.empty() || !Exists(bin_)) GTEST_SKIP() << "UWBSIM_BIN not set or missing: run through ctest";
+    dir_ = uwb::testing::MakeTempDir();
+    data_ = dir_ + "/office.csv";
+    std::string out;
+    ASSERT_EQ(Run("generate --scene office --duration 2 --quiet --out " + data_, &out), 0) << out;
+    results_ = dir_ + "/loc.csv";
+    uwb::testing::WriteFile(results_, ResultsFromTruth(data_, 0, 0));
+    out_dir_ = dir_ + "/out";
+    ::mkdir(out_dir_.c_str(), 0755);
+  }
+  int Run(const std::string& args, std::string* out) const {
+    return uwb::testing::RunCommand("'" + bin_ + "' " + args, out);
+  }
+  std::string bin_, dir_, data_, results_, out_dir_;
+};
+
+TEST_F(RenderCli, SnapshotWritesOnePng) {
+  std::string out;
+  const std::string png = out_dir_ + "/snap.png";
+  ASSERT_EQ(Run("render --scene office --data " + data_ + " --results " + results_ + " --view both --size 640x360 "
+                "--snapshot 1.0 --out " + png, &out), 0) << out;
+  EXPECT_EQ(uwb::testing::ReadFile(png).substr(1, 3), "PNG");
+  EXPECT_EQ(ListDir(out_dir_).size(), 1u);
+}
+
+TEST_F(RenderCli, TwoSecondVideoHasTheExpectedFramesAndDuration) {
+  std::string ffmpeg;
+  if (!FindExecutable("ffprobe", &ffmpeg) || !FindExecutable("ffmpeg", &ffmpeg)) {
+    GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian package ffmpeg)";
+  }
+  std::string out;
+  const std::string mp4 = out_dir_ + "/run.mp4";
+  ASSERT_EQ(Run("render --scene office --data " + data_ + " --results " + results_ +
+                " --view top --size 320x240 --fps 30 --preset ultrafast --out " + mp4, &out), 0) << out;
+  ASSERT_TRUE(Exists(mp4));
+  EXPECT_EQ(ListDir(out_dir_).size(), 1u);
+  std::string probe;
+  uwb::testing::RunCommand("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                           "stream=width,height,nb_read_frames:format=duration -of default=noprint_wrappers=1 '" + mp4 + "'",
+                           &probe);
+  EXPECT_NE(probe.find("width=320"), std::string::npos) << probe;
+  EXPECT_NE(probe.find("height=240"), std::string::npos) << probe;
+  // The data spans 0 .. 1.98 s at 50 Hz: frames at 0, 1/30, ..., 59/30 s.
+  EXPECT_NE(probe.find("nb_read_frames=60"), std::string::npos) << probe;
+  const size_t d = probe.find("duration=");
+  ASSERT_NE(d, std::string::npos) << probe;
+  EXPECT_NEAR(std::atof(probe.c_str() + d + 9), 2.0, 0.05) << probe;
+}
+
+TEST_F(RenderCli, BadInputExitsTwoAndLeavesNothing) {
+  // Data from another scene: the lobby's anchors do not match the office layout.
+  std::string out;
+  const std::string lobby = dir_ + "/lobby.csv";
+  ASSERT_EQ(Run("generate --scene lobby --duration 1 --quiet --out " + lobby, &out), 0) << out;
+  const std::string far_results = dir_ + "/far.csv";
+  uwb::testing::WriteFile(far_results, ResultsFromTruth(data_, 80.0, 60.0));
+  const std::string mp4 = out_dir_ + "/bad.mp4";
+  const std::string base = "render --data " + data_ + " --out " + mp4;
+  struct Row {
+    std::string args, expect;
+  };
+  const std::vector<Row> rows = {
+      {"render --scene no_such_scene --data " + data_ + " --out " + mp4, "no_such_scene"},
+      {"render --scene office --data " + data_ + " --size 0x0 --out " + mp4, "size"},
+      {"render --scene office --data " + data_ + " --size 100000x720 --out " + mp4, "size"},
+      {"render --scene office --data " + data_ + " --size big --out " + mp4, "--size"},
+      {"render --scene office --data " + data_ + " --view side --out " + mp4, "--view"},
+      {"render --scene office --data " + data_ + " --fps 0 --out " + mp4, "fps"},
+      {"render --scene office --data " + data_ + " --results " + far_results + " --out " + mp4, "another scene"},
+      {"render --scene office --data " + lobby + " --out " + mp4, "another scene"},
+      {"render --scene office --data " + dir_ + "/missing.csv --out " + mp4, "missing.csv"},
+      {"render --scene office --data " + data_ + " --snapshot 99 --out " + out_dir_ + "/s.png", "--snapshot"},
+      {"render --scene office --data " + data_ + " --snapshot 1 --out " + mp4, "FILE.png"},
+      {"plot --results " + far_results + " --scene office --out " + out_dir_ + "/plots", "another scene"},
+      {"plot --out " + out_dir_ + "/plots", "--results"},
+  };
+  for (const Row& r : rows) {
+    const int rc = Run(r.args, &out);
+    EXPECT_EQ(rc, 2) << r.args << "\n" << out;
+    EXPECT_NE(out.find("uwbsim: error:"), std::string::npos) << r.args << "\n" << out;
+    EXPECT_NE(out.find(r.expect), std::string::npos) << r.args << "\n" << out;
+    EXPECT_TRUE(ListDir(out_dir_).empty()) << r.args << ": left " << ListDir(out_dir_).front();
+  }
+}
+
+TEST_F(RenderCli, PlotWritesTheFourFigures) {
+  std::string gnuplot;
+  if (!FindExecutable("gnuplot", &gnuplot)) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  std::string out;
+  const std::string plots = out_dir_ + "/plots";
+  ASSERT_EQ(Run("plot --results " + results_ + " --data " + data_ + " --scene office --out " + plots, &out), 0) << out;
+  for (const char* stem : {"error_cdf", "trajectory", "error_over_time", "spearman"}) {
+    for (const char* ext : {".png", ".csv", ".gp"}) {
+      EXPECT_TRUE(Exists(plots + "/" + stem + ext)) << stem << ext;
+    }
+  }
+  EXPECT_EQ(ListDir(plots).size(), 12u);
+  EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("scene office, anchors default"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace uwb::renders
