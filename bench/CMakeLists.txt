@@ -5,3 +5,6 @@ add_subdirectory(generate)
 add_subdirectory(calibration)
 add_subdirectory(model)
 add_subdirectory(localization)
+
+# Renders frame rate (issue 6): build/bench/renders/render_bench; bench/renders/run.sh.
+add_subdirectory(renders)
