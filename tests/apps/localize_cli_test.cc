@@ -17,7 +17,8 @@ bool Exists(const std::string& path) {
 }
 
 // A 2-D log: 5 anchors, 20 ticks at 10 Hz, the tag moving along x, noise-free ranges except anchor 2
-// (NLOS, +1.5 m) from tick 10 on. `extra` replaces the range of row `bad_row` (a data row index) if >= 0.
+// (NLOS, +1.5 m) from tick 10 on. `bad_range` replaces the range of data row `bad_row` when it is >= 0;
+// `duplicate` gives the second row of the first tick the first row's anchor id.
 std::string MakeLog(const std::string& path, int bad_row = -1, const std::string& bad_range = "",
                     bool duplicate = false) {
   const double ax[5] = {0, 10, 10, 0, 5}, ay[5] = {0, 0, 8, 8, -1}, az[5] = {2.5, 0.5, 2.5, 0.5, 1.5};
