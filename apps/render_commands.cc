@@ -36,6 +36,7 @@ struct RenderArgs {
   double fps = 30.0;
   double speed = 1.0;
   double snapshot_s = core::kNaN;
+  double trail_s = 0.0;
   std::string preset = "veryfast";
   bool quiet = false;
 };
@@ -73,8 +74,9 @@ void RunRender(const RenderArgs& args) {
     core::ThrowInputError("--view", "expected top, 3d or both, got '" + args.view + "'");
   }
   renders::ParseSize(args.size, "--size", &options.width_px, &options.height_px);
+  options.trail_s = args.trail_s;
   std::string why;
-  if (!options.IsValid(&why)) core::ThrowInputError("--size " + args.size, why);
+  if (!options.IsValid(&why)) core::ThrowInputError("--size/--trail", why);
   const bool snapshot = std::isfinite(args.snapshot_s);
   renders::VideoOptions video;
   video.width_px = options.width_px;
@@ -279,6 +281,8 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--fps", args->fps, "Video frames per second")->capture_default_str();
   cmd->add_option("--speed", args->speed, "Playback speed: seconds of data per second of video")->capture_default_str();
   cmd->add_option("--snapshot", args->snapshot_s, "Write only the frame at this time (seconds) to --out FILE.png");
+  cmd->add_option("--trail", args->trail_s, "Seconds of trail behind the robot and each estimate (0 = all)")
+      ->capture_default_str();
   cmd->add_option("--preset", args->preset, "x264 preset (ultrafast .. veryslow)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
   cmd->callback([args] { RunRender(*args); });

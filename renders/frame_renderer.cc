@@ -58,6 +58,10 @@ bool RenderOptions::IsValid(std::string* why) const {
     *why = "font_px: expected 6..200, got " + std::to_string(font_px);
     return false;
   }
+  if (!(trail_s >= 0.0)) {
+    *why = "trail: expected seconds >= 0 (0 = whole history), got " + std::to_string(trail_s);
+    return false;
+  }
   if (font_path.empty()) {
     *why = "font_path: expected a TrueType file, got ''";
     return false;

@@ -31,6 +31,7 @@ struct RenderOptions {
   // TrueType font for all text (stb_truetype). Debian: fonts-dejavu-core.
   std::string font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
   double font_px = 16.0;  // text height, pixels
+  double trail_s = 0.0;   // trails show the last trail_s seconds; 0 = the whole history
   // Returns false and says why when a value is out of range.
   bool IsValid(std::string* why) const;
 };

@@ -582,11 +582,15 @@ class GlFrameRenderer final : public FrameRenderer {
     glLineWidth(2.5f);
     for (const auto& trail : content_.trails) {
       const auto end = std::upper_bound(trail.t_s.begin(), trail.t_s.end(), frame.t_s);
-      const int n = static_cast<int>(end - trail.t_s.begin());
+      const auto begin = options_.trail_s > 0
+                             ? std::lower_bound(trail.t_s.begin(), end, frame.t_s - options_.trail_s)
+                             : trail.t_s.begin();
+      const int first = static_cast<int>(begin - trail.t_s.begin());
+      const int n = static_cast<int>(end - begin);
       if (n < 2) continue;
       Color(trail.rgba);
       glVertexPointer(3, GL_DOUBLE, sizeof(Vector3d), trail.points_W.data());
-      glDrawArrays(GL_LINE_STRIP, 0, n);
+      glDrawArrays(GL_LINE_STRIP, first, n);
     }
     glDisableClientState(GL_VERTEX_ARRAY);
 
