@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/channel_model.h"
 #include "sim/robot.h"
 
 namespace uwb::sim {
@@ -153,6 +154,80 @@ TEST(BodyShadowing, MastTagSeesOverTheBody) {
   for (const Eigen::Vector3d& anchor : {Eigen::Vector3d(5, 0, 2.5), Eigen::Vector3d(-5, 0, 2.5), Eigen::Vector3d(0, 5, 2.5)}) {
     EXPECT_TRUE(world.CastDirect(p_WT, anchor).crossings.empty()) << anchor.transpose();
   }
+}
+
+}  // namespace
+}  // namespace uwb::sim
+
+namespace uwb::sim {
+namespace {
+
+// The world's geometry and the channel together label a path as the issue defines: los, nlos_soft
+// (through material, still detectable), nlos_hard (first detectable path is the known reflection).
+class RayClassification : public ::testing::Test {
+ protected:
+  RayClassification() {
+    scene_.name = "hand_built";
+    Material plaster;
+    plaster.name = "plasterboard";
+    plaster.relative_permittivity = 2.73;
+    plaster.attenuation_db_per_m = 30.9;
+    Material metal;
+    metal.name = "metal";
+    metal.attenuation_db_per_m = 2000.0;
+    metal.reflection_loss_db = 1.0;
+    scene_.materials = {plaster, metal};
+  }
+
+  core::Condition Classify(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, ChannelOutput* out,
+                           ReflectedPath* reflection) {
+    World world(scene_, nullptr, -1);
+    ChannelModel channel(ChannelOptions{}, scene_.materials, 5);
+    const DirectPath direct = world.CastDirect(p_WT, p_WA);
+    const ReflectedPath* r = nullptr;
+    if (!channel.DirectPathDetectable(direct) && world.FindReflection(p_WT, p_WA, reflection)) r = reflection;
+    const auto result = channel.Measure(0.0, 1, direct, r);
+    if (!result) return core::Condition::kUnknown;
+    *out = *result;
+    return result->condition;
+  }
+
+  Scene scene_;
+};
+
+TEST_F(RayClassification, OpenSpaceIsLos) {
+  ChannelOutput out;
+  ReflectedPath refl;
+  EXPECT_EQ(Classify({2, 0, 1}, {8, 0, 1}, &out, &refl), core::Condition::kLos);
+  EXPECT_NEAR(out.range_m, 6.0, 0.3);
+}
+
+TEST_F(RayClassification, ThinPlasterboardIsSoftAndLengthensTheRange) {
+  scene_.walls.push_back(Box({5, 0, 1.5}, {0.1, 10, 3}, /*material=*/0));
+  ChannelOutput out;
+  ReflectedPath refl;
+  EXPECT_EQ(Classify({2, 0, 1}, {8, 0, 1}, &out, &refl), core::Condition::kNlosSoft);
+  // Material delay alone is 0.1 * (sqrt(2.73) - 1) = 0.065 m, and the NLOS bias is positive.
+  EXPECT_GT(out.range_m, 6.0);
+}
+
+TEST_F(RayClassification, MetalBlockGivesHardNlosOnTheKnownReflection) {
+  scene_.walls.push_back(Box({5, 0, 1.5}, {0.2, 2, 3}, /*material=*/1));     // opaque block
+  scene_.walls.push_back(Box({5, 3.1, 1.5}, {20, 0.2, 3}, /*material=*/0));  // reflecting face y = 3
+  ChannelOutput out;
+  ReflectedPath refl;
+  ASSERT_EQ(Classify({2, 0, 1}, {8, 0, 1}, &out, &refl), core::Condition::kNlosHard);
+  EXPECT_TRUE(refl.p_WBounce.isApprox(Eigen::Vector3d(5, 3, 1), 1e-12));
+  // The range follows the reflection (8.485 m), not the 6 m direct path.
+  EXPECT_GT(out.range_m, 8.3);
+  EXPECT_LT(out.range_m, 12.0);
+}
+
+TEST_F(RayClassification, OpaqueWithNoReflectionIsLost) {
+  scene_.walls.push_back(Box({5, 0, 1.5}, {0.2, 40, 3}, /*material=*/1));
+  ChannelOutput out;
+  ReflectedPath refl;
+  EXPECT_EQ(Classify({2, 0, 1}, {8, 0, 1}, &out, &refl), core::Condition::kUnknown);
 }
 
 }  // namespace
