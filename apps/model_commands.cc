@@ -318,8 +318,8 @@ void RunClassify(const ClassifyArgs& args) {
 
 void AddFeaturesCommand(CLI::App& app) {
   auto args = std::make_shared<FeaturesArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "features",
+  CLI::App* cmd = app.add_subcommand("features", "Spearman table of classifier features vs ranging error (paper Fig. 3)");
+  cmd->footer(
       "Spearman correlation of each classifier feature with the ranging error (range_m - true_range_m), the\n"
       "paper's Fig. 3. Needs a true_range_m or gt_range_m column. Features: rx, fp, rssd = rx - fp, std (range\n"
       "STD over a causal window, recomputed from t_s/anchor_id when there is no range_std_m column), range.\n"
@@ -336,8 +336,8 @@ void AddFeaturesCommand(CLI::App& app) {
 
 void AddTrainCommand(CLI::App& app) {
   auto args = std::make_shared<TrainArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "train",
+  CLI::App* cmd = app.add_subcommand("train", "Train the NLOS classifier (MLP -> P(LOS)) and write a model file");
+  cmd->footer(
       "Train the NLOS classifier: an MLP (ReLU hidden layers, sigmoid P(LOS) output) on labelled logs, with\n"
       "input standardization, He init, Adam, binary cross-entropy and shuffled mini-batches. Same seed and\n"
       "thread count give the same model bytes. One progress line per epoch goes to stderr.\n"
@@ -388,8 +388,8 @@ void AddTrainCommand(CLI::App& app) {
 
 void AddClassifyCommand(CLI::App& app) {
   auto args = std::make_shared<ClassifyArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "classify",
+  CLI::App* cmd = app.add_subcommand("classify", "Add P(LOS) from a trained model to a measurement file");
+  cmd->footer(
       "Add a p_los column (P(LOS) from a trained model) to a measurement file. Features are recomputed as the\n"
       "model needs; a file lacking a column the model uses is refused before any work. When the file has\n"
       "labels, prints accuracy, precision, recall, F1, ROC AUC and the confusion matrix.\n"
