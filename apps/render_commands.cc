@@ -248,9 +248,7 @@ void RunPlot(const PlotArgs& args) {
 
   std::vector<std::string> written;
   if (!tracks.empty()) {
-    written.push_back(renders::PlotErrorCdf(tracks, options));
-    written.push_back(renders::PlotTrajectory(tracks, truth_t, truth_p, anchors, options));
-    written.push_back(renders::PlotErrorOverTime(tracks, options));
+    written = renders::PlotLocalization(tracks, truth_t, truth_p, anchors, options);
   }
   if (heatmap) written.push_back(renders::PlotSpearmanHeatmap(matrix, options));
   if (written.empty()) core::ThrowInputError("plot", "nothing to plot: give --results or a --spearman features CSV");

@@ -281,6 +281,16 @@ std::string PlotErrorOverTime(const std::vector<MethodTrack>& tracks, const Plot
   return RunGnuplot("error_over_time", csv, s, o);
 }
 
+std::vector<std::string> PlotLocalization(const std::vector<MethodTrack>& tracks, const std::vector<double>& truth_t_s,
+                                          const std::vector<Eigen::Vector3d>& truth_p_W,
+                                          const std::vector<core::Anchor>& anchors, const PlotOptions& options) {
+  RequireGnuplot(options);
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("plot options", why);
+  return {PlotErrorCdf(tracks, options), PlotTrajectory(tracks, truth_t_s, truth_p_W, anchors, options),
+          PlotErrorOverTime(tracks, options)};
+}
+
 SpearmanMatrix ComputeSpearman(const std::vector<std::string>& names, const std::vector<std::vector<double>>& columns) {
   UWB_CHECK(names.size() == columns.size());
   const size_t k = names.size();
