@@ -1,17 +1,8 @@
 #include "model/thread_pool.h"
 
-#include <chrono>
-
 #include "core/error.h"
 
 namespace uwb::model {
-namespace {
-
-// About 50 us of yielding before blocking: covers the gap between two training steps on an idle
-// machine, and costs nothing on a busy one (yield hands the core over).
-constexpr int kSpins = 2000;
-
-}  // namespace
 
 ThreadPool::ThreadPool(int threads) : threads_(threads) {
   UWB_CHECK(threads >= 1);
@@ -22,7 +13,6 @@ ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mu_);
     stop_ = true;
-    generation_.fetch_add(1);
   }
   start_cv_.notify_all();
   for (auto& w : workers_) w.join();
@@ -36,33 +26,29 @@ void ThreadPool::Run(const std::function<void(int)>& fn) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     fn_ = &fn;
-    pending_.store(threads_ - 1);
-    generation_.fetch_add(1);
+    ++generation_;
+    open_ = true;
   }
   start_cv_.notify_all();
   fn(0);
-  for (int i = 0; i < kSpins && pending_.load(std::memory_order_acquire) != 0; ++i) std::this_thread::yield();
   std::unique_lock<std::mutex> lock(mu_);
-  done_cv_.wait(lock, [this] { return pending_.load() == 0; });
+  open_ = false;  // late workers skip this job: all its work items are taken
+  done_cv_.wait(lock, [this] { return active_ == 0; });
 }
 
 void ThreadPool::Worker(int t) {
   uint64_t seen = 0;
+  std::unique_lock<std::mutex> lock(mu_);
   while (true) {
-    for (int i = 0; i < kSpins && generation_.load(std::memory_order_acquire) == seen; ++i) std::this_thread::yield();
-    const std::function<void(int)>* fn = nullptr;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      start_cv_.wait(lock, [&] { return generation_.load() != seen; });
-      seen = generation_.load();
-      if (stop_) return;
-      fn = fn_;
-    }
+    start_cv_.wait(lock, [&] { return stop_ || (open_ && generation_ != seen); });
+    if (stop_) return;
+    seen = generation_;
+    const std::function<void(int)>* fn = fn_;
+    ++active_;
+    lock.unlock();
     (*fn)(t);
-    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      std::lock_guard<std::mutex> lock(mu_);
-      done_cv_.notify_one();
-    }
+    lock.lock();
+    if (--active_ == 0) done_cv_.notify_one();
   }
 }
 

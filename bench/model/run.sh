@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Classifier benchmark (issue 4): uwbsim's C++ MLP trainer against PyTorch on this machine, in one run.
 # Same architecture, rows, split, batch, epochs, optimizer and thread count on both sides.
-# Usage: bench/model/run.sh [--hidden 10x300] [--epochs 3] [--batch 64] [--threads 2]
+# Usage: bench/model/run.sh [--hidden 10x300] [--epochs 2] [--batch 64] [--threads 2]
 #   BUILD_DIR (default build-model) is where model_bench is built; results go to bench/model/results.txt.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${BUILD_DIR:-$root/build-model}"
-hidden=10x300 epochs=3 batch=64 threads=2
+hidden=10x300 epochs=2 batch=64 threads=2
 while (($#)); do
   case "$1" in
     --hidden) hidden="$2"; shift 2 ;;
@@ -46,6 +46,9 @@ out="$root/bench/model/results.txt"
   echo "load_average_before $(cut -d' ' -f1 /proc/loadavg)"
   echo "config hidden=$hidden epochs=$epochs batch=$batch threads=$threads data=ewine_features.csv features=rx,fp,rssd"
   "$bench" --data "$data" --hidden "$hidden" --epochs "$epochs" --batch "$batch" --threads "$threads" --dump "$tmp/split.csv"
+  # Context: the C++ trainer on one thread (one epoch).
+  "$bench" --data "$data" --hidden "$hidden" --epochs 1 --batch "$batch" --threads 1 2>/dev/null |
+    sed -n 's/^cpp_sec_per_epoch /cpp_1thread_sec_per_epoch /p'
   "$python" "$root/bench/model/torch_bench.py" --split "$tmp/split.csv" --hidden "$hidden" --epochs "$epochs" \
     --batch "$batch" --threads "$threads"
   echo "load_average_after $(cut -d' ' -f1 /proc/loadavg)"
@@ -55,7 +58,7 @@ awk '
   END {
     printf "ratio_torch_over_cpp_sec_per_epoch %.2f\n", v["torch_sec_per_epoch"] / v["cpp_sec_per_epoch"]
     printf "accuracy_difference_points %.2f\n", 100 * (v["cpp_val_accuracy"] - v["torch_val_accuracy"])
-    printf "cpp_train_fraction_of_gemm_peak %.2f\n", v["cpp_train_gflops"] / v["gemm_peak_gflops_" v["threads_key"] "threads"]
+    printf "cpp_train_fraction_of_gemm_peak %.2f\n", v["cpp_train_gflops"] / v["gemm_peak_gflops_" threads_key "threads"]
   }' threads_key="$threads" "$tmp/results.txt" | tee -a "$tmp/results.txt"
 cp "$tmp/results.txt" "$out"
 echo "wrote $out" >&2
