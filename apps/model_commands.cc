@@ -180,11 +180,11 @@ void RunSweep(const TrainArgs& args, const model::LabelledData& data, const mode
     const std::vector<float> p = clf.PredictFeatures(xt);
     const model::BinaryMetrics m = model::EvaluateBinary(std::vector<double>(p.begin(), p.end()), yt);
     char line[160];
-    std::snprintf(line, sizeof(line), "  %13d  %7d  %6d  %8.2f  %9.4f  %7.1f", c.layers, c.neurons, options.epochs,
+    std::snprintf(line, sizeof(line), "  %13d  %7d  %6d  %8.2f  %9.4f  %7.2f", c.layers, c.neurons, options.epochs,
                   100.0 * m.accuracy, m.precision, seconds);
     lines.push_back(line);
     csv += std::to_string(c.layers) + "," + std::to_string(c.neurons) + "," + std::to_string(options.epochs) + "," +
-           Fixed(100.0 * m.accuracy, 2) + "," + Fixed(m.precision, 4) + "," + Fixed(seconds, 1) + "\n";
+           Fixed(100.0 * m.accuracy, 2) + "," + Fixed(m.precision, 4) + "," + Fixed(seconds, 2) + "\n";
   }
   std::printf("  %13s  %7s  %6s  %8s  %9s  %7s\n", "hidden layers", "neurons", "epochs", "accuracy", "precision", "seconds");
   for (const std::string& l : lines) std::printf("%s\n", l.c_str());

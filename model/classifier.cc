@@ -312,6 +312,12 @@ void Classifier::CheckCompatible(const core::MeasurementLog& log) const { CheckF
 
 std::vector<float> Classifier::PredictFeatures(const FeatureMatrix& x) const {
   UWB_CHECK(x.cols == mlp_.inputs());
+  for (size_t k = 0; k < x.data.size(); ++k) {
+    if (!std::isfinite(x.data[k])) {
+      core::ThrowInputError("features", "row " + std::to_string(k / x.cols + 1) + ", feature '" +
+                                            features_.names[k % x.cols] + "': expected a finite number");
+    }
+  }
   FeatureMatrix xs = x;
   standardizer_.Apply(&xs);
   std::vector<float> p(x.rows);

@@ -48,7 +48,8 @@ class Classifier {
   // Throws core::InputError as CheckCompatible does, or naming the row when a feature is NaN or inf.
   std::vector<double> PredictLos(const core::MeasurementLog& log) const;
 
-  // P(LOS) for raw (unstandardized) feature rows laid out as FeatureMatrix (sample-major).
+  // P(LOS) for raw (unstandardized) feature rows laid out as FeatureMatrix (sample-major). Throws
+  // core::InputError for a NaN or inf value. Precondition: x.cols == feature_names().size().
   std::vector<float> PredictFeatures(const FeatureMatrix& x) const;
 
   // Feature names in the model's input order, e.g. {"rx", "fp", "rssd", "std"}.
