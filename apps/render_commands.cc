@@ -75,6 +75,8 @@ void RunRender(const RenderArgs& args) {
   }
   renders::ParseSize(args.size, "--size", &options.width_px, &options.height_px);
   options.trail_s = args.trail_s;
+  // Text scales with the frame: 16 px at 720p, readable but not crowding at 360p or 4K.
+  options.font_px = std::clamp(16.0 * options.height_px / 720.0, 10.0, 40.0);
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("--size/--trail", why);
   const bool snapshot = std::isfinite(args.snapshot_s);
