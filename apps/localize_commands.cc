@@ -34,6 +34,7 @@ struct LocalizeArgs {
   std::string robust_loss = "huber";
   double robust_scale_m = 0.3;
   double max_condition_number = 1e4;
+  int max_iterations = 200;
   std::string out;
   std::string summary;
   bool condition_column = false;
@@ -112,6 +113,7 @@ void RunLocalize(const LocalizeArgs& args) {
   options.solver.weight_floor = args.weight_floor;
   options.solver.robust_scale_m = args.robust_scale_m;
   options.solver.max_condition_number = args.max_condition_number;
+  options.solver.max_iterations = args.max_iterations;
   if (args.robust_loss == "huber") {
     options.solver.robust_loss = localization::RobustLoss::kHuber;
   } else if (args.robust_loss == "cauchy") {
@@ -143,6 +145,13 @@ void RunLocalize(const LocalizeArgs& args) {
                  "tick-synchronised: pass --epoch-window S (e.g. 0.05 for 10 Hz ranging)\n");
   }
 
+  int degenerate = 0;
+  for (const localization::EpochResult& r : run.results) degenerate += r.status == localization::SolveStatus::kDegenerate;
+  if (args.dims == 3 && 2 * degenerate > static_cast<int>(run.results.size())) {
+    std::fprintf(stderr,
+                 "localize: warning: most epochs are degenerate in 3-D; anchors in one plane cannot fix z (its mirror "
+                 "image fits as well): use --dims 2 with the tag height known (--tag-z)\n");
+  }
   localization::WriteResultsCsv(args.out, run.results, args.condition_column);
   const std::vector<localization::MethodSummary> summaries = localization::Summarize(run.results);
   if (!args.summary.empty()) {
@@ -206,6 +215,8 @@ void AddLocalizeCommand(CLI::App& app) {
   cmd->add_option("--robust-scale", args->robust_scale_m, "robust: loss scale in metres")->capture_default_str();
   cmd->add_option("--max-cond", args->max_condition_number,
                   "Condition number of the range Jacobian above which a fix is 'degenerate'")->capture_default_str();
+  cmd->add_option("--max-iterations", args->max_iterations, "Trust-region iterations per epoch before 'not_converged'")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--out", args->out, "Results CSV: t_s,method,x,y,z,status,n_anchors,error_m")->required();
   cmd->add_option("--summary", args->summary, "Also write the table's statistics as JSON");
   cmd->add_flag("--cond-column", args->condition_column,

@@ -148,7 +148,8 @@ double SingularValueRatio(const Eigen::Matrix3d& m, int dims) {
   return std::sqrt(std::max(lo, 0.0) / hi);
 }
 
-// sigma_min / sigma_max of the centred anchor coordinates in the solved dimensions (0 for coincident anchors).
+// sigma_min / sigma_max of the centred anchor coordinates in the solved dimensions: 0 when the anchors are
+// collinear (2-D) or coplanar (3-D), or coincident.
 double AnchorSpreadRatio(const std::vector<Eigen::Vector3d>& p_WA, int dims) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& a : p_WA) mean += a;

@@ -33,7 +33,8 @@ struct SolverOptions {
   double max_condition_number = 1e4;
   // Below this ratio of the smallest to the largest singular value of the centred anchor coordinates
   // (x, y in 2-D; x, y, z in 3-D), the anchors are collinear (2-D) / coplanar (3-D): a mirror image of the
-  // tag fits the ranges equally well, so the epoch is "degenerate" before any solve.
+  // tag fits the ranges equally well, so the epoch is "degenerate" before any solve. (Coplanar anchors
+  // are the usual ceiling layout: there, solve 2-D with the tag height known.)
   double min_anchor_spread_ratio = 1e-3;
 
   // False, with the reason in *why, for dims not 2 or 3, weight_floor outside (0, 1], non-positive scales,
@@ -71,8 +72,8 @@ class EpochSolver {
   EpochSolver& operator=(const EpochSolver&) = delete;
 
   // Minimises the method's objective from p_WT_initial (W, metres; 2-D uses its x, y only).
-  // Returns kTooFewAnchors for fewer than dims + 1 anchors, kDegenerate for collinear / coplanar anchors
-  // or a condition number above the limit, kNotConverged when Ceres does not report convergence.
+  // Returns kTooFewAnchors for fewer than dims + 1 anchors, kDegenerate for collinear (2-D) / coplanar
+  // (3-D) anchors or a condition number above the limit, kNotConverged when Ceres does not report convergence.
   EpochSolution Solve(Method method, const EpochProblem& problem, const Eigen::Vector3d& p_WT_initial);
 
   const SolverOptions& options() const;

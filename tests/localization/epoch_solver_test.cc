@@ -156,12 +156,24 @@ TEST(EpochSolver, CollinearAnchorsAreDegenerate) {
   const EpochSolution s = solver.Solve(Method::kNwls, line, Eigen::Vector3d(4, 2, 0));
   EXPECT_EQ(s.status, SolveStatus::kDegenerate);
   EXPECT_FALSE(s.p_WT.allFinite());
-  // Coplanar anchors leave the sign of z open in 3-D.
+  // Collinear anchors in 3-D leave a whole circle of solutions.
+  SolverOptions options3;
+  options3.dims = 3;
+  EpochProblem line3 = NoiseFree({{0, 0, 2}, {3, 0, 2}, {6, 0, 2}, {9, 0, 2}}, Eigen::Vector3d(4, 3, 0.5));
+  EXPECT_EQ(EpochSolver(options3).Solve(Method::kNwls, line3, Eigen::Vector3d(4, 2, 1)).status,
+            SolveStatus::kDegenerate);
+}
+
+TEST(EpochSolver, CoplanarAnchorsAreDegenerateIn3d) {
+  // Four anchors on a 2 m ceiling: the tag at z = 0.5 and its mirror at z = 3.5 fit equally well.
   SolverOptions options3;
   options3.dims = 3;
   EpochProblem plane = NoiseFree({{0, 0, 2}, {10, 0, 2}, {10, 8, 2}, {0, 8, 2}}, Eigen::Vector3d(4, 3, 0.5));
-  EXPECT_EQ(EpochSolver(options3).Solve(Method::kNwls, plane, Eigen::Vector3d(4, 2, 1)).status,
-            SolveStatus::kDegenerate);
+  const EpochSolution s = EpochSolver(options3).Solve(Method::kNwls, plane, Eigen::Vector3d(4, 2, 1));
+  EXPECT_EQ(s.status, SolveStatus::kDegenerate);
+  EXPECT_FALSE(s.p_WT.allFinite());
+  // The same layout is fine in 2-D with the tag height known.
+  ASSERT_EQ(EpochSolver(SolverOptions{}).Solve(Method::kNwls, plane, Eigen::Vector3d(4, 2, 0.5)).status, SolveStatus::kOk);
 }
 
 TEST(EpochSolver, FarTagSeesACompactLayoutAsIllConditioned) {
