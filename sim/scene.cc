@@ -277,9 +277,15 @@ Eigen::AlignedBox3d Scene::Bounds() const {
   Eigen::AlignedBox3d box;
   for (const auto* solids : {&walls, &obstacles}) {
     for (const Solid& s : *solids) {
-      const double r = 0.5 * std::hypot(s.size_m.x(), s.size_m.y());
-      box.extend(s.center_W - Eigen::Vector3d(r, r, 0.5 * s.size_m.z()));
-      box.extend(s.center_W + Eigen::Vector3d(r, r, 0.5 * s.size_m.z()));
+      // Exact planar extent: a box's rotated half extents, a cylinder's radius.
+      const double c = std::abs(std::cos(s.yaw_rad)), sn = std::abs(std::sin(s.yaw_rad));
+      const Eigen::Vector2d half = s.shape == Solid::Shape::kBox
+                                       ? Eigen::Vector2d(0.5 * (c * s.size_m.x() + sn * s.size_m.y()),
+                                                         0.5 * (sn * s.size_m.x() + c * s.size_m.y()))
+                                       : Eigen::Vector2d::Constant(0.5 * s.size_m.x());
+      const Eigen::Vector3d h(half.x(), half.y(), 0.5 * s.size_m.z());
+      box.extend(s.center_W - h);
+      box.extend(s.center_W + h);
     }
   }
   for (const AnchorLayout& l : layouts) {

@@ -49,6 +49,14 @@ TEST(SceneLoader, ParsesEveryPart) {
   EXPECT_TRUE(scene.people[0].path.loop);
 }
 
+TEST(SceneLoader, BoundsAreTheSolidsExtent) {
+  const Scene office = LoadScene("office");
+  const Eigen::AlignedBox3d b = office.Bounds();
+  // 12 m x 8 m, 0.2 m walls centred on the outline, 3 m high.
+  EXPECT_TRUE(b.min().isApprox(Eigen::Vector3d(-0.1, -0.1, 0.0), 1e-9)) << b.min().transpose();
+  EXPECT_TRUE(b.max().isApprox(Eigen::Vector3d(12.1, 8.1, 3.0), 1e-9)) << b.max().transpose();
+}
+
 TEST(SceneLoader, LoadsBuiltInScenes) {
   for (const std::string& name : BuiltInSceneNames()) {
     const Scene scene = LoadScene(name);
