@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -22,6 +23,13 @@ void Shuffle(std::vector<int>* v, std::mt19937_64* rng) {
     const uint64_t j = (*rng)() % i;  // modulo bias < 2^-40 for our sizes
     std::swap((*v)[i - 1], (*v)[j]);
   }
+}
+
+// Process CPU time (all threads), seconds.
+double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -156,6 +164,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     Shuffle(&order, &rng);
     const auto start_time = std::chrono::steady_clock::now();
+    const double start_cpu = CpuSeconds();
     double loss_sum = 0.0;
     for (int start = 0; start < n; start += options.batch) {
       const int b = std::min(options.batch, n - start);
@@ -195,6 +204,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
     s.epoch = epoch;
     s.epochs = options.epochs;
     s.seconds = Seconds(start_time);
+    s.cpu_seconds = CpuSeconds() - start_cpu;
     s.samples_per_s = n / std::max(s.seconds, 1e-9);
     s.train_loss = loss_sum / n;
     if (!std::isfinite(s.train_loss)) {

@@ -42,6 +42,7 @@ struct EpochStats {
   double val_loss = -1.0;      // mean BCE on the validation rows, -1 without validation
   double val_accuracy = -1.0;  // threshold 0.5, -1 without validation
   double seconds = 0.0;        // wall time of the epoch's training steps (validation excluded)
+  double cpu_seconds = 0.0;    // CPU time of the whole process (all threads) over the same steps
   double samples_per_s = 0.0;  // training samples / seconds
 };
 using ProgressFn = std::function<void(const EpochStats&)>;

@@ -129,12 +129,15 @@ int main(int argc, char** argv) {
     const model::Classifier clf = model::TrainClassifier(
         data, split.train, split.val, spec, options,
         [](const model::EpochStats& s) {
-          std::fprintf(stderr, "cpp epoch %d/%d loss %.4f val_acc %.4f %.0f samples/s %.2f s\n", s.epoch, s.epochs,
-                       s.train_loss, s.val_accuracy, s.samples_per_s, s.seconds);
+          std::fprintf(stderr, "cpp epoch %d/%d loss %.4f val_acc %.4f %.0f samples/s %.2f s (cpu %.2f s)\n", s.epoch,
+                       s.epochs, s.train_loss, s.val_accuracy, s.samples_per_s, s.seconds, s.cpu_seconds);
         },
         &result);
-    std::vector<double> epoch_s;
-    for (const auto& e : result.history) epoch_s.push_back(e.seconds);
+    std::vector<double> epoch_s, epoch_cpu;
+    for (const auto& e : result.history) {
+      epoch_s.push_back(e.seconds);
+      epoch_cpu.push_back(e.cpu_seconds);
+    }
     const double sec_epoch = Median(epoch_s);
     const double macs = clf.mlp().MacsPerSample();
     // Forward 2 MACs... per weight: forward 2 flops, weight gradient 2, input gradient 2.
@@ -142,6 +145,9 @@ int main(int argc, char** argv) {
     std::printf("rows_train %zu\nrows_val %zu\nparams %zu\n", split.train.size(), split.val.size(),
                 clf.mlp().params().size());
     std::printf("cpp_sec_per_epoch %.3f\n", sec_epoch);
+    // CPU seconds (all threads) per epoch: the figure that survives a shared, loaded machine.
+    std::printf("cpp_cpu_sec_per_epoch %.3f\n", Median(epoch_cpu));
+    std::printf("cpp_train_gflops_per_cpu_s %.1f\n", 6.0 * macs * split.train.size() / Median(epoch_cpu) / 1e9);
     std::printf("cpp_train_gflops %.1f\n", train_gflops);
     std::printf("cpp_val_accuracy %.4f\n", result.val_accuracy);
 

@@ -48,7 +48,7 @@ out="$root/bench/model/results.txt"
   "$bench" --data "$data" --hidden "$hidden" --epochs "$epochs" --batch "$batch" --threads "$threads" --dump "$tmp/split.csv"
   # Context: the C++ trainer on one thread (one epoch).
   "$bench" --data "$data" --hidden "$hidden" --epochs 1 --batch "$batch" --threads 1 2>/dev/null |
-    sed -n 's/^cpp_sec_per_epoch /cpp_1thread_sec_per_epoch /p'
+    sed -n 's/^cpp_sec_per_epoch /cpp_1thread_sec_per_epoch /p; s/^cpp_cpu_sec_per_epoch /cpp_1thread_cpu_sec_per_epoch /p'
   "$python" "$root/bench/model/torch_bench.py" --split "$tmp/split.csv" --hidden "$hidden" --epochs "$epochs" \
     --batch "$batch" --threads "$threads"
   echo "load_average_after $(cut -d' ' -f1 /proc/loadavg)"
@@ -57,6 +57,7 @@ awk '
   { v[$1] = $2 }
   END {
     printf "ratio_torch_over_cpp_sec_per_epoch %.2f\n", v["torch_sec_per_epoch"] / v["cpp_sec_per_epoch"]
+    printf "ratio_torch_over_cpp_cpu_sec_per_epoch %.2f\n", v["torch_cpu_sec_per_epoch"] / v["cpp_cpu_sec_per_epoch"]
     printf "accuracy_difference_points %.2f\n", 100 * (v["cpp_val_accuracy"] - v["torch_val_accuracy"])
     printf "cpp_train_fraction_of_gemm_peak %.2f\n", v["cpp_train_gflops"] / v["gemm_peak_gflops_" threads_key "threads"]
   }' threads_key="$threads" "$tmp/results.txt" | tee -a "$tmp/results.txt"

@@ -56,10 +56,10 @@ def main():
     opt = torch.optim.Adam(model.parameters(), lr=a.lr, betas=(0.9, 0.999), eps=1e-8)
     loss_fn = torch.nn.BCEWithLogitsLoss()
     n = xt.shape[0]
-    epoch_s, acc = [], 0.0
+    epoch_s, epoch_cpu, acc = [], [], 0.0
     for epoch in range(1, a.epochs + 1):
         perm = torch.randperm(n)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         total = 0.0
         model.train()
         for start in range(0, n, a.batch):
@@ -71,13 +71,15 @@ def main():
             total += loss.item() * len(idx)
         dt = time.perf_counter() - t0
         epoch_s.append(dt)
+        epoch_cpu.append(time.process_time() - c0)
         model.eval()
         with torch.no_grad():
             pv = torch.sigmoid(model(xv))[:, 0].numpy()
         acc = float(np.mean((pv >= 0.5) == (yv > 0.5)))
-        print(f"torch epoch {epoch}/{a.epochs} loss {total / n:.4f} val_acc {acc:.4f} {n / dt:.0f} samples/s {dt:.2f} s",
+        print(f"torch epoch {epoch}/{a.epochs} loss {total / n:.4f} val_acc {acc:.4f} {n / dt:.0f} samples/s {dt:.2f} s (cpu {epoch_cpu[-1]:.2f} s)",
               flush=True, file=__import__("sys").stderr)
     print(f"torch_sec_per_epoch {statistics.median(epoch_s):.3f}")
+    print(f"torch_cpu_sec_per_epoch {statistics.median(epoch_cpu):.3f}")
     print(f"torch_val_accuracy {acc:.4f}")
     with torch.no_grad():
         model(xv)
