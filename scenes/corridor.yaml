@@ -40,29 +40,29 @@ obstacles:
 anchor_layouts:
   "5":
     - {id: 0, position: [2.0, 0.4, 2.5]}
-    - {id: 1, position: [14.0, 2.6, 2.5]}
-    - {id: 2, position: [26.0, 0.4, 2.5]}
-    - {id: 3, position: [36.5, 2.6, 2.5]}
-    - {id: 4, position: [38.5, 14.0, 2.5]}
+    - {id: 1, position: [14.0, 2.6, 2.2]}
+    - {id: 2, position: [26.0, 0.4, 2.8]}
+    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 4, position: [38.5, 14.0, 2.7]}
   "8":
     - {id: 0, position: [2.0, 0.4, 2.5]}
-    - {id: 1, position: [14.0, 2.6, 2.5]}
-    - {id: 2, position: [26.0, 0.4, 2.5]}
-    - {id: 3, position: [36.5, 2.6, 2.5]}
-    - {id: 4, position: [38.5, 14.0, 2.5]}
-    - {id: 5, position: [8.0, 2.6, 2.5]}
-    - {id: 6, position: [31.0, 0.4, 2.5]}
-    - {id: 7, position: [39.6, 21.5, 2.5]}
+    - {id: 1, position: [14.0, 2.6, 2.2]}
+    - {id: 2, position: [26.0, 0.4, 2.8]}
+    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 4, position: [38.5, 14.0, 2.7]}
+    - {id: 5, position: [8.0, 2.6, 2.0]}
+    - {id: 6, position: [31.0, 0.4, 2.9]}
+    - {id: 7, position: [39.6, 21.5, 2.3]}
   "9":
     - {id: 0, position: [2.0, 0.4, 2.5]}
-    - {id: 1, position: [14.0, 2.6, 2.5]}
-    - {id: 2, position: [26.0, 0.4, 2.5]}
-    - {id: 3, position: [36.5, 2.6, 2.5]}
-    - {id: 4, position: [38.5, 14.0, 2.5]}
-    - {id: 5, position: [8.0, 2.6, 2.5]}
-    - {id: 6, position: [31.0, 0.4, 2.5]}
-    - {id: 7, position: [39.6, 21.5, 2.5]}
-    - {id: 8, position: [20.5, 2.6, 2.5]}
+    - {id: 1, position: [14.0, 2.6, 2.2]}
+    - {id: 2, position: [26.0, 0.4, 2.8]}
+    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 4, position: [38.5, 14.0, 2.7]}
+    - {id: 5, position: [8.0, 2.6, 2.0]}
+    - {id: 6, position: [31.0, 0.4, 2.9]}
+    - {id: 7, position: [39.6, 21.5, 2.3]}
+    - {id: 8, position: [20.5, 2.6, 2.6]}
 default_layout: "9"
 trajectories:
   test: {waypoints: [[1.0, 1.5], [38.5, 1.5], [38.5, 21.5], [38.4, 1.7], [1.0, 1.7]], speed: 0.8, loop: true}

@@ -33,10 +33,10 @@ obstacles:
 anchor_layouts:
   default:
     - {id: 0, position: [1.0, 1.0, 2.5]}
-    - {id: 1, position: [19.0, 1.0, 2.5]}
-    - {id: 2, position: [1.0, 8.0, 2.5]}
-    - {id: 3, position: [19.0, 8.0, 2.5]}
-    - {id: 4, position: [10.0, 0.6, 2.5]}
+    - {id: 1, position: [19.0, 1.0, 3.0]}
+    - {id: 2, position: [1.0, 8.0, 2.0]}
+    - {id: 3, position: [19.0, 8.0, 3.3]}
+    - {id: 4, position: [10.0, 0.6, 2.2]}
 default_layout: default
 trajectories:
   train_los: {waypoints: [[2.0, 2.0], [18.0, 2.0], [18.0, 2.6], [2.0, 2.6]], speed: 0.6, loop: true}

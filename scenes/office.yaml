@@ -36,10 +36,10 @@ obstacles:
 anchor_layouts:
   default:
     - {id: 0, position: [4.5, 0.5, 2.4]}
-    - {id: 1, position: [11.5, 0.5, 2.4]}
-    - {id: 2, position: [11.5, 7.5, 2.4]}
-    - {id: 3, position: [4.5, 7.5, 2.4]}
-    - {id: 4, position: [8.0, 0.4, 2.4]}
+    - {id: 1, position: [11.5, 0.5, 2.7]}
+    - {id: 2, position: [11.5, 7.5, 2.1]}
+    - {id: 3, position: [4.5, 7.5, 2.9]}
+    - {id: 4, position: [8.0, 0.4, 1.9]}
 default_layout: default
 trajectories:
   train_los: {waypoints: [[6.0, 2.5], [10.0, 2.5], [10.0, 6.0], [6.0, 6.0]], speed: 0.5, loop: true}
