@@ -122,10 +122,11 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   mlp.InitHe(options.seed);
   const size_t p = mlp.params().size();
 
-  // The batch is cut into `chunks` fixed slices handed out dynamically: a thread descheduled on a busy
-  // machine no longer holds the other back, and since slice k always lands in gradient buffer k and the
-  // buffers are summed in order, the bytes depend only on the chunk count (a function of options.threads).
-  const int chunks = threads == 1 ? 1 : 2 * threads;
+  // The batch is cut into `threads` fixed slices, claimed dynamically: a thread that a busy machine has
+  // not scheduled yet never holds the step back (the caller takes its slice too). Slice k always lands in
+  // gradient buffer k and the buffers are summed in order, so the bytes depend only on options.threads.
+  // (2 slices per thread balanced better but took ~1.9x the CPU time: smaller GEMMs, twice the buffers.)
+  const int chunks = threads;
   std::vector<FloatBuffer> grads(chunks, FloatBuffer(p));
   std::vector<const float*> grad_ptrs(chunks);
   for (int k = 0; k < chunks; ++k) grad_ptrs[k] = grads[k].data();
