@@ -63,10 +63,28 @@ void Forward(const std::vector<int>& sizes, const std::vector<size_t>& offsets, 
 }  // namespace
 
 void ForwardLogits(const std::vector<int>& sizes, const std::vector<size_t>& offsets, const float* params,
-                   const float* x, int n, float* logits, Workspace* ws) {
+                   const float* x, int n, float* logits, Workspace* ws_outer) {
   if (n == 0) return;
-  Forward(sizes, offsets, params, x, n, ws->impl());
-  MapMat(logits, 1, n) = ws->impl()->z_out;
+  // Inference keeps no activations for a backward pass: two ping-pong buffers instead of one per layer
+  // (for 10 x 300 and 1024 samples, 2.4 MB instead of 12 MB of freshly touched memory).
+  Workspace::Impl* ws = ws_outer->impl();
+  const int layers = static_cast<int>(sizes.size()) - 1;
+  if (ws->a.size() < 2) ws->a.resize(2);
+  CMapMat input(x, sizes[0], n);
+  for (int l = 0; l < layers; ++l) {
+    CMapRowMat w(params + offsets[l], sizes[l + 1], sizes[l]);
+    CMapVec b(params + offsets[l] + static_cast<size_t>(sizes[l + 1]) * sizes[l], sizes[l + 1]);
+    Mat& out = l + 1 < layers ? ws->a[l % 2] : ws->z_out;
+    out.resize(sizes[l + 1], n);
+    if (l == 0) {
+      out.noalias() = w * input;
+    } else {
+      out.noalias() = w * ws->a[(l - 1) % 2];
+    }
+    out.colwise() += b;
+    if (l + 1 < layers) out = out.cwiseMax(0.0f);
+  }
+  MapMat(logits, 1, n) = ws->z_out;
 }
 
 double ForwardBackward(const std::vector<int>& sizes, const std::vector<size_t>& offsets, const float* params,

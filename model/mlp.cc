@@ -149,14 +149,14 @@ void Mlp::PredictParallel(const float* x, int n, float* p_los, int threads) cons
     Predict(x, n, p_los);
     return;
   }
-  // Chunks are dealt round-robin to threads; each writes only its own outputs.
-  auto work = [&](int t) {
-    for (int c = t; c < chunks; c += threads) {
-      const int start = c * kChunk;
-      Predict(x + static_cast<size_t>(start) * inputs(), std::min(kChunk, n - start), p_los + start);
-    }
-  };
+  // Each thread takes a contiguous run of whole chunks (boundaries stay at multiples of kChunk, so the
+  // bytes match Predict) and reuses one workspace for it; each writes only its own outputs.
   threads = std::min(threads, chunks);
+  auto work = [&](int t) {
+    const int first = chunks * t / threads, last = chunks * (t + 1) / threads;
+    const int start = first * kChunk, end = std::min(n, last * kChunk);
+    Predict(x + static_cast<size_t>(start) * inputs(), end - start, p_los + start);
+  };
   std::vector<std::thread> helpers;
   for (int t = 1; t < threads; ++t) helpers.emplace_back(work, t);
   work(0);
