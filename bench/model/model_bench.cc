@@ -145,6 +145,7 @@ int main(int argc, char** argv) {
     std::printf("rows_train %zu\nrows_val %zu\nparams %zu\n", split.train.size(), split.val.size(),
                 clf.mlp().params().size());
     std::printf("cpp_sec_per_epoch %.3f\n", sec_epoch);
+    std::printf("cpp_best_sec_per_epoch %.3f\n", *std::min_element(epoch_s.begin(), epoch_s.end()));
     // CPU seconds (all threads) per epoch: the figure that survives a shared, loaded machine.
     std::printf("cpp_cpu_sec_per_epoch %.3f\n", Median(epoch_cpu));
     std::printf("cpp_train_gflops_per_cpu_s %.1f\n", 6.0 * macs * split.train.size() / Median(epoch_cpu) / 1e9);

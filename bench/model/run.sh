@@ -57,6 +57,7 @@ awk '
   { v[$1] = $2 }
   END {
     printf "ratio_torch_over_cpp_sec_per_epoch %.2f\n", v["torch_sec_per_epoch"] / v["cpp_sec_per_epoch"]
+    printf "ratio_torch_over_cpp_best_sec_per_epoch %.2f\n", v["torch_best_sec_per_epoch"] / v["cpp_best_sec_per_epoch"]
     printf "ratio_torch_over_cpp_cpu_sec_per_epoch %.2f\n", v["torch_cpu_sec_per_epoch"] / v["cpp_cpu_sec_per_epoch"]
     printf "accuracy_difference_points %.2f\n", 100 * (v["cpp_val_accuracy"] - v["torch_val_accuracy"])
     printf "cpp_train_fraction_of_gemm_peak %.2f\n", v["cpp_train_gflops"] / v["gemm_peak_gflops_" threads_key "threads"]

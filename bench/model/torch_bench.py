@@ -79,6 +79,7 @@ def main():
         print(f"torch epoch {epoch}/{a.epochs} loss {total / n:.4f} val_acc {acc:.4f} {n / dt:.0f} samples/s {dt:.2f} s (cpu {epoch_cpu[-1]:.2f} s)",
               flush=True, file=__import__("sys").stderr)
     print(f"torch_sec_per_epoch {statistics.median(epoch_s):.3f}")
+    print(f"torch_best_sec_per_epoch {min(epoch_s):.3f}")
     print(f"torch_cpu_sec_per_epoch {statistics.median(epoch_cpu):.3f}")
     print(f"torch_val_accuracy {acc:.4f}")
     with torch.no_grad():
