@@ -207,9 +207,9 @@ TEST(Trainer, InvalidOptionsAndDivergenceAreInputErrors) {
   const RowSplit split = SplitRows(x.rows, 0.2, 1);
   try {
     TrainMlp(x, y, split.train, split.val, options, nullptr, nullptr);
-    // A huge step may saturate without NaN; then the result must still be finite.
+    ADD_FAILURE() << "a 1e30 learning rate did not diverge";
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("lower --lr"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("try a lower --lr"), std::string::npos) << e.what();
   }
 }
 
