@@ -161,10 +161,15 @@ void RunGenerate(const GenerateArgs& args) {
 
 void AddGenerateCommand(CLI::App& app) {
   auto args = std::make_shared<GenerateArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "generate",
-      "Simulate a run: move the robot along a trajectory in a scene, ray-cast every anchor through the Bullet\n"
-      "world, and write LOS/NLOS-labelled ranges and RSSI, one row per anchor per tick.");
+  CLI::App* cmd = app.add_subcommand("generate", "Simulate a run and write LOS/NLOS-labelled ranges and RSSI");
+  cmd->footer(
+      "Moves the robot along a trajectory in a scene at the tick rate, ray-casts every anchor through the Bullet\n"
+      "world (walls, obstacles, walking people, the robot's own body) and writes what the module reports, one row\n"
+      "per anchor heard per tick, with ground truth and the los / nlos_soft / nlos_hard label. A summary goes to\n"
+      "stderr. Examples:\n"
+      "  uwbsim generate --scene office --trajectory train_los --duration 300 --out office_los.csv\n"
+      "  uwbsim generate --scene corridor --anchors 9 --seed 3 --set nlos_bias_scale=2 --out corridor_9.csv\n"
+      "  uwbsim generate --scene lobby --format linktrack --out lobby.bin");
   cmd->add_option("--scene", args->scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
   cmd->add_option("--anchors", args->anchors, "Anchor layout name (default: the scene's default_layout)");
   cmd->add_option("--trajectory", args->trajectory, "Trajectory name (default: the scene's default_trajectory)");
