@@ -52,9 +52,8 @@ void RunFrames(const FramesOptions& options) {
 }  // namespace
 
 void AddFramesCommand(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand(
-      "frames",
-      "Decode a LinkTrack NodeFrame2 byte stream: count the frames read and the bytes skipped (bad length,\n"
+  CLI::App* cmd = app.add_subcommand("frames", "Decode a LinkTrack NodeFrame2 stream and count bad frames");
+  cmd->footer("Decode a LinkTrack NodeFrame2 byte stream: count the frames read and the bytes skipped (bad length,\n"
       "bad checksum, truncated, garbage), and optionally write the rows as a measurement CSV. Anchor\n"
       "positions come from <in>.anchors.yaml when it exists. A stream with no good frame is not an error.");
   auto options = std::make_shared<FramesOptions>();

@@ -188,9 +188,8 @@ void RunEvaluate(const EvaluateArgs& args) {
 
 void AddLocalizeCommand(CLI::App& app) {
   auto args = std::make_shared<LocalizeArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "localize",
-      "Estimate the tag position per epoch by trust-region least squares (Ceres) and print the paper's error\n"
+  CLI::App* cmd = app.add_subcommand("localize", "Locate the tag per epoch (NWLS, WLS, robust, oracle) and print the error table");
+  cmd->footer("Estimate the tag position per epoch by trust-region least squares (Ceres) and print the paper's error\n"
       "table (mean, median, SD, RMSE, p90, p95, improvement of the mean vs NWLS). See localization/README.md.");
   cmd->add_option("--data", args->data, "Measurement log (measurement CSV: uwbsim's, Hanyang's; LinkTrack)")->required();
   cmd->add_option("--model", args->model, "Classifier model file giving P(LOS) for wls-paper and wls");

@@ -263,9 +263,8 @@ void RunPlot(const PlotArgs& args) {
 
 void AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "render",
-      "Render an evaluation video (H.264 MP4 through ffmpeg; numbered PNGs when ffmpeg is missing or --out is a\n"
+  CLI::App* cmd = app.add_subcommand("render", "Render an evaluation video or snapshot off-screen (OSMesa)");
+  cmd->footer("Render an evaluation video (H.264 MP4 through ffmpeg; numbered PNGs when ffmpeg is missing or --out is a\n"
       "directory) or one --snapshot frame, off-screen through OSMesa: walls and obstacles by material, anchors,\n"
       "the robot, people, one ray per anchor coloured by condition, trails of the truth and of each method.");
   cmd->add_option("--scene", args->scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
@@ -290,9 +289,8 @@ void AddRenderCommand(CLI::App& app) {
 
 void AddPlotCommand(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "plot",
-      "Write the paper's figures as PNG through gnuplot, each beside its data (.csv) and script (.gp):\n"
+  CLI::App* cmd = app.add_subcommand("plot", "Write the paper's figures (CDF, trajectory, error over time, Spearman) as PNG");
+  cmd->footer("Write the paper's figures as PNG through gnuplot, each beside its data (.csv) and script (.gp):\n"
       "error_cdf (Figs. 7b/8b), trajectory (Figs. 7a/8a), error_over_time, spearman heatmap (Fig. 3).");
   cmd->add_option("--results", args->results, "Localize results CSV: CDF, trajectory and error over time");
   cmd->add_option("--data", args->data,
