@@ -241,7 +241,7 @@ std::string PlotTrajectory(const std::vector<MethodTrack>& tracks, const std::ve
   }
   if (!used.empty()) {
     plot += "for [i=1:words(methods)] datafile skip 1 using (strcol(1) eq word(methods,i) ? $3 : NaN):4 "
-            "with linespoints lw 1.5 pt 7 ps 0.35 pi 5 title word(methods,i), \\\n     ";
+            "with linespoints lt i lw 1.5 pt 7 ps 0.35 pi 5 title word(methods,i), \\\n     ";
   }
   if (!anchors.empty()) {
     plot += "datafile skip 1 using (strcol(1) eq 'anchor' ? $3 : NaN):4 with points pt 9 ps 2.2 "
