@@ -160,7 +160,17 @@ std::vector<double> RangingErrors(const core::MeasurementLog& log) {
                                            "does not have");
   }
   std::vector<double> e(log.measurements.size());
-  for (size_t i = 0; i < e.size(); ++i) e[i] = log.measurements[i].range_m - log.truth[i].true_range_m;
+  bool any_finite = false;
+  for (size_t i = 0; i < e.size(); ++i) {
+    e[i] = log.measurements[i].range_m - log.truth[i].true_range_m;
+    any_finite = any_finite || std::isfinite(e[i]);
+  }
+  // A column that is present but empty in every row (e.g. `uwbsim frames --out` writes the truth columns
+  // blank) would otherwise give a table of NaN with n = 0 and exit 0.
+  if (!any_finite) {
+    core::ThrowInputError(SourceName(log), "column 'true_range_m' (or 'gt_range_m') is empty in every row: the "
+                                           "ranging error needs true ranges");
+  }
   return e;
 }
 

@@ -59,7 +59,8 @@ FeatureMatrix ComputeFeatures(const core::MeasurementLog& log, const FeatureSpec
 std::vector<float> ExtractLabels(const core::MeasurementLog& log);
 
 // Ranging error range_m - true_range_m per measurement, metres. Throws core::InputError when the log has
-// no true_range_m / gt_range_m column. Rows whose true range is empty give NaN.
+// no true_range_m / gt_range_m column, or when that column is empty in every row. Rows whose true range
+// is empty give NaN.
 std::vector<double> RangingErrors(const core::MeasurementLog& log);
 
 }  // namespace uwb::model

@@ -143,6 +143,8 @@ TEST(Features, LabelsAndRangingErrors) {
   EXPECT_NE(ErrorOf([&] { RangingErrors(log); }).find("true_range_m"), std::string::npos);
   log.columns.los = true;
   log.columns.true_range_m = true;
+  for (auto& g : log.truth) g.true_range_m = core::kNaN;  // the column is there but every field is empty
+  EXPECT_NE(ErrorOf([&] { RangingErrors(log); }).find("empty in every row"), std::string::npos);
   for (size_t i = 0; i < 3; ++i) {
     log.truth[i].los = static_cast<int>(i % 2);
     log.truth[i].true_range_m = 0.5;
