@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <map>
 
 #include "core/csv.h"
@@ -227,6 +228,35 @@ void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderD
                                                 " .. " + std::to_string(t.t_s.back()) +
                                                 " s do not overlap the data's " + std::to_string(t0) + " .. " +
                                                 std::to_string(t1) + " s: results for another run?");
+      }
+    }
+    // Each result's own error_m was measured against the truth of the run it came from. Results of another
+    // run (in this scene or another one that fits inside it) sit far from this data's truth while
+    // claiming small errors. error_m is horizontal in 2-D and full in 3-D, so it bounds the horizontal
+    // distance either way; the slack covers the tag's motion between a result's time and the nearest row.
+    for (const auto& t : results) {
+      size_t checked = 0, inconsistent = 0;
+      for (size_t i = 0; i < t.t_s.size() && i < t.p_W.size() && i < t.error_m.size(); ++i) {
+        if (!t.p_W[i].head<2>().allFinite() || !std::isfinite(t.error_m[i])) continue;
+        const auto it = std::lower_bound(data.rows.begin(), data.rows.end(), t.t_s[i],
+                                         [](const RayRow& r, double v) { return r.t_s < v; });
+        const RayRow* nearest = nullptr;
+        if (it != data.rows.end()) nearest = &*it;
+        if (it != data.rows.begin() &&
+            (nearest == nullptr || t.t_s[i] - std::prev(it)->t_s < nearest->t_s - t.t_s[i])) {
+          nearest = &*std::prev(it);
+        }
+        if (nearest == nullptr || std::abs(nearest->t_s - t.t_s[i]) > 0.1 || !nearest->p_WT.head<2>().allFinite()) {
+          continue;
+        }
+        ++checked;
+        if ((t.p_W[i].head<2>() - nearest->p_WT.head<2>()).norm() > t.error_m[i] + 0.5) ++inconsistent;
+      }
+      if (checked > 0 && 2 * inconsistent > checked) {
+        core::ThrowInputError(results_path, "method '" + t.method + "': " + std::to_string(inconsistent) + " of " +
+                                                std::to_string(checked) +
+                                                " positions are farther from this data's ground truth than "
+                                                "their own error_m (+0.5 m): results for another scene or run?");
       }
     }
   }

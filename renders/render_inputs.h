@@ -66,7 +66,8 @@ std::vector<MethodTrack> GroupByMethod(const std::vector<ResultRow>& rows);
 // Throws core::InputError when the data or results cannot belong to `scene`: a different scene name
 // recorded in the data; an anchor id the layout lacks or at another position (> 5 cm); tag positions
 // outside the scene bounds (+1 m); most result positions outside the bounds (+2 m); results whose
-// time span does not overlap the data's.
+// time span does not overlap the data's; results most of whose positions lie farther (horizontally)
+// from the data's ground truth at the nearest row (within 0.1 s) than their own error_m + 0.5 m.
 void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderData& data,
                            const std::vector<MethodTrack>& results, const std::string& data_path,
                            const std::string& results_path);

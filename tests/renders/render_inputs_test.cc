@@ -172,6 +172,8 @@ TEST(CheckInputsMatchScene, AcceptsTheRightSceneAndRejectsOthers) {
       {"results elsewhere",
        [](auto*, auto*, MethodTrack* t) { t->p_W = {{60, 60, 0}, {61, 60, 0}}; }, "outside scene"},
       {"results another run", [](auto*, auto*, MethodTrack* t) { t->t_s = {500, 501}; }, "do not overlap"},
+      {"results another run, same times, inside the scene",
+       [](auto*, auto*, MethodTrack* t) { t->p_W = {{6, 3.5, 0.7}, {6.1, 3.5, 0.7}}; }, "own error_m"},
   };
   for (const Row& r : rows) {
     core::StaticSceneSnapshot s = scene;
