@@ -103,6 +103,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadArgs{"unknown_set_key", "--scene office --set warp_factor=9", "warp_factor"},
                       BadArgs{"bad_set_value", "--scene office --set sigma_los_m=-1", "sigma_los_m"},
                       BadArgs{"bad_probability", "--scene office --set packet_loss_probability=1.5", "packet_loss_probability"},
+                      BadArgs{"unknown_anchor_offset_id", "--scene office --set anchor_offset.99=0.1", "no anchor 99"},
                       BadArgs{"unknown_material", "--scene office --set material.cheese.relative_permittivity=2", "unknown material 'cheese'"},
                       BadArgs{"missing_tag_link", "--scene office --tag-link antenna", "no link named 'antenna'"},
                       BadArgs{"unknown_flag", "--scene office --frobnicate", "frobnicate"},
