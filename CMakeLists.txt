@@ -43,7 +43,7 @@ if(UWB_BUILD_TESTS)
     cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
     add_executable(${T_NAME} ${T_SOURCES})
     target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} uwb::testing GTest::gtest GTest::gtest_main)
-    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY "${UWB_SOURCE_DIR}" DISCOVERY_TIMEOUT 60
+    gtest_discover_tests(${T_NAME} WORKING_DIRECTORY "${UWB_SOURCE_DIR}" DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                          PROPERTIES ENVIRONMENT "UWB_SOURCE_DIR=${UWB_SOURCE_DIR}"
                                     ENVIRONMENT_MODIFICATION "UWBSIM_BIN=set:${CMAKE_BINARY_DIR}/apps/uwbsim")
   endfunction()
