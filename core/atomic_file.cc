@@ -1,5 +1,6 @@
 #include "core/atomic_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -21,8 +22,15 @@ std::string TempPathFor(const std::string& final_path) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string final_path)
-    : final_path_(std::move(final_path)), temp_path_(TempPathFor(final_path_)) {
+AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_path)) {
+  struct stat st {};
+  if (::stat(final_path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    if (S_ISDIR(st.st_mode)) ThrowInputError(final_path_, "is a directory, expected an output file name");
+    // A device or a pipe (/dev/null, /dev/stdout, a FIFO): renaming onto it would replace the device
+    // node with a plain file, so stream into it directly; there is no partial file to hide.
+    direct_ = true;
+  }
+  temp_path_ = direct_ ? final_path_ : TempPathFor(final_path_);
   file_ = std::fopen(temp_path_.c_str(), "wb");
   if (file_ == nullptr) {
     ThrowInputError(final_path_, std::string("cannot create output file: ") + std::strerror(errno));
@@ -33,7 +41,7 @@ AtomicFile::AtomicFile(std::string final_path)
 
 AtomicFile::~AtomicFile() {
   if (file_ != nullptr) std::fclose(file_);
-  if (!committed_) std::remove(temp_path_.c_str());
+  if (!committed_ && !direct_) std::remove(temp_path_.c_str());
 }
 
 void AtomicFile::Write(std::string_view bytes) {
@@ -45,10 +53,14 @@ void AtomicFile::Write(std::string_view bytes) {
 
 void AtomicFile::Commit() {
   UWB_CHECK(file_ != nullptr && !committed_);
-  const bool flushed = std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
+  const bool flushed = std::fflush(file_) == 0 && (direct_ || ::fsync(::fileno(file_)) == 0);
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!flushed || !closed) ThrowInputError(final_path_, std::string("write failed: ") + std::strerror(errno));
+  if (direct_) {
+    committed_ = true;
+    return;
+  }
   if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
     ThrowInputError(final_path_, std::string("cannot rename output into place: ") + std::strerror(errno));
   }

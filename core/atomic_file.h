@@ -7,8 +7,9 @@
 namespace uwb::core {
 
 // Opens "<dir>/.<name>.tmp.<pid>.<n>" next to `final_path`. Commit() flushes, fsyncs and renames it onto
-// `final_path`; destroying an uncommitted AtomicFile removes the temporary. Throws InputError when the
-// directory is not writable.
+// `final_path`; destroying an uncommitted AtomicFile removes the temporary. When `final_path` is an
+// existing device or pipe (/dev/null, /dev/stdout, a FIFO) it is written directly instead, so the device
+// node is never replaced. Throws InputError when the directory is not writable or the path is a directory.
 class AtomicFile {
  public:
   explicit AtomicFile(std::string final_path);
@@ -30,6 +31,7 @@ class AtomicFile {
   std::string temp_path_;
   std::FILE* file_ = nullptr;
   bool committed_ = false;
+  bool direct_ = false;  // writing straight into a device or pipe
 };
 
 // Writes `contents` to `path` atomically (AtomicFile + Commit).

@@ -38,6 +38,22 @@ TEST(AtomicFile, AbandonedFileLeavesNothing) {
   EXPECT_FALSE(Exists(temp));
 }
 
+TEST(AtomicFile, DeviceIsWrittenDirectlyAndNeverReplaced) {
+  // Renaming a temporary onto /dev/null would turn the device into a plain file for everyone.
+  {
+    AtomicFile file("/dev/null");
+    file.Write("discarded\n");
+    file.Commit();
+  }
+  struct stat st {};
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+TEST(AtomicFile, DirectoryIsInputError) {
+  EXPECT_THROW(AtomicFile(testing::MakeTempDir()), InputError);
+}
+
 TEST(AtomicFile, UnwritableDirectoryIsInputError) {
   EXPECT_THROW(AtomicFile("/nonexistent_dir_uwbsim/out.csv"), InputError);
 }
