@@ -128,13 +128,32 @@ long CsvReader::Integer(int column) const {
 
 void AppendFixed(std::string* out, double value, int decimals) {
   if (std::isnan(value)) return;
-  char buffer[64];
-  auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::fixed, decimals);
-  UWB_CHECK(result.ec == std::errc());
-  std::string_view text(buffer, result.ptr - buffer);
-  // Normalise negative zero so that output bytes don't depend on the sign of a rounded-away value.
-  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string_view::npos) text.remove_prefix(1);
-  out->append(text);
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  const double scaled = decimals >= 0 && decimals <= 9 ? value * kPow10[decimals] : HUGE_VAL;
+  if (!(std::abs(scaled) < 1e15)) {
+    // Outside the fast path's range: exact shortest-round-trip formatting.
+    char buffer[512];
+    auto result = std::to_chars(buffer, buffer + sizeof(buffer), value, std::chars_format::fixed, decimals);
+    UWB_CHECK(result.ec == std::errc());
+    out->append(buffer, result.ptr - buffer);
+    return;
+  }
+  // Fast path for the CSV writers (a third of generate's time went to to_chars): round to an integer
+  // count of the last decimal and print its digits with the point inserted. Deterministic; a value
+  // rounded to zero prints without a sign, so output never depends on the sign of a rounded-away value.
+  const long long q = std::llround(scaled);
+  unsigned long long u = q < 0 ? 0ULL - static_cast<unsigned long long>(q) : static_cast<unsigned long long>(q);
+  char digits[32];
+  int n = 0;
+  do {
+    digits[n++] = static_cast<char>('0' + u % 10);
+    u /= 10;
+  } while (u != 0 || n <= decimals);
+  if (q < 0) out->push_back('-');
+  for (int i = n - 1; i >= 0; --i) {
+    out->push_back(digits[i]);
+    if (i == decimals && decimals > 0) out->push_back('.');
+  }
 }
 
 void AppendInt(std::string* out, long value) {

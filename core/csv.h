@@ -53,8 +53,8 @@ class CsvReader {
   int line_ = 0;
 };
 
-// Appends `value` with exactly `decimals` digits after the point ("-0.000" is written as "0.000").
-// Uses std::to_chars: locale-independent and fast. NaN is written as an empty field.
+// Appends `value` rounded to exactly `decimals` digits after the point (half away from zero; "-0.000"
+// is written as "0.000"). Locale-independent. NaN is written as an empty field.
 void AppendFixed(std::string* out, double value, int decimals);
 // Appends an integer.
 void AppendInt(std::string* out, long value);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "tests/testing/testing.h"
 
@@ -76,6 +77,24 @@ TEST(MeasurementCsv, FormatsAtModuleResolution) {
   EXPECT_EQ(FormatMeasurementRow(SampleMeasurement(), SampleTruth()),
             "1.240,7,4.567,-80.5,-90.0,9.5,0.0123,0,nlos_hard,4.1234,1.000,-2.000,2.500,0.5000,0.2500,0.3000,"
             "1.5708,,,");
+}
+
+TEST(AppendFixed, RoundsToTheRequestedDecimals) {
+  auto fmt = [](double v, int d) {
+    std::string s;
+    AppendFixed(&s, v, d);
+    return s;
+  };
+  EXPECT_EQ(fmt(4.567, 3), "4.567");
+  EXPECT_EQ(fmt(-80.5, 1), "-80.5");
+  EXPECT_EQ(fmt(0.0123, 4), "0.0123");
+  EXPECT_EQ(fmt(-0.0004, 3), "0.000");  // no negative zero
+  EXPECT_EQ(fmt(0.5, 0), "1");
+  EXPECT_EQ(fmt(-2.25, 1), "-2.3");     // half away from zero (2.25 is exact in binary)
+  EXPECT_EQ(fmt(123456.0, 2), "123456.00");
+  EXPECT_EQ(fmt(0.05, 3), "0.050");
+  EXPECT_EQ(fmt(1e20, 3), "100000000000000000000.000");  // beyond the fast path
+  EXPECT_EQ(fmt(std::nan(""), 3), "");
 }
 
 TEST(MeasurementCsv, ReadsEwineConventionNlosColumn) {
