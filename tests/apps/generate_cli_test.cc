@@ -9,26 +9,7 @@
 namespace uwb {
 namespace {
 
-bool Exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
-}
-
-class GenerateCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    bin_ = testing::UwbsimBinary();
-    if (bin_.empty() || !Exists(bin_)) GTEST_SKIP() << "UWBSIM_BIN is not set or missing: run through ctest";
-    dir_ = testing::MakeTempDir();
-  }
-  int Run(const std::string& args, std::string* out = nullptr) {
-    std::string text;
-    const int rc = testing::RunCommand(bin_ + " " + args, &text);
-    if (out != nullptr) *out = text;
-    return rc;
-  }
-  std::string bin_, dir_;
-};
+using GenerateCli = testing::UwbsimCliTest;
 
 TEST_F(GenerateCli, WritesTheDocumentedSchemaAndSummary) {
   std::string out;
@@ -75,7 +56,7 @@ TEST_F(GenerateCli, LinkTrackFramesRoundTrip) {
     EXPECT_NEAR(frames.measurements[i].fp_rssi_dbm, csv.measurements[i].fp_rssi_dbm, 1e-9);
     EXPECT_EQ(frames.measurements[i].anchor_id, csv.measurements[i].anchor_id);
   }
-  EXPECT_TRUE(Exists(dir_ + "/a.bin.anchors.yaml"));
+  EXPECT_TRUE(testing::FileExists(dir_ + "/a.bin.anchors.yaml"));
 }
 
 struct BadArgs {
@@ -92,7 +73,7 @@ TEST_P(GenerateCliBad, OneClearLineExitTwoAndNoOutput) {
   EXPECT_EQ(Run(std::string("generate ") + GetParam().args + " --out " + target, &out), 2) << out;
   EXPECT_NE(out.find(GetParam().expected), std::string::npos) << out;
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
-  EXPECT_FALSE(Exists(target));
+  EXPECT_FALSE(testing::FileExists(target));
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -127,7 +108,7 @@ TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
   // A run of 10 simulated hours takes many seconds; kill it after a moment.
   std::string out;
   testing::RunCommand("timeout -s KILL 0.5 " + bin_ + " generate --scene corridor --duration 36000 --quiet --out " + target, &out);
-  EXPECT_FALSE(Exists(target));
+  EXPECT_FALSE(testing::FileExists(target));
 }
 
 TEST_F(GenerateCli, HelpDescribesTheCommand) {

@@ -11,11 +11,6 @@
 namespace uwb {
 namespace {
 
-bool Exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
-}
-
 // A 2-D log: 5 anchors, 20 ticks at 10 Hz, the tag moving along x, noise-free ranges except anchor 2
 // (NLOS, +1.5 m) from tick 10 on. `bad_range` replaces the range of data row `bad_row` when it is >= 0;
 // `duplicate` gives the second row of the first tick the first row's anchor id.
@@ -46,28 +41,16 @@ std::string MakeLog(const std::string& path, int bad_row = -1, const std::string
   return path;
 }
 
-class LocalizeCli : public ::testing::Test {
+class LocalizeCli : public testing::UwbsimCliTest {
  protected:
-  void SetUp() override {
-    bin_ = testing::UwbsimBinary();
-    if (bin_.empty() || !Exists(bin_)) GTEST_SKIP() << "UWBSIM_BIN is not set or missing: run through ctest";
-    dir_ = testing::MakeTempDir();
-  }
-  int Run(const std::string& args, std::string* out = nullptr) {
-    std::string text;
-    const int rc = testing::RunCommand(bin_ + " " + args + " 2>&1", &text);
-    if (out != nullptr) *out = text;
-    return rc;
-  }
   // Expects exit code 2, `message` in the output, a single "uwbsim: error:" line and no results file.
   void ExpectRefused(const std::string& args, const std::string& message) {
     std::string out;
     EXPECT_EQ(Run(args + " --out " + dir_ + "/refused.csv", &out), 2) << args << "\n" << out;
     EXPECT_NE(out.find(message), std::string::npos) << args << "\n" << out;
     EXPECT_EQ(out.find("uwbsim: error:"), out.rfind("uwbsim: error:")) << out;
-    EXPECT_FALSE(Exists(dir_ + "/refused.csv")) << args;
+    EXPECT_FALSE(testing::FileExists(dir_ + "/refused.csv")) << args;
   }
-  std::string bin_, dir_;
 };
 
 TEST_F(LocalizeCli, WritesResultsSummaryAndTheTableThatEvaluateRecomputes) {

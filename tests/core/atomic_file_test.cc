@@ -9,20 +9,15 @@
 namespace uwb::core {
 namespace {
 
-bool Exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
-}
-
 TEST(AtomicFile, FinalNameAppearsOnlyAfterCommit) {
   const std::string path = testing::MakeTempDir() + "/out.csv";
   AtomicFile file(path);
   file.Write("hello\n");
-  EXPECT_FALSE(Exists(path));
-  EXPECT_TRUE(Exists(file.temp_path()));
+  EXPECT_FALSE(testing::FileExists(path));
+  EXPECT_TRUE(testing::FileExists(file.temp_path()));
   file.Commit();
-  EXPECT_TRUE(Exists(path));
-  EXPECT_FALSE(Exists(file.temp_path()));
+  EXPECT_TRUE(testing::FileExists(path));
+  EXPECT_FALSE(testing::FileExists(file.temp_path()));
   EXPECT_EQ(testing::ReadFile(path), "hello\n");
 }
 
@@ -34,8 +29,8 @@ TEST(AtomicFile, AbandonedFileLeavesNothing) {
     file.Write("partial");
     temp = file.temp_path();
   }
-  EXPECT_FALSE(Exists(dir + "/out.csv"));
-  EXPECT_FALSE(Exists(temp));
+  EXPECT_FALSE(testing::FileExists(dir + "/out.csv"));
+  EXPECT_FALSE(testing::FileExists(temp));
 }
 
 TEST(AtomicFile, DeviceIsWrittenDirectlyAndNeverReplaced) {

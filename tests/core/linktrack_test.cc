@@ -46,12 +46,6 @@ std::string FromHex(const std::string& hex) {
 
 std::string Golden() { return FromHex(kGoldenHex); }
 
-bool Exists(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f != nullptr) std::fclose(f);
-  return f != nullptr;
-}
-
 // The golden frame built from the spec's decoded values. The float32 fields are given with 9 significant
 // digits (the spec rounds them further), which is enough to name each float exactly; reserved bytes are
 // the frame's own.
@@ -468,7 +462,7 @@ TEST(LinkTrackWriter, WritesOneFramePerTickAndReadsBackQuantizedRows) {
     writer.WriteTick(0.0, {1.0, 2.0, 0.3}, {m1, m2});
     writer.WriteTick(0.1, {1.1, 2.0, 0.3}, {m1, lost});
     writer.WriteTick(0.2, {1.2, 2.0, 0.3}, {});
-    EXPECT_FALSE(Exists(path)) << "visible before Commit";
+    EXPECT_FALSE(testing::FileExists(path)) << "visible before Commit";
     writer.Commit();
     EXPECT_EQ(writer.frames_written(), 3);
     EXPECT_EQ(writer.nodes_written(), 3);

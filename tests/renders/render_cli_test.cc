@@ -15,23 +15,6 @@
 namespace uwb::renders {
 namespace {
 
-bool Exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
-}
-
-std::vector<std::string> ListDir(const std::string& dir) {
-  std::vector<std::string> names;
-  if (DIR* d = ::opendir(dir.c_str())) {
-    while (dirent* e = ::readdir(d)) {
-      const std::string n = e->d_name;
-      if (n != "." && n != "..") names.push_back(n);
-    }
-    ::closedir(d);
-  }
-  return names;
-}
-
 // Results that follow the ground truth of `data_csv` with a constant offset, shifted by (dx, dy) on top.
 std::string ResultsFromTruth(const std::string& data_csv, double dx, double dy) {
   std::istringstream in(uwb::testing::ReadFile(data_csv));
@@ -54,7 +37,7 @@ class RenderCli : public ::testing::Test {
  protected:
   void SetUp() override {
     bin_ = uwb::testing::UwbsimBinary();
-    if (bin_.empty() || !Exists(bin_)) GTEST_SKIP() << "UWBSIM_BIN not set or missing: run through ctest";
+    if (bin_.empty() || !uwb::testing::FileExists(bin_)) GTEST_SKIP() << "UWBSIM_BIN not set or missing: run through ctest";
     dir_ = uwb::testing::MakeTempDir();
     data_ = dir_ + "/office.csv";
     std::string out;
@@ -76,7 +59,7 @@ TEST_F(RenderCli, SnapshotWritesOnePng) {
   ASSERT_EQ(Run("render --scene office --data " + data_ + " --results " + results_ + " --view both --size 640x360 "
                 "--snapshot 1.0 --out " + png, &out), 0) << out;
   EXPECT_EQ(uwb::testing::ReadFile(png).substr(1, 3), "PNG");
-  EXPECT_EQ(ListDir(out_dir_).size(), 1u);
+  EXPECT_EQ(uwb::testing::ListDir(out_dir_).size(), 1u);
 }
 
 TEST_F(RenderCli, TwoSecondVideoHasTheExpectedFramesAndDuration) {
@@ -88,8 +71,8 @@ TEST_F(RenderCli, TwoSecondVideoHasTheExpectedFramesAndDuration) {
   const std::string mp4 = out_dir_ + "/run.mp4";
   ASSERT_EQ(Run("render --scene office --data " + data_ + " --results " + results_ +
                 " --view top --size 320x240 --fps 30 --preset ultrafast --out " + mp4, &out), 0) << out;
-  ASSERT_TRUE(Exists(mp4));
-  EXPECT_EQ(ListDir(out_dir_).size(), 1u);
+  ASSERT_TRUE(uwb::testing::FileExists(mp4));
+  EXPECT_EQ(uwb::testing::ListDir(out_dir_).size(), 1u);
   std::string probe;
   uwb::testing::RunCommand("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
                            "stream=width,height,nb_read_frames:format=duration -of default=noprint_wrappers=1 '" + mp4 + "'",
@@ -135,7 +118,7 @@ TEST_F(RenderCli, BadInputExitsTwoAndLeavesNothing) {
     EXPECT_EQ(rc, 2) << r.args << "\n" << out;
     EXPECT_NE(out.find("uwbsim: error:"), std::string::npos) << r.args << "\n" << out;
     EXPECT_NE(out.find(r.expect), std::string::npos) << r.args << "\n" << out;
-    EXPECT_TRUE(ListDir(out_dir_).empty()) << r.args << ": left " << ListDir(out_dir_).front();
+    EXPECT_TRUE(uwb::testing::ListDir(out_dir_).empty()) << r.args << ": left " << uwb::testing::ListDir(out_dir_).front();
   }
 }
 
@@ -147,10 +130,10 @@ TEST_F(RenderCli, PlotWritesTheFourFigures) {
   ASSERT_EQ(Run("plot --results " + results_ + " --data " + data_ + " --scene office --out " + plots, &out), 0) << out;
   for (const char* stem : {"error_cdf", "trajectory", "error_over_time", "spearman"}) {
     for (const char* ext : {".png", ".csv", ".gp"}) {
-      EXPECT_TRUE(Exists(plots + "/" + stem + ext)) << stem << ext;
+      EXPECT_TRUE(uwb::testing::FileExists(plots + "/" + stem + ext)) << stem << ext;
     }
   }
-  EXPECT_EQ(ListDir(plots).size(), 12u);
+  EXPECT_EQ(uwb::testing::ListDir(plots).size(), 12u);
   EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("scene office, anchors default"), std::string::npos);
 }
 

@@ -16,23 +16,6 @@
 namespace uwb::renders {
 namespace {
 
-bool Exists(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0;
-}
-
-std::vector<std::string> ListDir(const std::string& dir) {
-  std::vector<std::string> names;
-  if (DIR* d = ::opendir(dir.c_str())) {
-    while (dirent* e = ::readdir(d)) {
-      const std::string n = e->d_name;
-      if (n != "." && n != "..") names.push_back(n);
-    }
-    ::closedir(d);
-  }
-  return names;
-}
-
 std::string Ffprobe(const std::string& args) {
   std::string out;
   uwb::testing::RunCommand("ffprobe -v error " + args, &out);
@@ -69,12 +52,12 @@ TEST(FrameSink, EncodesATwoSecondMp4ThatFfprobeReads) {
     frame.t_s = i / 30.0;
     frame.X_WR.translation().x() = 3.0 + 0.03 * i;
     sink->Write(renderer->Render(frame, FrameText{}).data());
-    EXPECT_FALSE(Exists(out)) << "the final name appeared before Commit()";
+    EXPECT_FALSE(uwb::testing::FileExists(out)) << "the final name appeared before Commit()";
   }
   sink->Commit();
-  ASSERT_TRUE(Exists(out));
+  ASSERT_TRUE(uwb::testing::FileExists(out));
   EXPECT_EQ(sink->frames_written(), 60);
-  EXPECT_EQ(ListDir(dir).size(), 1u) << "temporary files left beside the video";
+  EXPECT_EQ(uwb::testing::ListDir(dir).size(), 1u) << "temporary files left beside the video";
   const std::string stream =
       Ffprobe("-select_streams v:0 -count_frames -show_entries stream=codec_name,width,height,pix_fmt,nb_read_frames "
               "-of default=noprint_wrappers=1 '" + out + "'");
@@ -99,8 +82,8 @@ TEST(FrameSink, AbandonedVideoLeavesNothingUnderTheFinalName) {
     for (int i = 0; i < 10; ++i) sink->Write(grey.data());
     // Destroyed without Commit(), as when a later frame throws.
   }
-  EXPECT_FALSE(Exists(out));
-  EXPECT_TRUE(ListDir(dir).empty()) << ListDir(dir).front();
+  EXPECT_FALSE(uwb::testing::FileExists(out));
+  EXPECT_TRUE(uwb::testing::ListDir(dir).empty()) << uwb::testing::ListDir(dir).front();
 }
 
 TEST(FrameSink, WithoutFfmpegWritesNumberedPngsInstead) {
@@ -113,16 +96,16 @@ TEST(FrameSink, WithoutFfmpegWritesNumberedPngsInstead) {
   EXPECT_NE(note.find("run_frames"), std::string::npos) << note;
   const std::vector<std::uint8_t> grey(320 * 240 * 4, 200);
   for (int i = 0; i < 3; ++i) sink->Write(grey.data());
-  EXPECT_FALSE(Exists(dir + "/run_frames")) << "frames directory visible before Commit()";
+  EXPECT_FALSE(uwb::testing::FileExists(dir + "/run_frames")) << "frames directory visible before Commit()";
   sink->Commit();
   EXPECT_EQ(sink->final_path(), dir + "/run_frames");
-  const auto names = ListDir(dir + "/run_frames");
+  const auto names = uwb::testing::ListDir(dir + "/run_frames");
   EXPECT_EQ(names.size(), 3u);
-  EXPECT_TRUE(Exists(dir + "/run_frames/frame_000002.png"));
+  EXPECT_TRUE(uwb::testing::FileExists(dir + "/run_frames/frame_000002.png"));
   const std::string png = uwb::testing::ReadFile(dir + "/run_frames/frame_000000.png");
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
-  EXPECT_FALSE(Exists(dir + "/run.mp4"));
+  EXPECT_FALSE(uwb::testing::FileExists(dir + "/run.mp4"));
 }
 
 TEST(FrameSink, RejectsBadOptionsAndOutputs) {
@@ -155,7 +138,7 @@ TEST(FrameSink, RejectsBadOptionsAndOutputs) {
       EXPECT_NE(std::string(e.what()).find(r.expect), std::string::npos) << e.what();
     }
   }
-  EXPECT_TRUE(ListDir(dir).empty());
+  EXPECT_TRUE(uwb::testing::ListDir(dir).empty());
 }
 
 TEST(WritePng, WritesAReadablePngAtomically) {
@@ -164,7 +147,7 @@ TEST(WritePng, WritesAReadablePngAtomically) {
   WritePngAtomically(dir + "/x.png", rgba.data(), 16, 16);
   const std::string png = uwb::testing::ReadFile(dir + "/x.png");
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  EXPECT_EQ(ListDir(dir).size(), 1u);
+  EXPECT_EQ(uwb::testing::ListDir(dir).size(), 1u);
   EXPECT_THROW(WritePngAtomically("/nonexistent_dir/x.png", rgba.data(), 16, 16), core::InputError);
 }
 

@@ -1,5 +1,6 @@
 #include "tests/testing/testing.h"
 
+#include <dirent.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -51,6 +52,11 @@ int RunCommand(const std::string& command, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
+bool FileExists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open " + path);
@@ -63,6 +69,31 @@ void WriteFile(const std::string& path, const std::string& contents) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("cannot write " + path);
   out << contents;
+}
+
+std::vector<std::string> ListDir(const std::string& dir) {
+  std::vector<std::string> names;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (dirent* e = ::readdir(d)) {
+      const std::string n = e->d_name;
+      if (n != "." && n != "..") names.push_back(n);
+    }
+    ::closedir(d);
+  }
+  return names;
+}
+
+void UwbsimCliTest::SetUp() {
+  bin_ = UwbsimBinary();
+  if (bin_.empty() || !FileExists(bin_)) GTEST_SKIP() << "UWBSIM_BIN is not set or the binary is missing: run through ctest";
+  dir_ = MakeTempDir();
+}
+
+int UwbsimCliTest::Run(const std::string& args, std::string* out) const {
+  std::string text;
+  const int rc = RunCommand(bin_ + " " + args, &text);
+  if (out != nullptr) *out = text;
+  return rc;
 }
 
 }  // namespace uwb::testing

@@ -1,6 +1,9 @@
 #pragma once
 // Helpers shared by every test binary.
+#include <gtest/gtest.h>
+
 #include <string>
+#include <vector>
 
 namespace uwb::testing {
 
@@ -23,10 +26,28 @@ std::string UwbsimBinary();
 // Runs a shell command and returns its exit status (0..255); stdout+stderr go to *output.
 int RunCommand(const std::string& command, std::string* output);
 
+// True when `path` exists (file, directory or device).
+bool FileExists(const std::string& path);
+
 // Reads a whole file as bytes; throws std::runtime_error when it cannot be opened.
 std::string ReadFile(const std::string& path);
 
 // Writes bytes to a file; throws std::runtime_error on failure.
 void WriteFile(const std::string& path, const std::string& contents);
+
+// Names in a directory, without "." and ".."; empty when it cannot be read.
+std::vector<std::string> ListDir(const std::string& dir);
+
+// Base fixture for tests that run the built `uwbsim` binary: skips (saying why) when it is not built,
+// and gives each test a fresh temporary directory dir_.
+class UwbsimCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  // Runs `uwbsim <args>` with stderr merged into *out; returns the exit status.
+  int Run(const std::string& args, std::string* out = nullptr) const;
+
+  std::string bin_;
+  std::string dir_;
+};
 
 }  // namespace uwb::testing
