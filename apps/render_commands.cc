@@ -68,6 +68,20 @@ void MakeDirectories(const std::string& path) {
   }
 }
 
+// The corridor's layouts are subsets of each other, so data of layout 5 matches layout 9's anchors:
+// say so when some anchors of the layout never appear, rather than draw them as lost all run long.
+void WarnAboutUnheardAnchors(const core::StaticSceneSnapshot& scene, const renders::RenderData& data) {
+  std::string unheard;
+  for (const core::Anchor& a : scene.anchors) {
+    const bool heard = std::any_of(data.rows.begin(), data.rows.end(), [&](const renders::RayRow& r) { return r.anchor_id == a.id; });
+    if (!heard) unheard += (unheard.empty() ? "" : ", ") + std::to_string(a.id);
+  }
+  if (!unheard.empty()) {
+    std::fprintf(stderr, "render: warning: anchors %s of layout %s never appear in %s (drawn as lost); was it generated with another --anchors?\n",
+                 unheard.c_str(), scene.layout_name.c_str(), data.source.c_str());
+  }
+}
+
 void RunRender(const RenderArgs& args) {
   renders::RenderOptions options;
   if (!renders::ParseView(args.view, &options.view)) {
@@ -103,6 +117,7 @@ void RunRender(const RenderArgs& args) {
   std::vector<renders::MethodTrack> tracks;
   if (!args.results.empty()) tracks = renders::GroupByMethod(renders::ReadLocalizationResults(args.results));
   renders::CheckInputsMatchScene(content.scene, data, tracks, args.data, args.results);
+  WarnAboutUnheardAnchors(content.scene, data);
   const renders::RayTimeline timeline(data, content.scene.anchors);
 
   renders::Trail truth;
