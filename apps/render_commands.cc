@@ -236,6 +236,8 @@ void RunPlot(const PlotArgs& args) {
     renders::CheckInputsMatchScene(snap, check_data, tracks, args.data, args.results);
     options.scene_name = snap.scene_name;
     options.layout_name = snap.layout_name;
+    options.footprints_W = snap.walls;
+    options.footprints_W.insert(options.footprints_W.end(), snap.obstacles.begin(), snap.obstacles.end());
   }
   if (!args.title_scene.empty()) options.scene_name = args.title_scene;
   if (!args.layout.empty()) options.layout_name = args.layout;

@@ -191,6 +191,35 @@ std::string PlotErrorCdf(const std::vector<MethodTrack>& tracks, const PlotOptio
        "with steps lw 2 title word(methods,i)\n";
   return RunGnuplot("error_cdf", csv, s, o);
 }
+// gnuplot objects for the scene's floor plan: each wall and obstacle as a filled footprint in its
+// material colour, behind the data.
+std::string FloorPlanObjects(const std::vector<core::ShapeSnapshot>& shapes) {
+  std::string s;
+  int id = 1;
+  for (const core::ShapeSnapshot& shape : shapes) {
+    char colour[16];
+    std::snprintf(colour, sizeof(colour), "#%02x%02x%02x", static_cast<int>(255 * shape.rgba[0]),
+                  static_cast<int>(255 * shape.rgba[1]), static_cast<int>(255 * shape.rgba[2]));
+    const Eigen::Vector3d c = shape.X_PS.translation();
+    char line[512];
+    if (shape.kind == core::ShapeSnapshot::Kind::kBox) {
+      const Eigen::Vector3d ex = shape.X_PS.linear().col(0) * (0.5 * shape.size_m.x());
+      const Eigen::Vector3d ey = shape.X_PS.linear().col(1) * (0.5 * shape.size_m.y());
+      const Eigen::Vector3d p[4] = {c - ex - ey, c + ex - ey, c + ex + ey, c - ex + ey};
+      std::snprintf(line, sizeof(line),
+                    "set object %d polygon from %.3f,%.3f to %.3f,%.3f to %.3f,%.3f to %.3f,%.3f to %.3f,%.3f "
+                    "fc rgb '%s' fs solid 0.45 noborder behind\n",
+                    id++, p[0].x(), p[0].y(), p[1].x(), p[1].y(), p[2].x(), p[2].y(), p[3].x(), p[3].y(), p[0].x(),
+                    p[0].y(), colour);
+    } else {
+      std::snprintf(line, sizeof(line), "set object %d circle at %.3f,%.3f size %.3f fc rgb '%s' fs solid 0.45 noborder behind\n",
+                    id++, c.x(), c.y(), shape.size_m.x(), colour);
+    }
+    s += line;
+  }
+  return s;
+}
+
 
 std::string PlotTrajectory(const std::vector<MethodTrack>& tracks, const std::vector<double>& truth_t_s,
                            const std::vector<Eigen::Vector3d>& truth_p_W, const std::vector<core::Anchor>& anchors,
@@ -233,6 +262,7 @@ std::string PlotTrajectory(const std::vector<MethodTrack>& tracks, const std::ve
   }
   std::string s = ScriptHeader("trajectory", o, Title("Trajectory, top view", o));
   s += "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\nset key inside top right\n";
+  s += FloorPlanObjects(o.footprints_W);
   s += "methods = " + Quote(MethodWords(used)) + "\n";
   std::string plot = "plot ";
   if (!truth_p_W.empty()) {

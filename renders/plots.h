@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/measurement.h"
+#include "core/scene_snapshot.h"
 #include "renders/render_inputs.h"
 
 namespace uwb::renders {
@@ -18,6 +19,9 @@ struct PlotOptions {
   std::string gnuplot = "gnuplot";    // name on PATH or a path (Debian: gnuplot-nox)
   int width_px = 1000;                // 200..8000
   int height_px = 700;                // 200..8000
+  // Walls and obstacles (boxes, cylinders in W) drawn as filled footprints under the trajectory plot;
+  // optional (empty: no floor plan).
+  std::vector<core::ShapeSnapshot> footprints_W;
   bool IsValid(std::string* why) const;
 };
 
