@@ -89,6 +89,28 @@ TEST(Plots, WritesEachFigureBesideItsDataAndScript) {
   EXPECT_NE(traj.find("truth,0.000,1.000,2.000,"), std::string::npos);
 }
 
+TEST(Plots, TrajectoryDrawsTheFloorPlan) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  const std::string dir = uwb::testing::MakeTempDir();
+  PlotOptions o = Options(dir);
+  core::ShapeSnapshot wall;  // 4 m x 0.2 m box centred at (2, 0), axis-aligned
+  wall.X_PS.translation() << 2.0, 0.0, 1.5;
+  wall.size_m << 4.0, 0.2, 3.0;
+  wall.rgba << 1.0f, 0.0f, 0.0f, 0.5f;
+  core::ShapeSnapshot pillar;
+  pillar.kind = core::ShapeSnapshot::Kind::kCylinder;
+  pillar.X_PS.translation() << 5.0, 5.0, 1.5;
+  pillar.size_m << 0.3, 0.3, 3.0;
+  o.footprints_W = {wall, pillar};
+  PlotTrajectory(TwoMethods(), {0.0, 1.0}, {{1, 1, 0.8}, {2, 1, 0.8}}, {}, o);
+  const std::string gp = uwb::testing::ReadFile(dir + "/trajectory.gp");
+  EXPECT_NE(gp.find("set object 1 polygon from 0.000,-0.100 to 4.000,-0.100 to 4.000,0.100 to 0.000,0.100"),
+            std::string::npos) << gp;
+  EXPECT_NE(gp.find("fc rgb '#ff0000'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set object 2 circle at 5.000,5.000 size 0.300"), std::string::npos) << gp;
+  EXPECT_TRUE(IsPng(dir + "/trajectory.png"));
+}
+
 TEST(Plots, ErrorCdfNeedsSomeErrors) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
   const std::string dir = uwb::testing::MakeTempDir();
