@@ -16,16 +16,7 @@
 namespace uwb::sim {
 namespace {
 
-struct Moments {
-  double n = 0, sum = 0, sum2 = 0;
-  void Add(double x) {
-    n += 1;
-    sum += x;
-    sum2 += x * x;
-  }
-  double Mean() const { return sum / n; }
-  double Std() const { return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean())); }
-};
+using Moments = uwb::testing::RunningMoments;
 
 struct ClassStats {
   Moments fp, rx, rssd;

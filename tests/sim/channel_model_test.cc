@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/testing/testing.h"
+
 namespace uwb::sim {
 namespace {
 
@@ -47,16 +49,7 @@ Crossing Cross(int material, double thickness_m, bool dynamic = false) {
   return c;
 }
 
-struct Stats {
-  double n = 0, sum = 0, sum2 = 0;
-  void Add(double x) {
-    n += 1;
-    sum += x;
-    sum2 += x * x;
-  }
-  double Mean() const { return sum / n; }
-  double Std() const { return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean())); }
-};
+using Stats = uwb::testing::RunningMoments;
 
 // Mean range error over many independent reports (1 s apart, so the AR(1) state decorrelates).
 Stats RangeError(ChannelModel& model, const DirectPath& path, const ReflectedPath* reflection, double true_m,

@@ -2,6 +2,8 @@
 // Helpers shared by every test binary.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,18 @@ std::string ReadFile(const std::string& path);
 
 // Writes bytes to a file; throws std::runtime_error on failure.
 void WriteFile(const std::string& path, const std::string& contents);
+
+// Running mean and population standard deviation, for statistical assertions.
+struct RunningMoments {
+  double n = 0, sum = 0, sum2 = 0;
+  void Add(double x) {
+    n += 1;
+    sum += x;
+    sum2 += x * x;
+  }
+  double Mean() const { return sum / n; }
+  double Std() const { return std::sqrt(std::max(0.0, sum2 / n - Mean() * Mean())); }
+};
 
 // Names in a directory, without "." and ".."; empty when it cannot be read.
 std::vector<std::string> ListDir(const std::string& dir);
