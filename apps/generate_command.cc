@@ -134,20 +134,6 @@ void RunGenerate(const GenerateArgs& args) {
   options.rate_hz = args.rate_hz;
   options.seed = args.seed;
   sim::Generator gen(scene, robot, channel, options);
-  // anchor_offset.<id> is a per-anchor key: an id the layout does not have is as unknown as a bad key
-  // (it would otherwise be ignored without a word).
-  for (const auto& [id, offset_m] : channel.anchor_offset_m) {
-    std::string ids;
-    bool found = false;
-    for (const core::Anchor& a : gen.layout().anchors) {
-      found = found || a.id == id;
-      ids += (ids.empty() ? "" : ", ") + std::to_string(a.id);
-    }
-    if (!found) {
-      core::ThrowInputError("--set anchor_offset." + std::to_string(id),
-                            "no anchor " + std::to_string(id) + " in layout " + gen.layout().name + " (anchors: " + ids + ")");
-    }
-  }
 
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<TickSink> sink;

@@ -30,6 +30,20 @@ Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelO
   if (!channel.IsValid(&why)) core::ThrowInputError("--set", why);
   layout_ = &scene.Layout(options_.layout.empty() ? scene.default_layout : options_.layout);
   trajectory_ = &scene.FindTrajectory(options_.trajectory.empty() ? scene.default_trajectory : options_.trajectory);
+  // anchor_offset.<id> is a per-anchor key: an id the layout does not have is as unknown as a bad key
+  // (it would otherwise be ignored without a word).
+  for (const auto& [id, offset_m] : channel.anchor_offset_m) {
+    std::string ids;
+    bool found = false;
+    for (const core::Anchor& a : layout_->anchors) {
+      found = found || a.id == id;
+      ids += (ids.empty() ? "" : ", ") + std::to_string(a.id);
+    }
+    if (!found) {
+      core::ThrowInputError("--set anchor_offset." + std::to_string(id),
+                            "no anchor " + std::to_string(id) + " in layout " + layout_->name + " (anchors: " + ids + ")");
+    }
+  }
   materials_ = scene.materials;
   const int robot_material = EnsureRobotMaterial(&materials_);
   world_ = std::make_unique<World>(scene, &robot, robot_material);

@@ -90,6 +90,9 @@ TEST_F(GeneratorTest, RejectsBadOptions) {
   options = GeneratorOptions{};
   options.layout = "nope";
   EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
+  ChannelOptions offset;
+  offset.anchor_offset_m[99] = 0.1;  // the office layout has anchors 0..4
+  EXPECT_THROW(Generator(office_, robot_, offset, GeneratorOptions{}), core::InputError);
 }
 
 TEST_F(GeneratorTest, ShadowedRearTagLosesLineOfSight) {
