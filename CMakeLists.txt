@@ -27,10 +27,12 @@ find_package(Threads REQUIRED)
 set(UWB_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(model)
 add_subdirectory(localization)
 add_subdirectory(renders)
+add_subdirectory(pipeline)
 add_subdirectory(apps)
 
 if(UWB_BUILD_TESTS)

@@ -1,7 +1,11 @@
 #pragma once
-// Each uwbsim subcommand registers itself on the top-level CLI11 app. Callbacks throw
-// uwb::core::InputError for bad input; main() turns it into one line on stderr and exit code 2.
+// Each uwbsim subcommand registers itself on the top-level CLI11 app, with its flags bound to the
+// options structs of pipeline/ and the libraries (each default has one home: the struct). Callbacks
+// throw core::InputError for bad input; main() turns it into one line on stderr and exit code 2.
 #include <CLI/CLI.hpp>
+#include <string>
+
+#include "pipeline/messages.h"
 
 namespace uwb::apps {
 
@@ -14,5 +18,12 @@ void AddPlotCommand(CLI::App& app);      // render_commands.cc
 void AddFeaturesCommand(CLI::App& app);  // model_commands.cc
 void AddTrainCommand(CLI::App& app);     // model_commands.cc
 void AddClassifyCommand(CLI::App& app);  // model_commands.cc
+
+// Library messages name options by their field (tag_z_m, epoch_window_s, set <key>, ...); the CLI says
+// which flag sets each. Returns `message` with those names replaced by their flags.
+std::string WithFlagNames(const std::string& message);
+
+// Messages that print notes and warnings to stderr (notes dropped when `quiet`).
+pipeline::Messages StderrMessages(bool quiet = false);
 
 }  // namespace uwb::apps

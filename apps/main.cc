@@ -1,10 +1,70 @@
 // uwbsim: UWB NLOS simulation, classification and localization testbench.
+#include <cctype>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <utility>
+#include <vector>
 
 #include "apps/commands.h"
 #include "core/error.h"
+
+namespace uwb::apps {
+
+std::string WithFlagNames(const std::string& message) {
+  // Distinctive field names, replaced wherever they stand as a word.
+  static const std::vector<std::pair<std::string, std::string>> kFields = {
+      {"rate_hz", "--rate"},          {"duration_s", "--duration"},      {"tag_link", "--tag-link"},
+      {"epoch_window_s", "--epoch-window"}, {"tag_z_m", "--tag-z"},      {"sweep_configs", "--sweep-configs"},
+      {"weight_floor", "--weight-floor"},   {"robust_scale_m", "--robust-scale"},
+      {"max_condition_number", "--max-cond"}, {"max_iterations", "--max-iterations"},
+      {"test_fraction", "--test-fraction"}, {"epoch_scale", "--sweep-epoch-scale"},
+      {"learning rate (lr)", "--lr"},       {"snapshot_s", "--snapshot"}};
+  // The struct a message names first goes: the flag says it.
+  static const std::vector<std::string> kStructs = {"localize options: ", "generator options: ", "sweep options: ",
+                                                    "train options: ",    "generate options: ",  "render options: ",
+                                                    "plot options: ",     "solver options: "};
+  // Common words, replaced only where a message starts with them (the field a message is about).
+  static const std::vector<std::pair<std::string, std::string>> kLeading = {
+      {"set ", "--set "},         {"set", "--set"},         {"channel options", "--set"}, {"methods", "--methods"},
+      {"features", "--features"}, {"hidden", "--hidden"},   {"out", "--out"},             {"data", "--data"},
+      {"start", "--start"},       {"scene", "--scene"}};
+  auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
+  std::string s = message;
+  for (const std::string& prefix : kStructs) {
+    if (s.rfind(prefix, 0) == 0) s = s.substr(prefix.size());
+  }
+  for (const auto& [prefix, flag] : kLeading) {
+    if (s.rfind(prefix, 0) == 0 && (prefix.back() == ' ' || s.size() == prefix.size() || !is_word(s[prefix.size()]))) {
+      s = flag + s.substr(prefix.size());
+      break;
+    }
+  }
+  for (const auto& [field, flag] : kFields) {
+    size_t at = s.find(field);
+    while (at != std::string::npos) {
+      const bool starts = at == 0 || !is_word(s[at - 1]);
+      const bool ends = at + field.size() == s.size() || !is_word(s[at + field.size()]);
+      if (starts && ends) {
+        s.replace(at, field.size(), flag);
+        at = s.find(field, at + flag.size());
+      } else {
+        at = s.find(field, at + 1);
+      }
+    }
+  }
+  return s;
+}
+
+pipeline::Messages StderrMessages(bool quiet) {
+  pipeline::Messages m;
+  if (!quiet) m.note = [](const std::string& text) { std::fprintf(stderr, "%s\n", text.c_str()); };
+  m.warning = [](const std::string& text) { std::fprintf(stderr, "%s\n", WithFlagNames(text).c_str()); };
+  return m;
+}
+
+}  // namespace uwb::apps
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -12,7 +72,7 @@ int main(int argc, char** argv) {
       "trains the NLOS classifier (MLP) and localizes with weighted least squares.\n"
       "Run `uwbsim <command> --help` for each command."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "uwbsim 0.1.0");
+  app.set_version_flag("--version", std::string("uwbsim ") + uwb::pipeline::Version());
   uwb::apps::AddGenerateCommand(app);
   uwb::apps::AddFramesCommand(app);
   uwb::apps::AddLocalizeCommand(app);
@@ -34,7 +94,7 @@ int main(int argc, char** argv) {
     std::cerr << "uwbsim: error: " << e.what() << " (see `uwbsim --help`)\n";
     return 2;
   } catch (const uwb::core::InputError& e) {
-    std::cerr << "uwbsim: error: " << e.what() << "\n";
+    std::cerr << "uwbsim: error: " << uwb::apps::WithFlagNames(e.what()) << "\n";
     return 2;
   }
   return 0;

@@ -1,325 +1,108 @@
 // `uwbsim render` (an evaluation video or one snapshot, off-screen through OSMesa) and `uwbsim plot`
-// (the paper's figures through gnuplot). The simulator provides the scene, people and robot shapes as
-// plain snapshot structs; renders/ never sees a sim type.
-#include <sys/stat.h>
-
+// (the paper's figures through gnuplot): flags into pipeline/render.h's options, then one call each.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <string>
-#include <vector>
 
 #include "apps/commands.h"
 #include "core/error.h"
-#include "renders/frame_renderer.h"
-#include "renders/plots.h"
-#include "renders/render_inputs.h"
-#include "renders/video_output.h"
-#include "sim/robot.h"
-#include "sim/scene.h"
-#include "sim/scene_snapshot.h"
+#include "pipeline/render.h"
 
 namespace uwb::apps {
 namespace {
 
 struct RenderArgs {
-  std::string scene;
-  std::string anchors;
-  std::string robot;
-  std::string tag_link = "uwb_tag";
-  std::string data;
-  std::string results;
-  std::string out;
-  std::string view = "top";
+  pipeline::RenderJobOptions job;
   std::string size = "1280x720";
-  double fps = 30.0;
-  double speed = 1.0;
-  double snapshot_s = core::kNaN;
-  double trail_s = 0.0;
-  std::string preset = "veryfast";
   bool quiet = false;
 };
 
-// Distinct from the ray colours (green, orange, magenta, grey) and from the black truth trail.
-Eigen::Vector4f MethodColor(size_t i) {
-  static const Eigen::Vector4f kPalette[] = {
-      {0.12f, 0.47f, 0.71f, 1.f}, {0.84f, 0.15f, 0.16f, 1.f}, {0.58f, 0.40f, 0.74f, 1.f},
-      {0.55f, 0.34f, 0.29f, 1.f}, {0.09f, 0.75f, 0.81f, 1.f}, {0.74f, 0.74f, 0.13f, 1.f}};
-  return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))];
-}
-
-bool IsDirectory(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-void MakeDirectories(const std::string& path) {
-  std::string partial;
-  size_t start = 0;
-  while (start <= path.size()) {
-    size_t slash = path.find('/', start);
-    if (slash == std::string::npos) slash = path.size();
-    partial = path.substr(0, slash);
-    if (!partial.empty() && !IsDirectory(partial) && ::mkdir(partial.c_str(), 0755) != 0) {
-      core::ThrowInputError("--out " + path, "cannot create directory '" + partial + "'");
-    }
-    start = slash + 1;
-  }
-}
-
-// The corridor's layouts are subsets of each other, so data of layout 5 matches layout 9's anchors:
-// say so when some anchors of the layout never appear, rather than draw them as lost all run long.
-void WarnAboutUnheardAnchors(const core::StaticSceneSnapshot& scene, const renders::RenderData& data) {
-  std::string unheard;
-  for (const core::Anchor& a : scene.anchors) {
-    const bool heard = std::any_of(data.rows.begin(), data.rows.end(), [&](const renders::RayRow& r) { return r.anchor_id == a.id; });
-    if (!heard) unheard += (unheard.empty() ? "" : ", ") + std::to_string(a.id);
-  }
-  if (!unheard.empty()) {
-    std::fprintf(stderr, "render: warning: anchors %s of layout %s never appear in %s (drawn as lost); was it generated with another --anchors?\n",
-                 unheard.c_str(), scene.layout_name.c_str(), data.source.c_str());
-  }
-}
-
-void RunRender(const RenderArgs& args) {
-  renders::RenderOptions options;
-  if (!renders::ParseView(args.view, &options.view)) {
-    core::ThrowInputError("--view", "expected top, 3d or both, got '" + args.view + "'");
-  }
-  renders::ParseSize(args.size, "--size", &options.width_px, &options.height_px);
-  options.trail_s = args.trail_s;
+void RunRender(RenderArgs& args) {
+  renders::PlaybackOptions& p = args.job.playback;
+  renders::ParseSize(args.size, "--size", &p.frame.width_px, &p.frame.height_px);
+  p.video.width_px = p.frame.width_px;
+  p.video.height_px = p.frame.height_px;
   // Text scales with the frame: 16 px at 720p, readable but not crowding at 360p or 4K.
-  options.font_px = std::clamp(16.0 * options.height_px / 720.0, 10.0, 40.0);
-  std::string why;
-  if (!options.IsValid(&why)) core::ThrowInputError("--size/--trail", why);
-  const bool snapshot = std::isfinite(args.snapshot_s);
-  renders::VideoOptions video;
-  video.width_px = options.width_px;
-  video.height_px = options.height_px;
-  video.fps = args.fps;
-  video.preset = args.preset;
-  if (!video.IsValid(&why)) core::ThrowInputError("--fps/--preset", why);
-  if (!(args.speed > 0.0 && args.speed <= 1000.0)) {
-    core::ThrowInputError("--speed", "expected a playback speed factor in (0, 1000], got " + std::to_string(args.speed));
-  }
-  if (snapshot && !renders::EndsWithIgnoreCase(args.out, ".png")) {
-    core::ThrowInputError("--out", "--snapshot writes one PNG: expected FILE.png, got '" + args.out + "'");
-  }
-
-  // Everything is read and checked before anything is written.
-  const sim::Scene scene = sim::LoadScene(args.scene);
-  renders::SceneContent content;
-  content.scene = sim::MakeStaticSceneSnapshot(scene, args.anchors);
-  const sim::RobotModel robot = sim::LoadRobot(args.robot.empty() ? sim::DefaultRobotPath() : args.robot, args.tag_link);
-  content.robot_shapes_R = sim::RobotVisualSnapshot(robot);
-  const renders::RenderData data = renders::ReadRenderData(args.data);
-  std::vector<renders::MethodTrack> tracks;
-  if (!args.results.empty()) tracks = renders::GroupByMethod(renders::ReadLocalizationResults(args.results));
-  renders::CheckInputsMatchScene(content.scene, data, tracks, args.data, args.results);
-  WarnAboutUnheardAnchors(content.scene, data);
-  const renders::RayTimeline timeline(data, content.scene.anchors);
-
-  renders::Trail truth;
-  truth.name = "truth";
-  truth.rgba = Eigen::Vector4f(0.05f, 0.05f, 0.05f, 1.f);
-  timeline.TruthTrack(&truth.t_s, &truth.points_W);
-  for (size_t i = 0; i < tracks.size(); ++i) {
-    renders::Trail trail;
-    trail.name = tracks[i].method;
-    trail.rgba = MethodColor(i);
-    for (size_t k = 0; k < tracks[i].t_s.size(); ++k) {
-      if (!tracks[i].p_W[k].head<2>().allFinite()) continue;
-      trail.t_s.push_back(tracks[i].t_s[k]);
-      // Estimates are drawn at the tag's height so trails and truth overlay in the 3D view.
-      Eigen::Vector3d p = tracks[i].p_W[k];
-      if (!std::isfinite(p.z())) p.z() = truth.points_W.empty() ? 0.0 : truth.points_W.front().z();
-      trail.points_W.push_back(p);
-    }
-    content.trails.push_back(std::move(trail));
-  }
-  content.trails.push_back(truth);  // last, so the truth is drawn on top of the estimates
-
-  const double t0 = timeline.t_begin_s(), t1 = timeline.t_end_s();
-  if (snapshot && (args.snapshot_s < t0 - 1e-9 || args.snapshot_s > t1 + 1e-9)) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "expected a time within the data's %.3f .. %.3f s, got %.3f", t0, t1, args.snapshot_s);
-    core::ThrowInputError("--snapshot", buf);
-  }
-
-  std::unique_ptr<renders::FrameRenderer> renderer = renders::MakeFrameRenderer(options, std::move(content));
-  core::FrameSnapshot frame;
-  renders::FrameText text;
-  for (const auto& t : tracks) text.errors.push_back({t.method, core::kNaN});
-  std::vector<size_t> next(tracks.size(), 0);
-  Eigen::Vector3d p_WT;
-  double yaw = 0.0;
-  auto fill = [&](double t_s) {
-    frame.t_s = t_s;
-    timeline.At(t_s, &frame.rays, &p_WT, &yaw);
-    frame.X_WR = sim::RobotBasePoseFromTag(robot, p_WT, yaw);
-    frame.people = sim::PeopleSnapshotAt(scene, t_s);
-    for (size_t m = 0; m < tracks.size(); ++m) {
-      const auto& tt = tracks[m].t_s;
-      // Times only grow during a video, so each method's cursor moves forward.
-      if (next[m] > 0 && tt[next[m] - 1] > t_s) next[m] = 0;
-      while (next[m] < tt.size() && tt[next[m]] <= t_s) ++next[m];
-      text.errors[m].error_m = next[m] > 0 ? tracks[m].error_m[next[m] - 1] : core::kNaN;
-    }
-  };
-
-  const auto start = std::chrono::steady_clock::now();
-  if (snapshot) {
-    fill(args.snapshot_s);
-    const auto& rgba = renderer->Render(frame, text);
-    renders::WritePngAtomically(args.out, rgba.data(), renderer->width_px(), renderer->height_px());
-    if (!args.quiet) std::fprintf(stderr, "render: snapshot at t = %.3f s -> %s\n", args.snapshot_s, args.out.c_str());
+  p.frame.font_px = std::clamp(16.0 * p.frame.height_px / 720.0, 10.0, 40.0);
+  const renders::PlaybackSummary s = pipeline::Render(args.job, StderrMessages(args.quiet));
+  if (args.quiet) return;
+  if (std::isfinite(p.snapshot_s)) {
+    std::fprintf(stderr, "render: snapshot at t = %.3f s -> %s\n", p.snapshot_s, p.out_path.c_str());
     return;
   }
-  std::string note;
-  std::unique_ptr<renders::FrameSink> sink = renders::OpenFrameSink(args.out, video, &note);
-  if (!note.empty()) std::fprintf(stderr, "render: %s\n", note.c_str());
-  const long n_frames = static_cast<long>(std::floor((t1 - t0) * args.fps / args.speed + 1e-9)) + 1;
-  for (long i = 0; i < n_frames; ++i) {
-    fill(t0 + static_cast<double>(i) * args.speed / args.fps);
-    sink->Write(renderer->Render(frame, text).data());
-  }
-  sink->Commit();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!args.quiet) {
-    std::fprintf(stderr, "render: %ld frames (%.2f s of data at %gx, %g fps, view %s, %dx%d) -> %s in %.1f s (%.1f fps)\n",
-                 n_frames, t1 - t0, args.speed, args.fps, args.view.c_str(), options.width_px, options.height_px,
-                 sink->final_path().c_str(), wall_s, n_frames / std::max(wall_s, 1e-9));
-  }
+  std::fprintf(stderr, "render: %ld frames (%.2f s of data at %gx, %g fps, view %s, %dx%d) -> %s in %.1f s (%.1f fps)\n",
+               s.n_frames, s.t_end_s - s.t_begin_s, p.speed, p.video.fps, renders::ViewName(p.frame.view),
+               p.frame.width_px, p.frame.height_px, s.final_path.c_str(), s.wall_s, s.n_frames / std::max(s.wall_s, 1e-9));
 }
 
 struct PlotArgs {
-  std::string results;
-  std::string data;
-  std::string spearman;
-  std::string scene;
-  std::string anchors;
-  std::string title_scene;
-  std::string layout;
-  std::string out;
+  pipeline::PlotJobOptions job;
   std::string size = "1000x700";
   bool quiet = false;
 };
 
-void RunPlot(const PlotArgs& args) {
-  if (args.results.empty() && args.spearman.empty() && args.data.empty()) {
-    core::ThrowInputError("plot", "expected --results LOCALIZE.csv and/or --spearman FEATURES.csv (or --data)");
-  }
-  renders::PlotOptions options;
-  renders::ParseSize(args.size, "--size", &options.width_px, &options.height_px);
-  options.out_dir = args.out;
-  renders::RequireGnuplot(options);
-
-  // Read and check every input before writing anything.
-  std::vector<renders::MethodTrack> tracks;
-  if (!args.results.empty()) tracks = renders::GroupByMethod(renders::ReadLocalizationResults(args.results));
-  renders::RenderData data;
-  if (!args.data.empty()) data = renders::ReadRenderData(args.data);
-  std::vector<core::Anchor> anchors;
-  for (const auto& r : data.rows) {
-    if (std::none_of(anchors.begin(), anchors.end(), [&](const core::Anchor& a) { return a.id == r.anchor_id; })) {
-      anchors.push_back({r.anchor_id, r.p_WA});
-    }
-  }
-  std::sort(anchors.begin(), anchors.end(), [](const core::Anchor& a, const core::Anchor& b) { return a.id < b.id; });
-  options.scene_name = data.scene_name;
-  if (!args.scene.empty()) {
-    const sim::Scene scene = sim::LoadScene(args.scene);
-    const core::StaticSceneSnapshot snap = sim::MakeStaticSceneSnapshot(scene, args.anchors);
-    renders::RenderData check_data = data;
-    if (check_data.rows.empty()) check_data.scene_name.clear();
-    renders::CheckInputsMatchScene(snap, check_data, tracks, args.data, args.results);
-    options.scene_name = snap.scene_name;
-    options.layout_name = snap.layout_name;
-    options.footprints_W = snap.walls;
-    options.footprints_W.insert(options.footprints_W.end(), snap.obstacles.begin(), snap.obstacles.end());
-  }
-  if (!args.title_scene.empty()) options.scene_name = args.title_scene;
-  if (!args.layout.empty()) options.layout_name = args.layout;
-  std::string why;
-  std::vector<double> truth_t;
-  std::vector<Eigen::Vector3d> truth_p;
-  if (!data.rows.empty()) {
-    for (const auto& r : data.rows) {
-      if (!truth_t.empty() && truth_t.back() == r.t_s) continue;
-      truth_t.push_back(r.t_s);
-      truth_p.push_back(r.p_WT);
-    }
-  }
-  renders::SpearmanMatrix matrix;
-  const std::string spearman_source = !args.spearman.empty() ? args.spearman : args.data;
-  bool heatmap = false;
-  if (!spearman_source.empty()) {
-    try {
-      matrix = renders::SpearmanFromCsv(spearman_source);
-      heatmap = true;
-    } catch (const core::InputError&) {
-      if (!args.spearman.empty()) throw;  // asked for explicitly; from --data it is only a bonus
-    }
-  }
-  MakeDirectories(args.out);
-  if (!options.IsValid(&why)) core::ThrowInputError("--out/--size", why);
-
-  std::vector<std::string> written;
-  if (!tracks.empty()) {
-    written = renders::PlotLocalization(tracks, truth_t, truth_p, anchors, options);
-  }
-  if (heatmap) written.push_back(renders::PlotSpearmanHeatmap(matrix, options));
-  if (written.empty()) core::ThrowInputError("plot", "nothing to plot: give --results or a --spearman features CSV");
-  if (!args.quiet) {
-    for (const auto& w : written) std::fprintf(stderr, "plot: %s (+ .csv, .gp)\n", w.c_str());
-  }
+void RunPlot(PlotArgs& args) {
+  renders::ParseSize(args.size, "--size", &args.job.plot.width_px, &args.job.plot.height_px);
+  const std::vector<std::string> written = pipeline::Plot(args.job);
+  if (args.quiet) return;
+  for (const auto& w : written) std::fprintf(stderr, "plot: %s (+ .csv, .gp)\n", w.c_str());
 }
 
 }  // namespace
 
 void AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
+  pipeline::RenderJobOptions& job = args->job;
+  renders::PlaybackOptions& p = job.playback;
   CLI::App* cmd = app.add_subcommand("render", "Render an evaluation video or snapshot off-screen (OSMesa)");
   cmd->footer("Render an evaluation video (H.264 MP4 through ffmpeg; numbered PNGs when ffmpeg is missing or --out is a\n"
       "directory) or one --snapshot frame, off-screen through OSMesa: walls and obstacles by material, anchors,\n"
-      "the robot, people, one ray per anchor coloured by condition, trails of the truth and of each method.");
-  cmd->add_option("--scene", args->scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
-  cmd->add_option("--anchors", args->anchors, "Anchor layout name (default: the scene's default_layout)");
-  cmd->add_option("--robot", args->robot, "Robot URDF (default: robots/diff_drive.urdf)");
-  cmd->add_option("--tag-link", args->tag_link, "URDF link carrying the UWB tag")->capture_default_str();
-  cmd->add_option("--data", args->data, "Measurement CSV from `uwbsim generate` (optionally with p_los)")->required();
-  cmd->add_option("--results", args->results, "Localize results CSV (t_s,method,x,y,z,status,n_anchors,error_m)");
-  cmd->add_option("--out", args->out, "Output: FILE.mp4, a directory for PNG frames, or FILE.png with --snapshot")
+      "the robot, people, one ray per anchor coloured by condition, trails of the truth and of each method.\n"
+      "The data must come from the scene and layout given: by name from its run metadata (<data>.meta.json),\n"
+      "or, for logs without one, by anchor positions within 1 cm of the layout's.");
+  cmd->add_option("--scene", job.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--anchors", job.layout, "Anchor layout name (default: the scene's default_layout)");
+  cmd->add_option("--robot", job.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");
+  cmd->add_option("--tag-link", job.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
+  cmd->add_option("--data", job.data, "Measurement CSV from `uwbsim generate` (optionally with p_los)")->required();
+  cmd->add_option("--results", job.results, "Localize results CSV (t_s,method,x,y,z,status,n_anchors,error_m)");
+  cmd->add_option("--out", p.out_path, "Output: FILE.mp4, a directory for PNG frames, or FILE.png with --snapshot")
       ->required();
-  cmd->add_option("--view", args->view, "Camera: top, 3d or both (side by side)")->capture_default_str();
+  cmd->add_option("--view", p.frame.view, "Camera: top, 3d or both (side by side)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, renders::View>{
+          {"top", renders::View::kTop}, {"3d", renders::View::k3d}, {"both", renders::View::kBoth}}))
+      ->default_str("top");
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT, pixels (even)")->capture_default_str();
-  cmd->add_option("--fps", args->fps, "Video frames per second")->capture_default_str();
-  cmd->add_option("--speed", args->speed, "Playback speed: seconds of data per second of video")->capture_default_str();
-  cmd->add_option("--snapshot", args->snapshot_s, "Write only the frame at this time (seconds) to --out FILE.png");
-  cmd->add_option("--trail", args->trail_s, "Seconds of trail behind the robot and each estimate (0 = all)")
+  cmd->add_option("--fps", p.video.fps, "Video frames per second")->capture_default_str();
+  cmd->add_option("--speed", p.speed, "Playback speed: seconds of data per second of video")->capture_default_str();
+  cmd->add_option("--snapshot", p.snapshot_s, "Write only the frame at this time (seconds) to --out FILE.png");
+  cmd->add_option("--trail", p.frame.trail_s, "Seconds of trail behind the robot and each estimate (0 = all)")
       ->capture_default_str();
-  cmd->add_option("--preset", args->preset, "x264 preset (ultrafast .. veryslow)")->capture_default_str();
+  cmd->add_option("--preset", p.video.preset, "x264 preset (ultrafast .. veryslow)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
   cmd->callback([args] { RunRender(*args); });
 }
 
 void AddPlotCommand(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
+  pipeline::PlotJobOptions& job = args->job;
   CLI::App* cmd = app.add_subcommand("plot", "Write the paper's figures (CDF, trajectory, error over time, Spearman) as PNG");
   cmd->footer("Write the paper's figures as PNG through gnuplot, each beside its data (.csv) and script (.gp):\n"
-      "error_cdf (Figs. 7b/8b), trajectory (Figs. 7a/8a), error_over_time, spearman heatmap (Fig. 3).");
-  cmd->add_option("--results", args->results, "Localize results CSV: CDF, trajectory and error over time");
-  cmd->add_option("--data", args->data,
+      "error_cdf (Figs. 7b/8b), trajectory (Figs. 7a/8a), error_over_time, spearman heatmap (Fig. 3, the same\n"
+      "numbers as `uwbsim features`). Titles name the scene and layout of the data's run metadata, or --scene.");
+  cmd->add_option("--results", job.results, "Localize results CSV: CDF, trajectory and error over time");
+  cmd->add_option("--data", job.data,
                   "Measurement CSV of the same run: ground-truth track and anchors for the trajectory; "
-                  "also the Spearman heatmap when --spearman is not given");
-  cmd->add_option("--spearman", args->spearman,
-                  "Features CSV for the Spearman heatmap (a measurement CSV, or numeric feature columns)");
-  cmd->add_option("--scene", args->scene, "Scene (name or YAML) to check the results against and name in titles");
-  cmd->add_option("--anchors", args->anchors, "Anchor layout of --scene (default: the scene's default_layout)");
-  cmd->add_option("--title-scene", args->title_scene, "Scene name for the titles (overrides --scene and the data)");
-  cmd->add_option("--layout", args->layout, "Anchor layout name for the titles");
-  cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
+                  "also the Spearman heatmap when --spearman is not given and it has true ranges");
+  cmd->add_option("--spearman", job.spearman, "Measurement log with true ranges for the Spearman heatmap");
+  cmd->add_option("--scene", job.scene, "Scene (name or YAML) to check the results against and draw as a floor plan");
+  cmd->add_option("--anchors", job.layout, "Anchor layout of --scene (default: the scene's default_layout)");
+  cmd->add_option("--title-scene", job.title_scene, "Scene name for the titles (overrides --scene and the data)");
+  cmd->add_option("--layout", job.title_layout, "Anchor layout name for the titles");
+  cmd->add_option("--out", job.plot.out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--size", args->size, "Figure size WIDTHxHEIGHT, pixels")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No list of written files on stderr");
   cmd->callback([args] { RunPlot(*args); });

@@ -2,13 +2,14 @@ add_library(uwb_core
   atomic_file.cc
   csv.cc
   error.cc
+  estimate.cc
+  estimate_csv.cc
   linktrack.cc
   measurement.cc
   measurement_csv.cc
   range_std.cc
+  text.cc
 )
 add_library(uwb::core ALIAS uwb_core)
 target_include_directories(uwb_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(uwb_core PUBLIC Eigen3::Eigen)
-find_package(yaml-cpp REQUIRED)
-target_link_libraries(uwb_core PRIVATE yaml-cpp)

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace uwb::core {
 namespace {
@@ -53,6 +54,7 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
   line_ = 1;
   // Strip a UTF-8 byte-order mark, as spreadsheets write one.
   if (header_line.rfind("\xEF\xBB\xBF", 0) == 0) header_line.erase(0, 3);
+  header_text_ = header_line;
   std::vector<std::string_view> names;
   Split(header_line, &names);
   for (std::string_view name : names) {
@@ -100,15 +102,8 @@ void CsvReader::Fail(int column, const std::string& expected) const {
 }
 
 double CsvReader::Number(int column) const {
-  const std::string_view text = Field(column);
   double value = 0.0;
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (!text.empty() && *begin == '+') ++begin;
-  const auto result = std::from_chars(begin, end, value);
-  if (text.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) {
-    Fail(column, "a finite number");
-  }
+  if (!ParseFiniteDouble(Field(column), &value)) Fail(column, "a finite number");
   return value;
 }
 
@@ -117,13 +112,28 @@ double CsvReader::NumberOrEmpty(int column) const {
 }
 
 long CsvReader::Integer(int column) const {
-  const std::string_view text = Field(column);
   long value = 0;
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || result.ec != std::errc() || result.ptr != text.data() + text.size()) {
-    Fail(column, "an integer");
-  }
+  if (!ParseInteger(Field(column), &value)) Fail(column, "an integer");
   return value;
+}
+
+std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
+                                  int decimals) {
+  CsvReader csv(path);
+  if (csv.ColumnIndex(name) >= 0) {
+    ThrowInputError(path + ":1", "already has a '" + name + "' column; use the file it was added to instead");
+  }
+  std::string out = csv.header_text() + "," + name + "\n";
+  size_t row = 0;
+  while (csv.Next()) {
+    if (row >= values.size()) ThrowInputError(csv.Where(), "more rows than values for column '" + name + "'");
+    out += csv.record();
+    out += ',';
+    AppendFixed(&out, values[row++], decimals);
+    out += '\n';
+  }
+  if (row != values.size()) ThrowInputError(path, "fewer rows than values for column '" + name + "'");
+  return out;
 }
 
 void AppendFixed(std::string* out, double value, int decimals) {

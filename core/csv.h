@@ -19,6 +19,8 @@ class CsvReader {
   CsvReader& operator=(const CsvReader&) = delete;
 
   const std::vector<std::string>& header() const { return header_; }
+  // The header line as read (BOM and line ending stripped, names untrimmed).
+  const std::string& header_text() const { return header_text_; }
   // Index of a header column, or -1 when absent.
   int ColumnIndex(std::string_view name) const;
 
@@ -35,6 +37,8 @@ class CsvReader {
   // Field as an integer. Throws InputError when it is not one.
   long Integer(int column) const;
 
+  // The current record's text as read (without its line ending), every field untrimmed.
+  const std::string& record() const { return line_text_; }
   // 1-based line number of the current record.
   int line() const { return line_; }
   const std::string& path() const { return path_; }
@@ -47,11 +51,19 @@ class CsvReader {
   std::string path_;
   std::FILE* file_ = nullptr;
   std::vector<std::string> header_;
+  std::string header_text_;
   std::unordered_map<std::string, int> index_;
   std::string line_text_;
   std::vector<std::string_view> fields_;
   int line_ = 0;
 };
+
+// The CSV at `path` with one numeric column `name` appended: the header as CsvReader reads it (BOM
+// stripped), then each non-blank record's text unchanged plus ",<value>" (AppendFixed with
+// `decimals`). Every column the file has is kept, known to uwbsim or not. Throws InputError when the file
+// already has a column `name`, cannot be read, or its record count differs from values.size().
+std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
+                                  int decimals);
 
 // Appends `value` rounded to exactly `decimals` digits after the point (half away from zero; "-0.000"
 // is written as "0.000"). Locale-independent. NaN is written as an empty field.

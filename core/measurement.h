@@ -51,6 +51,8 @@ struct GroundTruth {
   double true_range_m = kNaN;         // geometric tag-anchor distance, metres
   Eigen::Vector3d p_WT = Eigen::Vector3d::Constant(kNaN);  // tag position in W, metres
   double tag_yaw_rad = kNaN;          // tag (robot) heading about z, radians
+  // nlos_hard only: the point where the single-bounce first path reflects, W, metres; NaN otherwise.
+  Eigen::Vector3d p_WReflection = Eigen::Vector3d::Constant(kNaN);
 };
 
 // Which optional columns a log carried; lets consumers refuse early when a feature cannot be provided.
@@ -67,6 +69,8 @@ struct MeasurementColumns {
   bool true_range_m = false;
   bool tag_position = false;
   bool tag_yaw = false;
+  bool reflection = false;  // refl_x/y/z
+  bool p_los = false;       // a classifier's P(LOS), as `uwbsim classify` adds it
 };
 
 // A whole log: measurements[i] and truth[i] describe the same report. `truth` has the same size as
@@ -76,6 +80,9 @@ struct MeasurementLog {
   MeasurementColumns columns;
   std::vector<Measurement> measurements;
   std::vector<GroundTruth> truth;
+  // A classifier's P(LOS) per measurement, in [0, 1], when the log carries a p_los column (classify's
+  // output); empty otherwise. Not ground truth: it is what an earlier `classify` estimated.
+  std::vector<double> p_los;
 };
 
 }  // namespace uwb::core

@@ -1,5 +1,7 @@
 #include "core/measurement_csv.h"
 
+#include <cmath>
+
 #include "core/csv.h"
 #include "core/error.h"
 
@@ -56,9 +58,11 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
   const int c_cond = csv.ColumnIndex("condition");
   const int c_true = FindColumn(csv, {"true_range_m", "gt_range_m"});
   const int c_yaw = csv.ColumnIndex("tag_yaw");
-  int c_anchor[3], c_tag[3];
+  const int c_p_los = csv.ColumnIndex("p_los");
+  int c_anchor[3], c_tag[3], c_refl[3];
   const bool has_anchor = FindXyz(csv, "anchor_", c_anchor);
   const bool has_tag = FindXyz(csv, "tag_", c_tag) || FindXyz(csv, "gt_", c_tag);
+  const bool has_refl = FindXyz(csv, "refl_", c_refl);
 
   MeasurementColumns& cols = log.columns;
   cols.range_m = true;
@@ -73,6 +77,8 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
   cols.true_range_m = c_true >= 0;
   cols.tag_position = has_tag;
   cols.tag_yaw = c_yaw >= 0;
+  cols.reflection = has_refl;
+  cols.p_los = c_p_los >= 0;
 
   while (csv.Next()) {
     Measurement m;
@@ -97,6 +103,15 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
     if (c_true >= 0) g.true_range_m = csv.NumberOrEmpty(c_true);
     if (has_tag) g.p_WT = ReadXyz(csv, c_tag);
     if (c_yaw >= 0) g.tag_yaw_rad = csv.NumberOrEmpty(c_yaw);
+    if (has_refl) g.p_WReflection = ReadXyz(csv, c_refl);
+    if (c_p_los >= 0) {
+      const double p = csv.Number(c_p_los);
+      if (p < 0.0 || p > 1.0) {
+        ThrowInputError(csv.Where(), "column 'p_los': expected a probability in [0, 1], got '" +
+                                         std::string(csv.Field(c_p_los)) + "'");
+      }
+      log.p_los.push_back(p);
+    }
     log.measurements.push_back(m);
     log.truth.push_back(g);
   }
@@ -104,8 +119,8 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
   return log;
 }
 
-void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTruth& g,
-                          const Eigen::Vector3d& refl) {
+void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTruth& g) {
+  const Eigen::Vector3d& refl = g.p_WReflection;
   std::string& s = *out;
   AppendFixed(&s, m.t_s, 3);
   s += ',';
@@ -142,20 +157,27 @@ void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTr
   }
 }
 
-std::string FormatMeasurementRow(const Measurement& m, const GroundTruth& g, const Eigen::Vector3d& refl) {
+std::string FormatMeasurementRow(const Measurement& m, const GroundTruth& g) {
   std::string s;
-  AppendMeasurementRow(&s, m, g, refl);
+  AppendMeasurementRow(&s, m, g);
   return s;
 }
 
-MeasurementCsvWriter::MeasurementCsvWriter(const std::string& path) : file_(path) {
+MeasurementCsvWriter::MeasurementCsvWriter(const std::string& path, bool p_los_column)
+    : file_(path), p_los_column_(p_los_column) {
   buffer_.reserve(1 << 16);
   buffer_ += kMeasurementCsvHeader;
+  if (p_los_column_) buffer_ += ",p_los";
   buffer_ += '\n';
 }
 
-void MeasurementCsvWriter::Write(const Measurement& m, const GroundTruth& truth, const Eigen::Vector3d& refl) {
-  AppendMeasurementRow(&buffer_, m, truth, refl);
+void MeasurementCsvWriter::Write(const Measurement& m, const GroundTruth& truth, double p_los) {
+  UWB_CHECK_MSG(p_los_column_ || std::isnan(p_los), "p_los given to a writer without a p_los column");
+  AppendMeasurementRow(&buffer_, m, truth);
+  if (p_los_column_) {
+    buffer_ += ',';
+    AppendFixed(&buffer_, p_los, 6);
+  }
   buffer_ += '\n';
   ++rows_;
   if (buffer_.size() > (1 << 16) - 256) Flush();

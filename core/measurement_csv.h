@@ -18,20 +18,22 @@ extern const char* const kMeasurementCsvHeader;
 //   required: range_m
 //   optional: t_s, anchor_id, rx_rssi_dbm, fp_rssi_dbm, range_std_m, anchor_x/y/z,
 //             los (1 = LOS) or nlos (1 = NLOS, the eWINE convention), condition,
-//             true_range_m or gt_range_m, tag_x/y/z or gt_x/y/z, tag_yaw
+//             true_range_m or gt_range_m, tag_x/y/z or gt_x/y/z, tag_yaw, refl_x/y/z (kept in
+//             GroundTruth::p_WReflection), p_los (classify's output, kept in MeasurementLog::p_los)
 // This covers uwbsim's own output, ../shared/data/ewine_features.csv and hanyang_*.csv.
 // Throws InputError naming file:line and column for a missing required column, a non-finite number
-// (NaN or inf never enters a log), a label other than 0/1, or a file with no data rows.
+// (NaN or inf never enters a log), a label other than 0/1, a p_los outside [0, 1], or a file with no
+// data rows.
 MeasurementLog ReadMeasurementCsv(const std::string& path);
 
 // Writes rows in the schema above to a temporary file and renames it onto `path` on Commit().
 // Memory use is constant: rows are formatted into a buffer and streamed.
 class MeasurementCsvWriter {
  public:
-  explicit MeasurementCsvWriter(const std::string& path);
-  // Appends one row. `reflection_W` is the reflection point for nlos_hard rows (NaN otherwise).
-  void Write(const Measurement& m, const GroundTruth& truth,
-             const Eigen::Vector3d& reflection_W = Eigen::Vector3d::Constant(kNaN));
+  // With `p_los_column`, a 21st column p_los (6 decimals) follows the schema's columns.
+  explicit MeasurementCsvWriter(const std::string& path, bool p_los_column = false);
+  // Appends one row (refl_* from truth.p_WReflection). `p_los` only with a p_los column (NaN = empty).
+  void Write(const Measurement& m, const GroundTruth& truth, double p_los = kNaN);
   // Completes the file under its final name.
   void Commit();
   long rows_written() const { return rows_; }
@@ -39,16 +41,15 @@ class MeasurementCsvWriter {
  private:
   void Flush();
   AtomicFile file_;
+  bool p_los_column_ = false;
   std::string buffer_;
   long rows_ = 0;
 };
 
-// Appends one row (no trailing newline) to *out.
-void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTruth& truth,
-                          const Eigen::Vector3d& reflection_W = Eigen::Vector3d::Constant(kNaN));
+// Appends one row of the schema's 20 columns (no trailing newline) to *out.
+void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTruth& truth);
 
 // Formats one row exactly as MeasurementCsvWriter does (no trailing newline).
-std::string FormatMeasurementRow(const Measurement& m, const GroundTruth& truth,
-                                 const Eigen::Vector3d& reflection_W = Eigen::Vector3d::Constant(kNaN));
+std::string FormatMeasurementRow(const Measurement& m, const GroundTruth& truth);
 
 }  // namespace uwb::core

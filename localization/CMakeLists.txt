@@ -4,9 +4,9 @@ add_library(uwb_localization
   epoch_solver.cc
   epochs.cc
   error_statistics.cc
+  evaluation.cc
   localizer.cc
   method.cc
-  results_csv.cc
 )
 add_library(uwb::localization ALIAS uwb_localization)
 target_include_directories(uwb_localization PUBLIC "${PROJECT_SOURCE_DIR}")

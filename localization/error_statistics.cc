@@ -43,11 +43,11 @@ ErrorStatistics ComputeErrorStatistics(std::vector<double> errors_m) {
   return s;
 }
 
-std::vector<MethodSummary> Summarize(const std::vector<EpochResult>& results) {
+std::vector<MethodSummary> Summarize(const std::vector<core::EpochEstimate>& results) {
   std::vector<MethodSummary> summaries;
   std::vector<std::vector<double>> errors;
   std::vector<std::vector<double>> conditions;
-  for (const EpochResult& r : results) {
+  for (const core::EpochEstimate& r : results) {
     auto it = std::find_if(summaries.begin(), summaries.end(), [&](const MethodSummary& s) { return s.method == r.method; });
     size_t k = static_cast<size_t>(it - summaries.begin());
     if (it == summaries.end()) {
@@ -122,15 +122,15 @@ std::string FormatSummaryTable(const std::vector<MethodSummary>& summaries) {
   return out;
 }
 
-std::string FormatErrorCdfCsv(const std::vector<EpochResult>& results) {
+std::string FormatErrorCdfCsv(const std::vector<core::EpochEstimate>& results) {
   std::vector<Method> order;
-  for (const EpochResult& r : results) {
+  for (const core::EpochEstimate& r : results) {
     if (std::find(order.begin(), order.end(), r.method) == order.end()) order.push_back(r.method);
   }
   std::string out = "method,error_m,cdf\n";
   for (Method m : order) {
     std::vector<double> e;
-    for (const EpochResult& r : results) {
+    for (const core::EpochEstimate& r : results) {
       if (r.method == m && r.status == SolveStatus::kOk && std::isfinite(r.error_m)) e.push_back(r.error_m);
     }
     std::sort(e.begin(), e.end());

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "localization/localizer.h"
+#include "core/estimate.h"
 #include "localization/method.h"
 
 namespace uwb::localization {
@@ -40,13 +40,13 @@ struct MethodSummary {
 };
 
 // Summaries per method, in order of first appearance in `results`.
-std::vector<MethodSummary> Summarize(const std::vector<EpochResult>& results);
+std::vector<MethodSummary> Summarize(const std::vector<core::EpochEstimate>& results);
 
 // The paper's table (Markdown): method, ok/epochs, mean, median, SD, RMSE, p90, p95 (m), improvement of
 // the mean vs NWLS (%), then the counts of too_few_anchors / degenerate / not_converged epochs.
 std::string FormatSummaryTable(const std::vector<MethodSummary>& summaries);
 
 // CSV "method,error_m,cdf": per method, its sorted errors e_(1) <= ... <= e_(n) with cdf k / n.
-std::string FormatErrorCdfCsv(const std::vector<EpochResult>& results);
+std::string FormatErrorCdfCsv(const std::vector<core::EpochEstimate>& results);
 
 }  // namespace uwb::localization

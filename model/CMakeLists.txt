@@ -6,6 +6,7 @@ add_library(uwb_model
   metrics.cc
   mlp.cc
   standardizer.cc
+  sweep.cc
   thread_pool.cc
   trainer.cc
 )

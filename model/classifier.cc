@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text.h"
 
 namespace uwb::model {
 namespace {
@@ -46,17 +47,6 @@ std::string FloatList(const std::vector<float>& values) {
   std::string s;
   for (size_t i = 0; i < values.size(); ++i) s += (i ? "," : "") + FloatText(values[i]);
   return s;
-}
-
-std::vector<std::string> SplitComma(const std::string& text) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = text.find(',', start);
-    out.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
 }
 
 // Header fields of a model file, with the file name for messages.
@@ -102,7 +92,7 @@ class Header {
   }
   std::vector<float> Floats(const std::string& key) const {
     std::vector<float> out;
-    for (const std::string& t : SplitComma(Text(key))) {
+    for (const std::string& t : core::SplitList(Text(key))) {
       float v = 0.0f;
       const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
       if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v)) {
@@ -114,7 +104,7 @@ class Header {
   }
   std::vector<int> Ints(const std::string& key) const {
     std::vector<int> out;
-    for (const std::string& t : SplitComma(Text(key))) {
+    for (const std::string& t : core::SplitList(Text(key))) {
       int v = 0;
       const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
       if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || v <= 0) {

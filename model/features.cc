@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/range_std.h"
+#include "core/text.h"
 
 namespace uwb::model {
 
@@ -37,25 +38,13 @@ bool FeatureSpec::IsValid(std::string* why) const {
 std::vector<std::string> ParseFeatureList(const std::string& text, const std::string& where) {
   if (text == "all") return {"rx", "fp", "rssd", "std"};
   FeatureSpec spec;
-  spec.names.clear();
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = text.find(',', start);
-    const size_t end = comma == std::string::npos ? text.size() : comma;
-    spec.names.push_back(text.substr(start, end - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  spec.names = core::SplitList(text);
   std::string why;
   if (!spec.IsValid(&why)) core::ThrowInputError(where, why + " (got '" + text + "')");
   return spec.names;
 }
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string s;
-  for (size_t i = 0; i < names.size(); ++i) s += (i ? "," : "") + names[i];
-  return s;
-}
+std::string JoinNames(const std::vector<std::string>& names) { return core::JoinList(names); }
 
 namespace {
 
@@ -86,7 +75,7 @@ void CheckFeaturesAvailable(const core::MeasurementLog& log, const FeatureSpec& 
                                           "'anchor_id' to recompute it; the file has ") +
                                   (c.t_s ? "t_s but no anchor_id" : c.anchor_id ? "anchor_id but no t_s"
                                                                                 : "neither") +
-                                  " (eWINE-style logs cannot provide std: use e.g. --features rx,fp,rssd)");
+                                  " (eWINE-style logs cannot provide std: use e.g. the features rx,fp,rssd)");
       }
     }
   }
@@ -172,6 +161,36 @@ std::vector<double> RangingErrors(const core::MeasurementLog& log) {
                                            "ranging error needs true ranges");
   }
   return e;
+}
+
+std::vector<std::string> AvailableFeatures(const core::MeasurementLog& log, const std::vector<std::string>& candidates,
+                                           double std_window_s) {
+  std::vector<std::string> available;
+  for (const std::string& f : candidates) {
+    FeatureSpec one;
+    one.names = {f};
+    one.std_window_s = std_window_s;
+    try {
+      CheckFeaturesAvailable(log, one);
+      available.push_back(f);
+    } catch (const core::InputError&) {
+      // not in this file: left out
+    }
+  }
+  return available;
+}
+
+SpearmanMatrix FeatureErrorSpearman(const core::MeasurementLog& log, const FeatureSpec& spec) {
+  const std::vector<double> error = RangingErrors(log);  // refuses before any work without truth
+  const FeatureMatrix x = ComputeFeatures(log, spec);
+  std::vector<std::string> names = spec.names;
+  names.push_back(kRangingErrorName);
+  std::vector<std::vector<double>> columns(names.size(), std::vector<double>(x.rows));
+  for (int i = 0; i < x.rows; ++i) {
+    for (int j = 0; j < x.cols; ++j) columns[j][i] = x.at(i, j);
+  }
+  columns.back() = error;
+  return ComputeSpearmanMatrix(names, columns);
 }
 
 }  // namespace uwb::model

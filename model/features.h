@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/measurement.h"
+#include "model/metrics.h"
 
 namespace uwb::model {
 
@@ -62,5 +63,18 @@ std::vector<float> ExtractLabels(const core::MeasurementLog& log);
 // no true_range_m / gt_range_m column, or when that column is empty in every row. Rows whose true range
 // is empty give NaN.
 std::vector<double> RangingErrors(const core::MeasurementLog& log);
+
+// The names among `candidates` whose features the log can provide (CheckFeaturesAvailable), in order.
+std::vector<std::string> AvailableFeatures(const core::MeasurementLog& log, const std::vector<std::string>& candidates,
+                                           double std_window_s = 0.5);
+
+// The name of the ranging error's column in FeatureErrorSpearman: "error".
+inline constexpr const char* kRangingErrorName = "error";
+
+// The paper's Fig. 3: Spearman's rho between every pair of spec's features and the ranging error
+// (range_m - true_range_m), as one matrix whose names are spec.names then "error". `uwbsim features`
+// prints its last row, `uwbsim plot` draws it whole, so the two never disagree. Throws core::InputError
+// as RangingErrors and ComputeFeatures do.
+SpearmanMatrix FeatureErrorSpearman(const core::MeasurementLog& log, const FeatureSpec& spec);
 
 }  // namespace uwb::model

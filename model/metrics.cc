@@ -83,4 +83,25 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b, long
   return sxy / std::sqrt(sxx * syy);
 }
 
+SpearmanMatrix ComputeSpearmanMatrix(const std::vector<std::string>& names,
+                                     const std::vector<std::vector<double>>& columns) {
+  UWB_CHECK(names.size() == columns.size());
+  const size_t k = names.size();
+  SpearmanMatrix m;
+  m.names = names;
+  m.rho.assign(k * k, NAN);
+  m.n.assign(k * k, 0);
+  m.n_rows = k > 0 ? static_cast<long>(columns[0].size()) : 0;
+  for (size_t i = 0; i < k; ++i) {
+    UWB_CHECK(columns[i].size() == columns[0].size());
+    for (size_t j = i; j < k; ++j) {
+      long used = 0;
+      const double rho = Spearman(columns[i], columns[j], &used);
+      m.rho[i * k + j] = m.rho[j * k + i] = rho;
+      m.n[i * k + j] = m.n[j * k + i] = used;
+    }
+  }
+  return m;
+}
+
 }  // namespace uwb::model

@@ -28,4 +28,18 @@ std::vector<double> Ranks(const std::vector<double>& v);
 // either variable is constant.
 double Spearman(const std::vector<double>& a, const std::vector<double>& b, long* n_used = nullptr);
 
+// Spearman's rho (as Spearman above) between every pair of columns: the paper's Fig. 3.
+struct SpearmanMatrix {
+  std::vector<std::string> names;  // one per column, in the order given
+  std::vector<double> rho;         // k x k, row-major, symmetric; NaN where fewer than 3 finite pairs
+  std::vector<long> n;             // k x k: finite pairs behind each rho
+  long n_rows = 0;                 // rows of the input columns
+  size_t size() const { return names.size(); }
+  double at(size_t i, size_t j) const { return rho[i * names.size() + j]; }
+  long pairs(size_t i, size_t j) const { return n[i * names.size() + j]; }
+};
+// Precondition: names.size() == columns.size() and every column has the same length.
+SpearmanMatrix ComputeSpearmanMatrix(const std::vector<std::string>& names,
+                                     const std::vector<std::vector<double>>& columns);
+
 }  // namespace uwb::model

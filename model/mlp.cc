@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "model/dense_kernels.h"
 
 namespace uwb::model {
@@ -47,34 +48,22 @@ std::vector<int> ParseHidden(const std::string& text, const std::string& where) 
   std::vector<int> hidden;
   if (text.empty() || text == "0") return hidden;
   auto parse_int = [&](const std::string& s) {
-    size_t used = 0;
-    int value = 0;
-    try {
-      value = std::stoi(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || s.empty() || value <= 0 || value > 100000) {
+    long value = 0;
+    if (!core::ParseInteger(s, &value) || value <= 0 || value > 100000) {
       core::ThrowInputError(where, "expected LxN (e.g. 10x300) or comma-separated widths (e.g. 64,32), got '" +
                                        text + "'");
     }
-    return value;
+    return static_cast<int>(value);
   };
-  const size_t x = text.find('x');
-  if (x != std::string::npos) {
-    const int layers = parse_int(text.substr(0, x));
-    const int width = parse_int(text.substr(x + 1));
+  const std::vector<std::string> lxn = core::SplitList(text, 'x');
+  if (lxn.size() == 2) {
+    const int layers = parse_int(lxn[0]);
+    const int width = parse_int(lxn[1]);
     if (layers > 1000) core::ThrowInputError(where, "at most 1000 hidden layers, got " + std::to_string(layers));
     hidden.assign(layers, width);
     return hidden;
   }
-  size_t start = 0;
-  while (true) {
-    const size_t comma = text.find(',', start);
-    hidden.push_back(parse_int(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  for (const std::string& item : core::SplitList(text)) hidden.push_back(parse_int(item));
   return hidden;
 }
 

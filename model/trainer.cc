@@ -93,7 +93,7 @@ LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, co
     core::ThrowInputError(files, "training data has " + std::to_string(data.y.size()) + " rows but no " +
                                      (los == 0 ? "LOS (los = 1)" : "NLOS (los = 0)") +
                                      " rows: expected both classes (the paper records LOS and NLOS separately; "
-                                     "pass both files, e.g. --data los.csv,nlos.csv)");
+                                     "pass both files, e.g. los.csv and nlos.csv)");
   }
   return data;
 }
@@ -210,7 +210,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
     s.train_loss = loss_sum / n;
     if (!std::isfinite(s.train_loss)) {
       core::ThrowInputError("training", "loss became " + std::to_string(s.train_loss) + " at epoch " +
-                                            std::to_string(epoch) + ": expected a finite loss; try a lower --lr");
+                                            std::to_string(epoch) + ": expected a finite loss; try a lower learning rate (lr)");
     }
     if (!val.empty()) {
       mlp.PredictParallel(xv.data(), static_cast<int>(val.size()), pv.data(), threads);

@@ -90,40 +90,6 @@ std::string MethodWords(const std::vector<const MethodTrack*>& tracks) {
 
 void Fixed(std::string* out, double v, int decimals) { core::AppendFixed(out, v, decimals); }
 
-// Average ranks (1-based) with ties sharing the mean rank.
-void Ranks(const std::vector<double>& v, std::vector<double>* ranks) {
-  std::vector<size_t> order(v.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return v[a] < v[b]; });
-  ranks->assign(v.size(), 0.0);
-  for (size_t i = 0; i < order.size();) {
-    size_t j = i;
-    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
-    const double r = 0.5 * (static_cast<double>(i) + static_cast<double>(j)) + 1.0;
-    for (size_t k = i; k <= j; ++k) (*ranks)[order[k]] = r;
-    i = j + 1;
-  }
-}
-
-double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const size_t n = a.size();
-  double ma = 0, mb = 0;
-  for (size_t i = 0; i < n; ++i) {
-    ma += a[i];
-    mb += b[i];
-  }
-  ma /= n;
-  mb /= n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (size_t i = 0; i < n; ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  if (saa <= 0 || sbb <= 0) return core::kNaN;
-  return sab / std::sqrt(saa * sbb);
-}
-
 std::string FeatureLabel(const std::string& name) {
   static const std::map<std::string, std::string> kLabels = {
       {"range_m", "Range [m]"},           {"rx_rssi_dbm", "RxRssi [dBm]"},     {"fp_rssi_dbm", "FpRssi [dBm]"},
@@ -321,104 +287,6 @@ std::vector<std::string> PlotLocalization(const std::vector<MethodTrack>& tracks
           PlotErrorOverTime(tracks, options)};
 }
 
-SpearmanMatrix ComputeSpearman(const std::vector<std::string>& names, const std::vector<std::vector<double>>& columns) {
-  UWB_CHECK(names.size() == columns.size());
-  const size_t k = names.size();
-  SpearmanMatrix m;
-  m.names = names;
-  for (const auto& n : names) m.labels.push_back(FeatureLabel(n));
-  m.rho = Eigen::MatrixXd::Constant(k, k, core::kNaN);
-  m.n_rows = k > 0 ? columns[0].size() : 0;
-  std::vector<double> a, b, ra, rb;
-  for (size_t i = 0; i < k; ++i) {
-    for (size_t j = i; j < k; ++j) {
-      a.clear();
-      b.clear();
-      for (size_t r = 0; r < columns[i].size() && r < columns[j].size(); ++r) {
-        if (std::isfinite(columns[i][r]) && std::isfinite(columns[j][r])) {
-          a.push_back(columns[i][r]);
-          b.push_back(columns[j][r]);
-        }
-      }
-      if (a.size() < 3) continue;
-      Ranks(a, &ra);
-      Ranks(b, &rb);
-      m.rho(i, j) = m.rho(j, i) = Pearson(ra, rb);
-    }
-  }
-  return m;
-}
-
-SpearmanMatrix SpearmanFromCsv(const std::string& path) {
-  core::CsvReader csv(path);
-  const auto& header = csv.header();
-  const int c_range = csv.ColumnIndex("range_m");
-  const int c_true = csv.ColumnIndex("true_range_m");
-  const bool derive_error = c_range >= 0 && c_true >= 0 && csv.ColumnIndex("range_error_m") < 0 &&
-                            csv.ColumnIndex("ranging_error_m") < 0;
-  static const char* const kKnown[] = {"range_m", "rx_rssi_dbm", "fp_rssi_dbm", "rssd_db", "range_std_m",
-                                       "range_error_m", "ranging_error_m"};
-  std::vector<int> chosen;
-  for (const char* k : kKnown) {
-    if (csv.ColumnIndex(k) >= 0) chosen.push_back(csv.ColumnIndex(k));
-  }
-  const bool known = chosen.size() + (derive_error ? 1 : 0) >= 2;
-  std::vector<bool> numeric(header.size(), true);
-  std::vector<std::vector<double>> all(header.size());
-  size_t rows = 0;
-  while (csv.Next()) {
-    ++rows;
-    for (size_t c = 0; c < header.size(); ++c) {
-      if (!numeric[c]) continue;
-      const std::string_view f = csv.Field(static_cast<int>(c));
-      if (f.empty()) {
-        all[c].push_back(core::kNaN);
-        continue;
-      }
-      char* end = nullptr;
-      const std::string text(f);
-      const double v = std::strtod(text.c_str(), &end);
-      if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
-        // A named feature must be numeric; other columns (condition, method, ...) are just skipped.
-        if (known && std::find(chosen.begin(), chosen.end(), static_cast<int>(c)) != chosen.end()) {
-          core::ThrowInputError(csv.Where(), "column '" + header[c] + "': expected a finite number, got '" + text + "'");
-        }
-        numeric[c] = false;
-        all[c].clear();
-        continue;
-      }
-      all[c].push_back(v);
-    }
-  }
-  if (rows < 3) core::ThrowInputError(path, "expected at least 3 data rows for rank correlations, got " + std::to_string(rows));
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> cols;
-  if (known) {
-    for (int c : chosen) {
-      names.push_back(header[c]);
-      cols.push_back(all[c]);
-    }
-    if (derive_error) {
-      names.push_back("range_error_m");
-      std::vector<double> err(rows);
-      for (size_t r = 0; r < rows; ++r) err[r] = all[c_range][r] - all[c_true][r];
-      cols.push_back(err);
-    }
-  } else {
-    for (size_t c = 0; c < header.size(); ++c) {
-      if (numeric[c]) {
-        names.push_back(header[c]);
-        cols.push_back(all[c]);
-      }
-    }
-  }
-  if (names.size() < 2) {
-    core::ThrowInputError(path, "expected at least 2 numeric feature columns for a Spearman heatmap, got " +
-                                    std::to_string(names.size()));
-  }
-  return ComputeSpearman(names, cols);
-}
-
 std::string PlotSpearmanHeatmap(const SpearmanMatrix& m, const PlotOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) core::ThrowInputError("plot options", why);
@@ -437,7 +305,7 @@ std::string PlotSpearmanHeatmap(const SpearmanMatrix& m, const PlotOptions& o) {
                                          std::to_string(m.n_rows) + ")", o));
   std::string xt, yt;
   for (int i = 0; i < k; ++i) {
-    xt += (i ? ", " : "") + Quote(m.labels[i]) + " " + std::to_string(i);
+    xt += (i ? ", " : "") + Quote(FeatureLabel(m.names[i])) + " " + std::to_string(i);
   }
   s += "set xtics (" + xt + ") rotate by 30 right\nset ytics (" + xt + ")\n";
   s += "set xrange [-0.5:" + std::to_string(k - 0.5) + "]\nset yrange [" + std::to_string(k - 0.5) + ":-0.5]\n";

@@ -49,21 +49,12 @@ std::vector<std::string> PlotLocalization(const std::vector<MethodTrack>& tracks
                                           const std::vector<Eigen::Vector3d>& truth_p_W,
                                           const std::vector<core::Anchor>& anchors, const PlotOptions& options);
 
-// Spearman's rank correlation between every pair of columns (ties get average ranks; rows where
-// either value is NaN are left out of that pair).
+// A rank-correlation matrix to draw (computed by model::FeatureErrorSpearman; renders only draws it).
 struct SpearmanMatrix {
-  std::vector<std::string> names;   // column names as read
-  std::vector<std::string> labels;  // display labels with units, e.g. "RxRssi [dBm]"
-  Eigen::MatrixXd rho;              // names.size() square, NaN where fewer than 3 pairs
+  std::vector<std::string> names;  // column names, e.g. "rx_rssi_dbm", "range_error_m"; labels come from them
+  Eigen::MatrixXd rho;             // names.size() square, NaN where undefined
   size_t n_rows = 0;
 };
-SpearmanMatrix ComputeSpearman(const std::vector<std::string>& names, const std::vector<std::vector<double>>& columns);
-
-// Reads a features CSV and computes the matrix. A measurement CSV (range_m with true_range_m) gives the
-// paper's Fig. 3 inputs: range, RxRssi, FpRssi, RSSD, STD and the ranging error range_m - true_range_m.
-// Any other CSV: its known feature columns (those names, 'range_error_m' or 'ranging_error_m'), or else
-// every column that is numeric on all rows. Throws core::InputError for fewer than 2 columns or 3 rows.
-SpearmanMatrix SpearmanFromCsv(const std::string& path);
 
 // Fig. 3: heatmap of the matrix. Writes spearman.{csv,gp,png}; returns the PNG path.
 std::string PlotSpearmanHeatmap(const SpearmanMatrix& matrix, const PlotOptions& options);

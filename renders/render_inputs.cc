@@ -6,10 +6,8 @@
 #include <iterator>
 #include <map>
 
-#include "core/csv.h"
 #include "core/error.h"
 #include "core/measurement_csv.h"
-#include "renders/frame_renderer.h"
 
 namespace uwb::renders {
 namespace {
@@ -20,27 +18,10 @@ std::string Xyz(const Eigen::Vector3d& p) {
   return buf;
 }
 
-int RequireColumn(const core::CsvReader& csv, const char* name, const char* what) {
-  const int c = csv.ColumnIndex(name);
-  if (c < 0) core::ThrowInputError(csv.path() + ":1", std::string("missing column '") + name + "' (" + what + ")");
-  return c;
-}
-
-bool ValidMethodName(const std::string& m) {
-  if (m.empty()) return false;
-  for (char c : m) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-' || c == '.' || c == '+';
-    if (!ok) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
-RenderData ReadRenderData(const std::string& path) {
-  // core's reader validates every standard field; the columns it does not keep are read alongside.
-  const core::MeasurementLog log = core::ReadMeasurementCsv(path);
+RenderData MakeRenderData(const core::MeasurementLog& log) {
+  const std::string& path = log.source;
   if (!log.columns.t_s) core::ThrowInputError(path + ":1", "missing column 't_s' (needed to render over time)");
   if (!log.columns.anchor_id) core::ThrowInputError(path + ":1", "missing column 'anchor_id' (one ray per anchor)");
   if (!log.columns.anchor_position) {
@@ -51,16 +32,9 @@ RenderData ReadRenderData(const std::string& path) {
   }
   RenderData data;
   data.source = path;
-  core::CsvReader csv(path);
-  const int c_rx = csv.ColumnIndex("refl_x"), c_ry = csv.ColumnIndex("refl_y"), c_rz = csv.ColumnIndex("refl_z");
-  const bool has_refl = c_rx >= 0 && c_ry >= 0 && c_rz >= 0;
-  const int c_p = csv.ColumnIndex("p_los");
-  const int c_scene = csv.ColumnIndex("scene");
-  data.has_p_los = c_p >= 0;
+  data.has_p_los = log.columns.p_los;
   data.rows.resize(log.measurements.size());
-  size_t i = 0;
-  while (csv.Next()) {
-    UWB_CHECK(i < data.rows.size());
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
     const core::Measurement& m = log.measurements[i];
     const core::GroundTruth& g = log.truth[i];
     RayRow& r = data.rows[i];
@@ -72,77 +46,31 @@ RenderData ReadRenderData(const std::string& path) {
     r.tag_yaw_rad = std::isfinite(g.tag_yaw_rad) ? g.tag_yaw_rad : 0.0;
     r.range_m = m.range_m;
     r.true_range_m = g.true_range_m;
-    if (has_refl) {
-      r.p_WReflection = Eigen::Vector3d(csv.NumberOrEmpty(c_rx), csv.NumberOrEmpty(c_ry), csv.NumberOrEmpty(c_rz));
-    }
-    if (c_p >= 0) {
-      r.p_los = csv.NumberOrEmpty(c_p);
-      if (std::isfinite(r.p_los) && (r.p_los < 0 || r.p_los > 1)) {
-        core::ThrowInputError(csv.Where(), "column 'p_los': expected a probability 0..1, got '" +
-                                               std::string(csv.Field(c_p)) + "'");
-      }
-    }
-    if (!r.p_WA.allFinite()) core::ThrowInputError(csv.Where(), "columns 'anchor_x/y/z': expected a position");
-    if (!r.p_WT.allFinite()) core::ThrowInputError(csv.Where(), "columns 'tag_x/y/z': expected a position");
-    if (c_scene >= 0) {
-      const std::string s(csv.Field(c_scene));
-      if (data.scene_name.empty()) data.scene_name = s;
-      else if (s != data.scene_name) {
-        core::ThrowInputError(csv.Where(), "column 'scene': expected one scene per file ('" + data.scene_name +
-                                               "'), got '" + s + "'");
-      }
-    }
-    ++i;
+    r.p_WReflection = g.p_WReflection;
+    if (log.columns.p_los) r.p_los = log.p_los[i];
+    const std::string where = path + ": data row " + std::to_string(i + 1);
+    if (!r.p_WA.allFinite()) core::ThrowInputError(where, "columns 'anchor_x/y/z': expected a position");
+    if (!r.p_WT.allFinite()) core::ThrowInputError(where, "columns 'tag_x/y/z': expected a position");
   }
-  UWB_CHECK(i == data.rows.size());
   std::stable_sort(data.rows.begin(), data.rows.end(), [](const RayRow& a, const RayRow& b) { return a.t_s < b.t_s; });
   return data;
 }
 
-std::vector<ResultRow> ReadLocalizationResults(const std::string& path) {
-  core::CsvReader csv(path);
-  const int c_t = RequireColumn(csv, "t_s", "time of each estimate");
-  const int c_m = RequireColumn(csv, "method", "localization method name");
-  const int c_x = RequireColumn(csv, "x", "estimated position");
-  const int c_y = RequireColumn(csv, "y", "estimated position");
-  const int c_z = csv.ColumnIndex("z");
-  const int c_s = csv.ColumnIndex("status");
-  const int c_n = csv.ColumnIndex("n_anchors");
-  const int c_e = csv.ColumnIndex("error_m");
-  std::vector<ResultRow> rows;
-  while (csv.Next()) {
-    ResultRow r;
-    r.t_s = csv.Number(c_t);
-    r.method = std::string(csv.Field(c_m));
-    if (!ValidMethodName(r.method)) {
-      core::ThrowInputError(csv.Where(), "column 'method': expected a name of [A-Za-z0-9_.+-], got '" + r.method + "'");
-    }
-    r.p_W = Eigen::Vector3d(csv.NumberOrEmpty(c_x), csv.NumberOrEmpty(c_y), c_z >= 0 ? csv.NumberOrEmpty(c_z) : 0.0);
-    if (c_s >= 0) r.status = std::string(csv.Field(c_s));
-    if (c_n >= 0 && !csv.Field(c_n).empty()) r.n_anchors = static_cast<int>(csv.Integer(c_n));
-    if (c_e >= 0) {
-      r.error_m = csv.NumberOrEmpty(c_e);
-      if (r.error_m < 0) core::ThrowInputError(csv.Where(), "column 'error_m': expected >= 0 metres");
-    }
-    rows.push_back(r);
-  }
-  if (rows.empty()) core::ThrowInputError(path, "no data rows after the header");
-  return rows;
-}
+RenderData ReadRenderData(const std::string& path) { return MakeRenderData(core::ReadMeasurementCsv(path)); }
 
-std::vector<MethodTrack> GroupByMethod(const std::vector<ResultRow>& rows) {
+std::vector<MethodTrack> GroupByMethod(const std::vector<core::EpochEstimate>& estimates) {
   std::vector<MethodTrack> tracks;
-  std::map<std::string, size_t> index;
-  for (const auto& r : rows) {
-    auto [it, added] = index.emplace(r.method, tracks.size());
+  std::map<core::Method, size_t> index;
+  for (const auto& e : estimates) {
+    auto [it, added] = index.emplace(e.method, tracks.size());
     if (added) {
       tracks.emplace_back();
-      tracks.back().method = r.method;
+      tracks.back().method = core::MethodName(e.method);
     }
     MethodTrack& t = tracks[it->second];
-    t.t_s.push_back(r.t_s);
-    t.p_W.push_back(r.p_W);
-    t.error_m.push_back(r.error_m);
+    t.t_s.push_back(e.t_s);
+    t.p_W.push_back(e.p_WT);
+    t.error_m.push_back(e.error_m);
   }
   for (auto& t : tracks) {
     std::vector<size_t> order(t.t_s.size());
@@ -160,14 +88,11 @@ std::vector<MethodTrack> GroupByMethod(const std::vector<ResultRow>& rows) {
   return tracks;
 }
 
-void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderData& data,
-                           const std::vector<MethodTrack>& results, const std::string& data_path,
-                           const std::string& results_path) {
-  const std::string& name = scene.scene_name;
-  if (!data.scene_name.empty() && !name.empty() && data.scene_name != name) {
-    core::ThrowInputError(data_path, "column 'scene': expected '" + name + "' (the --scene given), got '" +
-                                         data.scene_name + "'");
-  }
+namespace {
+
+// Real logs carry no scene name: each anchor they report must be one of the layout's, where the layout
+// has it. 1 cm: the CSV stores anchors at 1 mm, so a real surveyed layout matches to well within it.
+void CheckAnchorsMatchLayout(const core::StaticSceneSnapshot& scene, const RenderData& data, const std::string& data_path) {
   std::map<int, Eigen::Vector3d> layout;
   for (const auto& a : scene.anchors) layout[a.id] = a.p_WA;
   std::map<int, bool> reported;
@@ -177,47 +102,31 @@ void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderD
     const auto it = layout.find(r.anchor_id);
     if (it == layout.end()) {
       core::ThrowInputError(data_path, "anchor " + std::to_string(r.anchor_id) + " is not in layout '" +
-                                           scene.layout_name + "' of scene '" + name +
-                                           "': data recorded with another scene or --anchors layout?");
+                                           scene.layout_name + "' of scene '" + scene.scene_name +
+                                           "': data recorded with another scene or anchor layout?");
     }
-    if ((it->second - r.p_WA).norm() > 0.05) {
+    if ((it->second - r.p_WA).norm() > 0.01) {
       core::ThrowInputError(data_path, "anchor " + std::to_string(r.anchor_id) + " at " + Xyz(r.p_WA) +
-                                           ", but layout '" + scene.layout_name + "' of scene '" + name +
+                                           ", but layout '" + scene.layout_name + "' of scene '" + scene.scene_name +
                                            "' has it at " + Xyz(it->second) +
-                                           ": data recorded with another scene or --anchors layout?");
+                                           " (more than 1 cm away): data recorded with another scene or anchor layout?");
     }
   }
-  const Eigen::AlignedBox3d extent = SceneExtent(scene).isEmpty() ? scene.bounds_W : SceneExtent(scene);
-  if (!extent.isEmpty()) {
-    Eigen::AlignedBox3d tag_box = extent;
-    tag_box.min() -= Eigen::Vector3d::Constant(1.0);
-    tag_box.max() += Eigen::Vector3d::Constant(1.0);
-    for (const auto& r : data.rows) {
-      if (!tag_box.contains(r.p_WT)) {
-        core::ThrowInputError(data_path, "tag position " + Xyz(r.p_WT) + " at t = " + std::to_string(r.t_s) +
-                                             " s is outside scene '" + name + "' (bounds " +
-                                             Xyz(extent.min()) + " .. " + Xyz(extent.max()) +
-                                             "): data recorded in another scene?");
-      }
+}
+
+}  // namespace
+
+void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderData& data,
+                           const std::vector<MethodTrack>& results, const std::string& data_path,
+                           const std::string& results_path) {
+  if (!data.scene_name.empty()) {
+    if (data.scene_name != scene.scene_name || data.layout_name != scene.layout_name) {
+      core::ThrowInputError(data_path, "its run metadata names scene '" + data.scene_name + "', layout '" +
+                                           data.layout_name + "', expected scene '" + scene.scene_name +
+                                           "', layout '" + scene.layout_name + "'");
     }
-    // Outliers of a bad solve may leave the room; most of a run's estimates may not.
-    Eigen::AlignedBox3d box = extent;
-    box.min() -= Eigen::Vector3d(2.0, 2.0, 1e9);
-    box.max() += Eigen::Vector3d(2.0, 2.0, 1e9);
-    for (const auto& t : results) {
-      size_t n = 0, outside = 0;
-      for (const auto& p : t.p_W) {
-        if (!p.head<2>().allFinite()) continue;
-        ++n;
-        if (!box.contains(p)) ++outside;
-      }
-      if (n > 0 && 2 * outside > n) {
-        core::ThrowInputError(results_path, "method '" + t.method + "': " + std::to_string(outside) + " of " +
-                                                std::to_string(n) + " positions are outside scene '" + name +
-                                                "' (bounds " + Xyz(extent.min()) + " .. " +
-                                                Xyz(extent.max()) + " + 2 m): results for another scene?");
-      }
-    }
+  } else {
+    CheckAnchorsMatchLayout(scene, data, data_path);
   }
   if (!data.rows.empty()) {
     const double t0 = data.rows.front().t_s, t1 = data.rows.back().t_s;

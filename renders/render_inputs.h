@@ -1,10 +1,11 @@
 #pragma once
 // Inputs of `uwbsim render` and `uwbsim plot`, read and checked without the simulator: the measurement
-// CSV (rays, tag pose, P(LOS)), the localize results CSV, and the per-tick ray state built from them.
+// log (rays, tag pose, P(LOS)), the localization estimates per method, and the per-tick ray state.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "core/estimate.h"
 #include "core/measurement.h"
 #include "core/scene_snapshot.h"
 
@@ -26,48 +27,41 @@ struct RayRow {
 
 struct RenderData {
   std::string source;
-  std::string scene_name;  // from a 'scene' column when the CSV has one, else ""
+  // The run's scene and anchor layout by name, from its run metadata (<data>.meta.json) when it has one;
+  // empty for logs without (real logs). Filled by the caller: renders/ reads no sidecar.
+  std::string scene_name;
+  std::string layout_name;
   bool has_p_los = false;
   std::vector<RayRow> rows;  // sorted by t_s (stable)
 };
 
-// Reads a measurement CSV written by `uwbsim generate` (optionally with `p_los` from classify and a
-// `scene` column). Rows are validated by core::ReadMeasurementCsv; t_s, anchor_id, anchor_x/y/z and
-// tag_x/y/z are required. Throws core::InputError naming file:line and column.
+// The rows of a measurement log as the renderer needs them. t_s, anchor_id, anchor_x/y/z and tag_x/y/z
+// are required (refl_* and p_los are used when present). Throws core::InputError naming the source and
+// the missing columns.
+RenderData MakeRenderData(const core::MeasurementLog& log);
+
+// Reads a measurement CSV written by `uwbsim generate` (optionally with p_los from classify) once, with
+// core::ReadMeasurementCsv, and MakeRenderData. Throws core::InputError naming file:line and column.
 RenderData ReadRenderData(const std::string& path);
 
-// One row of the localize results CSV: t_s, method, x, y, z, status, n_anchors, error_m.
-struct ResultRow {
-  double t_s = core::kNaN;
-  std::string method;
-  Eigen::Vector3d p_W = Eigen::Vector3d::Constant(core::kNaN);  // NaN when the solve produced no estimate
-  std::string status;
-  int n_anchors = 0;
-  double error_m = core::kNaN;  // NaN when no ground truth or no estimate
-};
-
-// One method's estimates over time, in file order (sorted by t_s).
+// One method's estimates over time, sorted by t_s.
 struct MethodTrack {
   std::string method;
   std::vector<double> t_s;
-  std::vector<Eigen::Vector3d> p_W;
+  std::vector<Eigen::Vector3d> p_W;  // NaN where the epoch has no fix
   std::vector<double> error_m;
 };
 
-// Reads the localize results CSV. Required columns: t_s, method, x, y; optional z (0 when absent),
-// status, n_anchors, error_m. Empty x/y/z/error_m fields are NaN. Throws core::InputError naming
-// file:line and column, or for a file without data rows or with a method name that is empty or has
-// characters other than [A-Za-z0-9_.+-].
-std::vector<ResultRow> ReadLocalizationResults(const std::string& path);
+// Groups estimates (core/estimate_csv.h) by method (first-appearance order), each sorted by time.
+std::vector<MethodTrack> GroupByMethod(const std::vector<core::EpochEstimate>& estimates);
 
-// Groups rows by method (first-appearance order), each sorted by time.
-std::vector<MethodTrack> GroupByMethod(const std::vector<ResultRow>& rows);
-
-// Throws core::InputError when the data or results cannot belong to `scene`: a different scene name
-// recorded in the data; an anchor id the layout lacks or at another position (> 5 cm); tag positions
-// outside the scene bounds (+1 m); most result positions outside the bounds (+2 m); results whose
-// time span does not overlap the data's; results most of whose positions lie farther (horizontally)
-// from the data's ground truth at the nearest row (within 0.1 s) than their own error_m + 0.5 m.
+// Throws core::InputError when the data or results cannot belong to `scene`:
+// - data with a scene and layout by name (from its run metadata) naming another scene or layout;
+// - data without (a real log): an anchor id the layout lacks, or an anchor more than 1 cm from the
+//   layout's position of that id;
+// - results whose time span does not overlap the data's, or most of whose positions lie farther
+//   (horizontally) from the data's ground truth at the nearest row (within 0.1 s) than their own
+//   error_m + 0.5 m (results of another run).
 void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderData& data,
                            const std::vector<MethodTrack>& results, const std::string& data_path,
                            const std::string& results_path);

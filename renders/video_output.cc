@@ -261,7 +261,7 @@ bool VideoOptions::IsValid(std::string* why) const {
 std::unique_ptr<FrameSink> OpenFrameSink(const std::string& out_path, const VideoOptions& options, std::string* note) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("video options", why);
-  if (out_path.empty()) core::ThrowInputError("--out", "expected FILE.mp4 or a directory, got ''");
+  if (out_path.empty()) core::ThrowInputError("out", "expected FILE.mp4 or a directory, got ''");
   note->clear();
   if (EndsWithIgnoreCase(out_path, ".mp4")) {
     std::string ffmpeg;
@@ -272,7 +272,7 @@ std::unique_ptr<FrameSink> OpenFrameSink(const std::string& out_path, const Vide
     return std::make_unique<PngDirectorySink>(dir, options);
   }
   if (EndsWithIgnoreCase(out_path, ".png")) {
-    core::ThrowInputError("--out", "a .png output is a single frame: use --snapshot T, got '" + out_path + "'");
+    core::ThrowInputError("out", "a .png output is a single frame: render a snapshot instead, got '" + out_path + "'");
   }
   return std::make_unique<PngDirectorySink>(out_path, options);
 }

@@ -8,11 +8,11 @@ namespace uwb::sim {
 
 bool GeneratorOptions::IsValid(std::string* why) const {
   if (!(rate_hz > 0.0 && rate_hz <= 10000.0)) {
-    *why = "--rate: expected a tick rate in (0, 10000] Hz";
+    *why = "rate_hz: expected a tick rate in (0, 10000] Hz";
     return false;
   }
   if (!(duration_s >= 0.0) || !std::isfinite(duration_s)) {
-    *why = "--duration: expected a duration >= 0 s (0 = one lap)";
+    *why = "duration_s: expected a duration >= 0 s (0 = one lap)";
     return false;
   }
   if (!(std_window_s > 0.0)) {
@@ -26,8 +26,8 @@ Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelO
                      const GeneratorOptions& options)
     : scene_(scene), robot_(robot), options_(options), std_tracker_(options.std_window_s > 0 ? options.std_window_s : 0.5) {
   std::string why;
-  if (!options_.IsValid(&why)) core::ThrowInputError("generate", why);
-  if (!channel.IsValid(&why)) core::ThrowInputError("--set", why);
+  if (!options_.IsValid(&why)) core::ThrowInputError("generator options", why);
+  if (!channel.IsValid(&why)) core::ThrowInputError("channel options", why);
   layout_ = &scene.Layout(options_.layout.empty() ? scene.default_layout : options_.layout);
   trajectory_ = &scene.FindTrajectory(options_.trajectory.empty() ? scene.default_trajectory : options_.trajectory);
   // anchor_offset.<id> is a per-anchor key: an id the layout does not have is as unknown as a bad key
@@ -40,7 +40,7 @@ Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelO
       ids += (ids.empty() ? "" : ", ") + std::to_string(a.id);
     }
     if (!found) {
-      core::ThrowInputError("--set anchor_offset." + std::to_string(id),
+      core::ThrowInputError("set anchor_offset." + std::to_string(id),
                             "no anchor " + std::to_string(id) + " in layout " + layout_->name + " (anchors: " + ids + ")");
     }
   }
@@ -101,7 +101,7 @@ bool Generator::Next(Tick* tick) {
     g.p_WT = tick->p_WT;
     g.tag_yaw_rad = pose.yaw_rad;
     if (out->condition == core::Condition::kNlosHard && reflection_ptr != nullptr) {
-      row.p_WReflection = reflection.p_WBounce;
+      row.truth.p_WReflection = reflection.p_WBounce;
     }
     ++summary_.rows;
     ++summary_.rows_by_condition[out->condition];

@@ -32,8 +32,7 @@ struct GeneratorOptions {
 // One labelled report, as written to the measurement CSV.
 struct GeneratedRow {
   core::Measurement measurement;
-  core::GroundTruth truth;
-  Eigen::Vector3d p_WReflection = Eigen::Vector3d::Constant(core::kNaN);  // nlos_hard bounce point
+  core::GroundTruth truth;  // truth.p_WReflection: the nlos_hard bounce point
 };
 
 // Everything that happened in one tick.

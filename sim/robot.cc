@@ -115,7 +115,7 @@ RobotModel LoadRobot(const std::string& urdf_path, const std::string& tag_link) 
   if (!tag_found) {
     std::string names;
     for (const auto& [name, link] : model->links_) names += (names.empty() ? "" : ", ") + name;
-    core::ThrowInputError(urdf_path, "--tag-link: no link named '" + tag_link + "', expected one of: " + names);
+    core::ThrowInputError(urdf_path, "tag_link: no link named '" + tag_link + "', expected one of: " + names);
   }
   if (skipped_meshes > 0) {
     std::fprintf(stderr, "uwbsim: warning: %s: %d mesh collision geometries skipped (only box, cylinder and sphere are ray-cast)\n",

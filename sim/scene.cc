@@ -388,24 +388,24 @@ bool ApplySceneOverride(Scene* scene, const std::string& key, const std::string&
   const std::string name = key.substr(9, dot - 9);
   const std::string field = key.substr(dot + 1);
   if (dot <= 9 || name.empty()) {
-    ThrowInputError("--set " + key, "expected material.<name>.<field>");
+    ThrowInputError("set " + key, "expected material.<name>.<field>");
   }
   const int index = scene->MaterialIndex(name);
-  if (index < 0) ThrowInputError("--set " + key, "unknown material '" + name + "' in scene " + scene->name);
+  if (index < 0) ThrowInputError("set " + key, "unknown material '" + name + "' in scene " + scene->name);
   char* end = nullptr;
   const double v = std::strtod(value.c_str(), &end);
   if (value.empty() || *end != '\0' || !std::isfinite(v)) {
-    ThrowInputError("--set " + key, "expected a finite number, got '" + value + "'");
+    ThrowInputError("set " + key, "expected a finite number, got '" + value + "'");
   }
   Material& m = scene->materials[index];
   if (field == "relative_permittivity") {
-    if (v < 1.0) ThrowInputError("--set " + key, "expected a number >= 1, got '" + value + "'");
+    if (v < 1.0) ThrowInputError("set " + key, "expected a number >= 1, got '" + value + "'");
     m.relative_permittivity = v;
   } else if (field == "attenuation_db_per_m" || field == "reflection_loss_db") {
-    if (v < 0.0) ThrowInputError("--set " + key, "expected a number >= 0, got '" + value + "'");
+    if (v < 0.0) ThrowInputError("set " + key, "expected a number >= 0, got '" + value + "'");
     (field == "attenuation_db_per_m" ? m.attenuation_db_per_m : m.reflection_loss_db) = v;
   } else {
-    ThrowInputError("--set " + key,
+    ThrowInputError("set " + key,
                     "unknown material field '" + field +
                         "', expected relative_permittivity, attenuation_db_per_m or reflection_loss_db");
   }

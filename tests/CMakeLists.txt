@@ -6,8 +6,10 @@ target_compile_definitions(uwb_testing PRIVATE UWB_SOURCE_DIR="${UWB_SOURCE_DIR}
 target_link_libraries(uwb_testing PUBLIC GTest::gtest)
 
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(sim)
 add_subdirectory(model)
 add_subdirectory(localization)
 add_subdirectory(renders)
+add_subdirectory(pipeline)
 add_subdirectory(apps)

@@ -42,7 +42,7 @@ Timing Run(const uwb::sim::Scene& scene, const uwb::sim::RobotModel& robot, cons
   } else {
     uwb::core::MeasurementCsvWriter writer(out);
     while (gen.Next(&tick)) {
-      for (const auto& row : tick.rows) writer.Write(row.measurement, row.truth, row.p_WReflection);
+      for (const auto& row : tick.rows) writer.Write(row.measurement, row.truth);
     }
     writer.Commit();
   }

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include "core/linktrack.h"
+#include "io/linktrack_log.h"
 #include "core/measurement_csv.h"
 #include "tests/testing/testing.h"
 
@@ -48,7 +48,7 @@ TEST_F(GenerateCli, LinkTrackFramesRoundTrip) {
   ASSERT_EQ(Run("generate --scene office --duration 2 --format linktrack --quiet --out " + dir_ + "/a.bin"), 0);
   ASSERT_EQ(Run("generate --scene office --duration 2 --quiet --out " + dir_ + "/a.csv"), 0);
   core::NodeFrame2StreamStats stats;
-  const core::MeasurementLog frames = core::ReadLinkTrackLog(dir_ + "/a.bin", &stats);
+  const core::MeasurementLog frames = io::ReadLinkTrackLog(dir_ + "/a.bin", &stats);
   const core::MeasurementLog csv = core::ReadMeasurementCsv(dir_ + "/a.csv");
   ASSERT_EQ(frames.measurements.size(), csv.measurements.size());
   for (size_t i = 0; i < csv.measurements.size(); ++i) {

@@ -1,11 +1,12 @@
-// LinkTrack NodeFrame2 input at the application level: apps::LoadMeasurementLog and `uwbsim frames`.
+// LinkTrack NodeFrame2 input at the application level: io::LoadMeasurementLog and `uwbsim frames`.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <string>
 
-#include "apps/data_input.h"
+#include "io/linktrack_log.h"
+#include "io/measurement_log.h"
 #include "core/error.h"
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
@@ -54,9 +55,9 @@ std::string Quote(const std::string& s) { return "'" + s + "'"; }
 TEST(LoadMeasurementLog, BinFileIsDecodedAsNodeFrame2WithSidecarAnchors) {
   const std::string path = testing::MakeTempDir() + "/log.bin";
   testing::WriteFile(path, MixedStream());
-  core::WriteLinkTrackAnchors(core::LinkTrackAnchorsPath(path),
+  io::WriteLinkTrackAnchors(io::LinkTrackAnchorsPath(path),
                               {{0, {0, 0, 2}}, {1, {4, 0, 2}}, {2, {4, 4, 2}}, {3, {0, 4, 2}}});
-  const core::MeasurementLog log = apps::LoadMeasurementLog(path);
+  const core::MeasurementLog log = io::LoadMeasurementLog(path);
   ASSERT_EQ(log.measurements.size(), 10u);
   EXPECT_EQ(log.truth.size(), 10u);
   EXPECT_TRUE(log.columns.anchor_position);
@@ -69,14 +70,14 @@ TEST(LoadMeasurementLog, BinFileIsDecodedAsNodeFrame2WithSidecarAnchors) {
 TEST(LoadMeasurementLog, HeaderBytesMakeAFrameFileWhateverItsName) {
   const std::string path = testing::MakeTempDir() + "/capture.dat";
   testing::WriteFile(path, core::EncodeNodeFrame2(Frame(5, 3)));
-  EXPECT_TRUE(apps::IsLinkTrackFile(path));
-  EXPECT_EQ(apps::LoadMeasurementLog(path).measurements.size(), 3u);
+  EXPECT_TRUE(io::IsLinkTrackFile(path));
+  EXPECT_EQ(io::LoadMeasurementLog(path).measurements.size(), 3u);
 }
 
 TEST(LoadMeasurementLog, GarbageBinGivesAnEmptyLogNotAnError) {
   const std::string path = testing::MakeTempDir() + "/garbage.bin";
   testing::WriteFile(path, Garbage(1, 2000));
-  const core::MeasurementLog log = apps::LoadMeasurementLog(path);
+  const core::MeasurementLog log = io::LoadMeasurementLog(path);
   EXPECT_TRUE(log.measurements.empty());
 }
 
@@ -84,7 +85,7 @@ TEST(LoadMeasurementLog, EmptyBinIsAnInputErrorNamingTheFile) {
   const std::string path = testing::MakeTempDir() + "/empty.bin";
   testing::WriteFile(path, "");
   try {
-    apps::LoadMeasurementLog(path);
+    io::LoadMeasurementLog(path);
     FAIL() << "no error";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
@@ -94,8 +95,8 @@ TEST(LoadMeasurementLog, EmptyBinIsAnInputErrorNamingTheFile) {
 TEST(LoadMeasurementLog, CsvIsStillReadAsAMeasurementCsv) {
   const std::string path = testing::MakeTempDir() + "/m.csv";
   testing::WriteFile(path, "t_s,anchor_id,range_m\n0.5,3,2.25\n");
-  EXPECT_FALSE(apps::IsLinkTrackFile(path));
-  const core::MeasurementLog log = apps::LoadMeasurementLog(path);
+  EXPECT_FALSE(io::IsLinkTrackFile(path));
+  const core::MeasurementLog log = io::LoadMeasurementLog(path);
   ASSERT_EQ(log.measurements.size(), 1u);
   EXPECT_DOUBLE_EQ(log.measurements[0].range_m, 2.25);
 }

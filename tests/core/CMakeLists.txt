@@ -1,7 +1,9 @@
 uwb_add_test(NAME core_tests
   SOURCES
     atomic_file_test.cc
+    estimate_csv_test.cc
     linktrack_test.cc
     measurement_csv_test.cc
     range_std_test.cc
+    text_test.cc
   LIBS uwb::core)

@@ -9,103 +9,19 @@
 #include <vector>
 
 #include "core/error.h"
+#include "tests/testing/linktrack_golden.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::core {
 namespace {
 
-// The golden frame of ../shared/specs/linktrack-nodeframe2.md, byte for byte as a real tag sent it.
-const char* const kGoldenHex =
-    "55 04 ac 00 02 01 ba 66 1d 00 06 09 ff de 0a 00 df ff ff e8 03 00"
-    "fa ff ff 1a 00 00 00 00 00 c0 12 00 00 00 00 00 00 00 27 ac e2 3c"
-    "56 ed 1c 3c d2 70 3b bd 32 57 66 3e 3b cb 1b 41 93 70 61 bd 25 b2"
-    "6b 41 a1 22 6c 41 da da 6b 41 6d 23 e9 23 70 dd db f7 30 3f 5f d6"
-    "31 3f ba 81 1e 3e 47 69 e2 bd 91 9b 40 40 c5 23 00 00 40 40 5c d5"
-    "1c 00 00 00 1d 00 6d 13 04 01 00 6b 0c 00 b1 9f a6 66 1d 00 16 45"
-    "01 01 ac 15 00 b4 a1 a6 66 1d 00 d3 01 01 02 48 1a 00 ca 9f a6 66"
-    "1d 00 38 ba 01 03 2b 12 00 c6 a0 a6 66 1d 00 64 40 25";
+using testing::FromHex;
+using testing::Golden;
+using testing::Garbage;
+using testing::GoldenValues;
+using testing::SyntheticFrame;
 
-std::string FromHex(const std::string& hex) {
-  std::string out;
-  int nibbles = 0;
-  unsigned value = 0;
-  for (char c : hex) {
-    int v = -1;
-    if (c >= '0' && c <= '9') v = c - '0';
-    if (c >= 'a' && c <= 'f') v = c - 'a' + 10;
-    if (v < 0) continue;
-    value = value * 16 + static_cast<unsigned>(v);
-    if (++nibbles == 2) {
-      out.push_back(static_cast<char>(value));
-      nibbles = 0;
-      value = 0;
-    }
-  }
-  return out;
-}
-
-std::string Golden() { return FromHex(kGoldenHex); }
-
-// The golden frame built from the spec's decoded values. The float32 fields are given with 9 significant
-// digits (the spec rounds them further), which is enough to name each float exactly; reserved bytes are
-// the frame's own.
-NodeFrame2 GoldenValues() {
-  NodeFrame2 f;
-  f.role = 2;
-  f.id = 1;
-  f.system_time_ms = 1926842;
-  f.local_time_ms = 9157;
-  f.voltage_v = 4.973;
-  f.pos_3d_m = {2.782, -0.033, 1.0};
-  f.vel_3d_mps = {-0.0006, 0.0026, 0.0};
-  f.eop_3d_m = {0.06, 0.09, 2.55};
-  f.angle_3d_deg = {90.69, 91.93, -88.48};
-  f.imu_gyro_3d = {0.0276699793f, 0.00957806967f, -0.0457618907f};
-  f.imu_acc_3d = {0.224941999f, 9.73711681f, -0.0550389998f};
-  f.quaternion = {0.691281974f, 0.694677293f, 0.154791743f, -0.110552363f};
-  f.reserved_after_vel = {0xc0, 0x12, 0, 0, 0, 0, 0, 0, 0};
-  f.reserved_after_acc = {0x25, 0xb2, 0x6b, 0x41, 0xa1, 0x22, 0x6c, 0x41, 0xda, 0xda, 0x6b, 0x41};
-  f.reserved_after_quaternion = {0x91, 0x9b, 0x40, 0x40};
-  f.reserved_after_local_time = {0x40, 0x40, 0x5c, 0xd5, 0x1c, 0x00, 0x00, 0x00, 0x1d, 0x00};
-  const double dis[4] = {3.179, 5.548, 6.728, 4.651};
-  const double fp[4] = {-88.5, -90.0, -101.0, -99.0};
-  const double rx[4] = {-79.5, -80.5, -79.5, -80.0};
-  const std::array<std::uint8_t, 2> reserved[4] = {{0x16, 0x45}, {0xd3, 0x01}, {0x38, 0xba}, {0x64, 0x40}};
-  for (int i = 0; i < 4; ++i) {
-    NodeFrame2Node n;
-    n.role = 1;
-    n.id = static_cast<std::uint8_t>(i);
-    n.dis_m = dis[i];
-    n.fp_rssi_dbm = fp[i];
-    n.rx_rssi_dbm = rx[i];
-    n.system_time_ms = 1926822;
-    n.reserved = reserved[i];
-    f.nodes.push_back(n);
-  }
-  return f;
-}
-
-// A synthetic frame whose bytes differ with `seed`. Ids and times are chosen so no 0x55 0x04 pair
-// appears inside the frame, which keeps the stream tests' rejection counts exact.
-NodeFrame2 SyntheticFrame(int seed, int node_count) {
-  NodeFrame2 f;
-  f.id = 7;
-  f.system_time_ms = 1000u + 100u * static_cast<std::uint32_t>(seed);
-  f.local_time_ms = f.system_time_ms;
-  f.voltage_v = 4.9;
-  f.pos_3d_m = {1.0 + 0.01 * seed, -2.0, 0.3};
-  f.quaternion = {1.0f, 0.0f, 0.0f, 0.0f};
-  for (int i = 0; i < node_count; ++i) {
-    NodeFrame2Node n;
-    n.id = static_cast<std::uint8_t>(i + 1);
-    n.dis_m = 2.0 + 0.123 * i + 0.001 * seed;
-    n.fp_rssi_dbm = -80.0 - 0.5 * i - seed % 3;
-    n.rx_rssi_dbm = -78.0 - 0.5 * i;
-    n.system_time_ms = f.system_time_ms;
-    f.nodes.push_back(n);
-  }
-  return f;
-}
+// The golden frame and its decoded values: tests/testing/linktrack_golden.h.
 
 void ExpectSameFrame(const NodeFrame2& a, const NodeFrame2& b) {
   EXPECT_EQ(EncodeNodeFrame2(a), EncodeNodeFrame2(b));
@@ -117,12 +33,6 @@ void ExpectSameFrame(const NodeFrame2& a, const NodeFrame2& b) {
   }
 }
 
-std::string Garbage(std::mt19937* rng, int n) {
-  std::string s;
-  std::uniform_int_distribution<int> byte(0, 255);
-  for (int i = 0; i < n; ++i) s.push_back(static_cast<char>(byte(*rng)));
-  return s;
-}
 
 TEST(LinkTrackNodeFrame2, GoldenFrameDecodesToTheSpecValues) {
   const std::string golden = Golden();
@@ -405,194 +315,6 @@ TEST(LinkTrackNodeFrame2Stream, RandomAndMutatedInputNeverCrashes) {
     ASSERT_EQ(reader.stats().frames_rejected, stats.frames_rejected) << round;
     ASSERT_EQ(reader.stats().bytes_skipped, stats.bytes_skipped) << round;
   }
-}
-
-TEST(LinkTrackRows, EachNodeBecomesOneMeasurementAtTheFrameSystemTime) {
-  std::vector<Anchor> anchors = {{0, {0.0, 0.0, 2.5}}, {1, {5.0, 0.0, 2.5}}, {2, {5.0, 5.0, 2.5}},
-                                 {3, {0.0, 5.0, 2.5}}};
-  const MeasurementLog log = NodeFramesToLog({GoldenValues()}, anchors, "golden.bin");
-  ASSERT_EQ(log.measurements.size(), 4u);
-  ASSERT_EQ(log.truth.size(), 4u);
-  EXPECT_EQ(log.source, "golden.bin");
-  EXPECT_TRUE(log.columns.anchor_position);
-  EXPECT_FALSE(log.columns.los);
-  const Measurement& m = log.measurements[2];
-  EXPECT_DOUBLE_EQ(m.t_s, 1926.842);
-  EXPECT_EQ(m.anchor_id, 2);
-  EXPECT_DOUBLE_EQ(m.range_m, 6.728);
-  EXPECT_DOUBLE_EQ(m.fp_rssi_dbm, -101.0);
-  EXPECT_DOUBLE_EQ(m.rx_rssi_dbm, -79.5);
-  EXPECT_DOUBLE_EQ(m.rssd_db(), 21.5);
-  EXPECT_EQ(m.p_WA, Eigen::Vector3d(5.0, 5.0, 2.5));
-  EXPECT_EQ(log.truth[2].los, -1);
-
-  anchors.pop_back();  // anchor 3 unknown: its row has no position, so the column is not complete
-  const MeasurementLog partial = NodeFramesToLog({GoldenValues()}, anchors, "golden.bin");
-  EXPECT_FALSE(partial.columns.anchor_position);
-  EXPECT_TRUE(partial.measurements[3].p_WA.hasNaN());
-}
-
-TEST(LinkTrackRows, SystemTimeWrapAroundKeepsTimeIncreasing) {
-  NodeFrame2 a = SyntheticFrame(0, 1);
-  NodeFrame2 b = a;
-  a.system_time_ms = 0xFFFFFF00u;
-  b.system_time_ms = 0x00000010u;  // 0x110 ms later, after the u32 wrap
-  const MeasurementLog log = NodeFramesToLog({a, b}, {}, "wrap.bin");
-  ASSERT_EQ(log.measurements.size(), 2u);
-  EXPECT_NEAR(log.measurements[1].t_s - log.measurements[0].t_s, 0.272, 1e-9);
-}
-
-TEST(LinkTrackWriter, WritesOneFramePerTickAndReadsBackQuantizedRows) {
-  const std::string dir = testing::MakeTempDir();
-  const std::string path = dir + "/run.bin";
-  {
-    LinkTrackWriter writer(path);
-    writer.SetAnchors({{1, {0.0, 0.0, 2.5}}, {2, {6.0, 0.0, 2.5}}, {9, {3.0, 4.0, 2.0}}});
-    Measurement m1;
-    m1.anchor_id = 1;
-    m1.range_m = 3.17949;      // -> 3.179
-    m1.fp_rssi_dbm = -88.26;   // -> -88.5
-    m1.rx_rssi_dbm = -79.74;   // -> -79.5
-    Measurement m2 = m1;
-    m2.anchor_id = 2;
-    m2.range_m = 5.5481;
-    Measurement lost = m1;
-    lost.anchor_id = 9;
-    lost.range_m = kNaN;  // not heard: no node
-    writer.WriteTick(0.0, {1.0, 2.0, 0.3}, {m1, m2});
-    writer.WriteTick(0.1, {1.1, 2.0, 0.3}, {m1, lost});
-    writer.WriteTick(0.2, {1.2, 2.0, 0.3}, {});
-    EXPECT_FALSE(testing::FileExists(path)) << "visible before Commit";
-    writer.Commit();
-    EXPECT_EQ(writer.frames_written(), 3);
-    EXPECT_EQ(writer.nodes_written(), 3);
-    EXPECT_EQ(writer.sidecar_path(), path + ".anchors.yaml");
-  }
-  NodeFrame2StreamStats stats;
-  const std::vector<NodeFrame2> frames = ReadNodeFrame2File(path, &stats);
-  ASSERT_EQ(frames.size(), 3u);
-  EXPECT_EQ(stats.bytes_skipped, 0);
-  EXPECT_EQ(frames[1].system_time_ms, 100u);
-  EXPECT_EQ(frames[0].role, 2);
-  EXPECT_DOUBLE_EQ(frames[1].pos_3d_m.x(), 1.1);
-  EXPECT_EQ(frames[2].nodes.size(), 0u);
-
-  const MeasurementLog log = ReadLinkTrackLog(path, &stats);
-  ASSERT_EQ(log.measurements.size(), 3u);
-  EXPECT_EQ(stats.frames_read, 3);
-  EXPECT_TRUE(log.columns.anchor_position);
-  EXPECT_DOUBLE_EQ(log.measurements[0].range_m, 3.179);
-  EXPECT_DOUBLE_EQ(log.measurements[0].fp_rssi_dbm, -88.5);
-  EXPECT_DOUBLE_EQ(log.measurements[0].rx_rssi_dbm, -79.5);
-  EXPECT_DOUBLE_EQ(log.measurements[1].range_m, 5.548);
-  EXPECT_EQ(log.measurements[1].p_WA, Eigen::Vector3d(6.0, 0.0, 2.5));
-  EXPECT_DOUBLE_EQ(log.measurements[2].t_s, 0.1);
-  EXPECT_EQ(log.measurements[2].anchor_id, 1);
-
-  const std::vector<Anchor> sidecar = ReadLinkTrackAnchors(path + ".anchors.yaml");
-  ASSERT_EQ(sidecar.size(), 3u);  // anchor 9 was never heard but is in the layout
-  EXPECT_EQ(sidecar[2].id, 9);
-  EXPECT_EQ(sidecar[2].p_WA, Eigen::Vector3d(3.0, 4.0, 2.0));
-}
-
-TEST(LinkTrackWriter, TakesAnchorPositionsFromMeasurementsWhenNotGiven) {
-  const std::string path = testing::MakeTempDir() + "/seen.bin";
-  LinkTrackWriter writer(path);
-  Measurement m;
-  m.anchor_id = 4;
-  m.range_m = 2.0;
-  m.rx_rssi_dbm = -80.0;
-  m.fp_rssi_dbm = -82.0;
-  m.p_WA = {0.1, 0.2, 2.7};
-  writer.WriteTick(1.5, {0.0, 0.0, 0.0}, {m});
-  writer.Commit();
-  const std::vector<Anchor> anchors = ReadLinkTrackAnchors(LinkTrackAnchorsPath(path));
-  ASSERT_EQ(anchors.size(), 1u);
-  EXPECT_EQ(anchors[0].id, 4);
-  EXPECT_EQ(anchors[0].p_WA, Eigen::Vector3d(0.1, 0.2, 2.7));  // shortest round-trip text
-}
-
-TEST(LinkTrackWriter, RejectsWhatTheFormatCannotCarry) {
-  const std::string path = testing::MakeTempDir() + "/bad.bin";
-  LinkTrackWriter writer(path);
-  Measurement m;
-  m.anchor_id = 256;
-  m.range_m = 1.0;
-  EXPECT_THROW(writer.WriteTick(0.0, Eigen::Vector3d::Zero(), {m}), InputError);
-  EXPECT_THROW(writer.WriteTick(-1.0, Eigen::Vector3d::Zero(), {}), InputError);
-  EXPECT_THROW(writer.WriteTick(kNaN, Eigen::Vector3d::Zero(), {}), InputError);
-  EXPECT_THROW(writer.SetAnchors({{-3, Eigen::Vector3d::Zero()}}), InputError);
-}
-
-TEST(LinkTrackLog, EmptyFileIsAnErrorNamingTheFile) {
-  const std::string path = testing::MakeTempDir() + "/empty.bin";
-  testing::WriteFile(path, "");
-  try {
-    ReadLinkTrackLog(path);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW(ReadLinkTrackLog(path + ".missing"), InputError);
-}
-
-TEST(LinkTrackLog, GarbageFileGivesAnEmptyLogAndTheSkipCount) {
-  const std::string path = testing::MakeTempDir() + "/garbage.bin";
-  std::mt19937 rng(3);
-  testing::WriteFile(path, Garbage(&rng, 4096));
-  NodeFrame2StreamStats stats;
-  const MeasurementLog log = ReadLinkTrackLog(path, &stats);
-  EXPECT_TRUE(log.measurements.empty());
-  EXPECT_TRUE(log.truth.empty());
-  EXPECT_EQ(stats.frames_read, 0);
-  EXPECT_EQ(stats.bytes_skipped, 4096);
-}
-
-// Table: a malformed sidecar and a piece of the message it must produce.
-TEST(LinkTrackAnchors, BadSidecarRaisesInputErrorNamingFileAndField) {
-  struct Row {
-    const char* yaml;
-    const char* message;
-  };
-  const Row rows[] = {
-      {"", "expected a map"},
-      {"anchors: 3\n", "anchors: expected a list"},
-      {"format: other\nanchors: []\n", "format"},
-      {"version: 2\nanchors: []\n", "version: expected 1"},
-      {"anchors:\n  - {p_WA: [0, 0, 0]}\n", "id: missing"},
-      {"anchors:\n  - {id: 1, p_WA: [0, 0]}\n", "p_WA: expected [x, y, z]"},
-      {"anchors:\n  - {id: 1, p_WA: [0, zero, 0]}\n", ":2"},
-      {"anchors:\n  - {id: 1, p_WA: [0, .nan, 0]}\n", "finite"},
-      {"anchors:\n  - {id: 300, p_WA: [0, 0, 0]}\n", "0..255"},
-      {"anchors:\n  - {id: 1, p_WA: [0, 0, 0]}\n  - {id: 1, p_WA: [1, 0, 0]}\n", "duplicate"},
-      {"anchors: [\n", "invalid YAML"},
-  };
-  const std::string dir = testing::MakeTempDir();
-  int i = 0;
-  for (const Row& row : rows) {
-    const std::string path = dir + "/s" + std::to_string(i++) + ".yaml";
-    testing::WriteFile(path, row.yaml);
-    try {
-      ReadLinkTrackAnchors(path);
-      ADD_FAILURE() << "no error for: " << row.yaml;
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(path), std::string::npos) << what;
-      EXPECT_NE(what.find(row.message), std::string::npos) << "expected '" << row.message << "' in: " << what;
-    }
-  }
-}
-
-TEST(LinkTrackAnchors, RoundTripKeepsEveryBit) {
-  const std::string path = testing::MakeTempDir() + "/a.yaml";
-  const std::vector<Anchor> anchors = {{3, {0.1, -2.0 / 3.0, 1e-9}}, {0, {12.0, 0.0, -0.0}}};
-  WriteLinkTrackAnchors(path, anchors);
-  const std::vector<Anchor> back = ReadLinkTrackAnchors(path);
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[0].id, 0);  // sorted by id
-  EXPECT_EQ(back[0].p_WA, anchors[1].p_WA);
-  EXPECT_EQ(back[1].p_WA, anchors[0].p_WA);
 }
 
 }  // namespace

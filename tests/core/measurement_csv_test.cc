@@ -34,7 +34,9 @@ GroundTruth SampleTruth() {
 TEST(MeasurementCsv, RoundTripPreservesEveryColumn) {
   const std::string path = testing::MakeTempDir() + "/m.csv";
   MeasurementCsvWriter writer(path);
-  writer.Write(SampleMeasurement(), SampleTruth(), Eigen::Vector3d(3.0, 4.0, 1.5));
+  GroundTruth hard = SampleTruth();
+  hard.p_WReflection = {3.0, 4.0, 1.5};
+  writer.Write(SampleMeasurement(), hard);
   Measurement los = SampleMeasurement();
   GroundTruth los_truth = SampleTruth();
   los_truth.los = 1;
@@ -58,9 +60,39 @@ TEST(MeasurementCsv, RoundTripPreservesEveryColumn) {
   EXPECT_EQ(g.condition, Condition::kNlosHard);
   EXPECT_DOUBLE_EQ(g.true_range_m, 4.1234);
   EXPECT_EQ(g.p_WT, Eigen::Vector3d(0.5, 0.25, 0.3));
+  EXPECT_DOUBLE_EQ(g.tag_yaw_rad, 1.5708);
+  EXPECT_EQ(g.p_WReflection, Eigen::Vector3d(3.0, 4.0, 1.5));
   EXPECT_EQ(log.truth[1].los, 1);
   EXPECT_EQ(log.truth[1].condition, Condition::kLos);
+  EXPECT_TRUE(log.truth[1].p_WReflection.array().isNaN().all());  // empty refl_* fields
   EXPECT_TRUE(log.columns.tag_position);
+  EXPECT_TRUE(log.columns.tag_yaw);
+  EXPECT_TRUE(log.columns.reflection);
+  EXPECT_FALSE(log.columns.p_los);
+  EXPECT_TRUE(log.p_los.empty());
+}
+
+TEST(MeasurementCsv, PLosColumnRoundTripsAndIsRangeChecked) {
+  const std::string dir = testing::MakeTempDir();
+  MeasurementCsvWriter writer(dir + "/p.csv", /*p_los_column=*/true);
+  writer.Write(SampleMeasurement(), SampleTruth(), 0.25);
+  writer.Write(SampleMeasurement(), SampleTruth(), 1.0);
+  writer.Commit();
+  const std::string text = testing::ReadFile(dir + "/p.csv");
+  EXPECT_NE(text.find(",refl_z,p_los\n"), std::string::npos);
+  const MeasurementLog log = ReadMeasurementCsv(dir + "/p.csv");
+  EXPECT_TRUE(log.columns.p_los);
+  ASSERT_EQ(log.p_los.size(), 2u);
+  EXPECT_DOUBLE_EQ(log.p_los[0], 0.25);
+  EXPECT_DOUBLE_EQ(log.p_los[1], 1.0);
+
+  testing::WriteFile(dir + "/bad.csv", "range_m,p_los\n1.0,0.5\n2.0,1.5\n");
+  try {
+    ReadMeasurementCsv(dir + "/bad.csv");
+    FAIL() << "p_los 1.5 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 'p_los'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MeasurementCsv, HeaderMatchesDocumentedSchema) {

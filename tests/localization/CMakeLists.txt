@@ -4,5 +4,5 @@ uwb_add_test(NAME localization_tests
     epochs_test.cc
     error_statistics_test.cc
     localizer_test.cc
-    results_csv_test.cc
+    evaluation_test.cc
   LIBS uwb::localization)

@@ -8,6 +8,10 @@
 namespace uwb::localization {
 namespace {
 
+std::vector<Epoch> GroupEpochs(const core::MeasurementLog& log, double window_s) {
+  return localization::GroupEpochs(log.source, log.measurements, window_s);
+}
+
 core::MeasurementLog Rows(const std::vector<std::pair<double, int>>& t_and_id) {
   core::MeasurementLog log = testing::EmptyLog();
   for (const auto& [t, id] : t_and_id) {
@@ -65,7 +69,7 @@ TEST(GroupEpochs, DuplicateAnchorInOneTickIsAnError) {
 TEST(GroupEpochs, RefusesLogsWithoutTimeAndBadWindows) {
   core::MeasurementLog log = Rows({{0.0, 1}});
   EXPECT_THROW(GroupEpochs(log, -0.1), core::InputError);
-  log.columns.t_s = false;
+  log.measurements[0].t_s = core::kNaN;
   EXPECT_THROW(GroupEpochs(log, 0.0), core::InputError);
 }
 

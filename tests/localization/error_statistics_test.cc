@@ -25,8 +25,8 @@ TEST(ErrorStatistics, EmptyInputGivesNaN) {
   EXPECT_TRUE(std::isnan(s.p95_m));
 }
 
-EpochResult Result(Method method, SolveStatus status, double error_m) {
-  EpochResult r;
+core::EpochEstimate Result(Method method, SolveStatus status, double error_m) {
+  core::EpochEstimate r;
   r.method = method;
   r.status = status;
   r.error_m = status == SolveStatus::kOk ? error_m : core::kNaN;
@@ -35,7 +35,7 @@ EpochResult Result(Method method, SolveStatus status, double error_m) {
 }
 
 TEST(Summarize, CountsStatusesAndImprovementOfTheMeanOverNwls) {
-  const std::vector<EpochResult> results = {
+  const std::vector<core::EpochEstimate> results = {
       Result(Method::kNwls, SolveStatus::kOk, 1.0),         Result(Method::kWls, SolveStatus::kOk, 1.0),
       Result(Method::kNwls, SolveStatus::kOk, 3.0),         Result(Method::kWls, SolveStatus::kOk, 2.0),
       Result(Method::kNwls, SolveStatus::kDegenerate, 0.0), Result(Method::kWls, SolveStatus::kNotConverged, 0.0),
@@ -58,7 +58,7 @@ TEST(Summarize, CountsStatusesAndImprovementOfTheMeanOverNwls) {
 }
 
 TEST(FormatErrorCdfCsv, SortsEachMethodsErrors) {
-  const std::vector<EpochResult> results = {Result(Method::kRobust, SolveStatus::kOk, 2.0),
+  const std::vector<core::EpochEstimate> results = {Result(Method::kRobust, SolveStatus::kOk, 2.0),
                                             Result(Method::kRobust, SolveStatus::kOk, 1.0),
                                             Result(Method::kRobust, SolveStatus::kDegenerate, 0.0),
                                             Result(Method::kNwls, SolveStatus::kOk, 4.0)};

@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 
 #include "core/error.h"
 #include "localization/epochs.h"
+#include "localization/evaluation.h"
 #include "log_builder.h"
 
 namespace uwb::localization {
@@ -15,19 +17,44 @@ using testing::AddEpoch;
 using testing::EmptyLog;
 using testing::RoomAnchors;
 
+// The results as the pipeline produces them: Localize (measurements and weights only), then Evaluate
+// against the log's truth. Oracle's weights come from the truth explicitly, as the pipeline passes them.
+struct Evaluated {
+  std::vector<core::EpochEstimate> results;
+  int n_epochs = 0;
+};
+
+Evaluated LocalizeAndEvaluate(const core::MeasurementLog& log, const std::vector<Method>& methods,
+                        const std::vector<double>& p_los, LocalizeOptions options) {
+  options.methods = methods;
+  RangeWeights weights;
+  weights.p_los = p_los;
+  if (std::any_of(methods.begin(), methods.end(), MethodNeedsTruthLabels)) {
+    weights.oracle = OracleWeights(log.source, log.truth);
+  }
+  const LocalizeRun run = Localize(log.source, log.measurements, weights, options);
+  return {Evaluate(run, log.truth), static_cast<int>(run.epochs.size())};
+}
+
+// 2-D options with the tag height known.
+LocalizeOptions Options2d(double tag_z_m) {
+  LocalizeOptions options;
+  options.tag_z_m = tag_z_m;
+  return options;
+}
+
 TEST(Localize, SolvesEveryEpochAndMeasuresErrorAgainstTruth) {
   core::MeasurementLog log = EmptyLog();
   const Eigen::Vector3d p0(2.0, 3.0, 0.2), p1(2.5, 3.2, 0.2);
   AddEpoch(&log, 0.0, p0, RoomAnchors(), {0, 1, 2, 3, 4});
   AddEpoch(&log, 0.1, p1, RoomAnchors(), {0, 1, 2, 3});
-  const LocalizeRun run = Localize(log, {Method::kNwls, Method::kRobust}, {}, LocalizeOptions{});
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kNwls, Method::kRobust}, {}, Options2d(0.2));
   EXPECT_EQ(run.n_epochs, 2);
-  EXPECT_DOUBLE_EQ(run.tag_z_m, 0.2);  // the truth's tag height
   ASSERT_EQ(run.results.size(), 4u);
   EXPECT_EQ(run.results[0].method, Method::kNwls);
   EXPECT_EQ(run.results[1].method, Method::kRobust);
   EXPECT_EQ(run.results[2].n_anchors, 4);
-  for (const EpochResult& r : run.results) {
+  for (const core::EpochEstimate& r : run.results) {
     ASSERT_EQ(r.status, SolveStatus::kOk);
     EXPECT_LT(r.error_m, 1e-6);
   }
@@ -37,11 +64,9 @@ TEST(Localize, SolvesEveryEpochAndMeasuresErrorAgainstTruth) {
 TEST(Localize, ExplicitTagHeightIsUsedIn2d) {
   core::MeasurementLog log = EmptyLog();
   AddEpoch(&log, 0.0, Eigen::Vector3d(2.0, 3.0, 1.0), RoomAnchors(), {0, 1, 2, 3, 4});
-  LocalizeOptions options;
-  options.tag_z_m = 1.0;
   log.columns.tag_position = false;
   for (auto& t : log.truth) t.p_WT = Eigen::Vector3d::Constant(core::kNaN);
-  const LocalizeRun run = Localize(log, {Method::kNwls}, {}, options);
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kNwls}, {}, Options2d(1.0));
   ASSERT_EQ(run.results[0].status, SolveStatus::kOk);
   EXPECT_NEAR((run.results[0].p_WT - Eigen::Vector3d(2.0, 3.0, 1.0)).norm(), 0.0, 1e-6);
   EXPECT_TRUE(std::isnan(run.results[0].error_m));  // no ground truth, no error
@@ -62,11 +87,10 @@ TEST(Localize, BadEpochsNeitherCrashNorCorruptTheNextInitialGuess) {
   AddEpoch(&log, 3.0, home, anchors, {0, 1});        // too few
   AddEpoch(&log, 4.0, home, anchors, {5, 6, 7});     // collinear
   AddEpoch(&log, 5.0, home, anchors, {0, 1, 2, 3});
-  LocalizeOptions options;
+  LocalizeOptions options = Options2d(0.0);
   options.solver.max_iterations = 2;
-  options.has_start = true;
   options.p_WT_start = home;
-  const LocalizeRun run = Localize(log, {Method::kNwls}, {}, options);
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kNwls}, {}, options);
   ASSERT_EQ(run.results.size(), 5u);
   EXPECT_EQ(run.results[0].status, SolveStatus::kOk);
   EXPECT_EQ(run.results[1].status, SolveStatus::kNotConverged);
@@ -83,9 +107,9 @@ TEST(Localize, BadEpochsNeitherCrashNorCorruptTheNextInitialGuess) {
 TEST(Localize, SeedsFromLinearizedMultilaterationWithoutStart) {
   core::MeasurementLog log = EmptyLog();
   AddEpoch(&log, 0.0, Eigen::Vector3d(8.0, 7.0, 0.0), RoomAnchors(), {0, 1, 2, 3, 4});
-  LocalizeOptions options;
+  LocalizeOptions options = Options2d(0.0);
   options.solver.max_iterations = 2;  // only a close seed converges this fast
-  const LocalizeRun run = Localize(log, {Method::kNwls}, {}, options);
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kNwls}, {}, options);
   ASSERT_EQ(run.results[0].status, SolveStatus::kOk);
   EXPECT_LT(run.results[0].error_m, 1e-6);
 }
@@ -98,7 +122,7 @@ TEST(Localize, OracleDownweightsTrueNlosRanges) {
   AddEpoch(&log, 0.0, p, anchors, {0, 1, 2, 3, 4, 5});
   log.measurements[2].range_m += 2.5;  // NLOS excess delay
   log.truth[2].los = 0;
-  const LocalizeRun run = Localize(log, {Method::kNwls, Method::kOracle}, {}, LocalizeOptions{});
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kNwls, Method::kOracle}, {}, Options2d(0.0));
   ASSERT_EQ(run.results[0].status, SolveStatus::kOk);
   ASSERT_EQ(run.results[1].status, SolveStatus::kOk);
   EXPECT_LT(run.results[1].error_m, 0.5 * run.results[0].error_m);
@@ -109,11 +133,11 @@ TEST(Localize, ModelWeightsReachWlsAndWlsPaper) {
   const Eigen::Vector3d p(4.0, 3.0, 0.0);
   AddEpoch(&log, 0.0, p, RoomAnchors(), {0, 1, 2, 3, 4});
   std::vector<double> p_los(log.measurements.size(), 1.0);
-  const LocalizeRun run = Localize(log, {Method::kWls, Method::kWlsPaper}, p_los, LocalizeOptions{});
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kWls, Method::kWlsPaper}, p_los, Options2d(0.0));
   EXPECT_LT(run.results[0].error_m, 1e-6);
   EXPECT_LT(run.results[1].error_m, 1e-6);
   p_los.assign(p_los.size(), 0.5);  // the paper's form halves every range: its fix moves
-  const LocalizeRun halved = Localize(log, {Method::kWls, Method::kWlsPaper}, p_los, LocalizeOptions{});
+  const Evaluated halved = LocalizeAndEvaluate(log, {Method::kWls, Method::kWlsPaper}, p_los, Options2d(0.0));
   EXPECT_LT(halved.results[0].error_m, 1e-6);
   EXPECT_TRUE(halved.results[1].status != SolveStatus::kOk || halved.results[1].error_m > 0.1);
 }
@@ -123,10 +147,9 @@ TEST(Localize, ThreeDimensionalRunUsesFullError) {
   const Eigen::Vector3d p(4.0, 3.0, 1.2);
   AddEpoch(&log, 0.0, p, RoomAnchors(), {0, 1, 2, 3, 4});
   LocalizeOptions options;
-  options.solver.dims = 3;
-  options.has_start = true;
+  options.solver.dims = 3;  // no tag height needed
   options.p_WT_start = Eigen::Vector3d(5.0, 4.0, 1.0);
-  const LocalizeRun run = Localize(log, {Method::kNwls}, {}, options);
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kNwls}, {}, options);
   ASSERT_EQ(run.results[0].status, SolveStatus::kOk);
   EXPECT_NEAR((run.results[0].p_WT - p).norm(), 0.0, 1e-6);
 }
@@ -147,20 +170,24 @@ TEST(Localize, RefusesBadInputWithAClearMessage) {
       {"duplicate anchor", [](auto* log, auto*, auto*, auto*) { log->measurements[1].anchor_id = 0; },
        "anchor 0 appears twice in one epoch"},
       {"wls without model", [](auto*, auto* methods, auto*, auto*) { *methods = {Method::kNwls, Method::kWls}; },
-       "--methods wls: needs P(LOS) from a classifier"},
+       "methods: wls: needs P(LOS) from a classifier"},
       {"wls-paper without model", [](auto*, auto* methods, auto*, auto*) { *methods = {Method::kWlsPaper}; },
-       "--methods wls-paper: needs P(LOS)"},
+       "methods: wls-paper: needs P(LOS)"},
       {"p_los size", [](auto*, auto*, auto* p_los, auto*) { p_los->assign(2, 0.5); },
        "P(LOS): expected one value per measurement (5), got 2"},
       {"p_los range", [](auto*, auto*, auto* p_los, auto*) { p_los->assign(5, 0.5); (*p_los)[3] = 1.5; },
-       "data row 4: P(LOS): expected a probability in [0, 1]"},
+       "data row 4: P(LOS): expected a value in [0, 1]"},
       {"oracle without labels",
        [](auto* log, auto* methods, auto*, auto*) { *methods = {Method::kOracle}; log->truth[2].los = -1; },
        "oracle: expected a true LOS label"},
-      {"no anchor positions", [](auto* log, auto*, auto*, auto*) { log->columns.anchor_position = false; },
-       "anchor_x/anchor_y/anchor_z: expected anchor positions"},
-      {"no time stamps", [](auto* log, auto*, auto*, auto*) { log->columns.t_s = false; },
-       "t_s: expected a time stamp column"},
+      {"no anchor position", [](auto* log, auto*, auto*, auto*) { log->measurements[2].p_WA.x() = core::kNaN; },
+       "data row 3: anchor_x/y/z: expected a finite anchor position"},
+      {"no time stamp", [](auto* log, auto*, auto*, auto*) { log->measurements[4].t_s = core::kNaN; },
+       "data row 5: t_s: expected a finite time stamp"},
+      {"2-D without tag height", [](auto*, auto*, auto*, auto* options) { options->tag_z_m = core::kNaN; },
+       "tag_z_m: 2-D localization needs the known tag height"},
+      {"repeated method", [](auto*, auto* methods, auto*, auto*) { *methods = {Method::kNwls, Method::kNwls}; },
+       "methods: 'nwls' given twice"},
       {"no methods", [](auto*, auto* methods, auto*, auto*) { methods->clear(); }, "expected at least one method"},
       {"bad dims", [](auto*, auto*, auto*, auto* options) { options->solver.dims = 1; }, "dims: expected 2 or 3"},
       {"negative window", [](auto*, auto*, auto*, auto* options) { options->epoch_window_s = -1.0; },
@@ -171,10 +198,10 @@ TEST(Localize, RefusesBadInputWithAClearMessage) {
     AddEpoch(&log, 0.0, Eigen::Vector3d(2, 3, 0), RoomAnchors(), {0, 1, 2, 3, 4});
     std::vector<Method> methods = {Method::kNwls};
     std::vector<double> p_los;
-    LocalizeOptions options;
+    LocalizeOptions options = Options2d(0.0);
     row.breaks(&log, &methods, &p_los, &options);
     try {
-      Localize(log, methods, p_los, options);
+      LocalizeAndEvaluate(log, methods, p_los, options);
       ADD_FAILURE() << row.name << ": expected InputError";
     } catch (const core::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(row.message), std::string::npos)
@@ -182,6 +209,37 @@ TEST(Localize, RefusesBadInputWithAClearMessage) {
       EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << row.name << ": one line";
     }
   }
+}
+
+TEST(Localize, OracleWithoutItsWeightsIsRefusedEvenWhenTheLogHasLabels) {
+  // Localize takes no truth: the labels reach oracle only as weights the caller passes.
+  core::MeasurementLog log = EmptyLog();
+  AddEpoch(&log, 0.0, Eigen::Vector3d(2, 3, 0), RoomAnchors(), {0, 1, 2, 3, 4});
+  LocalizeOptions options = Options2d(0.0);
+  options.methods = {Method::kOracle};
+  try {
+    Localize(log.source, log.measurements, RangeWeights{}, options);
+    FAIL() << "oracle ran without weights";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("methods: oracle: needs the true LOS labels"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Localize, EstimatesDoNotDependOnTheTruth) {
+  core::MeasurementLog log = EmptyLog();
+  AddEpoch(&log, 0.0, Eigen::Vector3d(2, 3, 0), RoomAnchors(), {0, 1, 2, 3, 4});
+  AddEpoch(&log, 0.1, Eigen::Vector3d(2.2, 3.1, 0), RoomAnchors(), {0, 1, 2, 3});
+  LocalizeOptions options = Options2d(0.0);
+  const LocalizeRun a = Localize(log.source, log.measurements, {}, options);
+  for (auto& t : log.truth) t.p_WT += Eigen::Vector3d(30.0, -5.0, 2.0);  // truth moves, estimates must not
+  const LocalizeRun b = Localize(log.source, log.measurements, {}, options);
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (size_t i = 0; i < a.estimates.size(); ++i) {
+    EXPECT_EQ(a.estimates[i].p_WT, b.estimates[i].p_WT) << i;
+    EXPECT_TRUE(std::isnan(a.estimates[i].error_m)) << "estimation leaves error_m to Evaluate";
+  }
+  const std::vector<core::EpochEstimate> moved = Evaluate(b, log.truth);
+  EXPECT_GT(moved[0].error_m, 29.0);
 }
 
 TEST(ParseMethodList, RefusesUnknownEmptyAndRepeatedNames) {

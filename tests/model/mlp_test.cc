@@ -209,7 +209,7 @@ TEST(Trainer, InvalidOptionsAndDivergenceAreInputErrors) {
     TrainMlp(x, y, split.train, split.val, options, nullptr, nullptr);
     ADD_FAILURE() << "a 1e30 learning rate did not diverge";
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("try a lower --lr"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("try a lower learning rate (lr)"), std::string::npos) << e.what();
   }
 }
 

@@ -14,7 +14,7 @@ std::string RunToText(const Scene& scene, const RobotModel& robot, GeneratorOpti
   std::string text;
   while (gen.Next(&tick)) {
     for (const GeneratedRow& row : tick.rows) {
-      core::AppendMeasurementRow(&text, row.measurement, row.truth, row.p_WReflection);
+      core::AppendMeasurementRow(&text, row.measurement, row.truth);
       text += '\n';
     }
   }
@@ -56,7 +56,7 @@ TEST_F(GeneratorTest, RowsAreConsistentWithTheirGroundTruth) {
       EXPECT_DOUBLE_EQ(m.t_s, tick.t_s);
       EXPECT_NEAR(m.range_m * 1000.0, std::round(m.range_m * 1000.0), 1e-6);  // 1 mm
       EXPECT_NEAR(m.fp_rssi_dbm * 2.0, std::round(m.fp_rssi_dbm * 2.0), 1e-9);  // 0.5 dB
-      EXPECT_EQ(row.truth.condition == core::Condition::kNlosHard, !std::isnan(row.p_WReflection.x()));
+      EXPECT_EQ(row.truth.condition == core::Condition::kNlosHard, !std::isnan(row.truth.p_WReflection.x()));
     }
   }
   EXPECT_EQ(gen.summary().rows, rows);

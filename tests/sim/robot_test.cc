@@ -46,7 +46,7 @@ TEST(RobotLoader, MissingTagLinkNamesTheLinks) {
     FAIL();
   } catch (const core::InputError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("--tag-link: no link named 'antenna'"), std::string::npos) << what;
+    EXPECT_NE(what.find("tag_link: no link named 'antenna'"), std::string::npos) << what;
     EXPECT_NE(what.find("uwb_tag"), std::string::npos) << what;
   }
 }

@@ -1,15 +1,15 @@
-#include "localization/results_csv.h"
+#include "core/estimate_csv.h"
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "tests/testing/testing.h"
 
-namespace uwb::localization {
+namespace uwb::core {
 namespace {
 
-TEST(ResultsCsv, RoundTripsEveryField) {
-  std::vector<EpochResult> results(3);
+TEST(EstimatesCsv, RoundTripsEveryField) {
+  std::vector<EpochEstimate> results(3);
   results[0].t_s = 0.25;
   results[0].method = Method::kWlsPaper;
   results[0].p_WT = Eigen::Vector3d(1.5, -2.25, 0.125);
@@ -25,11 +25,11 @@ TEST(ResultsCsv, RoundTripsEveryField) {
   results[2].p_WT = Eigen::Vector3d(3, 4, 0);
   results[2].n_anchors = 3;  // no truth: error empty
   const std::string path = uwb::testing::MakeTempDir() + "/results.csv";
-  WriteResultsCsv(path, results);
+  WriteEstimatesCsv(path, results);
   const std::string text = uwb::testing::ReadFile(path);
   EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,method,x,y,z,status,n_anchors,error_m");
   EXPECT_NE(text.find("0.250000,robust,,,,degenerate,4,\n"), std::string::npos) << text;
-  const std::vector<EpochResult> back = ReadResultsCsv(path);
+  const std::vector<EpochEstimate> back = ReadEstimatesCsv(path);
   ASSERT_EQ(back.size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(back[i].method, results[i].method);
@@ -43,45 +43,47 @@ TEST(ResultsCsv, RoundTripsEveryField) {
   EXPECT_TRUE(std::isnan(back[2].error_m));
 }
 
-TEST(ResultsCsv, OptionalConditionColumnRoundTrips) {
-  std::vector<EpochResult> results(2);
+TEST(EstimatesCsv, OptionalConditionColumnRoundTrips) {
+  std::vector<EpochEstimate> results(2);
   results[0].p_WT = Eigen::Vector3d(1, 2, 0);
   results[0].condition_number = 24.5;
   results[1].status = SolveStatus::kTooFewAnchors;
-  const std::string text = FormatResultsCsv(results, true);
+  const std::string text = FormatEstimatesCsv(results, true);
   EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,method,x,y,z,status,n_anchors,error_m,condition_number");
   const std::string path = uwb::testing::MakeTempDir() + "/results.csv";
-  WriteResultsCsv(path, results, true);
-  const std::vector<EpochResult> back = ReadResultsCsv(path);
+  WriteEstimatesCsv(path, results, true);
+  const std::vector<EpochEstimate> back = ReadEstimatesCsv(path);
   ASSERT_EQ(back.size(), 2u);
   EXPECT_DOUBLE_EQ(back[0].condition_number, 24.5);
   EXPECT_TRUE(std::isnan(back[1].condition_number));
 }
 
-TEST(ResultsCsv, RefusesMalformedFiles) {
+TEST(EstimatesCsv, RefusesMalformedFiles) {
   const std::string header = "t_s,method,x,y,z,status,n_anchors,error_m\n";
   const std::vector<std::pair<std::string, std::string>> table = {
-      {"t_s,method,x,y,z,status,n_anchors\n0,nwls,1,2,0,ok,3\n", "expected column 'error_m'"},
-      {header + "0,lsq,1,2,0,ok,3,0.1\n", ":2: method: expected one of nwls"},
-      {header + "0,nwls,1,2,0,fine,3,0.1\n", ":2: status: expected ok, too_few_anchors"},
-      {header + "0,nwls,,,,ok,3,\n", ":2: x,y,z: expected a position on an 'ok' row"},
+      {"t_s,method,x,y,z,status,n_anchors\n0,nwls,1,2,0,ok,3\n", "missing column 'error_m'"},
+      {header + "0,lsq,1,2,0,ok,3,0.1\n", ":2: column 'method': expected one of nwls"},
+      {header + "0,nwls,1,2,0,fine,3,0.1\n", ":2: column 'status': expected ok, too_few_anchors"},
+      {header + "0,nwls,,,,ok,3,\n", ":2: columns 'x,y,z': expected a position on an 'ok' row"},
       {header + "0,nwls,1,2,0,degenerate,3,\n", "expected empty fields on a 'degenerate' row"},
-      {header + "0,nwls,1,2,0,ok,3,-1\n", "error_m: expected >= 0"},
+      {header + "0,nwls,1,2,0,ok,3,-1\n", "column 'error_m': expected >= 0"},
       {header + "0,nwls,1,two,0,ok,3,0.1\n", "expected a finite number"},
       {header, "expected at least one result row"},
+      {header + "0,NWLS,1,2,0,ok,3,0.1\n", ":2: column 'method': expected one of nwls"},  // names are exact
+      {"t_s,method,x,y,z,n_anchors,error_m\n0,nwls,1,2,0,3,0.1\n", "missing column 'status'"},
   };
   const std::string dir = uwb::testing::MakeTempDir();
   for (size_t i = 0; i < table.size(); ++i) {
     const std::string path = dir + "/bad" + std::to_string(i) + ".csv";
     uwb::testing::WriteFile(path, table[i].first);
     try {
-      ReadResultsCsv(path);
+      ReadEstimatesCsv(path);
       ADD_FAILURE() << "row " << i << ": expected InputError";
-    } catch (const core::InputError& e) {
+    } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(table[i].second), std::string::npos) << "row " << i << ": " << e.what();
     }
   }
 }
 
 }  // namespace
-}  // namespace uwb::localization
+}  // namespace uwb::core

@@ -1,0 +1,47 @@
+#include "core/text.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace uwb::core {
+
+std::vector<std::string> SplitList(std::string_view text, char separator) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  while (true) {
+    const size_t end = text.find(separator, start);
+    items.emplace_back(text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
+    if (end == std::string_view::npos) return items;
+    start = end + 1;
+  }
+}
+
+bool ParseFiniteDouble(std::string_view text, double* value) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  double v = 0.0;
+  const auto result = std::from_chars(begin, end, v);
+  if (text.empty() || result.ec != std::errc() || result.ptr != end || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
+}
+
+bool ParseInteger(std::string_view text, long* value) {
+  long v = 0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || result.ec != std::errc() || result.ptr != text.data() + text.size()) return false;
+  *value = v;
+  return true;
+}
+
+std::string JoinList(const std::vector<std::string>& items, std::string_view separator) {
+  std::string s;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) s += separator;
+    s += items[i];
+  }
+  return s;
+}
+
+}  // namespace uwb::core

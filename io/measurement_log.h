@@ -1,0 +1,23 @@
+#pragma once
+// Loading any measurement log by its kind: the measurement CSV (uwbsim's, eWINE's, Hanyang's) or a
+// LinkTrack NodeFrame2 stream (a real tag's or `uwbsim generate --format linktrack`'s).
+#include <string>
+
+#include "core/measurement.h"
+
+namespace uwb::io {
+
+// True when `path` is read as a LinkTrack NodeFrame2 stream: its name ends in ".bin", or its first two
+// bytes are the NodeFrame2 header 0x55 0x04.
+bool IsLinkTrackFile(const std::string& path);
+
+// Reads `path` into a log.
+// - A LinkTrack file (IsLinkTrackFile) is decoded as a NodeFrame2 stream, with anchor positions from
+//   its sidecar `<path>.anchors.yaml` when present (io/linktrack_log.h). *note (optional) receives a
+//   one-line count of the frames read and skipped. A stream with no good frame gives an EMPTY log (not
+//   an error), so callers must handle zero rows; an empty file is an error.
+// - Anything else is read as a measurement CSV (core::ReadMeasurementCsv), which refuses zero rows.
+// Throws core::InputError naming the file on bad input.
+core::MeasurementLog LoadMeasurementLog(const std::string& path, std::string* note = nullptr);
+
+}  // namespace uwb::io

@@ -1,0 +1,119 @@
+#include "io/run_metadata.h"
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace uwb::io {
+namespace {
+
+constexpr const char* kFormat = "uwbsim-run-metadata";
+constexpr int kVersion = 1;
+
+using Json = nlohmann::ordered_json;
+
+[[noreturn]] void Bad(const std::string& path, const std::string& field, const std::string& expected) {
+  core::ThrowInputError(path, "field '" + field + "': expected " + expected);
+}
+
+const Json& Field(const Json& j, const std::string& path, const std::string& key) {
+  const auto it = j.find(key);
+  if (it == j.end()) Bad(path, key, "to be present (missing required field)");
+  return *it;
+}
+
+std::string String(const Json& j, const std::string& path, const std::string& key) {
+  const Json& v = Field(j, path, key);
+  if (!v.is_string()) Bad(path, key, "a string");
+  return v.get<std::string>();
+}
+
+double Number(const Json& j, const std::string& path, const std::string& key) {
+  const Json& v = Field(j, path, key);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) Bad(path, key, "a finite number");
+  return v.get<double>();
+}
+
+}  // namespace
+
+std::string RunMetadataPath(const std::string& data_path) { return data_path + ".meta.json"; }
+
+std::string FormatRunMetadata(const RunMetadata& m) {
+  Json sets = Json::array();
+  for (const auto& [key, value] : m.sets) sets.push_back(Json{{"key", key}, {"value", value}});
+  const Json j = {{"format", kFormat},
+                  {"version", kVersion},
+                  {"uwbsim_version", m.uwbsim_version},
+                  {"scene", m.scene},
+                  {"scene_source", m.scene_source},
+                  {"layout", m.layout},
+                  {"trajectory", m.trajectory},
+                  {"seed", m.seed},
+                  {"duration_s", m.duration_s},
+                  {"rate_hz", m.rate_hz},
+                  {"sets", sets},
+                  {"robot_urdf", m.robot_urdf},
+                  {"tag_link", m.tag_link},
+                  {"tag_z_m", m.tag_z_m},
+                  {"data_format", m.data_format}};
+  return j.dump(2) + "\n";
+}
+
+void WriteRunMetadata(const std::string& path, const RunMetadata& meta) {
+  core::WriteFileAtomically(path, FormatRunMetadata(meta));
+}
+
+RunMetadata ReadRunMetadata(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) core::ThrowInputError(path, "cannot open the run metadata sidecar");
+  std::stringstream text;
+  text << in.rdbuf();
+  Json j;
+  try {
+    j = Json::parse(text.str());
+  } catch (const Json::parse_error& e) {
+    core::ThrowInputError(path, std::string("expected JSON run metadata: ") + e.what());
+  }
+  if (!j.is_object()) core::ThrowInputError(path, "expected a JSON object of run metadata");
+  if (String(j, path, "format") != kFormat) Bad(path, "format", std::string("'") + kFormat + "'");
+  const Json& version = Field(j, path, "version");
+  if (!version.is_number_integer() || version.get<long>() != kVersion) Bad(path, "version", "1");
+  RunMetadata m;
+  m.uwbsim_version = String(j, path, "uwbsim_version");
+  m.scene = String(j, path, "scene");
+  m.scene_source = String(j, path, "scene_source");
+  m.layout = String(j, path, "layout");
+  m.trajectory = String(j, path, "trajectory");
+  const Json& seed = Field(j, path, "seed");
+  if (!seed.is_number_unsigned()) Bad(path, "seed", "an unsigned integer");
+  m.seed = seed.get<unsigned long long>();
+  m.duration_s = Number(j, path, "duration_s");
+  m.rate_hz = Number(j, path, "rate_hz");
+  const Json& sets = Field(j, path, "sets");
+  if (!sets.is_array()) Bad(path, "sets", "an array of {key, value}");
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const std::string where = "sets[" + std::to_string(i) + "]";
+    if (!sets[i].is_object()) Bad(path, where, "an object {key, value}");
+    m.sets.emplace_back(String(sets[i], path + ": " + where, "key"), String(sets[i], path + ": " + where, "value"));
+  }
+  m.robot_urdf = String(j, path, "robot_urdf");
+  m.tag_link = String(j, path, "tag_link");
+  m.tag_z_m = Number(j, path, "tag_z_m");
+  m.data_format = String(j, path, "data_format");
+  return m;
+}
+
+std::optional<RunMetadata> ReadRunMetadataFor(const std::string& data_path) {
+  const std::string path = RunMetadataPath(data_path);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+  return ReadRunMetadata(path);
+}
+
+}  // namespace uwb::io

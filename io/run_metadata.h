@@ -1,0 +1,46 @@
+#pragma once
+// The run sidecar `<out>.meta.json` that `uwbsim generate` writes beside its output, so that the tools
+// downstream never have to guess what a run was: the scene, the anchor layout, the trajectory, the seed,
+// every --set value, the robot and its tag link, and the tag-link height (the known tag height that 2-D
+// localization needs). The CSV itself stays plain, so pandas.read_csv reads it as-is.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace uwb::io {
+
+struct RunMetadata {
+  std::string uwbsim_version;  // e.g. "0.1.0"
+  std::string scene;           // the scene's name (its `name:` field), e.g. "office"
+  std::string scene_source;    // how it was given: a built-in name, or the YAML path as given
+  std::string layout;          // anchor layout name
+  std::string trajectory;      // trajectory name
+  unsigned long long seed = 0;
+  double duration_s = 0.0;     // simulated seconds
+  double rate_hz = 0.0;        // tick rate
+  std::vector<std::pair<std::string, std::string>> sets;  // every --set key=value, in order
+  std::string robot_urdf;      // "robots/diff_drive.urdf" for the built-in robot, else the path as given
+  std::string tag_link;        // URDF link carrying the tag
+  double tag_z_m = 0.0;        // height of the tag link above the floor, W, metres (constant on a ground robot)
+  std::string data_format;     // "csv" or "linktrack"
+};
+
+// "<data path>.meta.json".
+std::string RunMetadataPath(const std::string& data_path);
+
+// The sidecar's JSON text (deterministic: fixed key order, shortest round-trip numbers).
+std::string FormatRunMetadata(const RunMetadata& meta);
+
+// Writes FormatRunMetadata atomically. Throws core::InputError when the directory is not writable.
+void WriteRunMetadata(const std::string& path, const RunMetadata& meta);
+
+// Parses a sidecar. Throws core::InputError naming the file and the field for invalid JSON, another
+// format or version, a missing field or one of the wrong type, or a non-finite number.
+RunMetadata ReadRunMetadata(const std::string& path);
+
+// The metadata of a data file: ReadRunMetadata(RunMetadataPath(data_path)) when that file exists, else
+// nothing (real logs have no sidecar). Throws as ReadRunMetadata for a sidecar that exists but is bad.
+std::optional<RunMetadata> ReadRunMetadataFor(const std::string& data_path);
+
+}  // namespace uwb::io

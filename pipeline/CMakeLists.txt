@@ -1,0 +1,18 @@
+# uwb::pipeline: whole scenarios as one call each (generate, train, classify, localize + evaluate,
+# render, plot). The only library that wires the modules together; apps/ and python/ are shells over it.
+find_package(nlohmann_json REQUIRED)
+
+add_library(uwb_pipeline
+  frames.cc
+  generate.cc
+  localize.cc
+  messages.cc
+  models.cc
+  render.cc
+)
+add_library(uwb::pipeline ALIAS uwb_pipeline)
+target_include_directories(uwb_pipeline PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(uwb_pipeline
+  PUBLIC uwb::core uwb::io uwb::sim uwb::model uwb::localization uwb::renders
+  PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(uwb_pipeline PRIVATE UWBSIM_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,46 @@
+#include "pipeline/frames.h"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "core/measurement_csv.h"
+#include "io/linktrack_log.h"
+
+namespace uwb::pipeline {
+
+FramesReport Frames(const FramesOptions& options) {
+  core::NodeFrame2StreamStats stats;
+  const core::MeasurementLog log = io::ReadLinkTrackLog(options.in, &stats);
+  FramesReport report;
+  report.rows = static_cast<long>(log.measurements.size());
+  report.text = options.in + ": " + stats.Summary() + "\n";
+  std::set<int> anchors;
+  double t_min = INFINITY, t_max = -INFINITY;
+  for (const core::Measurement& m : log.measurements) {
+    anchors.insert(m.anchor_id);
+    t_min = std::fmin(t_min, m.t_s);
+    t_max = std::fmax(t_max, m.t_s);
+  }
+  std::string ids;
+  for (int id : anchors) ids += (ids.empty() ? "" : " ") + std::to_string(id);
+  if (log.measurements.empty()) {
+    report.text += "0 rows\n";
+  } else {
+    char line[512];
+    std::snprintf(line, sizeof line, "%zu rows, anchors heard: %s; t_s %.3f .. %.3f; anchor positions: %s\n",
+                  log.measurements.size(), ids.c_str(), t_min, t_max,
+                  log.columns.anchor_position ? io::LinkTrackAnchorsPath(options.in).c_str()
+                                              : "none (no complete sidecar)");
+    report.text += line;
+  }
+  if (!options.out.empty()) {
+    core::MeasurementCsvWriter writer(options.out);
+    for (std::size_t i = 0; i < log.measurements.size(); ++i) writer.Write(log.measurements[i], log.truth[i]);
+    writer.Commit();
+    report.text += "wrote " + std::to_string(writer.rows_written()) + " rows to " + options.out + "\n";
+  }
+  return report;
+}
+
+}  // namespace uwb::pipeline

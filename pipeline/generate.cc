@@ -1,0 +1,205 @@
+#include "pipeline/generate.h"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <memory>
+
+#include "core/error.h"
+#include "core/measurement_csv.h"
+#include "io/linktrack_log.h"
+#include "sim/channel_model.h"
+#include "sim/generator.h"
+#include "sim/robot.h"
+#include "sim/scene.h"
+
+namespace uwb::pipeline {
+namespace {
+
+// Applies every set to the scene (material.*) or the channel options; unknown keys fail.
+void ApplySets(const std::vector<std::pair<std::string, std::string>>& sets, sim::Scene* scene,
+               sim::ChannelOptions* channel) {
+  for (const auto& [key, value] : sets) {
+    if (sim::ApplySceneOverride(scene, key, value)) continue;
+    std::string why;
+    if (!channel->Set(key, value, &why)) core::ThrowInputError("set " + key + "=" + value, why);
+  }
+  std::string why;
+  if (!channel->IsValid(&why)) core::ThrowInputError("set", why);
+}
+
+// Where ticks go: the measurement CSV, or a LinkTrack NodeFrame2 stream with its anchor sidecar.
+class TickSink {
+ public:
+  virtual ~TickSink() = default;
+  virtual void Write(const sim::Tick& tick) = 0;
+  virtual void Commit(const Messages& messages) = 0;
+};
+
+class CsvSink : public TickSink {
+ public:
+  explicit CsvSink(const std::string& path) : writer_(path) {}
+  void Write(const sim::Tick& tick) override {
+    for (const sim::GeneratedRow& row : tick.rows) writer_.Write(row.measurement, row.truth);
+  }
+  void Commit(const Messages&) override { writer_.Commit(); }
+
+ private:
+  core::MeasurementCsvWriter writer_;
+};
+
+// One frame per tick with the anchors heard as nodes. Frames carry no ground truth: the labels stay
+// in the simulator, as with a real tag.
+class LinkTrackSink : public TickSink {
+ public:
+  LinkTrackSink(const std::string& path, const std::vector<core::Anchor>& anchors) : writer_(path) {
+    writer_.SetAnchors(anchors);
+  }
+  void Write(const sim::Tick& tick) override {
+    measurements_.clear();
+    for (const sim::GeneratedRow& row : tick.rows) measurements_.push_back(row.measurement);
+    writer_.WriteTick(tick.t_s, tick.p_WT, measurements_);
+  }
+  void Commit(const Messages& messages) override {
+    writer_.Commit();
+    messages.Note("generate: " + std::to_string(writer_.frames_written()) + " LinkTrack frames, " +
+                  std::to_string(writer_.nodes_written()) + " nodes; anchor positions in " + writer_.sidecar_path());
+  }
+
+ private:
+  io::LinkTrackWriter writer_;
+  std::vector<core::Measurement> measurements_;
+};
+
+bool IsRegularFile(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string Format(const char* fmt, ...) {
+  char buffer[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buffer, sizeof buffer, fmt, args);
+  va_end(args);
+  return buffer;
+}
+
+std::string Summary(const GenerateOptions& options, const sim::Scene& scene, const sim::Generator& gen, double wall_s) {
+  const sim::GeneratorSummary& s = gen.summary();
+  const long attempts = s.rows + s.lost;
+  auto pct = [&](long n) { return attempts > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(attempts) : 0.0; };
+  auto count = [&](core::Condition c) {
+    const auto it = s.rows_by_condition.find(c);
+    return it == s.rows_by_condition.end() ? 0L : it->second;
+  };
+  std::string text = Format("generate: scene %s, layout %s (%zu anchors), trajectory %s, %.2f s at %.0f Hz, seed %llu\n",
+                            scene.name.c_str(), gen.layout().name.c_str(), gen.layout().anchors.size(),
+                            gen.trajectory().name.c_str(), gen.duration_s(), options.rate_hz,
+                            static_cast<unsigned long long>(options.seed));
+  text += Format("  ticks %ld, ranges written %ld, no signal %ld (%.1f %%)\n", s.ticks, s.rows, s.lost, pct(s.lost));
+  text += Format("  los %ld (%.1f %%), nlos_soft %ld (%.1f %%), nlos_hard %ld (%.1f %%)\n", count(core::Condition::kLos),
+                 pct(count(core::Condition::kLos)), count(core::Condition::kNlosSoft),
+                 pct(count(core::Condition::kNlosSoft)), count(core::Condition::kNlosHard),
+                 pct(count(core::Condition::kNlosHard)));
+  text += "  per anchor (heard / no signal):";
+  for (const core::Anchor& a : gen.layout().anchors) {
+    const auto heard = s.rows_by_anchor.count(a.id) ? s.rows_by_anchor.at(a.id) : 0L;
+    const auto lost = s.lost_by_anchor.count(a.id) ? s.lost_by_anchor.at(a.id) : 0L;
+    text += Format(" %d:%ld/%ld", a.id, heard, lost);
+  }
+  text += Format("\n  wrote %s in %.2f s (%.0f ranges/s, %.0fx real time)", options.out.c_str(), wall_s,
+                 wall_s > 0 ? static_cast<double>(s.rows) / wall_s : 0.0, wall_s > 0 ? gen.duration_s() / wall_s : 0.0);
+  return text;
+}
+
+}  // namespace
+
+bool GenerateOptions::IsValid(std::string* why) const {
+  if (scene.empty()) {
+    *why = "scene: expected a built-in scene name or a scene YAML file";
+    return false;
+  }
+  if (out.empty()) {
+    *why = "out: expected an output file";
+    return false;
+  }
+  return true;
+}
+
+std::pair<std::string, std::string> ParseSet(const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) core::ThrowInputError("set " + text, "expected key=value");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+GenerateReport Generate(const GenerateOptions& options, const Messages& messages) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("generate options", why);
+  sim::Scene scene = sim::LoadScene(options.scene);
+  sim::ChannelOptions channel;
+  ApplySets(options.sets, &scene, &channel);
+  const sim::RobotModel robot =
+      sim::LoadRobot(options.robot_urdf.empty() ? sim::DefaultRobotPath() : options.robot_urdf, options.tag_link);
+
+  sim::GeneratorOptions generator_options;
+  generator_options.layout = options.layout;
+  generator_options.trajectory = options.trajectory;
+  generator_options.duration_s = options.duration_s;
+  generator_options.rate_hz = options.rate_hz;
+  generator_options.seed = options.seed;
+  sim::Generator gen(scene, robot, channel, generator_options);
+
+  GenerateReport report;
+  io::RunMetadata& meta = report.metadata;
+  meta.uwbsim_version = Version();
+  meta.scene = scene.name;
+  meta.scene_source = options.scene;
+  meta.layout = gen.layout().name;
+  meta.trajectory = gen.trajectory().name;
+  meta.seed = options.seed;
+  meta.duration_s = gen.duration_s();
+  meta.rate_hz = options.rate_hz;
+  meta.sets = options.sets;
+  // Relative for the built-in robot, so the sidecar's bytes do not depend on where uwbsim is checked out.
+  meta.robot_urdf = options.robot_urdf.empty() ? "robots/diff_drive.urdf" : options.robot_urdf;
+  meta.tag_link = robot.tag_link;
+  // The base frame sits on the floor (sim::BasePose), so the tag link's height in the base frame is its
+  // height in W all run long.
+  meta.tag_z_m = robot.X_RT.translation().z();
+  meta.data_format = options.format == DataFormat::kCsv ? "csv" : "linktrack";
+
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<TickSink> sink;
+  if (options.format == DataFormat::kCsv) {
+    sink = std::make_unique<CsvSink>(options.out);
+  } else {
+    sink = std::make_unique<LinkTrackSink>(options.out, gen.layout().anchors);
+  }
+  sim::Tick tick;
+  long done = 0;
+  const long progress_every = std::max<long>(1, gen.num_ticks() / 10);
+  const bool progress = gen.num_ticks() >= 50000;
+  while (gen.Next(&tick)) {
+    sink->Write(tick);
+    if (progress && ++done % progress_every == 0) {
+      messages.Note(Format("generate: %3.0f %% (t = %.1f s)", 100.0 * done / gen.num_ticks(), tick.t_s));
+    }
+  }
+  sink->Commit(messages);
+  // A device or pipe (/dev/null, a FIFO) has no place beside it for a sidecar.
+  if (IsRegularFile(options.out)) {
+    report.metadata_path = io::RunMetadataPath(options.out);
+    io::WriteRunMetadata(report.metadata_path, meta);
+  }
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.rows = gen.summary().rows;
+  report.summary = Summary(options, scene, gen, report.wall_s);
+  return report;
+}
+
+}  // namespace uwb::pipeline

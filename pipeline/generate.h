@@ -1,0 +1,51 @@
+#pragma once
+// Generating a run: the Bullet world along a trajectory, written as the measurement CSV or a LinkTrack
+// NodeFrame2 stream, with the run metadata sidecar `<out>.meta.json` beside it (io/run_metadata.h).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/run_metadata.h"
+#include "pipeline/messages.h"
+
+namespace uwb::pipeline {
+
+enum class DataFormat { kCsv, kLinkTrack };
+
+struct GenerateOptions {
+  std::string scene;                 // built-in name (office, lobby, corridor) or a scene YAML path
+  std::string layout;                // anchor layout; empty = the scene's default_layout
+  std::string trajectory;            // empty = the scene's default_trajectory
+  double duration_s = 0.0;           // 0 = one lap of the trajectory
+  double rate_hz = 50.0;             // tick rate; the paper's LinkTrack ranges at 50 Hz (Section IV-A1)
+  uint64_t seed = 1;                 // the same seed gives byte-identical output
+  // Overrides, in order: channel keys (sim/README.md) and material.<name>.<field> scene keys.
+  std::vector<std::pair<std::string, std::string>> sets;
+  std::string robot_urdf;            // empty = robots/diff_drive.urdf
+  std::string tag_link = "uwb_tag";  // URDF link carrying the tag
+  DataFormat format = DataFormat::kCsv;
+  std::string out;                   // output file; written to a temporary name and renamed when complete
+
+  // False with the reason for an empty scene or out.
+  bool IsValid(std::string* why) const;
+};
+
+struct GenerateReport {
+  io::RunMetadata metadata;  // as written to <out>.meta.json
+  std::string metadata_path;
+  std::string summary;       // multi-line human summary (counts per condition and anchor, speed)
+  long rows = 0;
+  double wall_s = 0.0;
+};
+
+// Runs the whole generation. Progress lines (every 10 % for long runs) and the LinkTrack frame count go
+// to messages.note. Throws core::InputError for a bad scene, robot, key or value (naming the field; a
+// --set key is named "set <key>").
+GenerateReport Generate(const GenerateOptions& options, const Messages& messages = {});
+
+// Parses "key=value" (as --set gives it). Throws core::InputError "set <text>: expected key=value".
+std::pair<std::string, std::string> ParseSet(const std::string& text);
+
+}  // namespace uwb::pipeline

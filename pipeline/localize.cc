@@ -1,0 +1,155 @@
+#include "pipeline/localize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/estimate_csv.h"
+#include "io/measurement_log.h"
+#include "io/run_metadata.h"
+#include "localization/evaluation.h"
+#include "model/classifier.h"
+
+namespace uwb::pipeline {
+namespace {
+
+nlohmann::json NumberOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
+
+nlohmann::json SummaryJson(const std::vector<localization::MethodSummary>& summaries) {
+  nlohmann::json methods = nlohmann::json::array();
+  for (const localization::MethodSummary& s : summaries) {
+    nlohmann::json statuses;
+    for (int k = 0; k < core::kNumSolveStatuses; ++k) {
+      statuses[core::SolveStatusName(static_cast<core::SolveStatus>(k))] = s.status_counts[k];
+    }
+    methods.push_back({{"method", core::MethodName(s.method)},
+                       {"epochs", s.n_epochs},
+                       {"status_counts", statuses},
+                       {"errors", s.error.n},
+                       {"mean_m", NumberOrNull(s.error.mean_m)},
+                       {"median_m", NumberOrNull(s.error.median_m)},
+                       {"sd_m", NumberOrNull(s.error.sd_m)},
+                       {"rmse_m", NumberOrNull(s.error.rmse_m)},
+                       {"p90_m", NumberOrNull(s.error.p90_m)},
+                       {"p95_m", NumberOrNull(s.error.p95_m)},
+                       {"improvement_vs_nwls_pct", NumberOrNull(s.improvement_pct)},
+                       {"condition_number_median", NumberOrNull(s.condition_median)},
+                       {"condition_number_p95", NumberOrNull(s.condition_p95)}});
+  }
+  return methods;
+}
+
+std::vector<core::Method> DefaultMethods(bool have_p_los) {
+  if (have_p_los) return {core::Method::kNwls, core::Method::kWlsPaper, core::Method::kWls, core::Method::kRobust};
+  return {core::Method::kNwls, core::Method::kRobust};
+}
+
+}  // namespace
+
+bool LocalizeJobOptions::IsValid(std::string* why) const {
+  if (data.empty() || out.empty()) {
+    *why = "data, out: expected a measurement log to read and a results file to write";
+    return false;
+  }
+  // The tag height may still come from the run metadata, so it is not checked here.
+  localization::LocalizeOptions check = localize;
+  if (!methods.empty()) check.methods = methods;
+  if (check.solver.dims == 2 && std::isnan(check.tag_z_m)) check.tag_z_m = 0.0;
+  return check.IsValid(why);
+}
+
+LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Messages& messages) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("localize options", why);
+  const bool have_model = !options.model.empty();
+  std::string note;
+  const core::MeasurementLog log = io::LoadMeasurementLog(options.data, &note);
+  if (!note.empty()) messages.Note("uwbsim: " + note);
+  const bool column = log.columns.p_los;
+  localization::LocalizeOptions localize = options.localize;
+  localize.methods = options.methods.empty() ? DefaultMethods(have_model || column) : options.methods;
+  const bool needs_p_los = std::any_of(localize.methods.begin(), localize.methods.end(), localization::MethodNeedsModel);
+  if (needs_p_los && !have_model && !column) {
+    const auto it = std::find_if(localize.methods.begin(), localize.methods.end(), localization::MethodNeedsModel);
+    core::ThrowInputError(std::string("methods: ") + core::MethodName(*it),
+                          "needs P(LOS): give a classifier model, or data with classify's p_los column (nwls, "
+                          "robust and oracle run without one)");
+  }
+
+  LocalizeReport report;
+  report.source = log.source;
+  report.ranges = static_cast<long>(log.measurements.size());
+  if (localize.solver.dims == 2) {
+    if (std::isfinite(localize.tag_z_m)) {
+      report.tag_z_source = TagZSource::kOption;
+    } else if (const std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data)) {
+      localize.tag_z_m = meta->tag_z_m;
+      report.tag_z_source = TagZSource::kRunMetadata;
+    } else {
+      core::ThrowInputError("tag_z_m", "2-D localization needs the known tag height: " + options.data +
+                                           " has no run metadata (" + io::RunMetadataPath(options.data) +
+                                           ") to take it from");
+    }
+    report.tag_z_m = localize.tag_z_m;
+  }
+
+  localization::RangeWeights weights;
+  if (have_model) {
+    const model::Classifier classifier = model::Classifier::Load(options.model);
+    classifier.CheckCompatible(log);
+    if (column) messages.Warn("localize: the data's p_los column is ignored: P(LOS) comes from " + options.model);
+    if (needs_p_los) weights.p_los = classifier.PredictLos(log);
+  } else if (column && needs_p_los) {
+    weights.p_los = log.p_los;
+    report.p_los_from_column = true;
+  }
+  if (std::any_of(localize.methods.begin(), localize.methods.end(), localization::MethodNeedsTruthLabels)) {
+    weights.oracle = localization::OracleWeights(log.source, log.truth);
+  }
+
+  const localization::LocalizeRun run = localization::Localize(log.source, log.measurements, weights, localize);
+  report.epochs = static_cast<int>(run.epochs.size());
+  if (localize.epoch_window_s == 0.0 && report.epochs == static_cast<int>(log.measurements.size()) &&
+      report.epochs > 1) {
+    messages.Warn("localize: warning: every range has its own t_s, so every epoch has one anchor; this log is not "
+                  "tick-synchronised: set epoch_window_s (e.g. 0.05 s for 10 Hz ranging)");
+  }
+  int degenerate = 0;
+  for (const core::EpochEstimate& e : run.estimates) degenerate += e.status == core::SolveStatus::kDegenerate;
+  if (localize.solver.dims == 3 && 2 * degenerate > static_cast<int>(run.estimates.size())) {
+    messages.Warn("localize: warning: most epochs are degenerate in 3-D; anchors in one plane cannot fix z (its "
+                  "mirror image fits as well): solve 2-D with the tag height known (tag_z_m)");
+  }
+
+  report.evaluated = log.columns.tag_position;
+  report.estimates = report.evaluated ? localization::Evaluate(run, log.truth) : run.estimates;
+  core::WriteEstimatesCsv(options.out, report.estimates, options.condition_column);
+  report.summaries = localization::Summarize(report.estimates);
+  if (!options.summary_json.empty()) {
+    nlohmann::json j = {{"data", options.data},
+                        {"model", options.model},
+                        {"dims", localize.solver.dims},
+                        {"epoch_window_s", localize.epoch_window_s},
+                        {"tag_z_m", localize.solver.dims == 2 ? NumberOrNull(report.tag_z_m) : nlohmann::json()},
+                        {"epochs", report.epochs},
+                        {"methods", SummaryJson(report.summaries)}};
+    core::WriteFileAtomically(options.summary_json, j.dump(2) + "\n");
+  }
+  return report;
+}
+
+EvaluateReport EvaluateResults(const EvaluateJobOptions& options) {
+  const std::vector<core::EpochEstimate> estimates = core::ReadEstimatesCsv(options.results);
+  EvaluateReport report;
+  report.summaries = localization::Summarize(estimates);
+  if (!options.cdf_out.empty()) core::WriteFileAtomically(options.cdf_out, localization::FormatErrorCdfCsv(estimates));
+  if (!options.summary_json.empty()) {
+    nlohmann::json j = {{"results", options.results}, {"methods", SummaryJson(report.summaries)}};
+    core::WriteFileAtomically(options.summary_json, j.dump(2) + "\n");
+  }
+  return report;
+}
+
+}  // namespace uwb::pipeline

@@ -1,0 +1,225 @@
+#include "pipeline/models.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "core/atomic_file.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "core/measurement_csv.h"
+#include "io/measurement_log.h"
+#include "model/classifier.h"
+#include "model/mlp.h"
+
+namespace uwb::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string Fixed(double v, int decimals) {
+  std::string s;
+  core::AppendFixed(&s, v, decimals);
+  return s;
+}
+
+std::vector<core::MeasurementLog> LoadAll(const std::vector<std::string>& paths, const Messages& messages) {
+  if (paths.empty()) core::ThrowInputError("data", "expected at least one file");
+  std::vector<core::MeasurementLog> logs;
+  for (const std::string& p : paths) logs.push_back(LoadNonEmptyLog(p, messages));
+  return logs;
+}
+
+model::LabelledData LoadLabelled(const std::vector<std::string>& paths, const model::FeatureSpec& spec, long max_rows,
+                                 uint64_t seed, const Messages& messages) {
+  const std::vector<core::MeasurementLog> logs = LoadAll(paths, messages);
+  return model::SubsampleRows(model::BuildLabelledData(logs, spec), max_rows, seed);
+}
+
+std::string DataSummary(const model::LabelledData& data, const model::FeatureSpec& spec) {
+  long los = 0;
+  for (float v : data.y) los += v > 0.5f;
+  char line[512];
+  std::snprintf(line, sizeof line, "data: %d rows (%ld LOS, %ld NLOS) from %zu file(s), features %s", data.x.rows, los,
+                data.x.rows - los, data.sources.size(), model::JoinNames(spec.names).c_str());
+  return line;
+}
+
+}  // namespace
+
+core::MeasurementLog LoadNonEmptyLog(const std::string& path, const Messages& messages) {
+  std::string note;
+  core::MeasurementLog log = io::LoadMeasurementLog(path, &note);
+  if (!note.empty()) messages.Note("uwbsim: " + note);
+  if (log.measurements.empty()) core::ThrowInputError(path, "no measurements in the file, expected at least one row");
+  return log;
+}
+
+// ---- features -----------------------------------------------------------------------------------
+
+FeaturesReport Features(const FeaturesOptions& options) {
+  const core::MeasurementLog log = LoadNonEmptyLog(options.data, {});
+  model::RangingErrors(log);  // refuses a log without truth before any other work
+  model::FeatureSpec spec;
+  spec.std_window_s = options.std_window_s;
+  FeaturesReport report;
+  report.source = log.source;
+  if (!options.features.empty()) {
+    spec.names = options.features;
+    model::CheckFeaturesAvailable(log, spec);
+  } else {
+    spec.names = model::AvailableFeatures(log, model::AllFeatureNames(), options.std_window_s);
+    for (const std::string& f : model::AllFeatureNames()) {
+      if (std::find(spec.names.begin(), spec.names.end(), f) == spec.names.end()) report.unavailable.push_back(f);
+    }
+    if (spec.names.empty()) core::ThrowInputError(options.data, "no classifier feature can be computed from this file");
+  }
+  report.matrix = model::FeatureErrorSpearman(log, spec);
+  const model::SpearmanMatrix& m = report.matrix;
+  const size_t error = m.size() - 1;
+  char line[512];
+  std::snprintf(line, sizeof line, "Spearman correlation with the ranging error (range_m - true_range_m), %s, %ld rows\n",
+                log.source.c_str(), m.n_rows);
+  report.table = line;
+  std::snprintf(line, sizeof line, "  %-6s  %8s  %8s\n", "feature", "rho", "n");
+  report.table += line;
+  std::string csv = "feature,spearman_rho,n\n";
+  for (size_t j = 0; j < error; ++j) {
+    const double rho = m.at(j, error);
+    std::snprintf(line, sizeof line, "  %-6s  %+8.4f  %8ld\n", m.names[j].c_str(), rho, m.pairs(j, error));
+    report.table += line;
+    csv += m.names[j] + "," + Fixed(rho, 6) + "," + std::to_string(m.pairs(j, error)) + "\n";
+  }
+  for (const std::string& f : report.unavailable) {
+    std::snprintf(line, sizeof line, "  %-6s  (not available in this file)\n", f.c_str());
+    report.table += line;
+  }
+  if (!options.out.empty()) {
+    core::WriteFileAtomically(options.out, csv);
+    report.table += "wrote " + options.out + "\n";
+  }
+  return report;
+}
+
+// ---- train --------------------------------------------------------------------------------------
+
+bool TrainJobOptions::IsValid(std::string* why) const {
+  if (out.empty()) {
+    *why = "out: expected a model file to write";
+    return false;
+  }
+  return features.IsValid(why) && train.IsValid(why);
+}
+
+TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("train options", why);
+  const model::LabelledData data =
+      LoadLabelled(options.data, options.features, options.max_rows, options.train.seed, messages);
+  TrainReport report;
+  report.data_summary = DataSummary(data, options.features);
+  messages.Note(report.data_summary);
+  const model::RowSplit split = model::SplitRows(data.x.rows, options.train.val_fraction, options.train.seed);
+  char line[1024];
+  std::snprintf(line, sizeof line, "train: %s, %zu training / %zu validation rows, %zu parameters",
+                options.train.Describe().c_str(), split.train.size(), split.val.size(),
+                model::Mlp(data.x.cols, options.train.hidden).params().size());
+  report.plan = line;
+  messages.Note(report.plan);
+  const model::Classifier clf =
+      model::TrainClassifier(data, split.train, split.val, options.features, options.train, on_epoch, &report.train);
+  clf.Save(options.out);
+  std::snprintf(line, sizeof line, "wrote %s: %s MLP on %s, epoch %d kept, %.1f s training", options.out.c_str(),
+                model::FormatHidden(options.train.hidden).c_str(), model::JoinNames(options.features.names).c_str(),
+                report.train.kept_epoch, report.train.train_seconds);
+  report.result = line;
+  if (!split.val.empty()) {
+    std::snprintf(line, sizeof line, ", validation accuracy %.4f", report.train.val_accuracy);
+    report.result += line;
+  }
+  return report;
+}
+
+SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
+  std::string why;
+  if (!options.features.IsValid(&why) || !options.sweep.IsValid(&why)) core::ThrowInputError("sweep options", why);
+  const model::LabelledData data =
+      LoadLabelled(options.data, options.features, options.max_rows, options.sweep.train.seed, messages);
+  messages.Note(DataSummary(data, options.features));
+  SweepReport report;
+  report.result = model::RunSweep(
+      data, options.features, options.sweep,
+      [&](const model::SweepConfig& c, int epochs) {
+        messages.Note("sweep: " + std::to_string(c.layers) + " x " + std::to_string(c.neurons) + ", " +
+                      std::to_string(epochs) + " epochs");
+      },
+      on_epoch);
+  char line[512];
+  std::snprintf(line, sizeof line, "Table I sweep on %d training / %d held-out rows, features %s, epochs x %.3g\n",
+                report.result.train_rows, report.result.test_rows, model::JoinNames(options.features.names).c_str(),
+                options.sweep.epoch_scale);
+  report.table = line;
+  std::snprintf(line, sizeof line, "  %13s  %7s  %6s  %8s  %9s  %7s\n", "hidden layers", "neurons", "epochs", "accuracy",
+                "precision", "seconds");
+  report.table += line;
+  for (const model::SweepRow& r : report.result.rows) {
+    std::snprintf(line, sizeof line, "  %13d  %7d  %6d  %8.2f  %9.4f  %7.2f\n", r.config.layers, r.config.neurons,
+                  r.epochs_run, 100.0 * r.accuracy, r.precision, r.seconds);
+    report.table += line;
+  }
+  if (!options.out.empty()) {
+    core::WriteFileAtomically(options.out, model::FormatSweepCsv(report.result));
+    report.table += "wrote " + options.out + "\n";
+  }
+  return report;
+}
+
+// ---- classify -----------------------------------------------------------------------------------
+
+std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& title) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "%s (positive class = LOS, threshold 0.5)\n"
+                "  accuracy  %.4f\n  precision %.4f\n  recall    %.4f\n  F1        %.4f\n  ROC AUC   %.4f\n"
+                "  confusion matrix      predicted LOS  predicted NLOS\n"
+                "    actual LOS  %14ld  %14ld\n"
+                "    actual NLOS %14ld  %14ld\n",
+                title.c_str(), m.accuracy, m.precision, m.recall, m.f1, m.roc_auc, m.tp, m.fn, m.fp, m.tn);
+  return buf;
+}
+
+ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages) {
+  const model::Classifier clf = model::Classifier::Load(options.model);
+  std::string note;
+  const core::MeasurementLog log = io::LoadMeasurementLog(options.data, &note);
+  if (!note.empty()) messages.Note("uwbsim: " + note);
+  clf.CheckCompatible(log);
+  const auto t0 = Clock::now();
+  const std::vector<double> p = clf.PredictLos(log);
+  ClassifyReport report;
+  report.seconds = SecondsSince(t0);
+  report.rows = static_cast<long>(p.size());
+  report.source = log.source;
+  report.model_description = model::FormatHidden(clf.mlp().hidden()) + " MLP on " + model::JoinNames(clf.feature_names());
+  if (!io::IsLinkTrackFile(options.data)) {
+    core::WriteFileAtomically(options.out, core::CsvWithAppendedColumn(options.data, "p_los", p, 6));
+  } else {
+    core::MeasurementCsvWriter writer(options.out, /*p_los_column=*/true);
+    for (size_t i = 0; i < p.size(); ++i) writer.Write(log.measurements[i], log.truth[i], p[i]);
+    writer.Commit();
+  }
+  bool labelled = log.columns.los && !p.empty();
+  std::vector<float> y;
+  for (const auto& g : log.truth) {
+    labelled = labelled && g.los >= 0;
+    y.push_back(static_cast<float>(g.los));
+  }
+  report.labelled = labelled;
+  if (labelled) report.metrics = model::EvaluateBinary(p, y);
+  return report;
+}
+
+}  // namespace uwb::pipeline

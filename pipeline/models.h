@@ -1,0 +1,98 @@
+#pragma once
+// The classifier's whole jobs: the Fig. 3 feature table, training (and the Table I sweep), and
+// classifying a log (adding p_los).
+#include <string>
+#include <vector>
+
+#include "model/features.h"
+#include "model/metrics.h"
+#include "model/sweep.h"
+#include "model/trainer.h"
+#include "pipeline/messages.h"
+
+namespace uwb::pipeline {
+
+// ---- features -----------------------------------------------------------------------------------
+
+struct FeaturesOptions {
+  std::string data;                   // measurement log with true ranges
+  std::vector<std::string> features;  // empty: every feature the file can provide
+  double std_window_s = 0.5;
+  std::string out;                    // optional CSV feature,spearman_rho,n
+};
+
+struct FeaturesReport {
+  std::string source;
+  model::SpearmanMatrix matrix;         // the features then "error"
+  std::vector<std::string> unavailable;  // features the file cannot provide (when none were asked for)
+  std::string table;                     // the human table, as `uwbsim features` prints it
+};
+
+// Throws core::InputError for a log without true ranges or a feature it cannot provide.
+FeaturesReport Features(const FeaturesOptions& options);
+
+// ---- train --------------------------------------------------------------------------------------
+
+struct TrainJobOptions {
+  std::vector<std::string> data;  // labelled logs (LOS and NLOS may be separate files)
+  model::FeatureSpec features;
+  model::TrainOptions train;
+  long max_rows = 0;              // use a seeded random subset of at most this many rows (0 = all)
+  std::string out;                // model file
+
+  bool IsValid(std::string* why) const;
+};
+
+struct TrainReport {
+  std::string data_summary;  // "data: N rows (L LOS, M NLOS) from F file(s), features ..."
+  std::string plan;          // "train: <options>, T training / V validation rows, P parameters"
+  std::string result;        // "wrote MODEL: ... validation accuracy ..."
+  model::TrainResult train;
+};
+
+// Loads the logs, trains and writes the model file atomically. One note per epoch.
+TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages = {});
+
+struct SweepJobOptions {
+  std::vector<std::string> data;
+  model::FeatureSpec features;
+  model::SweepOptions sweep;
+  long max_rows = 0;
+  std::string out;  // optional CSV
+};
+
+struct SweepReport {
+  model::SweepResult result;
+  std::string table;  // the Table I text
+};
+
+SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages = {});
+
+// ---- classify -----------------------------------------------------------------------------------
+
+struct ClassifyOptions {
+  std::string model;
+  std::string data;
+  std::string out;  // the input rows plus p_los
+};
+
+struct ClassifyReport {
+  long rows = 0;
+  double seconds = 0.0;
+  std::string model_description;  // "3x100 MLP on rx,fp,rssd,std"
+  bool labelled = false;          // the log has a true label on every row
+  model::BinaryMetrics metrics;   // when labelled
+  std::string source;
+};
+
+// Classifies every row and writes `out`: a CSV input keeps every one of its columns (known to uwbsim or
+// not) with p_los appended; a LinkTrack input is written in the measurement CSV schema plus p_los.
+ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages = {});
+
+// The classification metrics block as `classify` prints it.
+std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& title);
+
+// Loads one log (io::LoadMeasurementLog) and refuses one with no rows. The LinkTrack note goes to messages.
+core::MeasurementLog LoadNonEmptyLog(const std::string& path, const Messages& messages);
+
+}  // namespace uwb::pipeline

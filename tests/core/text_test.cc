@@ -1,0 +1,61 @@
+#include "core/text.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/csv.h"
+#include "core/error.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::core {
+namespace {
+
+TEST(SplitList, KeepsEmptyItemsSoCallersCanRefuseThem) {
+  EXPECT_EQ(SplitList("a,b,,c"), (std::vector<std::string>{"a", "b", "", "c"}));
+  EXPECT_EQ(SplitList(""), (std::vector<std::string>{""}));
+  EXPECT_EQ(SplitList("1280x720", 'x'), (std::vector<std::string>{"1280", "720"}));
+  EXPECT_EQ(SplitList("a,", ','), (std::vector<std::string>{"a", ""}));
+}
+
+TEST(ParseFiniteDouble, AcceptsOnlyAWholeFiniteNumber) {
+  double v = -1.0;
+  EXPECT_TRUE(ParseFiniteDouble("+2.5", &v));
+  EXPECT_DOUBLE_EQ(v, 2.5);
+  EXPECT_TRUE(ParseFiniteDouble("-1e-3", &v));
+  EXPECT_DOUBLE_EQ(v, -1e-3);
+  for (const char* bad : {"", " 1", "1 ", "1.5x", "nan", "inf", "1e999", "--1", "+"}) {
+    v = 7.0;
+    EXPECT_FALSE(ParseFiniteDouble(bad, &v)) << bad;
+    EXPECT_EQ(v, 7.0) << "untouched on failure: " << bad;
+  }
+}
+
+TEST(ParseInteger, RefusesFractionsAndOverflow) {
+  long v = 0;
+  EXPECT_TRUE(ParseInteger("-42", &v));
+  EXPECT_EQ(v, -42);
+  EXPECT_FALSE(ParseInteger("4.0", &v));
+  EXPECT_FALSE(ParseInteger("99999999999999999999999", &v));
+  EXPECT_FALSE(ParseInteger("", &v));
+}
+
+TEST(CsvWithAppendedColumn, KeepsEveryColumnAndRecordVerbatim) {
+  const std::string dir = testing::MakeTempDir();
+  // A BOM, CRLF line ends, an unknown column with odd spacing and a blank line, as real exports have.
+  testing::WriteFile(dir + "/in.csv", "\xEF\xBB\xBFstamp_ns,range_m\r\n123, 1.50\r\n\r\n456,2\r\n");
+  const std::string out = CsvWithAppendedColumn(dir + "/in.csv", "p_los", {0.25, 1.0 / 3.0}, 6);
+  EXPECT_EQ(out, "stamp_ns,range_m,p_los\n123, 1.50,0.250000\n456,2,0.333333\n");
+}
+
+TEST(CsvWithAppendedColumn, RefusesAColumnAlreadyThereAndAWrongCount) {
+  const std::string dir = testing::MakeTempDir();
+  testing::WriteFile(dir + "/p.csv", "range_m,p_los\n1,0.5\n");
+  EXPECT_THROW(CsvWithAppendedColumn(dir + "/p.csv", "p_los", {0.5}, 6), InputError);
+  testing::WriteFile(dir + "/q.csv", "range_m\n1\n2\n");
+  EXPECT_THROW(CsvWithAppendedColumn(dir + "/q.csv", "p_los", {0.5}, 6), InputError);
+  EXPECT_THROW(CsvWithAppendedColumn(dir + "/q.csv", "p_los", {0.5, 0.5, 0.5}, 6), InputError);
+}
+
+}  // namespace
+}  // namespace uwb::core

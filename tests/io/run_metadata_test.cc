@@ -1,0 +1,100 @@
+#include "io/run_metadata.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::io {
+namespace {
+
+RunMetadata Sample() {
+  RunMetadata m;
+  m.uwbsim_version = "0.1.0";
+  m.scene = "corridor";
+  m.scene_source = "corridor";
+  m.layout = "9";
+  m.trajectory = "test";
+  m.seed = 18446744073709551615ULL;  // the largest seed survives
+  m.duration_s = 12.5;
+  m.rate_hz = 50.0;
+  m.sets = {{"nlos_bias_scale", "2"}, {"material.concrete.relative_permittivity", "6"}};
+  m.robot_urdf = "robots/diff_drive.urdf";
+  m.tag_link = "uwb_tag";
+  m.tag_z_m = 0.8375;
+  m.data_format = "csv";
+  return m;
+}
+
+TEST(RunMetadata, RoundTripsEveryField) {
+  const std::string path = testing::MakeTempDir() + "/run.csv.meta.json";
+  WriteRunMetadata(path, Sample());
+  const RunMetadata m = ReadRunMetadata(path);
+  EXPECT_EQ(m.uwbsim_version, "0.1.0");
+  EXPECT_EQ(m.scene, "corridor");
+  EXPECT_EQ(m.scene_source, "corridor");
+  EXPECT_EQ(m.layout, "9");
+  EXPECT_EQ(m.trajectory, "test");
+  EXPECT_EQ(m.seed, 18446744073709551615ULL);
+  EXPECT_DOUBLE_EQ(m.duration_s, 12.5);
+  EXPECT_DOUBLE_EQ(m.rate_hz, 50.0);
+  ASSERT_EQ(m.sets.size(), 2u);
+  EXPECT_EQ(m.sets[1].first, "material.concrete.relative_permittivity");
+  EXPECT_EQ(m.sets[1].second, "6");
+  EXPECT_EQ(m.robot_urdf, "robots/diff_drive.urdf");
+  EXPECT_EQ(m.tag_link, "uwb_tag");
+  EXPECT_DOUBLE_EQ(m.tag_z_m, 0.8375);
+  EXPECT_EQ(m.data_format, "csv");
+}
+
+TEST(RunMetadata, SameMetadataGivesSameBytes) {
+  EXPECT_EQ(FormatRunMetadata(Sample()), FormatRunMetadata(Sample()));
+  RunMetadata other = Sample();
+  other.tag_z_m = 0.9;
+  EXPECT_NE(FormatRunMetadata(other), FormatRunMetadata(Sample()));
+}
+
+TEST(RunMetadata, SidecarSitsBesideTheDataAndIsOptional) {
+  const std::string dir = testing::MakeTempDir();
+  EXPECT_EQ(RunMetadataPath(dir + "/a.csv"), dir + "/a.csv.meta.json");
+  EXPECT_FALSE(ReadRunMetadataFor(dir + "/a.csv").has_value());
+  WriteRunMetadata(RunMetadataPath(dir + "/a.csv"), Sample());
+  ASSERT_TRUE(ReadRunMetadataFor(dir + "/a.csv").has_value());
+  EXPECT_EQ(ReadRunMetadataFor(dir + "/a.csv")->layout, "9");
+}
+
+TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
+  const std::string good = FormatRunMetadata(Sample());
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  const std::vector<std::pair<std::string, std::string>> table = {
+      {"{not json", "expected JSON run metadata"},
+      {"[1, 2]", "expected a JSON object"},
+      {replace("\"uwbsim-run-metadata\"", "\"something-else\""), "field 'format'"},
+      {replace("\"version\": 1", "\"version\": 2"), "field 'version'"},
+      {replace("\"tag_z_m\": 0.8375", "\"tag_z_m\": \"high\""), "field 'tag_z_m': expected a finite number"},
+      {replace("\"layout\": \"9\",", ""), "field 'layout'"},
+      {replace("\"seed\": 18446744073709551615", "\"seed\": -1"), "field 'seed'"},
+      {replace("\"key\": \"nlos_bias_scale\"", "\"key\": 3"), "sets[0]"},
+  };
+  const std::string dir = testing::MakeTempDir();
+  for (size_t i = 0; i < table.size(); ++i) {
+    const std::string path = dir + "/bad" + std::to_string(i) + ".meta.json";
+    testing::WriteFile(path, table[i].first);
+    try {
+      ReadRunMetadata(path);
+      ADD_FAILURE() << "row " << i << " accepted";
+    } catch (const core::InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(table[i].second), std::string::npos) << "row " << i << ": " << what;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uwb::io
