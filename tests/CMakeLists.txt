@@ -11,3 +11,9 @@ add_subdirectory(model)
 add_subdirectory(localization)
 add_subdirectory(renders)
 add_subdirectory(apps)
+
+# The include arrows between modules (STYLE.md's layering), checked on this tree, and the checker itself
+# checked on fixture trees that break each rule (so a checker that always passes would fail here).
+add_test(NAME layering_check COMMAND python3 "${UWB_SOURCE_DIR}/tools/check_layers.py" "${UWB_SOURCE_DIR}")
+add_test(NAME layering_check_fixtures
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers_test.py" "${UWB_SOURCE_DIR}/tools/check_layers.py")
