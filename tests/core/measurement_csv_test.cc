@@ -143,8 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadCsv>& info) { return std::string(info.param.name); });
 
 TEST(MeasurementCsv, ReadsRealEwineFile) {
-  const std::string path = testing::SharedDataPath("ewine_features.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/ewine_features.csv is missing; cannot check the real file";
+  UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", "reading the real eWINE file");
   const MeasurementLog log = ReadMeasurementCsv(path);
   EXPECT_EQ(log.measurements.size(), 37573u);
   long los = 0;
@@ -153,8 +152,7 @@ TEST(MeasurementCsv, ReadsRealEwineFile) {
 }
 
 TEST(MeasurementCsv, ReadsRealHanyangFile) {
-  const std::string path = testing::SharedDataPath("hanyang_los_trajA_case1.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/hanyang_los_trajA_case1.csv is missing";
+  UWB_REQUIRE_SHARED_DATA(path, "hanyang_los_trajA_case1.csv", "reading the real Hanyang log");
   const MeasurementLog log = ReadMeasurementCsv(path);
   EXPECT_EQ(log.measurements.size(), 8389u);
   EXPECT_TRUE(log.columns.anchor_position);

@@ -107,8 +107,7 @@ TEST(Classifier, PredictLosFollowsLogOrderAndSeparatesClasses) {
 }
 
 TEST(Classifier, EwineMlpReachesPublishedAccuracy) {
-  const std::string path = uwb::testing::SharedDataPath("ewine_features.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/ewine_features.csv is missing; cannot check the eWINE accuracy";
+  UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", "the MLP's published eWINE accuracy");
   const core::MeasurementLog log = core::ReadMeasurementCsv(path);
   FeatureSpec spec;
   spec.names = {"rx", "fp", "rssd"};

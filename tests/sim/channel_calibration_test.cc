@@ -50,17 +50,7 @@ Comparison Compare(const std::vector<ewine::EwineRow>& rows, const ChannelOption
   return c;
 }
 
-std::vector<ewine::EwineRow> LoadEwineOrEmpty() {
-  const std::string path = testing::SharedDataPath("ewine_features.csv");
-  if (path.empty()) return {};
-  return ewine::ReadEwine(path);
-}
-
-#define SKIP_WITHOUT_EWINE(rows)                                                                  \
-  if ((rows).empty()) {                                                                           \
-    GTEST_SKIP() << "../shared/data/ewine_features.csv is missing: the channel calibration "     \
-                    "against real data was NOT checked";                                          \
-  }
+constexpr char kEwineUnchecked[] = "the channel calibration against real eWINE data";
 
 void ExpectClassMatches(const char* name, const ClassStats& real, const ClassStats& syn) {
   const struct {
@@ -77,8 +67,8 @@ void ExpectClassMatches(const char* name, const ClassStats& real, const ClassSta
 }
 
 TEST(ChannelCalibration, LosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
-  const auto rows = LoadEwineOrEmpty();
-  SKIP_WITHOUT_EWINE(rows);
+  UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
+  const auto rows = ewine::ReadEwine(path);
   const Comparison c = Compare(rows, ChannelOptions{}, 20240601);
   ASSERT_GT(c.real[0].fp.n, 10000);
   ExpectClassMatches("LOS", c.real[0], c.synthetic[0]);
@@ -87,8 +77,8 @@ TEST(ChannelCalibration, LosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
 }
 
 TEST(ChannelCalibration, NlosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
-  const auto rows = LoadEwineOrEmpty();
-  SKIP_WITHOUT_EWINE(rows);
+  UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
+  const auto rows = ewine::ReadEwine(path);
   const Comparison c = Compare(rows, ChannelOptions{}, 20240602);
   ASSERT_GT(c.real[1].fp.n, 10000);
   ExpectClassMatches("NLOS", c.real[1], c.synthetic[1]);
@@ -97,8 +87,8 @@ TEST(ChannelCalibration, NlosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
 
 TEST(ChannelCalibration, NlosRssdGrowsWithRangeAsInEwine) {
   // eWINE: NLOS RSSD is about 3.9 dB below 1 m and about 12.9 dB at 8-14 m (../shared/data/README.md).
-  const auto rows = LoadEwineOrEmpty();
-  SKIP_WITHOUT_EWINE(rows);
+  UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
+  const auto rows = ewine::ReadEwine(path);
   ChannelModel model(ChannelOptions{}, ewine::EwineMaterials(), 7);
   Moments near, far;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -116,8 +106,8 @@ TEST(ChannelCalibration, NlosRssdGrowsWithRangeAsInEwine) {
 TEST(ChannelCalibration, DriftedModelFailsTheCalibrationBounds) {
   // The bounds above are tight enough to notice a model change of a few dB: a 3 dB weaker first path
   // moves the LOS fp mean out of the 1.5 dB band. (Guards against a test that cannot fail.)
-  const auto rows = LoadEwineOrEmpty();
-  SKIP_WITHOUT_EWINE(rows);
+  UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
+  const auto rows = ewine::ReadEwine(path);
   ChannelOptions drifted;
   drifted.fp_ref_dbm -= 3.0;
   const Comparison c = Compare(rows, drifted, 20240601);

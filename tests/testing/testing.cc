@@ -21,10 +21,25 @@ std::string SourceDir() {
 
 std::string RepoPath(const std::string& relative) { return SourceDir() + "/" + relative; }
 
+std::string SharedDataDir() {
+  if (const char* env = std::getenv("UWB_SHARED_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  return SourceDir() + "/../shared/data";
+}
+
 std::string SharedDataPath(const std::string& name) {
-  const std::string path = SourceDir() + "/../shared/data/" + name;
+  const std::string path = SharedDataDir() + "/" + name;
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 ? path : std::string();
+}
+
+bool RunningUnderCi() {
+  const char* env = std::getenv("CI");
+  return env != nullptr && std::string(env) == "true";
+}
+
+std::string MissingSharedDataMessage(const std::string& name, const std::string& what) {
+  return SharedDataDir() + "/" + name + " is missing: " + what + " was NOT checked (put the data in " +
+         "../shared/data next to the repository, or point UWB_SHARED_DATA_DIR at it)";
 }
 
 std::string MakeTempDir() {

@@ -15,9 +15,32 @@ std::string SourceDir();
 // Absolute path of a file under the repository, e.g. RepoPath("scenes/office.yaml").
 std::string RepoPath(const std::string& relative);
 
-// Path of a file in ../shared/data next to the repository; empty when it does not exist.
-// Tests that need it must GTEST_SKIP() with a clear message when this is empty.
+// The folder of real data files: $UWB_SHARED_DATA_DIR when set and not empty, else ../shared/data next to
+// the repository (SourceDir() + "/../shared/data").
+std::string SharedDataDir();
+
+// Path of a file in SharedDataDir(); empty when it does not exist. Tests that need it use
+// UWB_REQUIRE_SHARED_DATA below rather than checking this themselves.
 std::string SharedDataPath(const std::string& name);
+
+// True when the environment variable CI is "true" (.ci/run exports it, as most CI services do).
+bool RunningUnderCi();
+
+// The message of a test that cannot run without SharedDataDir()/name; `what` names what goes unchecked.
+std::string MissingSharedDataMessage(const std::string& name, const std::string& what);
+
+// Declares `const std::string path_var` = SharedDataPath(name). When the file is missing the test stops
+// here: skipped with a clear message normally, but FAILED under CI=true, so that a CI run without the
+// data cannot pass silently. Use at the top of a TEST body (it returns from the enclosing function).
+#define UWB_REQUIRE_SHARED_DATA(path_var, name, what)                                     \
+  const std::string path_var = ::uwb::testing::SharedDataPath(name);                      \
+  if (!path_var.empty()) {                                                                \
+  } else if (::uwb::testing::RunningUnderCi()) {                                          \
+    GTEST_FAIL() << ::uwb::testing::MissingSharedDataMessage(name, what) << " (CI=true)"; \
+  } else {                                                                                \
+    GTEST_SKIP() << ::uwb::testing::MissingSharedDataMessage(name, what);                 \
+  }                                                                                       \
+  static_assert(true, "")
 
 // A fresh, empty temporary directory, unique per call; removed at process exit is not promised.
 std::string MakeTempDir();
