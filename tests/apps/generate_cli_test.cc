@@ -1,6 +1,12 @@
 // `uwbsim generate` end to end: schema, determinism, atomic output, and exit code 2 on bad input.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <string>
 
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
@@ -105,10 +111,53 @@ TEST_F(GenerateCli, BadSceneFileNamesFileAndField) {
 
 TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
   const std::string target = dir_ + "/long.csv";
-  // A run of 10 simulated hours takes many seconds; kill it after a moment.
-  std::string out;
-  testing::RunCommand("timeout -s KILL 0.5 " + bin_ + " generate --scene corridor --duration 36000 --quiet --out " + target, &out);
-  EXPECT_FALSE(testing::FileExists(target));
+  // 10 simulated hours take far longer than this test waits; it is killed while writing.
+  const std::string duration = "36000";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0) << "fork failed";
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    if (devnull >= 0) {
+      ::dup2(devnull, STDOUT_FILENO);
+      ::dup2(devnull, STDERR_FILENO);
+    }
+    ::execl(bin_.c_str(), bin_.c_str(), "generate", "--scene", "corridor", "--duration", duration.c_str(), "--quiet",
+            "--out", target.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // AtomicFile writes "<dir>/.<name>.tmp.<pid>.<n>": wait until the child's temporary has bytes in it
+  // (generate is mid-write), with the child still running.
+  const std::string temp_prefix = ".long.csv.tmp." + std::to_string(pid) + ".";
+  std::string temp;
+  bool exited_early = false;
+  int status = 0;
+  for (int i = 0; i < 6000 && temp.empty(); ++i) {  // up to 60 s on a loaded machine
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited_early = true;
+      break;
+    }
+    for (const std::string& name : testing::ListDir(dir_)) {
+      struct stat st {};
+      if (name.rfind(temp_prefix, 0) == 0 && ::stat((dir_ + "/" + name).c_str(), &st) == 0 && st.st_size > 0) {
+        temp = name;
+      }
+    }
+    if (temp.empty()) ::usleep(10 * 1000);
+  }
+  if (!exited_early) {
+    EXPECT_FALSE(testing::FileExists(target)) << "the final name appeared before the run completed";
+    ::kill(pid, SIGKILL);
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  }
+  ASSERT_FALSE(exited_early) << "uwbsim generate ended by itself (status " << status << ") before it was killed";
+  EXPECT_FALSE(temp.empty()) << "no non-empty " << temp_prefix << "* appeared in " << dir_ << " while the run was going";
+  // Killed by SIGKILL, i.e. exit status 137 in a shell: not a clean exit of any kind.
+  ASSERT_TRUE(WIFSIGNALED(status)) << "status " << status;
+  EXPECT_EQ(128 + WTERMSIG(status), 137);
+  EXPECT_FALSE(testing::FileExists(target)) << "a killed run left a file under the final name";
+  for (const std::string& name : testing::ListDir(dir_)) {
+    EXPECT_TRUE(name.rfind(temp_prefix, 0) == 0) << "unexpected file " << name;  // only the abandoned temporary
+  }
 }
 
 TEST_F(GenerateCli, HelpDescribesTheCommand) {

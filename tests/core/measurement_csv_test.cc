@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "core/csv.h"
 #include "core/error.h"
 #include "tests/testing/testing.h"
@@ -58,9 +63,46 @@ TEST(MeasurementCsv, RoundTripPreservesEveryColumn) {
   EXPECT_EQ(g.condition, Condition::kNlosHard);
   EXPECT_DOUBLE_EQ(g.true_range_m, 4.1234);
   EXPECT_EQ(g.p_WT, Eigen::Vector3d(0.5, 0.25, 0.3));
+  EXPECT_DOUBLE_EQ(g.tag_yaw_rad, 1.5708);
   EXPECT_EQ(log.truth[1].los, 1);
   EXPECT_EQ(log.truth[1].condition, Condition::kLos);
+  EXPECT_DOUBLE_EQ(log.truth[1].tag_yaw_rad, 1.5708);
   EXPECT_TRUE(log.columns.tag_position);
+  EXPECT_TRUE(log.columns.tag_yaw);
+
+  // refl_x/y/z: ReadMeasurementCsv does not keep the reflection point yet (MeasurementLog has no field
+  // for it; another change adds one). Until then the written text is checked, cell by cell under the
+  // header's refl_* columns. When the reader keeps refl_*, assert it on `log` here as well.
+  std::vector<std::vector<std::string>> rows;
+  {
+    std::istringstream text(testing::ReadFile(path));
+    std::string line;
+    while (std::getline(text, line)) {
+      std::vector<std::string> cells;
+      std::string cell;
+      std::istringstream fields(line);
+      while (std::getline(fields, cell, ',')) cells.push_back(cell);
+      if (!line.empty() && line.back() == ',') cells.emplace_back();  // getline drops a trailing empty cell
+      rows.push_back(cells);
+    }
+  }
+  ASSERT_EQ(rows.size(), 3u);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(rows[0].begin(), rows[0].end(), name);
+    return it == rows[0].end() ? -1 : static_cast<int>(it - rows[0].begin());
+  };
+  const int refl_x = column("refl_x");
+  ASSERT_GE(refl_x, 0);
+  EXPECT_EQ(column("refl_y"), refl_x + 1);
+  EXPECT_EQ(column("refl_z"), refl_x + 2);
+  for (size_t r = 1; r < rows.size(); ++r) ASSERT_EQ(rows[r].size(), rows[0].size()) << "row " << r;
+  EXPECT_EQ(rows[1][refl_x], "3.000");  // the nlos_hard row's reflection point (3, 4, 1.5)
+  EXPECT_EQ(rows[1][refl_x + 1], "4.000");
+  EXPECT_EQ(rows[1][refl_x + 2], "1.500");
+  EXPECT_EQ(rows[2][refl_x], "");  // no reflection point given: empty cells
+  EXPECT_EQ(rows[2][refl_x + 1], "");
+  EXPECT_EQ(rows[2][refl_x + 2], "");
+  EXPECT_EQ(rows[1][column("tag_yaw")], "1.5708");
 }
 
 TEST(MeasurementCsv, HeaderMatchesDocumentedSchema) {

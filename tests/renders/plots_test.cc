@@ -47,13 +47,15 @@ PlotOptions Options(const std::string& dir) {
   return o;
 }
 
+// gnuplot is a dependency (scripts/setup.sh installs gnuplot-nox): its absence fails the plot tests.
 bool HaveGnuplot() {
   std::string path;
   return FindExecutable("gnuplot", &path);
 }
+constexpr char kNoGnuplot[] = "gnuplot not on PATH: install it with scripts/setup.sh (Debian package gnuplot-nox)";
 
 TEST(Plots, WritesEachFigureBesideItsDataAndScript) {
-  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
   const std::string dir = uwb::testing::MakeTempDir();
   const PlotOptions o = Options(dir);
   const auto tracks = TwoMethods();
@@ -90,7 +92,7 @@ TEST(Plots, WritesEachFigureBesideItsDataAndScript) {
 }
 
 TEST(Plots, TrajectoryDrawsTheFloorPlan) {
-  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
   const std::string dir = uwb::testing::MakeTempDir();
   PlotOptions o = Options(dir);
   core::ShapeSnapshot wall;  // 4 m x 0.2 m box centred at (2, 0), axis-aligned
@@ -112,7 +114,7 @@ TEST(Plots, TrajectoryDrawsTheFloorPlan) {
 }
 
 TEST(Plots, ErrorCdfNeedsSomeErrors) {
-  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
   const std::string dir = uwb::testing::MakeTempDir();
   auto tracks = TwoMethods();
   for (auto& t : tracks) {
@@ -173,12 +175,11 @@ TEST(Spearman, MeasurementCsvGivesThePapersFeaturesAndRangingError) {
   ASSERT_GE(fp, 0);
   EXPECT_NEAR(m.rho(fp, m.names.size() - 1), -1.0, 1e-9);
   EXPECT_TRUE(std::isnan(m.rho(0, 1)) || m.names[1] != "rx_rssi_dbm");  // constant RxRssi: undefined
-  if (HaveGnuplot()) {
-    PlotSpearmanHeatmap(m, Options(dir));
-    EXPECT_TRUE(IsPng(dir + "/spearman.png"));
-    EXPECT_NE(uwb::testing::ReadFile(dir + "/spearman.csv").find("fp_rssi_dbm,range_error_m,-1.0000"),
-              std::string::npos);
-  }
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  PlotSpearmanHeatmap(m, Options(dir));
+  EXPECT_TRUE(IsPng(dir + "/spearman.png"));
+  EXPECT_NE(uwb::testing::ReadFile(dir + "/spearman.csv").find("fp_rssi_dbm,range_error_m,-1.0000"),
+            std::string::npos);
 }
 
 TEST(Spearman, RejectsTooLittleData) {

@@ -123,8 +123,9 @@ TEST_F(RenderCli, BadInputExitsTwoAndLeavesNothing) {
 }
 
 TEST_F(RenderCli, PlotWritesTheFourFigures) {
+  // gnuplot is a dependency (scripts/setup.sh installs gnuplot-nox): no skip without it.
   std::string gnuplot;
-  if (!FindExecutable("gnuplot", &gnuplot)) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  ASSERT_TRUE(FindExecutable("gnuplot", &gnuplot)) << "gnuplot not on PATH: install it with scripts/setup.sh";
   std::string out;
   const std::string plots = out_dir_ + "/plots";
   ASSERT_EQ(Run("plot --results " + results_ + " --data " + data_ + " --scene office --out " + plots, &out), 0) << out;
