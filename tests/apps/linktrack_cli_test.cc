@@ -100,22 +100,13 @@ TEST(LoadMeasurementLog, CsvIsStillReadAsAMeasurementCsv) {
   EXPECT_DOUBLE_EQ(log.measurements[0].range_m, 2.25);
 }
 
-class FramesCommand : public ::testing::Test {
- protected:
-  void SetUp() override {
-    bin_ = testing::UwbsimBinary();
-    if (bin_.empty()) GTEST_SKIP() << "UWBSIM_BIN not set (run through ctest)";
-    dir_ = testing::MakeTempDir();
-  }
-  std::string bin_, dir_;
-};
+using FramesCommand = testing::UwbsimCliTest;
 
 TEST_F(FramesCommand, CountsFramesAndWritesTheRowsAsCsv) {
   const std::string in = dir_ + "/log.bin", out = dir_ + "/log.csv";
   testing::WriteFile(in, MixedStream());
   std::string output;
-  ASSERT_EQ(testing::RunCommand(Quote(bin_) + " frames --in " + Quote(in) + " --out " + Quote(out), &output), 0)
-      << output;
+  ASSERT_EQ(Run("frames --in " + Quote(in) + " --out " + Quote(out), &output), 0) << output;
   EXPECT_NE(output.find("3 frames read, 1 rejected"), std::string::npos) << output;
   EXPECT_NE(output.find("10 rows"), std::string::npos) << output;
   // Checked as text: frames carry no ground truth, so the truth columns are empty.
@@ -130,7 +121,7 @@ TEST_F(FramesCommand, PureGarbageExitsZeroWithZeroRowsAndASkipCount) {
   const std::string in = dir_ + "/garbage.bin";
   testing::WriteFile(in, Garbage(9, 5000));
   std::string output;
-  ASSERT_EQ(testing::RunCommand(Quote(bin_) + " frames --in " + Quote(in), &output), 0) << output;
+  ASSERT_EQ(Run("frames --in " + Quote(in), &output), 0) << output;
   EXPECT_NE(output.find("0 frames read"), std::string::npos) << output;
   EXPECT_NE(output.find("5000 of 5000 bytes skipped"), std::string::npos) << output;
   EXPECT_NE(output.find("0 rows"), std::string::npos) << output;
@@ -153,7 +144,7 @@ TEST_F(FramesCommand, BadInputExitsTwoWithOneClearLine) {
   };
   for (const Row& row : rows) {
     std::string output;
-    EXPECT_EQ(testing::RunCommand(Quote(bin_) + " " + row.args, &output), 2) << row.args << "\n" << output;
+    EXPECT_EQ(Run(row.args, &output), 2) << row.args << "\n" << output;
     EXPECT_NE(output.find(row.message), std::string::npos) << "expected '" << row.message << "' in: " << output;
   }
 }

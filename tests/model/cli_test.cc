@@ -10,13 +10,12 @@
 namespace uwb::model {
 namespace {
 
-class ModelCli : public ::testing::Test {
+// UwbsimCliTest plus a labelled training log train.csv in dir_.
+class ModelCli : public uwb::testing::UwbsimCliTest {
  protected:
   void SetUp() override {
-    bin_ = uwb::testing::UwbsimBinary();
-    struct stat st {};
-    if (bin_.empty() || ::stat(bin_.c_str(), &st) != 0) GTEST_SKIP() << "uwbsim binary not built (UWBSIM_BIN unset)";
-    dir_ = uwb::testing::MakeTempDir();
+    UwbsimCliTest::SetUp();
+    if (IsSkipped()) return;
     // A labelled log in uwbsim's own schema, with true ranges.
     core::MeasurementLog log = testing::SeparableLog(900, 7);
     core::MeasurementCsvWriter writer(dir_ + "/train.csv");
@@ -27,9 +26,6 @@ class ModelCli : public ::testing::Test {
     }
     writer.Commit();
   }
-  int Run(const std::string& args, std::string* out) { return uwb::testing::RunCommand(bin_ + " " + args, out); }
-
-  std::string bin_, dir_;
 };
 
 TEST_F(ModelCli, TrainTwiceGivesTheSameBytesAndClassifyAddsPLos) {

@@ -33,24 +33,21 @@ std::string ResultsFromTruth(const std::string& data_csv, double dx, double dy) 
   return out;
 }
 
-class RenderCli : public ::testing::Test {
+// UwbsimCliTest plus a 2 s office log, results that follow its truth, and an empty output folder.
+class RenderCli : public uwb::testing::UwbsimCliTest {
  protected:
   void SetUp() override {
-    bin_ = uwb::testing::UwbsimBinary();
-    if (bin_.empty() || !uwb::testing::FileExists(bin_)) GTEST_SKIP() << "UWBSIM_BIN not set or missing: run through ctest";
-    dir_ = uwb::testing::MakeTempDir();
+    UwbsimCliTest::SetUp();
+    if (IsSkipped()) return;
     data_ = dir_ + "/office.csv";
     std::string out;
     ASSERT_EQ(Run("generate --scene office --duration 2 --quiet --out " + data_, &out), 0) << out;
     results_ = dir_ + "/loc.csv";
     uwb::testing::WriteFile(results_, ResultsFromTruth(data_, 0, 0));
     out_dir_ = dir_ + "/out";
-    ::mkdir(out_dir_.c_str(), 0755);
+    ASSERT_EQ(::mkdir(out_dir_.c_str(), 0755), 0) << out_dir_;
   }
-  int Run(const std::string& args, std::string* out) const {
-    return uwb::testing::RunCommand("'" + bin_ + "' " + args, out);
-  }
-  std::string bin_, dir_, data_, results_, out_dir_;
+  std::string data_, results_, out_dir_;
 };
 
 TEST_F(RenderCli, SnapshotWritesOnePng) {

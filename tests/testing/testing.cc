@@ -98,6 +98,18 @@ std::vector<std::string> ListDir(const std::string& dir) {
   return names;
 }
 
+std::string ShellQuote(const std::string& s) {
+  std::string quoted = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
 void UwbsimCliTest::SetUp() {
   bin_ = UwbsimBinary();
   if (bin_.empty() || !FileExists(bin_)) GTEST_SKIP() << "UWBSIM_BIN is not set or the binary is missing: run through ctest";
@@ -106,7 +118,7 @@ void UwbsimCliTest::SetUp() {
 
 int UwbsimCliTest::Run(const std::string& args, std::string* out) const {
   std::string text;
-  const int rc = RunCommand(bin_ + " " + args, &text);
+  const int rc = RunCommand(ShellQuote(bin_) + " " + args, &text);
   if (out != nullptr) *out = text;
   return rc;
 }

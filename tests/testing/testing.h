@@ -75,12 +75,16 @@ struct RunningMoments {
 // Names in a directory, without "." and ".."; empty when it cannot be read.
 std::vector<std::string> ListDir(const std::string& dir);
 
+// `s` in single quotes for /bin/sh, with any single quote inside escaped.
+std::string ShellQuote(const std::string& s);
+
 // Base fixture for tests that run the built `uwbsim` binary: skips (saying why) when it is not built,
 // and gives each test a fresh temporary directory dir_.
 class UwbsimCliTest : public ::testing::Test {
  protected:
   void SetUp() override;
-  // Runs `uwbsim <args>` with stderr merged into *out; returns the exit status.
+  // Runs `uwbsim <args>` (the binary's path quoted; `args` go to the shell as they are) with stderr merged
+  // into *out; returns the exit status.
   int Run(const std::string& args, std::string* out = nullptr) const;
 
   std::string bin_;
