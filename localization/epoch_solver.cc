@@ -14,9 +14,28 @@
 namespace uwb::localization {
 namespace {
 
-// The residuals r_k = s_k (t_k - |x - X_k|) for anchors [begin, begin + count) of an epoch, with the
-// analytic Jacobian -s_k (x - X_k) / |x - X_k|. Analytic rather than AutoDiff: one square root per
-// residual and no Jet arithmetic, which matters at ~10 us per epoch (bench/localization).
+// The one residual kernel behind both solvers: r = s (t - |p - X|) for the anchor at p_WA = X, with the
+// analytic gradient dr/dp = -s (p - X) / |p - X| written to grad[0..2] when grad is not null. Analytic
+// rather than AutoDiff: one square root per residual and no Jet arithmetic, which matters at ~10 us per
+// epoch (bench/localization). `z` is the solved z (3-D) or the known tag height (2-D).
+inline double RangeResidual(const Eigen::Vector3d& p_WA, double x, double y, double z, double target_m, double scale,
+                            double* grad) {
+  const double dx = x - p_WA.x();
+  const double dy = y - p_WA.y();
+  const double dz = z - p_WA.z();
+  const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
+  if (grad != nullptr) {
+    // At the anchor itself the range is not differentiable; a zero row lets the other anchors move x.
+    const double g = rho > 1e-12 ? -scale / rho : 0.0;
+    grad[0] = g * dx;
+    grad[1] = g * dy;
+    grad[2] = g * dz;
+  }
+  return scale * (target_m - rho);
+}
+
+// RangeResidual for anchors [begin, begin + count) of an epoch as a Ceres cost function (row-major
+// Jacobian, count x dims), for ceres::Solve.
 class RangeResiduals final : public ceres::CostFunction {
  public:
   RangeResiduals(int dims, const Eigen::Vector3d* p_WA, const double* target_m, const double* scale,
@@ -28,23 +47,16 @@ class RangeResiduals final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double* x = parameters[0];
+    const double z = dims_ == 3 ? x[2] : *tag_z_m_;
+    const bool want_jacobian = jacobians != nullptr && jacobians[0] != nullptr;
     const int count = num_residuals();
     for (int k = 0; k < count; ++k) {
       const int i = begin_ + k;
-      const Eigen::Vector3d& a = p_WA_[i];
-      const double dx = x[0] - a.x();
-      const double dy = x[1] - a.y();
-      const double dz = (dims_ == 3 ? x[2] : *tag_z_m_) - a.z();
-      const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double s = scale_[i];
-      residuals[k] = s * (target_m_[i] - rho);
-      if (jacobians != nullptr && jacobians[0] != nullptr) {
+      double grad[3];
+      residuals[k] = RangeResidual(p_WA_[i], x[0], x[1], z, target_m_[i], scale_[i], want_jacobian ? grad : nullptr);
+      if (want_jacobian) {
         double* row = jacobians[0] + k * dims_;
-        // At the anchor itself the range is not differentiable; a zero row lets the other anchors move x.
-        const double g = rho > 1e-12 ? -s / rho : 0.0;
-        row[0] = g * dx;
-        row[1] = g * dy;
-        if (dims_ == 3) row[2] = g * dz;
+        for (int j = 0; j < dims_; ++j) row[j] = grad[j];
       }
     }
     return true;
@@ -59,7 +71,7 @@ class RangeResiduals final : public ceres::CostFunction {
   int begin_;
 };
 
-// The same residuals for ceres::TinySolver, Ceres' dense Levenberg-Marquardt for small problems: no Problem,
+// RangeResidual for ceres::TinySolver, Ceres' dense Levenberg-Marquardt for small problems: no Problem,
 // no preprocessing and no allocation once sized, which is what makes a 9-anchor epoch cost ~1 us. The
 // Jacobian is column-major (n x kDims).
 template <int kDims>
@@ -74,19 +86,12 @@ struct TinyRanges {
 
   int NumResiduals() const { return n; }
   bool operator()(const double* x, double* residuals, double* jacobian) const {
+    const double z = kDims == 3 ? x[kDims - 1] : tag_z_m;
     for (int i = 0; i < n; ++i) {
-      const Eigen::Vector3d& a = p_WA[i];
-      const double dx = x[0] - a.x();
-      const double dy = x[1] - a.y();
-      const double dz = (kDims == 3 ? x[kDims - 1] : tag_z_m) - a.z();
-      const double rho = std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double s = scale[i];
-      residuals[i] = s * (target_m[i] - rho);
+      double grad[3];
+      residuals[i] = RangeResidual(p_WA[i], x[0], x[1], z, target_m[i], scale[i], jacobian != nullptr ? grad : nullptr);
       if (jacobian != nullptr) {
-        const double g = rho > 1e-12 ? -s / rho : 0.0;
-        jacobian[i] = g * dx;
-        jacobian[n + i] = g * dy;
-        if (kDims == 3) jacobian[(kDims - 1) * n + i] = g * dz;
+        for (int j = 0; j < kDims; ++j) jacobian[j * n + i] = grad[j];
       }
     }
     return true;
@@ -119,6 +124,12 @@ void ResidualForm(Method method, const EpochProblem& problem, const SolverOption
         break;
     }
   }
+}
+
+// The robust method's loss at options.robust_scale_m (Ceres' Huber or Cauchy rho).
+std::unique_ptr<ceres::LossFunction> MakeLoss(const SolverOptions& options) {
+  if (options.robust_loss == RobustLoss::kHuber) return std::make_unique<ceres::HuberLoss>(options.robust_scale_m);
+  return std::make_unique<ceres::CauchyLoss>(options.robust_scale_m);
 }
 
 bool UsesWeights(Method method) { return method == Method::kWlsPaper || method == Method::kWls || method == Method::kOracle; }
@@ -254,11 +265,7 @@ EpochSolver::EpochSolver(const SolverOptions& options) : impl_(std::make_unique<
   o.logging_type = ceres::SILENT;
   ConfigureTiny(options, &impl_->tiny2);
   ConfigureTiny(options, &impl_->tiny3);
-  if (options.robust_loss == RobustLoss::kHuber) {
-    impl_->loss = std::make_unique<ceres::HuberLoss>(options.robust_scale_m);
-  } else {
-    impl_->loss = std::make_unique<ceres::CauchyLoss>(options.robust_scale_m);
-  }
+  impl_->loss = MakeLoss(options);
 }
 
 EpochSolver::~EpochSolver() = default;
@@ -355,14 +362,7 @@ double Objective(Method method, const EpochProblem& problem, const Eigen::Vector
   std::vector<double> target_m;
   std::vector<double> scale;
   ResidualForm(method, problem, options, &target_m, &scale);
-  std::unique_ptr<ceres::LossFunction> loss;
-  if (method == Method::kRobust) {
-    if (options.robust_loss == RobustLoss::kHuber) {
-      loss = std::make_unique<ceres::HuberLoss>(options.robust_scale_m);
-    } else {
-      loss = std::make_unique<ceres::CauchyLoss>(options.robust_scale_m);
-    }
-  }
+  const std::unique_ptr<ceres::LossFunction> loss = method == Method::kRobust ? MakeLoss(options) : nullptr;
   Eigen::Vector3d x = p_WT;
   if (options.dims == 2) x.z() = problem.tag_z_m;
   return SumOfSquares(problem.p_WA, target_m, scale, loss.get(), x);
