@@ -195,8 +195,9 @@ std::vector<std::string> ChannelOptions::Keys() {
 
 ChannelModel::ChannelModel(ChannelOptions options, std::vector<Material> materials, uint64_t seed)
     : options_(std::move(options)), rng_(seed), slot_of_small_id_(kSmallIds, -1) {
+  // Options come from the user (--set, scene YAML): bad ones are input errors, not broken invariants.
   std::string why;
-  UWB_CHECK_MSG(options_.IsValid(&why), why);
+  if (!options_.IsValid(&why)) core::ThrowInputError("channel options", why);
   materials_.reserve(materials.size());
   for (const Material& m : materials) {
     MaterialCache c;

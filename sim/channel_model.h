@@ -115,8 +115,8 @@ struct ChannelOutput {
 // Not thread-safe; use one model per thread.
 class ChannelModel {
  public:
-  // `materials` is the scene's table (Crossing::material_index refers into it). Precondition:
-  // options.IsValid() (checked; aborts otherwise).
+  // `materials` is the scene's table (Crossing::material_index refers into it). Throws
+  // core::InputError("channel options: <why>") when !options.IsValid(), as EpochSolver does.
   ChannelModel(ChannelOptions options, std::vector<Material> materials, uint64_t seed);
 
   // True when the first path along the direct ray is above the detection floor (mean power, no noise).

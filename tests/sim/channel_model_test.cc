@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::sim {
@@ -272,10 +273,18 @@ TEST(ChannelModelDeathTest, MaterialIndexOutsideTheTableAborts) {
   EXPECT_DEATH(model.Measure(0.0, 1, Path(3.0, {Cross(17, 0.1)}), nullptr), "material_index");
 }
 
-TEST(ChannelModelDeathTest, InvalidOptionsAbortTheConstructor) {
+TEST(ChannelModel, InvalidOptionsThrowInputErrorNamingTheField) {
   ChannelOptions o;
   o.sigma_los_m = -1.0;
-  EXPECT_DEATH(ChannelModel(o, Materials(), 1), "sigma_los_m");
+  EXPECT_THROW(ChannelModel(o, Materials(), 1), core::InputError);
+  try {
+    ChannelModel model(o, Materials(), 1);
+    ADD_FAILURE() << "accepted sigma_los_m = -1";
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("channel options: ", 0), 0u) << what;
+    EXPECT_NE(what.find("sigma_los_m"), std::string::npos) << what;
+  }
 }
 
 TEST(ChannelModel, PersonCrossingAttenuatesLikeAMaterial) {
