@@ -171,7 +171,7 @@ Solid ParseObstacle(const Ctx& ctx, const Scene& scene, const YAML::Node& o, con
     s.shape = Solid::Shape::kCylinder;
     const double r = ctx.Positive(ctx.Require(o, "radius", f), f + ".radius");
     const double h = ctx.Positive(ctx.Require(o, "height", f), f + ".height");
-    s.size_m << 2.0 * r, 2.0 * r, h;
+    s.size_m << r, r, h;
   } else {
     ctx.Fail(o["type"], f + ".type", "expected 'box' or 'cylinder', got '" + type + "'");
   }
@@ -205,7 +205,7 @@ bool PointInsideSolid(const Solid& s, const Eigen::Vector3d& p_W) {
   if (s.shape == Solid::Shape::kBox) {
     return std::abs(local.x()) < 0.5 * s.size_m.x() && std::abs(local.y()) < 0.5 * s.size_m.y();
   }
-  return local.head<2>().norm() < 0.5 * s.size_m.x();
+  return local.head<2>().norm() < s.size_m.x();  // cylinder: size_m.x() is the radius
 }
 
 void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
@@ -282,7 +282,7 @@ Eigen::AlignedBox3d Scene::Bounds() const {
       const Eigen::Vector2d half = s.shape == Solid::Shape::kBox
                                        ? Eigen::Vector2d(0.5 * (c * s.size_m.x() + sn * s.size_m.y()),
                                                          0.5 * (sn * s.size_m.x() + c * s.size_m.y()))
-                                       : Eigen::Vector2d::Constant(0.5 * s.size_m.x());
+                                       : Eigen::Vector2d::Constant(s.size_m.x());
       const Eigen::Vector3d h(half.x(), half.y(), 0.5 * s.size_m.z());
       box.extend(s.center_W - h);
       box.extend(s.center_W + h);

@@ -18,7 +18,8 @@ struct Solid {
   std::string name;                 // "walls[3]" or the YAML `name`, for messages and renders
   Eigen::Vector3d center_W = Eigen::Vector3d::Zero();  // centre of the solid, metres
   double yaw_rad = 0.0;             // rotation about z
-  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();    // box: full extents; cylinder: (2r, 2r, height)
+  // Box: full extents. Cylinder: (radius, radius, height), the meaning core::ShapeSnapshot and RobotShape use.
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
   int material_index = -1;          // into Scene::materials
 };
 

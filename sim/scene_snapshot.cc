@@ -10,11 +10,7 @@ core::ShapeSnapshot FromSolid(const Scene& scene, const Solid& s) {
   shape.kind = s.shape == Solid::Shape::kBox ? core::ShapeSnapshot::Kind::kBox : core::ShapeSnapshot::Kind::kCylinder;
   shape.X_PS.translation() = s.center_W;
   shape.X_PS.linear() = Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  if (shape.kind == core::ShapeSnapshot::Kind::kBox) {
-    shape.size_m = s.size_m;
-  } else {
-    shape.size_m << 0.5 * s.size_m.x(), 0.5 * s.size_m.x(), s.size_m.z();
-  }
+  shape.size_m = s.size_m;  // Solid and ShapeSnapshot share one meaning: box extents, cylinder (r, r, length)
   const Material& m = scene.materials[s.material_index];
   shape.material = m.name;
   shape.rgba = m.rgba;

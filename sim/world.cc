@@ -186,7 +186,10 @@ struct World::Impl {
     X_WB.translation() = s.center_W;
     X_WB.linear() = Eigen::AngleAxisd(s.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Kind kind = s.shape == Solid::Shape::kBox ? Kind::kBox : Kind::kCylinder;
-    AddBody(kind, 0.5 * s.size_m, X_WB, s.material_index, false);
+    // Body::half of a cylinder is (r, r, half length); Solid::size_m is (r, r, length).
+    const Eigen::Vector3d half = kind == Kind::kBox ? Eigen::Vector3d(0.5 * s.size_m)
+                                                    : Eigen::Vector3d(s.size_m.x(), s.size_m.y(), 0.5 * s.size_m.z());
+    AddBody(kind, half, X_WB, s.material_index, false);
     if (kind != Kind::kBox) return;
     // The four vertical faces reflect; floor and ceiling bounces are not modelled.
     const Eigen::Vector3d ex = X_WB.linear().col(0), ey = X_WB.linear().col(1), ez = Eigen::Vector3d::UnitZ();

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/scene_snapshot.h"
+#include "sim/scene_snapshot.h"
 
 namespace uwb::sim {
 namespace {
@@ -40,7 +42,8 @@ TEST(SceneLoader, ParsesEveryPart) {
   EXPECT_TRUE(scene.walls[0].center_W.isApprox(Eigen::Vector3d(5, 0, 1.5)));
   EXPECT_TRUE(scene.walls[0].size_m.isApprox(Eigen::Vector3d(10, 0.2, 3.0)));
   EXPECT_EQ(scene.obstacles[0].shape, Solid::Shape::kCylinder);
-  EXPECT_DOUBLE_EQ(scene.obstacles[0].size_m.x(), 0.6);
+  // Cylinder size_m is (radius, radius, height), as in core::ShapeSnapshot and RobotShape.
+  EXPECT_EQ(scene.obstacles[0].size_m, Eigen::Vector3d(0.3, 0.3, 3.0));
   EXPECT_EQ(scene.Layout("four").anchors.size(), 4u);
   EXPECT_EQ(scene.default_layout, "four");
   EXPECT_EQ(scene.default_trajectory, "square");
@@ -55,6 +58,47 @@ TEST(SceneLoader, BoundsAreTheSolidsExtent) {
   // 12 m x 8 m, 0.2 m walls centred on the outline, 3 m high.
   EXPECT_TRUE(b.min().isApprox(Eigen::Vector3d(-0.1, -0.1, 0.0), 1e-9)) << b.min().transpose();
   EXPECT_TRUE(b.max().isApprox(Eigen::Vector3d(12.1, 8.1, 3.0), 1e-9)) << b.max().transpose();
+}
+
+TEST(SceneLoader, CylinderSizeIsRadiusRadiusHeightInSceneAndSnapshot) {
+  const Scene office = LoadScene("office");
+  const Solid* pillar = nullptr;
+  for (const Solid& s : office.obstacles) {
+    if (s.name == "pillar") pillar = &s;
+  }
+  ASSERT_NE(pillar, nullptr);
+  ASSERT_EQ(pillar->shape, Solid::Shape::kCylinder);
+  EXPECT_EQ(pillar->size_m, Eigen::Vector3d(0.25, 0.25, 3.0));  // scenes/office.yaml: radius 0.25, height 3
+  const core::StaticSceneSnapshot snap = MakeStaticSceneSnapshot(office, "");
+  ASSERT_EQ(snap.obstacles.size(), office.obstacles.size());
+  const core::ShapeSnapshot& shape = snap.obstacles[pillar - office.obstacles.data()];
+  EXPECT_EQ(shape.kind, core::ShapeSnapshot::Kind::kCylinder);
+  EXPECT_EQ(shape.size_m, pillar->size_m);
+}
+
+TEST(SceneLoader, AnchorInsideACylinderIsMeasuredAgainstItsRadius) {
+  // kGoodScene's cylinder: centre (8, 8), radius 0.3. An anchor 0.25 m from the axis is inside it, one
+  // 0.35 m away is not (it would be, were the size read as a diameter somewhere and a radius elsewhere).
+  std::string inside = kGoodScene, outside = kGoodScene;
+  const std::string from = "position: [9, 9, 2.5]";
+  inside.replace(inside.find(from), from.size(), "position: [8.25, 8, 1.5]");
+  outside.replace(outside.find(from), from.size(), "position: [8.35, 8, 1.5]");
+  try {
+    ParseScene(inside, "inside.yaml");
+    ADD_FAILURE() << "accepted an anchor inside the cylinder";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("anchor 3 is inside obstacles[0]"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(ParseScene(outside, "outside.yaml"));
+}
+
+TEST(SceneLoader, BoundsReachTheCylinderRadius) {
+  std::string text = kGoodScene;
+  const std::string from = "center: [8, 8, 1.5], radius: 0.3";
+  text.replace(text.find(from), from.size(), "center: [8, 9.5, 1.5], radius: 0.3");
+  const Eigen::AlignedBox3d b = ParseScene(text, "good.yaml").Bounds();
+  EXPECT_NEAR(b.max().y(), 9.8, 1e-12);  // the cylinder's far side, beyond every anchor (y <= 9)
+  EXPECT_NEAR(b.max().x(), 10.0, 1e-12);
 }
 
 TEST(SceneLoader, LoadsBuiltInScenes) {

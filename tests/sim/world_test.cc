@@ -67,7 +67,7 @@ TEST(WorldRays, CylinderChordLength) {
   Solid pillar;
   pillar.shape = Solid::Shape::kCylinder;
   pillar.center_W = {5, 0.3, 1.5};
-  pillar.size_m = {1.0, 1.0, 3.0};  // radius 0.5
+  pillar.size_m = {0.5, 0.5, 3.0};  // (radius, radius, height)
   pillar.material_index = 0;
   scene.obstacles.push_back(pillar);
   World world(scene, nullptr, -1);
