@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "core/csv.h"
 #include "core/error.h"
 #include "tests/testing/testing.h"
@@ -65,6 +70,7 @@ TEST(MeasurementCsv, RoundTripPreservesEveryColumn) {
   EXPECT_EQ(log.truth[1].los, 1);
   EXPECT_EQ(log.truth[1].condition, Condition::kLos);
   EXPECT_TRUE(log.truth[1].p_WReflection.array().isNaN().all());  // empty refl_* fields
+  EXPECT_DOUBLE_EQ(log.truth[1].tag_yaw_rad, 1.5708);
   EXPECT_TRUE(log.columns.tag_position);
   EXPECT_TRUE(log.columns.tag_yaw);
   EXPECT_TRUE(log.columns.reflection);
@@ -175,8 +181,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadCsv>& info) { return std::string(info.param.name); });
 
 TEST(MeasurementCsv, ReadsRealEwineFile) {
-  const std::string path = testing::SharedDataPath("ewine_features.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/ewine_features.csv is missing; cannot check the real file";
+  UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", "reading the real eWINE file");
   const MeasurementLog log = ReadMeasurementCsv(path);
   EXPECT_EQ(log.measurements.size(), 37573u);
   long los = 0;
@@ -185,8 +190,7 @@ TEST(MeasurementCsv, ReadsRealEwineFile) {
 }
 
 TEST(MeasurementCsv, ReadsRealHanyangFile) {
-  const std::string path = testing::SharedDataPath("hanyang_los_trajA_case1.csv");
-  if (path.empty()) GTEST_SKIP() << "../shared/data/hanyang_los_trajA_case1.csv is missing";
+  UWB_REQUIRE_SHARED_DATA(path, "hanyang_los_trajA_case1.csv", "reading the real Hanyang log");
   const MeasurementLog log = ReadMeasurementCsv(path);
   EXPECT_EQ(log.measurements.size(), 8389u);
   EXPECT_TRUE(log.columns.anchor_position);

@@ -21,10 +21,25 @@ std::string SourceDir() {
 
 std::string RepoPath(const std::string& relative) { return SourceDir() + "/" + relative; }
 
+std::string SharedDataDir() {
+  if (const char* env = std::getenv("UWB_SHARED_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  return SourceDir() + "/../shared/data";
+}
+
 std::string SharedDataPath(const std::string& name) {
-  const std::string path = SourceDir() + "/../shared/data/" + name;
+  const std::string path = SharedDataDir() + "/" + name;
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0 ? path : std::string();
+}
+
+bool RunningUnderCi() {
+  const char* env = std::getenv("CI");
+  return env != nullptr && std::string(env) == "true";
+}
+
+std::string MissingSharedDataMessage(const std::string& name, const std::string& what) {
+  return SharedDataDir() + "/" + name + " is missing: " + what + " was NOT checked (put the data in " +
+         "../shared/data next to the repository, or point UWB_SHARED_DATA_DIR at it)";
 }
 
 std::string MakeTempDir() {
@@ -83,6 +98,18 @@ std::vector<std::string> ListDir(const std::string& dir) {
   return names;
 }
 
+std::string ShellQuote(const std::string& s) {
+  std::string quoted = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
 void UwbsimCliTest::SetUp() {
   bin_ = UwbsimBinary();
   if (bin_.empty() || !FileExists(bin_)) GTEST_SKIP() << "UWBSIM_BIN is not set or the binary is missing: run through ctest";
@@ -91,7 +118,7 @@ void UwbsimCliTest::SetUp() {
 
 int UwbsimCliTest::Run(const std::string& args, std::string* out) const {
   std::string text;
-  const int rc = RunCommand(bin_ + " " + args, &text);
+  const int rc = RunCommand(ShellQuote(bin_) + " " + args, &text);
   if (out != nullptr) *out = text;
   return rc;
 }

@@ -15,9 +15,32 @@ std::string SourceDir();
 // Absolute path of a file under the repository, e.g. RepoPath("scenes/office.yaml").
 std::string RepoPath(const std::string& relative);
 
-// Path of a file in ../shared/data next to the repository; empty when it does not exist.
-// Tests that need it must GTEST_SKIP() with a clear message when this is empty.
+// The folder of real data files: $UWB_SHARED_DATA_DIR when set and not empty, else ../shared/data next to
+// the repository (SourceDir() + "/../shared/data").
+std::string SharedDataDir();
+
+// Path of a file in SharedDataDir(); empty when it does not exist. Tests that need it use
+// UWB_REQUIRE_SHARED_DATA below rather than checking this themselves.
 std::string SharedDataPath(const std::string& name);
+
+// True when the environment variable CI is "true" (.ci/run exports it, as most CI services do).
+bool RunningUnderCi();
+
+// The message of a test that cannot run without SharedDataDir()/name; `what` names what goes unchecked.
+std::string MissingSharedDataMessage(const std::string& name, const std::string& what);
+
+// Declares `const std::string path_var` = SharedDataPath(name). When the file is missing the test stops
+// here: skipped with a clear message normally, but FAILED under CI=true, so that a CI run without the
+// data cannot pass silently. Use at the top of a TEST body (it returns from the enclosing function).
+#define UWB_REQUIRE_SHARED_DATA(path_var, name, what)                                     \
+  const std::string path_var = ::uwb::testing::SharedDataPath(name);                      \
+  if (!path_var.empty()) {                                                                \
+  } else if (::uwb::testing::RunningUnderCi()) {                                          \
+    GTEST_FAIL() << ::uwb::testing::MissingSharedDataMessage(name, what) << " (CI=true)"; \
+  } else {                                                                                \
+    GTEST_SKIP() << ::uwb::testing::MissingSharedDataMessage(name, what);                 \
+  }                                                                                       \
+  static_assert(true, "")
 
 // A fresh, empty temporary directory, unique per call; removed at process exit is not promised.
 std::string MakeTempDir();
@@ -52,12 +75,16 @@ struct RunningMoments {
 // Names in a directory, without "." and ".."; empty when it cannot be read.
 std::vector<std::string> ListDir(const std::string& dir);
 
+// `s` in single quotes for /bin/sh, with any single quote inside escaped.
+std::string ShellQuote(const std::string& s);
+
 // Base fixture for tests that run the built `uwbsim` binary: skips (saying why) when it is not built,
 // and gives each test a fresh temporary directory dir_.
 class UwbsimCliTest : public ::testing::Test {
  protected:
   void SetUp() override;
-  // Runs `uwbsim <args>` with stderr merged into *out; returns the exit status.
+  // Runs `uwbsim <args>` (the binary's path quoted; `args` go to the shell as they are) with stderr merged
+  // into *out; returns the exit status.
   int Run(const std::string& args, std::string* out = nullptr) const;
 
   std::string bin_;
