@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "core/error.h"
-#include "model/dense_kernels.h"
+#include "model/internal/dense_kernels.h"
 
 namespace uwb::model {
 namespace {

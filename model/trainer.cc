@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "model/dense_kernels.h"
+#include "model/internal/dense_kernels.h"
+#include "model/internal/thread_pool.h"
 #include "model/standardizer.h"
-#include "model/thread_pool.h"
 
 namespace uwb::model {
 namespace {

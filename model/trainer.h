@@ -1,6 +1,6 @@
 #pragma once
 // Training the MLP: He initialization, Adam, binary cross-entropy, shuffled mini-batches, a validation
-// split and optional early stopping. Data-parallel over a small thread pool (thread_pool.h): every batch
+// split and optional early stopping. Data-parallel over a small thread pool (internal/thread_pool.h): every batch
 // is cut into fixed slices (one per thread) claimed dynamically, each slice's gradient has its own buffer
 // and the buffers are summed in slice order, so the model depends only on (seed, threads), never on
 // scheduling.

@@ -5,10 +5,10 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 add_library(uwb_renders
   frame_renderer.cc
   gl_frame_renderer.cc
-  gl_text.cc
+  internal/gl_text.cc
+  internal/subprocess.cc
   plots.cc
   render_inputs.cc
-  subprocess.cc
   video_output.cc
 )
 add_library(uwb::renders ALIAS uwb_renders)

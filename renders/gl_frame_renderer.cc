@@ -14,7 +14,7 @@
 
 #include "core/error.h"
 #include "renders/frame_renderer.h"
-#include "renders/gl_text.h"
+#include "renders/internal/gl_text.h"
 
 namespace uwb::renders {
 namespace {

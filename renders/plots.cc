@@ -12,7 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
-#include "renders/subprocess.h"
+#include "renders/internal/subprocess.h"
 #include "renders/video_output.h"
 
 namespace uwb::renders {

@@ -14,7 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "renders/subprocess.h"
+#include "renders/internal/subprocess.h"
 
 namespace uwb::renders {
 namespace {

@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "core/measurement_csv.h"
 #include "model/classifier.h"
-#include "model/dense_kernels.h"
+#include "model/internal/dense_kernels.h"
 #include "model/metrics.h"
 #include "model/trainer.h"
 

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "core/error.h"
-#include "model/dense_kernels.h"
+#include "model/internal/dense_kernels.h"
 #include "model/trainer.h"
 
 namespace uwb::model {

@@ -1,4 +1,4 @@
-#include "renders/gl_text.h"
+#include "renders/internal/gl_text.h"
 
 #include <GL/gl.h>
 #include <stb_truetype.h>

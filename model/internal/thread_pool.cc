@@ -1,4 +1,4 @@
-#include "model/thread_pool.h"
+#include "model/internal/thread_pool.h"
 
 #include "core/error.h"
 

@@ -1,4 +1,4 @@
-#include "renders/subprocess.h"
+#include "renders/internal/subprocess.h"
 
 #include <fcntl.h>
 #include <signal.h>

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 namespace NEigen = uwb_model_native_eigen;
 
-#include "model/dense_kernels.h"
+#include "model/internal/dense_kernels.h"
 
 #include <chrono>
 #include <cmath>
