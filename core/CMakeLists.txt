@@ -2,6 +2,7 @@ add_library(uwb_core
   atomic_file.cc
   csv.cc
   error.cc
+  find_executable.cc
   linktrack.cc
   measurement.cc
   measurement_csv.cc

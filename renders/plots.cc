@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/find_executable.h"
 #include "renders/internal/subprocess.h"
 #include "renders/video_output.h"
 

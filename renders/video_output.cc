@@ -6,7 +6,6 @@
 
 #include <cctype>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/find_executable.h"
 #include "renders/internal/subprocess.h"
 
 namespace uwb::renders {
@@ -209,30 +209,6 @@ bool EndsWithIgnoreCase(const std::string& path, const std::string& suffix) {
   return true;
 }
 
-bool FindExecutable(const std::string& name, std::string* path) {
-  if (name.empty()) return false;
-  if (name.find('/') != std::string::npos) {
-    if (::access(name.c_str(), X_OK) != 0 || IsDirectory(name)) return false;
-    *path = name;
-    return true;
-  }
-  const char* env = std::getenv("PATH");
-  const std::string dirs = env != nullptr ? env : "/usr/bin:/bin";
-  size_t start = 0;
-  while (start <= dirs.size()) {
-    size_t end = dirs.find(':', start);
-    if (end == std::string::npos) end = dirs.size();
-    const std::string dir = end > start ? dirs.substr(start, end - start) : ".";
-    const std::string candidate = dir + "/" + name;
-    if (::access(candidate.c_str(), X_OK) == 0 && !IsDirectory(candidate)) {
-      *path = candidate;
-      return true;
-    }
-    start = end + 1;
-  }
-  return false;
-}
-
 bool VideoOptions::IsValid(std::string* why) const {
   if (width_px < 16 || width_px > 8192 || height_px < 16 || height_px > 8192 || width_px % 2 || height_px % 2) {
     *why = "size: expected even 16..8192 x 16..8192 pixels, got " + std::to_string(width_px) + "x" +
@@ -265,7 +241,7 @@ std::unique_ptr<FrameSink> OpenFrameSink(const std::string& out_path, const Vide
   note->clear();
   if (EndsWithIgnoreCase(out_path, ".mp4")) {
     std::string ffmpeg;
-    if (FindExecutable(options.ffmpeg, &ffmpeg)) return std::make_unique<FfmpegSink>(ffmpeg, out_path, options);
+    if (core::FindExecutable(options.ffmpeg, &ffmpeg)) return std::make_unique<FfmpegSink>(ffmpeg, out_path, options);
     const std::string dir = out_path.substr(0, out_path.size() - 4) + "_frames";
     *note = "ffmpeg not found (" + options.ffmpeg + "; Debian package ffmpeg): writing numbered PNG frames to " +
             dir + "/ instead of " + out_path;

@@ -7,10 +7,6 @@
 
 namespace uwb::renders {
 
-// Full path of `name` found on PATH (or `name` itself when it contains a '/' and is executable).
-// Returns false when there is none.
-bool FindExecutable(const std::string& name, std::string* path);
-
 struct VideoOptions {
   int width_px = 1280;
   int height_px = 720;

@@ -3,6 +3,14 @@
 #include <string>
 #include <vector>
 
+#include "core/find_executable.h"
+
+namespace uwb::renders {
+// The programs started here are found with core::FindExecutable; code of renders/ that starts them may
+// name it unqualified (plots.cc does).
+using core::FindExecutable;
+}  // namespace uwb::renders
+
 namespace uwb::renders::internal {
 
 // A child process with its stdin on a pipe (optional) and its stdout+stderr in a log file.

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "renders/video_output.h"
+#include "core/find_executable.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::renders {
@@ -49,7 +49,7 @@ PlotOptions Options(const std::string& dir) {
 
 bool HaveGnuplot() {
   std::string path;
-  return FindExecutable("gnuplot", &path);
+  return core::FindExecutable("gnuplot", &path);
 }
 
 TEST(Plots, WritesEachFigureBesideItsDataAndScript) {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "renders/video_output.h"
+#include "core/find_executable.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::renders {
@@ -64,7 +64,7 @@ TEST_F(RenderCli, SnapshotWritesOnePng) {
 
 TEST_F(RenderCli, TwoSecondVideoHasTheExpectedFramesAndDuration) {
   std::string ffmpeg;
-  if (!FindExecutable("ffprobe", &ffmpeg) || !FindExecutable("ffmpeg", &ffmpeg)) {
+  if (!core::FindExecutable("ffprobe", &ffmpeg) || !core::FindExecutable("ffmpeg", &ffmpeg)) {
     GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian package ffmpeg)";
   }
   std::string out;
@@ -124,7 +124,7 @@ TEST_F(RenderCli, BadInputExitsTwoAndLeavesNothing) {
 
 TEST_F(RenderCli, PlotWritesTheFourFigures) {
   std::string gnuplot;
-  if (!FindExecutable("gnuplot", &gnuplot)) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
+  if (!core::FindExecutable("gnuplot", &gnuplot)) GTEST_SKIP() << "gnuplot not on PATH (Debian package gnuplot-nox)";
   std::string out;
   const std::string plots = out_dir_ + "/plots";
   ASSERT_EQ(Run("plot --results " + results_ + " --data " + data_ + " --scene office --out " + plots, &out), 0) << out;

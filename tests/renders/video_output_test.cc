@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/find_executable.h"
 #include "renders/frame_renderer.h"
 #include "tests/renders/test_scene.h"
 #include "tests/testing/testing.h"
@@ -34,7 +35,7 @@ VideoOptions SmallVideo() {
 
 TEST(FrameSink, EncodesATwoSecondMp4ThatFfprobeReads) {
   std::string ffmpeg, ffprobe;
-  if (!FindExecutable("ffmpeg", &ffmpeg) || !FindExecutable("ffprobe", &ffprobe)) {
+  if (!core::FindExecutable("ffmpeg", &ffmpeg) || !core::FindExecutable("ffprobe", &ffprobe)) {
     GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian package ffmpeg): MP4 encoding not tested";
   }
   const std::string dir = uwb::testing::MakeTempDir();
@@ -72,7 +73,7 @@ TEST(FrameSink, EncodesATwoSecondMp4ThatFfprobeReads) {
 
 TEST(FrameSink, AbandonedVideoLeavesNothingUnderTheFinalName) {
   std::string ffmpeg;
-  if (!FindExecutable("ffmpeg", &ffmpeg)) GTEST_SKIP() << "ffmpeg not on PATH (Debian package ffmpeg)";
+  if (!core::FindExecutable("ffmpeg", &ffmpeg)) GTEST_SKIP() << "ffmpeg not on PATH (Debian package ffmpeg)";
   const std::string dir = uwb::testing::MakeTempDir();
   const std::string out = dir + "/partial.mp4";
   {
