@@ -5,6 +5,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 add_library(uwb_renders
   frame_renderer.cc
   gl_frame_renderer.cc
+  internal/frame_layout.cc
   internal/gl_text.cc
   internal/subprocess.cc
   plots.cc

@@ -1,6 +1,7 @@
 // The OSMesa backend of FrameRenderer: legacy fixed-function GL, which llvmpipe runs fast enough for
 // 1280x720 at well over video rate. Static geometry lives in display lists built once; per frame only
-// the robot, people, rays, trails and text are issued.
+// the robot, people, rays, trails and text are issued. Where things go (cameras, panes, labels, legend)
+// is internal/frame_layout's pure math; this file only draws.
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
@@ -14,12 +15,14 @@
 
 #include "core/error.h"
 #include "renders/frame_renderer.h"
+#include "renders/internal/frame_layout.h"
 #include "renders/internal/gl_text.h"
 
 namespace uwb::renders {
 namespace {
 
 using core::ShapeSnapshot;
+using internal::PaneLayout;
 using Eigen::Matrix4d;
 using Eigen::Vector3d;
 using Eigen::Vector4f;
@@ -27,44 +30,6 @@ using Eigen::Vector4f;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kSlices = 24;  // around cylinders and spheres: smooth at 720p, cheap on llvmpipe
 constexpr int kStacks = 12;
-
-Matrix4d Ortho(double l, double r, double b, double t, double n, double f) {
-  Matrix4d m = Matrix4d::Zero();
-  m(0, 0) = 2 / (r - l);
-  m(1, 1) = 2 / (t - b);
-  m(2, 2) = -2 / (f - n);
-  m(0, 3) = -(r + l) / (r - l);
-  m(1, 3) = -(t + b) / (t - b);
-  m(2, 3) = -(f + n) / (f - n);
-  m(3, 3) = 1;
-  return m;
-}
-
-Matrix4d Perspective(double fovy_rad, double aspect, double n, double f) {
-  const double c = 1.0 / std::tan(fovy_rad / 2);
-  Matrix4d m = Matrix4d::Zero();
-  m(0, 0) = c / aspect;
-  m(1, 1) = c;
-  m(2, 2) = (f + n) / (n - f);
-  m(2, 3) = 2 * f * n / (n - f);
-  m(3, 2) = -1;
-  return m;
-}
-
-// World-to-camera transform (camera looks along -z, y up), as gluLookAt builds it.
-Matrix4d LookAt(const Vector3d& eye, const Vector3d& target, const Vector3d& up) {
-  const Vector3d f = (target - eye).normalized();
-  const Vector3d s = f.cross(up).normalized();
-  const Vector3d u = s.cross(f);
-  Matrix4d m = Matrix4d::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
-}
 
 // Transform of a unit mesh (box of side 1, cylinder of radius 1 and length 1, sphere of radius 1)
 // into the shape's extents.
@@ -166,24 +131,6 @@ void EmitUnitSphere() {
   glEnd();
 }
 
-// Picks a label step (1, 2, 5, 10, ... metres) so that consecutive labels are at least `min_px` apart.
-double NiceStep(double px_per_m, double min_px) {
-  for (double step : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
-    if (step * px_per_m >= min_px) return step;
-  }
-  return 100.0;
-}
-
-struct Pane {
-  View kind = View::kTop;
-  int x = 0, y = 0, w = 0, h = 0;  // GL window coordinates (y up from the bottom of the frame)
-  Matrix4d projection = Matrix4d::Identity();
-  Matrix4d view = Matrix4d::Identity();
-  Vector3d eye_W = Vector3d::Zero();
-  double label_step_m = 1.0;
-  GLuint walls_list = 0;  // translucent walls and obstacles, sorted back to front for this camera
-};
-
 class GlFrameRenderer final : public FrameRenderer {
  public:
   GlFrameRenderer(const RenderOptions& options, SceneContent content)
@@ -209,10 +156,10 @@ class GlFrameRenderer final : public FrameRenderer {
       context_ = nullptr;
       throw;
     }
-    FixBounds();
+    layout_ = internal::MakeFrameLayout(options_, content_.scene);
     BuildUnitMeshes();
     BuildStaticLists();
-    BuildPanes();
+    for (const PaneLayout& pane : layout_.panes) walls_lists_.push_back(BuildWallsList(pane));
     BuildLegend();
     hud_.reserve(512);
   }
@@ -229,17 +176,7 @@ class GlFrameRenderer final : public FrameRenderer {
   int height_px() const override { return options_.height_px; }
 
   bool ProjectToPixel(View pane_kind, const Vector3d& p_W, Eigen::Vector2d* px) const override {
-    for (const Pane& pane : panes_) {
-      if (pane.kind != pane_kind) continue;
-      const Eigen::Vector4d clip = pane.projection * pane.view * p_W.homogeneous();
-      if (clip.w() <= 1e-9) return false;
-      const double nx = clip.x() / clip.w(), ny = clip.y() / clip.w();
-      const double wx = pane.x + (nx + 1) / 2 * pane.w;
-      const double wy = pane.y + (ny + 1) / 2 * pane.h;
-      *px = Eigen::Vector2d(wx, options_.height_px - wy);
-      return true;
-    }
-    return false;
+    return internal::ProjectToPixel(layout_, pane_kind, p_W, px);
   }
 
   const std::vector<std::uint8_t>& Render(const core::FrameSnapshot& frame, const FrameText& text) override {
@@ -253,23 +190,13 @@ class GlFrameRenderer final : public FrameRenderer {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     // Keep destination alpha at 1 so blended pixels stay opaque in PNGs.
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
-    for (const Pane& pane : panes_) DrawPane(pane, frame);
+    for (size_t i = 0; i < layout_.panes.size(); ++i) DrawPane(layout_.panes[i], walls_lists_[i], frame);
     DrawOverlay(frame, text);
     glFinish();
     return pixels_;
   }
 
  private:
-  void FixBounds() {
-    // Fit the cameras to the solids themselves: a snapshot's bounds_W may be conservative.
-    Eigen::AlignedBox3d& b = content_.scene.bounds_W;
-    b = SceneExtent(content_.scene);
-    if (b.isEmpty() || !b.min().allFinite() || !b.max().allFinite()) {
-      b = Eigen::AlignedBox3d(Vector3d(-5, -5, 0), Vector3d(5, 5, 3));
-    }
-    if (b.sizes().z() < 0.5) b.extend(Vector3d(b.min().x(), b.min().y(), b.min().z() + 2.5));
-  }
-
   void BuildUnitMeshes() {
     box_ = glGenLists(5);
     box_edges_ = box_ + 1;
@@ -335,11 +262,8 @@ class GlFrameRenderer final : public FrameRenderer {
 
   void BuildStaticLists() {
     const auto& sc = content_.scene;
-    const Eigen::AlignedBox3d& b = sc.bounds_W;
-    const double x0 = std::floor(b.min().x()), x1 = std::ceil(b.max().x());
-    const double y0 = std::floor(b.min().y()), y1 = std::ceil(b.max().y());
-    grid_min_ = Vector3d(x0, y0, 0);
-    grid_max_ = Vector3d(x1, y1, 0);
+    const double x0 = layout_.grid_min_W.x(), x1 = layout_.grid_max_W.x();
+    const double y0 = layout_.grid_min_W.y(), y1 = layout_.grid_max_W.y();
     floor_ = glGenLists(1);
     glNewList(floor_, GL_COMPILE);
     glDisable(GL_LIGHTING);
@@ -393,17 +317,14 @@ class GlFrameRenderer final : public FrameRenderer {
   }
 
   // Translucent solids for one camera, sorted far to near so blending composes correctly.
-  GLuint BuildWallsList(const Pane& pane) {
+  GLuint BuildWallsList(const PaneLayout& pane) {
     struct Item { const ShapeSnapshot* s; double key; float max_alpha; };
     std::vector<Item> items;
     const auto& sc = content_.scene;
     // Walls at most 55 % opaque and obstacles 70 %, so rays stay visible through them.
     for (const auto& s : sc.walls) items.push_back({&s, 0.0, 0.55f});
     for (const auto& s : sc.obstacles) items.push_back({&s, 0.0, 0.70f});
-    for (auto& it : items) {
-      const Vector3d c = it.s->X_PS.translation();
-      it.key = pane.kind == View::kTop ? -(c.z() + it.s->size_m.z() / 2) : (c - pane.eye_W).norm();
-    }
+    for (auto& it : items) it.key = internal::FarToNearKey(pane, *it.s);
     std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.key > b.key; });
     const GLuint list = glGenLists(1);
     glNewList(list, GL_COMPILE);
@@ -430,56 +351,6 @@ class GlFrameRenderer final : public FrameRenderer {
     return list;
   }
 
-  void BuildPanes() {
-    const int W = options_.width_px, H = options_.height_px;
-    hud_line_px_ = static_cast<int>(std::ceil(options_.font_px * 1.45));
-    hud_h_ = 2 * hud_line_px_ + 8;
-    const int ph = std::max(8, H - hud_h_);
-    std::vector<std::pair<View, int>> kinds;
-    if (options_.view == View::kBoth) {
-      kinds = {{View::kTop, 0}, {View::k3d, W / 2}};
-    } else {
-      kinds = {{options_.view, 0}};
-    }
-    const int pw = options_.view == View::kBoth ? W / 2 : W;
-    const Eigen::AlignedBox3d& b = content_.scene.bounds_W;
-    const Vector3d c = b.center();
-    for (const auto& [kind, x] : kinds) {
-      Pane p;
-      p.kind = kind;
-      p.x = x;
-      p.y = 0;
-      p.w = pw;
-      p.h = ph;
-      const double aspect = static_cast<double>(pw) / ph;
-      if (kind == View::kTop) {
-        // Room around the scene for the metre labels.
-        const double margin = 0.08 * std::max(b.sizes().x(), b.sizes().y()) + 0.6;
-        const double wx = b.sizes().x() + 2 * margin, wy = b.sizes().y() + 2 * margin;
-        const double half_w = std::max(wx, wy * aspect) / 2, half_h = half_w / aspect;
-        p.eye_W = Vector3d(c.x(), c.y(), b.max().z() + 10);
-        p.view = LookAt(p.eye_W, Vector3d(c.x(), c.y(), 0), Vector3d::UnitY());
-        p.projection = Ortho(-half_w, half_w, -half_h, half_h, 0.1, b.max().z() - b.min().z() + 30);
-        p.label_step_m = NiceStep(pw / (2 * half_w), 3.2 * options_.font_px);
-      } else {
-        const double fovy = 40 * kPi / 180;
-        const double fov = std::min(fovy, 2 * std::atan(std::tan(fovy / 2) * aspect));
-        const double radius = 0.5 * Vector3d(b.sizes().x(), b.sizes().y(), 0.5 * b.sizes().z()).norm();
-        // Wide panes crop the near corners less than narrow ones, so they can sit closer.
-        const double dist = (aspect > 1.3 ? 0.92 : 1.08) * radius / std::sin(fov / 2);
-        const double az = -112 * kPi / 180, el = 48 * kPi / 180;
-        const Vector3d target(c.x(), c.y(), b.min().z() + 0.15 * b.sizes().z());
-        p.eye_W = target + dist * Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-        p.view = LookAt(p.eye_W, target, Vector3d::UnitZ());
-        p.projection = Perspective(fovy, aspect, 0.05 * dist, 4 * dist);
-        const double extent = std::max(b.sizes().x(), b.sizes().y());
-        p.label_step_m = extent <= 14 ? 1 : extent <= 30 ? 2 : extent <= 70 ? 5 : 10;
-      }
-      p.walls_list = BuildWallsList(p);
-      panes_.push_back(p);
-    }
-  }
-
   void BuildLegend() {
     legend_ = {
         {"LOS", RayColor(core::Condition::kLos, false), false},
@@ -488,46 +359,11 @@ class GlFrameRenderer final : public FrameRenderer {
         {"lost", RayColor(core::Condition::kUnknown, true), true},
     };
     for (const auto& t : content_.trails) legend_.push_back({t.name + " trail", t.rgba, false});
-    // Put the legend in the frame corner that hides the least of the scene.
-    const float lh = 1.35f * static_cast<float>(options_.font_px);
     float lw = 0.f;
     for (const auto& e : legend_) lw = std::max(lw, font_->Width(e.name));
-    const float box_w = lw + 3.4f * static_cast<float>(options_.font_px);
-    const float box_h = lh * legend_.size() + 0.6f * lh;
-    // Candidates: the corners of every pane. Score: how many points sampled over the floor and the
-    // wall tops land under the legend (fewer hides less of the scene).
-    const float m = 10.f;
-    std::vector<std::pair<float, float>> corners;
-    for (const Pane& pane : panes_) {
-      const float x0 = static_cast<float>(pane.x) + m, x1 = static_cast<float>(pane.x + pane.w) - m - box_w;
-      const float y0 = static_cast<float>(hud_h_) + m, y1 = static_cast<float>(options_.height_px) - m - box_h;
-      corners.insert(corners.end(), {{x0, y1}, {x1, y1}, {x0, y0}, {x1, y0}});
-    }
-    std::vector<Eigen::Vector2d> samples;
-    const auto& b = content_.scene.bounds_W;
-    for (const Pane& pane : panes_) {
-      for (int i = 0; i <= 24; ++i) {
-        for (int j = 0; j <= 24; ++j) {
-          for (double z : {b.min().z(), b.max().z()}) {
-            const Vector3d p(b.min().x() + b.sizes().x() * i / 24.0, b.min().y() + b.sizes().y() * j / 24.0, z);
-            Eigen::Vector2d px;
-            if (ProjectToPixel(pane.kind, p, &px)) samples.push_back(px);
-          }
-        }
-      }
-    }
-    long best = -1;
-    for (const auto& [x, y] : corners) {
-      long covered = 0;
-      for (const auto& px : samples) {
-        covered += (px.x() >= x && px.x() <= x + box_w && px.y() >= y && px.y() <= y + box_h) ? 1 : 0;
-      }
-      if (best < 0 || covered < best) {
-        best = covered;
-        legend_x_ = x;
-        legend_y_ = y;
-      }
-    }
+    legend_box_ = internal::MeasureLegend(lw, legend_.size(), options_.font_px);
+    // In the frame corner that hides the least of the scene.
+    legend_xy_ = internal::PlaceLegend(layout_, legend_box_.w_px, legend_box_.h_px);
   }
 
   void SetupLights() const {
@@ -548,7 +384,7 @@ class GlFrameRenderer final : public FrameRenderer {
     glEnable(GL_LIGHT0);
   }
 
-  void DrawPane(const Pane& pane, const core::FrameSnapshot& frame) {
+  void DrawPane(const PaneLayout& pane, GLuint walls_list, const core::FrameSnapshot& frame) {
     glViewport(pane.x, pane.y, pane.w, pane.h);
     glScissor(pane.x, pane.y, pane.w, pane.h);
     glEnable(GL_SCISSOR_TEST);
@@ -613,7 +449,7 @@ class GlFrameRenderer final : public FrameRenderer {
     }
     glLineWidth(1.f);
 
-    glCallList(pane.walls_list);
+    glCallList(walls_list);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_SCISSOR_TEST);
   }
@@ -651,26 +487,26 @@ class GlFrameRenderer final : public FrameRenderer {
     const float none[4] = {0.f, 0.f, 0.f, 0.f};
     char buf[160];
     const auto& sc = content_.scene;
-    for (const Pane& pane : panes_) {
+    const Vector3d& grid_min = layout_.grid_min_W;
+    const Vector3d& grid_max = layout_.grid_max_W;
+    const int H = layout_.height_px;
+    for (const PaneLayout& pane : layout_.panes) {
       glEnable(GL_SCISSOR_TEST);
       glScissor(pane.x, pane.y, pane.w, pane.h);
       Eigen::Vector2d px;
       // Metre labels along the grid's near edges.
-      const double step = pane.label_step_m;
-      for (double x = std::ceil(grid_min_.x() / step) * step; x <= grid_max_.x() + 1e-9; x += step) {
-        if (!ProjectToPixel(pane.kind, Vector3d(x, grid_min_.y(), 0), &px)) continue;
-        std::snprintf(buf, sizeof buf, "%g", x + 0.0);  // + 0.0 turns -0 into 0
-        font_->Draw(static_cast<float>(px.x() - font_->Width(buf) / 2),
-                    static_cast<float>(px.y() + 1.1 * options_.font_px), buf, dark);
+      for (const internal::AxisTick& tick : pane.x_ticks) {
+        std::snprintf(buf, sizeof buf, "%g", tick.value_m + 0.0);  // + 0.0 turns -0 into 0
+        font_->Draw(static_cast<float>(tick.px.x() - font_->Width(buf) / 2),
+                    static_cast<float>(tick.px.y() + 1.1 * options_.font_px), buf, dark);
       }
-      for (double y = std::ceil(grid_min_.y() / step) * step; y <= grid_max_.y() + 1e-9; y += step) {
-        if (!ProjectToPixel(pane.kind, Vector3d(grid_min_.x(), y, 0), &px)) continue;
-        std::snprintf(buf, sizeof buf, "%g", y + 0.0);
-        font_->Draw(static_cast<float>(px.x() - font_->Width(buf) - 0.5 * options_.font_px),
-                    static_cast<float>(px.y() + 0.35 * options_.font_px), buf, dark);
+      for (const internal::AxisTick& tick : pane.y_ticks) {
+        std::snprintf(buf, sizeof buf, "%g", tick.value_m + 0.0);
+        font_->Draw(static_cast<float>(tick.px.x() - font_->Width(buf) - 0.5 * options_.font_px),
+                    static_cast<float>(tick.px.y() + 0.35 * options_.font_px), buf, dark);
       }
-      if (ProjectToPixel(pane.kind, Vector3d(grid_max_.x(), grid_min_.y(), 0), &px)) {
-        std::snprintf(buf, sizeof buf, "%g", grid_max_.x());
+      if (internal::ProjectToPixel(pane, H, Vector3d(grid_max.x(), grid_min.y(), 0), &px)) {
+        std::snprintf(buf, sizeof buf, "%g", grid_max.x());
         float lx = static_cast<float>(px.x() + font_->Width(buf) / 2 + 0.7 * options_.font_px);
         float ly = static_cast<float>(px.y() + 1.1 * options_.font_px);
         const float lw = font_->Width("x [m]");
@@ -681,22 +517,22 @@ class GlFrameRenderer final : public FrameRenderer {
         }
         font_->Draw(lx, ly, "x [m]", dark);
       }
-      if (ProjectToPixel(pane.kind, Vector3d(grid_min_.x(), grid_max_.y(), 0), &px)) {
+      if (internal::ProjectToPixel(pane, H, Vector3d(grid_min.x(), grid_max.y(), 0), &px)) {
         font_->Draw(static_cast<float>(px.x() - 1.2 * options_.font_px),
                     static_cast<float>(px.y() - 0.6 * options_.font_px), "y [m]", dark);
       }
       for (const auto& a : sc.anchors) {
-        if (!ProjectToPixel(pane.kind, a.p_WA, &px)) continue;
+        if (!internal::ProjectToPixel(pane, H, a.p_WA, &px)) continue;
         std::snprintf(buf, sizeof buf, "A%d", a.id);
         Label(static_cast<float>(px.x() + 0.6 * options_.font_px), static_cast<float>(px.y() - 0.4 * options_.font_px),
               buf, dark, halo);
       }
       glDisable(GL_SCISSOR_TEST);
     }
-    if (panes_.size() == 2) {
+    if (layout_.panes.size() == 2) {
       const float line[4] = {0.35f, 0.36f, 0.40f, 1.f};
-      const float x = static_cast<float>(panes_[1].x);
-      Rect(x - 1, static_cast<float>(hud_h_), x + 1, static_cast<float>(options_.height_px), line);
+      const float x = static_cast<float>(layout_.panes[1].x);
+      Rect(x - 1, static_cast<float>(layout_.hud_h_px), x + 1, static_cast<float>(options_.height_px), line);
     }
     (void)none;
 
@@ -704,9 +540,9 @@ class GlFrameRenderer final : public FrameRenderer {
     const float band[4] = {0.12f, 0.13f, 0.16f, 0.92f};
     const float white[4] = {0.97f, 0.97f, 0.97f, 1.f};
     const float grey[4] = {0.70f, 0.72f, 0.76f, 1.f};
-    Rect(0, 0, static_cast<float>(options_.width_px), static_cast<float>(hud_h_), band);
+    Rect(0, 0, static_cast<float>(options_.width_px), static_cast<float>(layout_.hud_h_px), band);
     const float pad = 0.6f * static_cast<float>(options_.font_px);
-    const float y1 = 4.f + 0.95f * hud_line_px_, y2 = y1 + hud_line_px_;
+    const float y1 = 4.f + 0.95f * layout_.hud_line_px, y2 = y1 + layout_.hud_line_px;
     hud_.clear();
     std::snprintf(buf, sizeof buf, "t = %7.2f s", frame.t_s);
     hud_ += buf;
@@ -735,13 +571,9 @@ class GlFrameRenderer final : public FrameRenderer {
     if (!any_p) hud_ += "   (no classifier output in the data)";
     font_->Draw(pad, y2, hud_, white);
 
-    // Legend, bottom left.
-    const float lh = 1.35f * static_cast<float>(options_.font_px);
-    float lw = 0.f;
-    for (const auto& e : legend_) lw = std::max(lw, font_->Width(e.name));
-    const float box_w = lw + 3.4f * static_cast<float>(options_.font_px);
-    const float box_h = lh * legend_.size() + 0.6f * lh;
-    const float x0 = legend_x_, y0 = legend_y_;
+    // Legend, where BuildLegend placed it.
+    const float lh = legend_box_.row_h_px, box_w = legend_box_.w_px, box_h = legend_box_.h_px;
+    const float x0 = legend_xy_.x(), y0 = legend_xy_.y();
     const float panel[4] = {1.f, 1.f, 1.f, 0.82f};
     Rect(x0, y0, x0 + box_w, y0 + box_h, panel);
     float y = y0 + 0.3f * lh + 0.5f * lh;
@@ -777,11 +609,11 @@ class GlFrameRenderer final : public FrameRenderer {
   std::unique_ptr<internal::GlFont> font_;
   GLuint box_ = 0, box_edges_ = 0, cylinder_ = 0, circles_ = 0, sphere_ = 0;
   GLuint floor_ = 0, anchors_ = 0, robot_ = 0;
-  Vector3d grid_min_ = Vector3d::Zero(), grid_max_ = Vector3d::Zero();
-  std::vector<Pane> panes_;
+  internal::FrameLayout layout_;
+  std::vector<GLuint> walls_lists_;  // per layout_.panes entry: its translucent solids, sorted for its camera
   std::vector<LegendEntry> legend_;
-  int hud_h_ = 0, hud_line_px_ = 0;
-  float legend_x_ = 10.f, legend_y_ = 10.f;
+  internal::LegendBox legend_box_;
+  Eigen::Vector2f legend_xy_ = Eigen::Vector2f(10.f, 10.f);  // top-left frame pixel of the legend
   std::string hud_;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "renders/internal/frame_layout.h"
 #include "renders/video_output.h"
 #include "tests/renders/test_scene.h"
 #include "tests/testing/testing.h"
@@ -131,6 +132,20 @@ TEST(FrameRenderer, SameInputGivesSameBytes) {
   const std::vector<std::uint8_t> first = renderer->Render(SmallFrame(), FrameText{});
   const std::vector<std::uint8_t> second = renderer->Render(SmallFrame(), FrameText{});
   EXPECT_EQ(first, second);
+}
+
+TEST(FrameRenderer, ProjectsThroughItsFrameLayout) {
+  // The pixel checks above locate things with ProjectToPixel; it must be the layout the frame is drawn with.
+  auto renderer = MakeFrameRenderer(Options(View::kBoth, 1280, 480), SmallScene());
+  const internal::FrameLayout layout = internal::MakeFrameLayout(Options(View::kBoth, 1280, 480), SmallScene().scene);
+  for (View pane : {View::kTop, View::k3d}) {
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(4.0, 3.5, 0.68), Eigen::Vector3d(9.5, 0.5, 2.0)}) {
+      Eigen::Vector2d from_renderer, from_layout;
+      ASSERT_TRUE(renderer->ProjectToPixel(pane, p, &from_renderer));
+      ASSERT_TRUE(internal::ProjectToPixel(layout, pane, p, &from_layout));
+      EXPECT_EQ(from_renderer, from_layout) << ViewName(pane) << " " << p.transpose();
+    }
+  }
 }
 
 TEST(FrameRenderer, RejectsBadOptions) {
