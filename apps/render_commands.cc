@@ -4,7 +4,6 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -13,6 +12,7 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "renders/frame_renderer.h"
+#include "renders/playback.h"
 #include "renders/plots.h"
 #include "renders/render_inputs.h"
 #include "renders/video_output.h"
@@ -40,14 +40,6 @@ struct RenderArgs {
   std::string preset = "veryfast";
   bool quiet = false;
 };
-
-// Distinct from the ray colours (green, orange, magenta, grey) and from the black truth trail.
-Eigen::Vector4f MethodColor(size_t i) {
-  static const Eigen::Vector4f kPalette[] = {
-      {0.12f, 0.47f, 0.71f, 1.f}, {0.84f, 0.15f, 0.16f, 1.f}, {0.58f, 0.40f, 0.74f, 1.f},
-      {0.55f, 0.34f, 0.29f, 1.f}, {0.09f, 0.75f, 0.81f, 1.f}, {0.74f, 0.74f, 0.13f, 1.f}};
-  return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))];
-}
 
 bool IsDirectory(const std::string& path) {
   struct stat st {};
@@ -83,7 +75,8 @@ void WarnAboutUnheardAnchors(const core::StaticSceneSnapshot& scene, const rende
 }
 
 void RunRender(const RenderArgs& args) {
-  renders::RenderOptions options;
+  renders::PlaybackOptions playback;
+  renders::RenderOptions& options = playback.frame;
   if (!renders::ParseView(args.view, &options.view)) {
     core::ThrowInputError("--view", "expected top, 3d or both, got '" + args.view + "'");
   }
@@ -94,7 +87,7 @@ void RunRender(const RenderArgs& args) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("--size/--trail", why);
   const bool snapshot = std::isfinite(args.snapshot_s);
-  renders::VideoOptions video;
+  renders::VideoOptions& video = playback.video;
   video.width_px = options.width_px;
   video.height_px = options.height_px;
   video.fps = args.fps;
@@ -106,6 +99,9 @@ void RunRender(const RenderArgs& args) {
   if (snapshot && !renders::EndsWithIgnoreCase(args.out, ".png")) {
     core::ThrowInputError("--out", "--snapshot writes one PNG: expected FILE.png, got '" + args.out + "'");
   }
+  playback.speed = args.speed;
+  playback.snapshot_s = args.snapshot_s;
+  playback.out_path = args.out;
 
   // Everything is read and checked before anything is written.
   const sim::Scene scene = sim::LoadScene(args.scene);
@@ -120,26 +116,6 @@ void RunRender(const RenderArgs& args) {
   WarnAboutUnheardAnchors(content.scene, data);
   const renders::RayTimeline timeline(data, content.scene.anchors);
 
-  renders::Trail truth;
-  truth.name = "truth";
-  truth.rgba = Eigen::Vector4f(0.05f, 0.05f, 0.05f, 1.f);
-  timeline.TruthTrack(&truth.t_s, &truth.points_W);
-  for (size_t i = 0; i < tracks.size(); ++i) {
-    renders::Trail trail;
-    trail.name = tracks[i].method;
-    trail.rgba = MethodColor(i);
-    for (size_t k = 0; k < tracks[i].t_s.size(); ++k) {
-      if (!tracks[i].p_W[k].head<2>().allFinite()) continue;
-      trail.t_s.push_back(tracks[i].t_s[k]);
-      // Estimates are drawn at the tag's height so trails and truth overlay in the 3D view.
-      Eigen::Vector3d p = tracks[i].p_W[k];
-      if (!std::isfinite(p.z())) p.z() = truth.points_W.empty() ? 0.0 : truth.points_W.front().z();
-      trail.points_W.push_back(p);
-    }
-    content.trails.push_back(std::move(trail));
-  }
-  content.trails.push_back(truth);  // last, so the truth is drawn on top of the estimates
-
   const double t0 = timeline.t_begin_s(), t1 = timeline.t_end_s();
   if (snapshot && (args.snapshot_s < t0 - 1e-9 || args.snapshot_s > t1 + 1e-9)) {
     char buf[160];
@@ -147,50 +123,22 @@ void RunRender(const RenderArgs& args) {
     core::ThrowInputError("--snapshot", buf);
   }
 
-  std::unique_ptr<renders::FrameRenderer> renderer = renders::MakeFrameRenderer(options, std::move(content));
-  core::FrameSnapshot frame;
-  renders::FrameText text;
-  for (const auto& t : tracks) text.errors.push_back({t.method, core::kNaN});
-  std::vector<size_t> next(tracks.size(), 0);
-  Eigen::Vector3d p_WT;
-  double yaw = 0.0;
-  auto fill = [&](double t_s) {
-    frame.t_s = t_s;
-    timeline.At(t_s, &frame.rays, &p_WT, &yaw);
-    frame.X_WR = sim::RobotBasePoseFromTag(robot, p_WT, yaw);
-    frame.people = sim::PeopleSnapshotAt(scene, t_s);
-    for (size_t m = 0; m < tracks.size(); ++m) {
-      const auto& tt = tracks[m].t_s;
-      // Times only grow during a video, so each method's cursor moves forward.
-      if (next[m] > 0 && tt[next[m] - 1] > t_s) next[m] = 0;
-      while (next[m] < tt.size() && tt[next[m]] <= t_s) ++next[m];
-      text.errors[m].error_m = next[m] > 0 ? tracks[m].error_m[next[m] - 1] : core::kNaN;
-    }
+  // The simulator poses the robot from the recorded tag pose and moves the people; renders/ sees neither.
+  auto fill_bodies = [&](double t_s, const Eigen::Vector3d& p_WT, double yaw, core::FrameSnapshot* frame) {
+    frame->X_WR = sim::RobotBasePoseFromTag(robot, p_WT, yaw);
+    frame->people = sim::PeopleSnapshotAt(scene, t_s);
   };
-
-  const auto start = std::chrono::steady_clock::now();
+  auto on_note = [](const std::string& note) { std::fprintf(stderr, "render: %s\n", note.c_str()); };
+  const renders::PlaybackSummary summary =
+      renders::RenderPlayback(playback, std::move(content), timeline, tracks, fill_bodies, on_note);
+  if (args.quiet) return;
   if (snapshot) {
-    fill(args.snapshot_s);
-    const auto& rgba = renderer->Render(frame, text);
-    renders::WritePngAtomically(args.out, rgba.data(), renderer->width_px(), renderer->height_px());
-    if (!args.quiet) std::fprintf(stderr, "render: snapshot at t = %.3f s -> %s\n", args.snapshot_s, args.out.c_str());
+    std::fprintf(stderr, "render: snapshot at t = %.3f s -> %s\n", args.snapshot_s, args.out.c_str());
     return;
   }
-  std::string note;
-  std::unique_ptr<renders::FrameSink> sink = renders::OpenFrameSink(args.out, video, &note);
-  if (!note.empty()) std::fprintf(stderr, "render: %s\n", note.c_str());
-  const long n_frames = static_cast<long>(std::floor((t1 - t0) * args.fps / args.speed + 1e-9)) + 1;
-  for (long i = 0; i < n_frames; ++i) {
-    fill(t0 + static_cast<double>(i) * args.speed / args.fps);
-    sink->Write(renderer->Render(frame, text).data());
-  }
-  sink->Commit();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!args.quiet) {
-    std::fprintf(stderr, "render: %ld frames (%.2f s of data at %gx, %g fps, view %s, %dx%d) -> %s in %.1f s (%.1f fps)\n",
-                 n_frames, t1 - t0, args.speed, args.fps, args.view.c_str(), options.width_px, options.height_px,
-                 sink->final_path().c_str(), wall_s, n_frames / std::max(wall_s, 1e-9));
-  }
+  std::fprintf(stderr, "render: %ld frames (%.2f s of data at %gx, %g fps, view %s, %dx%d) -> %s in %.1f s (%.1f fps)\n",
+               summary.n_frames, t1 - t0, args.speed, args.fps, args.view.c_str(), options.width_px, options.height_px,
+               summary.final_path.c_str(), summary.wall_s, summary.n_frames / std::max(summary.wall_s, 1e-9));
 }
 
 struct PlotArgs {

@@ -8,6 +8,7 @@ add_library(uwb_renders
   internal/frame_layout.cc
   internal/gl_text.cc
   internal/subprocess.cc
+  playback.cc
   plots.cc
   render_inputs.cc
   video_output.cc
