@@ -4,6 +4,8 @@
 // throw core::InputError for bad input; main() turns it into one line on stderr and exit code 2.
 #include <CLI/CLI.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pipeline/messages.h"
 
@@ -22,6 +24,27 @@ void AddClassifyCommand(CLI::App& app);  // model_commands.cc
 // Library messages name options by their field (tag_z_m, epoch_window_s, set <key>, ...); the CLI says
 // which flag sets each. Returns `message` with those names replaced by their flags.
 std::string WithFlagNames(const std::string& message);
+
+// A CLI11 transform for an enum flag: maps each name to its value, and refuses anything else with
+// "expected a, b or c, got 'x'" (CheckedTransformer's own message lists the enum's integers).
+template <typename Enum>
+CLI::Validator EnumNames(const std::vector<std::pair<std::string, Enum>>& names) {
+  std::string list;
+  for (size_t i = 0; i < names.size(); ++i) {
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i].first;
+  }
+  return CLI::Validator(
+      [names, list](std::string& value) -> std::string {
+        for (const auto& [name, e] : names) {
+          if (value == name) {
+            value = std::to_string(static_cast<int>(e));
+            return "";
+          }
+        }
+        return "expected " + list + ", got '" + value + "'";
+      },
+      list);
+}
 
 // Messages that print notes and warnings to stderr (notes dropped when `quiet`).
 pipeline::Messages StderrMessages(bool quiet = false);

@@ -1,6 +1,5 @@
 // `uwbsim generate`: flags into pipeline::GenerateOptions, then pipeline::Generate.
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,9 +54,8 @@ void AddGenerateCommand(CLI::App& app) {
   cmd->add_option("--tag-link", o.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
   cmd->add_option("--format", o.format, "Output format: csv (measurements with ground truth) or linktrack\n"
                   "(NodeFrame2 frames, one per tick; anchor positions go to <out>.anchors.yaml)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, pipeline::DataFormat>{{"csv", pipeline::DataFormat::kCsv},
-                                                      {"linktrack", pipeline::DataFormat::kLinkTrack}}))
+      ->transform(EnumNames<pipeline::DataFormat>(
+          {{"csv", pipeline::DataFormat::kCsv}, {"linktrack", pipeline::DataFormat::kLinkTrack}}))
       ->default_str("csv");
   cmd->add_option("--out", o.out, "Output file; written to a temporary name and renamed when complete")->required();
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");

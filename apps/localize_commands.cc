@@ -1,7 +1,6 @@
 // `uwbsim localize` and `uwbsim evaluate`: flags into pipeline::LocalizeJobOptions (whose localization
 // and solver structs hold every default), then pipeline/localize.h.
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,17 +64,17 @@ void AddLocalizeCommand(CLI::App& app) {
       "See localization/README.md.");
   cmd->add_option("--data", job.data, "Measurement log (measurement CSV: uwbsim's, Hanyang's; LinkTrack)")->required();
   cmd->add_option("--model", job.model, "Classifier model file giving P(LOS) for wls-paper and wls (wins over a p_los column)");
-  const std::map<std::string, core::Method> methods = {{"nwls", core::Method::kNwls},
-                                                       {"wls-paper", core::Method::kWlsPaper},
-                                                       {"wls", core::Method::kWls},
-                                                       {"robust", core::Method::kRobust},
-                                                       {"oracle", core::Method::kOracle}};
+  const std::vector<std::pair<std::string, core::Method>> methods = {{"nwls", core::Method::kNwls},
+                                                                     {"wls-paper", core::Method::kWlsPaper},
+                                                                     {"wls", core::Method::kWls},
+                                                                     {"robust", core::Method::kRobust},
+                                                                     {"oracle", core::Method::kOracle}};
   cmd->add_option("--methods", job.methods,
                   "Comma-separated: nwls, wls-paper (the paper's sum (b*d - |x - X|)^2), wls (sum b (d - |x - X|)^2),\n"
                   "robust (Huber/Cauchy, no model), oracle (true labels). Default: nwls,robust, plus wls-paper,wls\n"
                   "with P(LOS)")
       ->delimiter(',')
-      ->transform(CLI::CheckedTransformer(methods));
+      ->transform(EnumNames(methods));
   cmd->add_option("--dims", solver.dims, "2: (x, y) with the tag height known; 3: (x, y, z)")
       ->check(CLI::IsMember({2, 3}))->capture_default_str();
   cmd->add_option("--start", args->start,
@@ -91,8 +90,8 @@ void AddLocalizeCommand(CLI::App& app) {
   cmd->add_option("--weight-floor", solver.weight_floor, "wls/oracle: lower bound on each weight, in (0, 1]")
       ->capture_default_str();
   cmd->add_option("--robust-loss", solver.robust_loss, "robust: huber or cauchy")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, localization::RobustLoss>{
-          {"huber", localization::RobustLoss::kHuber}, {"cauchy", localization::RobustLoss::kCauchy}}))
+      ->transform(EnumNames<localization::RobustLoss>(
+          {{"huber", localization::RobustLoss::kHuber}, {"cauchy", localization::RobustLoss::kCauchy}}))
       ->default_str("huber");
   cmd->add_option("--robust-scale", solver.robust_scale_m, "robust: loss scale in metres")->capture_default_str();
   cmd->add_option("--max-cond", solver.max_condition_number,

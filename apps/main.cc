@@ -29,7 +29,7 @@ std::string WithFlagNames(const std::string& message) {
   static const std::vector<std::pair<std::string, std::string>> kLeading = {
       {"set ", "--set "},         {"set", "--set"},         {"channel options", "--set"}, {"methods", "--methods"},
       {"features", "--features"}, {"hidden", "--hidden"},   {"out", "--out"},             {"data", "--data"},
-      {"start", "--start"},       {"scene", "--scene"}};
+      {"start", "--start"},       {"scene", "--scene"},   {"results", "--results"}};
   auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
   std::string s = message;
   for (const std::string& prefix : kStructs) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <string>
 
@@ -72,8 +71,8 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--out", p.out_path, "Output: FILE.mp4, a directory for PNG frames, or FILE.png with --snapshot")
       ->required();
   cmd->add_option("--view", p.frame.view, "Camera: top, 3d or both (side by side)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, renders::View>{
-          {"top", renders::View::kTop}, {"3d", renders::View::k3d}, {"both", renders::View::kBoth}}))
+      ->transform(EnumNames<renders::View>(
+          {{"top", renders::View::kTop}, {"3d", renders::View::k3d}, {"both", renders::View::kBoth}}))
       ->default_str("top");
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT, pixels (even)")->capture_default_str();
   cmd->add_option("--fps", p.video.fps, "Video frames per second")->capture_default_str();

@@ -4,6 +4,7 @@ add_library(uwb_core
   error.cc
   estimate.cc
   estimate_csv.cc
+  find_executable.cc
   linktrack.cc
   measurement.cc
   measurement_csv.cc

@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
-#include "model/dense_kernels.h"
+#include "model/internal/dense_kernels.h"
 
 namespace uwb::model {
 namespace {

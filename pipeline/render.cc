@@ -83,7 +83,7 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
 
 bool PlotJobOptions::IsValid(std::string* why) const {
   if (results.empty() && spearman.empty() && data.empty()) {
-    *why = "inputs: expected results and/or a measurement log (for the Spearman heatmap)";
+    *why = "results: expected a results CSV and/or a measurement log with true ranges (data, spearman)";
     return false;
   }
   return true;
@@ -91,7 +91,7 @@ bool PlotJobOptions::IsValid(std::string* why) const {
 
 std::vector<std::string> Plot(const PlotJobOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) core::ThrowInputError("plot", why);
+  if (!options.IsValid(&why)) core::ThrowInputError("plot options", why);
   renders::PlotOptions plot = options.plot;
   renders::RequireGnuplot(plot);
 

@@ -12,7 +12,9 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
-#include "renders/subprocess.h"
+#include "core/find_executable.h"
+#include "core/find_executable.h"
+#include "renders/internal/subprocess.h"
 #include "renders/video_output.h"
 
 namespace uwb::renders {
@@ -55,7 +57,7 @@ std::string ScriptHeader(const std::string& stem, const PlotOptions& o, const st
 std::string RunGnuplot(const std::string& stem, const std::string& csv, const std::string& script,
                        const PlotOptions& o) {
   std::string gnuplot;
-  if (!FindExecutable(o.gnuplot, &gnuplot)) {
+  if (!core::FindExecutable(o.gnuplot, &gnuplot)) {
     core::ThrowInputError(o.gnuplot, "gnuplot not found (Debian package gnuplot-nox)");
   }
   const std::string base = o.out_dir + "/" + stem;
@@ -119,7 +121,7 @@ bool PlotOptions::IsValid(std::string* why) const {
 
 void RequireGnuplot(const PlotOptions& options) {
   std::string path;
-  if (!FindExecutable(options.gnuplot, &path)) {
+  if (!core::FindExecutable(options.gnuplot, &path)) {
     core::ThrowInputError(options.gnuplot, "gnuplot not found (Debian package gnuplot-nox)");
   }
 }

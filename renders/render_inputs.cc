@@ -123,7 +123,7 @@ void CheckInputsMatchScene(const core::StaticSceneSnapshot& scene, const RenderD
     if (data.scene_name != scene.scene_name || data.layout_name != scene.layout_name) {
       core::ThrowInputError(data_path, "its run metadata names scene '" + data.scene_name + "', layout '" +
                                            data.layout_name + "', expected scene '" + scene.scene_name +
-                                           "', layout '" + scene.layout_name + "'");
+                                           "', layout '" + scene.layout_name + "': data recorded in another scene or layout?");
     }
   } else {
     CheckAnchorsMatchLayout(scene, data, data_path);

@@ -56,7 +56,7 @@ class LocalizeCli : public testing::UwbsimCliTest {
 TEST_F(LocalizeCli, WritesResultsSummaryAndTheTableThatEvaluateRecomputes) {
   const std::string log = MakeLog(dir_ + "/log.csv");
   std::string out;
-  ASSERT_EQ(Run("localize --data " + log + " --methods nwls,robust,oracle --out " + dir_ + "/r.csv --summary " + dir_ +
+  ASSERT_EQ(Run("localize --data " + log + " --tag-z 0.3 --methods nwls,robust,oracle --out " + dir_ + "/r.csv --summary " + dir_ +
                     "/s.json",
                 &out),
             0)
@@ -90,20 +90,21 @@ TEST_F(LocalizeCli, WritesResultsSummaryAndTheTableThatEvaluateRecomputes) {
 
 TEST_F(LocalizeCli, RefusesBadInputWithExitCode2AndOneLine) {
   const std::string good = MakeLog(dir_ + "/good.csv");
-  ExpectRefused("localize --data " + good + " --methods nwls,lsq", "expected one of nwls, wls-paper, wls, robust, oracle");
-  ExpectRefused("localize --data " + good + " --methods nwls,wls", "--methods wls: needs P(LOS) from a classifier");
-  ExpectRefused("localize --data " + good + " --methods wls-paper", "--methods wls-paper: needs P(LOS)");
-  ExpectRefused("localize --data " + MakeLog(dir_ + "/neg.csv", 7, "-1.25") + " --methods nwls",
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls,lsq", "--methods: expected nwls, wls-paper, wls, robust or oracle, got 'lsq'");
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls,wls", "--methods: wls: needs P(LOS): give a classifier model, or data with classify's p_los column");
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods wls-paper", "--methods: wls-paper: needs P(LOS)");
+  ExpectRefused("localize --data " + good + " --methods nwls", "--tag-z: 2-D localization needs the known tag height");
+  ExpectRefused("localize --data " + MakeLog(dir_ + "/neg.csv", 7, "-1.25") + " --tag-z 0.3 --methods nwls",
                 "data row 8: range_m: expected a finite range >= 0 m");
-  ExpectRefused("localize --data " + MakeLog(dir_ + "/nan.csv", 3, "nan") + " --methods nwls", "range_m");
-  ExpectRefused("localize --data " + MakeLog(dir_ + "/dup.csv", -1, "", true) + " --methods nwls",
+  ExpectRefused("localize --data " + MakeLog(dir_ + "/nan.csv", 3, "nan") + " --tag-z 0.3 --methods nwls", "range_m");
+  ExpectRefused("localize --data " + MakeLog(dir_ + "/dup.csv", -1, "", true) + " --tag-z 0.3 --methods nwls",
                 "anchor 0 appears twice in one epoch");
-  ExpectRefused("localize --data " + good + " --methods nwls --start 1,x", "--start: expected x,y or x,y,z");
-  ExpectRefused("localize --data " + good + " --methods nwls --dims 3 --start 1,2", "--dims 3 needs x,y,z");
-  ExpectRefused("localize --data " + good + " --model " + dir_ + "/missing.uwbmodel --methods nwls,wls", "missing.uwbmodel");
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls --start 1,x", "--start: expected x,y or x,y,z");
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls --dims 3 --start 1,2", "--dims 3 needs x,y,z");
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --model " + dir_ + "/missing.uwbmodel --methods nwls,wls", "missing.uwbmodel");
   std::string out;
   EXPECT_EQ(Run("evaluate --results " + good, &out), 2) << out;
-  EXPECT_NE(out.find("expected column 'method'"), std::string::npos) << out;
+  EXPECT_NE(out.find("missing column 'method'"), std::string::npos) << out;
 }
 
 TEST_F(LocalizeCli, ModelWeightsDriveWlsAndAModelNeedingAMissingColumnIsRefused) {
@@ -115,7 +116,7 @@ TEST_F(LocalizeCli, ModelWeightsDriveWlsAndAModelNeedingAMissingColumnIsRefused)
                 &out),
             0)
       << out;
-  ASSERT_EQ(Run("localize --data " + log + " --model " + dir_ + "/m.uwbmodel --methods nwls,wls,wls-paper --out " +
+  ASSERT_EQ(Run("localize --data " + log + " --tag-z 0.3 --model " + dir_ + "/m.uwbmodel --methods nwls,wls,wls-paper --out " +
                     dir_ + "/r.csv",
                 &out),
             0)
@@ -134,7 +135,38 @@ TEST_F(LocalizeCli, ModelWeightsDriveWlsAndAModelNeedingAMissingColumnIsRefused)
     a = b + 1;
   }
   testing::WriteFile(dir_ + "/no_fp.csv", no_fp);
-  ExpectRefused("localize --data " + dir_ + "/no_fp.csv --model " + dir_ + "/m.uwbmodel --methods nwls,wls", "fp");
+  ExpectRefused("localize --data " + dir_ + "/no_fp.csv --tag-z 0.3 --model " + dir_ + "/m.uwbmodel --methods nwls,wls", "fp");
+}
+
+TEST_F(LocalizeCli, ClassifiedDataDrivesWlsWithoutAModelAndTheRunMetadataGivesTheTagHeight) {
+  std::string out;
+  ASSERT_EQ(Run("generate --scene office --trajectory train_los --duration 4 --out " + dir_ + "/los.csv --quiet", &out), 0)
+      << out;
+  ASSERT_EQ(Run("generate --scene office --trajectory train_nlos --duration 4 --out " + dir_ + "/nlos.csv --quiet", &out),
+            0)
+      << out;
+  ASSERT_EQ(Run("train --data " + dir_ + "/los.csv," + dir_ + "/nlos.csv --hidden 1x8 --epochs 1 --out " + dir_ +
+                    "/m.uwbmodel",
+                &out),
+            0)
+      << out;
+  ASSERT_EQ(Run("classify --model " + dir_ + "/m.uwbmodel --data " + dir_ + "/los.csv --out " + dir_ + "/los_p.csv", &out),
+            0)
+      << out;
+  // No --tag-z: the height comes from los.csv.meta.json (copied beside the classified file).
+  ASSERT_EQ(Run("localize --data " + dir_ + "/los.csv --methods nwls --out " + dir_ + "/r0.csv", &out), 0) << out;
+  EXPECT_NE(out.find("(from the run metadata)"), std::string::npos) << out;
+  testing::WriteFile(dir_ + "/los_p.csv.meta.json", testing::ReadFile(dir_ + "/los.csv.meta.json"));
+  ASSERT_EQ(Run("localize --data " + dir_ + "/los_p.csv --methods nwls,wls --out " + dir_ + "/r1.csv", &out), 0) << out;
+  EXPECT_NE(out.find("P(LOS) from its p_los column"), std::string::npos) << out;
+  EXPECT_NE(out.find("| wls |"), std::string::npos) << out;
+  // Both: --model wins, and one line says the column was ignored.
+  ASSERT_EQ(Run("localize --data " + dir_ + "/los_p.csv --model " + dir_ + "/m.uwbmodel --methods nwls,wls --out " +
+                    dir_ + "/r2.csv",
+                &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("p_los column is ignored"), std::string::npos) << out;
 }
 
 }  // namespace

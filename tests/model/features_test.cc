@@ -155,6 +155,28 @@ TEST(Features, LabelsAndRangingErrors) {
   EXPECT_NE(ErrorOf([&] { ExtractLabels(log); }).find("data row 3: label is unknown"), std::string::npos);
 }
 
+TEST(FeatureErrorSpearman, FeaturesThenTheErrorInOneMatrix) {
+  core::MeasurementLog log = ThreeRowLog();
+  log.columns.true_range_m = true;
+  for (size_t i = 0; i < 3; ++i) log.truth[i].true_range_m = 0.5 * static_cast<double>(i);  // errors 1, 1.5, 2
+  FeatureSpec spec;
+  spec.names = {"fp", "range"};
+  const SpearmanMatrix m = FeatureErrorSpearman(log, spec);
+  ASSERT_EQ(m.names, (std::vector<std::string>{"fp", "range", "error"}));
+  EXPECT_NEAR(m.at(0, 2), -1.0, 1e-12);  // FpRssi falls as the error grows
+  EXPECT_NEAR(m.at(1, 2), 1.0, 1e-12);
+  EXPECT_NEAR(m.at(0, 1), -1.0, 1e-12);
+  EXPECT_EQ(m.pairs(0, 2), 3);
+  log.columns.true_range_m = false;
+  EXPECT_NE(ErrorOf([&] { FeatureErrorSpearman(log, spec); }).find("true_range_m"), std::string::npos);
+}
+
+TEST(AvailableFeatures, LeavesOutWhatTheLogCannotProvide) {
+  core::MeasurementLog log = ThreeRowLog();
+  log.columns.fp_rssi_dbm = false;
+  EXPECT_EQ(AvailableFeatures(log, AllFeatureNames()), (std::vector<std::string>{"rx", "std", "range"}));
+}
+
 TEST(Standardizer, FitsMeanAndPopulationStdAndMapsToZeroMeanUnitVariance) {
   FeatureMatrix x;
   x.rows = 4;

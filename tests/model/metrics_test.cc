@@ -21,6 +21,33 @@ TEST(Metrics, SpearmanIsOneForMonotonicAndMinusOneForReversed) {
   EXPECT_TRUE(std::isnan(Spearman({1, 1, 1}, {1, 2, 3})));
 }
 
+TEST(SpearmanMatrix, MonotoneRelationsGivePlusAndMinusOneSymmetrically) {
+  std::vector<double> x, up, down, noise;
+  for (int i = 0; i < 20; ++i) {
+    x.push_back(i);
+    up.push_back(std::exp(0.3 * i));  // monotone, not linear: Spearman 1, Pearson < 1
+    down.push_back(-i * i);
+    noise.push_back((i * 7) % 5);
+  }
+  const SpearmanMatrix m = ComputeSpearmanMatrix({"x", "up", "down", "noise"}, {x, up, down, noise});
+  EXPECT_NEAR(m.at(0, 1), 1.0, 1e-12);
+  EXPECT_NEAR(m.at(0, 2), -1.0, 1e-12);
+  EXPECT_NEAR(m.at(1, 2), -1.0, 1e-12);
+  EXPECT_NEAR(m.at(3, 3), 1.0, 1e-12);
+  EXPECT_LT(std::fabs(m.at(0, 3)), 0.5);
+  EXPECT_DOUBLE_EQ(m.at(0, 3), m.at(3, 0));
+  EXPECT_EQ(m.pairs(0, 3), 20);
+  EXPECT_EQ(m.n_rows, 20);
+}
+
+TEST(SpearmanMatrix, TiesAverageAndNanPairsAreLeftOut) {
+  // x = 1,2,2,3 and y = 1,2,3,4: ranks of x are 1, 2.5, 2.5, 4 -> rho = 0.9486833 (= 3 / sqrt(10)).
+  const SpearmanMatrix m = ComputeSpearmanMatrix({"x", "y", "z"}, {{1, 2, 2, 3, NAN}, {1, 2, 3, 4, 9}, {1, 1, 1, 1, 1}});
+  EXPECT_NEAR(m.at(0, 1), 3.0 / std::sqrt(10.0), 1e-9);
+  EXPECT_EQ(m.pairs(0, 1), 4);
+  EXPECT_TRUE(std::isnan(m.at(1, 2))) << "a constant column has no rank correlation";
+}
+
 TEST(Metrics, ConfusionMatrixAndScores) {
   // LOS is positive: tp = 2, fn = 1, fp = 1, tn = 2.
   const std::vector<double> p = {0.9, 0.8, 0.2, 0.7, 0.1, 0.3};

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/csv.h"
 #include "core/measurement_csv.h"
 #include "pipeline/generate.h"
 #include "tests/testing/testing.h"

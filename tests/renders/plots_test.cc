@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "renders/video_output.h"
+#include "core/find_executable.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::renders {
@@ -50,7 +50,7 @@ PlotOptions Options(const std::string& dir) {
 // gnuplot is a dependency (scripts/setup.sh installs gnuplot-nox): its absence fails the plot tests.
 bool HaveGnuplot() {
   std::string path;
-  return FindExecutable("gnuplot", &path);
+  return core::FindExecutable("gnuplot", &path);
 }
 constexpr char kNoGnuplot[] = "gnuplot not on PATH: install it with scripts/setup.sh (Debian package gnuplot-nox)";
 
@@ -133,61 +133,30 @@ TEST(Plots, ErrorCdfNeedsSomeErrors) {
   }
 }
 
-TEST(Spearman, MonotoneRelationsGivePlusAndMinusOne) {
-  std::vector<double> x, up, down, noise;
-  for (int i = 0; i < 20; ++i) {
-    x.push_back(i);
-    up.push_back(std::exp(0.3 * i));  // monotone, not linear: Spearman 1, Pearson < 1
-    down.push_back(-i * i);
-    noise.push_back((i * 7) % 5);
-  }
-  const SpearmanMatrix m = ComputeSpearman({"x", "up", "down", "noise"}, {x, up, down, noise});
-  EXPECT_NEAR(m.rho(0, 1), 1.0, 1e-12);
-  EXPECT_NEAR(m.rho(0, 2), -1.0, 1e-12);
-  EXPECT_NEAR(m.rho(1, 2), -1.0, 1e-12);
-  EXPECT_NEAR(m.rho(3, 3), 1.0, 1e-12);
-  EXPECT_LT(std::fabs(m.rho(0, 3)), 0.5);
-  EXPECT_DOUBLE_EQ(m.rho(0, 3), m.rho(3, 0));
-}
-
-TEST(Spearman, TiesGetAverageRanks) {
-  // x = 1,2,2,3 and y = 1,2,3,4: ranks of x are 1, 2.5, 2.5, 4 -> rho = 0.9486833 (= 3 / sqrt(10)).
-  const SpearmanMatrix m = ComputeSpearman({"x", "y"}, {{1, 2, 2, 3}, {1, 2, 3, 4}});
-  EXPECT_NEAR(m.rho(0, 1), 3.0 / std::sqrt(10.0), 1e-9);
-}
-
-TEST(Spearman, MeasurementCsvGivesThePapersFeaturesAndRangingError) {
+TEST(SpearmanHeatmap, DrawsTheGivenMatrixWithUnitLabels) {
+  // The matrix comes from model::FeatureErrorSpearman (tests/model); renders only draws it.
+  SpearmanMatrix m;
+  m.names = {"fp_rssi_dbm", "range_error_m"};
+  m.rho.resize(2, 2);
+  m.rho << 1.0, -0.75, -0.75, 1.0;
+  m.n_rows = 30;
   const std::string dir = uwb::testing::MakeTempDir();
-  std::string csv = "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,rssd_db,range_std_m,condition,true_range_m\n";
-  for (int i = 0; i < 30; ++i) {
-    const double err = 0.01 * i;  // error grows as FpRssi falls
-    csv += std::to_string(0.02 * i) + ",0," + std::to_string(5 + err) + ",-80," + std::to_string(-85 - i) + "," +
-           std::to_string(5 + i) + ",0.01,los,5\n";
-  }
-  uwb::testing::WriteFile(dir + "/m.csv", csv);
-  const SpearmanMatrix m = SpearmanFromCsv(dir + "/m.csv");
-  ASSERT_EQ(m.names.back(), "range_error_m");
-  EXPECT_EQ(m.labels.back(), "Ranging error [m]");
-  int fp = -1;
-  for (size_t i = 0; i < m.names.size(); ++i) {
-    if (m.names[i] == "fp_rssi_dbm") fp = static_cast<int>(i);
-  }
-  ASSERT_GE(fp, 0);
-  EXPECT_NEAR(m.rho(fp, m.names.size() - 1), -1.0, 1e-9);
-  EXPECT_TRUE(std::isnan(m.rho(0, 1)) || m.names[1] != "rx_rssi_dbm");  // constant RxRssi: undefined
   ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
   PlotSpearmanHeatmap(m, Options(dir));
   EXPECT_TRUE(IsPng(dir + "/spearman.png"));
-  EXPECT_NE(uwb::testing::ReadFile(dir + "/spearman.csv").find("fp_rssi_dbm,range_error_m,-1.0000"),
+  EXPECT_NE(uwb::testing::ReadFile(dir + "/spearman.csv").find("0,1,fp_rssi_dbm,range_error_m,-0.7500"),
             std::string::npos);
+  const std::string gp = uwb::testing::ReadFile(dir + "/spearman.gp");
+  EXPECT_NE(gp.find("'FpRssi [dBm]' 0"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("'Ranging error [m]' 1"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("(n = 30)"), std::string::npos) << gp;
 }
 
-TEST(Spearman, RejectsTooLittleData) {
-  const std::string dir = uwb::testing::MakeTempDir();
-  uwb::testing::WriteFile(dir + "/a.csv", "a,b\n1,2\n2,3\n");
-  EXPECT_THROW(SpearmanFromCsv(dir + "/a.csv"), core::InputError);
-  uwb::testing::WriteFile(dir + "/b.csv", "a,name\n1,x\n2,y\n3,z\n");
-  EXPECT_THROW(SpearmanFromCsv(dir + "/b.csv"), core::InputError);
+TEST(SpearmanHeatmap, RefusesFewerThanTwoColumns) {
+  SpearmanMatrix m;
+  m.names = {"x"};
+  m.rho = Eigen::MatrixXd::Ones(1, 1);
+  EXPECT_THROW(PlotSpearmanHeatmap(m, Options(uwb::testing::MakeTempDir())), core::InputError);
 }
 
 }  // namespace

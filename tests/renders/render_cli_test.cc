@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "renders/video_output.h"
+#include "core/find_executable.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::renders {
@@ -61,7 +61,7 @@ TEST_F(RenderCli, SnapshotWritesOnePng) {
 
 TEST_F(RenderCli, TwoSecondVideoHasTheExpectedFramesAndDuration) {
   std::string ffmpeg;
-  if (!FindExecutable("ffprobe", &ffmpeg) || !FindExecutable("ffmpeg", &ffmpeg)) {
+  if (!core::FindExecutable("ffprobe", &ffmpeg) || !core::FindExecutable("ffmpeg", &ffmpeg)) {
     GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian package ffmpeg)";
   }
   std::string out;
@@ -107,7 +107,8 @@ TEST_F(RenderCli, BadInputExitsTwoAndLeavesNothing) {
       {"render --scene office --data " + dir_ + "/missing.csv --out " + mp4, "missing.csv"},
       {"render --scene office --data " + data_ + " --snapshot 99 --out " + out_dir_ + "/s.png", "--snapshot"},
       {"render --scene office --data " + data_ + " --snapshot 1 --out " + mp4, "FILE.png"},
-      {"plot --results " + far_results + " --scene office --out " + out_dir_ + "/plots", "another scene"},
+      {"plot --results " + far_results + " --data " + data_ + " --scene office --out " + out_dir_ + "/plots",
+       "another scene"},
       {"plot --out " + out_dir_ + "/plots", "--results"},
   };
   for (const Row& r : rows) {
@@ -122,7 +123,7 @@ TEST_F(RenderCli, BadInputExitsTwoAndLeavesNothing) {
 TEST_F(RenderCli, PlotWritesTheFourFigures) {
   // gnuplot is a dependency (scripts/setup.sh installs gnuplot-nox): no skip without it.
   std::string gnuplot;
-  ASSERT_TRUE(FindExecutable("gnuplot", &gnuplot)) << "gnuplot not on PATH: install it with scripts/setup.sh";
+  ASSERT_TRUE(core::FindExecutable("gnuplot", &gnuplot)) << "gnuplot not on PATH: install it with scripts/setup.sh";
   std::string out;
   const std::string plots = out_dir_ + "/plots";
   ASSERT_EQ(Run("plot --results " + results_ + " --data " + data_ + " --scene office --out " + plots, &out), 0) << out;

@@ -48,7 +48,8 @@ std::string SmallDataCsv(const std::string& extra_header = "", const std::vector
     g.true_range_m = 3.9;
     g.p_WT = Eigen::Vector3d(4.0 + r.t, 3.5, 0.68);
     g.tag_yaw_rad = 0.5;
-    csv += core::FormatMeasurementRow(m, g, r.refl);
+    g.p_WReflection = r.refl;
+    csv += core::FormatMeasurementRow(m, g);
     if (i < extra.size()) csv += extra[i];
     csv += "\n";
     ++i;
@@ -63,18 +64,16 @@ std::string WriteTemp(const std::string& name, const std::string& contents) {
 }
 
 TEST(ReadRenderData, ReadsRaysReflectionsAndPLos) {
-  const std::string path =
-      WriteTemp("d.csv", SmallDataCsv(",p_los,scene", {",0.9,test_room", ",0.2,test_room", ",0.8,test_room",
-                                                        ",,test_room", ",0.3,test_room"}));
+  const std::string path = WriteTemp("d.csv", SmallDataCsv(",p_los", {",0.9", ",0.2", ",0.8", ",0.4", ",0.3"}));
   const RenderData d = ReadRenderData(path);
   ASSERT_EQ(d.rows.size(), 5u);
   EXPECT_TRUE(d.has_p_los);
-  EXPECT_EQ(d.scene_name, "test_room");
+  EXPECT_TRUE(d.scene_name.empty()) << "names come from the run metadata, which the caller adds";
   EXPECT_EQ(d.rows[4].condition, core::Condition::kNlosHard);
   EXPECT_NEAR(d.rows[4].p_WReflection.x(), 2.0, 1e-9);
   EXPECT_FALSE(d.rows[0].p_WReflection.allFinite());
   EXPECT_NEAR(d.rows[0].p_los, 0.9, 1e-12);
-  EXPECT_TRUE(std::isnan(d.rows[3].p_los));
+  EXPECT_NEAR(d.rows[3].p_los, 0.4, 1e-12);
   EXPECT_NEAR(d.rows[1].tag_yaw_rad, 0.5, 1e-9);
 }
 
@@ -92,7 +91,7 @@ TEST(ReadRenderData, RejectsBadFiles) {
       {"bad p_los", SmallDataCsv(",p_los", {",0.5", ",1.5", ",0.5", ",0.5", ",0.5"}), "p_los"},
       {"bad condition", "t_s,anchor_id,range_m,condition,anchor_x,anchor_y,anchor_z,tag_x,tag_y,tag_z\n"
                         "0,0,1,foggy,0,0,0,1,1,0\n", "condition"},
-      {"two scenes", SmallDataCsv(",scene", {",office", ",lobby", ",office", ",office", ",office"}), "one scene per file"},
+      {"empty p_los", SmallDataCsv(",p_los", {",0.5", ",", ",0.5", ",0.5", ",0.5"}), "p_los"},
   };
   for (const Row& r : rows) {
     const std::string path = WriteTemp("bad.csv", r.contents);
@@ -106,14 +105,15 @@ TEST(ReadRenderData, RejectsBadFiles) {
   }
 }
 
-TEST(ReadLocalizationResults, ReadsRowsAndGroupsByMethod) {
-  const std::string path = WriteTemp("r.csv",
-                                     "t_s,method,x,y,z,status,n_anchors,error_m\n"
-                                     "0.1,nwls,4.1,3.5,0.68,ok,2,0.10\n"
-                                     "0.0,nwls,4.0,3.6,0.68,ok,2,0.10\n"
-                                     "0.0,wls,4.0,3.5,0.68,ok,2,0.00\n"
-                                     "1.0,wls,,,,too_few_anchors,1,\n");
-  const auto tracks = GroupByMethod(ReadLocalizationResults(path));
+TEST(GroupByMethod, SortsEachMethodsEstimatesByTime) {
+  std::vector<core::EpochEstimate> e(4);
+  e[0] = {0.1, core::Method::kNwls, core::SolveStatus::kOk, {4.1, 3.5, 0.68}, 2, 0.10};
+  e[1] = {0.0, core::Method::kNwls, core::SolveStatus::kOk, {4.0, 3.6, 0.68}, 2, 0.10};
+  e[2] = {0.0, core::Method::kWls, core::SolveStatus::kOk, {4.0, 3.5, 0.68}, 2, 0.0};
+  e[3].t_s = 1.0;
+  e[3].method = core::Method::kWls;
+  e[3].status = core::SolveStatus::kTooFewAnchors;
+  const auto tracks = GroupByMethod(e);
   ASSERT_EQ(tracks.size(), 2u);
   EXPECT_EQ(tracks[0].method, "nwls");
   EXPECT_EQ(tracks[0].t_s, (std::vector<double>{0.0, 0.1}));
@@ -121,30 +121,6 @@ TEST(ReadLocalizationResults, ReadsRowsAndGroupsByMethod) {
   EXPECT_EQ(tracks[1].method, "wls");
   EXPECT_TRUE(std::isnan(tracks[1].error_m[1]));
   EXPECT_FALSE(tracks[1].p_W[1].allFinite());
-}
-
-TEST(ReadLocalizationResults, RejectsBadFiles) {
-  struct Row {
-    std::string name, contents, expect;
-  };
-  const std::vector<Row> rows = {
-      {"no method", "t_s,x,y\n0,1,1\n", "method"},
-      {"no x", "t_s,method,y\n0,nwls,1\n", "'x'"},
-      {"no rows", "t_s,method,x,y\n", "no data rows"},
-      {"bad time", "t_s,method,x,y\nsoon,nwls,1,1\n", "t_s"},
-      {"nan x", "t_s,method,x,y\n0,nwls,nan,1\n", "'x'"},
-      {"bad method", "t_s,method,x,y\n0,n wls,1,1\n", "method"},
-      {"negative error", "t_s,method,x,y,error_m\n0,nwls,1,1,-2\n", "error_m"},
-  };
-  for (const Row& r : rows) {
-    const std::string path = WriteTemp("bad.csv", r.contents);
-    try {
-      ReadLocalizationResults(path);
-      ADD_FAILURE() << r.name << ": accepted";
-    } catch (const core::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(r.expect), std::string::npos) << r.name << ": " << e.what();
-    }
-  }
 }
 
 TEST(CheckInputsMatchScene, AcceptsTheRightSceneAndRejectsOthers) {
@@ -163,18 +139,32 @@ TEST(CheckInputsMatchScene, AcceptsTheRightSceneAndRejectsOthers) {
     std::string expect;
   };
   const std::vector<Row> rows = {
-      {"scene name in data", [](auto*, RenderData* d, auto*) { d->scene_name = "lobby"; }, "'lobby'"},
+      {"metadata names another scene",
+       [](auto* s, RenderData* d, auto*) { d->scene_name = "lobby"; d->layout_name = s->layout_name; },
+       "its run metadata names scene 'lobby'"},
+      {"metadata names another layout",
+       [](auto* s, RenderData* d, auto*) { d->scene_name = s->scene_name; d->layout_name = "9"; },
+       "layout '9', expected"},
       {"anchor missing", [](core::StaticSceneSnapshot* s, auto*, auto*) { s->anchors.erase(s->anchors.begin()); },
        "anchor 0 is not in layout"},
-      {"anchor moved", [](core::StaticSceneSnapshot* s, auto*, auto*) { s->anchors[1].p_WA.x() = 20.0; },
-       "anchor 1 at"},
-      {"tag outside", [](auto*, RenderData* d, auto*) { d->rows[2].p_WT = {40, 40, 0.7}; }, "tag position"},
-      {"results elsewhere",
-       [](auto*, auto*, MethodTrack* t) { t->p_W = {{60, 60, 0}, {61, 60, 0}}; }, "outside scene"},
+      {"anchor 2 cm off (no metadata)",
+       [](core::StaticSceneSnapshot* s, auto*, auto*) { s->anchors[1].p_WA.x() += 0.02; }, "more than 1 cm away"},
       {"results another run", [](auto*, auto*, MethodTrack* t) { t->t_s = {500, 501}; }, "do not overlap"},
       {"results another run, same times, inside the scene",
        [](auto*, auto*, MethodTrack* t) { t->p_W = {{6, 3.5, 0.7}, {6.1, 3.5, 0.7}}; }, "own error_m"},
   };
+  // With run metadata naming this scene and layout, positions are not compared: names decide.
+  RenderData named = data;
+  named.scene_name = scene.scene_name;
+  named.layout_name = scene.layout_name;
+  core::StaticSceneSnapshot moved = scene;
+  moved.anchors[1].p_WA.x() += 0.5;
+  EXPECT_NO_THROW(CheckInputsMatchScene(moved, named, {inside}, "d.csv", "r.csv"));
+  // Without metadata a real survey within 1 cm passes.
+  core::StaticSceneSnapshot surveyed = scene;
+  surveyed.anchors[1].p_WA.x() += 0.008;
+  EXPECT_NO_THROW(CheckInputsMatchScene(surveyed, data, {inside}, "d.csv", "r.csv"));
+
   for (const Row& r : rows) {
     core::StaticSceneSnapshot s = scene;
     RenderData d = data;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/find_executable.h"
 #include "renders/frame_renderer.h"
 #include "tests/renders/test_scene.h"
 #include "tests/testing/testing.h"
@@ -34,7 +35,7 @@ VideoOptions SmallVideo() {
 
 TEST(FrameSink, EncodesATwoSecondMp4ThatFfprobeReads) {
   std::string ffmpeg, ffprobe;
-  if (!FindExecutable("ffmpeg", &ffmpeg) || !FindExecutable("ffprobe", &ffprobe)) {
+  if (!core::FindExecutable("ffmpeg", &ffmpeg) || !core::FindExecutable("ffprobe", &ffprobe)) {
     GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian package ffmpeg): MP4 encoding not tested";
   }
   const std::string dir = uwb::testing::MakeTempDir();
@@ -72,7 +73,7 @@ TEST(FrameSink, EncodesATwoSecondMp4ThatFfprobeReads) {
 
 TEST(FrameSink, AbandonedVideoLeavesNothingUnderTheFinalName) {
   std::string ffmpeg;
-  if (!FindExecutable("ffmpeg", &ffmpeg)) GTEST_SKIP() << "ffmpeg not on PATH (Debian package ffmpeg)";
+  if (!core::FindExecutable("ffmpeg", &ffmpeg)) GTEST_SKIP() << "ffmpeg not on PATH (Debian package ffmpeg)";
   const std::string dir = uwb::testing::MakeTempDir();
   const std::string out = dir + "/partial.mp4";
   {
@@ -122,8 +123,8 @@ TEST(FrameSink, RejectsBadOptionsAndOutputs) {
       {321, 240, 30, dir + "/a.mp4", "even"},
       {320, 240, 0, dir + "/a.mp4", "fps"},
       {320, 240, 30, "/nonexistent_dir/a.mp4", "cannot write"},
-      {320, 240, 30, dir + "/a.png", "--snapshot"},
-      {320, 240, 30, "", "--out"},
+      {320, 240, 30, dir + "/a.png", "render a snapshot instead"},
+      {320, 240, 30, "", "out: expected FILE.mp4 or a directory"},
   };
   for (const Row& r : rows) {
     VideoOptions o = SmallVideo();

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "core/find_executable.h"
+
 namespace uwb::renders::internal {
 
 // A child process with its stdin on a pipe (optional) and its stdout+stderr in a log file.
