@@ -1,5 +1,6 @@
 // uwbsim features / train / classify: the NLOS classifier's commands. Flags into the options structs,
 // then pipeline/models.h.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -20,23 +21,28 @@ void PrintEpoch(const model::EpochStats& s) {
   std::fprintf(stderr, "  %.0f samples/s  %.2f s\n", s.samples_per_s, s.seconds);
 }
 
+// One feature name of --features (or "all").
+CLI::Validator FeatureName() {
+  return CLI::Validator(
+      [](std::string& name) -> std::string {
+        const auto& all = model::AllFeatureNames();
+        if (name == "all" || std::find(all.begin(), all.end(), name) != all.end()) return "";
+        return "unknown feature '" + name + "', expected rx, fp, rssd, std, range or all";
+      },
+      "rx|fp|rssd|std|range|all");
+}
+
 // ---------------------------------------------------------------- features
 
-struct FeaturesArgs {
-  pipeline::FeaturesOptions options;
-  std::string features;  // empty: every feature the file can provide
-};
-
-void RunFeatures(FeaturesArgs& args) {
-  if (!args.features.empty()) args.options.features = model::ParseFeatureList(args.features, "features");
-  std::fputs(pipeline::Features(args.options).table.c_str(), stdout);
+void RunFeatures(pipeline::FeaturesOptions& options) {
+  if (!options.features.empty()) options.features = model::ResolveFeatureNames(options.features, "features");
+  std::fputs(pipeline::Features(options).table.c_str(), stdout);
 }
 
 // ---------------------------------------------------------------- train
 
 struct TrainArgs {
   pipeline::TrainJobOptions job;
-  std::string features = "rx,fp,rssd,std";
   std::string hidden = "3x100";
   bool sweep = false;
   std::string sweep_configs = model::kPaperSweepConfigs;
@@ -46,7 +52,7 @@ struct TrainArgs {
 void RunTrain(TrainArgs& args) {
   pipeline::TrainJobOptions& job = args.job;
   job.train.hidden = model::ParseHidden(args.hidden, "hidden");
-  job.features.names = model::ParseFeatureList(args.features, "features");
+  job.features.names = model::ResolveFeatureNames(job.features.names, "features");
   std::string why;
   if (!job.train.IsValid(&why)) core::ThrowInputError("options", why);
   if (!(args.sweep_options.test_fraction > 0.0 && args.sweep_options.test_fraction < 0.9)) {
@@ -83,7 +89,7 @@ void RunClassify(const pipeline::ClassifyOptions& options) {
 }  // namespace
 
 void AddFeaturesCommand(CLI::App& app) {
-  auto args = std::make_shared<FeaturesArgs>();
+  auto options = std::make_shared<pipeline::FeaturesOptions>();
   CLI::App* cmd = app.add_subcommand("features", "Spearman table of classifier features vs ranging error (paper Fig. 3)");
   cmd->footer(
       "Spearman correlation of each classifier feature with the ranging error (range_m - true_range_m), the\n"
@@ -91,14 +97,16 @@ void AddFeaturesCommand(CLI::App& app) {
       "STD over a causal window, recomputed from t_s/anchor_id when there is no range_std_m column), range.\n"
       "`uwbsim plot --spearman` draws the same numbers as a heatmap.\n"
       "Example: uwbsim features --data ../shared/data/hanyang_los_trajA_case1.csv --out spearman.csv");
-  cmd->add_option("--data", args->options.data, "measurement CSV (or LinkTrack .bin) with true ranges")->required();
-  cmd->add_option("--features", args->features,
-                  "comma-separated subset of rx,fp,rssd,std,range (default: all the file can provide)");
-  cmd->add_option("--std-window", args->options.std_window_s, "STD window in seconds when recomputing std")
+  cmd->add_option("--data", options->data, "measurement CSV (or LinkTrack .bin) with true ranges")->required();
+  cmd->add_option("--features", options->features,
+                  "comma-separated subset of rx,fp,rssd,std,range (default: all the file can provide)")
+      ->delimiter(',')
+      ->check(FeatureName());
+  cmd->add_option("--std-window", options->std_window_s, "STD window in seconds when recomputing std")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--out", args->options.out, "write the table as CSV (feature,spearman_rho,n), atomically");
-  cmd->callback([args] { RunFeatures(*args); });
+  cmd->add_option("--out", options->out, "write the table as CSV (feature,spearman_rho,n), atomically");
+  cmd->callback([options] { RunFeatures(*options); });
 }
 
 void AddTrainCommand(CLI::App& app) {
@@ -118,8 +126,10 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--data", job.data, "labelled CSV file(s): comma-separated or repeated (LOS and NLOS may be separate files)")
       ->required()
       ->delimiter(',');
-  cmd->add_option("--features", args->features, "comma-separated, in input order: rx,fp,rssd,std,range (or 'all')")
-      ->capture_default_str();
+  cmd->add_option("--features", job.features.names, "comma-separated, in input order: rx,fp,rssd,std,range (or 'all')")
+      ->delimiter(',')
+      ->check(FeatureName())
+      ->default_str("rx,fp,rssd,std");
   cmd->add_option("--hidden", args->hidden, "hidden layers: LxN (e.g. 10x300) or widths (e.g. 64,32)")->capture_default_str();
   cmd->add_option("--epochs", job.train.epochs, "training epochs")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--batch", job.train.batch, "mini-batch size")->capture_default_str()->check(CLI::PositiveNumber);

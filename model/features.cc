@@ -35,13 +35,17 @@ bool FeatureSpec::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<std::string> ParseFeatureList(const std::string& text, const std::string& where) {
-  if (text == "all") return {"rx", "fp", "rssd", "std"};
+std::vector<std::string> ResolveFeatureNames(const std::vector<std::string>& names, const std::string& where) {
+  if (names.size() == 1 && names[0] == "all") return {"rx", "fp", "rssd", "std"};
   FeatureSpec spec;
-  spec.names = core::SplitList(text);
+  spec.names = names;
   std::string why;
-  if (!spec.IsValid(&why)) core::ThrowInputError(where, why + " (got '" + text + "')");
+  if (!spec.IsValid(&why)) core::ThrowInputError(where, why + " (got '" + core::JoinList(names) + "')");
   return spec.names;
+}
+
+std::vector<std::string> ParseFeatureList(const std::string& text, const std::string& where) {
+  return ResolveFeatureNames(core::SplitList(text), where);
 }
 
 std::string JoinNames(const std::vector<std::string>& names) { return core::JoinList(names); }

@@ -33,6 +33,9 @@ struct FeatureSpec {
 // Parses "rx,fp,rssd,std" (also "all" = rx,fp,rssd,std). Throws core::InputError naming `where`
 // (e.g. "--features") for an unknown or repeated name.
 std::vector<std::string> ParseFeatureList(const std::string& text, const std::string& where);
+// The same for names already split (e.g. by the CLI): {"all"} expands to rx,fp,rssd,std. Throws
+// core::InputError naming `where` for an unknown, repeated or empty name.
+std::vector<std::string> ResolveFeatureNames(const std::vector<std::string>& names, const std::string& where);
 // "rx,fp,rssd,std".
 std::string JoinNames(const std::vector<std::string>& names);
 

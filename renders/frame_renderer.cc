@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace uwb::renders {
 
@@ -27,18 +28,17 @@ bool ParseView(const std::string& name, View* view) {
 }
 
 void ParseSize(const std::string& text, const std::string& flag, int* width_px, int* height_px) {
-  const size_t x = text.find('x');
-  auto parse = [&](const std::string& part, int* out) {
-    if (part.empty() || part.size() > 9) return false;
-    for (char c : part) {
-      if (c < '0' || c > '9') return false;
-    }
-    *out = std::atoi(part.c_str());
-    return true;
-  };
-  if (x == std::string::npos || !parse(text.substr(0, x), width_px) || !parse(text.substr(x + 1), height_px)) {
+  const std::vector<std::string> parts = core::SplitList(text, 'x');
+  long w = 0, h = 0;
+  const bool digits = parts.size() == 2 && !parts[0].empty() && !parts[1].empty() &&
+                      parts[0].find_first_not_of("0123456789") == std::string::npos &&
+                      parts[1].find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || parts[0].size() > 9 || parts[1].size() > 9 || !core::ParseInteger(parts[0], &w) ||
+      !core::ParseInteger(parts[1], &h)) {
     core::ThrowInputError(flag, "expected WIDTHxHEIGHT in pixels (e.g. 1280x720), got '" + text + "'");
   }
+  *width_px = static_cast<int>(w);
+  *height_px = static_cast<int>(h);
 }
 
 bool RenderOptions::IsValid(std::string* why) const {

@@ -1,6 +1,6 @@
 #pragma once
-// The calibration geometry for the eWINE data set (../shared/data/ewine_features.csv) and a reader for
-// that file. Header-only and pure (no Bullet): shared by tools/fit_channel.py's description, the
+// The calibration geometry for the eWINE data set (../shared/data/ewine_features.csv), and its rows
+// taken from the log core::ReadMeasurementCsv reads. Header-only and pure (no Bullet): shared by tools/fit_channel.py's description, the
 // calibration test (tests/sim/channel_calibration_test.cc) and bench/calibration/channel_dump.cc.
 //
 // eWINE does not describe its obstacles, only "LOS" or "NLOS" per row. We reproduce its NLOS class with
@@ -10,12 +10,11 @@
 // the row's measured range_m (eWINE has no ground-truth distance).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "core/error.h"
+#include "core/measurement.h"
 
 #include "sim/material.h"
 #include "sim/path_geometry.h"
@@ -70,56 +69,24 @@ struct EwineRow {
   double rssd_db = 0.0;
 };
 
-// Reads ewine_features.csv (header with nlos, range_m, fp_rssi_dbm, rx_rssi_dbm, rssd_db). Throws
-// std::runtime_error naming the file and line when it cannot be opened or a row is malformed.
-inline std::vector<EwineRow> ReadEwine(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file, expected a header");
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) header.push_back(cell);
+// The calibration rows of a log read by core::ReadMeasurementCsv (eWINE's file: nlos, range_m, fp and rx
+// columns). Throws core::InputError naming the source when a column is missing or a row is unlabelled.
+inline std::vector<EwineRow> EwineRows(const core::MeasurementLog& log) {
+  const core::MeasurementColumns& c = log.columns;
+  if (!c.los || !c.fp_rssi_dbm || !c.rx_rssi_dbm) {
+    core::ThrowInputError(log.source, "expected eWINE columns nlos (or los), range_m, fp_rssi_dbm, rx_rssi_dbm");
   }
-  auto column = [&](const std::string& name) {
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    throw std::runtime_error(path + ": header: expected a column '" + name + "'");
-  };
-  const int c_nlos = column("nlos"), c_range = column("range_m"), c_fp = column("fp_rssi_dbm"),
-            c_rx = column("rx_rssi_dbm"), c_rssd = column("rssd_db");
   std::vector<EwineRow> rows;
-  std::vector<double> cells;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    cells.clear();
-    const char* p = line.c_str();
-    while (true) {
-      char* end = nullptr;
-      cells.push_back(std::strtod(p, &end));
-      if (end == p) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected a number");
-      p = end;
-      if (*p == ',') {
-        ++p;
-      } else {
-        break;
-      }
-    }
-    if (cells.size() != header.size()) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected " +
-                               std::to_string(header.size()) + " fields");
-    }
+  rows.reserve(log.measurements.size());
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    const core::Measurement& m = log.measurements[i];
+    if (log.truth[i].los < 0) core::ThrowInputError(log.source + ": data row " + std::to_string(i + 1), "expected a label");
     EwineRow row;
-    row.nlos = cells[c_nlos] != 0.0;
-    row.range_m = cells[c_range];
-    row.fp_rssi_dbm = cells[c_fp];
-    row.rx_rssi_dbm = cells[c_rx];
-    row.rssd_db = cells[c_rssd];
+    row.nlos = log.truth[i].los == 0;
+    row.range_m = m.range_m;
+    row.fp_rssi_dbm = m.fp_rssi_dbm;
+    row.rx_rssi_dbm = m.rx_rssi_dbm;
+    row.rssd_db = m.rssd_db();
     rows.push_back(row);
   }
   return rows;

@@ -18,6 +18,7 @@
 
 #include "core/atomic_file.h"
 #include "sim/channel_model.h"
+#include "core/measurement_csv.h"
 #include "sim/ewine_calibration.h"
 
 namespace {
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
   std::string why;
   if (!options.IsValid(&why)) return Usage(why);
   try {
-    const auto rows = uwb::sim::ewine::ReadEwine(ewine_path);
+    const auto rows = uwb::sim::ewine::EwineRows(uwb::core::ReadMeasurementCsv(ewine_path));
     uwb::sim::ChannelModel model(options, uwb::sim::ewine::EwineMaterials(), seed);
     std::mt19937_64 distance_rng(seed ^ 0x9e3779b97f4a7c15ULL);
     std::uniform_real_distribution<double> uniform(0.3, 10.0);

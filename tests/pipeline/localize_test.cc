@@ -57,7 +57,9 @@ TEST_F(LocalizeJob, TakesTheTagHeightFromTheRunMetadata) {
   EXPECT_DOUBLE_EQ(r.tag_z_m, io::ReadRunMetadata(*dir_ + "/test.csv.meta.json").tag_z_m);
   EXPECT_TRUE(r.evaluated);
   for (const core::EpochEstimate& e : core::ReadEstimatesCsv(*dir_ + "/r.csv")) {
-    if (e.status == core::SolveStatus::kOk) EXPECT_DOUBLE_EQ(e.p_WT.z(), r.tag_z_m);
+    if (e.status == core::SolveStatus::kOk) {
+      EXPECT_DOUBLE_EQ(e.p_WT.z(), r.tag_z_m);
+    }
   }
 }
 
@@ -100,7 +102,9 @@ TEST_F(LocalizeJob, UsesClassifysPLosColumnAndTheModelWinsOverIt) {
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].status, b[i].status) << i;
-    if (a[i].status == core::SolveStatus::kOk) EXPECT_LT((a[i].p_WT - b[i].p_WT).norm(), 1e-3) << i;
+    if (a[i].status == core::SolveStatus::kOk) {
+      EXPECT_LT((a[i].p_WT - b[i].p_WT).norm(), 1e-3) << i;
+    }
   }
 
   // Both: the model wins and one warning says the column was ignored.

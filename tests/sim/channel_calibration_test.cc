@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/channel_model.h"
+#include "core/measurement_csv.h"
 #include "sim/ewine_calibration.h"
 #include "tests/testing/testing.h"
 
@@ -68,7 +69,7 @@ void ExpectClassMatches(const char* name, const ClassStats& real, const ClassSta
 
 TEST(ChannelCalibration, LosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
   UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
-  const auto rows = ewine::ReadEwine(path);
+  const auto rows = ewine::EwineRows(core::ReadMeasurementCsv(path));
   const Comparison c = Compare(rows, ChannelOptions{}, 20240601);
   ASSERT_GT(c.real[0].fp.n, 10000);
   ExpectClassMatches("LOS", c.real[0], c.synthetic[0]);
@@ -78,7 +79,7 @@ TEST(ChannelCalibration, LosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
 
 TEST(ChannelCalibration, NlosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
   UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
-  const auto rows = ewine::ReadEwine(path);
+  const auto rows = ewine::EwineRows(core::ReadMeasurementCsv(path));
   const Comparison c = Compare(rows, ChannelOptions{}, 20240602);
   ASSERT_GT(c.real[1].fp.n, 10000);
   ExpectClassMatches("NLOS", c.real[1], c.synthetic[1]);
@@ -88,7 +89,7 @@ TEST(ChannelCalibration, NlosPowersMatchEwineWithin1p5DbAnd40PercentStd) {
 TEST(ChannelCalibration, NlosRssdGrowsWithRangeAsInEwine) {
   // eWINE: NLOS RSSD is about 3.9 dB below 1 m and about 12.9 dB at 8-14 m (../shared/data/README.md).
   UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
-  const auto rows = ewine::ReadEwine(path);
+  const auto rows = ewine::EwineRows(core::ReadMeasurementCsv(path));
   ChannelModel model(ChannelOptions{}, ewine::EwineMaterials(), 7);
   Moments near, far;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -107,7 +108,7 @@ TEST(ChannelCalibration, DriftedModelFailsTheCalibrationBounds) {
   // The bounds above are tight enough to notice a model change of a few dB: a 3 dB weaker first path
   // moves the LOS fp mean out of the 1.5 dB band. (Guards against a test that cannot fail.)
   UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", kEwineUnchecked);
-  const auto rows = ewine::ReadEwine(path);
+  const auto rows = ewine::EwineRows(core::ReadMeasurementCsv(path));
   ChannelOptions drifted;
   drifted.fp_ref_dbm -= 3.0;
   const Comparison c = Compare(rows, drifted, 20240601);
