@@ -128,6 +128,10 @@ bool GenerateOptions::IsValid(std::string* why) const {
     *why = "out: expected an output file";
     return false;
   }
+  if (randomize) {
+    *why = "randomize: domain randomization is not available yet";
+    return false;
+  }
   return true;
 }
 

@@ -25,6 +25,10 @@ struct GenerateOptions {
   std::vector<std::pair<std::string, std::string>> sets;
   std::string robot_urdf;            // empty = robots/diff_drive.urdf
   std::string tag_link = "uwb_tag";  // URDF link carrying the tag
+  // Domain randomization: draw, per run and per anchor, the parameters that differ between sites and
+  // modules (sim/README.md, "Domain randomization"), seed-deterministic, recorded in the run metadata.
+  // Work in progress on a branch: Generate refuses true until the draws land.
+  bool randomize = false;
   DataFormat format = DataFormat::kCsv;
   std::string out;                   // output file; written to a temporary name and renamed when complete
 
