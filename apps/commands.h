@@ -46,6 +46,15 @@ CLI::Validator EnumNames(const std::vector<std::pair<std::string, Enum>>& names)
       list);
 }
 
+// The name of `value` in `names` (for --help defaults shown from the options struct).
+template <typename Enum>
+std::string NameOf(const std::vector<std::pair<std::string, Enum>>& names, Enum value) {
+  for (const auto& [name, e] : names) {
+    if (e == value) return name;
+  }
+  return "";
+}
+
 // Messages that print notes and warnings to stderr (notes dropped when `quiet`).
 pipeline::Messages StderrMessages(bool quiet = false);
 

@@ -10,6 +10,9 @@
 namespace uwb::apps {
 namespace {
 
+const std::vector<std::pair<std::string, pipeline::DataFormat>> kFormats = {
+    {"csv", pipeline::DataFormat::kCsv}, {"linktrack", pipeline::DataFormat::kLinkTrack}};
+
 struct GenerateArgs {
   pipeline::GenerateOptions options;
   std::vector<std::string> sets;
@@ -41,10 +44,9 @@ void AddGenerateCommand(CLI::App& app) {
   cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
   cmd->add_option("--anchors", o.layout, "Anchor layout name (default: the scene's default_layout)");
   cmd->add_option("--trajectory", o.trajectory, "Trajectory name (default: the scene's default_trajectory)");
-  cmd->add_option("--duration", o.duration_s, "Seconds to simulate; 0 = one lap of the trajectory")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  cmd->add_option("--rate", o.rate_hz, "Tick rate in Hz (the paper's LinkTrack: 50)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  // Ranges are checked by the options structs, whose messages say what is expected.
+  cmd->add_option("--duration", o.duration_s, "Seconds to simulate; 0 = one lap of the trajectory")->capture_default_str();
+  cmd->add_option("--rate", o.rate_hz, "Tick rate in Hz, (0, 10000] (the paper's LinkTrack: 50)")->capture_default_str();
   cmd->add_option("--seed", o.seed, "Noise seed: the same seed gives byte-identical output")->capture_default_str();
   cmd->add_option("--set", args->sets,
                   "Override a parameter, key=value, repeatable: a channel key (e.g. nlos_bias_scale=2, sigma_los_m=0.05,\n"
@@ -54,9 +56,8 @@ void AddGenerateCommand(CLI::App& app) {
   cmd->add_option("--tag-link", o.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
   cmd->add_option("--format", o.format, "Output format: csv (measurements with ground truth) or linktrack\n"
                   "(NodeFrame2 frames, one per tick; anchor positions go to <out>.anchors.yaml)")
-      ->transform(EnumNames<pipeline::DataFormat>(
-          {{"csv", pipeline::DataFormat::kCsv}, {"linktrack", pipeline::DataFormat::kLinkTrack}}))
-      ->default_str("csv");
+      ->transform(EnumNames(kFormats))
+      ->default_str(NameOf(kFormats, o.format));
   cmd->add_option("--out", o.out, "Output file; written to a temporary name and renamed when complete")->required();
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
   cmd->callback([args] { RunGenerate(*args); });

@@ -13,26 +13,38 @@
 namespace uwb::apps {
 namespace {
 
+const std::vector<std::pair<std::string, localization::RobustLoss>> kLosses = {
+    {"huber", localization::RobustLoss::kHuber}, {"cauchy", localization::RobustLoss::kCauchy}};
+
 struct LocalizeArgs {
   pipeline::LocalizeJobOptions job;
   std::string start;
   bool quiet = false;
 };
 
-// "x,y" or "x,y,z" (metres).
-Eigen::Vector3d ParseStart(const std::string& text, int dims) {
+// "x,y" (z unknown: NaN) or "x,y,z", metres. Whether the dimensions fit is LocalizeOptions::IsValid's call.
+Eigen::Vector3d ParseStart(const std::string& text) {
   const std::vector<std::string> items = core::SplitList(text);
-  double v[3] = {0.0, 0.0, 0.0};
+  double v[3] = {0.0, 0.0, core::kNaN};
   bool ok = items.size() == 2 || items.size() == 3;
   for (size_t i = 0; ok && i < items.size(); ++i) ok = core::ParseFiniteDouble(items[i], &v[i]);
   if (!ok) core::ThrowInputError("--start", "expected x,y or x,y,z in metres, got '" + text + "'");
-  if (dims == 3 && items.size() != 3) core::ThrowInputError("--start", "--dims 3 needs x,y,z, got '" + text + "'");
   return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+// A finite number (NaN is the options' "not given", so --tag-z nan must not mean "use the metadata").
+CLI::Validator Finite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        return core::ParseFiniteDouble(text, &v) ? "" : "expected a finite number, got '" + text + "'";
+      },
+      "NUMBER");
 }
 
 void RunLocalize(LocalizeArgs& args) {
   pipeline::LocalizeJobOptions& job = args.job;
-  if (!args.start.empty()) job.localize.p_WT_start = ParseStart(args.start, job.localize.solver.dims);
+  if (!args.start.empty()) job.localize.p_WT_start = ParseStart(args.start);
   const pipeline::LocalizeReport r = pipeline::LocalizeAndEvaluate(job, StderrMessages(args.quiet));
   if (args.quiet) return;
   std::fprintf(stderr, "localize: %s: %ld ranges, %d epochs (window %g s), %d-D", job.data.c_str(), r.ranges, r.epochs,
@@ -83,21 +95,21 @@ void AddLocalizeCommand(CLI::App& app) {
   cmd->add_option("--epoch-window", job.localize.epoch_window_s,
                   "0: rows with identical t_s form an epoch; S > 0: an epoch takes the rows within S seconds of\n"
                   "its first row, at most one per anchor (for logs that are not tick-synchronised)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->capture_default_str();
   cmd->add_option("--tag-z", job.localize.tag_z_m,
                   "2-D: known tag height in metres (default: tag_z_m of the run metadata <data>.meta.json; a log\n"
-                  "without one needs this flag)");
+                  "without one needs this flag)")
+      ->check(Finite());
   cmd->add_option("--weight-floor", solver.weight_floor, "wls/oracle: lower bound on each weight, in (0, 1]")
       ->capture_default_str();
   cmd->add_option("--robust-loss", solver.robust_loss, "robust: huber or cauchy")
-      ->transform(EnumNames<localization::RobustLoss>(
-          {{"huber", localization::RobustLoss::kHuber}, {"cauchy", localization::RobustLoss::kCauchy}}))
-      ->default_str("huber");
+      ->transform(EnumNames(kLosses))
+      ->default_str(NameOf(kLosses, solver.robust_loss));
   cmd->add_option("--robust-scale", solver.robust_scale_m, "robust: loss scale in metres")->capture_default_str();
   cmd->add_option("--max-cond", solver.max_condition_number,
                   "Condition number of the range Jacobian above which a fix is 'degenerate'")->capture_default_str();
   cmd->add_option("--max-iterations", solver.max_iterations, "Trust-region iterations per epoch before 'not_converged'")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->capture_default_str();
   cmd->add_option("--out", job.out, "Results CSV: t_s,method,x,y,z,status,n_anchors,error_m")->required();
   cmd->add_option("--summary", job.summary_json, "Also write the table's statistics as JSON");
   cmd->add_flag("--cond-column", job.condition_column,

@@ -29,7 +29,10 @@ std::string WithFlagNames(const std::string& message) {
   static const std::vector<std::pair<std::string, std::string>> kLeading = {
       {"set ", "--set "},         {"set", "--set"},         {"channel options", "--set"}, {"methods", "--methods"},
       {"features", "--features"}, {"hidden", "--hidden"},   {"out", "--out"},             {"data", "--data"},
-      {"start", "--start"},       {"scene", "--scene"},   {"results", "--results"}};
+      {"start", "--start"},       {"scene", "--scene"},   {"results", "--results"},
+      {"epochs", "--epochs"},     {"batch", "--batch"},     {"lr", "--lr"},               {"val_fraction", "--val-fraction"},
+      {"patience", "--patience"}, {"threads", "--threads"}, {"dims", "--dims"},           {"std_window_s", "--std-window"},
+      {"max_rows", "--max-rows"}, {"size", "--size"},       {"fps", "--fps"},             {"speed", "--speed"}};
   auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
   std::string s = message;
   for (const std::string& prefix : kStructs) {
@@ -44,8 +47,10 @@ std::string WithFlagNames(const std::string& message) {
   for (const auto& [field, flag] : kFields) {
     size_t at = s.find(field);
     while (at != std::string::npos) {
-      const bool starts = at == 0 || !is_word(s[at - 1]);
-      const bool ends = at + field.size() == s.size() || !is_word(s[at + field.size()]);
+      // A name in quotes is a file's own field (a sidecar's 'tag_z_m'), not an option: left as it is.
+      const bool starts = at == 0 || (!is_word(s[at - 1]) && s[at - 1] != '\'');
+      const bool ends = at + field.size() == s.size() ||
+                        (!is_word(s[at + field.size()]) && s[at + field.size()] != '\'');
       if (starts && ends) {
         s.replace(at, field.size(), flag);
         at = s.find(field, at + flag.size());

@@ -26,10 +26,14 @@ CLI::Validator FeatureName() {
   return CLI::Validator(
       [](std::string& name) -> std::string {
         const auto& all = model::AllFeatureNames();
-        if (name == "all" || std::find(all.begin(), all.end(), name) != all.end()) return "";
-        return "unknown feature '" + name + "', expected rx, fp, rssd, std, range or all";
+        const auto& rel = model::RangeCompensatedFeatureNames();
+        if (name == "all" || std::find(all.begin(), all.end(), name) != all.end() ||
+            std::find(rel.begin(), rel.end(), name) != rel.end()) {
+          return "";
+        }
+        return "unknown feature '" + name + "', expected rx, fp, rssd, std, range, fp_rel, rx_rel, std_dt or all";
       },
-      "rx|fp|rssd|std|range|all");
+      "rx|fp|rssd|std|range|fp_rel|rx_rel|std_dt|all");
 }
 
 // ---------------------------------------------------------------- features
@@ -43,7 +47,7 @@ void RunFeatures(pipeline::FeaturesOptions& options) {
 
 struct TrainArgs {
   pipeline::TrainJobOptions job;
-  std::string hidden = "3x100";
+  std::string hidden = model::FormatHidden(model::TrainOptions{}.hidden);
   bool sweep = false;
   std::string sweep_configs = model::kPaperSweepConfigs;
   model::SweepOptions sweep_options;
@@ -53,11 +57,6 @@ void RunTrain(TrainArgs& args) {
   pipeline::TrainJobOptions& job = args.job;
   job.train.hidden = model::ParseHidden(args.hidden, "hidden");
   job.features.names = model::ResolveFeatureNames(job.features.names, "features");
-  std::string why;
-  if (!job.train.IsValid(&why)) core::ThrowInputError("options", why);
-  if (!(args.sweep_options.test_fraction > 0.0 && args.sweep_options.test_fraction < 0.9)) {
-    core::ThrowInputError("test_fraction", "expected 0 < f < 0.9");
-  }
   const pipeline::Messages messages = StderrMessages();
   if (args.sweep) {
     pipeline::SweepJobOptions sweep;
@@ -71,7 +70,6 @@ void RunTrain(TrainArgs& args) {
     std::fputs(pipeline::Sweep(sweep, PrintEpoch, messages).table.c_str(), stdout);
     return;
   }
-  if (job.out.empty()) core::ThrowInputError("out", "expected a model file to write (or --sweep)");
   const pipeline::TrainReport report = pipeline::Train(job, PrintEpoch, messages);
   std::printf("%s\n", report.result.c_str());
 }
@@ -126,31 +124,28 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--data", job.data, "labelled CSV file(s): comma-separated or repeated (LOS and NLOS may be separate files)")
       ->required()
       ->delimiter(',');
-  cmd->add_option("--features", job.features.names, "comma-separated, in input order: rx,fp,rssd,std,range (or 'all')")
+  cmd->add_option("--features", job.features.names, "comma-separated, in input order: rx,fp,rssd,std,range (or 'all': the paper's four); range-\n"
+                  "compensated: fp_rel, rx_rel (power vs the LOS law fitted on the training data), std_dt\n"
+                  "(STD after a linear trend)")
       ->delimiter(',')
       ->check(FeatureName())
-      ->default_str("rx,fp,rssd,std");
+      ->default_str(model::JoinNames(job.features.names));
   cmd->add_option("--hidden", args->hidden, "hidden layers: LxN (e.g. 10x300) or widths (e.g. 64,32)")->capture_default_str();
-  cmd->add_option("--epochs", job.train.epochs, "training epochs")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--batch", job.train.batch, "mini-batch size")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--lr", job.train.lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--epochs", job.train.epochs, "training epochs")->capture_default_str();
+  cmd->add_option("--batch", job.train.batch, "mini-batch size")->capture_default_str();
+  cmd->add_option("--lr", job.train.lr, "Adam learning rate")->capture_default_str();
   cmd->add_option("--seed", job.train.seed, "seed for init, split and shuffling")->capture_default_str();
   cmd->add_option("--threads", job.train.threads, "training threads (part of the determinism key)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
+      ->capture_default_str();
   cmd->add_option("--val-fraction", job.train.val_fraction, "share of rows held out for validation (0..0.9)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.9));
+      ->capture_default_str();
   cmd->add_option("--patience", job.train.early_stop_patience,
                   "early stopping: stop after N epochs without a better validation loss and keep the best (0 = off)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->capture_default_str();
   cmd->add_option("--std-window", job.features.std_window_s, "STD feature window, seconds (stored in the model)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->capture_default_str();
   cmd->add_flag("--recompute-std", job.features.recompute_std, "recompute std even when the file has range_std_m");
-  cmd->add_option("--max-rows", job.max_rows, "use a seeded random subset of at most N rows (0 = all)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-rows", job.max_rows, "use a seeded random subset of at most N rows (0 = all)");
   cmd->add_option("--out", job.out, "model file to write (atomically); with --sweep, the table as CSV");
   cmd->add_flag("--sweep", args->sweep,
                 "reproduce the shape of the paper's Table I: train each --sweep-configs row and report accuracy and "
@@ -158,8 +153,7 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--sweep-configs", args->sweep_configs, "LAYERSxNEURONSxEPOCHS rows for --sweep")->capture_default_str();
   cmd->add_option("--sweep-epoch-scale", args->sweep_options.epoch_scale,
                   "multiply the sweep's epochs (1 = the paper's; the default keeps the sweep to a few minutes)")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->capture_default_str();
   cmd->add_option("--test-fraction", args->sweep_options.test_fraction, "held-out share for --sweep")->capture_default_str();
   cmd->callback([args] { RunTrain(*args); });
 }

@@ -13,19 +13,20 @@
 namespace uwb::apps {
 namespace {
 
+std::string SizeText(int width_px, int height_px) { return std::to_string(width_px) + "x" + std::to_string(height_px); }
+
+const std::vector<std::pair<std::string, renders::View>> kViews = {
+    {"top", renders::View::kTop}, {"3d", renders::View::k3d}, {"both", renders::View::kBoth}};
+
 struct RenderArgs {
   pipeline::RenderJobOptions job;
-  std::string size = "1280x720";
+  std::string size = SizeText(job.playback.frame.width_px, job.playback.frame.height_px);
   bool quiet = false;
 };
 
 void RunRender(RenderArgs& args) {
   renders::PlaybackOptions& p = args.job.playback;
   renders::ParseSize(args.size, "--size", &p.frame.width_px, &p.frame.height_px);
-  p.video.width_px = p.frame.width_px;
-  p.video.height_px = p.frame.height_px;
-  // Text scales with the frame: 16 px at 720p, readable but not crowding at 360p or 4K.
-  p.frame.font_px = std::clamp(16.0 * p.frame.height_px / 720.0, 10.0, 40.0);
   const renders::PlaybackSummary s = pipeline::Render(args.job, StderrMessages(args.quiet));
   if (args.quiet) return;
   if (std::isfinite(p.snapshot_s)) {
@@ -39,7 +40,7 @@ void RunRender(RenderArgs& args) {
 
 struct PlotArgs {
   pipeline::PlotJobOptions job;
-  std::string size = "1000x700";
+  std::string size = SizeText(job.plot.width_px, job.plot.height_px);
   bool quiet = false;
 };
 
@@ -71,9 +72,8 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--out", p.out_path, "Output: FILE.mp4, a directory for PNG frames, or FILE.png with --snapshot")
       ->required();
   cmd->add_option("--view", p.frame.view, "Camera: top, 3d or both (side by side)")
-      ->transform(EnumNames<renders::View>(
-          {{"top", renders::View::kTop}, {"3d", renders::View::k3d}, {"both", renders::View::kBoth}}))
-      ->default_str("top");
+      ->transform(EnumNames(kViews))
+      ->default_str(NameOf(kViews, p.frame.view));
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT, pixels (even)")->capture_default_str();
   cmd->add_option("--fps", p.video.fps, "Video frames per second")->capture_default_str();
   cmd->add_option("--speed", p.speed, "Playback speed: seconds of data per second of video")->capture_default_str();

@@ -1,5 +1,6 @@
 add_library(uwb_core
   atomic_file.cc
+  empirical_cdf.cc
   csv.cc
   error.cc
   estimate.cc

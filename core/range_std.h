@@ -1,6 +1,7 @@
 #pragma once
 // The paper's STD feature: the standard deviation of one anchor's ranges over a trailing time window.
 #include <deque>
+#include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -21,6 +22,13 @@ class RangeStdTracker {
   // ending at t_s, this sample included, in metres.
   double Update(int anchor_id, double t_s, double range_m);
 
+  // The motion-compensated STD of the same window: the population STD of the residuals of a least-squares
+  // line range = a + b t through the window's samples, metres. A moving tag changes its true range inside
+  // the window (at 1 m/s, 0.5 m in 0.5 s), which the plain STD counts as spread; the line removes that
+  // first-order trend and leaves the channel's own jitter. Fewer than 3 samples give 0 (a line fits them).
+  // Call after Update for the same anchor.
+  double DetrendedStd(int anchor_id) const;
+
   double window_s() const { return window_s_; }
 
  private:
@@ -32,5 +40,10 @@ class RangeStdTracker {
 // anchor_id. Throws InputError (naming `source`) when t_s or anchor_id is missing or time goes backwards
 // for an anchor.
 void FillRangeStd(std::vector<Measurement>* measurements, double window_s, const std::string& source);
+
+// RangeStdTracker::DetrendedStd of every row, in row order, over the same causal window. Same
+// preconditions and errors as FillRangeStd.
+std::vector<double> DetrendedRangeStd(const std::vector<Measurement>& measurements, double window_s,
+                                      const std::string& source);
 
 }  // namespace uwb::core

@@ -2,7 +2,10 @@
 
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -107,6 +110,23 @@ RunMetadata ReadRunMetadata(const std::string& path) {
   m.tag_z_m = Number(j, path, "tag_z_m");
   m.data_format = String(j, path, "data_format");
   return m;
+}
+
+bool CanHaveRunMetadata(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode);
+}
+
+void SetRunMetadataFor(const std::string& data_path, const std::optional<RunMetadata>& meta) {
+  if (!CanHaveRunMetadata(data_path)) return;
+  const std::string path = RunMetadataPath(data_path);
+  if (meta) {
+    WriteRunMetadata(path, *meta);
+    return;
+  }
+  if (std::remove(path.c_str()) != 0 && errno != ENOENT) {
+    core::ThrowInputError(path, std::string("cannot remove the stale run metadata: ") + std::strerror(errno));
+  }
 }
 
 std::optional<RunMetadata> ReadRunMetadataFor(const std::string& data_path) {

@@ -39,6 +39,16 @@ void WriteRunMetadata(const std::string& path, const RunMetadata& meta);
 // format or version, a missing field or one of the wrong type, or a non-finite number.
 RunMetadata ReadRunMetadata(const std::string& path);
 
+// Keeps a data file's sidecar true to it after `data_path` was (re)written by a command: writes `meta`
+// as its sidecar, or, when there is none (the data came from a real log), removes a sidecar left there
+// by an earlier run so it cannot describe the new data. Nothing for a device or pipe (/dev/null).
+// Throws core::InputError when the sidecar cannot be written or removed.
+void SetRunMetadataFor(const std::string& data_path, const std::optional<RunMetadata>& meta);
+
+// True when a sidecar can sit beside `path`: it does not exist yet or is a regular file (not a device,
+// pipe or directory).
+bool CanHaveRunMetadata(const std::string& path);
+
 // The metadata of a data file: ReadRunMetadata(RunMetadataPath(data_path)) when that file exists, else
 // nothing (real logs have no sidecar). Throws as ReadRunMetadata for a sidecar that exists but is bad.
 std::optional<RunMetadata> ReadRunMetadataFor(const std::string& data_path);

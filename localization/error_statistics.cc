@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/csv.h"
+#include "core/empirical_cdf.h"
 #include "core/error.h"
 
 namespace uwb::localization {
@@ -131,15 +132,15 @@ std::string FormatErrorCdfCsv(const std::vector<core::EpochEstimate>& results) {
   for (Method m : order) {
     std::vector<double> e;
     for (const core::EpochEstimate& r : results) {
-      if (r.method == m && r.status == SolveStatus::kOk && std::isfinite(r.error_m)) e.push_back(r.error_m);
+      if (r.method == m && r.status == SolveStatus::kOk) e.push_back(r.error_m);
     }
-    std::sort(e.begin(), e.end());
-    for (size_t k = 0; k < e.size(); ++k) {
+    const core::EmpiricalCdf cdf = core::MakeEmpiricalCdf(e);
+    for (size_t k = 0; k < cdf.x.size(); ++k) {
       out += MethodName(m);
       out += ',';
-      core::AppendFixed(&out, e[k], 6);
+      core::AppendFixed(&out, cdf.x[k], 6);
       out += ',';
-      core::AppendFixed(&out, static_cast<double>(k + 1) / static_cast<double>(e.size()), 6);
+      core::AppendFixed(&out, cdf.p[k], 6);
       out += '\n';
     }
   }

@@ -37,7 +37,8 @@ void Validate(const std::string& source, const std::vector<core::Measurement>& m
   for (Method m : methods) {
     if (MethodNeedsModel(m) && weights.p_los.empty()) {
       core::ThrowInputError(std::string("methods: ") + MethodName(m),
-                            "needs P(LOS) from a classifier (nwls, robust and oracle run without one)");
+                            "needs P(LOS): a classifier model's, or the p_los column that classify adds (nwls, robust "
+                            "and oracle run without one)");
     }
     if (MethodNeedsTruthLabels(m) && weights.oracle.empty()) {
       core::ThrowInputError(std::string("methods: ") + MethodName(m),
@@ -65,9 +66,11 @@ bool LocalizeOptions::IsValid(std::string* why) const {
   if (!(epoch_window_s >= 0.0) || !std::isfinite(epoch_window_s)) {
     return fail("epoch_window_s: expected a finite window >= 0 s");
   }
-  if (p_WT_start && !(std::isfinite(p_WT_start->x()) && std::isfinite(p_WT_start->y()) &&
-                      (solver.dims == 2 || std::isfinite(p_WT_start->z())))) {
+  if (p_WT_start && !(std::isfinite(p_WT_start->x()) && std::isfinite(p_WT_start->y()))) {
     return fail("start: expected a finite position");
+  }
+  if (p_WT_start && solver.dims == 3 && !std::isfinite(p_WT_start->z())) {
+    return fail("start: 3-D needs x, y and z");
   }
   if (solver.dims == 2 && !std::isfinite(tag_z_m)) {
     return fail("tag_z_m: 2-D localization needs the known tag height in metres");

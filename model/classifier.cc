@@ -43,6 +43,13 @@ std::string FloatText(float v) {
   return std::string(buffer, r.ptr);
 }
 
+// Shortest exact text of a double.
+std::string DoubleText(double v) {
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  return std::string(buffer, r.ptr);
+}
+
 std::string FloatList(const std::vector<float>& values) {
   std::string s;
   for (size_t i = 0; i < values.size(); ++i) s += (i ? "," : "") + FloatText(values[i]);
@@ -153,8 +160,14 @@ std::string Classifier::Serialize() const {
     << "layers: " << layers << "\n"
     << "features: " << JoinNames(features_.names) << "\n"
     << "std_window_s: " << FloatText(static_cast<float>(features_.std_window_s)) << "\n"
-    << "recompute_std: " << (features_.recompute_std ? 1 : 0) << "\n"
-    << "norm_mean: " << FloatList(standardizer_.mean) << "\n"
+    << "recompute_std: " << (features_.recompute_std ? 1 : 0) << "\n";
+  // Only models with range-compensated features carry their LOS laws, so paper-feature models keep
+  // exactly the bytes they always had.
+  if (features_.NeedsPowerLaws()) {
+    h << "fp_law: " << DoubleText(features_.fp_law.ref_dbm) << "," << DoubleText(features_.fp_law.slope) << "\n"
+      << "rx_law: " << DoubleText(features_.rx_law.ref_dbm) << "," << DoubleText(features_.rx_law.slope) << "\n";
+  }
+  h << "norm_mean: " << FloatList(standardizer_.mean) << "\n"
     << "norm_std: " << FloatList(standardizer_.stddev) << "\n";
   for (const std::string& s : provenance_.training_data) h << "training_data: " << OneLine(s) << "\n";
   h << "training_rows: " << provenance_.training_rows << "\n"
@@ -251,6 +264,19 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
   spec.recompute_std = header.Has("recompute_std") && header.Integer("recompute_std") != 0;
   std::string why;
   if (!spec.IsValid(&why)) core::ThrowInputError(header.Where("features"), why);
+  if (spec.NeedsPowerLaws()) {
+    for (const char* key : {"fp_law", "rx_law"}) {
+      const std::vector<std::string> parts = core::SplitList(header.Text(key));
+      PowerLaw law;
+      if (parts.size() != 2 || !core::ParseFiniteDouble(parts[0], &law.ref_dbm) ||
+          !core::ParseFiniteDouble(parts[1], &law.slope)) {
+        core::ThrowInputError(header.Where(key), std::string(key) + ": expected ref_dbm,slope, got '" +
+                                                     header.Text(key) + "'");
+      }
+      law.fitted = true;
+      (std::string(key) == "fp_law" ? spec.fp_law : spec.rx_law) = law;
+    }
+  }
   const std::vector<int> layers = header.Ints("layers");
   if (layers.size() < 2 || layers.back() != 1) {
     core::ThrowInputError(header.Where("layers"), "expected input width, hidden widths..., 1");

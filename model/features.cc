@@ -14,16 +14,85 @@ const std::vector<std::string>& AllFeatureNames() {
   return names;
 }
 
+const std::vector<std::string>& RangeCompensatedFeatureNames() {
+  static const std::vector<std::string> names = {"fp_rel", "rx_rel", "std_dt"};
+  return names;
+}
+
+double PowerLaw::At(double distance_m) const { return ref_dbm - slope * 10.0 * std::log10(std::max(distance_m, 0.1)); }
+
+bool FeatureSpec::NeedsPowerLaws() const {
+  return std::find(names.begin(), names.end(), "fp_rel") != names.end() ||
+         std::find(names.begin(), names.end(), "rx_rel") != names.end();
+}
+
+namespace {
+
+bool IsKnownFeature(const std::string& name) {
+  const auto& paper = AllFeatureNames();
+  const auto& rel = RangeCompensatedFeatureNames();
+  return std::find(paper.begin(), paper.end(), name) != paper.end() ||
+         std::find(rel.begin(), rel.end(), name) != rel.end();
+}
+
+// Least-squares p = a - b * 10 log10(d).
+PowerLaw FitLaw(const std::vector<double>& x10log, const std::vector<double>& p) {
+  const double n = static_cast<double>(x10log.size());
+  double mx = 0.0, mp = 0.0;
+  for (size_t i = 0; i < x10log.size(); ++i) {
+    mx += x10log[i];
+    mp += p[i];
+  }
+  mx /= n;
+  mp /= n;
+  double sxx = 0.0, sxp = 0.0;
+  for (size_t i = 0; i < x10log.size(); ++i) {
+    sxx += (x10log[i] - mx) * (x10log[i] - mx);
+    sxp += (x10log[i] - mx) * (p[i] - mp);
+  }
+  PowerLaw law;
+  law.slope = sxx > 0.0 ? -sxp / sxx : 0.0;
+  law.ref_dbm = mp + law.slope * mx;
+  law.fitted = true;
+  return law;
+}
+
+}  // namespace
+
+void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec) {
+  std::vector<double> x, fp, rx;
+  std::string sources;
+  for (const core::MeasurementLog& log : logs) {
+    sources += (sources.empty() ? "" : ",") + log.source;
+    for (size_t i = 0; i < log.measurements.size(); ++i) {
+      const core::Measurement& m = log.measurements[i];
+      if (log.truth[i].los != 1 || !(m.range_m > 0.1) || !std::isfinite(m.fp_rssi_dbm) ||
+          !std::isfinite(m.rx_rssi_dbm)) {
+        continue;
+      }
+      x.push_back(10.0 * std::log10(m.range_m));
+      fp.push_back(m.fp_rssi_dbm);
+      rx.push_back(m.rx_rssi_dbm);
+    }
+  }
+  if (x.size() < 10) {
+    core::ThrowInputError(sources, "fp_rel/rx_rel need a LOS path-loss law fitted on at least 10 labelled LOS rows "
+                                   "with range and powers, got " + std::to_string(x.size()));
+  }
+  spec->fp_law = FitLaw(x, fp);
+  spec->rx_law = FitLaw(x, rx);
+}
+
 bool FeatureSpec::IsValid(std::string* why) const {
   auto fail = [&](const std::string& message) {
     if (why != nullptr) *why = message;
     return false;
   };
   if (names.empty()) return fail("features: expected at least one of rx,fp,rssd,std,range");
-  const auto& all = AllFeatureNames();
   for (size_t i = 0; i < names.size(); ++i) {
-    if (std::find(all.begin(), all.end(), names[i]) == all.end()) {
-      return fail("features: unknown feature '" + names[i] + "', expected one of rx,fp,rssd,std,range");
+    if (!IsKnownFeature(names[i])) {
+      return fail("features: unknown feature '" + names[i] +
+                  "', expected one of rx,fp,rssd,std,range (the paper's) or fp_rel,rx_rel,std_dt");
     }
     if (std::find(names.begin(), names.begin() + i, names[i]) != names.begin() + i) {
       return fail("features: '" + names[i] + "' is listed twice");
@@ -40,7 +109,10 @@ std::vector<std::string> ResolveFeatureNames(const std::vector<std::string>& nam
   FeatureSpec spec;
   spec.names = names;
   std::string why;
-  if (!spec.IsValid(&why)) core::ThrowInputError(where, why + " (got '" + core::JoinList(names) + "')");
+  if (!spec.IsValid(&why)) {
+    if (why.rfind("features: ", 0) == 0) why.erase(0, 10);  // `where` names the field already
+    core::ThrowInputError(where, why + " (got '" + core::JoinList(names) + "')");
+  }
   return spec.names;
 }
 
@@ -71,6 +143,15 @@ void CheckFeaturesAvailable(const core::MeasurementLog& log, const FeatureSpec& 
     if ((f == "rx" || f == "rssd") && !c.rx_rssi_dbm) missing("rx_rssi_dbm");
     if ((f == "fp" || f == "rssd") && !c.fp_rssi_dbm) missing("fp_rssi_dbm");
     if (f == "range" && !c.range_m) missing("range_m");
+    if ((f == "fp_rel" || f == "rx_rel") && !(spec.fp_law.fitted && spec.rx_law.fitted)) {
+      core::ThrowInputError(SourceName(log), "feature '" + f + "' needs the LOS path-loss laws fitted on training "
+                                             "data (FitPowerLaws), which this feature spec does not have");
+    }
+    if (f == "fp_rel" && !c.fp_rssi_dbm) missing("fp_rssi_dbm");
+    if (f == "rx_rel" && !c.rx_rssi_dbm) missing("rx_rssi_dbm");
+    if (f == "std_dt" && !CanRecomputeStd(log)) {
+      core::ThrowInputError(SourceName(log), "feature 'std_dt' needs columns 't_s' and 'anchor_id'");
+    }
     if (f == "std") {
       const bool use_column = c.range_std_m && !spec.recompute_std;
       if (!use_column && !CanRecomputeStd(log)) {
@@ -105,10 +186,18 @@ FeatureMatrix ComputeFeatures(const core::MeasurementLog& log, const FeatureSpec
   x.rows = static_cast<int>(rows->size());
   x.cols = static_cast<int>(spec.names.size());
   x.data.resize(static_cast<size_t>(x.rows) * x.cols);
+  std::vector<double> std_dt;
+  if (std::find(spec.names.begin(), spec.names.end(), "std_dt") != spec.names.end()) {
+    std_dt = core::DetrendedRangeStd(log.measurements, spec.std_window_s, SourceName(log));
+  }
+  // Index into {rx, fp, rssd, std, range, fp_rel, rx_rel, std_dt}.
   std::vector<int> kind(x.cols);
   for (int j = 0; j < x.cols; ++j) {
-    const auto& all = AllFeatureNames();
-    kind[j] = static_cast<int>(std::find(all.begin(), all.end(), spec.names[j]) - all.begin());
+    const auto& paper = AllFeatureNames();
+    const auto& rel = RangeCompensatedFeatureNames();
+    const auto it = std::find(paper.begin(), paper.end(), spec.names[j]);
+    kind[j] = it != paper.end() ? static_cast<int>(it - paper.begin())
+                                : 5 + static_cast<int>(std::find(rel.begin(), rel.end(), spec.names[j]) - rel.begin());
   }
   for (int i = 0; i < x.rows; ++i) {
     const core::Measurement& m = (*rows)[i];
@@ -119,7 +208,10 @@ FeatureMatrix ComputeFeatures(const core::MeasurementLog& log, const FeatureSpec
         case 1: v = m.fp_rssi_dbm; break;
         case 2: v = m.rssd_db(); break;
         case 3: v = m.range_std_m; break;
-        default: v = m.range_m; break;
+        case 4: v = m.range_m; break;
+        case 5: v = m.fp_rssi_dbm - spec.fp_law.At(m.range_m); break;
+        case 6: v = m.rx_rssi_dbm - spec.rx_law.At(m.range_m); break;
+        default: v = std_dt[i]; break;
       }
       if (!std::isfinite(v) || std::fabs(v) > 1e30) {
         core::ThrowInputError(SourceName(log), "data row " + std::to_string(i + 1) + ": feature '" +

@@ -16,19 +16,49 @@ namespace uwb::model {
 //   rssd  rx_rssi_dbm - fp_rssi_dbm, dB
 //   std   range_std_m (column, or recomputed over std_window_s from t_s, anchor_id, range_m), metres
 //   range range_m, metres
+// These are the paper's features; `features` and "all" mean these.
 const std::vector<std::string>& AllFeatureNames();
+
+// Range-compensated features, an option beside the paper's (a model trained on one site then sees a long
+// LOS range as what it is, not as a weak, NLOS-looking one):
+//   fp_rel  fp_rssi_dbm - fp_law(range_m): first-path power relative to the LOS path-loss law at the
+//           measured range, dB (negative: weaker than a LOS path of that length)
+//   rx_rel  rx_rssi_dbm - rx_law(range_m), dB
+//   std_dt  the motion-compensated STD: residual STD after a linear trend over the causal window, metres
+//           (core::RangeStdTracker::DetrendedStd; the plain std mostly measures the robot's own motion)
+// The laws are fitted on the training data's LOS rows (FitPowerLaws) and stored in the model file, so a
+// real site uses the model's own law.
+const std::vector<std::string>& RangeCompensatedFeatureNames();
+
+// A log-distance law of a reported power: p(d) = ref_dbm - slope * 10 log10(max(d, 0.1 m)), dBm.
+struct PowerLaw {
+  double ref_dbm = 0.0;  // at 1 m
+  double slope = 0.0;    // per decade of distance, in units of 10 dB
+  bool fitted = false;
+  double At(double distance_m) const;
+};
 
 // Which features, in which order, and how to compute them.
 struct FeatureSpec {
   std::vector<std::string> names = {"rx", "fp", "rssd", "std"};
-  // Causal STD window, seconds (the paper's 0.5 s).
+  // Causal STD window, seconds (the paper's 0.5 s); also the window of std_dt.
   double std_window_s = 0.5;
   // Recompute std from t_s/anchor_id/range_m even when the log has a range_std_m column.
   bool recompute_std = false;
+  // The LOS laws behind fp_rel and rx_rel (fitted on training data; read from the model file).
+  PowerLaw fp_law;
+  PowerLaw rx_law;
 
   // True when names is non-empty, has only known names and no duplicates, and std_window_s > 0.
+  // (Whether a *_rel feature's law is fitted is CheckFeaturesAvailable's question.)
   bool IsValid(std::string* why) const;
+  // True when a name needs a fitted law (fp_rel, rx_rel).
+  bool NeedsPowerLaws() const;
 };
+
+// Fits spec->fp_law and spec->rx_law by least squares on the LOS rows (label 1, finite range > 0.1 m and
+// powers) of `logs`. Throws core::InputError naming the sources when they have fewer than 10 such rows.
+void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec);
 
 // Parses "rx,fp,rssd,std" (also "all" = rx,fp,rssd,std). Throws core::InputError naming `where`
 // (e.g. "--features") for an unknown or repeated name.

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <set>
 
 #include "core/measurement_csv.h"
 #include "io/linktrack_log.h"
+#include "io/run_metadata.h"
 
 namespace uwb::pipeline {
 
@@ -38,6 +40,9 @@ FramesReport Frames(const FramesOptions& options) {
     core::MeasurementCsvWriter writer(options.out);
     for (std::size_t i = 0; i < log.measurements.size(); ++i) writer.Write(log.measurements[i], log.truth[i]);
     writer.Commit();
+    std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.in);
+    if (meta) meta->data_format = "csv";
+    io::SetRunMetadataFor(options.out, meta);
     report.text += "wrote " + std::to_string(writer.rows_written()) + " rows to " + options.out + "\n";
   }
   return report;

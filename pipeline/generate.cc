@@ -1,13 +1,12 @@
 #include "pipeline/generate.h"
 
-#include <sys/stat.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <memory>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/measurement_csv.h"
 #include "io/linktrack_log.h"
@@ -73,11 +72,6 @@ class LinkTrackSink : public TickSink {
   io::LinkTrackWriter writer_;
   std::vector<core::Measurement> measurements_;
 };
-
-bool IsRegularFile(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
 
 std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string Format(const char* fmt, ...) {
@@ -178,6 +172,13 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   meta.data_format = options.format == DataFormat::kCsv ? "csv" : "linktrack";
 
   const auto start = std::chrono::steady_clock::now();
+  // The sidecar's temporary is opened first, so a place where it cannot go (a directory in the way,
+  // no write access) fails before any data is written; it is committed right after the data.
+  std::unique_ptr<core::AtomicFile> meta_file;
+  if (io::CanHaveRunMetadata(options.out)) {
+    report.metadata_path = io::RunMetadataPath(options.out);
+    meta_file = std::make_unique<core::AtomicFile>(report.metadata_path);
+  }
   std::unique_ptr<TickSink> sink;
   if (options.format == DataFormat::kCsv) {
     sink = std::make_unique<CsvSink>(options.out);
@@ -195,10 +196,9 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
     }
   }
   sink->Commit(messages);
-  // A device or pipe (/dev/null, a FIFO) has no place beside it for a sidecar.
-  if (IsRegularFile(options.out)) {
-    report.metadata_path = io::RunMetadataPath(options.out);
-    io::WriteRunMetadata(report.metadata_path, meta);
+  if (meta_file) {  // none beside a device or pipe (/dev/null, a FIFO)
+    meta_file->Write(io::FormatRunMetadata(meta));
+    meta_file->Commit();
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.rows = gen.summary().rows;

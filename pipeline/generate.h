@@ -9,6 +9,7 @@
 
 #include "io/run_metadata.h"
 #include "pipeline/messages.h"
+#include "sim/robot.h"
 
 namespace uwb::pipeline {
 
@@ -24,7 +25,7 @@ struct GenerateOptions {
   // Overrides, in order: channel keys (sim/README.md) and material.<name>.<field> scene keys.
   std::vector<std::pair<std::string, std::string>> sets;
   std::string robot_urdf;            // empty = robots/diff_drive.urdf
-  std::string tag_link = "uwb_tag";  // URDF link carrying the tag
+  std::string tag_link = sim::kDefaultTagLink;  // URDF link carrying the tag
   // Domain randomization: draw, per run and per anchor, the parameters that differ between sites and
   // modules (sim/README.md, "Domain randomization"), seed-deterministic, recorded in the run metadata.
   // Work in progress on a branch: Generate refuses true until the draws land.

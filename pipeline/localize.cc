@@ -71,13 +71,6 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
   localization::LocalizeOptions localize = options.localize;
   localize.methods = options.methods.empty() ? DefaultMethods(have_model || column) : options.methods;
   const bool needs_p_los = std::any_of(localize.methods.begin(), localize.methods.end(), localization::MethodNeedsModel);
-  if (needs_p_los && !have_model && !column) {
-    const auto it = std::find_if(localize.methods.begin(), localize.methods.end(), localization::MethodNeedsModel);
-    core::ThrowInputError(std::string("methods: ") + core::MethodName(*it),
-                          "needs P(LOS): give a classifier model, or data with classify's p_los column (nwls, "
-                          "robust and oracle run without one)");
-  }
-
   LocalizeReport report;
   report.source = log.source;
   report.ranges = static_cast<long>(log.measurements.size());

@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/measurement_csv.h"
 #include "io/measurement_log.h"
+#include "io/run_metadata.h"
 #include "model/classifier.h"
 #include "model/mlp.h"
 
@@ -33,10 +35,13 @@ std::vector<core::MeasurementLog> LoadAll(const std::vector<std::string>& paths,
   return logs;
 }
 
-model::LabelledData LoadLabelled(const std::vector<std::string>& paths, const model::FeatureSpec& spec, long max_rows,
+// Loads the training logs; fits the LOS laws into *spec when its features need them (range-compensated
+// features are relative to the training data's own law, which the model file then carries).
+model::LabelledData LoadLabelled(const std::vector<std::string>& paths, model::FeatureSpec* spec, long max_rows,
                                  uint64_t seed, const Messages& messages) {
   const std::vector<core::MeasurementLog> logs = LoadAll(paths, messages);
-  return model::SubsampleRows(model::BuildLabelledData(logs, spec), max_rows, seed);
+  if (spec->NeedsPowerLaws()) model::FitPowerLaws(logs, spec);
+  return model::SubsampleRows(model::BuildLabelledData(logs, *spec), max_rows, seed);
 }
 
 std::string DataSummary(const model::LabelledData& data, const model::FeatureSpec& spec) {
@@ -111,16 +116,20 @@ bool TrainJobOptions::IsValid(std::string* why) const {
     *why = "out: expected a model file to write";
     return false;
   }
+  if (max_rows < 0) {
+    *why = "max_rows: expected >= 0 (0 = all rows)";
+    return false;
+  }
   return features.IsValid(why) && train.IsValid(why);
 }
 
 TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("train options", why);
-  const model::LabelledData data =
-      LoadLabelled(options.data, options.features, options.max_rows, options.train.seed, messages);
+  model::FeatureSpec spec = options.features;
+  const model::LabelledData data = LoadLabelled(options.data, &spec, options.max_rows, options.train.seed, messages);
   TrainReport report;
-  report.data_summary = DataSummary(data, options.features);
+  report.data_summary = DataSummary(data, spec);
   messages.Note(report.data_summary);
   const model::RowSplit split = model::SplitRows(data.x.rows, options.train.val_fraction, options.train.seed);
   char line[1024];
@@ -130,7 +139,7 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
   report.plan = line;
   messages.Note(report.plan);
   const model::Classifier clf =
-      model::TrainClassifier(data, split.train, split.val, options.features, options.train, on_epoch, &report.train);
+      model::TrainClassifier(data, split.train, split.val, spec, options.train, on_epoch, &report.train);
   clf.Save(options.out);
   std::snprintf(line, sizeof line, "wrote %s: %s MLP on %s, epoch %d kept, %.1f s training", options.out.c_str(),
                 model::FormatHidden(options.train.hidden).c_str(), model::JoinNames(options.features.names).c_str(),
@@ -146,12 +155,12 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
 SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
   std::string why;
   if (!options.features.IsValid(&why) || !options.sweep.IsValid(&why)) core::ThrowInputError("sweep options", why);
-  const model::LabelledData data =
-      LoadLabelled(options.data, options.features, options.max_rows, options.sweep.train.seed, messages);
-  messages.Note(DataSummary(data, options.features));
+  model::FeatureSpec spec = options.features;
+  const model::LabelledData data = LoadLabelled(options.data, &spec, options.max_rows, options.sweep.train.seed, messages);
+  messages.Note(DataSummary(data, spec));
   SweepReport report;
   report.result = model::RunSweep(
-      data, options.features, options.sweep,
+      data, spec, options.sweep,
       [&](const model::SweepConfig& c, int epochs) {
         messages.Note("sweep: " + std::to_string(c.layers) + " x " + std::to_string(c.neurons) + ", " +
                       std::to_string(epochs) + " epochs");
@@ -204,13 +213,17 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
   report.rows = static_cast<long>(p.size());
   report.source = log.source;
   report.model_description = model::FormatHidden(clf.mlp().hidden()) + " MLP on " + model::JoinNames(clf.feature_names());
+  std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
   if (!io::IsLinkTrackFile(options.data)) {
     core::WriteFileAtomically(options.out, core::CsvWithAppendedColumn(options.data, "p_los", p, 6));
   } else {
     core::MeasurementCsvWriter writer(options.out, /*p_los_column=*/true);
     for (size_t i = 0; i < p.size(); ++i) writer.Write(log.measurements[i], log.truth[i], p[i]);
     writer.Commit();
+    if (meta) meta->data_format = "csv";
   }
+  // The classified rows are the same run: its metadata (tag height, scene, layout) goes with them.
+  io::SetRunMetadataFor(options.out, meta);
   bool labelled = log.columns.los && !p.empty();
   std::vector<float> y;
   for (const auto& g : log.truth) {

@@ -59,8 +59,12 @@ renders::SpearmanMatrix SpearmanFor(const core::MeasurementLog& log) {
 }  // namespace
 
 renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages& messages) {
+  renders::PlaybackOptions playback = options.playback;
+  playback.video.width_px = playback.frame.width_px;
+  playback.video.height_px = playback.frame.height_px;
+  if (options.scale_font) playback.frame.font_px = std::clamp(16.0 * playback.frame.height_px / 720.0, 10.0, 40.0);
   std::string why;
-  if (!options.playback.IsValid(&why)) core::ThrowInputError("render options", why);
+  if (!playback.IsValid(&why)) core::ThrowInputError("render options", why);
   // Everything is read and checked before anything is written.
   const sim::Scene scene = sim::LoadScene(options.scene);
   renders::SceneContent content;
@@ -68,7 +72,7 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
   const sim::RobotModel robot =
       sim::LoadRobot(options.robot_urdf.empty() ? sim::DefaultRobotPath() : options.robot_urdf, options.tag_link);
   content.robot_shapes_R = sim::RobotVisualSnapshot(robot);
-  const renders::RenderData data = RenderDataOf(core::ReadMeasurementCsv(options.data), options.data);
+  const renders::RenderData data = RenderDataOf(io::LoadMeasurementLog(options.data), options.data);
   std::vector<renders::MethodTrack> tracks;
   if (!options.results.empty()) tracks = renders::GroupByMethod(core::ReadEstimatesCsv(options.results));
   renders::CheckInputsMatchScene(content.scene, data, tracks, options.data, options.results);
@@ -77,7 +81,7 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
     frame->X_WR = sim::RobotBasePoseFromTag(robot, p_WT, yaw);
     frame->people = sim::PeopleSnapshotAt(scene, t_s);
   };
-  return renders::RenderPlayback(options.playback, std::move(content), timeline, tracks, fill_bodies,
+  return renders::RenderPlayback(playback, std::move(content), timeline, tracks, fill_bodies,
                                  [&](const std::string& note) { messages.Note("render: " + note); });
 }
 
@@ -93,6 +97,8 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("plot options", why);
   renders::PlotOptions plot = options.plot;
+  // The options are checked before the inputs are read; out_dir is created last, so it need not exist.
+  if (!plot.IsValid(&why)) core::ThrowInputError("plot options", why);
   renders::RequireGnuplot(plot);
 
   // Read and check every input before writing anything.
@@ -101,7 +107,7 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   std::optional<core::MeasurementLog> log;
   renders::RenderData data;
   if (!options.data.empty()) {
-    log = core::ReadMeasurementCsv(options.data);
+    log = io::LoadMeasurementLog(options.data);
     data = RenderDataOf(*log, options.data);
   }
   std::vector<core::Anchor> anchors;
@@ -136,10 +142,10 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   } else if (log && log->columns.true_range_m) {
     matrix = SpearmanFor(*log);
   }
+  // Only now that every input is checked is anything created.
   std::error_code ec;
   std::filesystem::create_directories(plot.out_dir, ec);
   if (ec) core::ThrowInputError("out_dir " + plot.out_dir, "cannot create the directory: " + ec.message());
-  if (!plot.IsValid(&why)) core::ThrowInputError("plot options", why);
 
   std::vector<std::string> written;
   if (!tracks.empty()) written = renders::PlotLocalization(tracks, truth_t, truth_p, anchors, plot);

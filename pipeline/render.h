@@ -8,6 +8,7 @@
 #include "renders/frame_renderer.h"
 #include "renders/playback.h"
 #include "renders/plots.h"
+#include "sim/robot.h"
 
 namespace uwb::pipeline {
 
@@ -15,10 +16,13 @@ struct RenderJobOptions {
   std::string scene;                 // built-in name or scene YAML
   std::string layout;                // empty = the scene's default_layout
   std::string robot_urdf;            // empty = robots/diff_drive.urdf
-  std::string tag_link = "uwb_tag";
+  std::string tag_link = sim::kDefaultTagLink;
   std::string data;                  // measurement CSV of the run (optionally with p_los)
   std::string results;               // optional results CSV
-  renders::PlaybackOptions playback;  // frame, video, speed, snapshot, out_path
+  // frame, video, speed, snapshot, out_path. The video's size is the frame's; with scale_font, the text
+  // height follows the frame: 16 px at 720p, clamped to 10..40 px (readable at 360p, not crowding at 4K).
+  renders::PlaybackOptions playback;
+  bool scale_font = true;
 };
 
 renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages& messages = {});

@@ -19,14 +19,6 @@ const char* ViewName(View view) {
   return "top";
 }
 
-bool ParseView(const std::string& name, View* view) {
-  if (name == "top") *view = View::kTop;
-  else if (name == "3d") *view = View::k3d;
-  else if (name == "both") *view = View::kBoth;
-  else return false;
-  return true;
-}
-
 void ParseSize(const std::string& text, const std::string& flag, int* width_px, int* height_px) {
   const std::vector<std::string> parts = core::SplitList(text, 'x');
   long w = 0, h = 0;

@@ -17,8 +17,6 @@ enum class View { kTop, k3d, kBoth };
 
 // "top", "3d", "both".
 const char* ViewName(View view);
-// Inverse of ViewName; returns false for anything else.
-bool ParseView(const std::string& name, View* view);
 
 // Parses "WIDTHxHEIGHT" (e.g. "1280x720"). Throws core::InputError naming `flag` when malformed.
 // Range checks are RenderOptions::IsValid's job.

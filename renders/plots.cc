@@ -12,7 +12,9 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/empirical_cdf.h"
 #include "core/find_executable.h"
+#include "core/empirical_cdf.h"
 #include "core/find_executable.h"
 #include "renders/internal/subprocess.h"
 #include "renders/video_output.h"
@@ -54,8 +56,16 @@ std::string ScriptHeader(const std::string& stem, const PlotOptions& o, const st
 }
 
 // Writes data and script, runs gnuplot into a temporary PNG, and renames it onto <stem>.png.
+void RequireWritableDirectory(const PlotOptions& options) {
+  struct stat st {};
+  if (::stat(options.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || ::access(options.out_dir.c_str(), W_OK) != 0) {
+    core::ThrowInputError("out_dir", "expected a writable directory, got '" + options.out_dir + "'");
+  }
+}
+
 std::string RunGnuplot(const std::string& stem, const std::string& csv, const std::string& script,
                        const PlotOptions& o) {
+  RequireWritableDirectory(o);
   std::string gnuplot;
   if (!core::FindExecutable(o.gnuplot, &gnuplot)) {
     core::ThrowInputError(o.gnuplot, "gnuplot not found (Debian package gnuplot-nox)");
@@ -110,14 +120,13 @@ bool PlotOptions::IsValid(std::string* why) const {
            std::to_string(height_px);
     return false;
   }
-  struct stat st {};
-  if (out_dir.empty() || ::stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
-      ::access(out_dir.c_str(), W_OK) != 0) {
-    *why = "out_dir: expected a writable directory, got '" + out_dir + "'";
+  if (out_dir.empty()) {
+    *why = "out_dir: expected an output directory";
     return false;
   }
   return true;
 }
+
 
 void RequireGnuplot(const PlotOptions& options) {
   std::string path;
@@ -131,22 +140,17 @@ std::string PlotErrorCdf(const std::vector<MethodTrack>& tracks, const PlotOptio
   if (!o.IsValid(&why)) core::ThrowInputError("plot options", why);
   std::string csv = "method,error_m,cdf\n";
   std::vector<const MethodTrack*> used;
-  std::vector<double> e;
   for (const auto& t : tracks) {
-    e.clear();
-    for (double v : t.error_m) {
-      if (std::isfinite(v)) e.push_back(v);
-    }
-    if (e.empty()) continue;
+    const core::EmpiricalCdf cdf = core::MakeEmpiricalCdf(t.error_m);
+    if (cdf.x.empty()) continue;
     used.push_back(&t);
-    std::sort(e.begin(), e.end());
     // Start each curve at (0, 0) so the step plot begins on the axis.
     csv += t.method + ",0.0000,0.0000\n";
-    for (size_t i = 0; i < e.size(); ++i) {
+    for (size_t i = 0; i < cdf.x.size(); ++i) {
       csv += t.method + ",";
-      Fixed(&csv, e[i], 4);
+      Fixed(&csv, cdf.x[i], 4);
       csv += ",";
-      Fixed(&csv, static_cast<double>(i + 1) / e.size(), 6);
+      Fixed(&csv, cdf.p[i], 6);
       csv += "\n";
     }
   }

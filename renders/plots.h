@@ -13,7 +13,7 @@
 namespace uwb::renders {
 
 struct PlotOptions {
-  std::string out_dir;                // must exist and be writable
+  std::string out_dir;                // must exist and be writable when a figure is written
   std::string scene_name;             // for titles, e.g. "office"
   std::string layout_name;            // anchor layout, e.g. "default"
   std::string gnuplot = "gnuplot";    // name on PATH or a path (Debian: gnuplot-nox)

@@ -26,13 +26,16 @@ struct RobotModel {
   Eigen::Isometry3d X_RT = Eigen::Isometry3d::Identity();  // tag link frame in R
 };
 
+// The tag link of robots/diff_drive.urdf, the default robot.
+inline constexpr const char* kDefaultTagLink = "uwb_tag";
+
 // robots/diff_drive.urdf under DataDir().
 std::string DefaultRobotPath();
 
 // Loads a URDF, composing every joint at its zero position from the root link. Mesh geometry cannot be
 // ray-cast and is skipped with a warning on stderr. Throws core::InputError when the file cannot be
-// parsed, or "<file>: --tag-link: no link named 'x', expected one of: ..." when the tag link is missing.
-RobotModel LoadRobot(const std::string& urdf_path, const std::string& tag_link = "uwb_tag");
+// parsed, or "<file>: tag_link: no link named 'x', expected one of: ..." when the tag link is missing.
+RobotModel LoadRobot(const std::string& urdf_path, const std::string& tag_link = kDefaultTagLink);
 
 // Pose of the base frame for a planar pose on the floor: X_WR = Trans(x, y, 0) * Rz(yaw).
 Eigen::Isometry3d BasePose(const Eigen::Vector2d& p_W, double yaw_rad);

@@ -89,6 +89,9 @@ def owner_of(rel_path):
 
 def check_include(owner, included):
     """Returns the reason text when `owner` must not include `included`, else None."""
+    if included.startswith("/") or ".." in included.split("/"):
+        # A relative or absolute path would walk around every rule below.
+        return "%s (includes name a module from the repository root, without '..' or '/')" % included
     parts = included.split("/")
     if len(parts) < 2:
         return None  # "log_builder.h": same folder, not a module header

@@ -155,8 +155,11 @@ TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "status " << status;
   EXPECT_EQ(128 + WTERMSIG(status), 137);
   EXPECT_FALSE(testing::FileExists(target)) << "a killed run left a file under the final name";
+  EXPECT_FALSE(testing::FileExists(target + ".meta.json")) << "a killed run left its sidecar under the final name";
+  // Only abandoned temporaries: the data's and the run metadata sidecar's.
+  const std::string meta_prefix = ".long.csv.meta.json.tmp." + std::to_string(pid) + ".";
   for (const std::string& name : testing::ListDir(dir_)) {
-    EXPECT_TRUE(name.rfind(temp_prefix, 0) == 0) << "unexpected file " << name;  // only the abandoned temporary
+    EXPECT_TRUE(name.rfind(temp_prefix, 0) == 0 || name.rfind(meta_prefix, 0) == 0) << "unexpected file " << name;
   }
 }
 

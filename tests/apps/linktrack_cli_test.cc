@@ -1,4 +1,4 @@
-// LinkTrack NodeFrame2 input at the application level: io::LoadMeasurementLog and `uwbsim frames`.
+// `uwbsim frames` on LinkTrack NodeFrame2 streams (io::LoadMeasurementLog itself: tests/io).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,55 +51,6 @@ std::string MixedStream() {
 }
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
-
-TEST(LoadMeasurementLog, BinFileIsDecodedAsNodeFrame2WithSidecarAnchors) {
-  const std::string path = testing::MakeTempDir() + "/log.bin";
-  testing::WriteFile(path, MixedStream());
-  io::WriteLinkTrackAnchors(io::LinkTrackAnchorsPath(path),
-                              {{0, {0, 0, 2}}, {1, {4, 0, 2}}, {2, {4, 4, 2}}, {3, {0, 4, 2}}});
-  const core::MeasurementLog log = io::LoadMeasurementLog(path);
-  ASSERT_EQ(log.measurements.size(), 10u);
-  EXPECT_EQ(log.truth.size(), 10u);
-  EXPECT_TRUE(log.columns.anchor_position);
-  EXPECT_DOUBLE_EQ(log.measurements[0].t_s, 0.1);
-  EXPECT_DOUBLE_EQ(log.measurements[4].t_s, 0.3);  // the broken frame at 0.2 s was skipped
-  EXPECT_DOUBLE_EQ(log.measurements[9].range_m, 2.5);
-  EXPECT_EQ(log.measurements[2].p_WA, Eigen::Vector3d(4, 4, 2));
-}
-
-TEST(LoadMeasurementLog, HeaderBytesMakeAFrameFileWhateverItsName) {
-  const std::string path = testing::MakeTempDir() + "/capture.dat";
-  testing::WriteFile(path, core::EncodeNodeFrame2(Frame(5, 3)));
-  EXPECT_TRUE(io::IsLinkTrackFile(path));
-  EXPECT_EQ(io::LoadMeasurementLog(path).measurements.size(), 3u);
-}
-
-TEST(LoadMeasurementLog, GarbageBinGivesAnEmptyLogNotAnError) {
-  const std::string path = testing::MakeTempDir() + "/garbage.bin";
-  testing::WriteFile(path, Garbage(1, 2000));
-  const core::MeasurementLog log = io::LoadMeasurementLog(path);
-  EXPECT_TRUE(log.measurements.empty());
-}
-
-TEST(LoadMeasurementLog, EmptyBinIsAnInputErrorNamingTheFile) {
-  const std::string path = testing::MakeTempDir() + "/empty.bin";
-  testing::WriteFile(path, "");
-  try {
-    io::LoadMeasurementLog(path);
-    FAIL() << "no error";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
-}
-
-TEST(LoadMeasurementLog, CsvIsStillReadAsAMeasurementCsv) {
-  const std::string path = testing::MakeTempDir() + "/m.csv";
-  testing::WriteFile(path, "t_s,anchor_id,range_m\n0.5,3,2.25\n");
-  EXPECT_FALSE(io::IsLinkTrackFile(path));
-  const core::MeasurementLog log = io::LoadMeasurementLog(path);
-  ASSERT_EQ(log.measurements.size(), 1u);
-  EXPECT_DOUBLE_EQ(log.measurements[0].range_m, 2.25);
-}
 
 using FramesCommand = testing::UwbsimCliTest;
 

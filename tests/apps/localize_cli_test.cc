@@ -91,7 +91,7 @@ TEST_F(LocalizeCli, WritesResultsSummaryAndTheTableThatEvaluateRecomputes) {
 TEST_F(LocalizeCli, RefusesBadInputWithExitCode2AndOneLine) {
   const std::string good = MakeLog(dir_ + "/good.csv");
   ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls,lsq", "--methods: expected nwls, wls-paper, wls, robust or oracle, got 'lsq'");
-  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls,wls", "--methods: wls: needs P(LOS): give a classifier model, or data with classify's p_los column");
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls,wls", "--methods: wls: needs P(LOS): a classifier model's, or the p_los column that classify adds");
   ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods wls-paper", "--methods: wls-paper: needs P(LOS)");
   ExpectRefused("localize --data " + good + " --methods nwls", "--tag-z: 2-D localization needs the known tag height");
   ExpectRefused("localize --data " + MakeLog(dir_ + "/neg.csv", 7, "-1.25") + " --tag-z 0.3 --methods nwls",
@@ -100,7 +100,7 @@ TEST_F(LocalizeCli, RefusesBadInputWithExitCode2AndOneLine) {
   ExpectRefused("localize --data " + MakeLog(dir_ + "/dup.csv", -1, "", true) + " --tag-z 0.3 --methods nwls",
                 "anchor 0 appears twice in one epoch");
   ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls --start 1,x", "--start: expected x,y or x,y,z");
-  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls --dims 3 --start 1,2", "--dims 3 needs x,y,z");
+  ExpectRefused("localize --data " + good + " --tag-z 0.3 --methods nwls --dims 3 --start 1,2", "--start: 3-D needs x, y and z");
   ExpectRefused("localize --data " + good + " --tag-z 0.3 --model " + dir_ + "/missing.uwbmodel --methods nwls,wls", "missing.uwbmodel");
   std::string out;
   EXPECT_EQ(Run("evaluate --results " + good, &out), 2) << out;

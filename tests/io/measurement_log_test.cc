@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "core/error.h"
+#include "core/measurement_csv.h"
 #include "core/linktrack.h"
 #include "io/linktrack_log.h"
 #include "tests/testing/linktrack_golden.h"
@@ -10,6 +13,92 @@
 
 namespace uwb::io {
 namespace {
+
+core::NodeFrame2 Frame(std::uint32_t time_ms, int node_count) {
+  core::NodeFrame2 f;
+  f.system_time_ms = time_ms;
+  f.local_time_ms = time_ms;
+  for (int i = 0; i < node_count; ++i) {
+    core::NodeFrame2Node n;
+    n.id = static_cast<std::uint8_t>(i);
+    n.dis_m = 1.5 + i;
+    n.fp_rssi_dbm = -90.0 + i;
+    n.rx_rssi_dbm = -80.5;
+    f.nodes.push_back(n);
+  }
+  return f;
+}
+
+std::string RandomBytes(unsigned seed, int n) {
+  std::mt19937 rng(seed);
+  std::string s;
+  for (int i = 0; i < n; ++i) s.push_back(static_cast<char>(rng() & 0xFF));
+  return s;
+}
+
+// Three good frames (4 + 4 + 2 nodes), one frame with a broken checksum, and garbage.
+std::string MixedStream() {
+  std::string broken = core::EncodeNodeFrame2(Frame(200, 3));
+  broken[20] = static_cast<char>(broken[20] ^ 0x01);
+  std::string s = "\x01\x02\x03";
+  s += core::EncodeNodeFrame2(Frame(100, 4));
+  s += broken;
+  s += core::EncodeNodeFrame2(Frame(300, 4));
+  s += "noise";
+  s += core::EncodeNodeFrame2(Frame(400, 2));
+  return s;
+}
+
+
+TEST(LoadMeasurementLog, BinFileIsDecodedAsNodeFrame2WithSidecarAnchors) {
+  const std::string path = testing::MakeTempDir() + "/log.bin";
+  testing::WriteFile(path, MixedStream());
+  WriteLinkTrackAnchors(LinkTrackAnchorsPath(path),
+                              {{0, {0, 0, 2}}, {1, {4, 0, 2}}, {2, {4, 4, 2}}, {3, {0, 4, 2}}});
+  const core::MeasurementLog log = LoadMeasurementLog(path);
+  ASSERT_EQ(log.measurements.size(), 10u);
+  EXPECT_EQ(log.truth.size(), 10u);
+  EXPECT_TRUE(log.columns.anchor_position);
+  EXPECT_DOUBLE_EQ(log.measurements[0].t_s, 0.1);
+  EXPECT_DOUBLE_EQ(log.measurements[4].t_s, 0.3);  // the broken frame at 0.2 s was skipped
+  EXPECT_DOUBLE_EQ(log.measurements[9].range_m, 2.5);
+  EXPECT_EQ(log.measurements[2].p_WA, Eigen::Vector3d(4, 4, 2));
+}
+
+TEST(LoadMeasurementLog, HeaderBytesMakeAFrameFileWhateverItsName) {
+  const std::string path = testing::MakeTempDir() + "/capture.dat";
+  testing::WriteFile(path, core::EncodeNodeFrame2(Frame(5, 3)));
+  EXPECT_TRUE(IsLinkTrackFile(path));
+  EXPECT_EQ(LoadMeasurementLog(path).measurements.size(), 3u);
+}
+
+TEST(LoadMeasurementLog, GarbageBinGivesAnEmptyLogNotAnError) {
+  const std::string path = testing::MakeTempDir() + "/garbage.bin";
+  testing::WriteFile(path, RandomBytes(1, 2000));
+  const core::MeasurementLog log = LoadMeasurementLog(path);
+  EXPECT_TRUE(log.measurements.empty());
+}
+
+TEST(LoadMeasurementLog, EmptyBinIsAnInputErrorNamingTheFile) {
+  const std::string path = testing::MakeTempDir() + "/empty.bin";
+  testing::WriteFile(path, "");
+  try {
+    LoadMeasurementLog(path);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadMeasurementLog, CsvIsStillReadAsAMeasurementCsv) {
+  const std::string path = testing::MakeTempDir() + "/m.csv";
+  testing::WriteFile(path, "t_s,anchor_id,range_m\n0.5,3,2.25\n");
+  EXPECT_FALSE(IsLinkTrackFile(path));
+  const core::MeasurementLog log = LoadMeasurementLog(path);
+  ASSERT_EQ(log.measurements.size(), 1u);
+  EXPECT_DOUBLE_EQ(log.measurements[0].range_m, 2.25);
+}
+
 
 TEST(LoadMeasurementLog, ReadsACsvByDefaultAndAStreamByNameOrHeader) {
   const std::string dir = testing::MakeTempDir();

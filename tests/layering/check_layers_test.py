@@ -38,6 +38,9 @@ CLEAN_TREE = {
 
 # (name, path, contents, the line check_layers.py must print)
 BAD_ROWS = [
+    ("core_walks_up_to_sim", "core/up.h", '#include "../sim/world.h"\n',
+     "core/up.h:1: module core must not include ../sim/world.h (includes name a module from the repository "
+     "root, without '..' or '/')"),
     ("core_includes_sim", "core/x.h", '#pragma once\n#include "sim/y.h"\n',
      "core/x.h:2: module core must not include sim/..."),
     ("sim_includes_io", "sim/world.cc", '#include "io/bag.h"\n', "sim/world.cc:1: module sim must not include io/..."),

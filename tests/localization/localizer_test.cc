@@ -170,7 +170,7 @@ TEST(Localize, RefusesBadInputWithAClearMessage) {
       {"duplicate anchor", [](auto* log, auto*, auto*, auto*) { log->measurements[1].anchor_id = 0; },
        "anchor 0 appears twice in one epoch"},
       {"wls without model", [](auto*, auto* methods, auto*, auto*) { *methods = {Method::kNwls, Method::kWls}; },
-       "methods: wls: needs P(LOS) from a classifier"},
+       "methods: wls: needs P(LOS): a classifier model's"},
       {"wls-paper without model", [](auto*, auto* methods, auto*, auto*) { *methods = {Method::kWlsPaper}; },
        "methods: wls-paper: needs P(LOS)"},
       {"p_los size", [](auto*, auto*, auto* p_los, auto*) { p_los->assign(2, 0.5); },
@@ -225,39 +225,16 @@ TEST(Localize, OracleWithoutItsWeightsIsRefusedEvenWhenTheLogHasLabels) {
   }
 }
 
-TEST(Localize, EstimatesDoNotDependOnTheTruth) {
+TEST(Evaluate, ErrorsFollowTheTruthAndTheEstimatesStay) {
   core::MeasurementLog log = EmptyLog();
   AddEpoch(&log, 0.0, Eigen::Vector3d(2, 3, 0), RoomAnchors(), {0, 1, 2, 3, 4});
-  AddEpoch(&log, 0.1, Eigen::Vector3d(2.2, 3.1, 0), RoomAnchors(), {0, 1, 2, 3});
-  LocalizeOptions options = Options2d(0.0);
-  const LocalizeRun a = Localize(log.source, log.measurements, {}, options);
-  for (auto& t : log.truth) t.p_WT += Eigen::Vector3d(30.0, -5.0, 2.0);  // truth moves, estimates must not
-  const LocalizeRun b = Localize(log.source, log.measurements, {}, options);
-  ASSERT_EQ(a.estimates.size(), b.estimates.size());
-  for (size_t i = 0; i < a.estimates.size(); ++i) {
-    EXPECT_EQ(a.estimates[i].p_WT, b.estimates[i].p_WT) << i;
-    EXPECT_TRUE(std::isnan(a.estimates[i].error_m)) << "estimation leaves error_m to Evaluate";
-  }
-  const std::vector<core::EpochEstimate> moved = Evaluate(b, log.truth);
-  EXPECT_GT(moved[0].error_m, 29.0);
-}
-
-TEST(ParseMethodList, RefusesUnknownEmptyAndRepeatedNames) {
-  EXPECT_EQ(ParseMethodList("nwls,wls-paper,wls,robust,oracle").size(), 5u);
-  const std::vector<std::pair<const char*, const char*>> table = {
-      {"nwls,lsq", "expected one of nwls, wls-paper, wls, robust, oracle, got 'lsq'"},
-      {"nwls,,wls", "expected a comma-separated list"},
-      {"", "expected a comma-separated list"},
-      {"nwls,nwls", "method 'nwls' given twice"},
-  };
-  for (const auto& [list, message] : table) {
-    try {
-      ParseMethodList(list);
-      ADD_FAILURE() << "'" << list << "': expected InputError";
-    } catch (const core::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-    }
-  }
+  const LocalizeRun run = Localize(log.source, log.measurements, {}, Options2d(0.0));
+  EXPECT_TRUE(std::isnan(run.estimates[0].error_m)) << "estimation leaves error_m to Evaluate";
+  EXPECT_LT(Evaluate(run, log.truth)[0].error_m, 1e-6);
+  for (auto& t : log.truth) t.p_WT += Eigen::Vector3d(30.0, -5.0, 2.0);
+  const std::vector<core::EpochEstimate> moved = Evaluate(run, log.truth);
+  EXPECT_NEAR(moved[0].error_m, std::hypot(30.0, 5.0), 1e-6);
+  EXPECT_EQ(moved[0].p_WT, run.estimates[0].p_WT);
 }
 
 }  // namespace

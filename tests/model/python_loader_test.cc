@@ -20,7 +20,7 @@ std::string PythonWithNumpy() {
 
 TEST(PythonLoader, NumpyLoaderMatchesCppPredictions) {
   const std::string python = PythonWithNumpy();
-  if (python.empty()) GTEST_SKIP() << "python3 with numpy is not installed (apt-get install python3-numpy); skipping";
+  if (python.empty()) UWB_SKIP_OR_FAIL_UNDER_CI("python3 with numpy is not installed (apt-get install python3-numpy); skipping");
   FeatureSpec spec;
   spec.names = {"rssd", "rx", "std"};
   const core::MeasurementLog log = testing::SeparableLog(800, 6);

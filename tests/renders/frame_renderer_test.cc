@@ -183,14 +183,5 @@ TEST(ParseSize, ParsesAndRejects) {
   }
 }
 
-TEST(ParseView, KnowsTheThreeViews) {
-  View v = View::kTop;
-  EXPECT_TRUE(ParseView("3d", &v));
-  EXPECT_EQ(v, View::k3d);
-  EXPECT_TRUE(ParseView("both", &v));
-  EXPECT_EQ(v, View::kBoth);
-  EXPECT_FALSE(ParseView("side", &v));
-}
-
 }  // namespace
 }  // namespace uwb::renders

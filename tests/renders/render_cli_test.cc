@@ -62,7 +62,7 @@ TEST_F(RenderCli, SnapshotWritesOnePng) {
 TEST_F(RenderCli, TwoSecondVideoHasTheExpectedFramesAndDuration) {
   std::string ffmpeg;
   if (!core::FindExecutable("ffprobe", &ffmpeg) || !core::FindExecutable("ffmpeg", &ffmpeg)) {
-    GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian package ffmpeg)";
+    UWB_SKIP_OR_FAIL_UNDER_CI("ffmpeg/ffprobe not on PATH (Debian package ffmpeg)");
   }
   std::string out;
   const std::string mp4 = out_dir_ + "/run.mp4";

@@ -36,7 +36,7 @@ VideoOptions SmallVideo() {
 TEST(FrameSink, EncodesATwoSecondMp4ThatFfprobeReads) {
   std::string ffmpeg, ffprobe;
   if (!core::FindExecutable("ffmpeg", &ffmpeg) || !core::FindExecutable("ffprobe", &ffprobe)) {
-    GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian package ffmpeg): MP4 encoding not tested";
+    UWB_SKIP_OR_FAIL_UNDER_CI("ffmpeg/ffprobe not on PATH (Debian package ffmpeg): MP4 encoding not tested");
   }
   const std::string dir = uwb::testing::MakeTempDir();
   const std::string out = dir + "/run.mp4";
@@ -73,7 +73,7 @@ TEST(FrameSink, EncodesATwoSecondMp4ThatFfprobeReads) {
 
 TEST(FrameSink, AbandonedVideoLeavesNothingUnderTheFinalName) {
   std::string ffmpeg;
-  if (!core::FindExecutable("ffmpeg", &ffmpeg)) GTEST_SKIP() << "ffmpeg not on PATH (Debian package ffmpeg)";
+  if (!core::FindExecutable("ffmpeg", &ffmpeg)) UWB_SKIP_OR_FAIL_UNDER_CI("ffmpeg not on PATH (Debian package ffmpeg)");
   const std::string dir = uwb::testing::MakeTempDir();
   const std::string out = dir + "/partial.mp4";
   {

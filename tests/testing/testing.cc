@@ -23,6 +23,16 @@ std::string RepoPath(const std::string& relative) { return SourceDir() + "/" + r
 
 std::string SharedDataDir() {
   if (const char* env = std::getenv("UWB_SHARED_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  // ../shared/data beside the repository; a clone in a deeper scratch folder finds the nearest
+  // shared/data of an ancestor instead (e.g. /work/scratch/ci -> /work/shared/data).
+  std::string dir = SourceDir();
+  while (true) {
+    const size_t slash = dir.find_last_of('/');
+    if (slash == std::string::npos || slash == 0) break;
+    dir = dir.substr(0, slash);
+    struct stat st {};
+    if (::stat((dir + "/shared/data").c_str(), &st) == 0 && S_ISDIR(st.st_mode)) return dir + "/shared/data";
+  }
   return SourceDir() + "/../shared/data";
 }
 
@@ -112,7 +122,7 @@ std::string ShellQuote(const std::string& s) {
 
 void UwbsimCliTest::SetUp() {
   bin_ = UwbsimBinary();
-  if (bin_.empty() || !FileExists(bin_)) GTEST_SKIP() << "UWBSIM_BIN is not set or the binary is missing: run through ctest";
+  if (bin_.empty() || !FileExists(bin_)) UWB_SKIP_OR_FAIL_UNDER_CI("UWBSIM_BIN is not set or the binary is missing: run through ctest");
   dir_ = MakeTempDir();
 }
 

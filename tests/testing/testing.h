@@ -32,6 +32,17 @@ std::string MissingSharedDataMessage(const std::string& name, const std::string&
 // Declares `const std::string path_var` = SharedDataPath(name). When the file is missing the test stops
 // here: skipped with a clear message normally, but FAILED under CI=true, so that a CI run without the
 // data cannot pass silently. Use at the top of a TEST body (it returns from the enclosing function).
+// Skips the test with `message` when a dependency scripts/setup.sh installs (ffmpeg, numpy, the built
+// binary) is missing; fails it instead under CI=true, where setup.sh ran and a skip would hide a defect.
+#define UWB_SKIP_OR_FAIL_UNDER_CI(message)                                                \
+  do {                                                                                    \
+    if (::uwb::testing::RunningUnderCi()) {                                               \
+      GTEST_FAIL() << (message) << " (CI=true: every dependency must be installed)";      \
+    } else {                                                                              \
+      GTEST_SKIP() << (message);                                                          \
+    }                                                                                     \
+  } while (false)
+
 #define UWB_REQUIRE_SHARED_DATA(path_var, name, what)                                     \
   const std::string path_var = ::uwb::testing::SharedDataPath(name);                      \
   if (!path_var.empty()) {                                                                \
