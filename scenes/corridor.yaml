@@ -25,7 +25,7 @@ walls:
   - {name: branch_west, from: [37, 3], to: [37, 23], thickness: 0.25, height: 3.0, material: concrete}
   - {name: branch_north, from: [37, 23], to: [40, 23], thickness: 0.25, height: 3.0, material: concrete}
   # Glass fire doors across the main corridor, and brick rooms behind the north wall.
-  - {name: fire_door, from: [20, 0.1], to: [20, 2.9], thickness: 0.03, height: 2.2, material: glass}
+  - {name: fire_door, from: [20, 0.1], to: [20, 2.9], thickness: 0.03, height: 2.2, material: glass, passable: true}
   - {name: room_wall_1, from: [10, 3], to: [10, 8], thickness: 0.15, height: 3.0, material: brick}
   - {name: room_wall_2, from: [25, 3], to: [25, 8], thickness: 0.15, height: 3.0, material: brick}
 obstacles:
@@ -69,5 +69,5 @@ trajectories:
 default_trajectory: test
 people:
   - {name: walker_1, radius: 0.22, height: 1.75, speed: 1.2, waypoints: [[3.0, 2.2], [35.0, 2.2]]}
-  - {name: walker_2, radius: 0.22, height: 1.70, speed: 1.0, waypoints: [[30.0, 0.9], [5.0, 0.9]]}
+  - {name: walker_2, radius: 0.22, height: 1.70, speed: 1.0, waypoints: [[30.0, 1.0], [5.0, 1.0]]}
   - {name: walker_3, radius: 0.24, height: 1.80, speed: 1.3, waypoints: [[38.0, 4.0], [38.0, 20.0]]}

@@ -40,10 +40,10 @@ anchor_layouts:
 default_layout: default
 trajectories:
   train_los: {waypoints: [[2.0, 2.0], [18.0, 2.0], [18.0, 2.6], [2.0, 2.6]], speed: 0.6, loop: true}
-  train_nlos: {waypoints: [[3.0, 9.5], [8.5, 9.5], [8.5, 12.5], [3.0, 12.5]], speed: 0.6, loop: true}
-  test: {waypoints: [[2.0, 2.0], [18.0, 2.0], [18.0, 6.5], [12.0, 9.0], [12.0, 12.5], [11.0, 4.0], [8.5, 4.0], [8.5, 12.5], [3.0, 12.5], [3.0, 4.0]], speed: 0.6, loop: true}
+  train_nlos: {waypoints: [[3.0, 10.0], [8.5, 10.0], [8.5, 12.0], [3.0, 12.0]], speed: 0.6, loop: true}
+  test: {waypoints: [[2.0, 2.0], [18.0, 2.0], [18.0, 6.5], [12.0, 9.0], [12.0, 12.5], [11.0, 4.0], [8.5, 4.0], [8.5, 12.0], [3.0, 12.0], [3.0, 4.0]], speed: 0.6, loop: true}
 default_trajectory: test
 people:
   - {name: visitor_1, radius: 0.22, height: 1.75, speed: 1.1, waypoints: [[2.5, 3.5], [17.5, 3.5], [17.5, 4.5], [2.5, 4.5]]}
-  - {name: visitor_2, radius: 0.22, height: 1.70, speed: 0.9, waypoints: [[12.0, 6.0], [18.5, 6.0], [18.5, 12.8], [12.0, 12.8]]}
+  - {name: visitor_2, radius: 0.22, height: 1.70, speed: 0.9, waypoints: [[12.0, 6.0], [18.5, 6.0], [18.5, 12.8], [14.6, 12.8], [14.6, 9.5]]}
   - {name: visitor_3, radius: 0.24, height: 1.80, speed: 1.2, waypoints: [[2.0, 6.0], [9.0, 6.0], [9.0, 11.0], [2.0, 11.0]]}

@@ -44,7 +44,7 @@ default_layout: default
 trajectories:
   train_los: {waypoints: [[6.0, 2.5], [10.0, 2.5], [10.0, 6.0], [6.0, 6.0]], speed: 0.5, loop: true}
   train_nlos: {waypoints: [[1.0, 1.0], [3.2, 1.0], [3.2, 7.0], [1.0, 7.0]], speed: 0.5, loop: true}
-  test: {waypoints: [[1.0, 1.5], [3.0, 1.5], [3.0, 4.0], [6.0, 4.0], [10.0, 2.6], [10.0, 6.0], [6.0, 6.0], [5.0, 4.0], [3.0, 4.0], [1.0, 6.5]], speed: 0.5, loop: true}
+  test: {waypoints: [[1.0, 1.5], [3.0, 1.5], [3.0, 4.0], [6.0, 4.0], [10.0, 2.6], [10.0, 6.0], [6.0, 6.0], [5.0, 4.0], [3.0, 4.0], [3.0, 6.5], [1.0, 6.5]], speed: 0.5, loop: true}
 default_trajectory: test
 people:
   - {name: colleague, radius: 0.22, height: 1.75, speed: 1.0, waypoints: [[5.0, 3.0], [10.5, 3.0], [10.5, 5.5], [5.0, 5.5]]}

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -130,6 +132,7 @@ Solid ParseWall(const Ctx& ctx, const Scene& scene, const YAML::Node& w, const s
   s.shape = Solid::Shape::kBox;
   s.name = w["name"] ? ctx.String(w["name"], f + ".name") : f;
   s.material_index = MaterialOrFail(ctx, scene, ctx.Require(w, "material", f), f + ".material");
+  s.passable = w["passable"] ? ctx.Bool(w["passable"], f + ".passable") : false;
   if (w["from"] || w["to"]) {
     const Eigen::Vector2d a = ctx.Vector(ctx.Require(w, "from", f), f + ".from", 2);
     const Eigen::Vector2d b = ctx.Vector(ctx.Require(w, "to", f), f + ".to", 2);
@@ -158,6 +161,7 @@ Solid ParseObstacle(const Ctx& ctx, const Scene& scene, const YAML::Node& o, con
   s.name = o["name"] ? ctx.String(o["name"], f + ".name") : f;
   const std::string type = ctx.String(ctx.Require(o, "type", f), f + ".type");
   s.material_index = MaterialOrFail(ctx, scene, ctx.Require(o, "material", f), f + ".material");
+  s.passable = o["passable"] ? ctx.Bool(o["passable"], f + ".passable") : false;
   s.center_W = ctx.Vector(ctx.Require(o, "center", f), f + ".center", 3);
   s.yaw_rad = o["yaw"] ? ctx.Number(o["yaw"], f + ".yaw") : 0.0;
   if (type == "box") {
@@ -208,6 +212,59 @@ bool PointInsideSolid(const Solid& s, const Eigen::Vector3d& p_W) {
   return local.head<2>().norm() < s.size_m.x();  // cylinder: size_m.x() is the radius
 }
 
+// "(3, 4)" with up to 4 significant decimals, for messages.
+std::string Point(const Eigen::Vector2d& p) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "(%.4g, %.4g)", p.x(), p.y());
+  return buffer;
+}
+
+std::string Metres(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g m", v);
+  return buffer;
+}
+
+// Who moves along a path and how big it is, for the solid check and its message.
+struct Mover {
+  std::string what;          // "trajectory test", "person visitor_2"
+  std::string radius_field;  // "robot_radius", "people[1].radius"
+  double radius_m = 0.0;
+  double height_m = 0.0;
+};
+
+// Refuses a path with a segment (the closing one too, when it loops) whose swept disc of the mover's
+// radius overlaps a solid that is not passable. A solid entirely above the mover (its underside at or over
+// the mover's height) cannot be walked into and is skipped. Touching (distance == radius) is allowed.
+void CheckPathAvoidsSolids(const Ctx& ctx, const Scene& scene, const Trajectory& path, const YAML::Node& waypoints,
+                           const std::string& field, const Mover& mover) {
+  const size_t n = path.waypoints_W.size();
+  const bool closes = path.loop && (path.waypoints_W.back() - path.waypoints_W.front()).norm() > 1e-9;
+  const size_t segments = closes ? n : n - 1;
+  for (size_t i = 0; i < segments; ++i) {
+    const size_t j = (i + 1) % n;
+    const Eigen::Vector2d& a = path.waypoints_W[i];
+    const Eigen::Vector2d& b = path.waypoints_W[j];
+    for (const auto* solids : {&scene.walls, &scene.obstacles}) {
+      for (const Solid& s : *solids) {
+        if (s.passable) continue;
+        const double bottom_m = s.center_W.z() - 0.5 * s.size_m.z();
+        const double top_m = s.center_W.z() + 0.5 * s.size_m.z();
+        if (bottom_m >= mover.height_m || top_m <= 0.0) continue;
+        const double distance_m = FootprintDistance(s, a, b);
+        if (distance_m >= mover.radius_m - 1e-9) continue;
+        const std::string kind = solids == &scene.walls ? "wall" : "obstacle";
+        const std::string segment = "waypoints " + std::to_string(i) + "-" + std::to_string(j) +
+                                    (closes && i == n - 1 ? " (the segment closing the loop)" : "");
+        ctx.Fail(waypoints[i], field + ".waypoints[" + std::to_string(i) + "]",
+                 mover.what + ": " + segment + ", " + Point(a) + " -> " + Point(b) + ", crosses " + kind + " '" +
+                     s.name + "' (its footprint widened by " + mover.radius_field + " " + Metres(mover.radius_m) +
+                     "), expected a path around it, or passable: true on a door or curtain");
+      }
+    }
+  }
+}
+
 void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
   if (!layouts.IsMap() || layouts.size() == 0) ctx.Fail(layouts, "anchor_layouts", "expected a non-empty map of layout name: [anchors]");
@@ -247,6 +304,53 @@ void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
 }
 
 }  // namespace
+
+double FootprintDistance(const Solid& s, const Eigen::Vector2d& a_W, const Eigen::Vector2d& b_W) {
+  // Into the solid's plan frame: centred, axes along its yaw.
+  const double c = std::cos(s.yaw_rad), sn = std::sin(s.yaw_rad);
+  const auto local = [&](const Eigen::Vector2d& p_W) {
+    const Eigen::Vector2d d = p_W - s.center_W.head<2>();
+    return Eigen::Vector2d(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+  };
+  const Eigen::Vector2d a = local(a_W), b = local(b_W);
+  const auto point_to_segment = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    return (a + u * ab - p).norm();
+  };
+  if (s.shape == Solid::Shape::kCylinder) {
+    return std::max(0.0, point_to_segment(Eigen::Vector2d::Zero()) - s.size_m.x());  // size_m.x(): radius
+  }
+  const Eigen::Vector2d h = 0.5 * s.size_m.head<2>();
+  // Liang-Barsky clip of the segment against the rectangle: any part left means it enters.
+  const Eigen::Vector2d d = b - a;
+  double t0 = 0.0, t1 = 1.0;
+  bool enters = true;
+  for (int k = 0; k < 2 && enters; ++k) {
+    for (const double sign : {-1.0, 1.0}) {
+      const double p = sign * d[k];
+      const double q = h[k] - sign * a[k];
+      if (p == 0.0) {
+        if (q < 0.0) enters = false;
+      } else if (p < 0.0) {
+        t0 = std::max(t0, q / p);
+      } else {
+        t1 = std::min(t1, q / p);
+      }
+    }
+  }
+  if (enters && t0 <= t1) return 0.0;
+  // Apart, the nearest pair has an end of the segment or a corner of the rectangle in it.
+  const auto point_to_box = [&](const Eigen::Vector2d& p) {
+    return (p.cwiseAbs() - h).cwiseMax(0.0).norm();
+  };
+  double best = std::min(point_to_box(a), point_to_box(b));
+  for (const double x : {-h.x(), h.x()}) {
+    for (const double y : {-h.y(), h.y()}) best = std::min(best, point_to_segment(Eigen::Vector2d(x, y)));
+  }
+  return best;
+}
 
 int Scene::MaterialIndex(const std::string& material) const {
   for (size_t i = 0; i < materials.size(); ++i) {
@@ -333,11 +437,17 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   for (const AnchorLayout& l : scene.layouts) layout_found |= l.name == scene.default_layout;
   if (!layout_found) ctx.Fail(root["default_layout"], "default_layout", "unknown anchor layout '" + scene.default_layout + "'");
 
+  if (root["robot_radius"]) scene.robot_radius_m = ctx.Positive(root["robot_radius"], "robot_radius");
+  if (root["robot_height"]) scene.robot_height_m = ctx.Positive(root["robot_height"], "robot_height");
+
   const YAML::Node trajectories = ctx.Require(root, "trajectories", "");
   if (!trajectories.IsMap() || trajectories.size() == 0) ctx.Fail(trajectories, "trajectories", "expected a non-empty map of name: {waypoints, speed, loop}");
   for (const auto& item : trajectories) {
     const std::string name = item.first.as<std::string>();
-    scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, "trajectories." + name, false));
+    const std::string f = "trajectories." + name;
+    scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
+    CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(), item.second["waypoints"], f,
+                          Mover{"trajectory " + name, "robot_radius", scene.robot_radius_m, scene.robot_height_m});
   }
   scene.default_trajectory = root["default_trajectory"] ? ctx.String(root["default_trajectory"], "default_trajectory")
                                                         : scene.trajectories.front().name;
@@ -357,6 +467,8 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
       if (people[i]["height"]) p.height_m = ctx.Positive(people[i]["height"], f + ".height");
       if (p.height_m < 2.0 * p.radius_m) ctx.Fail(people[i], f + ".height", "expected height >= 2 * radius");
       p.path = ParseTrajectory(ctx, people[i], p.name, f, /*force_loop=*/true);
+      CheckPathAvoidsSolids(ctx, scene, p.path, people[i]["waypoints"], f,
+                            Mover{"person " + p.name, f + ".radius", p.radius_m, p.height_m});
       scene.people.push_back(p);
     }
     if (scene.MaterialIndex("human") < 0) {

@@ -21,6 +21,9 @@ struct Solid {
   // Box: full extents. Cylinder: (radius, radius, height), the meaning core::ShapeSnapshot and RobotShape use.
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
   int material_index = -1;          // into Scene::materials
+  // True for a door or curtain the robot and people may move through. The radio side is unchanged: the
+  // solid still attenuates and reflects (the channel model sees it closed).
+  bool passable = false;
 };
 
 // A polyline the robot (or a person) follows at constant speed.
@@ -55,6 +58,12 @@ struct Scene {
   std::vector<Trajectory> trajectories;
   std::string default_trajectory;
   std::vector<Person> people;
+  // The robot's footprint for the path check (YAML `robot_radius`, `robot_height`): the radius of the
+  // circle around the base that contains it, metres, and its height above the floor, metres. The defaults
+  // fit robots/diff_drive.urdf: a 0.50 x 0.40 m base (half-diagonal 0.32 m; the wheels stay inside it) and
+  // the tag on the mast at 0.80 m (top 0.81 m).
+  double robot_radius_m = 0.32;
+  double robot_height_m = 0.81;
 
   // Index of a material by name, or -1.
   int MaterialIndex(const std::string& name) const;
@@ -65,6 +74,10 @@ struct Scene {
   Eigen::AlignedBox3d Bounds() const;
 };
 
+// Shortest planar distance between the segment a_W-b_W (x, y in W, metres) and the footprint of `s` (its
+// plan view: a box's rotated rectangle, a cylinder's disc), metres; 0 when the segment enters the footprint.
+double FootprintDistance(const Solid& s, const Eigen::Vector2d& a_W, const Eigen::Vector2d& b_W);
+
 // Names of the built-in scenes ("office", "lobby", "corridor").
 std::vector<std::string> BuiltInSceneNames();
 
@@ -74,7 +87,9 @@ std::string DataDir();
 // Loads a scene from a built-in name or a YAML path. Validates everything; throws core::InputError
 // "<file>:<line>: <field>: expected ..., got ..." for a missing field, an unknown material, a negative
 // thickness or size, an anchor inside a solid, fewer than 3 anchors in a layout, duplicate anchor ids,
-// an unknown default trajectory or layout, and so on.
+// an unknown default trajectory or layout, a trajectory or person path that crosses a solid that is not
+// `passable` (its footprint widened by the robot's or the person's radius, for solids that reach below
+// the mover's height), and so on.
 Scene LoadScene(const std::string& name_or_path);
 
 // Parses a scene from YAML text (for tests); `source` names it in messages.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "core/scene_snapshot.h"
 #include "sim/scene_snapshot.h"
@@ -27,9 +29,9 @@ anchor_layouts:
     - {id: 3, position: [9, 9, 2.5]}
     - {id: 4, position: [1, 9, 2.5]}
 trajectories:
-  square: {waypoints: [[2, 2], [8, 2], [8, 8]], speed: 0.5, loop: true}
+  square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}
 people:
-  - {name: p, waypoints: [[3, 3], [7, 3]], speed: 1.0}
+  - {name: p, waypoints: [[3, 2.5], [7, 2.5]], speed: 1.0}
 )";
 
 TEST(SceneLoader, ParsesEveryPart) {
@@ -182,15 +184,120 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"unknown_default_trajectory", "trajectories:", "default_trajectory: zigzag\ntrajectories:",
                  "default_trajectory: unknown trajectory 'zigzag'"},
         BadScene{"bad_obstacle_type", "type: box", "type: cone", "obstacles[1].type: expected 'box' or 'cylinder'"},
-        BadScene{"one_waypoint", "[[2, 2], [8, 2], [8, 8]]", "[[2, 2]]", "trajectories.square.waypoints: expected at least 2 waypoints"},
+        BadScene{"one_waypoint", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 2]]", "trajectories.square.waypoints: expected at least 2 waypoints"},
         BadScene{"negative_speed", "speed: 0.5", "speed: -1", "trajectories.square.speed: expected a positive number"},
         BadScene{"not_a_number", "height: 3.0, material: concrete}\n  - {center", "height: tall, material: concrete}\n  - {center",
                  "walls[0].height: expected a number, got 'tall'"},
         BadScene{"bad_vector", "center: [8, 8, 1.5]", "center: [8, 8]", "obstacles[0].center: expected a list of 3 numbers"},
         BadScene{"people_without_human", "  human: {relative_permittivity: 2.25, attenuation_db_per_m: 24.0, reflection_loss_db: 10.0}\n", "",
                  "materials.human"},
-        BadScene{"invalid_yaml", "walls:", "walls: [", "not valid YAML"}),
+        BadScene{"invalid_yaml", "walls:", "walls: [", "not valid YAML"},
+        // Paths that cross solids (kGoodScene: walls[1] spans x 4.9..5.1, y 3..7; obstacles[0] is a cylinder
+        // of radius 0.3 at (8, 8); obstacles[1] a 1 m box at (2, 8)).
+        BadScene{"trajectory_through_wall", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 5], [8, 5], [8, 2.5]]",
+                 "trajectories.square.waypoints[0]: trajectory square: waypoints 0-1, (2, 5) -> (8, 5), crosses wall "
+                 "'walls[1]' (its footprint widened by robot_radius 0.32 m)"},
+        BadScene{"trajectory_within_robot_radius_of_wall", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 2.8], [8, 2.8], [8, 2.5]]",
+                 "waypoints 0-1, (2, 2.8) -> (8, 2.8), crosses wall 'walls[1]'"},
+        BadScene{"trajectory_closing_segment", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 2], [8, 2], [8, 6]]",
+                 "trajectories.square.waypoints[2]: trajectory square: waypoints 2-0 (the segment closing the loop), "
+                 "(8, 6) -> (2, 2), crosses wall 'walls[1]'"},
+        BadScene{"trajectory_through_cylinder", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 2], [8, 2], [8, 9.5], [9.5, 2]]",
+                 "waypoints 1-2, (8, 2) -> (8, 9.5), crosses obstacle 'obstacles[0]'"},
+        BadScene{"trajectory_waypoint_inside_box", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 8], [2, 2], [8, 2]]",
+                 "waypoints 0-1, (2, 8) -> (2, 2), crosses obstacle 'obstacles[1]'"},
+        BadScene{"person_through_box", "[[3, 2.5], [7, 2.5]]", "[[0.8, 8], [4, 8]]",
+                 "people[0].waypoints[0]: person p: waypoints 0-1, (0.8, 8) -> (4, 8), crosses obstacle 'obstacles[1]' "
+                 "(its footprint widened by people[0].radius 0.25 m)"},
+        BadScene{"person_radius_widens", "{name: p, waypoints: [[3, 2.5], [7, 2.5]]",
+                 "{name: p, radius: 0.6, waypoints: [[3, 2.5], [7, 2.5]]", "person p: waypoints 0-1, (3, 2.5) -> (7, 2.5), crosses wall 'walls[1]'"},
+        BadScene{"passable_not_bool", "type: box, center: [2, 8, 0.5]", "type: box, passable: maybe, center: [2, 8, 0.5]",
+                 "obstacles[1].passable: expected true or false, got 'maybe'"},
+        BadScene{"robot_radius_negative", "trajectories:", "robot_radius: -0.3\ntrajectories:",
+                 "robot_radius: expected a positive number, got '-0.3'"},
+        BadScene{"robot_height_zero", "trajectories:", "robot_height: 0\ntrajectories:",
+                 "robot_height: expected a positive number, got '0'"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
+
+TEST(SceneLoader, PassableSolidsMayBeCrossedAndStillAttenuate) {
+  // The person walks through the 1 m box (obstacles[1]) and the robot through the wall walls[1]: both are
+  // refused until marked passable, then accepted, and the solids stay in the scene with their material.
+  std::string text = kGoodScene;
+  text.replace(text.find("[[3, 2.5], [7, 2.5]]"), 20, "[[0.8, 8], [4, 8]]");
+  text.replace(text.find("[[2, 2], [8, 2], [8, 2.5]]"), 26, "[[2, 5], [8, 5], [8, 2.5]]");
+  EXPECT_THROW(ParseScene(text, "doors.yaml"), core::InputError);
+  text.replace(text.find("type: box, center: [2, 8, 0.5]"), 30, "type: box, passable: true, center: [2, 8, 0.5]");
+  text.replace(text.find("yaw: 0.0, material: concrete}"), 29, "yaw: 0.0, material: concrete, passable: true}");
+  const Scene scene = ParseScene(text, "doors.yaml");
+  ASSERT_EQ(scene.walls.size(), 2u);
+  ASSERT_EQ(scene.obstacles.size(), 2u);
+  EXPECT_FALSE(scene.walls[0].passable);
+  EXPECT_TRUE(scene.walls[1].passable);
+  EXPECT_FALSE(scene.obstacles[0].passable);
+  EXPECT_TRUE(scene.obstacles[1].passable);
+  EXPECT_EQ(scene.obstacles[1].material_index, scene.MaterialIndex("concrete"));
+}
+
+TEST(SceneLoader, RobotRadiusDefaultsToTheBuiltInRobotAndCanBeSet) {
+  // 0.2 m from walls[1]'s south end: inside the default 0.32 m (robots/diff_drive.urdf's half-diagonal),
+  // clear for a scene that declares a 0.15 m robot.
+  std::string text = kGoodScene;
+  text.replace(text.find("[[2, 2], [8, 2], [8, 2.5]]"), 26, "[[2, 2.8], [8, 2.8], [8, 2.5]]");
+  EXPECT_DOUBLE_EQ(ParseScene(kGoodScene, "good.yaml").robot_radius_m, 0.32);
+  EXPECT_THROW(ParseScene(text, "wide.yaml"), core::InputError);
+  text.replace(text.find("trajectories:"), 13, "robot_radius: 0.15\ntrajectories:");
+  EXPECT_DOUBLE_EQ(ParseScene(text, "narrow.yaml").robot_radius_m, 0.15);
+}
+
+TEST(SceneLoader, SolidsAboveTheMoverDoNotBlockItsPath) {
+  // A 0.4 m slab whose underside is 1.0 m up, across both paths: the robot (0.81 m) drives under it, the
+  // person (1.75 m) would walk into it.
+  std::string text = kGoodScene;
+  text.replace(text.find("obstacles:\n"), 11,
+               "obstacles:\n  - {name: slab, type: box, center: [5, 2.25, 1.2], size: [0.4, 1.0, 0.4], material: concrete}\n");
+  try {
+    ParseScene(text, "slab.yaml");
+    ADD_FAILURE() << "accepted a person walking into the slab";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("person p: waypoints 0-1, (3, 2.5) -> (7, 2.5), crosses obstacle 'slab'"),
+              std::string::npos)
+        << e.what();
+  }
+  text.replace(text.find("[[3, 2.5], [7, 2.5]]"), 20, "[[3, 1.2], [7, 1.2]]");
+  EXPECT_NO_THROW(ParseScene(text, "slab.yaml"));
+}
+
+TEST(FootprintDistance, BoxCylinderAndYaw) {
+  Solid box;
+  box.center_W = Eigen::Vector3d(0, 0, 0.5);
+  box.size_m = Eigen::Vector3d(2.0, 1.0, 1.0);  // x in [-1, 1], y in [-0.5, 0.5]
+  EXPECT_DOUBLE_EQ(FootprintDistance(box, {-3, 0}, {3, 0}), 0.0);            // through it
+  EXPECT_DOUBLE_EQ(FootprintDistance(box, {0.2, 0.1}, {0.3, 0.1}), 0.0);     // wholly inside
+  EXPECT_NEAR(FootprintDistance(box, {-3, 0.8}, {3, 0.8}), 0.3, 1e-12);      // along the long side
+  EXPECT_NEAR(FootprintDistance(box, {1.3, -3}, {1.3, 3}), 0.3, 1e-12);      // along the short side
+  EXPECT_NEAR(FootprintDistance(box, {2, 1.5}, {4, 1.5}), std::hypot(1.0, 1.0), 1e-12);  // nearest: a corner
+  EXPECT_NEAR(FootprintDistance(box, {1.5, 0}, {3, 3}), 0.5, 1e-12);         // nearest: the segment's end
+  // Turned by 90 degrees the same box spans x in [-0.5, 0.5], y in [-1, 1].
+  box.yaw_rad = M_PI / 2;
+  EXPECT_NEAR(FootprintDistance(box, {0.8, -3}, {0.8, 3}), 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(FootprintDistance(box, {-3, 0.9}, {3, 0.9}), 0.0);
+  Solid cylinder;
+  cylinder.shape = Solid::Shape::kCylinder;
+  cylinder.center_W = Eigen::Vector3d(5, 5, 1.5);
+  cylinder.size_m = Eigen::Vector3d(0.5, 0.5, 3.0);  // radius 0.5
+  EXPECT_NEAR(FootprintDistance(cylinder, {0, 6}, {10, 6}), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(FootprintDistance(cylinder, {0, 5.4}, {10, 5.4}), 0.0);
+  EXPECT_NEAR(FootprintDistance(cylinder, {0, 0}, {4, 5}), 0.5, 1e-12);  // end of the segment, 1 m from the axis
+}
+
+TEST(SceneLoader, BuiltInScenesMarkOnlyTheirDoorsPassable) {
+  for (const std::string& name : BuiltInSceneNames()) {
+    const Scene scene = LoadScene(name);
+    for (const auto* solids : {&scene.walls, &scene.obstacles}) {
+      for (const Solid& s : *solids) EXPECT_EQ(s.passable, s.name == "fire_door") << name << ": " << s.name;
+    }
+  }
+}
 
 TEST(SceneLoader, LineNumberPointsAtTheField) {
   std::string text = kGoodScene;
