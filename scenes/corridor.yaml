@@ -37,30 +37,34 @@ obstacles:
   - {name: pillar_e12, type: box, center: [39.7, 12, 1.5], size: [0.4, 0.4, 3.0], material: concrete}
   - {name: cabinet, type: box, center: [37.4, 16, 0.9], size: [0.5, 1.2, 1.8], material: metal}
   - {name: bench, type: box, center: [15, 0.45, 0.25], size: [1.8, 0.5, 0.5], material: wood}
+# Anchor layouts (scenes/README.md, "Coverage"): anchors 2 and 3 sit in the junction square of the L
+# (x 37-40, y 0-3), at its outer and inner corners; from there every point of both legs is in line of
+# sight, so they serve the main corridor and the branch alike. Every layout keeps >= 3 anchors in sight
+# (or behind nothing but the glass fire door) at every point of the test trajectory.
 anchor_layouts:
   "5":
     - {id: 0, position: [2.0, 0.4, 2.5]}
     - {id: 1, position: [14.0, 2.6, 2.2]}
-    - {id: 2, position: [26.0, 0.4, 2.8]}
-    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 2, position: [39.6, 0.4, 2.8]}
+    - {id: 3, position: [37.4, 2.6, 2.4]}
     - {id: 4, position: [38.5, 14.0, 2.7]}
   "8":
     - {id: 0, position: [2.0, 0.4, 2.5]}
     - {id: 1, position: [14.0, 2.6, 2.2]}
-    - {id: 2, position: [26.0, 0.4, 2.8]}
-    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 2, position: [39.6, 0.4, 2.8]}
+    - {id: 3, position: [37.4, 2.6, 2.4]}
     - {id: 4, position: [38.5, 14.0, 2.7]}
     - {id: 5, position: [8.0, 2.6, 2.0]}
-    - {id: 6, position: [31.0, 0.4, 2.9]}
+    - {id: 6, position: [33.0, 0.4, 2.9]}
     - {id: 7, position: [39.6, 21.5, 2.3]}
   "9":
     - {id: 0, position: [2.0, 0.4, 2.5]}
     - {id: 1, position: [14.0, 2.6, 2.2]}
-    - {id: 2, position: [26.0, 0.4, 2.8]}
-    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 2, position: [39.6, 0.4, 2.8]}
+    - {id: 3, position: [37.4, 2.6, 2.4]}
     - {id: 4, position: [38.5, 14.0, 2.7]}
     - {id: 5, position: [8.0, 2.6, 2.0]}
-    - {id: 6, position: [31.0, 0.4, 2.9]}
+    - {id: 6, position: [33.0, 0.4, 2.9]}
     - {id: 7, position: [39.6, 21.5, 2.3]}
     - {id: 8, position: [20.5, 2.6, 2.6]}
 default_layout: "9"

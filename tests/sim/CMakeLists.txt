@@ -4,6 +4,7 @@ uwb_add_test(NAME sim_tests
     scene_test.cc
     robot_test.cc
     trajectory_test.cc
+    coverage_test.cc
     world_test.cc
     generator_test.cc
   LIBS uwb::sim)
