@@ -25,7 +25,7 @@ walls:
   - {name: branch_west, from: [37, 3], to: [37, 23], thickness: 0.25, height: 3.0, material: concrete}
   - {name: branch_north, from: [37, 23], to: [40, 23], thickness: 0.25, height: 3.0, material: concrete}
   # Glass fire doors across the main corridor, and brick rooms behind the north wall.
-  - {name: fire_door, from: [20, 0.1], to: [20, 2.9], thickness: 0.03, height: 2.2, material: glass}
+  - {name: fire_door, from: [20, 0.1], to: [20, 2.9], thickness: 0.03, height: 2.2, material: glass, passable: true}
   - {name: room_wall_1, from: [10, 3], to: [10, 8], thickness: 0.15, height: 3.0, material: brick}
   - {name: room_wall_2, from: [25, 3], to: [25, 8], thickness: 0.15, height: 3.0, material: brick}
 obstacles:
@@ -37,30 +37,34 @@ obstacles:
   - {name: pillar_e12, type: box, center: [39.7, 12, 1.5], size: [0.4, 0.4, 3.0], material: concrete}
   - {name: cabinet, type: box, center: [37.4, 16, 0.9], size: [0.5, 1.2, 1.8], material: metal}
   - {name: bench, type: box, center: [15, 0.45, 0.25], size: [1.8, 0.5, 0.5], material: wood}
+# Anchor layouts (scenes/README.md, "Coverage"): anchors 2 and 3 sit in the junction square of the L
+# (x 37-40, y 0-3), at its outer and inner corners; from there every point of both legs is in line of
+# sight, so they serve the main corridor and the branch alike. Every layout keeps >= 3 anchors in sight
+# (or behind nothing but the glass fire door) at every point of the test trajectory.
 anchor_layouts:
   "5":
     - {id: 0, position: [2.0, 0.4, 2.5]}
     - {id: 1, position: [14.0, 2.6, 2.2]}
-    - {id: 2, position: [26.0, 0.4, 2.8]}
-    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 2, position: [39.6, 0.4, 2.8]}
+    - {id: 3, position: [37.4, 2.6, 2.4]}
     - {id: 4, position: [38.5, 14.0, 2.7]}
   "8":
     - {id: 0, position: [2.0, 0.4, 2.5]}
     - {id: 1, position: [14.0, 2.6, 2.2]}
-    - {id: 2, position: [26.0, 0.4, 2.8]}
-    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 2, position: [39.6, 0.4, 2.8]}
+    - {id: 3, position: [37.4, 2.6, 2.4]}
     - {id: 4, position: [38.5, 14.0, 2.7]}
     - {id: 5, position: [8.0, 2.6, 2.0]}
-    - {id: 6, position: [31.0, 0.4, 2.9]}
+    - {id: 6, position: [33.0, 0.4, 2.9]}
     - {id: 7, position: [39.6, 21.5, 2.3]}
   "9":
     - {id: 0, position: [2.0, 0.4, 2.5]}
     - {id: 1, position: [14.0, 2.6, 2.2]}
-    - {id: 2, position: [26.0, 0.4, 2.8]}
-    - {id: 3, position: [36.5, 2.6, 2.4]}
+    - {id: 2, position: [39.6, 0.4, 2.8]}
+    - {id: 3, position: [37.4, 2.6, 2.4]}
     - {id: 4, position: [38.5, 14.0, 2.7]}
     - {id: 5, position: [8.0, 2.6, 2.0]}
-    - {id: 6, position: [31.0, 0.4, 2.9]}
+    - {id: 6, position: [33.0, 0.4, 2.9]}
     - {id: 7, position: [39.6, 21.5, 2.3]}
     - {id: 8, position: [20.5, 2.6, 2.6]}
 default_layout: "9"
@@ -69,5 +73,5 @@ trajectories:
 default_trajectory: test
 people:
   - {name: walker_1, radius: 0.22, height: 1.75, speed: 1.2, waypoints: [[3.0, 2.2], [35.0, 2.2]]}
-  - {name: walker_2, radius: 0.22, height: 1.70, speed: 1.0, waypoints: [[30.0, 0.9], [5.0, 0.9]]}
+  - {name: walker_2, radius: 0.22, height: 1.70, speed: 1.0, waypoints: [[30.0, 1.0], [5.0, 1.0]]}
   - {name: walker_3, radius: 0.24, height: 1.80, speed: 1.3, waypoints: [[38.0, 4.0], [38.0, 20.0]]}
