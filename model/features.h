@@ -10,7 +10,7 @@
 
 namespace uwb::model {
 
-// Feature names accepted by `--features`, in their canonical order:
+// The paper's feature names, in their canonical order:
 //   rx    rx_rssi_dbm, dBm
 //   fp    fp_rssi_dbm, dBm
 //   rssd  rx_rssi_dbm - fp_rssi_dbm, dB
@@ -61,7 +61,7 @@ struct FeatureSpec {
 void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec);
 
 // Parses "rx,fp,rssd,std" (also "all" = rx,fp,rssd,std). Throws core::InputError naming `where`
-// (e.g. "--features") for an unknown or repeated name.
+// (e.g. "features", or a model file's field) for an unknown or repeated name.
 std::vector<std::string> ParseFeatureList(const std::string& text, const std::string& where);
 // The same for names already split (e.g. by the CLI): {"all"} expands to rx,fp,rssd,std. Throws
 // core::InputError naming `where` for an unknown, repeated or empty name.

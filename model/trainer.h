@@ -17,7 +17,7 @@
 namespace uwb::model {
 
 struct TrainOptions {
-  std::vector<int> hidden = {100, 100, 100};  // paper's best: 10 x 300 (`--hidden 10x300`)
+  std::vector<int> hidden = {100, 100, 100};  // paper's best: 10 layers of 300
   int epochs = 20;                             // paper's best: 300
   int batch = 64;                              // samples per Adam step
   double lr = 1e-3;                            // Adam step size
@@ -75,7 +75,7 @@ struct TrainResult {
 
 // Trains an MLP on standardized rows `train` of x (sample-major, x.cols inputs), validating on `val`.
 // Throws core::InputError when options are invalid, `train` is empty, or the loss becomes NaN (too high
-// --lr). Precondition: x is finite and y in {0, 1}.
+// learning rate). Precondition: x is finite and y in {0, 1}.
 Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vector<int>& train,
              const std::vector<int>& val, const TrainOptions& options, const ProgressFn& progress,
              TrainResult* result);

@@ -1,8 +1,8 @@
 #pragma once
 // Playing a run back: the trails of the ground truth and of each localization method, each method's
 // current error for the heads-up line, and the loop that turns data time into video frames (or one
-// snapshot) for a FrameSink. The robot's pose and the people come from the caller (apps/ fills them
-// from sim/), so renders/ still sees no simulator type.
+// snapshot) for a FrameSink. The robot's pose and the people come from the caller (pipeline/render.cc
+// fills them from sim/), so renders/ still sees no simulator type.
 #include <Eigen/Core>
 #include <cstddef>
 #include <functional>

@@ -42,8 +42,7 @@ std::string PlotTrajectory(const std::vector<MethodTrack>& tracks, const std::ve
 // Localization error of each method over time. Writes error_over_time.{csv,gp,png}; returns the PNG path.
 std::string PlotErrorOverTime(const std::vector<MethodTrack>& tracks, const PlotOptions& options);
 
-// The three localization figures at once (for `localize --plots DIR` and `evaluate --plots DIR`):
-// error CDF, trajectory (truth may be empty) and error over time. Returns the PNG paths. Checks gnuplot
+// The three localization figures at once (what `uwbsim plot --results` draws): error CDF, trajectory (truth may be empty) and error over time. Returns the PNG paths. Checks gnuplot
 // and the options before writing anything.
 std::vector<std::string> PlotLocalization(const std::vector<MethodTrack>& tracks, const std::vector<double>& truth_t_s,
                                           const std::vector<Eigen::Vector3d>& truth_p_W,

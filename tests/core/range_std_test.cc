@@ -56,5 +56,36 @@ TEST(FillRangeStd, RequiresTimeAndAnchor) {
   }
 }
 
+TEST(DetrendedRangeStd, RemovesTheTrendOfAMovingTagAndKeepsTheJitter) {
+  // 1 m/s away from the anchor at 50 Hz, plus +-1 cm alternating jitter: the plain STD over 0.5 s is
+  // dominated by the 0.5 m the range moves; the detrended one is the jitter's 1 cm.
+  std::vector<Measurement> rows(100);
+  for (int i = 0; i < 100; ++i) {
+    rows[i].t_s = 0.02 * i;
+    rows[i].anchor_id = 1;
+    rows[i].range_m = 3.0 + 1.0 * rows[i].t_s + (i % 2 == 0 ? 0.01 : -0.01);
+  }
+  const std::vector<double> detrended = DetrendedRangeStd(rows, 0.5, "m.csv");
+  FillRangeStd(&rows, 0.5, "m.csv");
+  EXPECT_GT(rows.back().range_std_m, 0.1);            // plain STD: mostly the motion
+  EXPECT_NEAR(detrended.back(), 0.01, 0.002);         // detrended: the jitter
+  EXPECT_DOUBLE_EQ(detrended[0], 0.0);                // one or two samples: a line fits them
+  EXPECT_DOUBLE_EQ(detrended[1], 0.0);
+}
+
+TEST(DetrendedRangeStd, KeepsAnchorsApartAndChecksTimeOrder) {
+  std::vector<Measurement> rows(6);
+  for (int i = 0; i < 6; ++i) {
+    rows[i].t_s = 0.1 * (i / 2);
+    rows[i].anchor_id = i % 2;
+    rows[i].range_m = i % 2 == 0 ? 2.0 + 0.1 * i : 5.0;  // anchor 0 on a line, anchor 1 constant
+  }
+  const std::vector<double> d = DetrendedRangeStd(rows, 1.0, "m.csv");
+  EXPECT_NEAR(d[4], 0.0, 1e-12);
+  EXPECT_NEAR(d[5], 0.0, 1e-12);
+  rows[4].t_s = 0.0;
+  EXPECT_THROW(DetrendedRangeStd(rows, 1.0, "m.csv"), InputError);
+}
+
 }  // namespace
 }  // namespace uwb::core

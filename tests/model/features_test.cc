@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "core/error.h"
 #include "model/standardizer.h"
@@ -175,6 +176,52 @@ TEST(AvailableFeatures, LeavesOutWhatTheLogCannotProvide) {
   core::MeasurementLog log = ThreeRowLog();
   log.columns.fp_rssi_dbm = false;
   EXPECT_EQ(AvailableFeatures(log, AllFeatureNames()), (std::vector<std::string>{"rx", "std", "range"}));
+}
+
+core::MeasurementLog LawLog(double fp_ref, double fp_slope, double rx_ref, double rx_slope) {
+  core::MeasurementLog log;
+  log.source = "law.csv";
+  log.columns.t_s = log.columns.anchor_id = log.columns.range_m = true;
+  log.columns.rx_rssi_dbm = log.columns.fp_rssi_dbm = log.columns.los = true;
+  for (int i = 0; i < 40; ++i) {
+    core::Measurement m;
+    m.t_s = 0.1 * i;
+    m.anchor_id = 1;
+    m.range_m = 1.0 + 0.5 * i;
+    const double x = 10.0 * std::log10(m.range_m);
+    m.fp_rssi_dbm = fp_ref - fp_slope * x;
+    m.rx_rssi_dbm = rx_ref - rx_slope * x;
+    core::GroundTruth g;
+    g.los = i % 4 == 0 ? 0 : 1;
+    if (g.los == 0) m.fp_rssi_dbm -= 15.0;  // NLOS rows are off the law and must not bend it
+    log.measurements.push_back(m);
+    log.truth.push_back(g);
+  }
+  return log;
+}
+
+TEST(RangeCompensatedFeatures, LawIsFittedOnLosRowsAndFpRelIsTheDistanceToIt) {
+  const core::MeasurementLog log = LawLog(-80.0, 1.1, -78.0, 0.7);
+  FeatureSpec spec;
+  spec.names = {"fp_rel", "rx_rel", "range"};
+  EXPECT_NE(ErrorOf([&] { ComputeFeatures(log, spec); }).find("fitted"), std::string::npos)
+      << "a _rel feature without a law is refused";
+  FitPowerLaws({log}, &spec);
+  EXPECT_NEAR(spec.fp_law.ref_dbm, -80.0, 1e-9);
+  EXPECT_NEAR(spec.fp_law.slope, 1.1, 1e-9);
+  EXPECT_NEAR(spec.rx_law.slope, 0.7, 1e-9);
+  const FeatureMatrix x = ComputeFeatures(log, spec);
+  EXPECT_NEAR(x.at(1, 0), 0.0, 1e-4);    // a LOS row sits on its law
+  EXPECT_NEAR(x.at(0, 0), -15.0, 1e-4);  // the NLOS row: 15 dB below the LOS expectation at its range
+  EXPECT_NEAR(x.at(0, 1), 0.0, 1e-4);
+}
+
+TEST(RangeCompensatedFeatures, TooFewLosRowsAreRefused) {
+  core::MeasurementLog log = LawLog(-80.0, 1.1, -78.0, 0.7);
+  for (auto& g : log.truth) g.los = 0;
+  FeatureSpec spec;
+  spec.names = {"fp_rel"};
+  EXPECT_NE(ErrorOf([&] { FitPowerLaws({log}, &spec); }).find("at least 10 labelled LOS rows"), std::string::npos);
 }
 
 TEST(Standardizer, FitsMeanAndPopulationStdAndMapsToZeroMeanUnitVariance) {

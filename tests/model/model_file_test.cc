@@ -63,6 +63,36 @@ TEST(ModelFile, RoundTripGivesIdenticalBytesAndPredictions) {
   EXPECT_EQ(loaded.PredictLos(test), model.PredictLos(test));
 }
 
+TEST(ModelFile, RangeCompensatedModelCarriesItsLosLawsAndPaperModelsDoNot) {
+  const core::MeasurementLog log = testing::SeparableLog(600, 1);
+  FeatureSpec spec;
+  spec.names = {"fp_rel", "rx_rel", "std_dt"};
+  FitPowerLaws({log}, &spec);
+  const LabelledData data = BuildLabelledData({log}, spec);
+  const RowSplit split = SplitRows(data.x.rows, 0.2, 1);
+  TrainOptions options;
+  options.hidden = {8};
+  options.epochs = 1;
+  const Classifier model = TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
+  const std::string bytes = model.Serialize();
+  EXPECT_NE(bytes.find("\nfp_law: "), std::string::npos);
+  EXPECT_NE(bytes.find("\nrx_law: "), std::string::npos);
+  const Classifier back = Classifier::Deserialize(bytes, "m.uwbmodel");
+  EXPECT_EQ(back.features().fp_law.ref_dbm, spec.fp_law.ref_dbm);
+  EXPECT_EQ(back.features().rx_law.slope, spec.rx_law.slope);
+  EXPECT_EQ(back.Serialize(), bytes);
+  const core::MeasurementLog test = testing::SeparableLog(200, 5);
+  EXPECT_EQ(back.PredictLos(test), model.PredictLos(test));
+  // Without its law the file is refused, naming the field.
+  try {
+    Classifier::Deserialize(Reseal(Replace(bytes, "\nfp_law: ", "\nfp_lax: ")), "m.uwbmodel");
+    ADD_FAILURE() << "a model without fp_law loaded";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fp_law"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(SmallModel().Serialize().find("_law:"), std::string::npos) << "paper-feature models keep their bytes";
+}
+
 TEST(ModelFile, HeaderIsSelfDescribing) {
   const std::string bytes = SmallModel({"rssd", "rx"}).Serialize();
   for (const char* field : {"uwbsim-nlos-model\nversion: 1\n", "architecture: mlp\n", "layers: 2,12,8,1\n",
