@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace uwb::sim {
 namespace {
@@ -504,9 +505,8 @@ bool ApplySceneOverride(Scene* scene, const std::string& key, const std::string&
   }
   const int index = scene->MaterialIndex(name);
   if (index < 0) ThrowInputError("set " + key, "unknown material '" + name + "' in scene " + scene->name);
-  char* end = nullptr;
-  const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || *end != '\0' || !std::isfinite(v)) {
+  double v = 0.0;
+  if (!core::ParseFiniteDouble(value, &v)) {
     ThrowInputError("set " + key, "expected a finite number, got '" + value + "'");
   }
   Material& m = scene->materials[index];

@@ -80,6 +80,11 @@ TEST(Generate, BadSetNamesTheKeyWithoutCliWords) {
     EXPECT_EQ(what.rfind("set no_such_key=1", 0), 0u) << what;
     EXPECT_EQ(what.find("--"), std::string::npos) << "libraries name fields, not flags: " << what;
   }
+  // Numbers are whole decimal fields, as everywhere else (core::ParseFiniteDouble): no hex, no spaces.
+  o.sets = {{"material.concrete.reflection_loss_db", "0x8"}};
+  EXPECT_THROW(Generate(o), core::InputError);
+  o.sets = {{"material.concrete.reflection_loss_db", " 8"}};
+  EXPECT_THROW(Generate(o), core::InputError);
   EXPECT_THROW(ParseSet("novalue"), core::InputError);
   EXPECT_EQ(ParseSet("a=b=c").second, "b=c");
 }
