@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "core/error.h"
@@ -38,6 +39,14 @@ const Field kFields[] = {
     {"nlos_soft_bias_shape", &ChannelOptions::nlos_soft_bias_shape, Range::kNonNegative},
     {"nlos_hard_bias_median_m", &ChannelOptions::nlos_hard_bias_median_m, Range::kNonNegative},
     {"nlos_hard_bias_shape", &ChannelOptions::nlos_hard_bias_shape, Range::kNonNegative},
+    {"range_bias_m", &ChannelOptions::range_bias_m, Range::kAny},
+    {"anchor_bias_sd_m", &ChannelOptions::anchor_bias_sd_m, Range::kNonNegative},
+    {"slow_sigma_m", &ChannelOptions::slow_sigma_m, Range::kNonNegative},
+    {"slow_tau_s", &ChannelOptions::slow_tau_s, Range::kPositive},
+    {"gross_error_rate_hz", &ChannelOptions::gross_error_rate_hz, Range::kNonNegative},
+    {"gross_error_duration_s", &ChannelOptions::gross_error_duration_s, Range::kNonNegative},
+    {"gross_error_min_fraction", &ChannelOptions::gross_error_min_fraction, Range::kProbability},
+    {"gross_error_max_fraction", &ChannelOptions::gross_error_max_fraction, Range::kProbability},
     {"nlos_bias_scale", &ChannelOptions::nlos_bias_scale, Range::kNonNegative},
     {"material_delay_scale", &ChannelOptions::material_delay_scale, Range::kNonNegative},
     {"range_quantum_m", &ChannelOptions::range_quantum_m, Range::kNonNegative},
@@ -49,6 +58,9 @@ const Field kFields[] = {
     {"mp_loss_fraction", &ChannelOptions::mp_loss_fraction, Range::kProbability},
     {"nlos_fp_loss_db_per_m", &ChannelOptions::nlos_fp_loss_db_per_m, Range::kNonNegative},
     {"hard_fp_extra_loss_db", &ChannelOptions::hard_fp_extra_loss_db, Range::kNonNegative},
+    {"carrier_frequency_hz", &ChannelOptions::carrier_frequency_hz, Range::kPositive},
+    {"material_loss_cv", &ChannelOptions::material_loss_cv, Range::kNonNegative},
+    {"mp_richness_db", &ChannelOptions::mp_richness_db, Range::kAny},
     {"fp_sigma_los_db", &ChannelOptions::fp_sigma_los_db, Range::kNonNegative},
     {"fp_sigma_nlos_db", &ChannelOptions::fp_sigma_nlos_db, Range::kNonNegative},
     {"mp_sigma_los_db", &ChannelOptions::mp_sigma_los_db, Range::kNonNegative},
@@ -66,6 +78,7 @@ const Field kFields[] = {
 };
 
 constexpr const char kAnchorOffsetPrefix[] = "anchor_offset.";
+constexpr const char kAnchorGainPrefix[] = "anchor_gain_db.";
 
 // Parses the whole of `text` as a finite double.
 bool ParseDouble(const std::string& text, double* out) {
@@ -147,6 +160,15 @@ bool ChannelOptions::IsValid(std::string* why) const {
       return fail(std::string(kAnchorOffsetPrefix) + std::to_string(id) + ": expected a finite number");
     }
   }
+  for (const auto& [id, gain] : anchor_gain_db) {
+    if (!std::isfinite(gain)) {
+      return fail(std::string(kAnchorGainPrefix) + std::to_string(id) + ": expected a finite number");
+    }
+  }
+  if (gross_error_min_fraction > gross_error_max_fraction) {
+    return fail("gross_error_min_fraction: expected a value <= gross_error_max_fraction (" +
+                Describe(gross_error_max_fraction) + "), got " + Describe(gross_error_min_fraction));
+  }
   if (fp_floor_dbm >= fp_ceiling_dbm) {
     return fail("fp_floor_dbm: expected a value below fp_ceiling_dbm (" + Describe(fp_ceiling_dbm) +
                 "), got " + Describe(fp_floor_dbm));
@@ -164,14 +186,20 @@ bool ChannelOptions::Set(const std::string& key, const std::string& value, std::
     return false;
   };
   double number = 0.0;
-  if (key.compare(0, sizeof(kAnchorOffsetPrefix) - 1, kAnchorOffsetPrefix) == 0) {
+  for (const auto& [prefix, map, unit] :
+       {std::make_tuple(kAnchorOffsetPrefix, &anchor_offset_m, "metres"),
+        std::make_tuple(kAnchorGainPrefix, &anchor_gain_db, "dB")}) {
+    const std::string p = prefix;
+    if (key.compare(0, p.size(), p) != 0) continue;
     int id = 0;
-    const std::string id_text = key.substr(sizeof(kAnchorOffsetPrefix) - 1);
+    const std::string id_text = key.substr(p.size());
     if (!ParseInt(id_text, &id)) {
-      return fail(key + ": expected anchor_offset.<integer anchor id>, got id '" + id_text + "'");
+      return fail(key + ": expected " + p + "<integer anchor id>, got id '" + id_text + "'");
     }
-    if (!ParseDouble(value, &number)) return fail(key + ": expected a number (metres), got '" + value + "'");
-    anchor_offset_m[id] = number;
+    if (!ParseDouble(value, &number)) {
+      return fail(key + ": expected a number (" + unit + "), got '" + value + "'");
+    }
+    (*map)[id] = number;
     return true;
   }
   for (const Field& field : kFields) {
@@ -190,6 +218,7 @@ std::vector<std::string> ChannelOptions::Keys() {
   std::vector<std::string> keys;
   for (const Field& field : kFields) keys.emplace_back(field.key);
   keys.emplace_back(std::string(kAnchorOffsetPrefix) + "<id>");
+  keys.emplace_back(std::string(kAnchorGainPrefix) + "<id>");
   return keys;
 }
 
@@ -277,6 +306,8 @@ ChannelModel::AnchorState& ChannelModel::StateFor(int anchor_id, double t_s, boo
     state.last_t_s = t_s;
     const auto it = options_.anchor_offset_m.find(anchor_id);
     state.offset_m = it == options_.anchor_offset_m.end() ? 0.0 : it->second;
+    const auto gain = options_.anchor_gain_db.find(anchor_id);
+    state.gain_db = gain == options_.anchor_gain_db.end() ? 0.0 : gain->second;
     slot = static_cast<int>(anchors_.size());
     anchors_.push_back(state);
     if (anchor_id >= 0 && anchor_id < kSmallIds) slot_of_small_id_[anchor_id] = slot;
@@ -284,8 +315,21 @@ ChannelModel::AnchorState& ChannelModel::StateFor(int anchor_id, double t_s, boo
   return anchors_[slot];
 }
 
+double ChannelModel::KnifeEdgeLossDb(const DiffractedPath& path) const {
+  // ITU-R P.526-15 section 4.1: v = h sqrt((2 / lambda) (1/d1 + 1/d2)) (eq. 26). The path difference of
+  // an edge at height h above the straight line is Delta = h^2 / 2 (1/d1 + 1/d2), so v = 2 sqrt(Delta /
+  // lambda), exactly the geometry the world hands over. J(v) is the approximation of eq. 31, valid for
+  // v > -0.78 (6 dB at grazing incidence, v = 0). A UWB pulse is wideband; the loss is taken at the
+  // band centre (carrier_frequency_hz).
+  const double lambda_m = 299792458.0 / options_.carrier_frequency_hz;
+  const double v = 2.0 * std::sqrt(std::max(0.0, path.excess_m) / lambda_m);
+  const double w = v - 0.1;
+  return 6.9 + 20.0 * std::log10(std::sqrt(w * w + 1.0) + w);
+}
+
 std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, const DirectPath& direct,
-                                                   const ReflectedPath* reflection) {
+                                                   const ReflectedPath* reflection,
+                                                   const DiffractedPath* diffraction) {
   const ChannelOptions& o = options_;
   ChannelOutput out;
 
@@ -296,6 +340,7 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
   double log_d = k10OverLn10 * std::log(std::max(path_m, o.min_distance_m));
   double material_db = 0.0, per_m_db = 0.0, delay_m = 0.0;
   double bias_median_m = 0.0, bias_shape = 0.0, sigma0_m = o.sigma_los_m;
+  double fp_sigma_db = o.fp_sigma_los_db, mp_sigma_db = o.mp_sigma_los_db;
   bool nlos = false;
   if (!direct.crossings.empty()) {
     for (const Crossing& c : direct.crossings) {
@@ -306,6 +351,7 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
     per_m_db = o.nlos_fp_loss_db_per_m * path_m;
   }
   const double direct_fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - material_db - per_m_db;
+  const Eigen::Vector3d* p_W_turn = nullptr;
   if (direct.length_m <= o.max_range_m && direct_fp_dbm >= o.fp_detection_floor_dbm) {
     if (direct.crossings.empty()) {
       out.condition = core::Condition::kLos;
@@ -315,27 +361,72 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
       bias_median_m = o.nlos_soft_bias_median_m;
       bias_shape = o.nlos_soft_bias_shape;
       sigma0_m = o.sigma_nlos_soft_m;
+      mp_sigma_db = o.mp_sigma_nlos_db;
+      if (o.material_loss_cv > 0.0) {
+        // Each crossing's loss is drawn around its mean; that spread is the NLOS excess of the fp
+        // shadowing (ChannelOptions::material_loss_cv), so the shadowing itself stays the LOS one.
+        material_db = 0.0;
+        for (const Crossing& c : direct.crossings) {
+          const double mean_db = MaterialAt(c.material_index).attenuation_db_per_m * c.thickness_m;
+          material_db += std::max(0.0, mean_db * (1.0 + o.material_loss_cv * Normal()));
+        }
+      } else {
+        fp_sigma_db = o.fp_sigma_nlos_db;
+      }
     }
-  } else if (reflection != nullptr && reflection->length_m <= o.max_range_m) {
+  } else {
+    // Blocked: the first path goes around the obstacle. Of the diffracted and the reflected path, the
+    // shorter one whose mean first path is detectable arrives first; when neither is, the stronger one
+    // is tried (its shadowed power may still be heard).
+    struct Candidate {
+      double length_m, loss_db, mean_fp_dbm;
+      const Eigen::Vector3d* p_W;
+    };
+    Candidate candidates[2];
+    int n = 0;
+    auto add = [&](double length_m, double loss_db, const Eigen::Vector3d* p_W) {
+      if (length_m > o.max_range_m) return;
+      const double mean = o.fp_ref_dbm - o.fp_slope * k10OverLn10 * std::log(std::max(length_m, o.min_distance_m)) -
+                          loss_db - o.nlos_fp_loss_db_per_m * length_m;
+      candidates[n++] = {length_m, loss_db, mean, p_W};
+    };
+    if (diffraction != nullptr) add(diffraction->length_m, KnifeEdgeLossDb(*diffraction) + o.hard_fp_extra_loss_db, &diffraction->p_WEdge);
+    if (reflection != nullptr) {
+      add(reflection->length_m, MaterialAt(reflection->material_index).reflection_loss_db + o.hard_fp_extra_loss_db,
+          &reflection->p_WBounce);
+    }
+    if (n == 0) return std::nullopt;
+    int best = -1;
+    for (int k = 0; k < n; ++k) {
+      if (candidates[k].mean_fp_dbm < o.fp_detection_floor_dbm) continue;
+      if (best < 0 || candidates[k].length_m < candidates[best].length_m) best = k;
+    }
+    if (best < 0) best = n == 2 && candidates[1].mean_fp_dbm > candidates[0].mean_fp_dbm ? 1 : 0;
+    const Candidate& c = candidates[best];
     out.condition = core::Condition::kNlosHard;
     nlos = true;
-    path_m = reflection->length_m;
+    path_m = c.length_m;
     log_d = k10OverLn10 * std::log(std::max(path_m, o.min_distance_m));
-    material_db = MaterialAt(reflection->material_index).reflection_loss_db + o.hard_fp_extra_loss_db;
+    material_db = c.loss_db;
     per_m_db = o.nlos_fp_loss_db_per_m * path_m;
-    delay_m = 0.0;  // both legs of the reflection are clear
+    delay_m = 0.0;  // both legs are clear
     bias_median_m = o.nlos_hard_bias_median_m;
     bias_shape = o.nlos_hard_bias_shape;
     sigma0_m = o.sigma_nlos_hard_m;
-  } else {
-    return std::nullopt;
+    fp_sigma_db = o.fp_sigma_nlos_db;
+    mp_sigma_db = o.mp_sigma_nlos_db;
+    p_W_turn = c.p_W;
   }
+  out.p_W_turn = p_W_turn != nullptr ? *p_W_turn : Eigen::Vector3d::Zero();
+  out.diffracted = p_W_turn != nullptr && diffraction != nullptr && p_W_turn == &diffraction->p_WEdge;
+
+  bool fresh = false;
+  AnchorState& state = StateFor(anchor_id, t_s, &fresh);
 
   // Powers in the reported domain: log-distance first path and diffuse energy, shadowed, power-summed.
-  const double fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - material_db - per_m_db +
-                        (nlos ? o.fp_sigma_nlos_db : o.fp_sigma_los_db) * Normal();
-  const double mp_dbm = o.mp_ref_dbm - o.mp_slope * log_d - o.mp_loss_fraction * material_db +
-                        (nlos ? o.mp_sigma_nlos_db : o.mp_sigma_los_db) * Normal();
+  const double fp_dbm = o.fp_ref_dbm - o.fp_slope * log_d - material_db - per_m_db + state.gain_db + fp_sigma_db * Normal();
+  const double mp_dbm = o.mp_ref_dbm + o.mp_richness_db - o.mp_slope * log_d - o.mp_loss_fraction * material_db +
+                        state.gain_db + mp_sigma_db * Normal();
   if (fp_dbm < o.fp_detection_floor_dbm) return std::nullopt;
   if (o.packet_loss_probability > 0.0 && Uniform() < o.packet_loss_probability) return std::nullopt;
   const double hi = std::max(fp_dbm, mp_dbm), lo = std::min(fp_dbm, mp_dbm);
@@ -346,32 +437,50 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
   out.rx_rssi_dbm =
       Quantize(std::max(Saturate(rx_dbm, o.rx_ceiling_dbm, o.rx_saturation_db), o.rx_floor_dbm), o.power_quantum_db);
 
-  // Range: path + NLOS (material delay + heavy-tailed excess) + anchor offset + white + AR(1) noise.
-  bool fresh = false;
-  AnchorState& state = StateFor(anchor_id, t_s, &fresh);
+  // Range: path + NLOS (material delay + heavy-tailed excess) + anchor offset + white + AR(1) noise
+  // + the slow per-anchor AR(1), and now and then a gross short burst.
+  double gross_p = 0.0;
   if (fresh) {
     state.z = Normal();
+    state.slow_z = Normal();
+    state.offset_m += o.anchor_bias_sd_m * Normal();
   } else {
     const double dt_s = t_s - state.last_t_s;
     if (dt_s < 0.0) {
       state.z = Normal();  // time went backwards: restart the process
+      state.slow_z = Normal();
+      state.gross_until_s = -1.0;
     } else if (dt_s > 0.0) {
       // Ticks at a fixed rate give the same step up to rounding: reuse exp() across anchors and ticks.
       if (std::abs(dt_s - cached_dt_s_) > 1e-9 * cached_dt_s_) {
         cached_dt_s_ = dt_s;
         cached_ar1_a_ = std::exp(-dt_s / o.ar1_tau_s);
         cached_ar1_innovation_ = std::sqrt(std::max(0.0, 1.0 - cached_ar1_a_ * cached_ar1_a_));
+        cached_slow_a_ = std::exp(-dt_s / o.slow_tau_s);
+        cached_slow_innovation_ = std::sqrt(std::max(0.0, 1.0 - cached_slow_a_ * cached_slow_a_));
+        cached_gross_p_ = -std::expm1(-o.gross_error_rate_hz * dt_s);
       }
       state.z = cached_ar1_a_ * state.z + cached_ar1_innovation_ * Normal();
+      state.slow_z = cached_slow_a_ * state.slow_z + cached_slow_innovation_ * Normal();
+      gross_p = cached_gross_p_;
     }
   }
   state.last_t_s = t_s;
   const double sigma_m = sigma0_m + o.sigma_per_m * path_m;
-  double range_m = path_m + state.offset_m + sigma_m * (white_scale_ * Normal() + ar1_scale_ * state.z);
+  double range_m = path_m + state.offset_m + o.range_bias_m + sigma_m * (white_scale_ * Normal() + ar1_scale_ * state.z) +
+                   o.slow_sigma_m * state.slow_z;
   if (nlos) {
     const double bias_m = bias_median_m > 0.0 ? bias_median_m * std::exp(bias_shape * Normal()) : 0.0;
     range_m += o.nlos_bias_scale * (o.material_delay_scale * delay_m + bias_m);
   }
+  if (t_s >= state.gross_until_s && gross_p > 0.0 && Uniform() < gross_p) {
+    // A burst starts (Hanyang: ~3 consecutive short reports on one anchor; the fraction is held).
+    state.gross_until_s = t_s + o.gross_error_duration_s;
+    state.gross_fraction =
+        o.gross_error_min_fraction + (o.gross_error_max_fraction - o.gross_error_min_fraction) * Uniform();
+  }
+  out.gross = t_s < state.gross_until_s;
+  if (out.gross) range_m -= state.gross_fraction * path_m;
   out.range_m = Quantize(std::max(0.0, range_m), o.range_quantum_m);
   return out;
 }

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/measurement.h"
 #include "sim/material.h"
 #include "sim/path_geometry.h"
@@ -41,12 +43,35 @@ struct ChannelOptions {
   double nlos_soft_bias_shape = 0.8;
   double nlos_hard_bias_median_m = 0.25;
   double nlos_hard_bias_shape = 1.0;
+  // ---- LOS error beyond the fast noise (fit: Hanyang LOS log, tools/fit_channel.py fit_los_error) ----
+  // Common offset of every range, metres. Hanyang's per-anchor medians average +0.066 m, but its ground
+  // truth has a fitted antenna height, which absorbs an unknown part of a common offset: 0 by default.
+  double range_bias_m = 0.0;
+  // Per-anchor constant offset ~ N(0, sd), drawn once per anchor id from the seed, metres (fit: SD of
+  // Hanyang's four per-anchor median errors, 0.023 m; an antenna-delay calibration residual).
+  double anchor_bias_sd_m = 0.023;
+  // Slow per-anchor AR(1) range error, sigma metres and time constant s (fit: Hanyang robust SD about
+  // each anchor's median, 0.098 m, minus the fast sigma in quadrature; tau from the variogram at
+  // 1-60 s). Physically the DW1000's signal-level- and orientation-dependent range bias (Decawave
+  // APS011) changing as the tag moves.
+  double slow_sigma_m = 0.092;
+  double slow_tau_s = 29.0;
+  // Gross errors: bursts on one anchor in which the range reads short by a fraction of the path drawn
+  // uniformly in [min, max] (held for the burst). Onset rate per anchor-second, 1/s; duration, s
+  // (fit: Hanyang's 13 bursts of |error| > 1 m, 0.38 % of rows, all short, 0.07-0.88 of the range).
+  double gross_error_rate_hz = 0.014;
+  double gross_error_duration_s = 0.3;
+  double gross_error_min_fraction = 0.0685;
+  double gross_error_max_fraction = 0.883;
   // Global scale on everything NLOS adds to the range (material delay + excess bias), unitless >= 0.
   double nlos_bias_scale = 1.0;
   // Scale on the material delay thickness * (sqrt(eps_r) - 1) of every crossing, unitless >= 0.
   double material_delay_scale = 1.0;
   // Constant range offset per anchor id, metres (key "anchor_offset.<id>"), e.g. an antenna delay error.
   std::map<int, double> anchor_offset_m;
+  // Constant power offset per anchor id, dB, added to the first path and the multipath energy (key
+  // "anchor_gain_db.<id>"): the anchor antenna's gain relative to the calibrated one.
+  std::map<int, double> anchor_gain_db;
   // Reported range resolution, metres (LinkTrack: 1 mm).
   double range_quantum_m = 0.001;
   // Beyond this path length nothing is heard, metres (the paper: LinkTrack "measures up to 100 metres").
@@ -69,6 +94,18 @@ struct ChannelOptions {
   double nlos_fp_loss_db_per_m = 0.33;
   // Extra first-path loss for a reflection, on top of the material's reflection_loss_db, dB (assumption).
   double hard_fp_extra_loss_db = 0.0;
+  // Carrier frequency for the knife-edge diffraction parameter, Hz (DW1000 channel 2 centre, 3993.6 MHz,
+  // DW1000 datasheet; eWINE was recorded on channel 2).
+  double carrier_frequency_hz = 3993.6e6;
+  // Per-crossing spread of a material's loss: the loss of one crossing is mean * (1 + cv * N(0,1)),
+  // clipped at 0, drawn per report (fit: eWINE's NLOS first-path shadowing exceeds its LOS one by
+  // sqrt(6.59^2 - 5.30^2) = 3.9 dB on the 11.23 dB eWINE obstruction, cv 0.35; the same 3.9 dB LOS-to-NLOS
+  // excess as the IEEE 802.15.4a office model's shadowing, 1.9 -> 3.9 dB, Molisch et al. 2006 Table I).
+  // With the spread, a crossed path's fp shadowing is fp_sigma_los_db plus this spread.
+  double material_loss_cv = 0.35;
+  // Multipath richness of the site: offset of the diffuse multipath energy, dB (0 = eWINE's average
+  // site). Domain randomization draws it per run.
+  double mp_richness_db = 0.0;
   // Shadowing (per-report Gaussian) on fp and on the multipath energy, dB, LOS / NLOS (fit).
   double fp_sigma_los_db = 5.30;
   double fp_sigma_nlos_db = 6.59;
@@ -109,6 +146,10 @@ struct ChannelOutput {
   double rx_rssi_dbm = 0.0;   // reported received power, clipped and quantized to 0.5 dB
   double fp_rssi_dbm = 0.0;   // reported first-path power, clipped and quantized to 0.5 dB
   core::Condition condition = core::Condition::kUnknown;  // kLos, kNlosSoft or kNlosHard
+  // kNlosHard only: where the first path turned (the diffraction point or the bounce), world frame.
+  Eigen::Vector3d p_W_turn = Eigen::Vector3d::Zero();
+  bool diffracted = false;  // kNlosHard only: the first path is the diffracted one (else the reflection)
+  bool gross = false;       // a gross-error burst shortened this range
 };
 
 // Stateful per anchor (AR(1) range error), deterministic for a given seed and call sequence.
@@ -126,8 +167,16 @@ class ChannelModel {
   // The report for `anchor_id` at `t_s`, or nullopt when the packet is lost (first path under the floor,
   // out of range, or random loss). `reflection` is null when none was found or none is needed.
   // Calls for one anchor should come in increasing t_s (the AR(1) state uses the time step).
+  // `diffraction` (around one vertical edge) is null when none was found or none is needed. The first
+  // path is the direct one when detectable, else the shorter of the detectable diffracted and reflected
+  // paths (mean first-path power above the detection floor).
   std::optional<ChannelOutput> Measure(double t_s, int anchor_id, const DirectPath& direct,
-                                       const ReflectedPath* reflection);
+                                       const ReflectedPath* reflection,
+                                       const DiffractedPath* diffraction = nullptr);
+
+  // ITU-R P.526 single knife-edge loss J(v), dB, for a path `excess_m` longer than the straight one with
+  // legs d1, d2 (v = sqrt(2 d / lambda * alpha1 * alpha2) via the path difference, eq. 26/31); 0 for v <= -0.78.
+  double KnifeEdgeLossDb(const DiffractedPath& path) const;
 
   // Mean (noise-free, unclipped) first-path power along the direct path, dBm. For tests and tools.
   double MeanDirectFpDbm(const DirectPath& direct) const;
@@ -139,7 +188,11 @@ class ChannelModel {
     int anchor_id = 0;
     double last_t_s = 0.0;
     double z = 0.0;         // AR(1) state, unit variance
-    double offset_m = 0.0;  // constant per-anchor offset
+    double offset_m = 0.0;  // constant per-anchor offset (user offset + drawn bias)
+    double gain_db = 0.0;   // constant per-anchor power offset
+    double slow_z = 0.0;    // slow AR(1) state, unit variance
+    double gross_until_s = -1.0;    // end of the current gross-error burst
+    double gross_fraction = 0.0;    // its fraction of the path
   };
   struct MaterialCache {
     double delay_m_per_m = 0.0;  // sqrt(eps_r) - 1
@@ -165,6 +218,9 @@ class ChannelModel {
   double cached_dt_s_ = -1.0;
   double cached_ar1_a_ = 0.0;
   double cached_ar1_innovation_ = 0.0;  // sqrt(1 - a^2)
+  double cached_slow_a_ = 0.0;
+  double cached_slow_innovation_ = 0.0;
+  double cached_gross_p_ = 0.0;         // probability a burst starts within the step
 };
 
 }  // namespace uwb::sim

@@ -74,11 +74,16 @@ bool Generator::Next(Tick* tick) {
   for (const core::Anchor& anchor : layout_->anchors) {
     const DirectPath direct = world_->CastDirect(tick->p_WT, anchor.p_WA);
     ReflectedPath reflection;
+    DiffractedPath diffraction;
     const ReflectedPath* reflection_ptr = nullptr;
-    if (!channel_->DirectPathDetectable(direct) && world_->FindReflection(tick->p_WT, anchor.p_WA, &reflection)) {
-      reflection_ptr = &reflection;
+    const DiffractedPath* diffraction_ptr = nullptr;
+    if (!channel_->DirectPathDetectable(direct)) {
+      if (world_->FindReflection(tick->p_WT, anchor.p_WA, &reflection)) reflection_ptr = &reflection;
+      if (options_.diffraction && world_->FindDiffraction(tick->p_WT, anchor.p_WA, &diffraction)) {
+        diffraction_ptr = &diffraction;
+      }
     }
-    const std::optional<ChannelOutput> out = channel_->Measure(t_s, anchor.id, direct, reflection_ptr);
+    const std::optional<ChannelOutput> out = channel_->Measure(t_s, anchor.id, direct, reflection_ptr, diffraction_ptr);
     if (!out) {
       tick->lost_anchor_ids.push_back(anchor.id);
       ++summary_.lost;
@@ -100,9 +105,7 @@ bool Generator::Next(Tick* tick) {
     g.true_range_m = direct.length_m;
     g.p_WT = tick->p_WT;
     g.tag_yaw_rad = pose.yaw_rad;
-    if (out->condition == core::Condition::kNlosHard && reflection_ptr != nullptr) {
-      row.truth.p_WReflection = reflection.p_WBounce;
-    }
+    if (out->condition == core::Condition::kNlosHard) row.truth.p_WReflection = out->p_W_turn;
     ++summary_.rows;
     ++summary_.rows_by_condition[out->condition];
     ++summary_.rows_by_anchor[anchor.id];

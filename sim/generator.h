@@ -25,6 +25,7 @@ struct GeneratorOptions {
   double rate_hz = 50.0;     // tick rate; the paper's LinkTrack ranges at 50 Hz (Section IV-A1)
   uint64_t seed = 1;         // channel noise seed; the same seed gives the same output bytes
   double std_window_s = 0.5; // range_std_m window; the paper's 0.5 s (Section III-B)
+  bool diffraction = true;   // blocked paths may diffract around vertical edges (false: reflections only)
 
   bool IsValid(std::string* why) const;
 };
@@ -32,7 +33,7 @@ struct GeneratorOptions {
 // One labelled report, as written to the measurement CSV.
 struct GeneratedRow {
   core::Measurement measurement;
-  core::GroundTruth truth;  // truth.p_WReflection: the nlos_hard bounce point
+  core::GroundTruth truth;  // truth.p_WReflection: where the nlos_hard first path turned (bounce or edge)
 };
 
 // Everything that happened in one tick.

@@ -25,4 +25,15 @@ struct ReflectedPath {
   Eigen::Vector3d p_WBounce = Eigen::Vector3d::Zero();  // bounce point in the world frame
 };
 
+// A path diffracted around one vertical edge of a box wall or obstacle (a box corner, a door jamb): tag ->
+// the point on the edge that makes the path shortest -> anchor, both legs checked clear with rays. The
+// channel model turns the geometry into a loss with the ITU-R P.526 single knife-edge (sim/README.md).
+struct DiffractedPath {
+  double length_m = 0.0;   // tag -> edge point -> anchor, metres
+  double d1_m = 0.0;       // tag -> edge point, metres
+  double d2_m = 0.0;       // edge point -> anchor, metres
+  double excess_m = 0.0;   // length_m minus the straight tag-anchor distance, metres (>= 0)
+  Eigen::Vector3d p_WEdge = Eigen::Vector3d::Zero();  // diffraction point on the edge, world frame
+};
+
 }  // namespace uwb::sim

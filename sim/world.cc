@@ -32,6 +32,21 @@ struct Face {
   int material_index = -1;
 };
 
+// The four vertical edges of a box (the corners of its footprint, in cyclic order): where a blocked path
+// can diffract.
+struct EdgeBox {
+  Eigen::Vector2d corner[4];    // world frame
+  Eigen::Vector2d outward[4];   // unit, horizontal, away from the box centre along the corner's diagonal
+  double z_lo = 0.0, z_hi = 0.0;
+};
+
+// A vertical cylinder (pillar): centre, radius and height span, world frame.
+struct EdgeCylinder {
+  Eigen::Vector2d center;
+  double radius = 0.0;
+  double z_lo = 0.0, z_hi = 0.0;
+};
+
 btVector3 Bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 
 btTransform Bt(const Eigen::Isometry3d& X) {
@@ -139,6 +154,10 @@ struct World::Impl {
   std::vector<TrajectoryFollower> person_followers;
   std::vector<Eigen::Vector3d> person_centers;
   std::vector<Face> faces;
+  std::vector<EdgeBox> edge_boxes;
+  std::vector<EdgeCylinder> edge_cylinders;
+  // (length, box * 16 + first corner * 4 + last corner) of the diffraction candidates.
+  mutable std::vector<std::pair<double, size_t>> diffraction_candidates;
   // Scratch for queries; the world is single-threaded.
   mutable std::vector<int> candidates;
   mutable std::vector<std::pair<double, Crossing>> hits;
@@ -190,7 +209,12 @@ struct World::Impl {
     const Eigen::Vector3d half = kind == Kind::kBox ? Eigen::Vector3d(0.5 * s.size_m)
                                                     : Eigen::Vector3d(s.size_m.x(), s.size_m.y(), 0.5 * s.size_m.z());
     AddBody(kind, half, X_WB, s.material_index, false);
-    if (kind != Kind::kBox) return;
+    if (kind != Kind::kBox) {
+      // A vertical cylinder (a pillar) diffracts round its two silhouette edges.
+      edge_cylinders.push_back({s.center_W.head<2>(), s.size_m.x(), s.center_W.z() - 0.5 * s.size_m.z(),
+                                s.center_W.z() + 0.5 * s.size_m.z()});
+      return;
+    }
     // The four vertical faces reflect; floor and ceiling bounces are not modelled.
     const Eigen::Vector3d ex = X_WB.linear().col(0), ey = X_WB.linear().col(1), ez = Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d h = 0.5 * s.size_m;
@@ -198,6 +222,16 @@ struct World::Impl {
       faces.push_back({s.center_W + sign * h.x() * ex, sign * ex, ey, ez, h.y(), h.z(), s.material_index});
       faces.push_back({s.center_W + sign * h.y() * ey, sign * ey, ex, ez, h.x(), h.z(), s.material_index});
     }
+    // The four vertical edges diffract (box corners, door jambs); top edges are not modelled.
+    EdgeBox box;
+    const double sx[4] = {1.0, -1.0, -1.0, 1.0}, sy[4] = {1.0, 1.0, -1.0, -1.0};
+    for (int k = 0; k < 4; ++k) {
+      box.corner[k] = (s.center_W + sx[k] * h.x() * ex + sy[k] * h.y() * ey).head<2>();
+      box.outward[k] = (sx[k] * ex + sy[k] * ey).head<2>().normalized();
+    }
+    box.z_lo = s.center_W.z() - h.z();
+    box.z_hi = s.center_W.z() + h.z();
+    edge_boxes.push_back(box);
   }
 
   // Fills `hits` with (entry distance from a, crossing) for every body the segment a->b passes through.
@@ -360,6 +394,115 @@ bool World::FindReflection(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p
       path->length_m = length;
       path->material_index = f.material_index;
       path->p_WBounce = bounce;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, DiffractedPath* path) const {
+  auto& cands = impl_->diffraction_candidates;
+  cands.clear();
+  const auto& boxes = impl_->edge_boxes;
+  const double direct_m = (p_WA - p_WT).norm();
+  // A path T -> corner a (-> the adjacent corner b, along the box face: around the end of a thick wall or a
+  // door jamb) -> A. Unfolded about the vertical edges it is a straight line in (horizontal distance, z),
+  // which gives the heights on the edges (clamped to the box's height).
+  struct Geometry {
+    double length_m, d1_m, d2_m;
+    Eigen::Vector3d p_a, p_b;
+  };
+  auto geometry = [&](const EdgeBox& box, int a, int b) {
+    Geometry g;
+    const Eigen::Vector2d& ca = box.corner[a];
+    const Eigen::Vector2d& cb = box.corner[b];
+    const double r1 = (p_WT.head<2>() - ca).norm(), w = (ca - cb).norm(), r2 = (p_WA.head<2>() - cb).norm();
+    const double total = r1 + w + r2;
+    const double dz = p_WA.z() - p_WT.z();
+    const double za = std::clamp(p_WT.z() + (total > 0.0 ? r1 / total : 0.5) * dz, box.z_lo, box.z_hi);
+    const double zb = std::clamp(p_WT.z() + (total > 0.0 ? (r1 + w) / total : 0.5) * dz, box.z_lo, box.z_hi);
+    g.p_a = Eigen::Vector3d(ca.x(), ca.y(), za);
+    g.p_b = Eigen::Vector3d(cb.x(), cb.y(), zb);
+    g.d1_m = std::hypot(r1, za - p_WT.z());
+    g.d2_m = std::hypot(r2, p_WA.z() - zb);
+    g.length_m = g.d1_m + std::hypot(w, zb - za) + g.d2_m;
+    return g;
+  };
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    for (int a = 0; a < 4; ++a) {
+      for (const int b : {a, (a + 1) % 4, (a + 3) % 4}) {
+        cands.emplace_back(geometry(boxes[i], a, b).length_m, i * 16 + a * 4 + b);
+      }
+    }
+  }
+  // Round a pillar on either side: T -> tangent point -> arc -> tangent point -> A, on a circle 1 mm
+  // wider than the pillar so the legs stay clear of it. Its edge is the silhouette the tangents touch.
+  const auto& cylinders = impl_->edge_cylinders;
+  struct Around {
+    bool ok = false;
+    double length_m = 0.0, d1_m = 0.0, d2_m = 0.0;
+    Eigen::Vector3d p_t, p_a;
+  };
+  auto around = [&](const EdgeCylinder& c, double side) {
+    Around g;
+    const double r = c.radius + 1e-3;
+    const Eigen::Vector2d t = p_WT.head<2>() - c.center, a = p_WA.head<2>() - c.center;
+    const double dt = t.norm(), da = a.norm();
+    if (dt <= r || da <= r) return g;
+    const double theta_t = std::atan2(t.y(), t.x()) + side * std::acos(r / dt);
+    const double theta_a = std::atan2(a.y(), a.x()) - side * std::acos(r / da);
+    const double arc = std::abs(std::remainder(theta_a - theta_t, 2.0 * M_PI)) * r;
+    const double lt = std::sqrt(dt * dt - r * r), la = std::sqrt(da * da - r * r);
+    const double total = lt + arc + la, dz = p_WA.z() - p_WT.z();
+    const double zt = std::clamp(p_WT.z() + dz * lt / total, c.z_lo, c.z_hi);
+    const double za = std::clamp(p_WT.z() + dz * (lt + arc) / total, c.z_lo, c.z_hi);
+    g.p_t = Eigen::Vector3d(c.center.x() + r * std::cos(theta_t), c.center.y() + r * std::sin(theta_t), zt);
+    g.p_a = Eigen::Vector3d(c.center.x() + r * std::cos(theta_a), c.center.y() + r * std::sin(theta_a), za);
+    g.d1_m = std::hypot(lt, zt - p_WT.z());
+    g.d2_m = std::hypot(la, p_WA.z() - za);
+    g.length_m = g.d1_m + std::hypot(arc, za - zt) + g.d2_m;
+    g.ok = true;
+    return g;
+  };
+  const size_t cylinder_code = boxes.size() * 16;
+  for (size_t i = 0; i < cylinders.size(); ++i) {
+    for (int side = 0; side < 2; ++side) {
+      const Around g = around(cylinders[i], side == 0 ? 1.0 : -1.0);
+      if (g.ok) cands.emplace_back(g.length_m, cylinder_code + 2 * i + side);
+    }
+  }
+  std::sort(cands.begin(), cands.end());
+  // Bounded work per blocked anchor: the shortest few candidates are tried; a longer detour is left to
+  // the reflection (or to nothing).
+  constexpr size_t kMaxTries = 24;
+  for (size_t k = 0; k < cands.size() && k < kMaxTries; ++k) {
+    const size_t code = cands[k].second;
+    if (code >= cylinder_code) {
+      const size_t i = (code - cylinder_code) / 2;
+      const Around g = around(cylinders[i], (code - cylinder_code) % 2 == 0 ? 1.0 : -1.0);
+      if (SegmentClear(p_WT, g.p_t) && SegmentClear(g.p_a, p_WA)) {
+        path->length_m = g.length_m;
+        path->d1_m = g.d1_m;
+        path->d2_m = g.d2_m;
+        path->excess_m = std::max(0.0, g.length_m - direct_m);
+        path->p_WEdge = g.p_t;
+        return true;
+      }
+      continue;
+    }
+    const EdgeBox& box = boxes[code / 16];
+    const int a = static_cast<int>(code / 4 % 4), b = static_cast<int>(code % 4);
+    const Geometry g = geometry(box, a, b);
+    // Legs end 1 mm outside the corner so the edge's own solid is not counted as a blocker.
+    Eigen::Vector3d pa = g.p_a, pb = g.p_b;
+    pa.head<2>() += 1e-3 * box.outward[a];
+    pb.head<2>() += 1e-3 * box.outward[b];
+    if (SegmentClear(p_WT, pa) && SegmentClear(pb, p_WA)) {
+      path->length_m = g.length_m;
+      path->d1_m = g.d1_m;
+      path->d2_m = g.d2_m;
+      path->excess_m = std::max(0.0, g.length_m - direct_m);
+      path->p_WEdge = g.p_a;
       return true;
     }
   }

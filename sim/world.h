@@ -38,6 +38,12 @@ class World {
   // method) whose two legs are both clear of every solid. Returns false when there is none.
   bool FindReflection(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, ReflectedPath* path) const;
 
+  // The shortest path around one vertical edge of a box wall or obstacle (a corner), or around the two
+  // edges of one face (the end of a thick wall, a door jamb), whose legs are both clear of every solid;
+  // the edge points are where the unfolded tag-anchor line meets the edges, clamped to the box's height.
+  // Only the 24 shortest candidates are checked. Returns false when none is clear.
+  bool FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, DiffractedPath* path) const;
+
   // True when the segment crosses no solid (a grazing touch shorter than 0.1 mm does not count).
   bool SegmentClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
 

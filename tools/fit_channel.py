@@ -4,7 +4,7 @@
 Reproducible: fixed seed, Debian's python3-numpy and python3-scipy only.
     /usr/bin/python3 tools/fit_channel.py [--data ../shared/data] [--seed 1]
 
-Two fits:
+Three fits:
   1. Powers (reported domain) against ewine_features.csv (DWM1000, ch 2, PRF 64, 7 indoor sites), per
      class (LOS / NLOS) and per distance bin: the means and standard deviations of fp, rx and rssd. The
      model is simulated here with a numpy replica of ChannelModel's power path (same formulas, same
@@ -20,6 +20,8 @@ Two fits:
      truth): white + AR(1) split and correlation time from the robust variogram of the range error at
      short lags (0.1 .. 0.8 s, where the slow ground-truth errors barely contribute), and the growth
      of sigma with distance from the lag-1 variogram per distance bin.
+  3. The rest of the Hanyang LOS error (issue 10, fit_los_error): per-anchor bias, a slow per-anchor AR(1)
+     and gross short bursts (numpy only: --range-only runs just the Hanyang fits).
   The NLOS range bias cannot be fitted: neither file has ground truth under NLOS. Those defaults are
   assumptions (see sim/README.md).
 Prints the fitted values, the C++ defaults to paste into sim/channel_model.h, and a replica table.
@@ -29,7 +31,6 @@ import os
 import sys
 
 import numpy as np
-from scipy.optimize import least_squares
 
 # Distance bins (m) used for the per-bin fit and the side-by-side tables (also in bench/calibration).
 BINS = [0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 14.0]
@@ -111,6 +112,7 @@ def moments(d, fp, rx):
 
 
 def fit_powers(ewine, seed):
+    from scipy.optimize import least_squares  # only the power fit needs scipy
     rng = np.random.default_rng(seed)
     reps = 2  # common random numbers: the same normals at every evaluation, 2 draws per real row
     d_all = np.concatenate([ewine["range_m"]] * reps)
@@ -185,6 +187,7 @@ def fit_range_noise(han):
         sw2, sa2, tau = x
         return gamma - (sw2 + sa2 * (1.0 - np.exp(-lags * dt_nominal / tau)))
 
+    from scipy.optimize import least_squares
     sol = least_squares(res, [gamma[0] / 2, gamma[-1], 0.3], bounds=([0, 0, 0.01], [1, 1, 10]))
     sw2, sa2, tau = sol.x
     sigma_total = np.sqrt(sw2 + sa2)
@@ -203,6 +206,78 @@ def fit_range_noise(han):
     return dict(sigma_total_m=sigma_total, ar1_variance_fraction=sa2 / (sw2 + sa2), ar1_tau_s=tau,
                 sigma_per_m=max(0.0, slope), sigma_at_0_m=max(0.0, intercept), gamma=gamma,
                 bins=list(zip(centers, sig)))
+
+
+def fit_los_error(han, sigma_fast_m):
+    """The rest of the Hanyang LOS error beyond the fast white + AR(1) noise (issue 10): per-anchor bias,
+    a slow per-anchor AR(1) (the range-dependent bias the fast noise does not show), and gross bursts.
+
+    - Per-anchor bias: the median error of each anchor; their mean (common offset) and SD (module to
+      module).
+    - Slow AR(1): total robust SD of each anchor's error about its median (gross rows removed) minus the
+      fast sigma in quadrature; its time constant from the robust variogram at lags 1..60 s (grid
+      search, the fast part held fixed).
+    - Gross errors: rows with |error| > 1 m. They come in bursts of consecutive reports on one anchor
+      (a new burst when the previous gross row of that anchor is > 0.5 s before), all shorter than the
+      truth, by a fraction of the true range: onset rate per anchor-second, burst duration, fraction range.
+    """
+    out = {}
+    medians, robust_sd, t_span = [], [], 0.0
+    lag_s = np.array([1, 2, 3, 5, 8, 12, 20, 30, 45, 60], dtype=float)
+    gam_sum = np.zeros(len(lag_s))
+    gam_n = np.zeros(len(lag_s))
+    bursts, burst_len, fractions, gross_rows = 0, [], [], 0
+    for a in np.unique(han["anchor_id"]):
+        m = han[han["anchor_id"] == a]
+        t, e, r = m["t_s"], m["range_err_m"], m["gt_range_m"]
+        t_span += t[-1] - t[0]
+        gross = np.abs(e) > 1.0
+        gross_rows += gross.sum()
+        last_t, start_t = -1e9, 0.0
+        for ti, ei, ri in zip(t[gross], e[gross], r[gross]):
+            if ti - last_t > 0.5:
+                if bursts and last_t > 0:
+                    burst_len.append(last_t - start_t + 0.1)
+                bursts += 1
+                start_t = ti
+            last_t = ti
+            fractions.append(-ei / ri)
+        if last_t > 0:
+            burst_len.append(last_t - start_t + 0.1)
+        ok = ~gross
+        t, e = t[ok], e[ok]
+        medians.append(np.median(e))
+        robust_sd.append(np.sqrt(robust_var(e)))
+        for i, L in enumerate(lag_s):
+            j = np.searchsorted(t, t + L)
+            valid = j < len(t)
+            d = e[j[valid]] - e[valid]
+            gam_sum[i] += robust_var(d) / 2.0 * valid.sum()
+            gam_n[i] += valid.sum()
+    gamma = gam_sum / gam_n
+    medians = np.array(medians)
+    out["range_bias_m"] = float(medians.mean())
+    out["anchor_bias_sd_m"] = float(medians.std(ddof=1))
+    total_sd = float(np.median(robust_sd))
+    slow2 = max(0.0, total_sd ** 2 - sigma_fast_m ** 2)
+    out["slow_sigma_m"] = float(np.sqrt(slow2))
+    taus = np.linspace(1.0, 120.0, 239)
+    cost = [np.sum((gamma - (sigma_fast_m ** 2 + slow2 * (1 - np.exp(-lag_s / tau)))) ** 2) for tau in taus]
+    out["slow_tau_s"] = float(taus[int(np.argmin(cost))])
+    out["gamma_long"] = list(zip(lag_s, np.sqrt(gamma)))
+    out["gross_row_fraction"] = gross_rows / len(han)
+    out["gross_error_rate_hz"] = bursts / t_span
+    out["gross_error_duration_s"] = float(np.median(burst_len))
+    out["gross_error_min_fraction"] = float(np.min(fractions))
+    out["gross_error_max_fraction"] = float(np.max(fractions))
+    out["gross_bursts"] = bursts
+    spans = []
+    for a in np.unique(han["anchor_id"]):
+        e = han[han["anchor_id"] == a]["range_err_m"]
+        p10, p90 = np.percentile(e, [10, 90])
+        spans.append(p90 - p10)
+    out["span_10_90_m"] = spans
+    return out
 
 
 def window_std_check(han, noise, seed):
@@ -248,11 +323,23 @@ def print_table(real, syn, title):
             print(f"| {name} | {label} | {rb[0]} | " + " | ".join(cells) + " |")
 
 
+def print_los_error(los):
+    print("LOS error beyond the fast noise (Hanyang, gross rows |e| > 1 m removed where noted):")
+    print("  10-90 % span per anchor (m): " + " ".join(f"{v:.3f}" for v in los["span_10_90_m"]))
+    print("  sqrt variogram at long lags (s: m): " + " ".join(f"{L:.0f}: {g:.3f}" for L, g in los["gamma_long"]))
+    print(f"  gross rows {100 * los['gross_row_fraction']:.2f} %, {los['gross_bursts']} bursts")
+    for k in ("range_bias_m", "anchor_bias_sd_m", "slow_sigma_m", "slow_tau_s", "gross_error_rate_hz",
+              "gross_error_duration_s", "gross_error_min_fraction", "gross_error_max_fraction"):
+        print(f"  double {k} = {los[k]:.4f};")
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--data", default=os.path.join(here, "..", "..", "shared", "data"))
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--range-only", action="store_true",
+                    help="only the Hanyang range-error fits (numpy only; the power fit needs scipy)")
     args = ap.parse_args()
     ewine_path = os.path.join(args.data, "ewine_features.csv")
     han_path = os.path.join(args.data, "hanyang_los_trajA_case1.csv")
@@ -262,8 +349,12 @@ def main():
     ewine = np.genfromtxt(ewine_path, delimiter=",", names=True)
     han = np.genfromtxt(han_path, delimiter=",", names=True)
 
+    if args.range_only:
+        print_los_error(fit_los_error(han, 0.034))
+        return
     p, real, syn, result = fit_powers(ewine, args.seed)
     noise = fit_range_noise(han)
+    print_los_error(fit_los_error(han, noise["sigma_at_0_m"]))
 
     print(f"power fit: cost {result.cost:.3f}, {result.nfev} evaluations, status {result.status}")
     for k in NAMES:
@@ -284,6 +375,12 @@ def main():
             print(f"  // calibration geometry (sim/ewine_calibration.h): {k} = {p[k]:.2f}")
         else:
             print(f"  double {k} = {p[k]:.2f};")
+    # Issue 10: a crossing's loss spreads per report (ChannelOptions::material_loss_cv) and, with it, a
+    # crossed path's fp shadowing is the LOS one. The replica above keeps the earlier form (the whole NLOS
+    # spread in fp_sigma_nlos_db); the spread is the NLOS excess of that fit on the full eWINE obstruction.
+    # tests/sim/channel_calibration_test.cc checks the C++ model with the split against eWINE.
+    cv = np.sqrt(max(0.0, p["fp_sigma_nlos_db"] ** 2 - p["fp_sigma_los_db"] ** 2)) / p["ewine_obstruction_loss_db"]
+    print(f"  double material_loss_cv = {cv:.2f};")
     print(f"  double sigma_los_m = {noise['sigma_at_0_m']:.3f};")
     print(f"  double sigma_per_m = {noise['sigma_per_m']:.4f};")
     print(f"  double ar1_variance_fraction = {noise['ar1_variance_fraction']:.2f};")

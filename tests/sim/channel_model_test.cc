@@ -52,6 +52,17 @@ Crossing Cross(int material, double thickness_m, bool dynamic = false) {
 
 using Stats = uwb::testing::RunningMoments;
 
+// Most range tests check one part of the model at a time (the fast noise, the NLOS bias, an offset): the
+// slow per-anchor error, the drawn per-anchor bias and the gross bursts are switched off there and tested
+// on their own below.
+ChannelOptions Opts() {
+  ChannelOptions o;
+  o.anchor_bias_sd_m = 0.0;
+  o.slow_sigma_m = 0.0;
+  o.gross_error_rate_hz = 0.0;
+  return o;
+}
+
 // Mean range error over many independent reports (1 s apart, so the AR(1) state decorrelates).
 Stats RangeError(ChannelModel& model, const DirectPath& path, const ReflectedPath* reflection, double true_m,
                  int count = 4000, int anchor_id = 1) {
@@ -64,15 +75,15 @@ Stats RangeError(ChannelModel& model, const DirectPath& path, const ReflectedPat
 }
 
 TEST(ChannelModel, LosIsUnbiasedOnAverage) {
-  ChannelModel model(ChannelOptions{}, Materials(), 1);
+  ChannelModel model(Opts(), Materials(), 1);
   const Stats e = RangeError(model, Path(6.0), nullptr, 6.0);
   ASSERT_EQ(e.n, 4000);
   EXPECT_NEAR(e.Mean(), 0.0, 0.004);
-  EXPECT_NEAR(e.Std(), ChannelOptions{}.sigma_los_m + ChannelOptions{}.sigma_per_m * 6.0, 0.005);
+  EXPECT_NEAR(e.Std(), Opts().sigma_los_m + Opts().sigma_per_m * 6.0, 0.005);
 }
 
 TEST(ChannelModel, NlosThroughConcreteAddsPositiveBias) {
-  ChannelModel model(ChannelOptions{}, Materials(), 2);
+  ChannelModel model(Opts(), Materials(), 2);
   const DirectPath path = Path(4.0, {Cross(kConcrete, 0.2)});
   ASSERT_TRUE(model.DirectPathDetectable(path));
   const Stats e = RangeError(model, path, nullptr, 4.0);
@@ -83,7 +94,7 @@ TEST(ChannelModel, NlosThroughConcreteAddsPositiveBias) {
 }
 
 TEST(ChannelModel, NlosBiasHasAHeavyRightTail) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.sigma_nlos_soft_m = 0.0;
   o.sigma_per_m = 0.0;
   ChannelModel model(o, Materials(), 3);
@@ -101,7 +112,7 @@ TEST(ChannelModel, NlosBiasHasAHeavyRightTail) {
 }
 
 TEST(ChannelModel, NlosBiasScaleZeroRemovesMaterialDelayAndBias) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.nlos_bias_scale = 0.0;
   ChannelModel model(o, Materials(), 4);
   const Stats e = RangeError(model, Path(4.0, {Cross(kConcrete, 0.2)}), nullptr, 4.0);
@@ -109,7 +120,7 @@ TEST(ChannelModel, NlosBiasScaleZeroRemovesMaterialDelayAndBias) {
 }
 
 TEST(ChannelModel, NlosBiasScaleMultipliesTheExcess) {
-  ChannelOptions o1, o2;
+  ChannelOptions o1 = Opts(), o2 = Opts();
   o2.nlos_bias_scale = 2.0;
   ChannelModel m1(o1, Materials(), 5), m2(o2, Materials(), 5);
   const DirectPath path = Path(4.0, {Cross(kConcrete, 0.2)});
@@ -118,7 +129,7 @@ TEST(ChannelModel, NlosBiasScaleMultipliesTheExcess) {
 }
 
 TEST(ChannelModel, MaterialDelayFollowsPermittivity) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.nlos_soft_bias_median_m = 0.0;  // only the material delay remains
   ChannelModel model(o, Materials(), 6);
   const Stats e = RangeError(model, Path(5.0, {Cross(kConcrete, 0.1), Cross(kDrywall, 0.1)}), nullptr, 5.0);
@@ -129,7 +140,7 @@ TEST(ChannelModel, MaterialDelayFollowsPermittivity) {
 }
 
 TEST(ChannelModel, AnchorOffsetShiftsOnlyThatAnchor) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   std::string why;
   ASSERT_TRUE(o.Set("anchor_offset.7", "0.05", &why)) << why;
   ChannelModel model(o, Materials(), 7);
@@ -138,7 +149,7 @@ TEST(ChannelModel, AnchorOffsetShiftsOnlyThatAnchor) {
 }
 
 TEST(ChannelModel, RangeIsQuantizedTo1mmAndPowersToHalfDb) {
-  ChannelModel model(ChannelOptions{}, Materials(), 8);
+  ChannelModel model(Opts(), Materials(), 8);
   int reports = 0;
   for (int i = 0; i < 500; ++i) {
     const auto out = model.Measure(0.02 * i, 1, Path(2.0 + 0.0137 * i, {Cross(kDrywall, 0.05)}), nullptr);
@@ -152,7 +163,7 @@ TEST(ChannelModel, RangeIsQuantizedTo1mmAndPowersToHalfDb) {
 }
 
 TEST(ChannelModel, QuantizationCanBeSwitchedOff) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.range_quantum_m = 0.0;
   o.power_quantum_db = 0.0;
   ChannelModel model(o, Materials(), 9);
@@ -166,7 +177,7 @@ TEST(ChannelModel, QuantizationCanBeSwitchedOff) {
 }
 
 TEST(ChannelModel, PowersAreClippedToTheFloorAndNeverAboveTheCeiling) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.fp_floor_dbm = -95.0;
   o.rx_floor_dbm = -92.0;
   ChannelModel model(o, Materials(), 10);
@@ -185,14 +196,14 @@ TEST(ChannelModel, PowersAreClippedToTheFloorAndNeverAboveTheCeiling) {
 }
 
 TEST(ChannelModel, FirstPathUnderTheFloorIsLost) {
-  ChannelModel model(ChannelOptions{}, Materials(), 11);
+  ChannelModel model(Opts(), Materials(), 11);
   const DirectPath blocked = Path(5.0, {Cross(kMetal, 0.05)});  // 50 dB
   EXPECT_FALSE(model.DirectPathDetectable(blocked));
   for (int i = 0; i < 100; ++i) EXPECT_FALSE(model.Measure(0.02 * i, 1, blocked, nullptr).has_value());
 }
 
 TEST(ChannelModel, WeakButDetectablePathIsSometimesLostByShadowing) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   ChannelModel model(o, Materials(), 12);
   // Choose a concrete thickness (60 dB/m) that puts the mean first path 1 dB above the detection floor.
   const double clear_dbm = model.MeanDirectFpDbm(Path(5.0)) - o.nlos_fp_loss_db_per_m * 5.0;
@@ -208,7 +219,7 @@ TEST(ChannelModel, WeakButDetectablePathIsSometimesLostByShadowing) {
 }
 
 TEST(ChannelModel, UndetectableDirectPathUsesTheReflectionAsHardNlos) {
-  ChannelModel model(ChannelOptions{}, Materials(), 13);
+  ChannelModel model(Opts(), Materials(), 13);
   const DirectPath blocked = Path(5.0, {Cross(kMetal, 0.05)});
   ReflectedPath bounce;
   bounce.length_m = 6.5;
@@ -222,7 +233,7 @@ TEST(ChannelModel, UndetectableDirectPathUsesTheReflectionAsHardNlos) {
 }
 
 TEST(ChannelModel, ConditionIsLosSoftOrHardFromThePath) {
-  ChannelModel model(ChannelOptions{}, Materials(), 14);
+  ChannelModel model(Opts(), Materials(), 14);
   ReflectedPath bounce;
   bounce.length_m = 7.0;
   bounce.material_index = kConcrete;
@@ -237,7 +248,7 @@ TEST(ChannelModel, ConditionIsLosSoftOrHardFromThePath) {
 }
 
 TEST(ChannelModel, DetectableDirectPathIsNeverReplacedByTheReflection) {
-  ChannelModel model(ChannelOptions{}, Materials(), 22);
+  ChannelModel model(Opts(), Materials(), 22);
   ReflectedPath bounce;
   bounce.length_m = 9.0;
   bounce.material_index = kConcrete;
@@ -259,7 +270,7 @@ TEST(ChannelModel, DetectableDirectPathIsNeverReplacedByTheReflection) {
 }
 
 TEST(ChannelModel, ReflectionBeyondMaxRangeIsNotHeard) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.max_range_m = 10.0;
   ChannelModel model(o, Materials(), 23);
   ReflectedPath bounce;
@@ -269,12 +280,12 @@ TEST(ChannelModel, ReflectionBeyondMaxRangeIsNotHeard) {
 }
 
 TEST(ChannelModelDeathTest, MaterialIndexOutsideTheTableAborts) {
-  ChannelModel model(ChannelOptions{}, Materials(), 24);
+  ChannelModel model(Opts(), Materials(), 24);
   EXPECT_DEATH(model.Measure(0.0, 1, Path(3.0, {Cross(17, 0.1)}), nullptr), "material_index");
 }
 
 TEST(ChannelModel, InvalidOptionsThrowInputErrorNamingTheField) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.sigma_los_m = -1.0;
   EXPECT_THROW(ChannelModel(o, Materials(), 1), core::InputError);
   try {
@@ -288,17 +299,17 @@ TEST(ChannelModel, InvalidOptionsThrowInputErrorNamingTheField) {
 }
 
 TEST(ChannelModel, PersonCrossingAttenuatesLikeAMaterial) {
-  ChannelModel model(ChannelOptions{}, Materials(), 15);
+  ChannelModel model(Opts(), Materials(), 15);
   const DirectPath clear = Path(4.0), person = Path(4.0, {Cross(kHuman, 0.3, /*dynamic=*/true)});
   EXPECT_NEAR(model.MeanDirectFpDbm(clear) - model.MeanDirectFpDbm(person),
-              0.3 * 40.0 + ChannelOptions{}.nlos_fp_loss_db_per_m * 4.0, 1e-9);
+              0.3 * 40.0 + Opts().nlos_fp_loss_db_per_m * 4.0, 1e-9);
   const auto out = model.Measure(0.0, 1, person, nullptr);
   ASSERT_TRUE(out);
   EXPECT_EQ(out->condition, core::Condition::kNlosSoft);
 }
 
 TEST(ChannelModel, RssdIsLargerUnderNlosThanLos) {
-  ChannelModel model(ChannelOptions{}, Materials(), 16);
+  ChannelModel model(Opts(), Materials(), 16);
   Stats los, nlos;
   for (int i = 0; i < 3000; ++i) {
     const auto a = model.Measure(i, 1, Path(5.0), nullptr);
@@ -310,7 +321,7 @@ TEST(ChannelModel, RssdIsLargerUnderNlosThanLos) {
 }
 
 TEST(ChannelModel, LosPowersFallWithDistance) {
-  ChannelModel model(ChannelOptions{}, Materials(), 17);
+  ChannelModel model(Opts(), Materials(), 17);
   Stats fp1, fp6, rx1, rx6;
   for (int i = 0; i < 3000; ++i) {
     fp1.Add(model.Measure(i, 1, Path(1.0), nullptr)->fp_rssi_dbm);
@@ -324,7 +335,7 @@ TEST(ChannelModel, LosPowersFallWithDistance) {
 }
 
 TEST(ChannelModel, RangeErrorIsAr1CorrelatedInTime) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.sigma_per_m = 0.0;
   ChannelModel model(o, Materials(), 18);
   const double dt = 0.02;
@@ -350,7 +361,7 @@ TEST(ChannelModel, RangeErrorIsAr1CorrelatedInTime) {
 }
 
 TEST(ChannelModel, AnchorsHaveIndependentAr1States) {
-  ChannelModel model(ChannelOptions{}, Materials(), 19);
+  ChannelModel model(Opts(), Materials(), 19);
   double sxy = 0, sxx = 0, syy = 0;
   for (int i = 0; i < 5000; ++i) {
     // Anchor ids beyond the fast-lookup table take the slow path; both must work.
@@ -365,7 +376,7 @@ TEST(ChannelModel, AnchorsHaveIndependentAr1States) {
 
 TEST(ChannelModel, SameSeedGivesTheSameReports) {
   auto run = [](uint64_t seed) {
-    ChannelModel model(ChannelOptions{}, Materials(), seed);
+    ChannelModel model(Opts(), Materials(), seed);
     std::vector<double> v;
     for (int i = 0; i < 300; ++i) {
       const auto out = model.Measure(0.02 * i, i % 5, Path(1.0 + i * 0.03, {Cross(kDrywall, 0.1 * (i % 2))}), nullptr);
@@ -382,7 +393,7 @@ TEST(ChannelModel, SameSeedGivesTheSameReports) {
 }
 
 TEST(ChannelModel, RandomPacketLossFollowsItsProbability) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.packet_loss_probability = 0.3;
   ChannelModel model(o, Materials(), 20);
   int lost = 0;
@@ -394,12 +405,253 @@ TEST(ChannelModel, RandomPacketLossFollowsItsProbability) {
 }
 
 TEST(ChannelModel, BeyondMaxRangeNothingIsHeard) {
-  ChannelOptions o;
+  ChannelOptions o = Opts();
   o.max_range_m = 30.0;
   ChannelModel model(o, Materials(), 21);
   EXPECT_FALSE(model.DirectPathDetectable(Path(31.0)));
   EXPECT_FALSE(model.Measure(0.0, 1, Path(31.0), nullptr).has_value());
   EXPECT_TRUE(model.Measure(0.0, 1, Path(29.0), nullptr).has_value());
+}
+
+// ---- Diffraction (ITU-R P.526 single knife edge) ----
+
+DiffractedPath EdgePath(double length_m, double excess_m) {
+  DiffractedPath d;
+  d.length_m = length_m;
+  d.d1_m = 0.5 * length_m;
+  d.d2_m = 0.5 * length_m;
+  d.excess_m = excess_m;
+  return d;
+}
+
+TEST(ChannelModel, KnifeEdgeLossFollowsItuP526) {
+  ChannelModel model(Opts(), Materials(), 30);
+  const double lambda_m = 299792458.0 / Opts().carrier_frequency_hz;
+  // v = 2 sqrt(excess / lambda), so excess = v^2 lambda / 4. P.526 eq. 31: J(0) = 6.0 dB (grazing),
+  // J(1) = 13.9 dB, J(2.4) = 20.6 dB.
+  EXPECT_NEAR(model.KnifeEdgeLossDb(EdgePath(5.0, 0.0)), 6.0, 0.05);
+  EXPECT_NEAR(model.KnifeEdgeLossDb(EdgePath(5.0, lambda_m / 4.0)), 13.9, 0.05);
+  EXPECT_NEAR(model.KnifeEdgeLossDb(EdgePath(5.0, 2.4 * 2.4 * lambda_m / 4.0)), 20.6, 0.1);
+  // A higher carrier (shorter wavelength) loses more around the same edge.
+  ChannelOptions ch5 = Opts();
+  ch5.carrier_frequency_hz = 6489.6e6;
+  EXPECT_GT(ChannelModel(ch5, Materials(), 30).KnifeEdgeLossDb(EdgePath(5.0, 0.1)),
+            model.KnifeEdgeLossDb(EdgePath(5.0, 0.1)) + 1.5);
+}
+
+TEST(ChannelModel, BlockedPathTakesTheShorterDiffractionOverTheReflection) {
+  ChannelModel model(Opts(), Materials(), 31);
+  const DirectPath blocked = Path(5.0, {Cross(kMetal, 0.1)});
+  ReflectedPath bounce;
+  bounce.length_m = 9.0;
+  bounce.material_index = kConcrete;
+  bounce.p_WBounce = Eigen::Vector3d(1, 2, 3);
+  DiffractedPath edge = EdgePath(5.1, 0.1);  // v = 2.3, J = 20 dB: ~7 dB above the floor
+  edge.p_WEdge = Eigen::Vector3d(4, 5, 6);
+  Stats e;
+  for (int i = 0; i < 2000; ++i) {
+    const auto out = model.Measure(10.0 * i, 1, blocked, &bounce, &edge);
+    if (!out) continue;
+    ASSERT_EQ(out->condition, core::Condition::kNlosHard);
+    ASSERT_TRUE(out->diffracted);
+    ASSERT_EQ(out->p_W_turn, edge.p_WEdge);
+    e.Add(out->range_m - 5.0);
+  }
+  ASSERT_GT(e.n, 1500);  // shadowing (6.6 dB) loses some
+  // The diffraction's 0.1 m excess plus the hard-NLOS excess (median 0.25 m): decimetres, not the 4 m
+  // reflection detour.
+  EXPECT_GT(e.Mean(), 0.1 + 0.1);
+  EXPECT_LT(e.Mean(), 1.0);
+}
+
+TEST(ChannelModel, UndetectableDiffractionLeavesTheReflection) {
+  ChannelModel model(Opts(), Materials(), 32);
+  const DirectPath blocked = Path(20.0, {Cross(kMetal, 0.1)});
+  ReflectedPath bounce;
+  bounce.length_m = 24.0;
+  bounce.material_index = kMetal;  // 1 dB
+  // 60 m of excess: v ~ 57, J ~ 48 dB, far under the floor at 80 m.
+  const DiffractedPath edge = EdgePath(80.0, 60.0);
+  const auto out = model.Measure(0.0, 1, blocked, &bounce, &edge);
+  ASSERT_TRUE(out);
+  EXPECT_EQ(out->condition, core::Condition::kNlosHard);
+  EXPECT_FALSE(out->diffracted);
+  EXPECT_NEAR(out->range_m, 24.0 + 0.25, 3.0);
+}
+
+TEST(ChannelModel, DiffractionLossLowersTheFirstPathWithTheExcess) {
+  ChannelOptions o = Opts();
+  o.fp_sigma_nlos_db = 0.0;
+  o.mp_sigma_nlos_db = 0.0;
+  o.power_quantum_db = 0.0;
+  ChannelModel model(o, Materials(), 33);
+  const DirectPath blocked = Path(6.0, {Cross(kMetal, 0.1)});
+  const DiffractedPath grazing = EdgePath(6.0, 0.0), deep = EdgePath(6.0, 0.2);
+  const auto a = model.Measure(0.0, 1, blocked, nullptr, &grazing);
+  const auto b = model.Measure(0.0, 2, blocked, nullptr, &deep);
+  ASSERT_TRUE(a && b);
+  EXPECT_NEAR(a->fp_rssi_dbm - b->fp_rssi_dbm, model.KnifeEdgeLossDb(deep) - model.KnifeEdgeLossDb(grazing), 0.01);
+}
+
+// ---- Material loss spread ----
+
+TEST(ChannelModel, MaterialLossSpreadsAroundItsMeanPerCrossing) {
+  ChannelOptions o = Opts();
+  o.fp_sigma_los_db = 0.0;  // under a crossing with a spread, the fp shadowing is the LOS one: off here
+  o.mp_sigma_nlos_db = 0.0;
+  o.power_quantum_db = 0.0;
+  ChannelModel model(o, Materials(), 34);
+  const DirectPath path = Path(5.0, {Cross(kConcrete, 0.2)});  // 12 dB mean
+  const double mean_fp = model.MeanDirectFpDbm(path);
+  Stats fp;
+  for (int i = 0; i < 4000; ++i) {
+    const auto out = model.Measure(i, 1, path, nullptr);
+    ASSERT_TRUE(out);
+    fp.Add(out->fp_rssi_dbm);
+  }
+  EXPECT_NEAR(fp.Mean(), mean_fp, 0.2);
+  EXPECT_NEAR(fp.Std(), o.material_loss_cv * 12.0, 0.25);
+  // No spread: every report of this path has the same first path.
+  o.material_loss_cv = 0.0;
+  o.fp_sigma_nlos_db = 0.0;
+  ChannelModel fixed(o, Materials(), 34);
+  Stats fp0;
+  for (int i = 0; i < 100; ++i) fp0.Add(fixed.Measure(i, 1, path, nullptr)->fp_rssi_dbm);
+  EXPECT_LT(fp0.Std(), 1e-9);
+}
+
+// ---- LOS error model (Hanyang) ----
+
+TEST(ChannelModel, LosErrorSpanAndGrossShareMatchHanyang) {
+  // 10 Hz LOS ranging to 4 anchors for 40 minutes, as the Hanyang log (4 anchors, 10 Hz): each anchor's
+  // 10-90 % span of the error within 30 % of Hanyang's 0.24-0.29 m; about 0.38 % gross rows, all short.
+  ChannelModel model(ChannelOptions{}, Materials(), 35);
+  std::vector<std::vector<double>> errors(4);
+  int gross = 0, gross_long = 0, total = 0;
+  for (int i = 0; i < 24000; ++i) {
+    for (int a = 0; a < 4; ++a) {
+      const auto out = model.Measure(0.1 * i, a, Path(20.0), nullptr);
+      ASSERT_TRUE(out);
+      const double e = out->range_m - 20.0;
+      errors[a].push_back(e);
+      ++total;
+      if (std::abs(e) > 1.0) ++gross;
+      if (e > 1.0) ++gross_long;
+    }
+  }
+  std::vector<double> medians;
+  for (auto& e : errors) {
+    std::sort(e.begin(), e.end());
+    const double span = e[e.size() * 9 / 10] - e[e.size() / 10];
+    EXPECT_GT(span, 0.7 * 0.24);
+    EXPECT_LT(span, 1.3 * 0.285);
+    medians.push_back(e[e.size() / 2]);
+  }
+  // Per-anchor bias: the anchors' medians differ (drawn per anchor), by centimetres.
+  EXPECT_GT(*std::max_element(medians.begin(), medians.end()) - *std::min_element(medians.begin(), medians.end()), 0.005);
+  EXPECT_GT(gross, total * 0.001);
+  EXPECT_LT(gross, total * 0.008);
+  EXPECT_EQ(gross_long, 0);
+}
+
+TEST(ChannelModel, GrossErrorsComeInShortBurstsOfOneFraction) {
+  ChannelOptions o = Opts();
+  o.sigma_los_m = 0.0;
+  o.sigma_per_m = 0.0;
+  o.gross_error_rate_hz = 0.5;
+  o.gross_error_duration_s = 0.3;
+  ChannelModel model(o, Materials(), 36);
+  int bursts = 0, in_burst = 0, run = 0, longest = 0;
+  double fraction = -1.0;
+  for (int i = 0; i < 20000; ++i) {
+    const auto out = model.Measure(0.02 * i, 1, Path(10.0), nullptr);
+    ASSERT_TRUE(out);
+    const double f = (10.0 - out->range_m) / 10.0;
+    if (out->gross) {
+      EXPECT_GE(f, o.gross_error_min_fraction - 1e-3);
+      EXPECT_LE(f, o.gross_error_max_fraction + 1e-3);
+      // A burst holds its fraction; a new burst right after the last one draws another.
+      if (run == 0 || std::abs(f - fraction) > 1e-3) {
+        ++bursts;
+        fraction = f;
+        run = 0;
+      }
+      ++run;
+      ++in_burst;
+      longest = std::max(longest, run);
+    } else {
+      EXPECT_NEAR(out->range_m, 10.0, 1e-3);
+      run = 0;
+    }
+  }
+  // 400 s at 0.5 bursts/s: ~175 bursts (a new one cannot start inside one) of 15 reports (0.3 s at 50 Hz).
+  EXPECT_GT(bursts, 120);
+  EXPECT_LT(bursts, 260);
+  EXPECT_NEAR(static_cast<double>(in_burst) / bursts, 15.0, 1.5);
+  EXPECT_LE(longest, 16);
+}
+
+TEST(ChannelModel, AnchorBiasIsConstantPerAnchorAndSpreadAcrossAnchors) {
+  ChannelOptions o = Opts();
+  o.sigma_los_m = 0.0;
+  o.sigma_per_m = 0.0;
+  o.anchor_bias_sd_m = 0.05;
+  ChannelModel model(o, Materials(), 37);
+  Stats biases;
+  for (int a = 0; a < 400; ++a) {
+    const double first = model.Measure(0.0, a, Path(5.0), nullptr)->range_m - 5.0;
+    EXPECT_NEAR(model.Measure(1.0, a, Path(5.0), nullptr)->range_m - 5.0, first, 1e-9);
+    biases.Add(first);
+  }
+  EXPECT_NEAR(biases.Mean(), 0.0, 0.01);
+  EXPECT_NEAR(biases.Std(), 0.05, 0.006);
+}
+
+TEST(ChannelModel, SlowErrorIsCorrelatedOverTensOfSeconds) {
+  ChannelOptions o = Opts();
+  o.sigma_los_m = 0.0;
+  o.sigma_per_m = 0.0;
+  o.slow_sigma_m = 0.1;
+  ChannelModel model(o, Materials(), 38);
+  std::vector<double> e;
+  for (int i = 0; i < 40000; ++i) e.push_back(model.Measure(1.0 * i, 1, Path(10.0), nullptr)->range_m - 10.0);
+  Stats all;
+  double sxy = 0.0;
+  for (double x : e) all.Add(x);
+  for (size_t i = 0; i + 10 < e.size(); ++i) sxy += (e[i] - all.Mean()) * (e[i + 10] - all.Mean());
+  EXPECT_NEAR(all.Std(), 0.1, 0.01);
+  EXPECT_NEAR(sxy / (e.size() - 10) / (all.Std() * all.Std()), std::exp(-10.0 / o.slow_tau_s), 0.06);
+}
+
+TEST(ChannelModel, AnchorGainShiftsOnlyThatAnchorsPowers) {
+  ChannelOptions o = Opts();
+  o.fp_sigma_los_db = 0.0;
+  o.mp_sigma_los_db = 0.0;
+  o.power_quantum_db = 0.0;
+  std::string why;
+  ASSERT_TRUE(o.Set("anchor_gain_db.4", "-3", &why)) << why;
+  ChannelModel model(o, Materials(), 39);
+  // 15 m: far under the fp ceiling, where the module's compression is < 0.02 dB.
+  const auto a = model.Measure(0.0, 4, Path(15.0), nullptr), b = model.Measure(0.0, 5, Path(15.0), nullptr);
+  ASSERT_TRUE(a && b);
+  EXPECT_NEAR(b->fp_rssi_dbm - a->fp_rssi_dbm, 3.0, 0.03);
+  EXPECT_NEAR(b->rx_rssi_dbm - a->rx_rssi_dbm, 3.0, 0.05);
+}
+
+TEST(ChannelModel, MultipathRichnessRaisesRssdNotTheFirstPath) {
+  ChannelOptions lean = Opts(), rich = Opts();
+  rich.mp_richness_db = 4.0;
+  ChannelModel m1(lean, Materials(), 40), m2(rich, Materials(), 40);
+  Stats rssd1, rssd2, fp1, fp2;
+  for (int i = 0; i < 3000; ++i) {
+    const auto a = m1.Measure(i, 1, Path(6.0), nullptr), b = m2.Measure(i, 1, Path(6.0), nullptr);
+    rssd1.Add(a->rx_rssi_dbm - a->fp_rssi_dbm);
+    rssd2.Add(b->rx_rssi_dbm - b->fp_rssi_dbm);
+    fp1.Add(a->fp_rssi_dbm);
+    fp2.Add(b->fp_rssi_dbm);
+  }
+  EXPECT_GT(rssd2.Mean(), rssd1.Mean() + 1.5);
+  EXPECT_NEAR(fp2.Mean(), fp1.Mean(), 1e-9);  // same seed, same first-path draws
 }
 
 TEST(ChannelOptions, DefaultsAreValid) {
@@ -411,7 +663,8 @@ TEST(ChannelOptions, EveryKeyCanBeSetByName) {
   for (const std::string& key : ChannelOptions::Keys()) {
     ChannelOptions o;
     std::string why;
-    const std::string k = key == "anchor_offset.<id>" ? "anchor_offset.3" : key;
+    std::string k = key;
+    if (k.size() > 4 && k.compare(k.size() - 4, 4, "<id>") == 0) k = k.substr(0, k.size() - 4) + "3";
     EXPECT_TRUE(o.Set(k, "0.5", &why)) << k << ": " << why;
   }
   ChannelOptions o;
@@ -438,6 +691,8 @@ TEST(ChannelOptions, SetRejectsUnknownKeysAndNonNumbers) {
       {"anchor_offset.x", "0.1", "anchor_offset.<integer anchor id>"},
       {"anchor_offset.", "0.1", "anchor_offset.<integer anchor id>"},
       {"anchor_offset.3", "ten", "expected a number (metres)"},
+      {"anchor_gain_db.x", "1", "anchor_gain_db.<integer anchor id>"},
+      {"anchor_gain_db.2", "loud", "expected a number (dB)"},
   };
   for (const auto& row : rows) {
     ChannelOptions o;
@@ -466,6 +721,11 @@ TEST(ChannelOptions, IsValidRejectsOutOfRangeValues) {
       {"fp_saturation_db", "0", "fp_saturation_db: expected a value > 0"},
       {"fp_floor_dbm", "-70", "fp_floor_dbm: expected a value below fp_ceiling_dbm"},
       {"rx_floor_dbm", "-60", "rx_floor_dbm: expected a value below rx_ceiling_dbm"},
+      {"gross_error_min_fraction", "0.95", "gross_error_min_fraction: expected a value <= gross_error_max_fraction"},
+      {"gross_error_max_fraction", "1.5", "gross_error_max_fraction: expected a probability"},
+      {"material_loss_cv", "-0.1", "material_loss_cv: expected a value >= 0"},
+      {"carrier_frequency_hz", "0", "carrier_frequency_hz: expected a value > 0"},
+      {"slow_tau_s", "0", "slow_tau_s: expected a value > 0"},
   };
   for (const auto& row : rows) {
     ChannelOptions o;

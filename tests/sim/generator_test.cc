@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "core/error.h"
 #include "core/measurement_csv.h"
 
@@ -110,6 +113,42 @@ TEST_F(GeneratorTest, ShadowedRearTagLosesLineOfSight) {
     return by.count(core::Condition::kLos) ? by.at(core::Condition::kLos) : 0L;
   };
   EXPECT_LT(static_cast<double>(los_rows(rear)), 0.8 * static_cast<double>(los_rows(robot_)));
+}
+
+TEST_F(GeneratorTest, BlockedAnchorsDiffractInsteadOfReportingWholeReflectionDetours) {
+  // Lobby, behind its big wall: with diffraction the hard-NLOS first path often goes round the wall's end
+  // or a pillar, so the range error is decimetres, not a whole reflection detour.
+  const Scene lobby = LoadScene("lobby");
+  auto hard_errors = [&](bool diffraction) {
+    GeneratorOptions options;
+    options.trajectory = "train_nlos";
+    options.duration_s = 60.0;
+    options.diffraction = diffraction;
+    Generator gen(lobby, robot_, ChannelOptions{}, options);
+    Tick tick;
+    std::vector<double> errors;
+    while (gen.Next(&tick)) {
+      for (const GeneratedRow& row : tick.rows) {
+        if (row.truth.condition == core::Condition::kNlosHard) {
+          errors.push_back(row.measurement.range_m - row.truth.true_range_m);
+        }
+      }
+    }
+    std::sort(errors.begin(), errors.end());
+    return errors;
+  };
+  const std::vector<double> with = hard_errors(true), without = hard_errors(false);
+  ASSERT_GT(with.size(), 100u);
+  ASSERT_GT(without.size(), 100u);
+  auto share_under_1m = [](const std::vector<double>& e) {
+    return static_cast<double>(std::lower_bound(e.begin(), e.end(), 1.0) - e.begin()) / static_cast<double>(e.size());
+  };
+  // Measured: ~40 % of the hard rows within 1 m with diffraction (anchors round the wall's end and the
+  // pillars), ~1 % without (every one a reflection detour). Anchors deep behind the wall still get a
+  // reflection: ITU-R P.526 puts a metres-long detour round an edge 35-45 dB down at 4 GHz.
+  EXPECT_GT(share_under_1m(with), 0.25) << "median " << with[with.size() / 2];
+  EXPECT_LT(share_under_1m(without), 0.10) << "median " << without[without.size() / 2];
+  EXPECT_GT(with[with.size() / 10], 0.0);  // still a positive NLOS bias
 }
 
 }  // namespace

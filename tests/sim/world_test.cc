@@ -98,6 +98,68 @@ TEST(WorldRays, ReflectionWhoseLegIsBlockedIsRejected) {
   EXPECT_FALSE(world.FindReflection({2, 0, 1}, {8, 0, 1}, &reflection));
 }
 
+TEST(WorldDiffraction, BlockEndDiffractsAroundItsFaceEdges) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 0, 1.5}, {0.2, 2, 3}));  // corners at x = 4.9 / 5.1, y = +-1
+  World world(scene, nullptr, -1);
+  DiffractedPath d;
+  ASSERT_TRUE(world.FindDiffraction({2, 0, 1}, {8, 0, 1}, &d));
+  // A single corner is not enough (the leg from it cuts through the 0.2 m block): the path goes round the
+  // end face, 2 * sqrt(2.9^2 + 1) + 0.2 long, at the tag-anchor height.
+  const double expected_m = 2.0 * std::sqrt(2.9 * 2.9 + 1.0) + 0.2;
+  EXPECT_NEAR(d.length_m, expected_m, 1e-9);
+  EXPECT_NEAR(d.excess_m, expected_m - 6.0, 1e-9);
+  EXPECT_NEAR(d.p_WEdge.x(), 4.9, 1e-9);
+  EXPECT_NEAR(std::abs(d.p_WEdge.y()), 1.0, 1e-9);
+  EXPECT_NEAR(d.p_WEdge.z(), 1.0, 1e-9);
+}
+
+TEST(WorldDiffraction, DoorJambGivesTheShortestDetour) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 3, 1.5}, {0.2, 4, 3}));   // y 1..5
+  scene.walls.push_back(Box({5, -3, 1.5}, {0.2, 4, 3}));  // y -5..-1: a 2 m door in between
+  World world(scene, nullptr, -1);
+  DiffractedPath d;
+  ASSERT_TRUE(world.FindDiffraction({3, 2.5, 1}, {7, 2.5, 1.5}, &d));
+  EXPECT_NEAR(d.p_WEdge.x(), 4.9, 1e-9);
+  EXPECT_NEAR(d.p_WEdge.y(), 1.0, 1e-9);  // the jamb, not the far end of the wall at y = 5
+  // Unfolded: a straight line 2 * hypot(1.9, 1.5) + 0.2 long horizontally, rising 0.5 m.
+  const double horizontal_m = 2.0 * std::hypot(1.9, 1.5) + 0.2;
+  EXPECT_NEAR(d.length_m, std::hypot(horizontal_m, 0.5), 1e-9);
+  EXPECT_NEAR(d.p_WEdge.z(), 1.0 + 0.5 * std::hypot(1.9, 1.5) / horizontal_m, 1e-9);
+}
+
+TEST(WorldDiffraction, PillarDiffractsRoundItsSilhouette) {
+  Scene scene = BaseScene();
+  Solid pillar;
+  pillar.shape = Solid::Shape::kCylinder;
+  pillar.center_W = {5, 0, 1.5};
+  pillar.size_m = {0.25, 0.25, 3.0};  // (radius, radius, height)
+  pillar.material_index = 0;
+  scene.obstacles.push_back(pillar);
+  World world(scene, nullptr, -1);
+  DiffractedPath d;
+  ASSERT_TRUE(world.FindDiffraction({2, 0, 1}, {8, 0, 1}, &d));
+  // Tangent legs plus the arc between the tangent points, on a circle 1 mm wider than the pillar.
+  const double r = 0.251;
+  const double expected_m = 2.0 * std::sqrt(9.0 - r * r) + r * (M_PI - 2.0 * std::acos(r / 3.0));
+  EXPECT_NEAR(d.length_m, expected_m, 1e-9);
+  EXPECT_NEAR(d.excess_m, expected_m - 6.0, 1e-9);  // 2 cm: a pillar costs little more than grazing
+  EXPECT_NEAR(std::abs(d.p_WEdge.y()), 0.25, 0.01);
+  EXPECT_LT(d.excess_m, 0.05);
+}
+
+TEST(WorldDiffraction, EnclosedTagHasNoClearDiffraction) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({0, 2.1, 1.5}, {4.4, 0.2, 3}));
+  scene.walls.push_back(Box({0, -2.1, 1.5}, {4.4, 0.2, 3}));
+  scene.walls.push_back(Box({2.1, 0, 1.5}, {0.2, 4.0, 3}));
+  scene.walls.push_back(Box({-2.1, 0, 1.5}, {0.2, 4.0, 3}));
+  World world(scene, nullptr, -1);
+  DiffractedPath d;
+  EXPECT_FALSE(world.FindDiffraction({0, 0, 1}, {6, 1, 1}, &d));
+}
+
 TEST(WorldRays, WalkingPersonCrossesThePathWhenOnIt) {
   Scene scene = BaseScene();
   Person p;
@@ -192,6 +254,27 @@ class RayClassification : public ::testing::Test {
     return result->condition;
   }
 
+  // As the generator does it: the reflection and the diffraction are offered when the direct path is blocked.
+  ChannelOutput MeasureWithDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, int* heard) {
+    World world(scene_, nullptr, -1);
+    ChannelModel channel(ChannelOptions{}, scene_.materials, 6);
+    const DirectPath direct = world.CastDirect(p_WT, p_WA);
+    ReflectedPath reflection;
+    DiffractedPath diffraction;
+    const bool blocked = !channel.DirectPathDetectable(direct);
+    const ReflectedPath* r = blocked && world.FindReflection(p_WT, p_WA, &reflection) ? &reflection : nullptr;
+    const DiffractedPath* d = blocked && world.FindDiffraction(p_WT, p_WA, &diffraction) ? &diffraction : nullptr;
+    ChannelOutput last;
+    *heard = 0;
+    for (int i = 0; i < 200; ++i) {
+      const auto out = channel.Measure(10.0 * i, 1, direct, r, d);
+      if (!out) continue;
+      ++*heard;
+      last = *out;
+    }
+    return last;
+  }
+
   Scene scene_;
 };
 
@@ -228,6 +311,22 @@ TEST_F(RayClassification, OpaqueWithNoReflectionIsLost) {
   ChannelOutput out;
   ReflectedPath refl;
   EXPECT_EQ(Classify({2, 0, 1}, {8, 0, 1}, &out, &refl), core::Condition::kUnknown);
+}
+
+TEST_F(RayClassification, MetalWallWithADoorGivesDecimetresNotAReflectionDetour) {
+  scene_.walls.push_back(Box({5, 3, 1.5}, {0.2, 4, 3}, /*material=*/1));   // metal, y 1..5
+  scene_.walls.push_back(Box({5, -3, 1.5}, {0.2, 4, 3}, /*material=*/1));  // metal, y -5..-1
+  scene_.walls.push_back(Box({5, 8.1, 1.5}, {20, 0.2, 3}, /*material=*/0));  // a far reflector at y = 8
+  int heard = 0;
+  const ChannelOutput out = MeasureWithDiffraction({3, 1.5, 1}, {7, 1.5, 1}, &heard);
+  ASSERT_GT(heard, 120);  // P.526: 0.13 m excess at 3.99 GHz is v = 2.6, J = 21 dB; shadowing loses some
+  EXPECT_EQ(out.condition, core::Condition::kNlosHard);
+  EXPECT_TRUE(out.diffracted);
+  EXPECT_NEAR(out.p_W_turn.y(), 1.0, 1e-9);
+  // Through the door: 2 * hypot(1.9, 0.5) + 0.2 = 4.13 m for a 4 m direct path (the reflection off y = 8
+  // would be 13.6 m).
+  EXPECT_GT(out.range_m, 4.0);
+  EXPECT_LT(out.range_m, 6.0);
 }
 
 }  // namespace
