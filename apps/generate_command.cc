@@ -33,7 +33,8 @@ void AddGenerateCommand(CLI::App& app) {
       "Moves the robot along a trajectory in a scene at the tick rate, ray-casts every anchor through the Bullet\n"
       "world (walls, obstacles, walking people, the robot's own body) and writes what the module reports, one row\n"
       "per anchor heard per tick, with ground truth and the los / nlos_soft / nlos_hard label. Beside the output,\n"
-      "<out>.meta.json records the scene, layout, trajectory, seed, every --set, the robot and the tag height.\n"
+      "<out>.meta.json records the scene, layout, trajectory, seed, every --set, the randomization draws, the robot\n"
+      "and the tag height.\n"
       "A summary goes to stderr. Examples:\n"
       "  uwbsim generate --scene office --trajectory train_los --duration 300 --out office_los.csv\n"
       "  uwbsim generate --scene corridor --anchors 9 --seed 3 --set nlos_bias_scale=2 --out corridor_9.csv\n"
@@ -50,6 +51,10 @@ void AddGenerateCommand(CLI::App& app) {
                   "Override a parameter, key=value, repeatable: a channel key (e.g. nlos_bias_scale=2, sigma_los_m=0.05,\n"
                   "anchor_offset.3=0.1; see sim/README.md) or material.<name>.<relative_permittivity|\n"
                   "attenuation_db_per_m|reflection_loss_db>");
+  cmd->add_flag("--randomize", o.randomize,
+                "Domain randomization: draw the parameters that differ between sites and modules (path-loss\n"
+                "slopes, multipath richness, noise, material losses, per-anchor antenna delay and gain) from the\n"
+                "seed; the draws go to <out>.meta.json (ranges and sources: sim/README.md). --set values win");
   cmd->add_option("--robot", o.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");
   cmd->add_option("--tag-link", o.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
   cmd->add_option("--format", o.format, "Output format: csv (measurements with ground truth) or linktrack\n"

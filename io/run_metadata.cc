@@ -47,7 +47,7 @@ std::string RunMetadataPath(const std::string& data_path) { return data_path + "
 std::string FormatRunMetadata(const RunMetadata& m) {
   Json sets = Json::array();
   for (const auto& [key, value] : m.sets) sets.push_back(Json{{"key", key}, {"value", value}});
-  const Json j = {{"format", kFormat},
+  Json j = {{"format", kFormat},
                   {"version", kVersion},
                   {"uwbsim_version", m.uwbsim_version},
                   {"scene", m.scene},
@@ -62,6 +62,9 @@ std::string FormatRunMetadata(const RunMetadata& m) {
                   {"tag_link", m.tag_link},
                   {"tag_z_m", m.tag_z_m},
                   {"data_format", m.data_format}};
+  Json draws = Json::array();
+  for (const auto& [key, value] : m.randomization) draws.push_back(Json{{"key", key}, {"value", value}});
+  j["randomization"] = Json{{"enabled", m.randomized}, {"draws", draws}};
   return j.dump(2) + "\n";
 }
 
@@ -106,6 +109,20 @@ RunMetadata ReadRunMetadata(const std::string& path) {
   m.tag_link = String(j, path, "tag_link");
   m.tag_z_m = Number(j, path, "tag_z_m");
   m.data_format = String(j, path, "data_format");
+  const auto r = j.find("randomization");
+  if (r != j.end()) {
+    if (!r->is_object()) Bad(path, "randomization", "an object {enabled, draws}");
+    const Json& enabled = Field(*r, path + ": randomization", "enabled");
+    if (!enabled.is_boolean()) Bad(path, "randomization.enabled", "true or false");
+    m.randomized = enabled.get<bool>();
+    const Json& draws = Field(*r, path + ": randomization", "draws");
+    if (!draws.is_array()) Bad(path, "randomization.draws", "an array of {key, value}");
+    for (size_t i = 0; i < draws.size(); ++i) {
+      const std::string where = path + ": randomization.draws[" + std::to_string(i) + "]";
+      if (!draws[i].is_object()) Bad(path, "randomization.draws[" + std::to_string(i) + "]", "an object {key, value}");
+      m.randomization.emplace_back(String(draws[i], where, "key"), Number(draws[i], where, "value"));
+    }
+  }
   return m;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The run sidecar `<out>.meta.json` that `uwbsim generate` writes beside its output, so that the tools
 // downstream never have to guess what a run was: the scene, the anchor layout, the trajectory, the seed,
-// every --set value, the robot and its tag link, and the tag-link height (the known tag height that 2-D
+// every --set value, the parameters domain randomization drew, the robot and its tag link, and the tag-link height (the known tag height that 2-D
 // localization needs). The CSV itself stays plain, so pandas.read_csv reads it as-is.
 #include <optional>
 #include <string>
@@ -24,6 +24,10 @@ struct RunMetadata {
   std::string tag_link;        // URDF link carrying the tag
   double tag_z_m = 0.0;        // height of the tag link above the floor, W, metres (constant on a ground robot)
   std::string data_format;     // "csv" or "linktrack"
+  // Domain randomization (generate --randomize): whether it was on, and every parameter it drew, as the
+  // channel / scene key it set and the value applied (before the run's own sets, which win). Empty when off.
+  bool randomized = false;
+  std::vector<std::pair<std::string, double>> randomization;
 };
 
 // "<data path>.meta.json".
@@ -36,7 +40,8 @@ std::string FormatRunMetadata(const RunMetadata& meta);
 void WriteRunMetadata(const std::string& path, const RunMetadata& meta);
 
 // Parses a sidecar. Throws core::InputError naming the file and the field for invalid JSON, another
-// format or version, a missing field or one of the wrong type, or a non-finite number.
+// format or version, a missing field or one of the wrong type, or a non-finite number. `randomization`
+// may be absent (sidecars written before it existed): not randomized.
 RunMetadata ReadRunMetadata(const std::string& path);
 
 // The metadata of a data file: ReadRunMetadata(RunMetadataPath(data_path)) when that file exists, else

@@ -7,6 +7,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <memory>
+#include <random>
 
 #include "core/error.h"
 #include "core/measurement_csv.h"
@@ -29,6 +30,70 @@ void ApplySets(const std::vector<std::pair<std::string, std::string>>& sets, sim
   }
   std::string why;
   if (!channel->IsValid(&why)) core::ThrowInputError("set", why);
+}
+
+// Domain randomization (issue 10): the parameters that differ from site to site and from module to
+// module, drawn per run and per anchor from the run's seed. Each range and its source is in sim/README.md
+// ("Domain randomization"); the draws are keys of the channel options and the scene's material table, so
+// they are applied (and recorded) exactly as --set values are.
+class Randomizer {
+ public:
+  explicit Randomizer(uint64_t seed) : rng_(seed ^ 0x5DEECE66D2F1A3B7ULL) {}
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+  double Normal(double sd) {
+    // Box-Muller on our own uniforms, so the draws are fixed by the seed on every standard library.
+    const double u1 = 1.0 - Uniform(0.0, 1.0), u2 = Uniform(0.0, 1.0);
+    return sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+// Rounded to `quantum`, so that the value recorded in the sidecar is the one applied.
+double Round(double value, double quantum) { return std::round(value / quantum) * quantum; }
+
+std::vector<std::pair<std::string, double>> DrawRandomization(uint64_t seed, const sim::Scene& scene,
+                                                              const sim::AnchorLayout& layout) {
+  Randomizer r(seed);
+  const sim::ChannelOptions defaults;
+  std::vector<std::pair<std::string, double>> draws;
+  // Path-loss exponent: IEEE 802.15.4a LOS exponents 1.20 (industrial) .. 1.79 (residential) around their
+  // mean 1.60 (Molisch et al. 2006, Table I): both slopes scaled by 0.75 .. 1.12.
+  const double slope_scale = r.Uniform(0.75, 1.12);
+  draws.emplace_back("fp_slope", Round(defaults.fp_slope * slope_scale, 1e-4));
+  draws.emplace_back("mp_slope", Round(defaults.mp_slope * slope_scale, 1e-4));
+  // Multipath richness of the site: the diffuse energy +-3 dB (assumption, sim/README.md).
+  draws.emplace_back("mp_richness_db", Round(r.Uniform(-3.0, 3.0), 0.01));
+  // Noise level: the fast LOS range noise x 0.75 .. 1.5 (assumption bounded by Hanyang's fit) and the
+  // first-path shadowing x 0.8 .. 1.2.
+  draws.emplace_back("sigma_los_m", Round(defaults.sigma_los_m * r.Uniform(0.75, 1.5), 1e-5));
+  const double shadow_scale = r.Uniform(0.8, 1.2);
+  draws.emplace_back("fp_sigma_los_db", Round(defaults.fp_sigma_los_db * shadow_scale, 0.01));
+  draws.emplace_back("fp_sigma_nlos_db", Round(defaults.fp_sigma_nlos_db * shadow_scale, 0.01));
+  // Material losses: each scene material's attenuation x 0.7 .. 1.4 (ITU-R P.2040-1 Table 3: conductivity
+  // ~ f^d, concrete d = 0.78, so DW1000 channels 1..5 (3.5..6.5 GHz) span x0.9..x1.46 of channel 2; plus
+  // the spread between samples of one material).
+  for (const sim::Material& m : scene.materials) {
+    if (m.attenuation_db_per_m <= 0.0) continue;
+    draws.emplace_back("material." + m.name + ".attenuation_db_per_m",
+                       Round(m.attenuation_db_per_m * r.Uniform(0.7, 1.4), 0.01));
+  }
+  // Per anchor: antenna delay offset = module-to-module spread N(0, 0.023 m) (Hanyang per-anchor medians,
+  // tools/fit_channel.py) + one site temperature offset, +-10 degC at 2.15 mm/degC (DW1000 User Manual
+  // section 8.3); antenna gain +-3 dB (assumption).
+  const double temperature_m = r.Uniform(-0.0215, 0.0215);
+  for (const core::Anchor& a : layout.anchors) {
+    draws.emplace_back("anchor_offset." + std::to_string(a.id), Round(temperature_m + r.Normal(0.023), 1e-4));
+    draws.emplace_back("anchor_gain_db." + std::to_string(a.id), Round(r.Uniform(-3.0, 3.0), 0.01));
+  }
+  return draws;
+}
+
+std::string FormatValue(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
 }
 
 // Where ticks go: the measurement CSV, or a LinkTrack NodeFrame2 stream with its anchor sidecar.
@@ -128,10 +193,6 @@ bool GenerateOptions::IsValid(std::string* why) const {
     *why = "out: expected an output file";
     return false;
   }
-  if (randomize) {
-    *why = "randomize: domain randomization is not available yet";
-    return false;
-  }
   return true;
 }
 
@@ -146,6 +207,14 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   if (!options.IsValid(&why)) core::ThrowInputError("generate options", why);
   sim::Scene scene = sim::LoadScene(options.scene);
   sim::ChannelOptions channel;
+  std::vector<std::pair<std::string, double>> draws;
+  if (options.randomize) {
+    // Drawn before the run's own sets, which then win over a drawn value of the same key.
+    draws = DrawRandomization(options.seed, scene, scene.Layout(options.layout.empty() ? scene.default_layout : options.layout));
+    std::vector<std::pair<std::string, std::string>> as_sets;
+    for (const auto& [key, value] : draws) as_sets.emplace_back(key, FormatValue(value));
+    ApplySets(as_sets, &scene, &channel);
+  }
   ApplySets(options.sets, &scene, &channel);
   const sim::RobotModel robot =
       sim::LoadRobot(options.robot_urdf.empty() ? sim::DefaultRobotPath() : options.robot_urdf, options.tag_link);
@@ -169,6 +238,8 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   meta.duration_s = gen.duration_s();
   meta.rate_hz = options.rate_hz;
   meta.sets = options.sets;
+  meta.randomized = options.randomize;
+  meta.randomization = draws;
   // Relative for the built-in robot, so the sidecar's bytes do not depend on where uwbsim is checked out.
   meta.robot_urdf = options.robot_urdf.empty() ? "robots/diff_drive.urdf" : options.robot_urdf;
   meta.tag_link = robot.tag_link;

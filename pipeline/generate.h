@@ -26,8 +26,9 @@ struct GenerateOptions {
   std::string robot_urdf;            // empty = robots/diff_drive.urdf
   std::string tag_link = "uwb_tag";  // URDF link carrying the tag
   // Domain randomization: draw, per run and per anchor, the parameters that differ between sites and
-  // modules (sim/README.md, "Domain randomization"), seed-deterministic, recorded in the run metadata.
-  // Work in progress on a branch: Generate refuses true until the draws land.
+  // modules (path-loss slopes, multipath richness, noise, material losses, antenna delay and gain; ranges
+  // and sources in sim/README.md, "Domain randomization"), from `seed`, recorded in the run metadata's
+  // `randomization`. Applied before `sets`, so an explicit set wins.
   bool randomize = false;
   DataFormat format = DataFormat::kCsv;
   std::string out;                   // output file; written to a temporary name and renamed when complete

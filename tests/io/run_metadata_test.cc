@@ -23,6 +23,8 @@ RunMetadata Sample() {
   m.tag_link = "uwb_tag";
   m.tag_z_m = 0.8375;
   m.data_format = "csv";
+  m.randomized = true;
+  m.randomization = {{"fp_slope", 1.0123456789012345}, {"anchor_offset.3", -0.0215}};
   return m;
 }
 
@@ -44,6 +46,25 @@ TEST(RunMetadata, RoundTripsEveryField) {
   EXPECT_EQ(m.robot_urdf, "robots/diff_drive.urdf");
   EXPECT_EQ(m.tag_link, "uwb_tag");
   EXPECT_DOUBLE_EQ(m.tag_z_m, 0.8375);
+  EXPECT_EQ(m.data_format, "csv");
+  EXPECT_TRUE(m.randomized);
+  ASSERT_EQ(m.randomization.size(), 2u);
+  EXPECT_EQ(m.randomization[0].first, "fp_slope");
+  EXPECT_EQ(m.randomization[0].second, 1.0123456789012345);  // exactly: shortest round-trip numbers
+  EXPECT_EQ(m.randomization[1].first, "anchor_offset.3");
+  EXPECT_EQ(m.randomization[1].second, -0.0215);
+}
+
+TEST(RunMetadata, SidecarWithoutRandomizationReadsAsNotRandomized) {
+  std::string text = FormatRunMetadata(Sample());
+  const size_t at = text.find(",\n  \"randomization\"");
+  ASSERT_NE(at, std::string::npos);
+  text = text.substr(0, at) + "\n}\n";
+  const std::string path = testing::MakeTempDir() + "/old.meta.json";
+  testing::WriteFile(path, text);
+  const RunMetadata m = ReadRunMetadata(path);
+  EXPECT_FALSE(m.randomized);
+  EXPECT_TRUE(m.randomization.empty());
   EXPECT_EQ(m.data_format, "csv");
 }
 
@@ -80,6 +101,9 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       {replace("\"layout\": \"9\",", ""), "field 'layout'"},
       {replace("\"seed\": 18446744073709551615", "\"seed\": -1"), "field 'seed'"},
       {replace("\"key\": \"nlos_bias_scale\"", "\"key\": 3"), "sets[0]"},
+      {replace("\"enabled\": true", "\"enabled\": 1"), "field 'randomization.enabled'"},
+      {replace("\"value\": -0.0215", "\"value\": \"small\""), "randomization.draws[1]"},
+      {replace("\"draws\": [", "\"draws\": 5, \"x\": ["), "field 'randomization.draws'"},
   };
   const std::string dir = testing::MakeTempDir();
   for (size_t i = 0; i < table.size(); ++i) {

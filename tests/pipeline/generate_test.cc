@@ -2,9 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <map>
+
 #include "core/error.h"
 #include "core/measurement_csv.h"
 #include "io/run_metadata.h"
+#include "sim/channel_model.h"
+#include "sim/scene.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::pipeline {
@@ -58,6 +64,89 @@ TEST(Generate, SameSeedGivesTheSameBytesInDataAndMetadata) {
   other.seed = 5;
   Generate(other);
   EXPECT_NE(testing::ReadFile(a + "/run.csv"), testing::ReadFile(b + "/other.csv"));
+}
+
+TEST(Generate, RandomizedRunRecordsItsDrawsWithinTheirRangesAndRepeatsBySeed) {
+  const std::string a = testing::MakeTempDir(), b = testing::MakeTempDir();
+  GenerateOptions o = Short(a + "/run.csv");
+  o.randomize = true;
+  Generate(o);
+  o.out = b + "/run.csv";
+  Generate(o);
+  EXPECT_EQ(testing::ReadFile(a + "/run.csv"), testing::ReadFile(b + "/run.csv"));
+  EXPECT_EQ(testing::ReadFile(a + "/run.csv.meta.json"), testing::ReadFile(b + "/run.csv.meta.json"));
+  const io::RunMetadata m = io::ReadRunMetadata(a + "/run.csv.meta.json");
+  EXPECT_TRUE(m.randomized);
+  std::map<std::string, double> draws(m.randomization.begin(), m.randomization.end());
+  EXPECT_EQ(draws.size(), m.randomization.size());  // each key drawn once
+  // Ranges of sim/README.md "Domain randomization" (defaults fp_slope 1.13, sigma_los_m 0.034).
+  ASSERT_TRUE(draws.count("fp_slope") && draws.count("mp_slope") && draws.count("mp_richness_db"));
+  EXPECT_GE(draws["fp_slope"], 1.13 * 0.75 - 1e-4);
+  EXPECT_LE(draws["fp_slope"], 1.13 * 1.12 + 1e-4);
+  EXPECT_GE(draws["mp_richness_db"], -3.0);
+  EXPECT_LE(draws["mp_richness_db"], 3.0);
+  EXPECT_GE(draws["sigma_los_m"], 0.034 * 0.75 - 1e-5);
+  EXPECT_LE(draws["sigma_los_m"], 0.034 * 1.5 + 1e-5);
+  ASSERT_TRUE(draws.count("material.concrete.attenuation_db_per_m"));
+  // Corridor layout 5: anchors 0..4 each get a delay offset and a gain.
+  int anchors = 0;
+  for (const auto& [key, value] : draws) {
+    if (key.rfind("anchor_offset.", 0) == 0) {
+      ++anchors;
+      EXPECT_LT(std::abs(value), 0.2) << key;
+    }
+    if (key.rfind("anchor_gain_db.", 0) == 0) {
+      EXPECT_LE(std::abs(value), 3.0) << key;
+    }
+  }
+  EXPECT_EQ(anchors, 5);
+  // Another seed draws other values; randomization off records none and gives other data.
+  GenerateOptions other = o;
+  other.seed = 5;
+  other.out = b + "/seed5.csv";
+  Generate(other);
+  EXPECT_NE(io::ReadRunMetadata(b + "/seed5.csv.meta.json").randomization, m.randomization);
+  GenerateOptions off = Short(b + "/off.csv");
+  Generate(off);
+  const io::RunMetadata plain = io::ReadRunMetadata(b + "/off.csv.meta.json");
+  EXPECT_FALSE(plain.randomized);
+  EXPECT_TRUE(plain.randomization.empty());
+  EXPECT_NE(testing::ReadFile(a + "/run.csv"), testing::ReadFile(b + "/off.csv"));
+}
+
+TEST(Generate, ExplicitSetWinsOverARandomizedValue) {
+  // Every channel key randomization draws, set back to its default, and every material set back to the
+  // scene's value: the randomized run is then the plain run.
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions r = Short(dir + "/r.csv");
+  r.randomize = true;
+  Generate(r);
+  const io::RunMetadata m = io::ReadRunMetadata(dir + "/r.csv.meta.json");
+  GenerateOptions plain = Short(dir + "/plain.csv");
+  Generate(plain);
+  GenerateOptions undone = r;
+  undone.out = dir + "/undone.csv";
+  const sim::ChannelOptions defaults;
+  const sim::Scene scene = sim::LoadScene("corridor");
+  for (const auto& [key, value] : m.randomization) {
+    std::string v = "0";
+    if (key == "fp_slope") v = "1.13";
+    if (key == "mp_slope") v = "1";
+    if (key == "sigma_los_m") v = "0.034";
+    if (key == "fp_sigma_los_db") v = "5.3";
+    if (key == "fp_sigma_nlos_db") v = "6.59";
+    if (key.rfind("material.", 0) == 0) {
+      const std::string name = key.substr(9, key.find('.', 9) - 9);
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "%.17g", scene.materials[scene.MaterialIndex(name)].attenuation_db_per_m);
+      v = buffer;
+    }
+    undone.sets.emplace_back(key, v);
+  }
+  ASSERT_EQ(defaults.fp_slope, 1.13);
+  Generate(undone);
+  EXPECT_EQ(testing::ReadFile(dir + "/undone.csv"), testing::ReadFile(dir + "/plain.csv"));
+  EXPECT_NE(testing::ReadFile(dir + "/r.csv"), testing::ReadFile(dir + "/plain.csv"));
 }
 
 TEST(Generate, LinkTrackRunGetsMetadataToo) {
