@@ -327,6 +327,19 @@ double ChannelModel::KnifeEdgeLossDb(const DiffractedPath& path) const {
   return 6.9 + 20.0 * std::log10(std::sqrt(w * w + 1.0) + w);
 }
 
+double ChannelModel::MaxDiffractionExcessM(double direct_length_m) const {
+  const ChannelOptions& o = options_;
+  const double d = std::max(direct_length_m, o.min_distance_m);
+  const double budget_db = o.fp_ref_dbm - o.fp_slope * k10OverLn10 * std::log(d) - o.nlos_fp_loss_db_per_m * d -
+                           o.hard_fp_extra_loss_db - o.fp_detection_floor_dbm + o.fp_sigma_nlos_db;
+  if (budget_db <= 6.0) return 0.0;  // not even a grazing edge (J(0) = 6 dB) fits
+  // Invert J(v) = 6.9 + 20 log10(sqrt(w^2 + 1) + w), w = v - 0.1: y = sqrt(w^2 + 1) + w gives w = (y^2 - 1) / 2y.
+  const double y = std::pow(10.0, (budget_db - 6.9) / 20.0);
+  const double v = std::max(0.0, (y * y - 1.0) / (2.0 * y) + 0.1);
+  const double lambda_m = 299792458.0 / o.carrier_frequency_hz;
+  return v * v * lambda_m / 4.0;
+}
+
 std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, const DirectPath& direct,
                                                    const ReflectedPath* reflection,
                                                    const DiffractedPath* diffraction) {

@@ -178,6 +178,11 @@ class ChannelModel {
   // legs d1, d2 (v = sqrt(2 d / lambda * alpha1 * alpha2) via the path difference, eq. 26/31); 0 for v <= -0.78.
   double KnifeEdgeLossDb(const DiffractedPath& path) const;
 
+  // The largest path difference, metres, at which a path diffracted round an obstacle between points
+  // `direct_length_m` apart can still be heard: its knife-edge loss leaves the mean first path one NLOS
+  // shadowing SD under the detection floor. For the world's candidate search (a bound, not a decision).
+  double MaxDiffractionExcessM(double direct_length_m) const;
+
   // Mean (noise-free, unclipped) first-path power along the direct path, dBm. For tests and tools.
   double MeanDirectFpDbm(const DirectPath& direct) const;
 

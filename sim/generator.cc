@@ -79,7 +79,8 @@ bool Generator::Next(Tick* tick) {
     const DiffractedPath* diffraction_ptr = nullptr;
     if (!channel_->DirectPathDetectable(direct)) {
       if (world_->FindReflection(tick->p_WT, anchor.p_WA, &reflection)) reflection_ptr = &reflection;
-      if (options_.diffraction && world_->FindDiffraction(tick->p_WT, anchor.p_WA, &diffraction)) {
+      if (options_.diffraction &&
+          world_->FindDiffraction(tick->p_WT, anchor.p_WA, &diffraction, channel_->MaxDiffractionExcessM(direct.length_m))) {
         diffraction_ptr = &diffraction;
       }
     }

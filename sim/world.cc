@@ -400,11 +400,13 @@ bool World::FindReflection(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p
   return false;
 }
 
-bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, DiffractedPath* path) const {
+bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, DiffractedPath* path,
+                            double max_excess_m) const {
   auto& cands = impl_->diffraction_candidates;
   cands.clear();
   const auto& boxes = impl_->edge_boxes;
   const double direct_m = (p_WA - p_WT).norm();
+  const double max_length_m = direct_m + max_excess_m;
   // A path T -> corner a (-> the adjacent corner b, along the box face: around the end of a thick wall or a
   // door jamb) -> A. Unfolded about the vertical edges it is a straight line in (horizontal distance, z),
   // which gives the heights on the edges (clamped to the box's height).
@@ -431,7 +433,8 @@ bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& 
   for (size_t i = 0; i < boxes.size(); ++i) {
     for (int a = 0; a < 4; ++a) {
       for (const int b : {a, (a + 1) % 4, (a + 3) % 4}) {
-        cands.emplace_back(geometry(boxes[i], a, b).length_m, i * 16 + a * 4 + b);
+        const double length_m = geometry(boxes[i], a, b).length_m;
+        if (length_m <= max_length_m) cands.emplace_back(length_m, i * 16 + a * 4 + b);
       }
     }
   }
@@ -468,7 +471,7 @@ bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& 
   for (size_t i = 0; i < cylinders.size(); ++i) {
     for (int side = 0; side < 2; ++side) {
       const Around g = around(cylinders[i], side == 0 ? 1.0 : -1.0);
-      if (g.ok) cands.emplace_back(g.length_m, cylinder_code + 2 * i + side);
+      if (g.ok && g.length_m <= max_length_m) cands.emplace_back(g.length_m, cylinder_code + 2 * i + side);
     }
   }
   std::sort(cands.begin(), cands.end());

@@ -2,6 +2,7 @@
 // The Bullet world: walls, obstacles, walking people and the robot's collision solids, and the ray
 // queries that turn a tag-anchor pair into path geometry. Bullet stays behind this header (pimpl).
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -41,8 +42,10 @@ class World {
   // The shortest path around one vertical edge of a box wall or obstacle (a corner), or around the two
   // edges of one face (the end of a thick wall, a door jamb), whose legs are both clear of every solid;
   // the edge points are where the unfolded tag-anchor line meets the edges, clamped to the box's height.
-  // Only the 24 shortest candidates are checked. Returns false when none is clear.
-  bool FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, DiffractedPath* path) const;
+  // Only the 24 shortest candidates no more than `max_excess_m` longer than the straight path are checked
+  // (ChannelModel::MaxDiffractionExcessM: a longer detour could not be heard). Returns false when none is clear.
+  bool FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA, DiffractedPath* path,
+                       double max_excess_m = std::numeric_limits<double>::infinity()) const;
 
   // True when the segment crosses no solid (a grazing touch shorter than 0.1 mm does not count).
   bool SegmentClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;

@@ -439,6 +439,22 @@ TEST(ChannelModel, KnifeEdgeLossFollowsItuP526) {
             model.KnifeEdgeLossDb(EdgePath(5.0, 0.1)) + 1.5);
 }
 
+TEST(ChannelModel, MaxDiffractionExcessIsWhereTheEdgeLossMeetsTheFloor) {
+  ChannelOptions o = Opts();
+  o.fp_sigma_nlos_db = 0.0;
+  o.power_quantum_db = 0.0;
+  ChannelModel model(o, Materials(), 41);
+  const double excess_m = model.MaxDiffractionExcessM(6.0);
+  ASSERT_GT(excess_m, 0.1);
+  // At that excess the mean first path of a 6 m diffraction sits on the floor (the path-length term uses
+  // the straight distance: the bound is for the search, slightly generous).
+  const double fp_dbm = o.fp_ref_dbm - o.fp_slope * 10.0 * std::log10(6.0) - o.nlos_fp_loss_db_per_m * 6.0 -
+                        model.KnifeEdgeLossDb(EdgePath(6.0 + excess_m, excess_m));
+  EXPECT_NEAR(fp_dbm, o.fp_detection_floor_dbm, 1e-6);
+  EXPECT_LT(model.MaxDiffractionExcessM(30.0), excess_m);  // farther: less budget
+  EXPECT_EQ(model.MaxDiffractionExcessM(1e4), 0.0);        // nothing fits
+}
+
 TEST(ChannelModel, BlockedPathTakesTheShorterDiffractionOverTheReflection) {
   ChannelModel model(Opts(), Materials(), 31);
   const DirectPath blocked = Path(5.0, {Cross(kMetal, 0.1)});
