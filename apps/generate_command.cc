@@ -55,6 +55,9 @@ void AddGenerateCommand(CLI::App& app) {
                 "Domain randomization: draw the parameters that differ between sites and modules (path-loss\n"
                 "slopes, multipath richness, noise, material losses, per-anchor antenna delay and gain) from the\n"
                 "seed; the draws go to <out>.meta.json (ranges and sources: sim/README.md). --set values win");
+  cmd->add_flag("--escort", o.escort,
+                "An operator walks with the robot (0.5 m behind, 0.45 m left of the base): people near the tag\n"
+                "shadow it for the anchors behind them");
   cmd->add_option("--robot", o.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");
   cmd->add_option("--tag-link", o.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
   cmd->add_option("--format", o.format, "Output format: csv (measurements with ground truth) or linktrack\n"

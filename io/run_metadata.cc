@@ -65,6 +65,7 @@ std::string FormatRunMetadata(const RunMetadata& m) {
   Json draws = Json::array();
   for (const auto& [key, value] : m.randomization) draws.push_back(Json{{"key", key}, {"value", value}});
   j["randomization"] = Json{{"enabled", m.randomized}, {"draws", draws}};
+  j["escort"] = m.escort;
   return j.dump(2) + "\n";
 }
 
@@ -122,6 +123,11 @@ RunMetadata ReadRunMetadata(const std::string& path) {
       if (!draws[i].is_object()) Bad(path, "randomization.draws[" + std::to_string(i) + "]", "an object {key, value}");
       m.randomization.emplace_back(String(draws[i], where, "key"), Number(draws[i], where, "value"));
     }
+  }
+  const auto escort = j.find("escort");
+  if (escort != j.end()) {
+    if (!escort->is_boolean()) Bad(path, "escort", "true or false");
+    m.escort = escort->get<bool>();
   }
   return m;
 }

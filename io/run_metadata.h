@@ -28,6 +28,8 @@ struct RunMetadata {
   // channel / scene key it set and the value applied (before the run's own sets, which win). Empty when off.
   bool randomized = false;
   std::vector<std::pair<std::string, double>> randomization;
+  // An operator walked with the robot (generate --escort). Absent in older sidecars: false.
+  bool escort = false;
 };
 
 // "<data path>.meta.json".

@@ -225,6 +225,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   generator_options.duration_s = options.duration_s;
   generator_options.rate_hz = options.rate_hz;
   generator_options.seed = options.seed;
+  generator_options.escort = options.escort;
   sim::Generator gen(scene, robot, channel, generator_options);
 
   GenerateReport report;
@@ -239,6 +240,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   meta.rate_hz = options.rate_hz;
   meta.sets = options.sets;
   meta.randomized = options.randomize;
+  meta.escort = options.escort;
   meta.randomization = draws;
   // Relative for the built-in robot, so the sidecar's bytes do not depend on where uwbsim is checked out.
   meta.robot_urdf = options.robot_urdf.empty() ? "robots/diff_drive.urdf" : options.robot_urdf;

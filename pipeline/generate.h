@@ -30,6 +30,9 @@ struct GenerateOptions {
   // and sources in sim/README.md, "Domain randomization"), from `seed`, recorded in the run metadata's
   // `randomization`. Applied before `sets`, so an explicit set wins.
   bool randomize = false;
+  // An operator walks with the robot (sim::GeneratorOptions::escort): people near the tag. Recorded in
+  // the run metadata.
+  bool escort = false;
   DataFormat format = DataFormat::kCsv;
   std::string out;                   // output file; written to a temporary name and renamed when complete
 

@@ -46,7 +46,9 @@ Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelO
   }
   materials_ = scene.materials;
   const int robot_material = EnsureRobotMaterial(&materials_);
+  const int human_material = options_.escort ? EnsureHumanMaterial(&materials_) : -1;
   world_ = std::make_unique<World>(scene, &robot, robot_material);
+  if (options_.escort) escort_ = static_cast<long>(world_->AddCompanion(0.22, 1.75, human_material));
   channel_ = std::make_unique<ChannelModel>(channel, materials_, options_.seed);
   follower_ = std::make_unique<TrajectoryFollower>(*trajectory_);
   duration_s_ = options_.duration_s > 0.0 ? options_.duration_s : follower_->LapDuration();
@@ -69,6 +71,10 @@ bool Generator::Next(Tick* tick) {
   tick->rows.clear();
   tick->lost_anchor_ids.clear();
   world_->SetRobotPose(tick->X_WR);
+  if (escort_ >= 0) {
+    world_->SetCompanionPosition(static_cast<size_t>(escort_),
+                                 pose.p_W + Eigen::Rotation2Dd(pose.yaw_rad) * options_.escort_offset_R);
+  }
   world_->SetTime(t_s);
 
   for (const core::Anchor& anchor : layout_->anchors) {

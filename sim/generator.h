@@ -26,6 +26,11 @@ struct GeneratorOptions {
   uint64_t seed = 1;         // channel noise seed; the same seed gives the same output bytes
   double std_window_s = 0.5; // range_std_m window; the paper's 0.5 s (Section III-B)
   bool diffraction = true;   // blocked paths may diffract around vertical edges (false: reflections only)
+  // An operator walks with the robot: a person (capsule radius 0.22 m, height 1.75 m, the scenes'
+  // walkers; material "human") standing at escort_offset_R in the robot base frame, so the tag is shadowed
+  // for anchors behind them at short and long range alike. Off by default.
+  bool escort = false;
+  Eigen::Vector2d escort_offset_R = Eigen::Vector2d(-0.5, 0.45);  // metres, base frame (x forward, y left)
 
   bool IsValid(std::string* why) const;
 };
@@ -88,6 +93,7 @@ class Generator {
   double duration_s_ = 0.0;
   long num_ticks_ = 0;
   long next_tick_ = 0;
+  long escort_ = -1;  // companion index in the world, -1 without an escort
   GeneratorSummary summary_;
 };
 

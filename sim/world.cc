@@ -151,6 +151,7 @@ struct World::Impl {
   std::vector<Body> bodies;
   std::vector<std::pair<size_t, Eigen::Isometry3d>> robot_bodies;  // body index, X_RS
   std::vector<size_t> person_bodies;
+  std::vector<std::pair<size_t, double>> companions;  // body index, height
   std::vector<TrajectoryFollower> person_followers;
   std::vector<Eigen::Vector3d> person_centers;
   std::vector<Face> faces;
@@ -284,6 +285,22 @@ int EnsureRobotMaterial(std::vector<Material>* materials) {
   return static_cast<int>(materials->size()) - 1;
 }
 
+int EnsureHumanMaterial(std::vector<Material>* materials) {
+  for (size_t i = 0; i < materials->size(); ++i) {
+    if ((*materials)[i].name == "human") return static_cast<int>(i);
+  }
+  // The built-in scenes' values (scenes/README.md; an assumption there, an effective medium for the path
+  // diffracted round a body).
+  Material m;
+  m.name = "human";
+  m.relative_permittivity = 2.25;
+  m.attenuation_db_per_m = 24.0;
+  m.reflection_loss_db = 10.0;
+  m.rgba = Eigen::Vector4f(0.9f, 0.7f, 0.55f, 1.0f);
+  materials->push_back(m);
+  return static_cast<int>(materials->size()) - 1;
+}
+
 namespace {
 Eigen::Vector3d CapsuleCenter(const Person& person, const TrajectoryFollower& follower, double t_s) {
   const PlanarPose pose = follower.PoseAt(t_s);
@@ -347,6 +364,23 @@ void World::SetTime(double t_s) {
 }
 
 Eigen::Vector3d World::PersonCenter(size_t i) const { return impl_->person_centers.at(i); }
+
+size_t World::AddCompanion(double radius_m, double height_m, int material_index) {
+  UWB_CHECK(radius_m > 0.0 && height_m > 2.0 * radius_m);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.0, 0.0, 0.5 * height_m);
+  const size_t body = impl_->AddBody(Kind::kCapsule, Eigen::Vector3d(radius_m, radius_m, 0.5 * height_m - radius_m), X,
+                                     material_index, true);
+  impl_->companions.emplace_back(body, height_m);
+  return impl_->companions.size() - 1;
+}
+
+void World::SetCompanionPosition(size_t companion, const Eigen::Vector2d& p_W) {
+  const auto& [body, height_m] = impl_->companions.at(companion);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(p_W.x(), p_W.y(), 0.5 * height_m);
+  impl_->MoveBody(body, X);
+}
 
 DirectPath World::CastDirect(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& p_WA) const {
   DirectPath path;

@@ -16,6 +16,10 @@ namespace uwb::sim {
 // its index. The chassis is treated as metal, effectively opaque (an assumption; see scenes/README.md).
 int EnsureRobotMaterial(std::vector<Material>* materials);
 
+// Appends the scenes' "human" material (scenes/README.md: eps_r 2.25, 24 dB/m, 10 dB reflection loss)
+// unless the table has one, and returns its index.
+int EnsureHumanMaterial(std::vector<Material>* materials);
+
 class World {
  public:
   // `robot` may be null (no robot solids). `robot_material_index` indexes the material table the channel
@@ -49,6 +53,13 @@ class World {
 
   // True when the segment crosses no solid (a grazing touch shorter than 0.1 mm does not count).
   bool SegmentClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const;
+
+  // Adds a person who is not in the scene (an operator walking with the robot): a capsule of
+  // `material_index` standing on the floor, moved by SetCompanionPosition; it crosses paths as people do
+  // (Crossing::dynamic). Returns its index. Preconditions: radius > 0, height > 2 radius.
+  size_t AddCompanion(double radius_m, double height_m, int material_index);
+  // Moves companion `companion` to stand at p_W (x, y on the floor, world frame).
+  void SetCompanionPosition(size_t companion, const Eigen::Vector2d& p_W);
 
   // Current pose of person i's capsule centre (axis along z).
   Eigen::Vector3d PersonCenter(size_t i) const;

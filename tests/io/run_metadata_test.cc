@@ -24,6 +24,7 @@ RunMetadata Sample() {
   m.tag_z_m = 0.8375;
   m.data_format = "csv";
   m.randomized = true;
+  m.escort = true;
   m.randomization = {{"fp_slope", 1.0123456789012345}, {"anchor_offset.3", -0.0215}};
   return m;
 }
@@ -48,6 +49,7 @@ TEST(RunMetadata, RoundTripsEveryField) {
   EXPECT_DOUBLE_EQ(m.tag_z_m, 0.8375);
   EXPECT_EQ(m.data_format, "csv");
   EXPECT_TRUE(m.randomized);
+  EXPECT_TRUE(m.escort);
   ASSERT_EQ(m.randomization.size(), 2u);
   EXPECT_EQ(m.randomization[0].first, "fp_slope");
   EXPECT_EQ(m.randomization[0].second, 1.0123456789012345);  // exactly: shortest round-trip numbers
@@ -64,6 +66,7 @@ TEST(RunMetadata, SidecarWithoutRandomizationReadsAsNotRandomized) {
   testing::WriteFile(path, text);
   const RunMetadata m = ReadRunMetadata(path);
   EXPECT_FALSE(m.randomized);
+  EXPECT_FALSE(m.escort);
   EXPECT_TRUE(m.randomization.empty());
   EXPECT_EQ(m.data_format, "csv");
 }
@@ -102,6 +105,7 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       {replace("\"seed\": 18446744073709551615", "\"seed\": -1"), "field 'seed'"},
       {replace("\"key\": \"nlos_bias_scale\"", "\"key\": 3"), "sets[0]"},
       {replace("\"enabled\": true", "\"enabled\": 1"), "field 'randomization.enabled'"},
+      {replace("\"escort\": true", "\"escort\": \"yes\""), "field 'escort'"},
       {replace("\"value\": -0.0215", "\"value\": \"small\""), "randomization.draws[1]"},
       {replace("\"draws\": [", "\"draws\": 5, \"x\": ["), "field 'randomization.draws'"},
   };

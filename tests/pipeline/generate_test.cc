@@ -149,6 +149,23 @@ TEST(Generate, ExplicitSetWinsOverARandomizedValue) {
   EXPECT_NE(testing::ReadFile(dir + "/r.csv"), testing::ReadFile(dir + "/plain.csv"));
 }
 
+TEST(Generate, EscortIsRecordedAndChangesTheData) {
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions alone = Short(dir + "/alone.csv");
+  alone.scene = "office";  // the open room: the operator stands between the tag and anchors behind
+  alone.layout = "";
+  alone.trajectory = "train_los";
+  alone.duration_s = 20.0;
+  GenerateOptions o = alone;
+  o.escort = true;
+  o.out = dir + "/escort.csv";
+  Generate(o);
+  Generate(alone);
+  EXPECT_TRUE(io::ReadRunMetadata(dir + "/escort.csv.meta.json").escort);
+  EXPECT_FALSE(io::ReadRunMetadata(dir + "/alone.csv.meta.json").escort);
+  EXPECT_TRUE(testing::ReadFile(dir + "/escort.csv") != testing::ReadFile(dir + "/alone.csv"));
+}
+
 TEST(Generate, LinkTrackRunGetsMetadataToo) {
   const std::string dir = testing::MakeTempDir();
   GenerateOptions o = Short(dir + "/run.bin");

@@ -115,6 +115,28 @@ TEST_F(GeneratorTest, ShadowedRearTagLosesLineOfSight) {
   EXPECT_LT(static_cast<double>(los_rows(rear)), 0.8 * static_cast<double>(los_rows(robot_)));
 }
 
+TEST_F(GeneratorTest, EscortShadowsTheTagForAnchorsBehindIt) {
+  // A person walking 0.5 m behind and 0.45 m left of the robot turns some LOS ranges into soft NLOS
+  // (a body crossing, ~11 dB), with the same trajectory and seed.
+  auto counts = [&](bool escort) {
+    GeneratorOptions options;
+    options.trajectory = "train_los";
+    options.duration_s = 30.0;
+    options.escort = escort;
+    Generator gen(office_, robot_, ChannelOptions{}, options);
+    Tick tick;
+    while (gen.Next(&tick)) {
+    }
+    const auto& by = gen.summary().rows_by_condition;
+    return std::make_pair(by.count(core::Condition::kLos) ? by.at(core::Condition::kLos) : 0L,
+                          by.count(core::Condition::kNlosSoft) ? by.at(core::Condition::kNlosSoft) : 0L);
+  };
+  const auto [los_alone, soft_alone] = counts(false);
+  const auto [los_escorted, soft_escorted] = counts(true);
+  EXPECT_LT(static_cast<double>(los_escorted), 0.97 * static_cast<double>(los_alone));
+  EXPECT_GT(soft_escorted, soft_alone + 100);
+}
+
 TEST_F(GeneratorTest, BlockedAnchorsDiffractInsteadOfReportingWholeReflectionDetours) {
   // Lobby, behind its big wall: with diffraction the hard-NLOS first path often goes round the wall's end
   // or a pillar, so the range error is decimetres, not a whole reflection detour.

@@ -160,6 +160,25 @@ TEST(WorldDiffraction, EnclosedTagHasNoClearDiffraction) {
   EXPECT_FALSE(world.FindDiffraction({0, 0, 1}, {6, 1, 1}, &d));
 }
 
+TEST(WorldRays, CompanionCrossesThePathWhereItIsMoved) {
+  Scene scene = BaseScene();
+  World world(scene, nullptr, -1);
+  const size_t escort = world.AddCompanion(0.22, 1.75, 1);
+  world.SetCompanionPosition(escort, {5, 0});
+  DirectPath path = world.CastDirect({2, 0, 1}, {8, 0, 1});
+  ASSERT_EQ(path.crossings.size(), 1u);
+  EXPECT_TRUE(path.crossings[0].dynamic);
+  EXPECT_EQ(path.crossings[0].material_index, 1);
+  EXPECT_NEAR(path.crossings[0].thickness_m, 0.44, 1e-9);
+  world.SetCompanionPosition(escort, {5, 2});
+  EXPECT_TRUE(world.CastDirect({2, 0, 1}, {8, 0, 1}).crossings.empty());
+  std::vector<Material> materials = scene.materials;
+  EXPECT_EQ(EnsureHumanMaterial(&materials), 1);  // the scene's own
+  materials.erase(materials.begin() + 1);
+  EXPECT_EQ(EnsureHumanMaterial(&materials), 1);  // appended with the scenes' values
+  EXPECT_EQ(materials[1].attenuation_db_per_m, 24.0);
+}
+
 TEST(WorldRays, WalkingPersonCrossesThePathWhenOnIt) {
   Scene scene = BaseScene();
   Person p;
