@@ -2,10 +2,12 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
 
@@ -50,8 +52,14 @@ class Randomizer {
   std::mt19937_64 rng_;
 };
 
-// Rounded to `quantum`, so that the value recorded in the sidecar is the one applied.
-double Round(double value, double quantum) { return std::round(value / quantum) * quantum; }
+// Rounded to `quantum` (a power of ten) through its decimal text, so that the value recorded in the
+// sidecar is short (0.0409, not 0.040900000000000006) and is exactly the one applied.
+double Round(double value, double quantum) {
+  char buffer[64];
+  const int decimals = std::max(0, static_cast<int>(std::lround(-std::log10(quantum))));
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return std::strtod(buffer, nullptr);
+}
 
 std::vector<std::pair<std::string, double>> DrawRandomization(uint64_t seed, const sim::Scene& scene,
                                                               const sim::AnchorLayout& layout) {
