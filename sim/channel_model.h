@@ -174,8 +174,9 @@ class ChannelModel {
                                        const ReflectedPath* reflection,
                                        const DiffractedPath* diffraction = nullptr);
 
-  // ITU-R P.526 single knife-edge loss J(v), dB, for a path `excess_m` longer than the straight one with
-  // legs d1, d2 (v = sqrt(2 d / lambda * alpha1 * alpha2) via the path difference, eq. 26/31); 0 for v <= -0.78.
+  // ITU-R P.526 single knife-edge loss J(v), dB (eq. 31), for a path `excess_m` longer than the straight
+  // one: v = 2 sqrt(excess / lambda), eq. 26 written with the path difference (v >= 0 here: the edge
+  // blocks the straight line). 6 dB at grazing.
   double KnifeEdgeLossDb(const DiffractedPath& path) const;
 
   // The largest path difference, metres, at which a path diffracted round an obstacle between points

@@ -11,6 +11,8 @@
 namespace uwb::sim {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 // Shapes the exact interval test knows, all centred on the body frame origin, axis along z.
 enum class Kind { kBox, kCylinder, kSphere, kCapsule };
 
@@ -488,7 +490,7 @@ bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& 
     if (dt <= r || da <= r) return g;
     const double theta_t = std::atan2(t.y(), t.x()) + side * std::acos(r / dt);
     const double theta_a = std::atan2(a.y(), a.x()) - side * std::acos(r / da);
-    const double arc = std::abs(std::remainder(theta_a - theta_t, 2.0 * M_PI)) * r;
+    const double arc = std::abs(std::remainder(theta_a - theta_t, 2.0 * kPi)) * r;
     const double lt = std::sqrt(dt * dt - r * r), la = std::sqrt(da * da - r * r);
     const double total = lt + arc + la, dz = p_WA.z() - p_WT.z();
     const double zt = std::clamp(p_WT.z() + dz * lt / total, c.z_lo, c.z_hi);
