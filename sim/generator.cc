@@ -15,6 +15,10 @@ bool GeneratorOptions::IsValid(std::string* why) const {
     *why = "duration_s: expected a duration >= 0 s (0 = one lap)";
     return false;
   }
+  if (!escort_offset_R.allFinite()) {
+    *why = "escort_offset_R: expected a finite offset in metres";
+    return false;
+  }
   if (!(std_window_s > 0.0)) {
     *why = "std window: expected a positive number of seconds";
     return false;
