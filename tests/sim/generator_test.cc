@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/error.h"
@@ -92,6 +94,13 @@ TEST_F(GeneratorTest, RejectsBadOptions) {
   EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
   options = GeneratorOptions{};
   options.layout = "nope";
+  EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
+  options = GeneratorOptions{};
+  options.escort = true;
+  options.escort_offset_R.x() = std::nan("");
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("escort_offset_R"), std::string::npos) << why;
   EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
   ChannelOptions offset;
   offset.anchor_offset_m[99] = 0.1;  // the office layout has anchors 0..4
