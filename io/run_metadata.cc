@@ -50,7 +50,7 @@ std::string RunMetadataPath(const std::string& data_path) { return data_path + "
 std::string FormatRunMetadata(const RunMetadata& m) {
   Json sets = Json::array();
   for (const auto& [key, value] : m.sets) sets.push_back(Json{{"key", key}, {"value", value}});
-  const Json j = {{"format", kFormat},
+  Json j = {{"format", kFormat},
                   {"version", kVersion},
                   {"uwbsim_version", m.uwbsim_version},
                   {"scene", m.scene},
@@ -65,6 +65,10 @@ std::string FormatRunMetadata(const RunMetadata& m) {
                   {"tag_link", m.tag_link},
                   {"tag_z_m", m.tag_z_m},
                   {"data_format", m.data_format}};
+  Json draws = Json::array();
+  for (const auto& [key, value] : m.randomization) draws.push_back(Json{{"key", key}, {"value", value}});
+  j["randomization"] = Json{{"enabled", m.randomized}, {"draws", draws}};
+  j["escort"] = m.escort;
   return j.dump(2) + "\n";
 }
 
@@ -109,6 +113,25 @@ RunMetadata ReadRunMetadata(const std::string& path) {
   m.tag_link = String(j, path, "tag_link");
   m.tag_z_m = Number(j, path, "tag_z_m");
   m.data_format = String(j, path, "data_format");
+  const auto r = j.find("randomization");
+  if (r != j.end()) {
+    if (!r->is_object()) Bad(path, "randomization", "an object {enabled, draws}");
+    const Json& enabled = Field(*r, path + ": randomization", "enabled");
+    if (!enabled.is_boolean()) Bad(path, "randomization.enabled", "true or false");
+    m.randomized = enabled.get<bool>();
+    const Json& draws = Field(*r, path + ": randomization", "draws");
+    if (!draws.is_array()) Bad(path, "randomization.draws", "an array of {key, value}");
+    for (size_t i = 0; i < draws.size(); ++i) {
+      const std::string where = path + ": randomization.draws[" + std::to_string(i) + "]";
+      if (!draws[i].is_object()) Bad(path, "randomization.draws[" + std::to_string(i) + "]", "an object {key, value}");
+      m.randomization.emplace_back(String(draws[i], where, "key"), Number(draws[i], where, "value"));
+    }
+  }
+  const auto escort = j.find("escort");
+  if (escort != j.end()) {
+    if (!escort->is_boolean()) Bad(path, "escort", "true or false");
+    m.escort = escort->get<bool>();
+  }
   return m;
 }
 

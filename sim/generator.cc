@@ -15,6 +15,10 @@ bool GeneratorOptions::IsValid(std::string* why) const {
     *why = "duration_s: expected a duration >= 0 s (0 = one lap)";
     return false;
   }
+  if (!escort_offset_R.allFinite()) {
+    *why = "escort_offset_R: expected a finite offset in metres";
+    return false;
+  }
   if (!(std_window_s > 0.0)) {
     *why = "std window: expected a positive number of seconds";
     return false;
@@ -46,7 +50,9 @@ Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelO
   }
   materials_ = scene.materials;
   const int robot_material = EnsureRobotMaterial(&materials_);
+  const int human_material = options_.escort ? EnsureHumanMaterial(&materials_) : -1;
   world_ = std::make_unique<World>(scene, &robot, robot_material);
+  if (options_.escort) escort_ = static_cast<long>(world_->AddCompanion(0.22, 1.75, human_material));
   channel_ = std::make_unique<ChannelModel>(channel, materials_, options_.seed);
   follower_ = std::make_unique<TrajectoryFollower>(*trajectory_);
   duration_s_ = options_.duration_s > 0.0 ? options_.duration_s : follower_->LapDuration();
@@ -69,16 +75,26 @@ bool Generator::Next(Tick* tick) {
   tick->rows.clear();
   tick->lost_anchor_ids.clear();
   world_->SetRobotPose(tick->X_WR);
+  if (escort_ >= 0) {
+    world_->SetCompanionPosition(static_cast<size_t>(escort_),
+                                 pose.p_W + Eigen::Rotation2Dd(pose.yaw_rad) * options_.escort_offset_R);
+  }
   world_->SetTime(t_s);
 
   for (const core::Anchor& anchor : layout_->anchors) {
     const DirectPath direct = world_->CastDirect(tick->p_WT, anchor.p_WA);
     ReflectedPath reflection;
+    DiffractedPath diffraction;
     const ReflectedPath* reflection_ptr = nullptr;
-    if (!channel_->DirectPathDetectable(direct) && world_->FindReflection(tick->p_WT, anchor.p_WA, &reflection)) {
-      reflection_ptr = &reflection;
+    const DiffractedPath* diffraction_ptr = nullptr;
+    if (!channel_->DirectPathDetectable(direct)) {
+      if (world_->FindReflection(tick->p_WT, anchor.p_WA, &reflection)) reflection_ptr = &reflection;
+      if (options_.diffraction &&
+          world_->FindDiffraction(tick->p_WT, anchor.p_WA, &diffraction, channel_->MaxDiffractionExcessM(direct.length_m))) {
+        diffraction_ptr = &diffraction;
+      }
     }
-    const std::optional<ChannelOutput> out = channel_->Measure(t_s, anchor.id, direct, reflection_ptr);
+    const std::optional<ChannelOutput> out = channel_->Measure(t_s, anchor.id, direct, reflection_ptr, diffraction_ptr);
     if (!out) {
       tick->lost_anchor_ids.push_back(anchor.id);
       ++summary_.lost;
@@ -100,9 +116,7 @@ bool Generator::Next(Tick* tick) {
     g.true_range_m = direct.length_m;
     g.p_WT = tick->p_WT;
     g.tag_yaw_rad = pose.yaw_rad;
-    if (out->condition == core::Condition::kNlosHard && reflection_ptr != nullptr) {
-      row.truth.p_WReflection = reflection.p_WBounce;
-    }
+    if (out->condition == core::Condition::kNlosHard) row.truth.p_WReflection = out->p_W_turn;
     ++summary_.rows;
     ++summary_.rows_by_condition[out->condition];
     ++summary_.rows_by_anchor[anchor.id];
