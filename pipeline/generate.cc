@@ -21,11 +21,21 @@
 namespace uwb::pipeline {
 namespace {
 
-// Applies every set to the scene (material.*) or the channel options; unknown keys fail.
+// The one generator key a set may carry: "diffraction" 0/1 (the physics ablation of bench/fidelity).
+bool ApplyGeneratorSet(const std::string& key, const std::string& value, bool* diffraction) {
+  if (key != "diffraction") return false;
+  if (value != "0" && value != "1") core::ThrowInputError("set " + key + "=" + value, "expected 0 or 1");
+  if (diffraction != nullptr) *diffraction = value == "1";
+  return true;
+}
+
+// Applies every set to the scene (material.*), the generator (diffraction) or the channel options;
+// unknown keys fail.
 void ApplySets(const std::vector<std::pair<std::string, std::string>>& sets, sim::Scene* scene,
-               sim::ChannelOptions* channel) {
+               sim::ChannelOptions* channel, bool* diffraction = nullptr) {
   for (const auto& [key, value] : sets) {
     if (sim::ApplySceneOverride(scene, key, value)) continue;
+    if (ApplyGeneratorSet(key, value, diffraction)) continue;
     std::string why;
     if (!channel->Set(key, value, &why)) core::ThrowInputError("set " + key + "=" + value, why);
   }
@@ -217,7 +227,8 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
     for (const auto& [key, value] : draws) as_sets.emplace_back(key, FormatValue(value));
     ApplySets(as_sets, &scene, &channel);
   }
-  ApplySets(options.sets, &scene, &channel);
+  bool diffraction = sim::GeneratorOptions{}.diffraction;
+  ApplySets(options.sets, &scene, &channel, &diffraction);
   const sim::RobotModel robot =
       sim::LoadRobot(options.robot_urdf.empty() ? sim::DefaultRobotPath() : options.robot_urdf, options.tag_link);
 
@@ -228,6 +239,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   generator_options.rate_hz = options.rate_hz;
   generator_options.seed = options.seed;
   generator_options.escort = options.escort;
+  generator_options.diffraction = diffraction;
   sim::Generator gen(scene, robot, channel, generator_options);
 
   GenerateReport report;

@@ -166,6 +166,22 @@ TEST(Generate, EscortIsRecordedAndChangesTheData) {
   EXPECT_TRUE(testing::ReadFile(dir + "/escort.csv") != testing::ReadFile(dir + "/alone.csv"));
 }
 
+TEST(Generate, DiffractionSetSwitchesTheEdgePathsOff) {
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions o = Short(dir + "/with.csv");
+  o.scene = "lobby";
+  o.layout = "";
+  o.duration_s = 20.0;
+  Generate(o);
+  o.out = dir + "/without.csv";
+  o.sets = {{"diffraction", "0"}};
+  Generate(o);
+  EXPECT_NE(testing::ReadFile(dir + "/with.csv"), testing::ReadFile(dir + "/without.csv"));
+  EXPECT_EQ(io::ReadRunMetadata(dir + "/without.csv.meta.json").sets[0].first, "diffraction");
+  o.sets = {{"diffraction", "maybe"}};
+  EXPECT_THROW(Generate(o), core::InputError);
+}
+
 TEST(Generate, LinkTrackRunGetsMetadataToo) {
   const std::string dir = testing::MakeTempDir();
   GenerateOptions o = Short(dir + "/run.bin");
