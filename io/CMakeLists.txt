@@ -6,6 +6,7 @@ find_package(nlohmann_json REQUIRED)
 add_library(uwb_io
   linktrack_log.cc
   measurement_log.cc
+  recipe.cc
   run_metadata.cc
 )
 add_library(uwb::io ALIAS uwb_io)

@@ -2,5 +2,6 @@ uwb_add_test(NAME io_tests
   SOURCES
     linktrack_log_test.cc
     measurement_log_test.cc
+    recipe_test.cc
     run_metadata_test.cc
   LIBS uwb::io)
