@@ -24,12 +24,13 @@ std::string WithFlagNames(const std::string& message) {
   // The struct a message names first goes: the flag says it.
   static const std::vector<std::string> kStructs = {"localize options: ", "generator options: ", "sweep options: ",
                                                     "train options: ",    "generate options: ",  "render options: ",
-                                                    "plot options: ",     "solver options: "};
+                                                    "plot options: ",     "solver options: ",  "dataset options: "};
   // Common words, replaced only where a message starts with them (the field a message is about).
   static const std::vector<std::pair<std::string, std::string>> kLeading = {
       {"set ", "--set "},         {"set", "--set"},         {"channel options", "--set"}, {"methods", "--methods"},
       {"features", "--features"}, {"hidden", "--hidden"},   {"out", "--out"},             {"data", "--data"},
-      {"start", "--start"},       {"scene", "--scene"},   {"results", "--results"}};
+      {"start", "--start"},       {"scene", "--scene"},   {"results", "--results"},
+      {"shard", "--shard"},       {"recipe", "--recipe"}};
   auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
   std::string s = message;
   for (const std::string& prefix : kStructs) {
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddFeaturesCommand(app);
   uwb::apps::AddTrainCommand(app);
   uwb::apps::AddClassifyCommand(app);
+  uwb::apps::AddDatasetCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

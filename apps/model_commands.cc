@@ -122,8 +122,11 @@ void AddTrainCommand(CLI::App& app) {
       "  uwbsim train --data ../shared/data/ewine_features.csv --features rx,fp,rssd --hidden 3x100 \\\n"
       "      --epochs 20 --out ewine.uwbmodel\n"
       "  uwbsim train --data los.csv,nlos.csv --features rx,fp,rssd,std --out office.uwbmodel\n"
+      "  uwbsim train --data data/training --features rx,fp,rssd,std --out training.uwbmodel\n"
       "  uwbsim train --sweep --data ../shared/data/ewine_features.csv --features rx,fp,rssd");
-  cmd->add_option("--data", job.data, "labelled CSV file(s): comma-separated or repeated (LOS and NLOS may be separate files)")
+  cmd->add_option("--data", job.data,
+                  "labelled CSV file(s), comma-separated or repeated (LOS and NLOS may be separate files); a dataset\n"
+                  "folder from `uwbsim dataset` (or its manifest.json) stands for all its runs")
       ->required()
       ->delimiter(',');
   cmd->add_option("--features", job.features.names, "comma-separated, in input order: rx,fp,rssd,std,range (or 'all')")

@@ -3,12 +3,14 @@
 find_package(nlohmann_json REQUIRED)
 
 add_library(uwb_pipeline
+  dataset.cc
   frames.cc
   generate.cc
   localize.cc
   messages.cc
   models.cc
   render.cc
+  shard.cc
 )
 add_library(uwb::pipeline ALIAS uwb_pipeline)
 target_include_directories(uwb_pipeline PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -12,6 +12,7 @@
 #include "io/measurement_log.h"
 #include "model/classifier.h"
 #include "model/mlp.h"
+#include "pipeline/dataset.h"
 
 namespace uwb::pipeline {
 namespace {
@@ -29,7 +30,7 @@ std::string Fixed(double v, int decimals) {
 std::vector<core::MeasurementLog> LoadAll(const std::vector<std::string>& paths, const Messages& messages) {
   if (paths.empty()) core::ThrowInputError("data", "expected at least one file");
   std::vector<core::MeasurementLog> logs;
-  for (const std::string& p : paths) logs.push_back(LoadNonEmptyLog(p, messages));
+  for (const std::string& p : ExpandDatasetPaths(paths)) logs.push_back(LoadNonEmptyLog(p, messages));
   return logs;
 }
 

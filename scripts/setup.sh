@@ -8,6 +8,7 @@ packages=(
   libbullet-dev libeigen3-dev liburdfdom-dev libceres-dev libosmesa6-dev
   libgtest-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libstb-dev
   ffmpeg gnuplot-nox fonts-dejavu-core
+  parallel  # GNU parallel: the sharded-dataset test runs its shards through it
   python3 python3-numpy
 )
 if [[ "${1:-}" == "--with-bench" ]]; then

@@ -1,6 +1,8 @@
+find_package(nlohmann_json REQUIRED)
 uwb_add_test(NAME pipeline_tests
   SOURCES
+    dataset_test.cc
     generate_test.cc
     localize_test.cc
     models_test.cc
-  LIBS uwb::pipeline)
+  LIBS uwb::pipeline nlohmann_json::nlohmann_json)

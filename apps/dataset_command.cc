@@ -1,0 +1,73 @@
+// `uwbsim dataset` and `uwbsim merge`: flags into pipeline::DatasetOptions / MergeOptions, then
+// pipeline/dataset.h.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "pipeline/dataset.h"
+
+namespace uwb::apps {
+namespace {
+
+struct DatasetArgs {
+  pipeline::DatasetOptions options;
+  std::string shard;
+  bool quiet = false;
+};
+
+void RunDataset(DatasetArgs& args) {
+  if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
+  const pipeline::DatasetReport r = pipeline::Dataset(args.options, StderrMessages(args.quiet));
+  std::printf("wrote %s: %d of %d run(s) (%d generated, %d kept), %ld rows\n", r.manifest.c_str(), r.runs_in_shard,
+              r.runs_planned, r.runs_generated, r.runs_kept, r.rows);
+}
+
+void RunMerge(const pipeline::MergeOptions& options) {
+  const pipeline::DatasetReport r = pipeline::MergeDatasets(options, StderrMessages());
+  std::printf("wrote %s: %d run(s), %ld rows\n", r.manifest.c_str(), r.runs_planned, r.rows);
+}
+
+}  // namespace
+
+void AddDatasetCommand(CLI::App& app) {
+  auto args = std::make_shared<DatasetArgs>();
+  CLI::App* cmd = app.add_subcommand("dataset", "Generate a labelled training set from a recipe (scenes x layouts x "
+                                                "trajectories x seeds)");
+  cmd->footer(
+      "Runs `generate` once per run of the recipe (scenes/recipes/README.md: scenes, layouts, trajectories, seed\n"
+      "ranges, durations, rates and --set overrides, each a value or a [min, max] range drawn per run) and writes\n"
+      "into --out one CSV and its .meta.json per run, named run-NNNN-<scene>-<layout>-<trajectory>-s<seed>.csv,\n"
+      "then manifest.json (rows per class and condition per run, totals, parameters, the uwbsim version).\n"
+      "The same recipe gives the same bytes. The recipe is checked whole before anything is written.\n"
+      "--shard K/N writes only runs K, K+N, K+2N, ... (1-based) and partial-K-of-N.json instead of manifest.json;\n"
+      "`uwbsim merge` combines the N folders into exactly what one unsharded run writes. Every file is written\n"
+      "atomically; after a kill, --resume keeps the runs that are complete and generates the rest.\n"
+      "Progress goes to stderr. `uwbsim train --data DIR` trains on a dataset folder (or its manifest.json).\n"
+      "Examples:\n"
+      "  uwbsim dataset --recipe scenes/recipes/training.yaml --out data/training\n"
+      "  parallel uwbsim dataset --recipe R.yaml --out part{} --shard {}/3 ::: 1 2 3 && \\\n"
+      "      uwbsim merge part1 part2 part3 --out data/training");
+  cmd->add_option("--recipe", args->options.recipe, "Recipe YAML file (e.g. scenes/recipes/training.yaml)")->required();
+  cmd->add_option("--out", args->options.out, "Output folder (created; must be empty unless --resume)")->required();
+  cmd->add_option("--shard", args->shard, "Run only shard K of N (K/N, 1 <= K <= N), writing a partial output");
+  cmd->add_flag("--resume", args->options.resume,
+                "Finish a killed run in --out: keep runs whose CSV and sidecar are complete and match the recipe");
+  cmd->add_flag("--quiet", args->quiet, "No progress lines");
+  cmd->callback([args] { RunDataset(*args); });
+
+  auto merge = std::make_shared<pipeline::MergeOptions>();
+  CLI::App* m = app.add_subcommand("merge", "Combine the partial outputs of `dataset --shard K/N` into one dataset");
+  m->footer(
+      "Reads each folder's partial-K-of-N.json, checks that they come from one recipe (fingerprint, shard count,\n"
+      "uwbsim version) and together hold every shard once, copies the run files into --out (atomically; nothing\n"
+      "is copied onto itself when --out is one of the inputs) and writes manifest.json: the same bytes as an\n"
+      "unsharded `uwbsim dataset` of the same recipe.\n"
+      "Example: uwbsim merge part1 part2 part3 --out data/training");
+  m->add_option("inputs", merge->inputs, "Partial output folders")->required();
+  m->add_option("--out", merge->out, "Output folder (created)")->required();
+  m->callback([merge] { RunMerge(*merge); });
+}
+
+}  // namespace uwb::apps

@@ -1,0 +1,596 @@
+#include "pipeline/dataset.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/csv.h"
+#include "core/error.h"
+#include "io/run_metadata.h"
+#include "sim/channel_model.h"
+#include "sim/scene.h"
+
+namespace uwb::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kManifestFormat = "uwbsim-dataset-manifest";
+constexpr int kManifestVersion = 1;
+constexpr const char* kManifestName = "manifest.json";
+constexpr size_t kMaxRuns = 100000;
+
+uint64_t Fnv1a(const std::string& text, uint64_t h = 0xcbf29ce484222325ULL) {
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::string Hex64(uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+// [A-Za-z0-9_.] kept, anything else '_', so names are safe in any shell and file system.
+std::string SafeName(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' ? c : '_';
+  return out.empty() ? "_" : out;
+}
+
+std::string Fixed3(double v) {
+  std::string s;
+  core::AppendFixed(&s, v, 3);
+  return s;
+}
+
+// The value of `v` for one run: the scalar, or a draw in [min, max] keyed by the run's identity.
+std::string Resolve(const io::RecipeValue& v, const std::string& identity, const std::string& key) {
+  if (!v.is_range) return v.text;
+  const uint64_t h = SplitMix64(Fnv1a(identity + "|" + key));
+  const double u = static_cast<double>(h >> 11) * 0x1.0p-53;  // [0, 1)
+  return Fixed3(v.min + u * (v.max - v.min));
+}
+
+std::string SceneSource(const io::Recipe& recipe, const std::string& scene) {
+  for (const std::string& b : sim::BuiltInSceneNames()) {
+    if (scene == b) return scene;
+  }
+  if (scene.empty() || scene[0] == '/' || recipe.dir == ".") return scene;
+  return recipe.dir + "/" + scene;
+}
+
+// Checks that every set key and value (both ends of a range) is accepted by the scene or the channel.
+void CheckSets(const io::Recipe& recipe, const io::RecipeEntry& e, const std::string& where, const sim::Scene& scene) {
+  for (const auto& [key, value] : e.sets) {
+    std::vector<std::string> texts;
+    if (value.is_range) {
+      texts = {Fixed3(value.min), Fixed3(value.max)};
+    } else {
+      texts = {value.text};
+    }
+    for (const std::string& text : texts) {
+      sim::Scene copy = scene;
+      sim::ChannelOptions channel;
+      try {
+        if (!sim::ApplySceneOverride(&copy, key, text)) {
+          std::string why;
+          if (!channel.Set(key, text, &why)) core::ThrowInputError(key + "=" + text, why);
+          if (!channel.IsValid(&why)) core::ThrowInputError(key + "=" + text, why);
+        }
+      } catch (const core::InputError& error) {
+        core::ThrowInputError(io::RecipeWhere(recipe, value.line), where + ".set." + key + ": " + error.what());
+      }
+    }
+  }
+}
+
+bool IsDirectory(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+bool IsFile(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+long FileSize(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
+}
+
+std::string Join(const std::string& dir, const std::string& name) { return dir + "/" + name; }
+
+std::string PartialName(const ShardSpec& s) {
+  return "partial-" + std::to_string(s.index) + "-of-" + std::to_string(s.count) + ".json";
+}
+
+bool IsPartialName(const std::string& name) { return name.rfind("partial-", 0) == 0 && name.size() > 13 && name.substr(name.size() - 5) == ".json"; }
+
+// A hidden temporary left by a killed AtomicFile (".<name>.tmp.<pid>.<n>").
+bool IsStaleTemporary(const std::string& name) { return name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos; }
+
+std::vector<std::string> Entries(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) core::ThrowInputError(path, "cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What the manifest says about a run (also what a partial manifest carries).
+Json RunEntry(const DatasetRun& run, const io::RunMetadata& meta, const RowCounts& counts, long bytes) {
+  Json sets = Json::array();
+  for (const auto& [k, v] : run.generate.sets) sets.push_back(Json{{"key", k}, {"value", v}});
+  return Json{{"index", run.index},
+              {"file", run.file},
+              {"meta", io::RunMetadataPath(run.file)},
+              {"scene", run.scene},
+              {"scene_source", run.generate.scene},
+              {"layout", meta.layout},
+              {"trajectory", meta.trajectory},
+              {"seed", run.generate.seed},
+              {"parameters",
+               {{"duration_s", meta.duration_s},
+                {"rate_hz", run.generate.rate_hz},
+                {"randomize", run.generate.randomize},
+                {"sets", sets}}},
+              {"bytes", bytes},
+              {"rows", counts.rows},
+              {"rows_by_class", {{"los", counts.los}, {"nlos", counts.nlos}}},
+              {"rows_by_condition",
+               {{"los", counts.cond_los}, {"nlos_soft", counts.nlos_soft}, {"nlos_hard", counts.nlos_hard}}}};
+}
+
+long GetLong(const Json& j, const char* a, const char* b = nullptr) {
+  const Json& v = b == nullptr ? j.at(a) : j.at(a).at(b);
+  return v.get<long>();
+}
+
+// The whole manifest (shard 1/1) or a partial one: runs in index order, then totals.
+std::string FormatManifest(const std::string& fingerprint, int runs_planned, const ShardSpec& shard,
+                           const std::vector<Json>& runs) {
+  long rows = 0, bytes = 0, los = 0, nlos = 0, c_los = 0, soft = 0, hard = 0;
+  for (const Json& r : runs) {
+    rows += GetLong(r, "rows");
+    bytes += GetLong(r, "bytes");
+    los += GetLong(r, "rows_by_class", "los");
+    nlos += GetLong(r, "rows_by_class", "nlos");
+    c_los += GetLong(r, "rows_by_condition", "los");
+    soft += GetLong(r, "rows_by_condition", "nlos_soft");
+    hard += GetLong(r, "rows_by_condition", "nlos_hard");
+  }
+  Json j = {{"format", kManifestFormat}, {"version", kManifestVersion}, {"uwbsim_version", Version()},
+            {"fingerprint", fingerprint}};
+  if (!shard.whole()) j["shard"] = shard.ToString();
+  j["runs_planned"] = runs_planned;
+  j["runs"] = runs;
+  j["totals"] = {{"runs", static_cast<long>(runs.size())},
+                 {"rows", rows},
+                 {"bytes", bytes},
+                 {"rows_by_class", {{"los", los}, {"nlos", nlos}}},
+                 {"rows_by_condition", {{"los", c_los}, {"nlos_soft", soft}, {"nlos_hard", hard}}}};
+  return j.dump(2) + "\n";
+}
+
+struct Manifest {
+  std::string path;
+  std::string fingerprint;
+  std::string uwbsim_version;
+  ShardSpec shard;
+  int runs_planned = 0;
+  std::vector<Json> runs;
+};
+
+Manifest ReadManifest(const std::string& path) {
+  Manifest m;
+  m.path = path;
+  Json j;
+  try {
+    j = Json::parse(ReadText(path));
+  } catch (const Json::parse_error& e) {
+    core::ThrowInputError(path, std::string("invalid JSON: ") + e.what());
+  }
+  try {
+    if (!j.is_object() || j.value("format", "") != kManifestFormat) {
+      core::ThrowInputError(path, std::string("field 'format': expected \"") + kManifestFormat + "\"");
+    }
+    if (j.at("version").get<int>() != kManifestVersion) {
+      core::ThrowInputError(path, "field 'version': expected " + std::to_string(kManifestVersion));
+    }
+    m.fingerprint = j.at("fingerprint").get<std::string>();
+    m.uwbsim_version = j.at("uwbsim_version").get<std::string>();
+    if (j.contains("shard")) m.shard = ParseShard(j.at("shard").get<std::string>());
+    m.runs_planned = j.at("runs_planned").get<int>();
+    for (const Json& r : j.at("runs")) {
+      r.at("index").get<int>();
+      r.at("file").get<std::string>();
+      r.at("meta").get<std::string>();
+      GetLong(r, "bytes");
+      m.runs.push_back(r);
+    }
+  } catch (const Json::exception& e) {
+    core::ThrowInputError(path, std::string("not a dataset manifest: ") + e.what());
+  }
+  return m;
+}
+
+// The metadata generate writes for this run, where the plan fixes it.
+bool MatchesPlan(const DatasetRun& run, const io::RunMetadata& meta) {
+  const GenerateOptions& g = run.generate;
+  return meta.uwbsim_version == Version() && meta.scene == run.scene && meta.scene_source == g.scene &&
+         (g.layout.empty() || meta.layout == g.layout) && (g.trajectory.empty() || meta.trajectory == g.trajectory) &&
+         meta.seed == g.seed && meta.rate_hz == g.rate_hz && (g.duration_s == 0.0 || meta.duration_s == g.duration_s) &&
+         meta.sets == g.sets && meta.data_format == "csv";
+}
+
+void CopyAtomically(const std::string& from, const std::string& to) {
+  std::FILE* in = std::fopen(from.c_str(), "rb");
+  if (in == nullptr) core::ThrowInputError(from, "cannot open the file to copy");
+  core::AtomicFile out(to);
+  std::vector<char> buffer(1 << 20);
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), in)) > 0) out.Write(std::string_view(buffer.data(), n));
+  const bool failed = std::ferror(in) != 0;
+  std::fclose(in);
+  if (failed) core::ThrowInputError(from, "read error while copying");
+  out.Commit();
+}
+
+bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
+}  // namespace
+
+// ---- plan ---------------------------------------------------------------------------------------
+
+DatasetPlan PlanDataset(const io::Recipe& recipe) {
+  DatasetPlan plan;
+  std::string canonical = std::string("uwbsim ") + Version() + "\n";
+  for (size_t i = 0; i < recipe.entries.size(); ++i) {
+    const io::RecipeEntry& e = recipe.entries[i];
+    const std::string where = "runs[" + std::to_string(i) + "]";
+    const std::string source = SceneSource(recipe, e.scene);
+    sim::Scene scene;
+    try {
+      scene = sim::LoadScene(source);
+    } catch (const core::InputError& error) {
+      core::ThrowInputError(io::RecipeWhere(recipe, e.scene_line), where + ".scene: '" + e.scene + "': " + error.what());
+    }
+    std::vector<std::string> layouts = e.layouts.empty() ? std::vector<std::string>{scene.default_layout} : e.layouts;
+    std::vector<std::string> trajectories =
+        e.trajectories.empty() ? std::vector<std::string>{scene.default_trajectory} : e.trajectories;
+    try {
+      for (const std::string& l : layouts) scene.Layout(l);
+    } catch (const core::InputError& error) {
+      core::ThrowInputError(io::RecipeWhere(recipe, e.layouts_line), where + ".layouts: " + error.what());
+    }
+    try {
+      for (const std::string& t : trajectories) scene.FindTrajectory(t);
+    } catch (const core::InputError& error) {
+      core::ThrowInputError(io::RecipeWhere(recipe, e.trajectories_line), where + ".trajectories: " + error.what());
+    }
+    CheckSets(recipe, e, where, scene);
+    const uint64_t seeds = e.seed_last - e.seed_first + 1;
+    if (seeds > kMaxRuns || plan.runs.size() + layouts.size() * trajectories.size() * seeds > kMaxRuns) {
+      core::ThrowInputError(io::RecipeWhere(recipe, e.seeds_line),
+                            where + ".seeds: expected at most " + std::to_string(kMaxRuns) + " runs in a recipe");
+    }
+    for (const std::string& layout : layouts) {
+      for (const std::string& trajectory : trajectories) {
+        for (uint64_t seed = e.seed_first; seed <= e.seed_last; ++seed) {
+          DatasetRun run;
+          run.index = static_cast<int>(plan.runs.size());
+          run.scene = scene.name;
+          run.line = e.line;
+          const std::string identity =
+              std::to_string(i) + "|" + layout + "|" + trajectory + "|" + std::to_string(seed);
+          GenerateOptions& g = run.generate;
+          g.scene = source;
+          g.layout = layout;
+          g.trajectory = trajectory;
+          g.seed = seed;
+          g.duration_s = std::stod(Resolve(e.duration_s, identity, "duration_s"));
+          g.rate_hz = std::stod(Resolve(e.rate_hz, identity, "rate_hz"));
+          g.randomize = e.randomize;
+          for (const auto& [key, value] : e.sets) g.sets.emplace_back(key, Resolve(value, identity, "set." + key));
+          char prefix[32];
+          std::snprintf(prefix, sizeof prefix, "run-%04d-", run.index);
+          run.file = prefix + SafeName(scene.name) + "-" + SafeName(layout) + "-" + SafeName(trajectory) + "-s" +
+                     std::to_string(seed) + ".csv";
+          g.out = run.file;
+          canonical += run.file + "|" + g.scene + "|" + run.scene + "|" + layout + "|" + trajectory + "|" +
+                       std::to_string(seed) + "|" + Fixed3(g.duration_s) + "|" + Fixed3(g.rate_hz) + "|" +
+                       (g.randomize ? "r" : "-");
+          for (const auto& [k, v] : g.sets) canonical += "|" + k + "=" + v;
+          canonical += "\n";
+          plan.runs.push_back(std::move(run));
+        }
+      }
+    }
+  }
+  plan.fingerprint = Hex64(Fnv1a(canonical));
+  return plan;
+}
+
+// ---- run ----------------------------------------------------------------------------------------
+
+bool DatasetOptions::IsValid(std::string* why) const {
+  if (recipe.empty()) {
+    *why = "recipe: expected a recipe YAML file";
+    return false;
+  }
+  if (out.empty()) {
+    *why = "out: expected an output folder";
+    return false;
+  }
+  return true;
+}
+
+RowCounts CountRows(const std::string& csv_path) {
+  core::CsvReader csv(csv_path);
+  const int c_los = csv.ColumnIndex("los");
+  const int c_cond = csv.ColumnIndex("condition");
+  if (c_los < 0 || c_cond < 0) core::ThrowInputError(csv_path + ":1", "expected columns 'los' and 'condition'");
+  RowCounts c;
+  while (csv.Next()) {
+    ++c.rows;
+    const std::string_view los = csv.Field(c_los);
+    if (los == "1") ++c.los;
+    if (los == "0") ++c.nlos;
+    const std::string_view cond = csv.Field(c_cond);
+    if (cond == "los") ++c.cond_los;
+    if (cond == "nlos_soft") ++c.nlos_soft;
+    if (cond == "nlos_hard") ++c.nlos_hard;
+  }
+  return c;
+}
+
+DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("dataset options", why);
+  const io::Recipe recipe = io::ReadRecipe(options.recipe);
+  const DatasetPlan plan = PlanDataset(recipe);
+  for (const DatasetRun& run : plan.runs) {
+    GenerateOptions check = run.generate;
+    if (!check.IsValid(&why)) {
+      core::ThrowInputError(io::RecipeWhere(recipe, run.line), why);
+    }
+  }
+  const std::string& dir = options.out;
+  const std::string manifest_path = Join(dir, options.shard.whole() ? kManifestName : PartialName(options.shard));
+  if (IsDirectory(dir)) {
+    const std::vector<std::string> names = Entries(dir);
+    if (!options.resume && !names.empty()) {
+      core::ThrowInputError("out", "folder '" + dir + "' is not empty: expected a new or empty folder (or resume, "
+                                   "to finish a killed run of the same recipe)");
+    }
+    for (const std::string& name : names) {
+      if (name != kManifestName && !IsPartialName(name)) continue;
+      const Manifest m = ReadManifest(Join(dir, name));
+      if (m.fingerprint != plan.fingerprint) {
+        core::ThrowInputError(Join(dir, name), "fingerprint " + m.fingerprint + " is another recipe's (this one is " +
+                                                   plan.fingerprint + "): expected a folder of the same recipe");
+      }
+    }
+  } else if (fs::exists(dir)) {
+    core::ThrowInputError("out", "'" + dir + "' exists and is not a folder");
+  } else {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) core::ThrowInputError("out", "cannot create folder '" + dir + "': " + ec.message());
+  }
+  if (options.resume) {
+    for (const std::string& name : Entries(dir)) {
+      if (IsStaleTemporary(name)) std::remove(Join(dir, name).c_str());
+    }
+  }
+
+  DatasetReport report;
+  report.runs_planned = static_cast<int>(plan.runs.size());
+  for (const DatasetRun& run : plan.runs) report.runs_in_shard += options.shard.Contains(run.index);
+  Messages quiet;
+  quiet.warning = messages.warning;
+  std::vector<Json> entries;
+  const auto start = std::chrono::steady_clock::now();
+  int done = 0;
+  for (const DatasetRun& run : plan.runs) {
+    if (!options.shard.Contains(run.index)) continue;
+    ++done;
+    const std::string path = Join(dir, run.file);
+    const std::string meta_path = io::RunMetadataPath(path);
+    bool kept = false;
+    io::RunMetadata meta;
+    RowCounts counts;
+    if (options.resume && IsFile(path) && IsFile(meta_path)) {
+      try {
+        meta = io::ReadRunMetadata(meta_path);
+        if (MatchesPlan(run, meta)) {
+          counts = CountRows(path);
+          kept = true;
+        }
+      } catch (const core::InputError&) {
+        kept = false;  // incomplete or another run's: generated again
+      }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!kept) {
+      std::remove(meta_path.c_str());  // never a stale sidecar beside a new CSV
+      GenerateOptions g = run.generate;
+      g.out = path;
+      meta = Generate(g, quiet).metadata;
+      counts = CountRows(path);
+      ++report.runs_generated;
+    } else {
+      ++report.runs_kept;
+    }
+    report.rows += counts.rows;
+    entries.push_back(RunEntry(run, meta, counts, FileSize(path)));
+    char line[512];
+    std::snprintf(line, sizeof line, "dataset: [%d/%d] %s: %ld rows (%ld LOS, %ld NLOS), %s in %.1f s", done,
+                  report.runs_in_shard, run.file.c_str(), counts.rows, counts.los, counts.nlos,
+                  kept ? "complete, kept" : "generated",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    messages.Note(line);
+  }
+  core::WriteFileAtomically(manifest_path,
+                            FormatManifest(plan.fingerprint, report.runs_planned, options.shard, entries));
+  report.manifest = manifest_path;
+  char line[256];
+  std::snprintf(line, sizeof line, "dataset: %d run(s), %ld rows in %.1f s; wrote %s", report.runs_in_shard,
+                report.rows, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                manifest_path.c_str());
+  messages.Note(line);
+  return report;
+}
+
+// ---- merge --------------------------------------------------------------------------------------
+
+DatasetReport MergeDatasets(const MergeOptions& options, const Messages& messages) {
+  if (options.inputs.empty()) core::ThrowInputError("inputs", "expected at least one partial output folder");
+  if (options.out.empty()) core::ThrowInputError("out", "expected an output folder");
+  std::vector<std::pair<Manifest, std::string>> partials;  // manifest, its folder
+  for (const std::string& dir : options.inputs) {
+    if (!IsDirectory(dir)) core::ThrowInputError(dir, "expected a folder written by dataset with a shard");
+    bool any = false;
+    for (const std::string& name : Entries(dir)) {
+      if (!IsPartialName(name)) continue;
+      partials.emplace_back(ReadManifest(Join(dir, name)), dir);
+      any = true;
+    }
+    if (!any) core::ThrowInputError(dir, "no partial-K-of-N.json in the folder: expected the output of a dataset shard");
+  }
+  const Manifest& first = partials.front().first;
+  std::map<int, std::string> shards;  // K -> manifest path
+  for (const auto& [m, dir] : partials) {
+    const auto differs = [&](const std::string& what) {
+      core::ThrowInputError(m.path, what + " differs from " + first.path + "'s: expected partial outputs of one recipe");
+    };
+    if (m.fingerprint != first.fingerprint) differs("the recipe fingerprint " + m.fingerprint);
+    if (m.uwbsim_version != first.uwbsim_version) differs("uwbsim_version " + m.uwbsim_version);
+    if (m.shard.count != first.shard.count) differs("the shard count " + std::to_string(m.shard.count));
+    if (m.runs_planned != first.runs_planned) differs("runs_planned");
+    if (!shards.emplace(m.shard.index, m.path).second) {
+      core::ThrowInputError(m.path, "shard " + m.shard.ToString() + " is also in " + shards[m.shard.index] +
+                                        ": expected each shard once");
+    }
+  }
+  for (int k = 1; k <= first.shard.count; ++k) {
+    if (!shards.count(k)) {
+      core::ThrowInputError("inputs", "shard " + std::to_string(k) + "/" + std::to_string(first.shard.count) +
+                                          " is missing: expected all " + std::to_string(first.shard.count) + " partial outputs");
+    }
+  }
+  std::vector<std::pair<Json, std::string>> runs;  // entry, source folder
+  for (const auto& [m, dir] : partials) {
+    for (const Json& r : m.runs) runs.emplace_back(r, dir);
+  }
+  std::sort(runs.begin(), runs.end(),
+            [](const auto& a, const auto& b) { return a.first.at("index").template get<int>() < b.first.at("index").template get<int>(); });
+  if (static_cast<int>(runs.size()) != first.runs_planned) {
+    core::ThrowInputError("inputs", "the partial outputs hold " + std::to_string(runs.size()) + " runs: expected " +
+                                        std::to_string(first.runs_planned));
+  }
+  std::error_code ec;
+  fs::create_directories(options.out, ec);
+  if (!IsDirectory(options.out)) core::ThrowInputError("out", "cannot create folder '" + options.out + "'");
+  DatasetReport report;
+  report.runs_planned = first.runs_planned;
+  std::vector<Json> entries;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Json& r = runs[i].first;
+    if (r.at("index").get<int>() != static_cast<int>(i)) {
+      core::ThrowInputError(runs[i].second, "run " + std::to_string(i) + " is missing or given twice");
+    }
+    const std::string file = r.at("file").get<std::string>();
+    const std::string meta = r.at("meta").get<std::string>();
+    const std::string from = Join(runs[i].second, file);
+    if (FileSize(from) != GetLong(r, "bytes") || !IsFile(Join(runs[i].second, meta))) {
+      core::ThrowInputError(from, "missing, or not the size its partial manifest records (" +
+                                      std::to_string(GetLong(r, "bytes")) + " bytes); run that shard again");
+    }
+    for (const std::string& name : {file, meta}) {
+      const std::string src = Join(runs[i].second, name);
+      const std::string dst = Join(options.out, name);
+      if (!SameFile(src, dst)) CopyAtomically(src, dst);
+    }
+    report.rows += GetLong(r, "rows");
+    entries.push_back(r);
+    ++report.runs_kept;
+  }
+  report.runs_in_shard = report.runs_planned;
+  report.manifest = Join(options.out, kManifestName);
+  core::WriteFileAtomically(report.manifest, FormatManifest(first.fingerprint, first.runs_planned, ShardSpec{}, entries));
+  messages.Note("merge: " + std::to_string(partials.size()) + " partial output(s), " + std::to_string(entries.size()) +
+                " runs, " + std::to_string(report.rows) + " rows; wrote " + report.manifest);
+  return report;
+}
+
+// ---- training inputs ----------------------------------------------------------------------------
+
+std::vector<std::string> ExpandDatasetPaths(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (const std::string& p : paths) {
+    std::string manifest;
+    if (IsDirectory(p)) {
+      manifest = Join(p, kManifestName);
+      if (!IsFile(manifest)) {
+        for (const std::string& name : Entries(p)) {
+          if (IsPartialName(name)) {
+            core::ThrowInputError(p, "holds " + name + " but no manifest.json: a shard's partial output; merge the "
+                                     "shards first");
+          }
+        }
+        core::ThrowInputError(p, "a folder without manifest.json: expected a dataset folder or data files");
+      }
+    } else if (p.size() >= 5 && p.substr(p.size() - 5) == ".json") {
+      manifest = p;
+    } else {
+      out.push_back(p);
+      continue;
+    }
+    const Manifest m = ReadManifest(manifest);
+    if (!m.shard.whole()) {
+      core::ThrowInputError(manifest, "a partial manifest (shard " + m.shard.ToString() + "): merge the shards first");
+    }
+    const size_t slash = manifest.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "." : manifest.substr(0, slash);
+    if (m.runs.empty()) core::ThrowInputError(manifest, "lists no runs");
+    for (const Json& r : m.runs) out.push_back(Join(dir, r.at("file").get<std::string>()));
+  }
+  return out;
+}
+
+}  // namespace uwb::pipeline

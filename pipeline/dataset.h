@@ -1,0 +1,99 @@
+#pragma once
+// A labelled training set from a recipe (io/recipe.h): one pipeline::Generate call per run, each run's
+// CSV and its run metadata sidecar under a deterministic name, then `manifest.json` (format below and in
+// scenes/recipes/README.md). Shardable (`--shard K/N`, pipeline/shard.h) with a merge that writes exactly
+// what an unsharded run writes, and resumable after a kill.
+//
+// Output folder of a whole run:
+//   run-0000-office-default-train_los-s1.csv            measurement CSV (generate's schema)
+//   run-0000-office-default-train_los-s1.csv.meta.json  its run metadata (io/run_metadata.h)
+//   ...
+//   manifest.json                                       written last
+// A shard K of N writes only its runs and `partial-K-of-N.json` (the manifest's format with a "shard"
+// field and only its runs) instead of manifest.json, so a partial folder is never taken for a dataset.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "io/recipe.h"
+#include "pipeline/generate.h"
+#include "pipeline/messages.h"
+#include "pipeline/shard.h"
+
+namespace uwb::pipeline {
+
+// One planned run.
+struct DatasetRun {
+  int index = 0;             // 0-based, in recipe order (entries, then layouts, trajectories, seeds)
+  std::string file;          // output CSV name inside the dataset folder
+  std::string scene;         // the scene's name: field
+  GenerateOptions generate;  // out is the file name only; Dataset puts it in the folder
+  int line = 0;              // recipe line of the entry, for messages
+};
+
+struct DatasetPlan {
+  std::vector<DatasetRun> runs;
+  // FNV-1a 64 (hex) of every run's parameters and file name and the uwbsim version: the identity merge and
+  // --resume check, the same on every host.
+  std::string fingerprint;
+};
+
+// Expands a recipe into runs and checks, before anything is written, that every scene loads, every layout
+// and trajectory exists, and every set key and value is accepted (ranges at both ends). Range values are
+// drawn here: uniform in [min, max], from a hash of (entry index, layout, trajectory, seed, key), rounded
+// to 3 decimals, so a run's parameters do not depend on the shard or on the other runs. Throws
+// core::InputError "<recipe>:<line>: runs[i].<key>: ..." otherwise.
+DatasetPlan PlanDataset(const io::Recipe& recipe);
+
+struct DatasetOptions {
+  std::string recipe;  // recipe YAML file
+  std::string out;     // output folder (created); must be empty unless resume
+  ShardSpec shard;     // 1/1 = everything
+  bool resume = false; // finish a killed run: keep runs whose CSV and sidecar are complete and match the plan
+
+  // False with the reason for an empty recipe or out.
+  bool IsValid(std::string* why) const;
+};
+
+struct DatasetReport {
+  int runs_planned = 0;    // in the whole recipe
+  int runs_in_shard = 0;
+  int runs_generated = 0;
+  int runs_kept = 0;       // already complete (resume)
+  long rows = 0;           // in this shard's runs
+  std::string manifest;    // path of manifest.json or partial-K-of-N.json
+};
+
+// Generates the runs of options.shard into options.out and writes the manifest (last, atomically). Every
+// file is written atomically, so a killed run leaves complete files only (and hidden temporaries, which
+// --resume removes). Throws core::InputError for a bad recipe (as ReadRecipe / PlanDataset, before
+// anything is written), a non-empty out without resume, or a folder holding another recipe's manifest.
+// One progress note per run.
+DatasetReport Dataset(const DatasetOptions& options, const Messages& messages = {});
+
+struct MergeOptions {
+  std::vector<std::string> inputs;  // partial output folders (each with one partial-K-of-N.json)
+  std::string out;                  // output folder; may be one of the inputs
+};
+
+// Combines partial outputs into exactly what an unsharded run writes (the same files, the same
+// manifest.json bytes). Throws core::InputError naming the folder for a missing partial manifest, partials
+// of different recipes (fingerprints), counts or versions, a shard given twice or missing, or a run file
+// missing or of another size than its sidecar says.
+DatasetReport MergeDatasets(const MergeOptions& options, const Messages& messages = {});
+
+// Training inputs: every path that is a dataset folder (with manifest.json) or a manifest.json is replaced
+// by the dataset's run CSVs, in manifest order; other paths are kept. Throws core::InputError for a folder
+// without manifest.json (naming a partial manifest when there is one: merge first) or a bad manifest.
+std::vector<std::string> ExpandDatasetPaths(const std::vector<std::string>& paths);
+
+// The row counts of a measurement CSV by class (los column) and condition.
+struct RowCounts {
+  long rows = 0;
+  long los = 0, nlos = 0;                          // by the los label
+  long cond_los = 0, nlos_soft = 0, nlos_hard = 0;  // by the condition column
+};
+// Throws core::InputError as core::CsvReader does, or for a file without los / condition columns.
+RowCounts CountRows(const std::string& csv_path);
+
+}  // namespace uwb::pipeline

@@ -1,0 +1,27 @@
+# The training set we recommend for the NLOS classifier (`uwbsim dataset --recipe scenes/recipes/training.yaml
+# --out data/training`, then `uwbsim train --data data/training`). Format: scenes/recipes/README.md.
+#
+# Why this mix: a classifier trained on one site learns that site's ranges and powers (issue 10: an
+# office-only model calls the corridor's long LOS ranges NLOS). So every built-in scene is in, each with
+# its training and test trajectories: three sites with different materials (concrete, glass, plasterboard,
+# metal), sizes (12 m office, 20 m lobby, 40 m corridor) and anchor counts (5, 8, 9), which spreads the
+# LOS ranges from under 1 m to about 35 m and puts NLOS rows at every range. Three seeds per run vary the
+# noise, the people's timing and the channel draws.
+#
+# randomize: false for now. Domain randomization (per-run and per-anchor antenna, path-loss, material and
+# noise draws; generate --randomize) is being written; `dataset` refuses `randomize: true` until it lands,
+# and then this recipe should switch it on (in `defaults`), since site-to-site variation is what it adds.
+version: 1
+defaults:
+  seeds: [1, 3]       # inclusive
+  duration_s: 120     # per run, simulated seconds (the issue's comparison runs are 120 s)
+  rate_hz: 50         # the paper's LinkTrack rate
+  randomize: false
+runs:
+  - scene: office
+    trajectories: [train_los, train_nlos, test]
+  - scene: lobby
+    trajectories: [train_los, train_nlos, test]
+  - scene: corridor
+    layouts: ["5", "8", "9"]
+    trajectories: [test]

@@ -1,0 +1,157 @@
+// `uwbsim dataset` and `uwbsim merge` end to end: 3 shards through GNU parallel merge to the unsharded
+// bytes, refused recipes exit 2 naming file:line and key with nothing written, a SIGKILLed run leaves
+// complete files only and --resume finishes it, and `train --data DIR` reads a dataset folder.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+#include "core/measurement_csv.h"
+#include "tests/testing/testing.h"
+
+namespace uwb {
+namespace {
+
+using testing::ReadFile;
+using testing::ShellQuote;
+
+class DatasetCli : public testing::UwbsimCliTest {
+ protected:
+  std::string Recipe(const std::string& text) {
+    const std::string path = dir_ + "/recipe.yaml";
+    testing::WriteFile(path, text);
+    return path;
+  }
+  std::map<std::string, std::string> Files(const std::string& dir) {
+    std::map<std::string, std::string> files;
+    for (const std::string& name : testing::ListDir(dir)) files[name] = ReadFile(dir + "/" + name);
+    return files;
+  }
+};
+
+// 5 runs, so that 3 shards get 2, 2 and 1.
+constexpr const char* kRecipe =
+    "defaults: {duration_s: 3}\n"
+    "runs:\n"
+    "  - {scene: office, trajectories: [train_los, train_nlos], seeds: [1, 2]}\n"
+    "  - {scene: corridor, layouts: ['5'], seeds: 4, set: {nlos_bias_scale: [0.8, 1.2]}}\n";
+
+TEST_F(DatasetCli, ThreeShardsThroughGnuParallelMergeToTheUnshardedBytes) {
+  std::string out;
+  if (testing::RunCommand("command -v parallel", &out) != 0) {
+    if (testing::RunningUnderCi()) GTEST_FAIL() << "GNU parallel is not installed (scripts/setup.sh installs it)";
+    GTEST_SKIP() << "GNU parallel is not installed (scripts/setup.sh installs it): sharding through it NOT checked";
+  }
+  const std::string recipe = Recipe(kRecipe);
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/whole", &out), 0) << out;
+  const std::string command = "parallel --will-cite --halt now,fail=1 -j 3 " + ShellQuote(bin_) +
+                              " dataset --quiet --recipe " + ShellQuote(recipe) + " --out " + ShellQuote(dir_) +
+                              "/part{} --shard {}/3 ::: 1 2 3";
+  ASSERT_EQ(testing::RunCommand(command, &out), 0) << out;
+  EXPECT_EQ(testing::ListDir(dir_ + "/part3").size(), 3u) << "1 run + its sidecar + partial-3-of-3.json";
+  ASSERT_EQ(Run("merge " + dir_ + "/part1 " + dir_ + "/part2 " + dir_ + "/part3 --out " + dir_ + "/merged", &out), 0)
+      << out;
+  const auto whole = Files(dir_ + "/whole");
+  EXPECT_EQ(whole.size(), 11u);  // 5 CSVs, 5 sidecars, manifest.json
+  EXPECT_EQ(Files(dir_ + "/merged"), whole);
+  // A missing shard is refused.
+  EXPECT_EQ(Run("merge " + dir_ + "/part1 " + dir_ + "/part3 --out " + dir_ + "/m2", &out), 2);
+  EXPECT_NE(out.find("shard 2/3 is missing"), std::string::npos) << out;
+}
+
+struct BadInput {
+  const char* name;
+  const char* recipe;
+  const char* extra_args;
+  const char* expected;  // in the one stderr line
+};
+
+class DatasetCliRefuses : public DatasetCli, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(DatasetCliRefuses, Exit2OneLineNothingWritten) {
+  const std::string recipe = Recipe(GetParam().recipe);
+  std::string out;
+  EXPECT_EQ(Run("dataset --recipe " + recipe + " --out " + dir_ + "/out " + GetParam().extra_args + " 2>&1", &out), 2);
+  std::string expected = GetParam().expected;
+  const size_t at = expected.find("RECIPE");
+  if (at != std::string::npos) expected.replace(at, 6, recipe);
+  EXPECT_NE(out.find(expected), std::string::npos) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << "one line: " << out;
+  EXPECT_FALSE(testing::FileExists(dir_ + "/out"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, DatasetCliRefuses,
+    ::testing::Values(
+        BadInput{"UnknownKey", "runs:\n  - scene: office\n    seed: 3\n", "", "RECIPE:3: runs[0].seed: unknown key"},
+        BadInput{"NoSuchScene", "runs:\n  - scene: office\n  - scene: warehouse\n", "",
+                 "RECIPE:3: runs[1].scene: 'warehouse': "},
+        BadInput{"ReversedSeeds", "runs:\n  - {scene: office, seeds: [5, 1]}\n", "",
+                 "RECIPE:2: runs[0].seeds: expected [first, last] with first <= last"},
+        BadInput{"ReversedRange", "defaults:\n  duration_s: [30, 10]\nruns: [{scene: office}]\n", "",
+                 "RECIPE:2: defaults.duration_s: expected a range [min, max] with min <= max"},
+        BadInput{"EmptyRange", "runs:\n  - {scene: office, rate_hz: []}\n", "", "RECIPE:2: runs[0].rate_hz: expected"},
+        BadInput{"BadShard", "runs: [{scene: office}]\n", "--shard 4/3", "--shard: expected K/N with 1 <= K <= N"},
+        BadInput{"ShardNotANumber", "runs: [{scene: office}]\n", "--shard one/3", "--shard: expected K/N"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+
+TEST_F(DatasetCli, AKilledRunLeavesCompleteFilesAndResumeFinishesIt) {
+  // 6 runs of 300 s: long enough that the kill lands mid-way.
+  const std::string recipe = Recipe("defaults: {duration_s: 300}\nruns:\n  - {scene: office, seeds: [1, 6]}\n");
+  const std::string killed = dir_ + "/killed";
+  const std::string first_sidecar = killed + "/run-0000-office-default-test-s1.csv.meta.json";
+  const std::string script = ShellQuote(bin_) + " dataset --quiet --recipe " + ShellQuote(recipe) + " --out " +
+                             ShellQuote(killed) + " & pid=$!; while [ ! -e " + ShellQuote(first_sidecar) +
+                             " ]; do sleep 0.005; done; kill -9 $pid; wait $pid; echo status $?";
+  std::string out;
+  testing::RunCommand(script, &out);
+  EXPECT_NE(out.find("status 137"), std::string::npos) << "killed by SIGKILL: " << out;
+  EXPECT_FALSE(testing::FileExists(killed + "/manifest.json"));
+  int csvs = 0;
+  for (const std::string& name : testing::ListDir(killed)) {
+    if (name[0] == '.' || name.size() < 4 || name.substr(name.size() - 4) != ".csv") continue;
+    ++csvs;
+    const std::string text = ReadFile(killed + "/" + name);
+    EXPECT_EQ(text.back(), '\n') << name;
+    EXPECT_NO_THROW(core::ReadMeasurementCsv(killed + "/" + name)) << name << " is complete";
+  }
+  EXPECT_GE(csvs, 1);
+  EXPECT_LT(csvs, 6);
+  EXPECT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + killed, &out), 2) << "not empty: needs --resume";
+  EXPECT_NE(out.find("is not empty"), std::string::npos) << out;
+  ASSERT_EQ(Run("dataset --recipe " + recipe + " --out " + killed + " --resume", &out), 0) << out;
+  EXPECT_NE(out.find("complete, kept"), std::string::npos) << out;
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/whole", &out), 0) << out;
+  EXPECT_EQ(Files(killed), Files(dir_ + "/whole")) << "no temporaries left, every file as an unkilled run writes it";
+}
+
+TEST_F(DatasetCli, TrainReadsADatasetFolderOrItsManifest) {
+  const std::string recipe = Recipe("defaults: {duration_s: 4}\nruns:\n  - {scene: office, trajectories: [train_los, train_nlos]}\n");
+  std::string out;
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/ds", &out), 0) << out;
+  const std::string common = " --features rx,fp,rssd,std --hidden 8 --epochs 1 --seed 3";
+  ASSERT_EQ(Run("train --data " + dir_ + "/ds" + common + " --out " + dir_ + "/a.uwbmodel", &out), 0) << out;
+  EXPECT_NE(out.find("from 2 file(s)"), std::string::npos) << out;
+  ASSERT_EQ(Run("train --data " + dir_ + "/ds/manifest.json" + common + " --out " + dir_ + "/b.uwbmodel", &out), 0)
+      << out;
+  const std::string files = dir_ + "/ds/run-0000-office-default-train_los-s1.csv," + dir_ +
+                            "/ds/run-0001-office-default-train_nlos-s1.csv";
+  ASSERT_EQ(Run("train --data " + files + common + " --out " + dir_ + "/c.uwbmodel", &out), 0) << out;
+  EXPECT_EQ(ReadFile(dir_ + "/a.uwbmodel"), ReadFile(dir_ + "/c.uwbmodel"));
+  EXPECT_EQ(ReadFile(dir_ + "/b.uwbmodel"), ReadFile(dir_ + "/c.uwbmodel"));
+  EXPECT_EQ(Run("train --data " + dir_ + common + " --out " + dir_ + "/d.uwbmodel", &out), 2);
+  EXPECT_NE(out.find("without manifest.json"), std::string::npos) << out;
+}
+
+TEST_F(DatasetCli, HelpDescribesShardsMergeAndResume) {
+  std::string out;
+  ASSERT_EQ(Run("dataset --help", &out), 0);
+  for (const char* s : {"--recipe", "--shard", "--resume", "manifest.json", "uwbsim merge"}) {
+    EXPECT_NE(out.find(s), std::string::npos) << s;
+  }
+  ASSERT_EQ(Run("merge --help", &out), 0);
+  EXPECT_NE(out.find("partial-K-of-N.json"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace uwb
