@@ -1,6 +1,12 @@
 #include "core/csv.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 
@@ -10,32 +16,72 @@
 namespace uwb::core {
 namespace {
 
-// Reads one line (without the trailing '\n' / '\r\n'). Returns false at EOF with nothing read.
-bool ReadLine(std::FILE* file, std::string* line) {
-  line->clear();
-  char buffer[4096];
-  bool any = false;
-  while (std::fgets(buffer, sizeof(buffer), file) != nullptr) {
-    any = true;
-    line->append(buffer);
-    if (!line->empty() && line->back() == '\n') break;
+constexpr size_t kBlockBytes = size_t{1} << 20;
+
+// Splits at commas. With last >= 0, only fields 0..last are stored and the rest are counted: *count is
+// the number of fields either way.
+void SplitUpTo(std::string_view text, int last, std::vector<std::string_view>* fields, size_t* count) {
+  fields->clear();
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  for (int k = 0; k <= last; ++k) {
+    const char* q = p;
+    while (q != end && *q != ',') ++q;  // fields are a few bytes: a byte loop beats a memchr call
+    fields->emplace_back(p, static_cast<size_t>(q - p));
+    if (q == end) {
+      *count = fields->size();
+      return;
+    }
+    p = q + 1;
   }
-  while (!line->empty() && (line->back() == '\n' || line->back() == '\r')) line->pop_back();
-  return any;
+  *count = fields->size() + 1 + static_cast<size_t>(std::count(p, end, ','));
 }
 
 void Split(std::string_view text, std::vector<std::string_view>* fields) {
   fields->clear();
-  size_t start = 0;
+  const char* p = text.data();
+  const char* const end = p + text.size();
   while (true) {
-    const size_t comma = text.find(',', start);
-    if (comma == std::string_view::npos) {
-      fields->push_back(text.substr(start));
+    const char* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<size_t>(end - p)));
+    if (comma == nullptr) {
+      fields->emplace_back(p, static_cast<size_t>(end - p));
       return;
     }
-    fields->push_back(text.substr(start, comma - start));
-    start = comma + 1;
+    fields->emplace_back(p, static_cast<size_t>(comma - p));
+    p = comma + 1;
   }
+}
+
+// The decimals uwbsim and the real logs write ("-12.345"): at most 15 digits, no exponent. Such a value is
+// mantissa / 10^k with both exact in a double, and IEEE division rounds that quotient correctly, so the
+// result is bit-identical to std::from_chars (which stays the path for anything else), at a fraction of
+// its cost. Returns false when the text is not of that form.
+bool ParsePlainDecimal(std::string_view text, double* value) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  bool negative = false;
+  if (p != end && (*p == '-' || *p == '+')) negative = *p++ == '-';
+  uint64_t mantissa = 0;
+  int digits = 0;
+  int decimals = 0;
+  bool point = false;
+  for (; p != end; ++p) {
+    const char c = *p;
+    if (c >= '0' && c <= '9') {
+      mantissa = mantissa * 10 + static_cast<uint64_t>(c - '0');
+      ++digits;
+      decimals += point;
+    } else if (c == '.' && !point) {
+      point = true;
+    } else {
+      return false;
+    }
+  }
+  if (digits == 0 || digits > 15) return false;
+  const double v = static_cast<double>(mantissa) / kPow10[decimals];
+  *value = negative ? -v : v;
+  return true;
 }
 
 std::string_view Trim(std::string_view s) {
@@ -47,10 +93,12 @@ std::string_view Trim(std::string_view s) {
 }  // namespace
 
 CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
-  file_ = std::fopen(path_.c_str(), "rb");
-  if (file_ == nullptr) ThrowInputError(path_, std::string("cannot open file: ") + std::strerror(errno));
-  std::string header_line;
-  if (!ReadLine(file_, &header_line)) ThrowInputError(path_, "file is empty, expected a CSV header line");
+  fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) ThrowInputError(path_, std::string("cannot open file: ") + std::strerror(errno));
+  buffer_.resize(kBlockBytes);
+  std::string_view first;
+  if (!NextLine(&first)) ThrowInputError(path_, "file is empty, expected a CSV header line");
+  std::string header_line(first);
   line_ = 1;
   // Strip a UTF-8 byte-order mark, as spreadsheets write one.
   if (header_line.rfind("\xEF\xBB\xBF", 0) == 0) header_line.erase(0, 3);
@@ -67,7 +115,7 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
 }
 
 CsvReader::~CsvReader() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (fd_ >= 0) ::close(fd_);
 }
 
 int CsvReader::ColumnIndex(std::string_view name) const {
@@ -75,14 +123,52 @@ int CsvReader::ColumnIndex(std::string_view name) const {
   return it == index_.end() ? -1 : it->second;
 }
 
+bool CsvReader::NextLine(std::string_view* line) {
+  while (true) {
+    const char* start = buffer_.data() + begin_;
+    const char* nl = static_cast<const char*>(std::memchr(start, '\n', end_ - begin_));
+    if (nl != nullptr || (eof_ && begin_ < end_)) {
+      const size_t length = nl != nullptr ? static_cast<size_t>(nl - start) : end_ - begin_;
+      begin_ += length + (nl != nullptr ? 1 : 0);
+      std::string_view text(start, length);
+      while (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+      *line = text;
+      return true;
+    }
+    if (eof_) return false;
+    // Keep the partial line, move it to the front, and fill the rest (growing for a line longer than a block).
+    const size_t kept = end_ - begin_;
+    if (begin_ > 0 && kept > 0) std::memmove(buffer_.data(), buffer_.data() + begin_, kept);
+    begin_ = 0;
+    end_ = kept;
+    if (buffer_.size() - end_ < kBlockBytes / 2) buffer_.resize(buffer_.size() * 2);
+    // read(2) straight into the block: stdio would copy every byte once more.
+    ssize_t n = 0;
+    do {
+      n = ::read(fd_, buffer_.data() + end_, buffer_.size() - end_);
+    } while (n < 0 && errno == EINTR);
+    if (n < 0) ThrowInputError(path_, std::string("read error: ") + std::strerror(errno));
+    if (n == 0) eof_ = true;
+    end_ += static_cast<size_t>(n);
+  }
+}
+
 bool CsvReader::Next() {
-  while (ReadLine(file_, &line_text_)) {
+  std::string_view text;
+  while (NextLine(&text)) {
     ++line_;
-    if (Trim(line_text_).empty()) continue;
-    Split(line_text_, &fields_);
-    if (fields_.size() != header_.size()) {
+    if (Trim(text).empty()) continue;
+    record_ = text;
+    size_t count = 0;
+    if (last_used_ >= 0) {
+      SplitUpTo(text, last_used_, &fields_, &count);
+    } else {
+      Split(text, &fields_);
+      count = fields_.size();
+    }
+    if (count != header_.size()) {
       ThrowInputError(Where(), "expected " + std::to_string(header_.size()) + " fields as in the header, got " +
-                                   std::to_string(fields_.size()));
+                                   std::to_string(count));
     }
     return true;
   }
@@ -103,7 +189,9 @@ void CsvReader::Fail(int column, const std::string& expected) const {
 
 double CsvReader::Number(int column) const {
   double value = 0.0;
-  if (!ParseFiniteDouble(Field(column), &value)) Fail(column, "a finite number");
+  const std::string_view text = Field(column);
+  if (ParsePlainDecimal(text, &value)) return value;
+  if (!ParseFiniteDouble(text, &value)) Fail(column, "a finite number");
   return value;
 }
 

@@ -10,6 +10,8 @@ namespace uwb::core {
 
 // Reads a comma-separated file with a header row, one record per line (no quoting: every uwbsim and
 // real log we read is plain numeric/word CSV). Errors are InputError naming "file:line" and the column.
+// The file is read in 1 MiB blocks and records are views into the block: no allocation per line or per
+// field (bench/README.md, "Training on millions of rows").
 class CsvReader {
  public:
   // Opens `path` and reads the header. Throws InputError when it cannot be opened or has no header.
@@ -24,6 +26,11 @@ class CsvReader {
   // Index of a header column, or -1 when absent.
   int ColumnIndex(std::string_view name) const;
 
+  // Splits records only up to column `last` (>= every column the caller reads), counting the rest of the
+  // fields: the field-count check stays, the unused fields cost a byte count. Field(c) for c > last is
+  // then invalid. -1 (the default) splits every field.
+  void SetLastUsedColumn(int last) { last_used_ = last; }
+
   // Advances to the next non-blank record. Returns false at end of file. Throws InputError when the
   // record has a different number of fields than the header.
   bool Next();
@@ -37,8 +44,9 @@ class CsvReader {
   // Field as an integer. Throws InputError when it is not one.
   long Integer(int column) const;
 
-  // The current record's text as read (without its line ending), every field untrimmed.
-  const std::string& record() const { return line_text_; }
+  // The current record's text as read (without its line ending), every field untrimmed. Valid until the
+  // next call to Next().
+  std::string_view record() const { return record_; }
   // 1-based line number of the current record.
   int line() const { return line_; }
   const std::string& path() const { return path_; }
@@ -47,15 +55,22 @@ class CsvReader {
 
  private:
   [[noreturn]] void Fail(int column, const std::string& expected) const;
+  // The next line (without '\n' / "\r\n") as a view into buffer_; false at end of file.
+  bool NextLine(std::string_view* line);
 
   std::string path_;
-  std::FILE* file_ = nullptr;
+  int fd_ = -1;
+  std::vector<char> buffer_;  // block being parsed: [begin_, end_) not consumed yet
+  size_t begin_ = 0;
+  size_t end_ = 0;
+  bool eof_ = false;
   std::vector<std::string> header_;
   std::string header_text_;
   std::unordered_map<std::string, int> index_;
-  std::string line_text_;
+  std::string_view record_;
   std::vector<std::string_view> fields_;
   int line_ = 0;
+  int last_used_ = -1;
 };
 
 // The CSV at `path` with one numeric column `name` appended: the header as CsvReader reads it (BOM

@@ -1,5 +1,7 @@
 #include "core/measurement_csv.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/csv.h"
@@ -39,47 +41,80 @@ Eigen::Vector3d ReadXyz(const CsvReader& csv, const int xyz[3]) {
   return {csv.NumberOrEmpty(xyz[0]), csv.NumberOrEmpty(xyz[1]), csv.NumberOrEmpty(xyz[2])};
 }
 
+// The column indices a read uses (-1 when absent or outside the scope), and the flags they give.
+struct ColumnMap {
+  ColumnMap(const CsvReader& csv, MeasurementCsvScope scope) {
+    const bool all = scope == MeasurementCsvScope::kAll;
+    c_range = csv.ColumnIndex("range_m");
+    if (c_range < 0) ThrowInputError(csv.path() + ":1", "missing required column 'range_m'");
+    c_t = csv.ColumnIndex("t_s");
+    c_id = csv.ColumnIndex("anchor_id");
+    c_rx = csv.ColumnIndex("rx_rssi_dbm");
+    c_fp = csv.ColumnIndex("fp_rssi_dbm");
+    c_std = csv.ColumnIndex("range_std_m");
+    c_los = csv.ColumnIndex("los");
+    c_nlos = c_los >= 0 ? -1 : csv.ColumnIndex("nlos");
+    c_cond = all ? csv.ColumnIndex("condition") : -1;
+    c_true = all ? FindColumn(csv, {"true_range_m", "gt_range_m"}) : -1;
+    c_yaw = all ? csv.ColumnIndex("tag_yaw") : -1;
+    c_p_los = all ? csv.ColumnIndex("p_los") : -1;
+    has_anchor = FindXyz(csv, "anchor_", c_anchor) && all;
+    has_tag = (FindXyz(csv, "tag_", c_tag) || FindXyz(csv, "gt_", c_tag)) && all;
+    has_refl = FindXyz(csv, "refl_", c_refl) && all;
+  }
+  MeasurementColumns Flags() const {
+    MeasurementColumns cols;
+    cols.range_m = true;
+    cols.t_s = c_t >= 0;
+    cols.anchor_id = c_id >= 0;
+    cols.rx_rssi_dbm = c_rx >= 0;
+    cols.fp_rssi_dbm = c_fp >= 0;
+    cols.range_std_m = c_std >= 0;
+    cols.anchor_position = has_anchor;
+    cols.los = c_los >= 0 || c_nlos >= 0;
+    cols.condition = c_cond >= 0;
+    cols.true_range_m = c_true >= 0;
+    cols.tag_position = has_tag;
+    cols.tag_yaw = c_yaw >= 0;
+    cols.reflection = has_refl;
+    cols.p_los = c_p_los >= 0;
+    return cols;
+  }
+  int c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los;
+  int c_anchor[3], c_tag[3], c_refl[3];
+  bool has_anchor, has_tag, has_refl;
+};
+
 }  // namespace
 
-MeasurementLog ReadMeasurementCsv(const std::string& path) {
+MeasurementColumns ReadMeasurementCsvColumns(const std::string& path, MeasurementCsvScope scope) {
   CsvReader csv(path);
-  MeasurementLog log;
-  log.source = path;
+  return ColumnMap(csv, scope).Flags();
+}
 
-  const int c_range = csv.ColumnIndex("range_m");
-  if (c_range < 0) ThrowInputError(path + ":1", "missing required column 'range_m'");
-  const int c_t = csv.ColumnIndex("t_s");
-  const int c_id = csv.ColumnIndex("anchor_id");
-  const int c_rx = csv.ColumnIndex("rx_rssi_dbm");
-  const int c_fp = csv.ColumnIndex("fp_rssi_dbm");
-  const int c_std = csv.ColumnIndex("range_std_m");
-  const int c_los = csv.ColumnIndex("los");
-  const int c_nlos = c_los >= 0 ? -1 : csv.ColumnIndex("nlos");
-  const int c_cond = csv.ColumnIndex("condition");
-  const int c_true = FindColumn(csv, {"true_range_m", "gt_range_m"});
-  const int c_yaw = csv.ColumnIndex("tag_yaw");
-  const int c_p_los = csv.ColumnIndex("p_los");
-  int c_anchor[3], c_tag[3], c_refl[3];
-  const bool has_anchor = FindXyz(csv, "anchor_", c_anchor);
-  const bool has_tag = FindXyz(csv, "tag_", c_tag) || FindXyz(csv, "gt_", c_tag);
-  const bool has_refl = FindXyz(csv, "refl_", c_refl);
+long ReadMeasurementCsvRows(const std::string& path, const MeasurementCsvCallbacks& callbacks,
+                            MeasurementCsvScope scope) {
+  CsvReader csv(path);
+  const ColumnMap map(csv, scope);
+  const auto [c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los] =
+      std::array<int, 12>{map.c_range, map.c_t, map.c_id, map.c_rx, map.c_fp, map.c_std, map.c_los, map.c_nlos,
+                          map.c_cond, map.c_true, map.c_yaw, map.c_p_los};
+  const int* c_anchor = map.c_anchor;
+  const int* c_tag = map.c_tag;
+  const int* c_refl = map.c_refl;
+  const bool has_anchor = map.has_anchor, has_tag = map.has_tag, has_refl = map.has_refl;
+  int last = -1;
+  for (int c : {c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los}) last = std::max(last, c);
+  for (int k = 0; k < 3; ++k) {
+    if (has_anchor) last = std::max(last, c_anchor[k]);
+    if (has_tag) last = std::max(last, c_tag[k]);
+    if (has_refl) last = std::max(last, c_refl[k]);
+  }
+  csv.SetLastUsedColumn(last);
+  if (callbacks.columns) callbacks.columns(map.Flags());
 
-  MeasurementColumns& cols = log.columns;
-  cols.range_m = true;
-  cols.t_s = c_t >= 0;
-  cols.anchor_id = c_id >= 0;
-  cols.rx_rssi_dbm = c_rx >= 0;
-  cols.fp_rssi_dbm = c_fp >= 0;
-  cols.range_std_m = c_std >= 0;
-  cols.anchor_position = has_anchor;
-  cols.los = c_los >= 0 || c_nlos >= 0;
-  cols.condition = c_cond >= 0;
-  cols.true_range_m = c_true >= 0;
-  cols.tag_position = has_tag;
-  cols.tag_yaw = c_yaw >= 0;
-  cols.reflection = has_refl;
-  cols.p_los = c_p_los >= 0;
-
+  const int c_label = c_los >= 0 ? c_los : c_nlos;
+  long rows = 0;
   while (csv.Next()) {
     Measurement m;
     GroundTruth g;
@@ -90,11 +125,17 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
     if (c_fp >= 0) m.fp_rssi_dbm = csv.Number(c_fp);
     if (c_std >= 0) m.range_std_m = csv.NumberOrEmpty(c_std);
     if (has_anchor) m.p_WA = ReadXyz(csv, c_anchor);
-    const int c_label = c_los >= 0 ? c_los : c_nlos;
-    if (c_label >= 0 && !csv.Field(c_label).empty()) {
-      const long label = csv.Integer(c_label);
-      if (label != 0 && label != 1) ThrowInputError(csv.Where(), "column '" + csv.header()[c_label] + "': expected 0 or 1, got '" + std::string(csv.Field(c_label)) + "'");
-      g.los = c_los >= 0 ? static_cast<int>(label) : static_cast<int>(1 - label);
+    if (c_label >= 0) {
+      const std::string_view field = csv.Field(c_label);
+      // The two labels, as uwbsim writes them, without a number parse.
+      if (field == "1" || field == "0") {
+        const int label = field[0] - '0';
+        g.los = c_los >= 0 ? label : 1 - label;
+      } else if (!field.empty()) {
+        const long label = csv.Integer(c_label);
+        if (label != 0 && label != 1) ThrowInputError(csv.Where(), "column '" + csv.header()[c_label] + "': expected 0 or 1, got '" + std::string(field) + "'");
+        g.los = c_los >= 0 ? static_cast<int>(label) : static_cast<int>(1 - label);
+      }
     }
     if (c_cond >= 0 && !csv.Field(c_cond).empty() && !ParseCondition(std::string(csv.Field(c_cond)), &g.condition)) {
       ThrowInputError(csv.Where(), "column 'condition': expected los, nlos_soft or nlos_hard, got '" +
@@ -104,18 +145,32 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
     if (has_tag) g.p_WT = ReadXyz(csv, c_tag);
     if (c_yaw >= 0) g.tag_yaw_rad = csv.NumberOrEmpty(c_yaw);
     if (has_refl) g.p_WReflection = ReadXyz(csv, c_refl);
+    double p_los = kNaN;
     if (c_p_los >= 0) {
-      const double p = csv.Number(c_p_los);
-      if (p < 0.0 || p > 1.0) {
+      p_los = csv.Number(c_p_los);
+      if (p_los < 0.0 || p_los > 1.0) {
         ThrowInputError(csv.Where(), "column 'p_los': expected a probability in [0, 1], got '" +
                                          std::string(csv.Field(c_p_los)) + "'");
       }
-      log.p_los.push_back(p);
     }
+    callbacks.row(m, g, p_los);
+    ++rows;
+  }
+  if (rows == 0) ThrowInputError(path, "no data rows after the header");
+  return rows;
+}
+
+MeasurementLog ReadMeasurementCsv(const std::string& path) {
+  MeasurementLog log;
+  log.source = path;
+  MeasurementCsvCallbacks callbacks;
+  callbacks.columns = [&log](const MeasurementColumns& columns) { log.columns = columns; };
+  callbacks.row = [&log](const Measurement& m, const GroundTruth& g, double p_los) {
     log.measurements.push_back(m);
     log.truth.push_back(g);
-  }
-  if (log.measurements.empty()) ThrowInputError(path, "no data rows after the header");
+    if (log.columns.p_los) log.p_los.push_back(p_los);
+  };
+  ReadMeasurementCsvRows(path, callbacks, MeasurementCsvScope::kAll);
   return log;
 }
 

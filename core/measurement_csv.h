@@ -1,5 +1,6 @@
 #pragma once
 // The measurement CSV: uwbsim's own schema (written by `generate`), and the real logs we read.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,31 @@ extern const char* const kMeasurementCsvHeader;
 // (NaN or inf never enters a log), a label other than 0/1, a p_los outside [0, 1], or a file with no
 // data rows.
 MeasurementLog ReadMeasurementCsv(const std::string& path);
+
+// Which columns a streaming read parses.
+enum class MeasurementCsvScope {
+  kAll,               // everything ReadMeasurementCsv keeps
+  kFeaturesAndLabels  // t_s, anchor_id, range_m, rx/fp_rssi_dbm, range_std_m and los/nlos only: what training
+                      // needs. The other columns are not parsed (nor checked), and their MeasurementColumns
+                      // flags are false, as if the file did not have them.
+};
+
+// Called once with the columns found (after the header), then once per data row in file order with the
+// row's measurement, truth, and P(LOS) (NaN without a p_los column).
+struct MeasurementCsvCallbacks {
+  std::function<void(const MeasurementColumns&)> columns;
+  std::function<void(const Measurement&, const GroundTruth&, double p_los)> row;
+};
+
+// The columns a read of `path` in `scope` finds, from its header alone. Throws as ReadMeasurementCsv does
+// for the header (a missing range_m, a partial x/y/z set).
+MeasurementColumns ReadMeasurementCsvColumns(const std::string& path,
+                                             MeasurementCsvScope scope = MeasurementCsvScope::kAll);
+
+// Streams a measurement CSV with constant memory. Same columns and errors as ReadMeasurementCsv (within
+// `scope`); ReadMeasurementCsv is this with kAll and the rows collected. Returns the number of data rows.
+long ReadMeasurementCsvRows(const std::string& path, const MeasurementCsvCallbacks& callbacks,
+                            MeasurementCsvScope scope = MeasurementCsvScope::kAll);
 
 // Writes rows in the schema above to a temporary file and renames it onto `path` on Commit().
 // Memory use is constant: rows are formatted into a buffer and streamed.

@@ -65,37 +65,177 @@ std::string TrainOptions::Describe() const {
   return s.str();
 }
 
-LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec) {
-  UWB_CHECK(!logs.empty());
-  // Check every file's columns before computing anything.
-  for (const auto& log : logs) {
-    CheckFeaturesAvailable(log, spec);
-    if (!log.columns.los) {
-      core::ThrowInputError(log.source, "training needs labels: expected a 'los' (1 = LOS) or 'nlos' (1 = NLOS) column");
+void CheckLabelledColumns(const std::string& source, const core::MeasurementColumns& columns, const FeatureSpec& spec) {
+  core::MeasurementLog header_only;
+  header_only.source = source;
+  header_only.columns = columns;
+  CheckFeaturesAvailable(header_only, spec);
+  if (!columns.los) {
+    core::ThrowInputError(source, "training needs labels: expected a 'los' (1 = LOS) or 'nlos' (1 = NLOS) column");
+  }
+}
+
+LabelledDataBuilder::LabelledDataBuilder(FeatureSpec spec) : spec_(std::move(spec)) {
+  const auto& all = AllFeatureNames();
+  for (const std::string& name : spec_.names) {
+    kinds_.push_back(static_cast<int>(std::find(all.begin(), all.end(), name) - all.begin()));
+    if (name == "std") std_col_ = static_cast<int>(kinds_.size()) - 1;
+  }
+  data_.x.cols = static_cast<int>(spec_.names.size());
+}
+
+void LabelledDataBuilder::Reserve(long rows) {
+  if (rows <= 0) return;
+  data_.x.data.reserve(static_cast<size_t>(rows) * data_.x.cols);
+  data_.y.reserve(static_cast<size_t>(rows));
+}
+
+void LabelledDataBuilder::BeginLog(const std::string& source, const core::MeasurementColumns& columns) {
+  CheckLabelledColumns(source, columns, spec_);
+  source_ = source.empty() ? "<log>" : source;
+  data_.sources.push_back(source);
+  row_ = 0;
+  first_row_ = data_.x.rows;
+  gaps_ = false;
+  replay_row_ = 0;
+  last_t_.clear();
+  tracker_.reset();
+  // The choice ComputeFeatures makes: the range_std_m column, unless it is missing or recompute_std is set
+  // (recompute), or it has empty fields and t_s/anchor_id are there (recompute the whole column: EndLog
+  // asks for a replay).
+  const bool can_recompute = columns.t_s && columns.anchor_id;
+  if (std_col_ < 0) {
+    std_mode_ = StdMode::kNone;
+  } else if (!columns.range_std_m || spec_.recompute_std) {
+    std_mode_ = StdMode::kRecompute;
+    tracker_ = std::make_unique<core::RangeStdTracker>(spec_.std_window_s);
+  } else if (can_recompute) {
+    std_mode_ = StdMode::kColumnUnlessGaps;
+  } else {
+    std_mode_ = StdMode::kColumn;
+  }
+}
+
+void LabelledDataBuilder::FailFeature(long row, int feature, double v) const {
+  core::ThrowInputError(source_, "data row " + std::to_string(row + 1) + ": feature '" + spec_.names[feature] + "' is " +
+                                     (std::isnan(v) ? "NaN (empty field?)" : "not finite") + ", expected a finite number");
+}
+
+double LabelledDataBuilder::RecomputeStd(long row, const core::Measurement& m) {
+  if (std::isnan(m.t_s) || m.anchor_id < 0) {
+    core::ThrowInputError(source_, "row " + std::to_string(row + 1) +
+                                       ": computing range_std_m needs columns t_s and anchor_id");
+  }
+  auto [it, inserted] = last_t_.emplace(m.anchor_id, m.t_s);
+  if (!inserted) {
+    if (m.t_s < it->second) {
+      core::ThrowInputError(source_, "row " + std::to_string(row + 1) + ": t_s goes backwards for anchor " +
+                                         std::to_string(m.anchor_id) + ", expected rows in time order");
+    }
+    it->second = m.t_s;
+  }
+  return tracker_->Update(m.anchor_id, m.t_s, m.range_m);
+}
+
+void LabelledDataBuilder::Add(const core::Measurement& m, const core::GroundTruth& truth) {
+  UWB_CHECK(std_mode_ != StdMode::kReplay);
+  double std_m = m.range_std_m;
+  if (std_mode_ == StdMode::kRecompute) {
+    std_m = RecomputeStd(row_, m);
+  } else if (std_mode_ == StdMode::kColumnUnlessGaps) {
+    gaps_ = gaps_ || std::isnan(std_m);
+  }
+  const int cols = data_.x.cols;
+  UWB_CHECK(cols <= 8);
+  float values[8];
+  for (int j = 0; j < cols; ++j) {
+    double v = 0.0;
+    switch (kinds_[j]) {
+      case 0: v = m.rx_rssi_dbm; break;
+      case 1: v = m.fp_rssi_dbm; break;
+      case 2: v = m.rssd_db(); break;
+      case 3: v = std_m; break;
+      default: v = m.range_m; break;
+    }
+    // A std column that may still be recomputed is checked in EndLog.
+    if (!(j == std_col_ && std_mode_ == StdMode::kColumnUnlessGaps) && (!std::isfinite(v) || std::fabs(v) > 1e30)) {
+      FailFeature(row_, j, v);
+    }
+    values[j] = static_cast<float>(v);
+  }
+  if (truth.los != 0 && truth.los != 1) {
+    core::ThrowInputError(source_, "data row " + std::to_string(row_ + 1) + ": label is unknown, expected los 0 or 1");
+  }
+  data_.x.data.insert(data_.x.data.end(), values, values + cols);
+  data_.y.push_back(static_cast<float>(truth.los));
+  ++data_.x.rows;
+  ++row_;
+}
+
+void LabelledDataBuilder::ReplayStd(const core::Measurement& m) {
+  UWB_CHECK(std_mode_ == StdMode::kReplay && replay_row_ < row_);
+  const double v = RecomputeStd(replay_row_, m);
+  data_.x.data[static_cast<size_t>(first_row_ + replay_row_) * data_.x.cols + std_col_] = static_cast<float>(v);
+  ++replay_row_;
+}
+
+bool LabelledDataBuilder::EndLog() {
+  if (std_mode_ == StdMode::kColumnUnlessGaps && gaps_) {
+    std_mode_ = StdMode::kReplay;
+    tracker_ = std::make_unique<core::RangeStdTracker>(spec_.std_window_s);
+    last_t_.clear();
+    replay_row_ = 0;
+    return false;
+  }
+  if (std_mode_ == StdMode::kReplay) UWB_CHECK(replay_row_ == row_);
+  if (std_mode_ == StdMode::kColumnUnlessGaps || std_mode_ == StdMode::kReplay) {
+    const int cols = data_.x.cols;
+    const float* x = data_.x.data.data() + static_cast<size_t>(first_row_) * cols;
+    for (long i = 0; i < row_; ++i) {
+      const float v = x[i * cols + std_col_];
+      if (!std::isfinite(v) || std::fabs(v) > 1e30f) FailFeature(i, std_col_, v);
     }
   }
-  LabelledData data;
-  data.x.cols = static_cast<int>(spec.names.size());
-  for (const auto& log : logs) {
-    FeatureMatrix x = ComputeFeatures(log, spec);
-    std::vector<float> y = ExtractLabels(log);
-    data.x.data.insert(data.x.data.end(), x.data.begin(), x.data.end());
-    data.x.rows += x.rows;
-    data.y.insert(data.y.end(), y.begin(), y.end());
-    data.sources.push_back(log.source);
-  }
+  tracker_.reset();
+  last_t_.clear();
+  std_mode_ = StdMode::kNone;
+  return true;
+}
+
+LabelledData LabelledDataBuilder::Finish() {
   long los = 0;
-  for (float v : data.y) los += v > 0.5f;
-  const long nlos = static_cast<long>(data.y.size()) - los;
+  for (float v : data_.y) los += v > 0.5f;
+  const long nlos = static_cast<long>(data_.y.size()) - los;
   std::string files;
-  for (const auto& s : data.sources) files += (files.empty() ? "" : ",") + s;
+  for (const auto& s : data_.sources) files += (files.empty() ? "" : ",") + s;
   if (los == 0 || nlos == 0) {
-    core::ThrowInputError(files, "training data has " + std::to_string(data.y.size()) + " rows but no " +
+    core::ThrowInputError(files, "training data has " + std::to_string(data_.y.size()) + " rows but no " +
                                      (los == 0 ? "LOS (los = 1)" : "NLOS (los = 0)") +
                                      " rows: expected both classes (the paper records LOS and NLOS separately; "
                                      "pass both files, e.g. los.csv and nlos.csv)");
   }
-  return data;
+  return std::move(data_);
+}
+
+LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec) {
+  UWB_CHECK(!logs.empty());
+  // Check every file's columns before computing anything.
+  long rows = 0;
+  for (const auto& log : logs) {
+    CheckLabelledColumns(log.source, log.columns, spec);
+    rows += static_cast<long>(log.measurements.size());
+  }
+  LabelledDataBuilder builder(spec);
+  builder.Reserve(rows);
+  for (const auto& log : logs) {
+    builder.BeginLog(log.source, log.columns);
+    for (size_t i = 0; i < log.measurements.size(); ++i) builder.Add(log.measurements[i], log.truth[i]);
+    if (!builder.EndLog()) {
+      for (const core::Measurement& m : log.measurements) builder.ReplayStd(m);
+      builder.EndLog();
+    }
+  }
+  return builder.Finish();
 }
 
 RowSplit SplitRows(int n, double val_fraction, uint64_t seed) {

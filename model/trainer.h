@@ -6,10 +6,13 @@
 // scheduling.
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
 #include "core/measurement.h"
+#include "core/range_std.h"
 #include "model/classifier.h"
 #include "model/features.h"
 #include "model/mlp.h"
@@ -58,6 +61,56 @@ struct LabelledData {
 // naming the file for missing columns, NaN/inf features, unlabelled rows, or when the data has no rows
 // of one class (naming the missing class).
 LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec);
+
+// Throws core::InputError naming `source` when a log with these columns cannot give spec's features or
+// has no label column: the checks BuildLabelledData makes before reading any row.
+void CheckLabelledColumns(const std::string& source, const core::MeasurementColumns& columns, const FeatureSpec& spec);
+
+// BuildLabelledData one row at a time, so that a caller streaming files (pipeline::Train reading
+// millions of CSV rows) never holds a MeasurementLog: only the feature matrix and the labels grow. The
+// result is identical to BuildLabelledData on the same rows. Use: per log BeginLog, Add per row, EndLog
+// (and the replay EndLog may ask for); then Finish once. Memory beyond the result: the per-anchor STD
+// windows when std is recomputed.
+class LabelledDataBuilder {
+ public:
+  explicit LabelledDataBuilder(FeatureSpec spec);
+  // Reserves room for about `rows` rows (an estimate; more may be added).
+  void Reserve(long rows);
+  // Starts a log. Throws as CheckLabelledColumns.
+  void BeginLog(const std::string& source, const core::MeasurementColumns& columns);
+  // Adds one row. Throws core::InputError naming the source and data row (1-based within the log) for a
+  // NaN/inf feature, an unknown label, or a recomputed std whose t_s goes backwards.
+  void Add(const core::Measurement& m, const core::GroundTruth& truth);
+  // Ends the log. Returns false when its range_std_m column has empty fields and t_s/anchor_id are there,
+  // so std must be recomputed for the whole log, as ComputeFeatures does: the caller then passes the log's
+  // rows again, in the same order, to ReplayStd and calls EndLog once more (which returns true). Throws
+  // core::InputError naming the source and row for a std that is NaN or not finite.
+  bool EndLog();
+  // One row of the replay EndLog asked for. Throws as core::FillRangeStd (t_s going backwards, ...).
+  void ReplayStd(const core::Measurement& m);
+  // The data; throws core::InputError (naming every source) when it has no rows of one class.
+  LabelledData Finish();
+
+ private:
+  enum class StdMode { kNone, kColumn, kColumnUnlessGaps, kRecompute, kReplay };
+  // core::FillRangeStd's step for row `row` of the log: its checks, then the windowed STD.
+  double RecomputeStd(long row, const core::Measurement& m);
+  [[noreturn]] void FailFeature(long row, int feature, double v) const;
+
+  FeatureSpec spec_;
+  std::vector<int> kinds_;  // index into AllFeatureNames per column
+  int std_col_ = -1;
+  LabelledData data_;
+  // The current log.
+  std::string source_;
+  StdMode std_mode_ = StdMode::kNone;
+  long row_ = 0;         // rows added in this log
+  long first_row_ = 0;   // its first row in data_
+  bool gaps_ = false;    // kColumnUnlessGaps: a NaN range_std_m was seen
+  long replay_row_ = 0;  // kReplay: rows replayed
+  std::unique_ptr<core::RangeStdTracker> tracker_;
+  std::unordered_map<int, double> last_t_;
+};
 
 // Shuffles 0..n-1 with `seed` and puts round(n * val_fraction) rows in `val`, the rest in `train`.
 struct RowSplit {

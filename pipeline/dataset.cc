@@ -364,6 +364,7 @@ RowCounts CountRows(const std::string& csv_path) {
   const int c_los = csv.ColumnIndex("los");
   const int c_cond = csv.ColumnIndex("condition");
   if (c_los < 0 || c_cond < 0) core::ThrowInputError(csv_path + ":1", "expected columns 'los' and 'condition'");
+  csv.SetLastUsedColumn(std::max(c_los, c_cond));
   RowCounts c;
   while (csv.Next()) {
     ++c.rows;

@@ -27,17 +27,70 @@ std::string Fixed(double v, int decimals) {
   return s;
 }
 
-std::vector<core::MeasurementLog> LoadAll(const std::vector<std::string>& paths, const Messages& messages) {
-  if (paths.empty()) core::ThrowInputError("data", "expected at least one file");
-  std::vector<core::MeasurementLog> logs;
-  for (const std::string& p : ExpandDatasetPaths(paths)) logs.push_back(LoadNonEmptyLog(p, messages));
-  return logs;
+// About how many data rows a CSV has, from its size and its first 64 KiB (for reserving the matrix).
+long EstimateCsvRows(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return 0;
+  std::vector<char> head(1 << 16);
+  const size_t n = std::fread(head.data(), 1, head.size(), f);
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  std::fclose(f);
+  const long lines = std::count(head.begin(), head.begin() + static_cast<long>(n), '\n');
+  if (lines < 2 || size <= 0) return lines;
+  // +2 %: a little room for longer lines later in the file (the vectors grow if it is not enough).
+  return static_cast<long>(static_cast<double>(size) / (static_cast<double>(n) / static_cast<double>(lines)) * 1.02);
 }
 
-model::LabelledData LoadLabelled(const std::vector<std::string>& paths, const model::FeatureSpec& spec, long max_rows,
+// The features and labels of every file, streamed: a measurement CSV goes row by row into the matrix
+// (no MeasurementLog is kept), a LinkTrack stream (small) is loaded whole. Every file's columns are
+// checked before any row is read, as model::BuildLabelledData does.
+model::LabelledData LoadLabelled(const std::vector<std::string>& given, const model::FeatureSpec& spec, long max_rows,
                                  uint64_t seed, const Messages& messages) {
-  const std::vector<core::MeasurementLog> logs = LoadAll(paths, messages);
-  return model::SubsampleRows(model::BuildLabelledData(logs, spec), max_rows, seed);
+  if (given.empty()) core::ThrowInputError("data", "expected at least one file");
+  const std::vector<std::string> paths = ExpandDatasetPaths(given);
+  const auto scope = core::MeasurementCsvScope::kFeaturesAndLabels;
+  std::vector<core::MeasurementLog> linktrack(paths.size());
+  long estimate = 0;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (io::IsLinkTrackFile(paths[i])) {
+      linktrack[i] = LoadNonEmptyLog(paths[i], messages);
+      model::CheckLabelledColumns(paths[i], linktrack[i].columns, spec);
+      estimate += static_cast<long>(linktrack[i].measurements.size());
+    } else {
+      model::CheckLabelledColumns(paths[i], core::ReadMeasurementCsvColumns(paths[i], scope), spec);
+      estimate += EstimateCsvRows(paths[i]);
+    }
+  }
+  model::LabelledDataBuilder builder(spec);
+  builder.Reserve(estimate);
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (io::IsLinkTrackFile(paths[i])) {
+      const core::MeasurementLog& log = linktrack[i];
+      builder.BeginLog(log.source, log.columns);
+      for (size_t r = 0; r < log.measurements.size(); ++r) builder.Add(log.measurements[r], log.truth[r]);
+      if (!builder.EndLog()) {
+        for (const core::Measurement& m : log.measurements) builder.ReplayStd(m);
+        builder.EndLog();
+      }
+      linktrack[i] = core::MeasurementLog();
+    } else {
+      core::MeasurementCsvCallbacks callbacks;
+      callbacks.columns = [&](const core::MeasurementColumns& columns) { builder.BeginLog(paths[i], columns); };
+      callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) { builder.Add(m, g); };
+      core::ReadMeasurementCsvRows(paths[i], callbacks, scope);
+      if (!builder.EndLog()) {
+        // Empty range_std_m fields: std is recomputed for the whole file, on a second read.
+        core::MeasurementCsvCallbacks replay;
+        replay.row = [&](const core::Measurement& m, const core::GroundTruth&, double) { builder.ReplayStd(m); };
+        core::ReadMeasurementCsvRows(paths[i], replay, scope);
+        builder.EndLog();
+      }
+    }
+  }
+  model::LabelledData data = builder.Finish();
+  if (max_rows <= 0 || data.x.rows <= max_rows) return data;
+  return model::SubsampleRows(data, max_rows, seed);
 }
 
 std::string DataSummary(const model::LabelledData& data, const model::FeatureSpec& spec) {

@@ -1,6 +1,7 @@
 uwb_add_test(NAME core_tests
   SOURCES
     atomic_file_test.cc
+    csv_reader_test.cc
     estimate_csv_test.cc
     find_executable_test.cc
     linktrack_test.cc

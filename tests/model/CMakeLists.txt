@@ -3,6 +3,7 @@ uwb_add_test(NAME model_tests
     classifier_test.cc
     cli_test.cc
     features_test.cc
+    labelled_data_test.cc
     metrics_test.cc
     mlp_test.cc
     model_file_test.cc

@@ -5,6 +5,8 @@
 #include "core/error.h"
 #include "core/csv.h"
 #include "core/measurement_csv.h"
+#include "core/text.h"
+#include "model/sweep.h"
 #include "pipeline/generate.h"
 #include "tests/testing/testing.h"
 
@@ -72,6 +74,50 @@ TEST(Features, TableIsTheErrorRowOfTheMatrixPlotDraws) {
     EXPECT_DOUBLE_EQ(m.at(j, m.size() - 1), m.at(m.size() - 1, j));
   }
   EXPECT_TRUE(r.unavailable.empty());  // a generated run has every feature
+}
+
+}  // namespace
+}  // namespace uwb::pipeline
+
+namespace uwb::pipeline {
+namespace {
+
+// Train streams CSV rows into the feature matrix (no MeasurementLog kept): the model must be the one the
+// whole-log path gives, also for a range_std_m column with an empty field (std recomputed on a second
+// read of the file) and with --max-rows.
+TEST(Train, StreamedCsvGivesTheWholeLogModel) {
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions g;
+  g.scene = "office";
+  g.duration_s = 20.0;
+  g.trajectory = "test";  // both classes
+  g.out = dir + "/gen.csv";
+  Generate(g);
+  // The same rows with one range_std_m emptied, late in the file.
+  const std::string text = testing::ReadFile(g.out);
+  std::vector<std::string> lines = core::SplitList(text, '\n');
+  std::vector<std::string> fields = core::SplitList(lines[lines.size() - 20], ',');
+  fields[6] = "";
+  lines[lines.size() - 20] = core::JoinList(fields);
+  testing::WriteFile(dir + "/gaps.csv", core::JoinList(lines, "\n"));
+  for (const std::string& name : {std::string("gen.csv"), std::string("gaps.csv")}) {
+    for (long max_rows : {0L, 500L}) {
+      TrainJobOptions t;
+      t.data = {dir + "/" + name};
+      t.train.hidden = {4};
+      t.train.epochs = 1;
+      t.max_rows = max_rows;
+      t.out = dir + "/streamed.uwbmodel";
+      Train(t, nullptr);
+      const model::LabelledData data = model::SubsampleRows(
+          model::BuildLabelledData({core::ReadMeasurementCsv(t.data[0])}, t.features), max_rows, t.train.seed);
+      const model::RowSplit split = model::SplitRows(data.x.rows, t.train.val_fraction, t.train.seed);
+      model::TrainClassifier(data, split.train, split.val, t.features, t.train, nullptr, nullptr)
+          .Save(dir + "/whole.uwbmodel");
+      EXPECT_EQ(testing::ReadFile(dir + "/streamed.uwbmodel"), testing::ReadFile(dir + "/whole.uwbmodel"))
+          << name << " max_rows " << max_rows;
+    }
+  }
 }
 
 }  // namespace
