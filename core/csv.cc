@@ -153,6 +153,16 @@ bool CsvReader::NextLine(std::string_view* line) {
   }
 }
 
+long CsvReader::CountRemainingRecords() {
+  long n = 0;
+  std::string_view text;
+  while (NextLine(&text)) {
+    ++line_;
+    n += !Trim(text).empty();
+  }
+  return n;
+}
+
 bool CsvReader::Next() {
   std::string_view text;
   while (NextLine(&text)) {

@@ -31,6 +31,10 @@ class CsvReader {
   // then invalid. -1 (the default) splits every field.
   void SetLastUsedColumn(int last) { last_used_ = last; }
 
+  // Reads the rest of the file and returns how many records Next() would still give (non-blank lines),
+  // without splitting or checking them. Next() then returns false.
+  long CountRemainingRecords();
+
   // Advances to the next non-blank record. Returns false at end of file. Throws InputError when the
   // record has a different number of fields than the header.
   bool Next();

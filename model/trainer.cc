@@ -85,9 +85,20 @@ LabelledDataBuilder::LabelledDataBuilder(FeatureSpec spec) : spec_(std::move(spe
 }
 
 void LabelledDataBuilder::Reserve(long rows) {
-  if (rows <= 0) return;
+  if (rows <= 0 || keep_mode_) return;
   data_.x.data.reserve(static_cast<size_t>(rows) * data_.x.cols);
   data_.y.reserve(static_cast<size_t>(rows));
+}
+
+void LabelledDataBuilder::KeepOnly(const std::vector<int>& keep) {
+  UWB_CHECK(data_.sources.empty() && !keep_mode_);
+  keep_mode_ = true;
+  keep_.reserve(keep.size());
+  for (size_t slot = 0; slot < keep.size(); ++slot) keep_.emplace_back(keep[slot], static_cast<int>(slot));
+  std::sort(keep_.begin(), keep_.end());
+  data_.x.rows = static_cast<int>(keep.size());
+  data_.x.data.assign(keep.size() * static_cast<size_t>(data_.x.cols), 0.0f);
+  data_.y.assign(keep.size(), 0.0f);
 }
 
 void LabelledDataBuilder::BeginLog(const std::string& source, const core::MeasurementColumns& columns) {
@@ -96,8 +107,11 @@ void LabelledDataBuilder::BeginLog(const std::string& source, const core::Measur
   data_.sources.push_back(source);
   row_ = 0;
   first_row_ = data_.x.rows;
+  log_first_seen_ = rows_seen_;
+  log_keep_cursor_ = keep_cursor_;
   gaps_ = false;
   replay_row_ = 0;
+  huge_row_ = -1;
   last_t_.clear();
   tracker_.reset();
   // The choice ComputeFeatures makes: the range_std_m column, unless it is missing or recompute_std is set
@@ -143,7 +157,12 @@ void LabelledDataBuilder::Add(const core::Measurement& m, const core::GroundTrut
   if (std_mode_ == StdMode::kRecompute) {
     std_m = RecomputeStd(row_, m);
   } else if (std_mode_ == StdMode::kColumnUnlessGaps) {
+    // Whether this column is used is known at EndLog: a NaN means a replay, a huge value an error then.
     gaps_ = gaps_ || std::isnan(std_m);
+    if (huge_row_ < 0 && std::fabs(std_m) > 1e30) {
+      huge_row_ = row_;
+      huge_value_ = std_m;
+    }
   }
   const int cols = data_.x.cols;
   UWB_CHECK(cols <= 8);
@@ -157,7 +176,6 @@ void LabelledDataBuilder::Add(const core::Measurement& m, const core::GroundTrut
       case 3: v = std_m; break;
       default: v = m.range_m; break;
     }
-    // A std column that may still be recomputed is checked in EndLog.
     if (!(j == std_col_ && std_mode_ == StdMode::kColumnUnlessGaps) && (!std::isfinite(v) || std::fabs(v) > 1e30)) {
       FailFeature(row_, j, v);
     }
@@ -166,16 +184,31 @@ void LabelledDataBuilder::Add(const core::Measurement& m, const core::GroundTrut
   if (truth.los != 0 && truth.los != 1) {
     core::ThrowInputError(source_, "data row " + std::to_string(row_ + 1) + ": label is unknown, expected los 0 or 1");
   }
-  data_.x.data.insert(data_.x.data.end(), values, values + cols);
-  data_.y.push_back(static_cast<float>(truth.los));
-  ++data_.x.rows;
+  los_seen_ += truth.los;
+  if (!keep_mode_) {
+    data_.x.data.insert(data_.x.data.end(), values, values + cols);
+    data_.y.push_back(static_cast<float>(truth.los));
+    ++data_.x.rows;
+  } else if (keep_cursor_ < keep_.size() && keep_[keep_cursor_].first == rows_seen_) {
+    const size_t slot = static_cast<size_t>(keep_[keep_cursor_++].second);
+    std::copy_n(values, cols, data_.x.data.data() + slot * cols);
+    data_.y[slot] = static_cast<float>(truth.los);
+  }
+  ++rows_seen_;
   ++row_;
 }
 
 void LabelledDataBuilder::ReplayStd(const core::Measurement& m) {
   UWB_CHECK(std_mode_ == StdMode::kReplay && replay_row_ < row_);
   const double v = RecomputeStd(replay_row_, m);
-  data_.x.data[static_cast<size_t>(first_row_ + replay_row_) * data_.x.cols + std_col_] = static_cast<float>(v);
+  if (!std::isfinite(v) || std::fabs(v) > 1e30) FailFeature(replay_row_, std_col_, v);
+  size_t slot = static_cast<size_t>(first_row_ + replay_row_);
+  bool stored = !keep_mode_;
+  if (keep_mode_ && log_keep_cursor_ < keep_.size() && keep_[log_keep_cursor_].first == log_first_seen_ + replay_row_) {
+    slot = static_cast<size_t>(keep_[log_keep_cursor_++].second);
+    stored = true;
+  }
+  if (stored) data_.x.data[slot * data_.x.cols + std_col_] = static_cast<float>(v);
   ++replay_row_;
 }
 
@@ -188,14 +221,7 @@ bool LabelledDataBuilder::EndLog() {
     return false;
   }
   if (std_mode_ == StdMode::kReplay) UWB_CHECK(replay_row_ == row_);
-  if (std_mode_ == StdMode::kColumnUnlessGaps || std_mode_ == StdMode::kReplay) {
-    const int cols = data_.x.cols;
-    const float* x = data_.x.data.data() + static_cast<size_t>(first_row_) * cols;
-    for (long i = 0; i < row_; ++i) {
-      const float v = x[i * cols + std_col_];
-      if (!std::isfinite(v) || std::fabs(v) > 1e30f) FailFeature(i, std_col_, v);
-    }
-  }
+  if (std_mode_ == StdMode::kColumnUnlessGaps && huge_row_ >= 0) FailFeature(huge_row_, std_col_, huge_value_);
   tracker_.reset();
   last_t_.clear();
   std_mode_ = StdMode::kNone;
@@ -203,13 +229,13 @@ bool LabelledDataBuilder::EndLog() {
 }
 
 LabelledData LabelledDataBuilder::Finish() {
-  long los = 0;
-  for (float v : data_.y) los += v > 0.5f;
-  const long nlos = static_cast<long>(data_.y.size()) - los;
+  UWB_CHECK_MSG(!keep_mode_ || keep_cursor_ == keep_.size(), "KeepOnly rows beyond the rows added");
+  const long los = los_seen_;
+  const long nlos = rows_seen_ - los;
   std::string files;
   for (const auto& s : data_.sources) files += (files.empty() ? "" : ",") + s;
   if (los == 0 || nlos == 0) {
-    core::ThrowInputError(files, "training data has " + std::to_string(data_.y.size()) + " rows but no " +
+    core::ThrowInputError(files, "training data has " + std::to_string(rows_seen_) + " rows but no " +
                                      (los == 0 ? "LOS (los = 1)" : "NLOS (los = 0)") +
                                      " rows: expected both classes (the paper records LOS and NLOS separately; "
                                      "pass both files, e.g. los.csv and nlos.csv)");
@@ -248,6 +274,19 @@ RowSplit SplitRows(int n, double val_fraction, uint64_t seed) {
   split.val.assign(rows.begin(), rows.begin() + n_val);
   split.train.assign(rows.begin() + n_val, rows.end());
   return split;
+}
+
+std::vector<int> SubsampleIndices(int n, long max_rows, uint64_t seed) {
+  if (max_rows <= 0 || n <= max_rows) {
+    std::vector<int> all(n);
+    for (int i = 0; i < n; ++i) all[i] = i;
+    return all;
+  }
+  // As SubsampleRows (model/sweep.cc): a seeded shuffle of every row, its first max_rows kept.
+  RowSplit keep = SplitRows(n, 0.0, seed ^ 0x77);
+  keep.train.resize(static_cast<size_t>(max_rows));
+  keep.train.shrink_to_fit();
+  return std::move(keep.train);
 }
 
 Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vector<int>& train,

@@ -76,6 +76,10 @@ class LabelledDataBuilder {
   explicit LabelledDataBuilder(FeatureSpec spec);
   // Reserves room for about `rows` rows (an estimate; more may be added).
   void Reserve(long rows);
+  // Keeps only rows `keep` (indices over every row of every log, in the order the result lists them,
+  // distinct), giving what SelectRows(<all rows>, keep) gives without storing the other rows; every row
+  // is still checked. Call before the first BeginLog; Finish checks that every kept row was added.
+  void KeepOnly(const std::vector<int>& keep);
   // Starts a log. Throws as CheckLabelledColumns.
   void BeginLog(const std::string& source, const core::MeasurementColumns& columns);
   // Adds one row. Throws core::InputError naming the source and data row (1-based within the log) for a
@@ -108,6 +112,16 @@ class LabelledDataBuilder {
   long first_row_ = 0;   // its first row in data_
   bool gaps_ = false;    // kColumnUnlessGaps: a NaN range_std_m was seen
   long replay_row_ = 0;  // kReplay: rows replayed
+  long huge_row_ = -1;   // kColumnUnlessGaps: first row with |std| > 1e30 (an error unless recomputed)
+  double huge_value_ = 0.0;
+  // KeepOnly: (row over all logs, slot in the result), by row; the cursor of the next one to fill.
+  bool keep_mode_ = false;
+  std::vector<std::pair<long, int>> keep_;
+  size_t keep_cursor_ = 0;
+  size_t log_keep_cursor_ = 0;  // keep_cursor_ at BeginLog, for the replay
+  long rows_seen_ = 0;          // every row added, kept or not
+  long los_seen_ = 0;
+  long log_first_seen_ = 0;     // rows_seen_ at BeginLog
   std::unique_ptr<core::RangeStdTracker> tracker_;
   std::unordered_map<int, double> last_t_;
 };
@@ -118,6 +132,10 @@ struct RowSplit {
   std::vector<int> val;
 };
 RowSplit SplitRows(int n, double val_fraction, uint64_t seed);
+
+// The rows model::SubsampleRows(data, max_rows, seed) keeps from n rows, in its order (all of 0..n-1 when
+// n <= max_rows or max_rows <= 0). A test holds the two together.
+std::vector<int> SubsampleIndices(int n, long max_rows, uint64_t seed);
 
 struct TrainResult {
   std::vector<EpochStats> history;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "core/atomic_file.h"
 #include "core/csv.h"
@@ -63,7 +64,23 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const mo
     }
   }
   model::LabelledDataBuilder builder(spec);
-  builder.Reserve(estimate);
+  if (max_rows > 0) {
+    // The rows model::SubsampleRows would keep, chosen before reading: it needs only the row count, so the
+    // other rows are checked but never stored (the seeded shuffle of all n row indices is the one cost
+    // that grows with n, 4 bytes a row, freed before the rows are read).
+    long n = 0;
+    for (size_t i = 0; i < paths.size(); ++i) {
+      n += io::IsLinkTrackFile(paths[i]) ? static_cast<long>(linktrack[i].measurements.size())
+                                         : core::CsvReader(paths[i]).CountRemainingRecords();
+    }
+    if (n > max_rows && n <= std::numeric_limits<int>::max()) {
+      std::vector<int> keep = model::SubsampleIndices(static_cast<int>(n), max_rows, seed);
+      builder.KeepOnly(keep);
+    } else {
+      max_rows = 0;
+    }
+  }
+  if (max_rows <= 0) builder.Reserve(estimate);
   for (size_t i = 0; i < paths.size(); ++i) {
     if (io::IsLinkTrackFile(paths[i])) {
       const core::MeasurementLog& log = linktrack[i];
@@ -88,9 +105,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const mo
       }
     }
   }
-  model::LabelledData data = builder.Finish();
-  if (max_rows <= 0 || data.x.rows <= max_rows) return data;
-  return model::SubsampleRows(data, max_rows, seed);
+  return builder.Finish();
 }
 
 std::string DataSummary(const model::LabelledData& data, const model::FeatureSpec& spec) {

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "model/features.h"
+#include "model/sweep.h"
 #include "model/trainer.h"
 #include "tests/model/model_test_util.h"
 
@@ -120,6 +121,45 @@ TEST(LabelledDataBuilder, RefusesWhatBuildLabelledDataRefuses) {
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no NLOS (los = 0) rows"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace uwb::model
+
+namespace uwb::model {
+namespace {
+
+TEST(LabelledDataBuilder, KeepOnlyGivesWhatSubsampleRowsGives) {
+  const std::vector<core::MeasurementLog> logs = {WithStdColumn(testing::SeparableLog(400, 6, "a.csv")),
+                                                  testing::SeparableLog(300, 7, "b.csv")};
+  core::MeasurementLog gaps = WithStdColumn(testing::SeparableLog(300, 8, "c.csv"));
+  gaps.measurements[100].range_std_m = core::kNaN;
+  std::vector<core::MeasurementLog> all = logs;
+  all.push_back(gaps);
+  FeatureSpec spec;
+  const LabelledData full = BuildLabelledData(all, spec);
+  for (long max_rows : {1L, 50L, 999L}) {
+    const std::vector<int> keep = SubsampleIndices(full.x.rows, max_rows, 11);
+    ASSERT_EQ(keep.size(), static_cast<size_t>(max_rows));
+    const LabelledData expected = SubsampleRows(full, max_rows, 11);
+    EXPECT_EQ(SelectRows(full, keep).x.data, expected.x.data);
+    LabelledDataBuilder builder(spec);
+    builder.KeepOnly(keep);
+    for (const auto& log : all) {
+      builder.BeginLog(log.source, log.columns);
+      for (size_t i = 0; i < log.measurements.size(); ++i) builder.Add(log.measurements[i], log.truth[i]);
+      if (!builder.EndLog()) {
+        for (const auto& m : log.measurements) builder.ReplayStd(m);
+        builder.EndLog();
+      }
+    }
+    const LabelledData got = builder.Finish();
+    EXPECT_EQ(got.x.rows, expected.x.rows);
+    EXPECT_EQ(got.x.data, expected.x.data) << max_rows;
+    EXPECT_EQ(got.y, expected.y) << max_rows;
+    EXPECT_EQ(got.sources, expected.sources);
+  }
+  EXPECT_EQ(SubsampleIndices(5, 10, 1), (std::vector<int>{0, 1, 2, 3, 4}));
 }
 
 }  // namespace
