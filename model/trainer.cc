@@ -429,6 +429,13 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
 Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
                            const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
                            TrainResult* result) {
+  LabelledData copy = data;
+  return TrainClassifier(std::move(copy), train, val, spec, options, progress, result);
+}
+
+Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, const std::vector<int>& val,
+                           const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
+                           TrainResult* result) {
   std::string why;
   if (!spec.IsValid(&why)) core::ThrowInputError("features", why);
   UWB_CHECK(data.x.cols == static_cast<int>(spec.names.size()));
@@ -440,11 +447,10 @@ Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& tra
                                                " rows: expected both classes");
   }
   Standardizer standardizer = Standardizer::Fit(data.x, train);
-  FeatureMatrix xs = data.x;
-  standardizer.Apply(&xs);
+  standardizer.Apply(&data.x);  // in place: the caller gave the data away, so no second matrix
   TrainResult local;
   TrainResult* r = result != nullptr ? result : &local;
-  Mlp mlp = TrainMlp(xs, data.y, train, val, options, progress, r);
+  Mlp mlp = TrainMlp(data.x, data.y, train, val, options, progress, r);
   ModelProvenance provenance;
   provenance.training_data = data.sources;
   provenance.training_rows = static_cast<long>(train.size());

@@ -156,5 +156,10 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
 Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
                            const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
                            TrainResult* result);
+// The same, standardizing data.x in place (no copy of the feature matrix): for a caller that is done with
+// the raw features. Gives the same model bytes.
+Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, const std::vector<int>& val,
+                           const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
+                           TrainResult* result);
 
 }  // namespace uwb::model

@@ -186,7 +186,7 @@ bool TrainJobOptions::IsValid(std::string* why) const {
 TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("train options", why);
-  const model::LabelledData data =
+  model::LabelledData data =
       LoadLabelled(options.data, options.features, options.max_rows, options.train.seed, messages);
   TrainReport report;
   report.data_summary = DataSummary(data, options.features);
@@ -198,8 +198,8 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
                 model::Mlp(data.x.cols, options.train.hidden).params().size());
   report.plan = line;
   messages.Note(report.plan);
-  const model::Classifier clf =
-      model::TrainClassifier(data, split.train, split.val, options.features, options.train, on_epoch, &report.train);
+  const model::Classifier clf = model::TrainClassifier(std::move(data), split.train, split.val, options.features,
+                                                       options.train, on_epoch, &report.train);
   clf.Save(options.out);
   std::snprintf(line, sizeof line, "wrote %s: %s MLP on %s, epoch %d kept, %.1f s training", options.out.c_str(),
                 model::FormatHidden(options.train.hidden).c_str(), model::JoinNames(options.features.names).c_str(),
