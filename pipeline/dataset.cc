@@ -1,6 +1,10 @@
 #include "pipeline/dataset.h"
 
+#include <signal.h>
 #include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdlib>
 
 #include <algorithm>
 #include <chrono>
@@ -129,8 +133,14 @@ std::string PartialName(const ShardSpec& s) {
 
 bool IsPartialName(const std::string& name) { return name.rfind("partial-", 0) == 0 && name.size() > 13 && name.substr(name.size() - 5) == ".json"; }
 
-// A hidden temporary left by a killed AtomicFile (".<name>.tmp.<pid>.<n>").
-bool IsStaleTemporary(const std::string& name) { return name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos; }
+// A hidden temporary left by a killed AtomicFile (".<name>.tmp.<pid>.<n>") whose process is gone (a live
+// one may be another uwbsim writing into the same folder).
+bool IsStaleTemporary(const std::string& name) {
+  const size_t at = name.rfind(".tmp.");
+  if (name.size() < 2 || name[0] != '.' || at == std::string::npos) return false;
+  const long pid = std::atol(name.c_str() + at + 5);
+  return pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
+}
 
 std::vector<std::string> Entries(const std::string& dir) {
   std::vector<std::string> names;
@@ -523,6 +533,12 @@ DatasetReport MergeDatasets(const MergeOptions& options, const Messages& message
   if (static_cast<int>(runs.size()) != first.runs_planned) {
     core::ThrowInputError("inputs", "the partial outputs hold " + std::to_string(runs.size()) + " runs: expected " +
                                         std::to_string(first.runs_planned));
+  }
+  bool out_is_input = false;
+  for (const std::string& dir : options.inputs) out_is_input = out_is_input || SameFile(dir, options.out);
+  if (IsDirectory(options.out) && !out_is_input && !Entries(options.out).empty()) {
+    core::ThrowInputError("out", "folder '" + options.out + "' is not empty: expected a new or empty folder, or one of "
+                                 "the partial folders");
   }
   std::error_code ec;
   fs::create_directories(options.out, ec);

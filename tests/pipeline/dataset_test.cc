@@ -178,6 +178,10 @@ TEST(Dataset, ShardsMergeToTheUnshardedBytes) {
   in_place.out = merge.inputs[0];
   MergeDatasets(in_place);
   EXPECT_EQ(ReadFile(in_place.out + "/manifest.json"), ReadFile(whole.out + "/manifest.json"));
+  // A non-empty folder that is not an input is refused (nothing of another dataset is mixed in).
+  MergeOptions onto = merge;
+  onto.out = whole.out;
+  EXPECT_THROW(MergeDatasets(onto), core::InputError);
 }
 
 TEST(Dataset, MergeRefusesMissingShardsAndOtherRecipes) {
@@ -233,7 +237,7 @@ TEST(Dataset, ResumeFinishesAKilledRunWithTheSameBytes) {
   std::remove((killed.out + "/run-0003-office-default-train_nlos-s2.csv").c_str());
   std::remove((killed.out + "/run-0003-office-default-train_nlos-s2.csv.meta.json").c_str());
   testing::WriteFile(killed.out + "/run-0001-office-default-train_los-s2.csv", "t_s,range_m\n1,");  // not its bytes
-  testing::WriteFile(killed.out + "/.run-0003-office-default-train_nlos-s2.csv.tmp.123.0", "half");
+  testing::WriteFile(killed.out + "/.run-0003-office-default-train_nlos-s2.csv.tmp.999999999.0", "half");
   // Without resume the folder is refused.
   EXPECT_THROW(Dataset(killed), core::InputError);
   killed.resume = true;
