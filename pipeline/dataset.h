@@ -11,6 +11,24 @@
 //   manifest.json                                       written last
 // A shard K of N writes only its runs and `partial-K-of-N.json` (the manifest's format with a "shard"
 // field and only its runs) instead of manifest.json, so a partial folder is never taken for a dataset.
+//
+// manifest.json (fixed key order, 2-space JSON, so the same recipe gives the same bytes):
+//   {"format": "uwbsim-dataset-manifest", "version": 1, "uwbsim_version": "0.1.0",
+//    "fingerprint": "<16 hex digits: FNV-1a 64 of every planned run's parameters and file name>",
+//    ["shard": "K/N",]                      (partial manifests only)
+//    "runs_planned": 27,                    (runs in the whole recipe)
+//    "runs": [{"index": 0, "file": "run-0000-office-default-train_los-s1.csv",
+//              "meta": "run-0000-office-default-train_los-s1.csv.meta.json",
+//              "scene": "office", "scene_source": "office", "layout": "default", "trajectory": "train_los",
+//              "seed": 1,
+//              "parameters": {"duration_s": 120.0, "rate_hz": 50.0, "randomize": false,
+//                             "sets": [{"key": "nlos_bias_scale", "value": "1.137"}]},
+//              "bytes": 3039804, "rows": 29997,
+//              "rows_by_class": {"los": 28937, "nlos": 1060},
+//              "rows_by_condition": {"los": 28937, "nlos_soft": 1060, "nlos_hard": 0}}, ...],
+//    "totals": {"runs": 27, "rows": ..., "bytes": ..., "rows_by_class": {...}, "rows_by_condition": {...}}}
+// duration_s is the simulated duration (one lap when the recipe says 0); the drawn domain-randomization
+// parameters, once they exist, are in each run's sidecar.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -78,8 +96,8 @@ struct MergeOptions {
 
 // Combines partial outputs into exactly what an unsharded run writes (the same files, the same
 // manifest.json bytes). Throws core::InputError naming the folder for a missing partial manifest, partials
-// of different recipes (fingerprints), counts or versions, a shard given twice or missing, or a run file
-// missing or of another size than its sidecar says.
+// of different recipes (fingerprints), counts or versions, a shard given twice or missing, a run file
+// missing or of another size than its partial manifest records, or a non-empty out that is not an input.
 DatasetReport MergeDatasets(const MergeOptions& options, const Messages& messages = {});
 
 // Training inputs: every path that is a dataset folder (with manifest.json) or a manifest.json is replaced
