@@ -5,8 +5,8 @@
 # office-only model calls the corridor's long LOS ranges NLOS). So every built-in scene is in, each with
 # its training and test trajectories: three sites with different materials (concrete, glass, plasterboard,
 # metal), sizes (12 m office, 20 m lobby, 40 m corridor) and anchor counts (5, 8, 9), which spreads the
-# LOS ranges from under 1 m to about 35 m and puts NLOS rows at every range. Three seeds per run vary the
-# noise, the people's timing and the channel draws.
+# ranges (LOS 1.6-25 m, NLOS 2.1-40 m in this recipe's 719,156 rows). Three seeds per run vary the noise,
+# the people and the channel draws.
 #
 # randomize: false for now. Domain randomization (per-run and per-anchor antenna, path-loss, material and
 # noise draws; generate --randomize) is being written; `dataset` refuses `randomize: true` until it lands,
