@@ -28,59 +28,64 @@ bool FeatureSpec::NeedsPowerLaws() const {
 
 namespace {
 
-bool IsKnownFeature(const std::string& name) {
-  const auto& paper = AllFeatureNames();
-  const auto& rel = RangeCompensatedFeatureNames();
-  return std::find(paper.begin(), paper.end(), name) != paper.end() ||
-         std::find(rel.begin(), rel.end(), name) != rel.end();
-}
-
-// Least-squares p = a - b * 10 log10(d).
-PowerLaw FitLaw(const std::vector<double>& x10log, const std::vector<double>& p) {
-  const double n = static_cast<double>(x10log.size());
-  double mx = 0.0, mp = 0.0;
-  for (size_t i = 0; i < x10log.size(); ++i) {
-    mx += x10log[i];
-    mp += p[i];
-  }
-  mx /= n;
-  mp /= n;
-  double sxx = 0.0, sxp = 0.0;
-  for (size_t i = 0; i < x10log.size(); ++i) {
-    sxx += (x10log[i] - mx) * (x10log[i] - mx);
-    sxp += (x10log[i] - mx) * (p[i] - mp);
-  }
-  PowerLaw law;
-  law.slope = sxx > 0.0 ? -sxp / sxx : 0.0;
-  law.ref_dbm = mp + law.slope * mx;
-  law.fitted = true;
-  return law;
-}
+bool IsKnownFeature(const std::string& name) { return FeatureKind(name) >= 0; }
 
 }  // namespace
 
+int FeatureKind(const std::string& name) {
+  const auto& paper = AllFeatureNames();
+  const auto& rel = RangeCompensatedFeatureNames();
+  if (const auto it = std::find(paper.begin(), paper.end(), name); it != paper.end()) {
+    return static_cast<int>(it - paper.begin());
+  }
+  if (const auto it = std::find(rel.begin(), rel.end(), name); it != rel.end()) {
+    return static_cast<int>(paper.size() + (it - rel.begin()));
+  }
+  return -1;
+}
+
+void PowerLawFitter::Add(const core::Measurement& m, const core::GroundTruth& truth) {
+  if (truth.los != 1 || !(m.range_m > 0.1) || !std::isfinite(m.fp_rssi_dbm) || !std::isfinite(m.rx_rssi_dbm)) return;
+  const double x = 10.0 * std::log10(m.range_m);
+  ++n_;
+  sx_ += x;
+  sxx_ += x * x;
+  sfp_ += m.fp_rssi_dbm;
+  sxfp_ += x * m.fp_rssi_dbm;
+  srx_ += m.rx_rssi_dbm;
+  sxrx_ += x * m.rx_rssi_dbm;
+}
+
+void PowerLawFitter::Fit(const std::string& sources, FeatureSpec* spec) const {
+  if (n_ < 10) {
+    core::ThrowInputError(sources, "fp_rel/rx_rel need a LOS path-loss law fitted on at least 10 labelled LOS rows "
+                                   "with range and powers, got " + std::to_string(n_));
+  }
+  // Least squares p = ref - slope * x from the centred sums.
+  const double n = static_cast<double>(n_);
+  const double mx = sx_ / n;
+  const double var_x = sxx_ / n - mx * mx;
+  auto law = [&](double sp, double sxp) {
+    PowerLaw l;
+    const double mp = sp / n;
+    const double cov = sxp / n - mx * mp;
+    l.slope = var_x > 0.0 ? -cov / var_x : 0.0;
+    l.ref_dbm = mp + l.slope * mx;
+    l.fitted = true;
+    return l;
+  };
+  spec->fp_law = law(sfp_, sxfp_);
+  spec->rx_law = law(srx_, sxrx_);
+}
+
 void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec) {
-  std::vector<double> x, fp, rx;
+  PowerLawFitter fitter;
   std::string sources;
   for (const core::MeasurementLog& log : logs) {
     sources += (sources.empty() ? "" : ",") + log.source;
-    for (size_t i = 0; i < log.measurements.size(); ++i) {
-      const core::Measurement& m = log.measurements[i];
-      if (log.truth[i].los != 1 || !(m.range_m > 0.1) || !std::isfinite(m.fp_rssi_dbm) ||
-          !std::isfinite(m.rx_rssi_dbm)) {
-        continue;
-      }
-      x.push_back(10.0 * std::log10(m.range_m));
-      fp.push_back(m.fp_rssi_dbm);
-      rx.push_back(m.rx_rssi_dbm);
-    }
+    for (size_t i = 0; i < log.measurements.size(); ++i) fitter.Add(log.measurements[i], log.truth[i]);
   }
-  if (x.size() < 10) {
-    core::ThrowInputError(sources, "fp_rel/rx_rel need a LOS path-loss law fitted on at least 10 labelled LOS rows "
-                                   "with range and powers, got " + std::to_string(x.size()));
-  }
-  spec->fp_law = FitLaw(x, fp);
-  spec->rx_law = FitLaw(x, rx);
+  fitter.Fit(sources, spec);
 }
 
 bool FeatureSpec::IsValid(std::string* why) const {
@@ -190,15 +195,8 @@ FeatureMatrix ComputeFeatures(const core::MeasurementLog& log, const FeatureSpec
   if (std::find(spec.names.begin(), spec.names.end(), "std_dt") != spec.names.end()) {
     std_dt = core::DetrendedRangeStd(log.measurements, spec.std_window_s, SourceName(log));
   }
-  // Index into {rx, fp, rssd, std, range, fp_rel, rx_rel, std_dt}.
   std::vector<int> kind(x.cols);
-  for (int j = 0; j < x.cols; ++j) {
-    const auto& paper = AllFeatureNames();
-    const auto& rel = RangeCompensatedFeatureNames();
-    const auto it = std::find(paper.begin(), paper.end(), spec.names[j]);
-    kind[j] = it != paper.end() ? static_cast<int>(it - paper.begin())
-                                : 5 + static_cast<int>(std::find(rel.begin(), rel.end(), spec.names[j]) - rel.begin());
-  }
+  for (int j = 0; j < x.cols; ++j) kind[j] = FeatureKind(spec.names[j]);
   for (int i = 0; i < x.rows; ++i) {
     const core::Measurement& m = (*rows)[i];
     for (int j = 0; j < x.cols; ++j) {

@@ -56,6 +56,24 @@ struct FeatureSpec {
   bool NeedsPowerLaws() const;
 };
 
+// The index of a feature name in {rx, fp, rssd, std, range, fp_rel, rx_rel, std_dt} (the paper's names,
+// then the range-compensated ones), or -1 for an unknown name.
+int FeatureKind(const std::string& name);
+
+// Accumulates the LOS rows of the training data, row by row (a streaming reader feeds it), and fits the
+// laws of FitPowerLaws. Rows that are not LOS (label 1) or lack a range > 0.1 m and finite powers are
+// skipped.
+class PowerLawFitter {
+ public:
+  void Add(const core::Measurement& m, const core::GroundTruth& truth);
+  // Sets spec->fp_law and spec->rx_law. Throws core::InputError naming `sources` with fewer than 10 rows.
+  void Fit(const std::string& sources, FeatureSpec* spec) const;
+
+ private:
+  long n_ = 0;
+  double sx_ = 0, sxx_ = 0, sfp_ = 0, sxfp_ = 0, srx_ = 0, sxrx_ = 0;  // x = 10 log10(range)
+};
+
 // Fits spec->fp_law and spec->rx_law by least squares on the LOS rows (label 1, finite range > 0.1 m and
 // powers) of `logs`. Throws core::InputError naming the sources when they have fewer than 10 such rows.
 void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec);

@@ -65,37 +65,226 @@ std::string TrainOptions::Describe() const {
   return s.str();
 }
 
-LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec) {
-  UWB_CHECK(!logs.empty());
-  // Check every file's columns before computing anything.
-  for (const auto& log : logs) {
-    CheckFeaturesAvailable(log, spec);
-    if (!log.columns.los) {
-      core::ThrowInputError(log.source, "training needs labels: expected a 'los' (1 = LOS) or 'nlos' (1 = NLOS) column");
+void CheckLabelledColumns(const std::string& source, const core::MeasurementColumns& columns, const FeatureSpec& spec) {
+  core::MeasurementLog header_only;
+  header_only.source = source;
+  header_only.columns = columns;
+  CheckFeaturesAvailable(header_only, spec);
+  if (!columns.los) {
+    core::ThrowInputError(source, "training needs labels: expected a 'los' (1 = LOS) or 'nlos' (1 = NLOS) column");
+  }
+}
+
+LabelledDataBuilder::LabelledDataBuilder(FeatureSpec spec) : spec_(std::move(spec)) {
+  for (const std::string& name : spec_.names) {
+    kinds_.push_back(FeatureKind(name));
+    UWB_CHECK_MSG(kinds_.back() >= 0, "feature names are validated before a builder is made");
+    if (name == "std") std_col_ = static_cast<int>(kinds_.size()) - 1;
+    if (name == "std_dt") dt_col_ = static_cast<int>(kinds_.size()) - 1;
+  }
+  data_.x.cols = static_cast<int>(spec_.names.size());
+}
+
+void LabelledDataBuilder::Reserve(long rows) {
+  if (rows <= 0 || keep_mode_) return;
+  data_.x.data.reserve(static_cast<size_t>(rows) * data_.x.cols);
+  data_.y.reserve(static_cast<size_t>(rows));
+}
+
+void LabelledDataBuilder::KeepOnly(const std::vector<int>& keep) {
+  UWB_CHECK(data_.sources.empty() && !keep_mode_);
+  keep_mode_ = true;
+  keep_.reserve(keep.size());
+  for (size_t slot = 0; slot < keep.size(); ++slot) keep_.emplace_back(keep[slot], static_cast<int>(slot));
+  std::sort(keep_.begin(), keep_.end());
+  data_.x.rows = static_cast<int>(keep.size());
+  data_.x.data.assign(keep.size() * static_cast<size_t>(data_.x.cols), 0.0f);
+  data_.y.assign(keep.size(), 0.0f);
+}
+
+void LabelledDataBuilder::BeginLog(const std::string& source, const core::MeasurementColumns& columns) {
+  CheckLabelledColumns(source, columns, spec_);
+  source_ = source.empty() ? "<log>" : source;
+  data_.sources.push_back(source);
+  row_ = 0;
+  first_row_ = data_.x.rows;
+  log_first_seen_ = rows_seen_;
+  log_keep_cursor_ = keep_cursor_;
+  gaps_ = false;
+  replay_row_ = 0;
+  huge_row_ = -1;
+  last_t_.clear();
+  tracker_.reset();
+  dt_last_t_.clear();
+  dt_tracker_.reset();
+  if (dt_col_ >= 0) dt_tracker_ = std::make_unique<core::RangeStdTracker>(spec_.std_window_s);
+  // The choice ComputeFeatures makes: the range_std_m column, unless it is missing or recompute_std is set
+  // (recompute), or it has empty fields and t_s/anchor_id are there (recompute the whole column: EndLog
+  // asks for a replay).
+  const bool can_recompute = columns.t_s && columns.anchor_id;
+  if (std_col_ < 0) {
+    std_mode_ = StdMode::kNone;
+  } else if (!columns.range_std_m || spec_.recompute_std) {
+    std_mode_ = StdMode::kRecompute;
+    tracker_ = std::make_unique<core::RangeStdTracker>(spec_.std_window_s);
+  } else if (can_recompute) {
+    std_mode_ = StdMode::kColumnUnlessGaps;
+  } else {
+    std_mode_ = StdMode::kColumn;
+  }
+}
+
+void LabelledDataBuilder::FailFeature(long row, int feature, double v) const {
+  core::ThrowInputError(source_, "data row " + std::to_string(row + 1) + ": feature '" + spec_.names[feature] + "' is " +
+                                     (std::isnan(v) ? "NaN (empty field?)" : "not finite") + ", expected a finite number");
+}
+
+double LabelledDataBuilder::RecomputeStd(long row, const core::Measurement& m) {
+  if (std::isnan(m.t_s) || m.anchor_id < 0) {
+    core::ThrowInputError(source_, "row " + std::to_string(row + 1) +
+                                       ": computing range_std_m needs columns t_s and anchor_id");
+  }
+  auto [it, inserted] = last_t_.emplace(m.anchor_id, m.t_s);
+  if (!inserted) {
+    if (m.t_s < it->second) {
+      core::ThrowInputError(source_, "row " + std::to_string(row + 1) + ": t_s goes backwards for anchor " +
+                                         std::to_string(m.anchor_id) + ", expected rows in time order");
+    }
+    it->second = m.t_s;
+  }
+  return tracker_->Update(m.anchor_id, m.t_s, m.range_m);
+}
+
+void LabelledDataBuilder::Add(const core::Measurement& m, const core::GroundTruth& truth) {
+  UWB_CHECK(std_mode_ != StdMode::kReplay);
+  double std_m = m.range_std_m;
+  if (std_mode_ == StdMode::kRecompute) {
+    std_m = RecomputeStd(row_, m);
+  } else if (std_mode_ == StdMode::kColumnUnlessGaps) {
+    // Whether this column is used is known at EndLog: a NaN means a replay, a huge value an error then.
+    gaps_ = gaps_ || std::isnan(std_m);
+    if (huge_row_ < 0 && std::fabs(std_m) > 1e30) {
+      huge_row_ = row_;
+      huge_value_ = std_m;
     }
   }
-  LabelledData data;
-  data.x.cols = static_cast<int>(spec.names.size());
-  for (const auto& log : logs) {
-    FeatureMatrix x = ComputeFeatures(log, spec);
-    std::vector<float> y = ExtractLabels(log);
-    data.x.data.insert(data.x.data.end(), x.data.begin(), x.data.end());
-    data.x.rows += x.rows;
-    data.y.insert(data.y.end(), y.begin(), y.end());
-    data.sources.push_back(log.source);
+  double std_dt = 0.0;
+  if (dt_col_ >= 0) {
+    // core::DetrendedRangeStd's step: rows in time order per anchor, then the window's detrended STD.
+    auto [it, inserted] = dt_last_t_.emplace(m.anchor_id, m.t_s);
+    if (!inserted) {
+      if (m.t_s < it->second) {
+        core::ThrowInputError(source_, "row " + std::to_string(row_ + 1) + ": t_s goes backwards for anchor " +
+                                           std::to_string(m.anchor_id) + ", expected rows in time order");
+      }
+      it->second = m.t_s;
+    }
+    dt_tracker_->Update(m.anchor_id, m.t_s, m.range_m);
+    std_dt = dt_tracker_->DetrendedStd(m.anchor_id);
   }
-  long los = 0;
-  for (float v : data.y) los += v > 0.5f;
-  const long nlos = static_cast<long>(data.y.size()) - los;
+  const int cols = data_.x.cols;
+  UWB_CHECK(cols <= 8);
+  float values[8];
+  for (int j = 0; j < cols; ++j) {
+    double v = 0.0;
+    switch (kinds_[j]) {
+      case 0: v = m.rx_rssi_dbm; break;
+      case 1: v = m.fp_rssi_dbm; break;
+      case 2: v = m.rssd_db(); break;
+      case 3: v = std_m; break;
+      case 4: v = m.range_m; break;
+      case 5: v = m.fp_rssi_dbm - spec_.fp_law.At(m.range_m); break;
+      case 6: v = m.rx_rssi_dbm - spec_.rx_law.At(m.range_m); break;
+      default: v = std_dt; break;
+    }
+    if (!(j == std_col_ && std_mode_ == StdMode::kColumnUnlessGaps) && (!std::isfinite(v) || std::fabs(v) > 1e30)) {
+      FailFeature(row_, j, v);
+    }
+    values[j] = static_cast<float>(v);
+  }
+  if (truth.los != 0 && truth.los != 1) {
+    core::ThrowInputError(source_, "data row " + std::to_string(row_ + 1) + ": label is unknown, expected los 0 or 1");
+  }
+  los_seen_ += truth.los;
+  if (!keep_mode_) {
+    data_.x.data.insert(data_.x.data.end(), values, values + cols);
+    data_.y.push_back(static_cast<float>(truth.los));
+    ++data_.x.rows;
+  } else if (keep_cursor_ < keep_.size() && keep_[keep_cursor_].first == rows_seen_) {
+    const size_t slot = static_cast<size_t>(keep_[keep_cursor_++].second);
+    std::copy_n(values, cols, data_.x.data.data() + slot * cols);
+    data_.y[slot] = static_cast<float>(truth.los);
+  }
+  ++rows_seen_;
+  ++row_;
+}
+
+void LabelledDataBuilder::ReplayStd(const core::Measurement& m) {
+  UWB_CHECK(std_mode_ == StdMode::kReplay && replay_row_ < row_);
+  const double v = RecomputeStd(replay_row_, m);
+  if (!std::isfinite(v) || std::fabs(v) > 1e30) FailFeature(replay_row_, std_col_, v);
+  size_t slot = static_cast<size_t>(first_row_ + replay_row_);
+  bool stored = !keep_mode_;
+  if (keep_mode_ && log_keep_cursor_ < keep_.size() && keep_[log_keep_cursor_].first == log_first_seen_ + replay_row_) {
+    slot = static_cast<size_t>(keep_[log_keep_cursor_++].second);
+    stored = true;
+  }
+  if (stored) data_.x.data[slot * data_.x.cols + std_col_] = static_cast<float>(v);
+  ++replay_row_;
+}
+
+bool LabelledDataBuilder::EndLog() {
+  if (std_mode_ == StdMode::kColumnUnlessGaps && gaps_) {
+    std_mode_ = StdMode::kReplay;
+    tracker_ = std::make_unique<core::RangeStdTracker>(spec_.std_window_s);
+    last_t_.clear();
+    replay_row_ = 0;
+    return false;
+  }
+  if (std_mode_ == StdMode::kReplay) UWB_CHECK(replay_row_ == row_);
+  if (std_mode_ == StdMode::kColumnUnlessGaps && huge_row_ >= 0) FailFeature(huge_row_, std_col_, huge_value_);
+  tracker_.reset();
+  last_t_.clear();
+  dt_tracker_.reset();
+  dt_last_t_.clear();
+  std_mode_ = StdMode::kNone;
+  return true;
+}
+
+LabelledData LabelledDataBuilder::Finish() {
+  UWB_CHECK_MSG(!keep_mode_ || keep_cursor_ == keep_.size(), "KeepOnly rows beyond the rows added");
+  const long los = los_seen_;
+  const long nlos = rows_seen_ - los;
   std::string files;
-  for (const auto& s : data.sources) files += (files.empty() ? "" : ",") + s;
+  for (const auto& s : data_.sources) files += (files.empty() ? "" : ",") + s;
   if (los == 0 || nlos == 0) {
-    core::ThrowInputError(files, "training data has " + std::to_string(data.y.size()) + " rows but no " +
+    core::ThrowInputError(files, "training data has " + std::to_string(rows_seen_) + " rows but no " +
                                      (los == 0 ? "LOS (los = 1)" : "NLOS (los = 0)") +
                                      " rows: expected both classes (the paper records LOS and NLOS separately; "
                                      "pass both files, e.g. los.csv and nlos.csv)");
   }
-  return data;
+  return std::move(data_);
+}
+
+LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec) {
+  UWB_CHECK(!logs.empty());
+  // Check every file's columns before computing anything.
+  long rows = 0;
+  for (const auto& log : logs) {
+    CheckLabelledColumns(log.source, log.columns, spec);
+    rows += static_cast<long>(log.measurements.size());
+  }
+  LabelledDataBuilder builder(spec);
+  builder.Reserve(rows);
+  for (const auto& log : logs) {
+    builder.BeginLog(log.source, log.columns);
+    for (size_t i = 0; i < log.measurements.size(); ++i) builder.Add(log.measurements[i], log.truth[i]);
+    if (!builder.EndLog()) {
+      for (const core::Measurement& m : log.measurements) builder.ReplayStd(m);
+      builder.EndLog();
+    }
+  }
+  return builder.Finish();
 }
 
 RowSplit SplitRows(int n, double val_fraction, uint64_t seed) {
@@ -108,6 +297,19 @@ RowSplit SplitRows(int n, double val_fraction, uint64_t seed) {
   split.val.assign(rows.begin(), rows.begin() + n_val);
   split.train.assign(rows.begin() + n_val, rows.end());
   return split;
+}
+
+std::vector<int> SubsampleIndices(int n, long max_rows, uint64_t seed) {
+  if (max_rows <= 0 || n <= max_rows) {
+    std::vector<int> all(n);
+    for (int i = 0; i < n; ++i) all[i] = i;
+    return all;
+  }
+  // As SubsampleRows (model/sweep.cc): a seeded shuffle of every row, its first max_rows kept.
+  RowSplit keep = SplitRows(n, 0.0, seed ^ 0x77);
+  keep.train.resize(static_cast<size_t>(max_rows));
+  keep.train.shrink_to_fit();
+  return std::move(keep.train);
 }
 
 Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vector<int>& train,
@@ -250,6 +452,13 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
 Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
                            const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
                            TrainResult* result) {
+  LabelledData copy = data;
+  return TrainClassifier(std::move(copy), train, val, spec, options, progress, result);
+}
+
+Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, const std::vector<int>& val,
+                           const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
+                           TrainResult* result) {
   std::string why;
   if (!spec.IsValid(&why)) core::ThrowInputError("features", why);
   UWB_CHECK(data.x.cols == static_cast<int>(spec.names.size()));
@@ -261,11 +470,10 @@ Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& tra
                                                " rows: expected both classes");
   }
   Standardizer standardizer = Standardizer::Fit(data.x, train);
-  FeatureMatrix xs = data.x;
-  standardizer.Apply(&xs);
+  standardizer.Apply(&data.x);  // in place: the caller gave the data away, so no second matrix
   TrainResult local;
   TrainResult* r = result != nullptr ? result : &local;
-  Mlp mlp = TrainMlp(xs, data.y, train, val, options, progress, r);
+  Mlp mlp = TrainMlp(data.x, data.y, train, val, options, progress, r);
   ModelProvenance provenance;
   provenance.training_data = data.sources;
   provenance.training_rows = static_cast<long>(train.size());

@@ -6,10 +6,13 @@
 // scheduling.
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
 #include "core/measurement.h"
+#include "core/range_std.h"
 #include "model/classifier.h"
 #include "model/features.h"
 #include "model/mlp.h"
@@ -59,12 +62,84 @@ struct LabelledData {
 // of one class (naming the missing class).
 LabelledData BuildLabelledData(const std::vector<core::MeasurementLog>& logs, const FeatureSpec& spec);
 
+// Throws core::InputError naming `source` when a log with these columns cannot give spec's features or
+// has no label column: the checks BuildLabelledData makes before reading any row.
+void CheckLabelledColumns(const std::string& source, const core::MeasurementColumns& columns, const FeatureSpec& spec);
+
+// BuildLabelledData one row at a time, so that a caller streaming files (pipeline::Train reading
+// millions of CSV rows) never holds a MeasurementLog: only the feature matrix and the labels grow. The
+// result is identical to BuildLabelledData on the same rows. Use: per log BeginLog, Add per row, EndLog
+// (and the replay EndLog may ask for); then Finish once. Memory beyond the result: the per-anchor STD
+// windows when std is recomputed.
+class LabelledDataBuilder {
+ public:
+  explicit LabelledDataBuilder(FeatureSpec spec);
+  // Reserves room for about `rows` rows (an estimate; more may be added).
+  void Reserve(long rows);
+  // Keeps only rows `keep` (indices over every row of every log, in the order the result lists them,
+  // distinct), giving what SelectRows(<all rows>, keep) gives without storing the other rows; every row
+  // is still checked. Call before the first BeginLog; Finish checks that every kept row was added.
+  void KeepOnly(const std::vector<int>& keep);
+  // Starts a log. Throws as CheckLabelledColumns.
+  void BeginLog(const std::string& source, const core::MeasurementColumns& columns);
+  // Adds one row. Throws core::InputError naming the source and data row (1-based within the log) for a
+  // NaN/inf feature, an unknown label, or a recomputed std whose t_s goes backwards.
+  void Add(const core::Measurement& m, const core::GroundTruth& truth);
+  // Ends the log. Returns false when its range_std_m column has empty fields and t_s/anchor_id are there,
+  // so std must be recomputed for the whole log, as ComputeFeatures does: the caller then passes the log's
+  // rows again, in the same order, to ReplayStd and calls EndLog once more (which returns true). Throws
+  // core::InputError naming the source and row for a std that is NaN or not finite.
+  bool EndLog();
+  // One row of the replay EndLog asked for. Throws as core::FillRangeStd (t_s going backwards, ...).
+  void ReplayStd(const core::Measurement& m);
+  // The data; throws core::InputError (naming every source) when it has no rows of one class.
+  LabelledData Finish();
+
+ private:
+  enum class StdMode { kNone, kColumn, kColumnUnlessGaps, kRecompute, kReplay };
+  // core::FillRangeStd's step for row `row` of the log: its checks, then the windowed STD.
+  double RecomputeStd(long row, const core::Measurement& m);
+  [[noreturn]] void FailFeature(long row, int feature, double v) const;
+
+  FeatureSpec spec_;
+  std::vector<int> kinds_;  // FeatureKind per column
+  int std_col_ = -1;
+  LabelledData data_;
+  // The current log.
+  std::string source_;
+  StdMode std_mode_ = StdMode::kNone;
+  long row_ = 0;         // rows added in this log
+  long first_row_ = 0;   // its first row in data_
+  bool gaps_ = false;    // kColumnUnlessGaps: a NaN range_std_m was seen
+  long replay_row_ = 0;  // kReplay: rows replayed
+  long huge_row_ = -1;   // kColumnUnlessGaps: first row with |std| > 1e30 (an error unless recomputed)
+  double huge_value_ = 0.0;
+  // KeepOnly: (row over all logs, slot in the result), by row; the cursor of the next one to fill.
+  bool keep_mode_ = false;
+  std::vector<std::pair<long, int>> keep_;
+  size_t keep_cursor_ = 0;
+  size_t log_keep_cursor_ = 0;  // keep_cursor_ at BeginLog, for the replay
+  long rows_seen_ = 0;          // every row added, kept or not
+  long los_seen_ = 0;
+  long log_first_seen_ = 0;     // rows_seen_ at BeginLog
+  std::unique_ptr<core::RangeStdTracker> tracker_;
+  std::unordered_map<int, double> last_t_;
+  // std_dt (motion-compensated STD), computed as each row arrives.
+  int dt_col_ = -1;
+  std::unique_ptr<core::RangeStdTracker> dt_tracker_;
+  std::unordered_map<int, double> dt_last_t_;
+};
+
 // Shuffles 0..n-1 with `seed` and puts round(n * val_fraction) rows in `val`, the rest in `train`.
 struct RowSplit {
   std::vector<int> train;
   std::vector<int> val;
 };
 RowSplit SplitRows(int n, double val_fraction, uint64_t seed);
+
+// The rows model::SubsampleRows(data, max_rows, seed) keeps from n rows, in its order (all of 0..n-1 when
+// n <= max_rows or max_rows <= 0). A test holds the two together.
+std::vector<int> SubsampleIndices(int n, long max_rows, uint64_t seed);
 
 struct TrainResult {
   std::vector<EpochStats> history;
@@ -83,6 +158,11 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
 // The whole pipeline: standardization fitted on `train` rows, then TrainMlp, packaged as a Classifier
 // with provenance. `train`/`val` index data.x rows.
 Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
+                           const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
+                           TrainResult* result);
+// The same, standardizing data.x in place (no copy of the feature matrix): for a caller that is done with
+// the raw features. Gives the same model bytes.
+Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, const std::vector<int>& val,
                            const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
                            TrainResult* result);
 

@@ -4,16 +4,19 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/measurement_csv.h"
+#include "core/text.h"
 #include "io/measurement_log.h"
 #include "io/run_metadata.h"
 #include "model/classifier.h"
 #include "model/mlp.h"
+#include "pipeline/dataset.h"
 
 namespace uwb::pipeline {
 namespace {
@@ -28,20 +31,106 @@ std::string Fixed(double v, int decimals) {
   return s;
 }
 
-std::vector<core::MeasurementLog> LoadAll(const std::vector<std::string>& paths, const Messages& messages) {
-  if (paths.empty()) core::ThrowInputError("data", "expected at least one file");
-  std::vector<core::MeasurementLog> logs;
-  for (const std::string& p : paths) logs.push_back(LoadNonEmptyLog(p, messages));
-  return logs;
+// About how many data rows a CSV has, from its size and its first 64 KiB (for reserving the matrix).
+long EstimateCsvRows(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return 0;
+  std::vector<char> head(1 << 16);
+  const size_t n = std::fread(head.data(), 1, head.size(), f);
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  std::fclose(f);
+  const long lines = std::count(head.begin(), head.begin() + static_cast<long>(n), '\n');
+  if (lines < 2 || size <= 0) return lines;
+  // +2 %: a little room for longer lines later in the file (the vectors grow if it is not enough).
+  return static_cast<long>(static_cast<double>(size) / (static_cast<double>(n) / static_cast<double>(lines)) * 1.02);
 }
 
-// Loads the training logs; fits the LOS laws into *spec when its features need them (range-compensated
-// features are relative to the training data's own law, which the model file then carries).
-model::LabelledData LoadLabelled(const std::vector<std::string>& paths, model::FeatureSpec* spec, long max_rows,
-                                 uint64_t seed, const Messages& messages) {
-  const std::vector<core::MeasurementLog> logs = LoadAll(paths, messages);
-  if (spec->NeedsPowerLaws()) model::FitPowerLaws(logs, spec);
-  return model::SubsampleRows(model::BuildLabelledData(logs, *spec), max_rows, seed);
+// The features and labels of every file, streamed: a measurement CSV goes row by row into the matrix
+// (no MeasurementLog is kept), a LinkTrack stream (small) is loaded whole. Every file's columns are
+// checked before any row is read, as model::BuildLabelledData does.
+//
+// Range-compensated features (fp_rel, rx_rel) are relative to the training data's own LOS law: when *spec
+// needs one, a first streamed pass over the same files fits it into *spec (and so into the model file).
+model::LabelledData LoadLabelled(const std::vector<std::string>& given, model::FeatureSpec* spec_in_out,
+                                 long max_rows, uint64_t seed, const Messages& messages) {
+  if (given.empty()) core::ThrowInputError("data", "expected at least one file");
+  const std::vector<std::string> paths = ExpandDatasetPaths(given);
+  const auto scope = core::MeasurementCsvScope::kFeaturesAndLabels;
+  model::FeatureSpec& spec = *spec_in_out;
+  // The columns are checked before any row is read; the laws (fitted next, from these rows) count as there.
+  model::FeatureSpec column_check = spec;
+  column_check.fp_law.fitted = column_check.rx_law.fitted = true;
+  std::vector<core::MeasurementLog> linktrack(paths.size());
+  long estimate = 0;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (io::IsLinkTrackFile(paths[i])) {
+      linktrack[i] = LoadNonEmptyLog(paths[i], messages);
+      model::CheckLabelledColumns(paths[i], linktrack[i].columns, column_check);
+      estimate += static_cast<long>(linktrack[i].measurements.size());
+    } else {
+      model::CheckLabelledColumns(paths[i], core::ReadMeasurementCsvColumns(paths[i], scope), column_check);
+      estimate += EstimateCsvRows(paths[i]);
+    }
+  }
+  if (spec.NeedsPowerLaws()) {
+    model::PowerLawFitter fitter;
+    for (size_t i = 0; i < paths.size(); ++i) {
+      if (io::IsLinkTrackFile(paths[i])) {
+        for (size_t r = 0; r < linktrack[i].measurements.size(); ++r) {
+          fitter.Add(linktrack[i].measurements[r], linktrack[i].truth[r]);
+        }
+      } else {
+        core::MeasurementCsvCallbacks callbacks;
+        callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) { fitter.Add(m, g); };
+        core::ReadMeasurementCsvRows(paths[i], callbacks, scope);
+      }
+    }
+    fitter.Fit(core::JoinList(paths), &spec);
+  }
+  model::LabelledDataBuilder builder(spec);
+  if (max_rows > 0) {
+    // The rows model::SubsampleRows would keep, chosen before reading: it needs only the row count, so the
+    // other rows are checked but never stored (the seeded shuffle of all n row indices is the one cost
+    // that grows with n, 4 bytes a row, freed before the rows are read).
+    long n = 0;
+    for (size_t i = 0; i < paths.size(); ++i) {
+      n += io::IsLinkTrackFile(paths[i]) ? static_cast<long>(linktrack[i].measurements.size())
+                                         : core::CsvReader(paths[i]).CountRemainingRecords();
+    }
+    if (n > max_rows && n <= std::numeric_limits<int>::max()) {
+      std::vector<int> keep = model::SubsampleIndices(static_cast<int>(n), max_rows, seed);
+      builder.KeepOnly(keep);
+    } else {
+      max_rows = 0;
+    }
+  }
+  if (max_rows <= 0) builder.Reserve(estimate);
+  for (size_t i = 0; i < paths.size(); ++i) {
+    if (io::IsLinkTrackFile(paths[i])) {
+      const core::MeasurementLog& log = linktrack[i];
+      builder.BeginLog(log.source, log.columns);
+      for (size_t r = 0; r < log.measurements.size(); ++r) builder.Add(log.measurements[r], log.truth[r]);
+      if (!builder.EndLog()) {
+        for (const core::Measurement& m : log.measurements) builder.ReplayStd(m);
+        builder.EndLog();
+      }
+      linktrack[i] = core::MeasurementLog();
+    } else {
+      core::MeasurementCsvCallbacks callbacks;
+      callbacks.columns = [&](const core::MeasurementColumns& columns) { builder.BeginLog(paths[i], columns); };
+      callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) { builder.Add(m, g); };
+      core::ReadMeasurementCsvRows(paths[i], callbacks, scope);
+      if (!builder.EndLog()) {
+        // Empty range_std_m fields: std is recomputed for the whole file, on a second read.
+        core::MeasurementCsvCallbacks replay;
+        replay.row = [&](const core::Measurement& m, const core::GroundTruth&, double) { builder.ReplayStd(m); };
+        core::ReadMeasurementCsvRows(paths[i], replay, scope);
+        builder.EndLog();
+      }
+    }
+  }
+  return builder.Finish();
 }
 
 std::string DataSummary(const model::LabelledData& data, const model::FeatureSpec& spec) {
@@ -127,7 +216,7 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("train options", why);
   model::FeatureSpec spec = options.features;
-  const model::LabelledData data = LoadLabelled(options.data, &spec, options.max_rows, options.train.seed, messages);
+  model::LabelledData data = LoadLabelled(options.data, &spec, options.max_rows, options.train.seed, messages);
   TrainReport report;
   report.data_summary = DataSummary(data, spec);
   messages.Note(report.data_summary);
@@ -138,8 +227,8 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
                 model::Mlp(data.x.cols, options.train.hidden).params().size());
   report.plan = line;
   messages.Note(report.plan);
-  const model::Classifier clf =
-      model::TrainClassifier(data, split.train, split.val, spec, options.train, on_epoch, &report.train);
+  const model::Classifier clf = model::TrainClassifier(std::move(data), split.train, split.val, spec, options.train,
+                                                       on_epoch, &report.train);
   clf.Save(options.out);
   std::snprintf(line, sizeof line, "wrote %s: %s MLP on %s, epoch %d kept, %.1f s training", options.out.c_str(),
                 model::FormatHidden(options.train.hidden).c_str(), model::JoinNames(options.features.names).c_str(),
