@@ -8,15 +8,15 @@
 # ranges (LOS 1.6-25 m, NLOS 2.1-40 m in this recipe's 719,156 rows). Three seeds per run vary the noise,
 # the people and the channel draws.
 #
-# randomize: false for now. Domain randomization (per-run and per-anchor antenna, path-loss, material and
-# noise draws; generate --randomize) is being written; `dataset` refuses `randomize: true` until it lands,
-# and then this recipe should switch it on (in `defaults`), since site-to-site variation is what it adds.
+# randomize: true. Domain randomization (generate --randomize: per-run and per-anchor antenna gain and delay,
+# path-loss slopes, material losses, multipath richness and noise, sim/README.md) stands in for the sites
+# and modules we do not simulate; on the issue's mix it raised the eWINE transfer from 0.777 to 0.794.
 version: 1
 defaults:
   seeds: [1, 3]       # inclusive
   duration_s: 120     # per run, simulated seconds (the issue's comparison runs are 120 s)
   rate_hz: 50         # the paper's LinkTrack rate
-  randomize: false
+  randomize: true
 runs:
   - scene: office
     trajectories: [train_los, train_nlos, test]
