@@ -10,45 +10,16 @@
 #include "core/error.h"
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
+#include "tests/testing/linktrack_golden.h"
 #include "tests/testing/testing.h"
 
 namespace uwb {
 namespace {
 
-core::NodeFrame2 Frame(std::uint32_t time_ms, int node_count) {
-  core::NodeFrame2 f;
-  f.system_time_ms = time_ms;
-  f.local_time_ms = time_ms;
-  for (int i = 0; i < node_count; ++i) {
-    core::NodeFrame2Node n;
-    n.id = static_cast<std::uint8_t>(i);
-    n.dis_m = 1.5 + i;
-    n.fp_rssi_dbm = -90.0 + i;
-    n.rx_rssi_dbm = -80.5;
-    f.nodes.push_back(n);
-  }
-  return f;
-}
+using testing::Frame;
+using testing::MixedStream;
 
-std::string Garbage(unsigned seed, int n) {
-  std::mt19937 rng(seed);
-  std::string s;
-  for (int i = 0; i < n; ++i) s.push_back(static_cast<char>(rng() & 0xFF));
-  return s;
-}
-
-// Three good frames (4 + 4 + 2 nodes), one frame with a broken checksum, and garbage.
-std::string MixedStream() {
-  std::string broken = core::EncodeNodeFrame2(Frame(200, 3));
-  broken[20] = static_cast<char>(broken[20] ^ 0x01);
-  std::string s = "\x01\x02\x03";
-  s += core::EncodeNodeFrame2(Frame(100, 4));
-  s += broken;
-  s += core::EncodeNodeFrame2(Frame(300, 4));
-  s += "noise";
-  s += core::EncodeNodeFrame2(Frame(400, 2));
-  return s;
-}
+std::string Garbage(unsigned seed, int n) { return testing::RandomBytes(seed, n); }
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 

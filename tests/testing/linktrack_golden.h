@@ -113,4 +113,40 @@ inline std::string Garbage(std::mt19937* rng, int n) {
   return s;
 }
 
+// A small frame: node_count nodes with ids 0.., ranges 1.5 m + id, at time_ms.
+inline core::NodeFrame2 Frame(std::uint32_t time_ms, int node_count) {
+  core::NodeFrame2 f;
+  f.system_time_ms = time_ms;
+  f.local_time_ms = time_ms;
+  for (int i = 0; i < node_count; ++i) {
+    core::NodeFrame2Node n;
+    n.id = static_cast<std::uint8_t>(i);
+    n.dis_m = 1.5 + i;
+    n.fp_rssi_dbm = -90.0 + i;
+    n.rx_rssi_dbm = -80.5;
+    f.nodes.push_back(n);
+  }
+  return f;
+}
+
+inline std::string RandomBytes(unsigned seed, int n) {
+  std::mt19937 rng(seed);
+  std::string s;
+  for (int i = 0; i < n; ++i) s.push_back(static_cast<char>(rng() & 0xFF));
+  return s;
+}
+
+// Three good frames (4 + 4 + 2 nodes), one frame with a broken checksum, and garbage.
+inline std::string MixedStream() {
+  std::string broken = core::EncodeNodeFrame2(Frame(200, 3));
+  broken[20] = static_cast<char>(broken[20] ^ 0x01);
+  std::string s = "\x01\x02\x03";
+  s += core::EncodeNodeFrame2(Frame(100, 4));
+  s += broken;
+  s += core::EncodeNodeFrame2(Frame(300, 4));
+  s += "noise";
+  s += core::EncodeNodeFrame2(Frame(400, 2));
+  return s;
+}
+
 }  // namespace uwb::testing
