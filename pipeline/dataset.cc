@@ -1,5 +1,7 @@
 #include "pipeline/dataset.h"
 
+#include "pipeline/generate.h"
+
 #include <signal.h>
 #include <sys/stat.h>
 
@@ -95,14 +97,8 @@ void CheckSets(const io::Recipe& recipe, const io::RecipeEntry& e, const std::st
       texts = {value.text};
     }
     for (const std::string& text : texts) {
-      sim::Scene copy = scene;
-      sim::ChannelOptions channel;
       try {
-        if (!sim::ApplySceneOverride(&copy, key, text)) {
-          std::string why;
-          if (!channel.Set(key, text, &why)) core::ThrowInputError(key + "=" + text, why);
-          if (!channel.IsValid(&why)) core::ThrowInputError(key + "=" + text, why);
-        }
+        CheckSet(scene, key, text);
       } catch (const core::InputError& error) {
         core::ThrowInputError(io::RecipeWhere(recipe, value.line), where + ".set." + key + ": " + error.what());
       }

@@ -208,6 +208,12 @@ bool GenerateOptions::IsValid(std::string* why) const {
   return true;
 }
 
+void CheckSet(const sim::Scene& scene, const std::string& key, const std::string& value) {
+  sim::Scene copy = scene;
+  sim::ChannelOptions channel;
+  ApplySets({{key, value}}, &copy, &channel, /*diffraction=*/nullptr);
+}
+
 std::pair<std::string, std::string> ParseSet(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) core::ThrowInputError("set " + text, "expected key=value");

@@ -10,6 +10,7 @@
 #include "io/run_metadata.h"
 #include "pipeline/messages.h"
 #include "sim/robot.h"
+#include "sim/scene.h"
 
 namespace uwb::pipeline {
 
@@ -53,6 +54,10 @@ struct GenerateReport {
 // to messages.note. Throws core::InputError for a bad scene, robot, key or value (naming the field; a
 // --set key is named "set <key>").
 GenerateReport Generate(const GenerateOptions& options, const Messages& messages = {});
+
+// Checks one override as Generate applies it (a scene material key, the generator's "diffraction" 0/1, or
+// a channel key with a valid value), without running anything. Throws core::InputError naming the key.
+void CheckSet(const sim::Scene& scene, const std::string& key, const std::string& value);
 
 // Parses "key=value" (as --set gives it). Throws core::InputError "set <text>: expected key=value".
 std::pair<std::string, std::string> ParseSet(const std::string& text);

@@ -8,15 +8,16 @@
 # ranges (LOS 1.6-25 m, NLOS 2.1-40 m in this recipe's 719,156 rows). Three seeds per run vary the noise,
 # the people and the channel draws.
 #
-# randomize: true. Domain randomization (generate --randomize: per-run and per-anchor antenna gain and delay,
-# path-loss slopes, material losses, multipath richness and noise, sim/README.md) stands in for the sites
-# and modules we do not simulate; on the issue's mix it raised the eWINE transfer from 0.777 to 0.794.
+# randomize: false, measured (bench/fidelity/run.sh, 2026-12-15): with this recipe, domain randomization
+# (generate --randomize) lowered the MLP's accuracy on all of eWINE from 0.778 to 0.752, though on the
+# issue's smaller mix it raised it (0.777 -> 0.794). Until randomized runs transfer better on the full
+# recipe, the recommendation leaves it off; switch it on per run to stress-test a model.
 version: 1
 defaults:
   seeds: [1, 3]       # inclusive
   duration_s: 120     # per run, simulated seconds (the issue's comparison runs are 120 s)
   rate_hz: 50         # the paper's LinkTrack rate
-  randomize: true
+  randomize: false
 runs:
   - scene: office
     trajectories: [train_los, train_nlos, test]

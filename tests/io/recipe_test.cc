@@ -60,7 +60,7 @@ TEST(Recipe, ShippedTrainingRecipeParses) {
   ASSERT_EQ(r.entries.size(), 3u);
   for (const RecipeEntry& e : r.entries) {
     EXPECT_LT(e.seed_first, e.seed_last) << e.scene << ": several seeds";
-    EXPECT_TRUE(e.randomize) << e.scene << ": the recommended recipe randomizes sites and modules";
+    EXPECT_FALSE(e.randomize) << e.scene << ": randomization lowered the eWINE transfer on this recipe (bench/README.md)";
   }
 }
 
