@@ -7,10 +7,10 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/estimate_csv.h"
-#include "io/measurement_log.h"
 #include "io/run_metadata.h"
 #include "localization/evaluation.h"
 #include "model/classifier.h"
+#include "pipeline/models.h"
 
 namespace uwb::pipeline {
 namespace {
@@ -64,9 +64,7 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("localize options", why);
   const bool have_model = !options.model.empty();
-  std::string note;
-  const core::MeasurementLog log = io::LoadMeasurementLog(options.data, &note);
-  if (!note.empty()) messages.Note("uwbsim: " + note);
+  const core::MeasurementLog log = LoadLog(options.data, messages);
   const bool column = log.columns.p_los;
   localization::LocalizeOptions localize = options.localize;
   localize.methods = options.methods.empty() ? DefaultMethods(have_model || column) : options.methods;

@@ -144,10 +144,15 @@ std::string DataSummary(const model::LabelledData& data, const model::FeatureSpe
 
 }  // namespace
 
-core::MeasurementLog LoadNonEmptyLog(const std::string& path, const Messages& messages) {
+core::MeasurementLog LoadLog(const std::string& path, const Messages& messages) {
   std::string note;
   core::MeasurementLog log = io::LoadMeasurementLog(path, &note);
   if (!note.empty()) messages.Note("uwbsim: " + note);
+  return log;
+}
+
+core::MeasurementLog LoadNonEmptyLog(const std::string& path, const Messages& messages) {
+  core::MeasurementLog log = LoadLog(path, messages);
   if (log.measurements.empty()) core::ThrowInputError(path, "no measurements in the file, expected at least one row");
   return log;
 }
@@ -291,9 +296,7 @@ std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& titl
 
 ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages) {
   const model::Classifier clf = model::Classifier::Load(options.model);
-  std::string note;
-  const core::MeasurementLog log = io::LoadMeasurementLog(options.data, &note);
-  if (!note.empty()) messages.Note("uwbsim: " + note);
+  const core::MeasurementLog log = LoadLog(options.data, messages);
   clf.CheckCompatible(log);
   const auto t0 = Clock::now();
   const std::vector<double> p = clf.PredictLos(log);

@@ -92,7 +92,10 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
 // The classification metrics block as `classify` prints it.
 std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& title);
 
-// Loads one log (io::LoadMeasurementLog) and refuses one with no rows. The LinkTrack note goes to messages.
+// Loads one log (io::LoadMeasurementLog); the LinkTrack frame count goes to messages as a note.
+core::MeasurementLog LoadLog(const std::string& path, const Messages& messages);
+
+// LoadLog, refusing a log with no rows.
 core::MeasurementLog LoadNonEmptyLog(const std::string& path, const Messages& messages);
 
 }  // namespace uwb::pipeline
