@@ -271,10 +271,20 @@ struct World::Impl {
   }
 };
 
-int EnsureRobotMaterial(std::vector<Material>* materials) {
+namespace {
+
+// The index of the material named like `fallback`, appending `fallback` when the table has none.
+int FindOrAppendMaterial(std::vector<Material>* materials, const Material& fallback) {
   for (size_t i = 0; i < materials->size(); ++i) {
-    if ((*materials)[i].name == "robot_body") return static_cast<int>(i);
+    if ((*materials)[i].name == fallback.name) return static_cast<int>(i);
   }
+  materials->push_back(fallback);
+  return static_cast<int>(materials->size()) - 1;
+}
+
+}  // namespace
+
+int EnsureRobotMaterial(std::vector<Material>* materials) {
   Material m;
   m.name = "robot_body";
   // Assumption: an aluminium chassis with batteries is opaque at UWB frequencies. 300 dB/m makes a
@@ -283,14 +293,10 @@ int EnsureRobotMaterial(std::vector<Material>* materials) {
   m.attenuation_db_per_m = 300.0;
   m.reflection_loss_db = 1.0;
   m.rgba = Eigen::Vector4f(0.25f, 0.25f, 0.3f, 1.0f);
-  materials->push_back(m);
-  return static_cast<int>(materials->size()) - 1;
+  return FindOrAppendMaterial(materials, m);
 }
 
 int EnsureHumanMaterial(std::vector<Material>* materials) {
-  for (size_t i = 0; i < materials->size(); ++i) {
-    if ((*materials)[i].name == "human") return static_cast<int>(i);
-  }
   // The built-in scenes' values (scenes/README.md; an assumption there, an effective medium for the path
   // diffracted round a body).
   Material m;
@@ -299,8 +305,7 @@ int EnsureHumanMaterial(std::vector<Material>* materials) {
   m.attenuation_db_per_m = 24.0;
   m.reflection_loss_db = 10.0;
   m.rgba = Eigen::Vector4f(0.9f, 0.7f, 0.55f, 1.0f);
-  materials->push_back(m);
-  return static_cast<int>(materials->size()) - 1;
+  return FindOrAppendMaterial(materials, m);
 }
 
 namespace {
