@@ -2,6 +2,7 @@ find_package(CLI11 REQUIRED)
 add_executable(uwbsim
   main.cc
   dataset_command.cc
+  experiment_command.cc
   generate_command.cc
   linktrack_command.cc
   localize_commands.cc

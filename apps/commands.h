@@ -21,6 +21,7 @@ void AddFeaturesCommand(CLI::App& app);  // model_commands.cc
 void AddTrainCommand(CLI::App& app);     // model_commands.cc
 void AddClassifyCommand(CLI::App& app);  // model_commands.cc
 void AddDatasetCommand(CLI::App& app);   // dataset_command.cc (dataset and merge)
+void AddExperimentCommand(CLI::App& app);  // experiment_command.cc
 
 // Library messages name options by their field (tag_z_m, epoch_window_s, set <key>, ...); the CLI says
 // which flag sets each. Returns `message` with those names replaced by their flags.

@@ -7,6 +7,7 @@
 
 #include "apps/commands.h"
 #include "pipeline/dataset.h"
+#include "pipeline/merge.h"
 
 namespace uwb::apps {
 namespace {
@@ -25,8 +26,7 @@ void RunDataset(DatasetArgs& args) {
 }
 
 void RunMerge(const pipeline::MergeOptions& options) {
-  const pipeline::DatasetReport r = pipeline::MergeDatasets(options, StderrMessages());
-  std::printf("wrote %s: %d run(s), %ld rows\n", r.manifest.c_str(), r.runs_planned, r.rows);
+  std::printf("%s\n", pipeline::Merge(options, StderrMessages()).c_str());
 }
 
 }  // namespace
@@ -58,12 +58,12 @@ void AddDatasetCommand(CLI::App& app) {
   cmd->callback([args] { RunDataset(*args); });
 
   auto merge = std::make_shared<pipeline::MergeOptions>();
-  CLI::App* m = app.add_subcommand("merge", "Combine the partial outputs of `dataset --shard K/N` into one dataset");
+  CLI::App* m = app.add_subcommand("merge", "Combine the partial outputs of `dataset` or `experiment --shard K/N`");
   m->footer(
-      "Reads each folder's partial-K-of-N.json, checks that they come from one recipe (fingerprint, shard count,\n"
-      "uwbsim version) and together hold every shard once, copies the run files into --out (atomically; nothing\n"
-      "is copied onto itself when --out is one of the inputs) and writes manifest.json: the same bytes as an\n"
-      "unsharded `uwbsim dataset` of the same recipe.\n"
+      "Reads each folder's partial-K-of-N.json, checks that they come from one recipe or configuration\n"
+      "(fingerprint, shard count, uwbsim version) and together hold every shard once, copies the files into --out\n"
+      "(atomically; nothing is copied onto itself when --out is one of the inputs) and writes what an unsharded\n"
+      "run writes: a dataset's manifest.json, or an experiment's report.md and summary.json (the same bytes).\n"
       "Example: uwbsim merge part1 part2 part3 --out data/training");
   m->add_option("inputs", merge->inputs, "Partial output folders")->required();
   m->add_option("--out", merge->out, "Output folder (created)")->required();

@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddTrainCommand(app);
   uwb::apps::AddClassifyCommand(app);
   uwb::apps::AddDatasetCommand(app);
+  uwb::apps::AddExperimentCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -6,6 +6,8 @@ find_package(nlohmann_json REQUIRED)
 add_library(uwb_io
   linktrack_log.cc
   measurement_log.cc
+  experiment_config.cc
+  internal/yaml_fields.cc
   recipe.cc
   run_metadata.cc
 )

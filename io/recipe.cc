@@ -8,61 +8,18 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "io/internal/yaml_fields.h"
 
 namespace uwb::io {
 namespace {
 
-int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
-
-// Where a message points: "<source>:<line>: <key>".
-struct Context {
-  const Recipe* recipe;
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
-    core::ThrowInputError(RecipeWhere(*recipe, LineOf(node)), key + ": " + what);
-  }
-};
-
-std::string Describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return node.size() == 0 ? "an empty list" : "a list of " + std::to_string(node.size());
-  if (node.IsMap()) return "a mapping";
-  return "nothing";
-}
-
-std::string Scalar(const Context& c, const YAML::Node& node, const std::string& key, const std::string& expected) {
-  if (!node.IsScalar() || node.Scalar().empty()) c.Fail(node, key, "expected " + expected + ", got " + Describe(node));
-  return node.Scalar();
-}
-
-double Number(const Context& c, const YAML::Node& node, const std::string& key) {
-  double v = 0.0;
-  if (!node.IsScalar() || !core::ParseFiniteDouble(node.Scalar(), &v)) {
-    c.Fail(node, key, "expected a finite number, got " + Describe(node));
-  }
-  return v;
-}
-
-uint64_t Seed(const Context& c, const YAML::Node& node, const std::string& key) {
-  long v = 0;
-  if (!node.IsScalar() || !core::ParseInteger(node.Scalar(), &v) || v < 0) {
-    c.Fail(node, key, "expected a non-negative integer seed, got " + Describe(node));
-  }
-  return static_cast<uint64_t>(v);
-}
-
-std::vector<std::string> Names(const Context& c, const YAML::Node& node, const std::string& key) {
-  std::vector<std::string> names;
-  if (node.IsScalar()) {
-    names.push_back(Scalar(c, node, key, "a name or a list of names"));
-  } else if (node.IsSequence() && node.size() > 0) {
-    for (size_t i = 0; i < node.size(); ++i) {
-      names.push_back(Scalar(c, node[i], key + "[" + std::to_string(i) + "]", "a name"));
-    }
-  } else {
-    c.Fail(node, key, "expected a name or a non-empty list of names, got " + Describe(node));
-  }
-  return names;
-}
+using internal::Describe;
+using internal::LineOf;
+using internal::Names;
+using internal::Number;
+using internal::Scalar;
+using internal::Seed;
+using Context = internal::YamlContext;
 
 // A scalar, or a [min, max] range with min <= max.
 RecipeValue Value(const Context& c, const YAML::Node& node, const std::string& key, bool must_be_number) {
@@ -132,9 +89,7 @@ void ParseEntryKeys(const Context& c, const YAML::Node& node, const std::string&
       const double lo = e->rate_hz.is_range ? e->rate_hz.min : std::stod(e->rate_hz.text);
       if (!(lo > 0.0)) c.Fail(v, key, "expected a positive rate in Hz, got " + Describe(v));
     } else if (name == "randomize") {
-      const std::string s = Scalar(c, v, key, "true or false");
-      if (s != "true" && s != "false") c.Fail(v, key, "expected true or false, got '" + s + "'");
-      e->randomize = s == "true";
+      e->randomize = internal::Bool(c, v, key);
       e->randomize_line = LineOf(v);
     } else if (name == "set") {
       if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of key: value overrides, got " + Describe(v));
@@ -168,13 +123,8 @@ Recipe ParseRecipe(const std::string& yaml_text, const std::string& source, cons
   Recipe recipe;
   recipe.source = source;
   recipe.dir = dir.empty() ? "." : dir;
-  const Context c{&recipe};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    core::ThrowInputError(RecipeWhere(recipe, e.mark.line >= 0 ? e.mark.line + 1 : 0), "invalid YAML: " + e.msg);
-  }
+  const Context c{source};
+  const YAML::Node root = internal::LoadYaml(c, yaml_text);
   if (!root.IsMap()) core::ThrowInputError(source, "expected a recipe mapping with a 'runs' list, got " + Describe(root));
   RecipeEntry defaults;
   YAML::Node runs;

@@ -4,9 +4,12 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(uwb_pipeline
   dataset.cc
+  experiment.cc
   frames.cc
   generate.cc
+  jobs.cc
   localize.cc
+  merge.cc
   messages.cc
   models.cc
   render.cc

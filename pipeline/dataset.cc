@@ -22,6 +22,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/hash.h"
 #include "io/run_metadata.h"
 #include "sim/channel_model.h"
 #include "sim/scene.h"
@@ -37,26 +38,8 @@ constexpr int kManifestVersion = 1;
 constexpr const char* kManifestName = "manifest.json";
 constexpr size_t kMaxRuns = 100000;
 
-uint64_t Fnv1a(const std::string& text, uint64_t h = 0xcbf29ce484222325ULL) {
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-std::string Hex64(uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
-}
+using core::Hex64;
+using core::SplitMix64;
 
 // [A-Za-z0-9_.] kept, anything else '_', so names are safe in any shell and file system.
 std::string SafeName(const std::string& s) {
@@ -74,7 +57,7 @@ std::string Fixed3(double v) {
 // The value of `v` for one run: the scalar, or a draw in [min, max] keyed by the run's identity.
 std::string Resolve(const io::RecipeValue& v, const std::string& identity, const std::string& key) {
   if (!v.is_range) return v.text;
-  const uint64_t h = SplitMix64(Fnv1a(identity + "|" + key));
+  const uint64_t h = SplitMix64(core::Fnv1a64(identity + "|" + key));
   const double u = static_cast<double>(h >> 11) * 0x1.0p-53;  // [0, 1)
   return Fixed3(v.min + u * (v.max - v.min));
 }
@@ -347,7 +330,7 @@ DatasetPlan PlanDataset(const io::Recipe& recipe) {
       }
     }
   }
-  plan.fingerprint = Hex64(Fnv1a(canonical));
+  plan.fingerprint = Hex64(core::Fnv1a64(canonical));
   return plan;
 }
 

@@ -52,10 +52,23 @@ long EstimateCsvRows(const std::string& path) {
 //
 // Range-compensated features (fp_rel, rx_rel) are relative to the training data's own LOS law: when *spec
 // needs one, a first streamed pass over the same files fits it into *spec (and so into the model file).
-model::LabelledData LoadLabelled(const std::vector<std::string>& given, model::FeatureSpec* spec_in_out,
-                                 long max_rows, uint64_t seed, const Messages& messages) {
+model::LabelledData LoadLabelled(const std::vector<std::string>& given, const std::vector<int>& file_labels,
+                                 model::FeatureSpec* spec_in_out, long max_rows, uint64_t seed,
+                                 const Messages& messages) {
   if (given.empty()) core::ThrowInputError("data", "expected at least one file");
   const std::vector<std::string> paths = ExpandDatasetPaths(given);
+  if (!file_labels.empty() && (file_labels.size() != given.size() || paths.size() != given.size())) {
+    core::ThrowInputError("file_labels", "expected one label per data file (and no dataset folders), got " +
+                                             std::to_string(file_labels.size()) + " for " +
+                                             std::to_string(paths.size()) + " file(s)");
+  }
+  // The truth of row r of file i as training sees it: a recording labelled as a whole overrides the row's
+  // own label (the paper's protocol: separate LOS and NLOS recordings).
+  auto labelled = [&](size_t i, const core::GroundTruth& g) {
+    core::GroundTruth out = g;
+    if (!file_labels.empty() && file_labels[i] >= 0) out.los = file_labels[i];
+    return out;
+  };
   const auto scope = core::MeasurementCsvScope::kFeaturesAndLabels;
   model::FeatureSpec& spec = *spec_in_out;
   // The columns are checked before any row is read; the laws (fitted next, from these rows) count as there.
@@ -78,11 +91,13 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, model::F
     for (size_t i = 0; i < paths.size(); ++i) {
       if (io::IsLinkTrackFile(paths[i])) {
         for (size_t r = 0; r < linktrack[i].measurements.size(); ++r) {
-          fitter.Add(linktrack[i].measurements[r], linktrack[i].truth[r]);
+          fitter.Add(linktrack[i].measurements[r], labelled(i, linktrack[i].truth[r]));
         }
       } else {
         core::MeasurementCsvCallbacks callbacks;
-        callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) { fitter.Add(m, g); };
+        callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) {
+          fitter.Add(m, labelled(i, g));
+        };
         core::ReadMeasurementCsvRows(paths[i], callbacks, scope);
       }
     }
@@ -110,7 +125,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, model::F
     if (io::IsLinkTrackFile(paths[i])) {
       const core::MeasurementLog& log = linktrack[i];
       builder.BeginLog(log.source, log.columns);
-      for (size_t r = 0; r < log.measurements.size(); ++r) builder.Add(log.measurements[r], log.truth[r]);
+      for (size_t r = 0; r < log.measurements.size(); ++r) builder.Add(log.measurements[r], labelled(i, log.truth[r]));
       if (!builder.EndLog()) {
         for (const core::Measurement& m : log.measurements) builder.ReplayStd(m);
         builder.EndLog();
@@ -119,7 +134,9 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, model::F
     } else {
       core::MeasurementCsvCallbacks callbacks;
       callbacks.columns = [&](const core::MeasurementColumns& columns) { builder.BeginLog(paths[i], columns); };
-      callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) { builder.Add(m, g); };
+      callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) {
+        builder.Add(m, labelled(i, g));
+      };
       core::ReadMeasurementCsvRows(paths[i], callbacks, scope);
       if (!builder.EndLog()) {
         // Empty range_std_m fields: std is recomputed for the whole file, on a second read.
@@ -221,7 +238,8 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("train options", why);
   model::FeatureSpec spec = options.features;
-  model::LabelledData data = LoadLabelled(options.data, &spec, options.max_rows, options.train.seed, messages);
+  model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows, options.train.seed, messages);
+  if (!options.source_names.empty()) data.sources = options.source_names;
   TrainReport report;
   report.data_summary = DataSummary(data, spec);
   messages.Note(report.data_summary);
@@ -250,7 +268,7 @@ SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_ep
   std::string why;
   if (!options.features.IsValid(&why) || !options.sweep.IsValid(&why)) core::ThrowInputError("sweep options", why);
   model::FeatureSpec spec = options.features;
-  const model::LabelledData data = LoadLabelled(options.data, &spec, options.max_rows, options.sweep.train.seed, messages);
+  const model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows, options.sweep.train.seed, messages);
   messages.Note(DataSummary(data, spec));
   SweepReport report;
   report.result = model::RunSweep(

@@ -38,6 +38,12 @@ struct TrainJobOptions {
   model::FeatureSpec features;
   model::TrainOptions train;
   long max_rows = 0;              // use a seeded random subset of at most this many rows (0 = all)
+  // Optional, one per data file (no dataset folders): 1 = every row of that recording is LOS, 0 = every row
+  // NLOS (the paper labels its separate LOS / NLOS recordings as a whole), -1 = the rows' own labels.
+  std::vector<int> file_labels;
+  // Optional, one per data file: the names the model file records as its training data instead of the
+  // paths (so a model trained on the same data in another folder has the same bytes).
+  std::vector<std::string> source_names;
   std::string out;                // model file
 
   bool IsValid(std::string* why) const;
@@ -58,6 +64,7 @@ struct SweepJobOptions {
   model::FeatureSpec features;
   model::SweepOptions sweep;
   long max_rows = 0;
+  std::vector<int> file_labels;  // as TrainJobOptions::file_labels
   std::string out;  // optional CSV
 };
 

@@ -1,0 +1,81 @@
+#include "io/internal/yaml_fields.h"
+
+#include "core/error.h"
+#include "core/text.h"
+
+namespace uwb::io::internal {
+
+int LineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
+
+std::string Describe(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return node.size() == 0 ? "an empty list" : "a list of " + std::to_string(node.size());
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::string YamlContext::Where(int line) const { return line > 0 ? source + ":" + std::to_string(line) : source; }
+
+void YamlContext::Fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
+  core::ThrowInputError(Where(LineOf(node)), key + ": " + what);
+}
+
+YAML::Node LoadYaml(const YamlContext& c, const std::string& text) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    core::ThrowInputError(c.Where(e.mark.line >= 0 ? e.mark.line + 1 : 0), "invalid YAML: " + e.msg);
+  }
+}
+
+std::string Scalar(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected) {
+  if (!node.IsScalar() || node.Scalar().empty()) c.Fail(node, key, "expected " + expected + ", got " + Describe(node));
+  return node.Scalar();
+}
+
+double Number(const YamlContext& c, const YAML::Node& node, const std::string& key) {
+  double v = 0.0;
+  if (!node.IsScalar() || !core::ParseFiniteDouble(node.Scalar(), &v)) {
+    c.Fail(node, key, "expected a finite number, got " + Describe(node));
+  }
+  return v;
+}
+
+long Integer(const YamlContext& c, const YAML::Node& node, const std::string& key, long min, long max) {
+  long v = 0;
+  if (!node.IsScalar() || !core::ParseInteger(node.Scalar(), &v) || v < min || v > max) {
+    c.Fail(node, key,
+           "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + Describe(node));
+  }
+  return v;
+}
+
+uint64_t Seed(const YamlContext& c, const YAML::Node& node, const std::string& key) {
+  long v = 0;
+  if (!node.IsScalar() || !core::ParseInteger(node.Scalar(), &v) || v < 0) {
+    c.Fail(node, key, "expected a non-negative integer seed, got " + Describe(node));
+  }
+  return static_cast<uint64_t>(v);
+}
+
+bool Bool(const YamlContext& c, const YAML::Node& node, const std::string& key) {
+  const std::string s = Scalar(c, node, key, "true or false");
+  if (s != "true" && s != "false") c.Fail(node, key, "expected true or false, got '" + s + "'");
+  return s == "true";
+}
+
+std::vector<std::string> Names(const YamlContext& c, const YAML::Node& node, const std::string& key) {
+  std::vector<std::string> names;
+  if (node.IsScalar()) {
+    names.push_back(Scalar(c, node, key, "a name or a list of names"));
+  } else if (node.IsSequence() && node.size() > 0) {
+    for (size_t i = 0; i < node.size(); ++i) {
+      names.push_back(Scalar(c, node[i], key + "[" + std::to_string(i) + "]", "a name"));
+    }
+  } else {
+    c.Fail(node, key, "expected a name or a non-empty list of names, got " + Describe(node));
+  }
+  return names;
+}
+
+}  // namespace uwb::io::internal

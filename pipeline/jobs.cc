@@ -1,0 +1,265 @@
+#include "pipeline/jobs.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/hash.h"
+
+namespace uwb::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kJobFormat = "uwbsim-job";
+constexpr const char* kPartialFormat = "uwbsim-partial";
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) core::ThrowInputError(path, "cannot read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string PartialName(const ShardSpec& shard) {
+  return "partial-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json";
+}
+
+// The result of a complete job file with `fingerprint`, or empty when absent, partial or of another plan.
+std::string ReadJobResult(const std::string& path, const std::string& fingerprint, const std::string& id) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return "";
+  const Json j = Json::parse(ReadFile(path), nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || j.value("format", "") != kJobFormat || j.value("fingerprint", "") != fingerprint ||
+      j.value("job", "") != id || !j.contains("result") || !j["result"].is_object()) {
+    return "";
+  }
+  return j["result"].dump();
+}
+
+bool SameBytes(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  if (fs::file_size(a, ec) != fs::file_size(b, ec)) return false;
+  return ReadFile(a.string()) == ReadFile(b.string());
+}
+
+// Copies `from` onto `to` through a temporary in to's folder, so `to` appears only complete.
+void CopyAtomically(const fs::path& from, const fs::path& to) {
+  fs::create_directories(to.parent_path());
+  const fs::path temp = to.parent_path() / ("." + to.filename().string() + ".tmp." + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::copy_file(from, temp, fs::copy_options::overwrite_existing, ec);
+  if (!ec) fs::rename(temp, to, ec);
+  if (ec) {
+    fs::remove(temp);
+    core::ThrowInputError(to.string(), "cannot write (" + ec.message() + ")");
+  }
+}
+
+}  // namespace
+
+void JobsPlan::Fingerprint() {
+  std::string canonical = kind + "\n" + config_json + "\n" + Version() + "\n";
+  for (const std::string& id : job_ids) canonical += id + "\n";
+  fingerprint = core::Hex64(core::Fnv1a64(canonical));
+}
+
+std::string JobResultPath(const std::string& out_dir, const std::string& id) {
+  return (fs::path(out_dir) / "jobs" / (id + ".json")).string();
+}
+
+JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& run_job, const Messages& messages) {
+  if (options.out.empty()) core::ThrowInputError("out", "expected an output folder");
+  std::error_code ec;
+  fs::create_directories(fs::path(options.out) / "jobs", ec);
+  if (ec) core::ThrowInputError(options.out, "cannot create the output folder (" + ec.message() + ")");
+  const auto t0 = std::chrono::steady_clock::now();
+  JobsRun run;
+  run.results.resize(plan.job_ids.size());
+  size_t in_shard = 0;
+  for (size_t i = 0; i < plan.job_ids.size(); ++i) in_shard += options.shard.Contains(i);
+  size_t done = 0;
+  for (size_t i = 0; i < plan.job_ids.size(); ++i) {
+    if (!options.shard.Contains(i)) continue;
+    const std::string& id = plan.job_ids[i];
+    const std::string path = JobResultPath(options.out, id);
+    ++done;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    char line[512];
+    if (options.resume) {
+      run.results[i] = ReadJobResult(path, plan.fingerprint, id);
+      if (!run.results[i].empty()) {
+        ++run.kept;
+        std::snprintf(line, sizeof line, "%s: job %zu/%zu %s: complete, kept (%.1f s elapsed)", plan.kind.c_str(), done,
+                      in_shard, id.c_str(), elapsed);
+        messages.Note(line);
+        continue;
+      }
+    }
+    std::snprintf(line, sizeof line, "%s: job %zu/%zu %s (%.1f s elapsed)", plan.kind.c_str(), done, in_shard, id.c_str(),
+                  elapsed);
+    messages.Note(line);
+    const std::string result = run_job(i, options.out);
+    Json parsed = Json::parse(result);
+    Json j = {{"format", kJobFormat}, {"kind", plan.kind}, {"fingerprint", plan.fingerprint}, {"job", id},
+              {"result", parsed}};
+    core::WriteFileAtomically(path, j.dump(2) + "\n");
+    run.results[i] = parsed.dump();
+    ++run.run;
+  }
+  if (!options.shard.whole()) {
+    Json ids = Json::array();
+    for (size_t i = 0; i < plan.job_ids.size(); ++i) {
+      if (options.shard.Contains(i)) ids.push_back(plan.job_ids[i]);
+    }
+    Json partial = {{"format", kPartialFormat},
+                    {"kind", plan.kind},
+                    {"fingerprint", plan.fingerprint},
+                    {"uwbsim_version", Version()},
+                    {"shard", options.shard.ToString()},
+                    {"jobs_planned", plan.job_ids.size()},
+                    {"config", Json::parse(plan.config_json)},
+                    {"job_ids", Json(plan.job_ids)},
+                    {"jobs", ids}};
+    run.partial = (fs::path(options.out) / PartialName(options.shard)).string();
+    core::WriteFileAtomically(run.partial, partial.dump(2) + "\n");
+  }
+  return run;
+}
+
+namespace {
+
+// The one partial manifest in `dir` (any format), or empty.
+std::string FindPartial(const std::string& dir) {
+  std::error_code ec;
+  std::string found;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("partial-", 0) == 0 && e.path().extension() == ".json") {
+      if (!found.empty()) core::ThrowInputError(dir, "holds more than one partial-K-of-N.json");
+      found = e.path().string();
+    }
+  }
+  return found;
+}
+
+}  // namespace
+
+bool IsJobsPartial(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return false;
+  std::string path;
+  try {
+    path = FindPartial(dir);
+  } catch (const core::InputError&) {
+    return false;
+  }
+  if (path.empty()) return false;
+  const Json j = Json::parse(ReadFile(path), nullptr, false);
+  return j.is_object() && j.value("format", "") == kPartialFormat;
+}
+
+MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& out, const Messages& messages) {
+  if (dirs.empty()) core::ThrowInputError("inputs", "expected at least one partial output folder");
+  if (out.empty()) core::ThrowInputError("out", "expected an output folder");
+  MergedJobs merged;
+  std::set<int> shards_seen;
+  int shard_count = 0;
+  std::string version;
+  std::map<std::string, std::string> job_dir;  // job id -> the folder holding its result
+  for (const std::string& dir : dirs) {
+    const std::string path = FindPartial(dir);
+    if (path.empty()) core::ThrowInputError(dir, "no partial-K-of-N.json: not the output of a --shard K/N run");
+    const Json j = Json::parse(ReadFile(path), nullptr, false);
+    if (!j.is_object() || j.value("format", "") != kPartialFormat || !j.contains("config") ||
+        !j.contains("jobs") || !j.contains("job_ids") || !j.contains("shard")) {
+      core::ThrowInputError(path, "expected a uwbsim-partial manifest (format, kind, fingerprint, shard, config, jobs)");
+    }
+    const std::string kind = j.value("kind", "");
+    const std::string fingerprint = j.value("fingerprint", "");
+    if (merged.kind.empty()) {
+      merged.kind = kind;
+      merged.fingerprint = fingerprint;
+      merged.config_json = j["config"].dump();
+      merged.job_ids = j["job_ids"].get<std::vector<std::string>>();
+      version = j.value("uwbsim_version", "");
+    } else if (kind != merged.kind) {
+      core::ThrowInputError(path, "is a partial " + kind + " result; the first folder holds a partial " + merged.kind);
+    } else if (fingerprint != merged.fingerprint || j.value("uwbsim_version", "") != version) {
+      core::ThrowInputError(path, "comes from a different configuration or uwbsim version (fingerprint " + fingerprint +
+                                      ", expected " + merged.fingerprint + "): partials must come from one run");
+    }
+    const ShardSpec shard = ParseShard(j.value("shard", ""));
+    if (shard_count == 0) shard_count = shard.count;
+    if (shard.count != shard_count) {
+      core::ThrowInputError(path, "is shard " + shard.ToString() + "; the others are of " + std::to_string(shard_count));
+    }
+    if (!shards_seen.insert(shard.index).second) {
+      core::ThrowInputError(path, "shard " + shard.ToString() + " is given twice");
+    }
+    for (const std::string& id : j["jobs"].get<std::vector<std::string>>()) job_dir[id] = dir;
+  }
+  if (static_cast<int>(shards_seen.size()) != shard_count) {
+    std::string missing;
+    for (int k = 1; k <= shard_count; ++k) {
+      if (!shards_seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+    }
+    core::ThrowInputError("inputs", "shard(s) " + missing + " of " + std::to_string(shard_count) + " missing");
+  }
+  merged.results.resize(merged.job_ids.size());
+  for (size_t i = 0; i < merged.job_ids.size(); ++i) {
+    const std::string& id = merged.job_ids[i];
+    const auto it = job_dir.find(id);
+    if (it == job_dir.end()) core::ThrowInputError("inputs", "no partial holds job " + id);
+    merged.results[i] = ReadJobResult(JobResultPath(it->second, id), merged.fingerprint, id);
+    if (merged.results[i].empty()) {
+      core::ThrowInputError(JobResultPath(it->second, id), "missing or incomplete job result (rerun that shard with --resume)");
+    }
+  }
+  // Copy every file (job results included) but the partial manifests and temporaries.
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) core::ThrowInputError(out, "cannot create the output folder (" + ec.message() + ")");
+  long copied = 0;
+  for (const std::string& dir : dirs) {
+    if (fs::equivalent(dir, out, ec)) continue;
+    for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+      if (!e.is_regular_file()) continue;
+      const std::string name = e.path().filename().string();
+      if (name[0] == '.' || (e.path().parent_path() == fs::path(dir) && name.rfind("partial-", 0) == 0)) continue;
+      const fs::path rel = fs::relative(e.path(), dir);
+      const fs::path to = fs::path(out) / rel;
+      if (fs::exists(to, ec)) {
+        if (!SameBytes(e.path(), to)) {
+          core::ThrowInputError(e.path().string(), "differs from " + to.string() +
+                                                       ", which another partial wrote: the shards did not run the same "
+                                                       "configuration deterministically");
+        }
+        continue;
+      }
+      CopyAtomically(e.path(), to);
+      ++copied;
+    }
+  }
+  // The merged folder is whole now: a partial manifest left in it (when out is an input) would make it look
+  // like a shard.
+  for (const std::string& dir : dirs) {
+    if (fs::equivalent(dir, out, ec)) fs::remove(FindPartial(dir), ec);
+  }
+  messages.Note("merge: " + std::to_string(dirs.size()) + " partial(s), " + std::to_string(merged.job_ids.size()) +
+                " job(s), " + std::to_string(copied) + " file(s) copied");
+  return merged;
+}
+
+}  // namespace uwb::pipeline

@@ -1,0 +1,78 @@
+#pragma once
+// A command's work as a fixed list of independent jobs (experiment: a model and its tests; stress: a sweep
+// point and seed; layout-check: a seed), run whole or as shard K of N (pipeline/shard.h), resumable after a
+// kill, and merged back into exactly what an unsharded run writes.
+//
+// Every job writes its own files into the output folder (atomically, core/atomic_file.h) and finishes
+// with `jobs/<id>.json`, written last:
+//   {"format": "uwbsim-job", "kind": "experiment", "fingerprint": "<16 hex>", "job": "<id>",
+//    "result": {...}}
+// so a job is complete exactly when its JSON exists with the plan's fingerprint. A whole run then builds its
+// summary from every job's result; a shard K of N instead writes `partial-K-of-N.json`:
+//   {"format": "uwbsim-partial", "kind": ..., "fingerprint": ..., "uwbsim_version": ..., "shard": "K/N",
+//    "jobs_planned": J, "config": {...the resolved configuration...}, "jobs": ["<id>", ...]}
+// and MergeJobs combines N such folders: it checks one fingerprint and every shard once, copies every file
+// (a file two shards both wrote, such as a shared training run, must be byte-identical), and returns the
+// configuration and all results for the command to build the same summary.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pipeline/messages.h"
+#include "pipeline/shard.h"
+
+namespace uwb::pipeline {
+
+struct JobsPlan {
+  std::string kind;                  // "experiment", "stress", "layout-check"
+  std::string config_json;           // the resolved configuration (JSON text), stored in partials for merge
+  std::vector<std::string> job_ids;  // unique, [A-Za-z0-9_.-] (they name files)
+  // FNV-1a 64 (hex) of kind, config_json, the job ids and the uwbsim version. Set by Fingerprint().
+  std::string fingerprint;
+
+  // Sets fingerprint from the other fields.
+  void Fingerprint();
+};
+
+// Runs one job: writes its files under `out_dir` and returns its result as JSON text (an object).
+using JobFn = std::function<std::string(size_t job, const std::string& out_dir)>;
+
+struct JobsOptions {
+  std::string out;     // output folder (created)
+  ShardSpec shard;     // 1/1 = every job
+  bool resume = false; // keep jobs whose jobs/<id>.json is complete with this plan's fingerprint
+};
+
+struct JobsRun {
+  // Result JSON text of every job of this shard, by job index (empty for jobs of other shards).
+  std::vector<std::string> results;
+  int run = 0;   // jobs run now
+  int kept = 0;  // jobs kept (resume)
+  std::string partial;  // the partial manifest written (shards only), else empty
+};
+
+// Runs the plan's jobs of `options.shard` in order; `run_job` does the work. One note per job
+// ("<kind>: job i/J <id> (<s> s elapsed)"). Without resume, existing job results are ignored and redone.
+// Throws core::InputError for an unwritable folder, and whatever run_job throws.
+JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& run_job, const Messages& messages = {});
+
+// The path of job `id`'s result inside `out_dir`.
+std::string JobResultPath(const std::string& out_dir, const std::string& id);
+
+struct MergedJobs {
+  std::string kind;
+  std::string config_json;
+  std::string fingerprint;
+  std::vector<std::string> job_ids;
+  std::vector<std::string> results;  // every job's result JSON, by job index
+};
+
+// True when `dir` holds a job partial (partial-K-of-N.json of format uwbsim-partial).
+bool IsJobsPartial(const std::string& dir);
+
+// Combines partial folders into `out` (which may be one of them). Throws core::InputError naming the
+// folder for a missing or malformed partial, partials of different kinds, configurations or versions, a
+// shard given twice or missing, a job result missing, or a file two partials hold with different bytes.
+MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& out, const Messages& messages = {});
+
+}  // namespace uwb::pipeline

@@ -1,0 +1,23 @@
+#include "pipeline/merge.h"
+
+#include "core/error.h"
+#include "pipeline/experiment.h"
+#include "pipeline/jobs.h"
+
+namespace uwb::pipeline {
+
+std::string Merge(const MergeOptions& options, const Messages& messages) {
+  if (options.inputs.empty()) core::ThrowInputError("inputs", "expected at least one partial output folder");
+  if (!IsJobsPartial(options.inputs.front())) {
+    const DatasetReport r = MergeDatasets(options, messages);
+    return "wrote " + r.manifest + ": " + std::to_string(r.runs_planned) + " run(s), " + std::to_string(r.rows) + " rows";
+  }
+  const MergedJobs merged = MergeJobs(options.inputs, options.out, messages);
+  if (merged.kind == "experiment") {
+    const ExperimentReport r = FinishMergedExperiment(merged, options.out, messages);
+    return "wrote " + r.report_md + " and " + r.summary_json + ": " + std::to_string(r.jobs_planned) + " job(s)";
+  }
+  core::ThrowInputError(options.inputs.front(), "partial results of kind '" + merged.kind + "', which this uwbsim cannot merge");
+}
+
+}  // namespace uwb::pipeline

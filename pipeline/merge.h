@@ -1,0 +1,17 @@
+#pragma once
+// `uwbsim merge DIR... --out DIR`: one entry point for every sharded command. A dataset's partials
+// (pipeline/dataset.h) and the job partials of experiment, stress and layout-check (pipeline/jobs.h) are
+// told apart by their partial manifest, and each is finished by its own command's code.
+#include <string>
+
+#include "pipeline/dataset.h"
+#include "pipeline/messages.h"
+
+namespace uwb::pipeline {
+
+// Merges the partial folders and returns one line for the terminal ("wrote DIR/summary.json: ...").
+// Throws core::InputError as MergeDatasets / MergeJobs do, and for partials of a kind this build does not
+// know.
+std::string Merge(const MergeOptions& options, const Messages& messages = {});
+
+}  // namespace uwb::pipeline
