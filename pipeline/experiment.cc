@@ -321,21 +321,20 @@ class Runner {
     return t;
   }
 
-  // Trains the model unless it is reusable; returns its path and (when trained now) its validation accuracy.
+  // Trains the model unless it is reusable; returns its path and its validation accuracy as the model file
+  // stores it (so a kept model reports the same figure as a new one).
   std::string EnsureModel(const std::string& training, const std::string& feature_set, double* val_accuracy) {
     const std::string path = Path("models/" + ModelName(training, feature_set) + ".uwbmodel");
-    TrainJobOptions t = TrainOptionsFor(training, feature_set);
-    if (Reusable(path, false)) {
-      if (val_accuracy) *val_accuracy = model::Classifier::Load(path).provenance().val_accuracy;
-      return path;
+    if (!Reusable(path, false)) {
+      fs::create_directories(fs::path(path).parent_path());
+      TrainJobOptions t = TrainOptionsFor(training, feature_set);
+      t.out = path;
+      messages_.Note("  train " + ModelName(training, feature_set) + " (" + plan_.profile.hidden + ", " +
+                     std::to_string(plan_.profile.epochs) + " epochs)");
+      Train(t, model::ProgressFn{}, Messages{});
+      made_.files.insert(path);
     }
-    fs::create_directories(fs::path(path).parent_path());
-    t.out = path;
-    messages_.Note("  train " + ModelName(training, feature_set) + " (" + plan_.profile.hidden + ", " +
-                   std::to_string(plan_.profile.epochs) + " epochs)");
-    const TrainReport r = Train(t, model::ProgressFn{}, Messages{});
-    if (val_accuracy) *val_accuracy = r.train.val_accuracy;
-    made_.files.insert(path);
+    if (val_accuracy) *val_accuracy = model::Classifier::Load(path).provenance().val_accuracy;
     return path;
   }
 
@@ -529,7 +528,8 @@ std::vector<std::string> WritePlots(const Plan& plan, const std::string& out, co
   p.data = (fs::path(out) / "runs" / (test + ".csv")).string();
   p.scene = SceneSource(plan, te.scene);
   p.layout = te.layout;
-  p.title_scene = te.label + " (Table " + table.id + ")";
+  p.spearman_from_data = false;
+  p.title_scene = te.scene + " (Table " + table.id + ")";
   p.plot.out_dir = dir.string();
   return Plot(p);
 }
@@ -603,6 +603,19 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
           std::to_string(t["nlos_recording_rows"].get<long>()) + ", " +
           std::to_string(t["nlos_recording_geometric_los_rows"].get<long>()) + " | " +
           Fixed(100.0 * t["disagreeing_share"].get<double>(), 1) + " % |\n";
+  }
+  md += "\n";
+  for (const auto& [name, t] : training.items()) {
+    // Fig. 3: the features' Spearman correlation with the ranging error, on the NLOS recording (it holds both
+    // classes).
+    const fs::path dir = fs::path(out) / "plots" / ("training-" + name);
+    PlotJobOptions p;
+    p.spearman = (fs::path(out) / "data" / (name + "-nlos.csv")).string();
+    p.title_scene = name + " NLOS training recording";
+    p.plot.out_dir = dir.string();
+    for (const std::string& png : Plot(p)) {
+      md += "![Fig. 3, " + name + "](" + fs::relative(png, out).string() + ")\n";
+    }
   }
   md += "\n";
 

@@ -139,7 +139,7 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   std::optional<renders::SpearmanMatrix> matrix;
   if (!options.spearman.empty()) {
     matrix = SpearmanFor(io::LoadMeasurementLog(options.spearman));
-  } else if (log && log->columns.true_range_m) {
+  } else if (options.spearman_from_data && log && log->columns.true_range_m) {
     matrix = SpearmanFor(*log);
   }
   // Only now that every input is checked is anything created.

@@ -31,6 +31,7 @@ struct PlotJobOptions {
   std::string results;      // results CSV: CDF, trajectory, error over time
   std::string data;         // measurement log of the same run: truth track, anchors, and the Spearman heatmap
   std::string spearman;     // measurement log for the Spearman heatmap (default: data, when it has truth)
+  bool spearman_from_data = true;  // false: no heatmap unless `spearman` is given
   std::string scene;        // optional: check against it and draw its floor plan
   std::string layout;       // layout of `scene`
   std::string title_scene;  // overrides the scene name in titles

@@ -2,6 +2,7 @@ uwb_add_test(NAME io_tests
   SOURCES
     linktrack_log_test.cc
     measurement_log_test.cc
+    experiment_config_test.cc
     recipe_test.cc
     run_metadata_test.cc
   LIBS uwb::io)

@@ -2,6 +2,7 @@ find_package(nlohmann_json REQUIRED)
 uwb_add_test(NAME pipeline_tests
   SOURCES
     dataset_test.cc
+    experiment_test.cc
     generate_test.cc
     localize_test.cc
     models_test.cc
