@@ -59,12 +59,16 @@ std::string FormatRunMetadata(const RunMetadata& m) {
                   {"trajectory", m.trajectory},
                   {"seed", m.seed},
                   {"duration_s", m.duration_s},
-                  {"rate_hz", m.rate_hz},
-                  {"sets", sets},
-                  {"robot_urdf", m.robot_urdf},
-                  {"tag_link", m.tag_link},
-                  {"tag_z_m", m.tag_z_m},
-                  {"data_format", m.data_format}};
+                  {"rate_hz", m.rate_hz}};
+  if (m.tick_count) {
+    j["t0_s"] = m.t0_s;
+    j["tick_count"] = *m.tick_count;
+  }
+  j["sets"] = sets;
+  j["robot_urdf"] = m.robot_urdf;
+  j["tag_link"] = m.tag_link;
+  j["tag_z_m"] = m.tag_z_m;
+  j["data_format"] = m.data_format;
   Json draws = Json::array();
   for (const auto& [key, value] : m.randomization) draws.push_back(Json{{"key", key}, {"value", value}});
   j["randomization"] = Json{{"enabled", m.randomized}, {"draws", draws}};
@@ -102,6 +106,12 @@ RunMetadata ReadRunMetadata(const std::string& path) {
   m.seed = seed.get<unsigned long long>();
   m.duration_s = Number(j, path, "duration_s");
   m.rate_hz = Number(j, path, "rate_hz");
+  const auto ticks = j.find("tick_count");
+  if (ticks != j.end()) {
+    if (!ticks->is_number_integer() || ticks->get<long long>() < 0) Bad(path, "tick_count", "an integer >= 0");
+    m.tick_count = ticks->get<long>();
+    m.t0_s = Number(j, path, "t0_s");
+  }
   const Json& sets = Field(j, path, "sets");
   if (!sets.is_array()) Bad(path, "sets", "an array of {key, value}");
   for (size_t i = 0; i < sets.size(); ++i) {

@@ -19,6 +19,11 @@ struct RunMetadata {
   unsigned long long seed = 0;
   double duration_s = 0.0;     // simulated seconds
   double rate_hz = 0.0;        // tick rate
+  // The tick schedule: tick k (0 <= k < tick_count) was simulated at t0_s + k / rate_hz seconds, whether or
+  // not any anchor was heard at it, so `localize` can count the ticks that left no row. Absent (nullopt) in
+  // sidecars written before it existed: the schedule is then unknown, as for a real log.
+  std::optional<long> tick_count;
+  double t0_s = 0.0;           // time of the first tick, seconds (with tick_count)
   std::vector<std::pair<std::string, std::string>> sets;  // every --set key=value, in order
   std::string robot_urdf;      // "robots/diff_drive.urdf" for the built-in robot, else the path as given
   std::string tag_link;        // URDF link carrying the tag
@@ -43,7 +48,8 @@ void WriteRunMetadata(const std::string& path, const RunMetadata& meta);
 
 // Parses a sidecar. Throws core::InputError naming the file and the field for invalid JSON, another
 // format or version, a missing field or one of the wrong type, or a non-finite number. `randomization`
-// may be absent (sidecars written before it existed): not randomized.
+// may be absent (sidecars written before it existed): not randomized. `tick_count` may be absent too
+// (no tick schedule); when present it must be an integer >= 0, with a finite `t0_s` beside it.
 RunMetadata ReadRunMetadata(const std::string& path);
 
 // Keeps a data file's sidecar true to it after `data_path` was (re)written by a command: writes `meta`

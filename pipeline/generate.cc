@@ -258,6 +258,10 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   meta.seed = options.seed;
   meta.duration_s = gen.duration_s();
   meta.rate_hz = options.rate_hz;
+  // The generator's own schedule (tick k at tick_time_s(k) = t0 + k / rate), so `localize` can count the
+  // ticks where no anchor was heard, which leave no row.
+  meta.tick_count = gen.num_ticks();
+  meta.t0_s = gen.tick_time_s(0);
   meta.sets = options.sets;
   meta.randomized = options.randomize;
   meta.escort = options.escort;

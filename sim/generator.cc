@@ -65,7 +65,7 @@ Generator::~Generator() = default;
 
 bool Generator::Next(Tick* tick) {
   if (next_tick_ >= num_ticks_) return false;
-  const double t_s = static_cast<double>(next_tick_) / options_.rate_hz;
+  const double t_s = tick_time_s(next_tick_);
   ++next_tick_;
 
   const PlanarPose pose = follower_->PoseAt(t_s);

@@ -69,6 +69,9 @@ class Generator {
 
   // Number of ticks the run will produce.
   long num_ticks() const { return num_ticks_; }
+  // Time of tick k (0 <= k < num_ticks()), seconds: k / rate_hz, so tick 0 is at t = 0. Every tick is
+  // produced, whether or not any anchor is heard at it.
+  double tick_time_s(long k) const { return static_cast<double>(k) / options_.rate_hz; }
   double duration_s() const { return duration_s_; }
   const AnchorLayout& layout() const { return *layout_; }
   const Trajectory& trajectory() const { return *trajectory_; }

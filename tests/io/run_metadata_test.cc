@@ -18,6 +18,8 @@ RunMetadata Sample() {
   m.seed = 18446744073709551615ULL;  // the largest seed survives
   m.duration_s = 12.5;
   m.rate_hz = 50.0;
+  m.tick_count = 625;
+  m.t0_s = 0.25;
   m.sets = {{"nlos_bias_scale", "2"}, {"material.concrete.relative_permittivity", "6"}};
   m.robot_urdf = "robots/diff_drive.urdf";
   m.tag_link = "uwb_tag";
@@ -41,6 +43,9 @@ TEST(RunMetadata, RoundTripsEveryField) {
   EXPECT_EQ(m.seed, 18446744073709551615ULL);
   EXPECT_DOUBLE_EQ(m.duration_s, 12.5);
   EXPECT_DOUBLE_EQ(m.rate_hz, 50.0);
+  ASSERT_TRUE(m.tick_count.has_value());
+  EXPECT_EQ(*m.tick_count, 625);
+  EXPECT_EQ(m.t0_s, 0.25);
   ASSERT_EQ(m.sets.size(), 2u);
   EXPECT_EQ(m.sets[1].first, "material.concrete.relative_permittivity");
   EXPECT_EQ(m.sets[1].second, "6");
@@ -69,6 +74,28 @@ TEST(RunMetadata, SidecarWithoutRandomizationReadsAsNotRandomized) {
   EXPECT_FALSE(m.escort);
   EXPECT_TRUE(m.randomization.empty());
   EXPECT_EQ(m.data_format, "csv");
+}
+
+TEST(RunMetadata, SidecarWithoutTheTickScheduleLoadsWithoutOne) {
+  // A sidecar written before the tick schedule existed: no t0_s, no tick_count.
+  std::string text = FormatRunMetadata(Sample());
+  for (const std::string key : {"\"t0_s\": 0.25,\n  ", "\"tick_count\": 625,\n  "}) {
+    const size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.erase(at, key.size());
+  }
+  ASSERT_EQ(text.find("tick"), std::string::npos) << text;
+  const std::string path = testing::MakeTempDir() + "/old.meta.json";
+  testing::WriteFile(path, text);
+  const RunMetadata m = ReadRunMetadata(path);
+  EXPECT_FALSE(m.tick_count.has_value());
+  EXPECT_DOUBLE_EQ(m.rate_hz, 50.0);
+  EXPECT_DOUBLE_EQ(m.tag_z_m, 0.8375);
+  // And a metadata without a schedule writes none.
+  RunMetadata none = Sample();
+  none.tick_count.reset();
+  EXPECT_EQ(FormatRunMetadata(none).find("tick_count"), std::string::npos);
+  EXPECT_EQ(FormatRunMetadata(none).find("t0_s"), std::string::npos);
 }
 
 TEST(RunMetadata, SameMetadataGivesSameBytes) {
@@ -106,6 +133,10 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       {replace("\"key\": \"nlos_bias_scale\"", "\"key\": 3"), "sets[0]"},
       {replace("\"enabled\": true", "\"enabled\": 1"), "field 'randomization.enabled'"},
       {replace("\"escort\": true", "\"escort\": \"yes\""), "field 'escort'"},
+      {replace("\"tick_count\": 625", "\"tick_count\": -1"), "field 'tick_count': expected an integer >= 0"},
+      {replace("\"tick_count\": 625", "\"tick_count\": 62.5"), "field 'tick_count': expected an integer >= 0"},
+      {replace("\"t0_s\": 0.25,", ""), "field 't0_s'"},
+      {replace("\"t0_s\": 0.25", "\"t0_s\": \"soon\""), "field 't0_s': expected a finite number"},
       {replace("\"value\": -0.0215", "\"value\": \"small\""), "randomization.draws[1]"},
       {replace("\"draws\": [", "\"draws\": 5, \"x\": ["), "field 'randomization.draws'"},
   };

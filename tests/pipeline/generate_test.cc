@@ -40,6 +40,10 @@ TEST(Generate, WritesTheRunMetadataBesideTheCsv) {
   EXPECT_EQ(m.seed, 4u);
   EXPECT_DOUBLE_EQ(m.duration_s, 2.0);
   EXPECT_DOUBLE_EQ(m.rate_hz, 50.0);
+  // The generator's tick schedule: 2 s at 50 Hz is ticks 0 .. 99 at k / 50 s.
+  ASSERT_TRUE(m.tick_count.has_value());
+  EXPECT_EQ(*m.tick_count, 100);
+  EXPECT_EQ(m.t0_s, 0.0);
   ASSERT_EQ(m.sets.size(), 1u);
   EXPECT_EQ(m.sets[0].first, "nlos_bias_scale");
   EXPECT_EQ(m.sets[0].second, "1.5");
