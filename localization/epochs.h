@@ -26,4 +26,27 @@ struct Epoch {
 std::vector<Epoch> GroupEpochs(const std::string& source, const std::vector<core::Measurement>& measurements,
                                double window_s);
 
+// The ticks a tick-synchronised log was recorded at: tick k (0 <= k < count) at t0_s + k / rate_hz seconds.
+// A simulated run knows it (`generate` records it in the run metadata); a real log does not.
+struct TickSchedule {
+  double t0_s = 0.0;     // time of tick 0, seconds, finite
+  double rate_hz = 0.0;  // ticks per second, finite and > 0
+  long count = 0;        // number of ticks, >= 0
+
+  // Time of tick k, seconds (computed from k, so no rounding accumulates).
+  double TickTime(long k) const { return t0_s + static_cast<double>(k) / rate_hz; }
+  // False, with the reason in *why, for a non-finite t0_s, a rate that is not finite and > 0, or count < 0.
+  bool IsValid(std::string* why) const;
+};
+
+// Groups the rows into one epoch per tick of `ticks`, in tick order: exactly ticks.count epochs, so a tick
+// where no anchor was heard is an epoch with no rows (t_s = its tick time). A row belongs to the tick
+// nearest its t_s (within half a tick, so the millisecond rounding of a CSV or a LinkTrack frame does not
+// matter). An epoch with rows has t_s = the mean of its rows' times, as in GroupEpochs.
+// Throws core::InputError naming `source` and the data row when a t_s is not finite or lies more than half
+// a tick outside the schedule, when an anchor id (>= 0) repeats within a tick, and ("tick schedule: <why>")
+// for an invalid schedule.
+std::vector<Epoch> GroupEpochsByTick(const std::string& source, const std::vector<core::Measurement>& measurements,
+                                     const TickSchedule& ticks);
+
 }  // namespace uwb::localization

@@ -68,6 +68,8 @@ std::vector<MethodSummary> Summarize(const std::vector<core::EpochEstimate>& res
   const MethodSummary* nwls = nullptr;
   for (size_t k = 0; k < summaries.size(); ++k) {
     summaries[k].error = ComputeErrorStatistics(errors[k]);
+    summaries[k].availability = static_cast<double>(summaries[k].status_counts[static_cast<int>(SolveStatus::kOk)]) /
+                                static_cast<double>(summaries[k].n_epochs);
     if (!conditions[k].empty()) {
       std::sort(conditions[k].begin(), conditions[k].end());
       summaries[k].condition_median = Percentile(conditions[k], 50.0);
@@ -98,9 +100,9 @@ std::string Fixed(double value, int decimals) {
 
 std::string FormatSummaryTable(const std::vector<MethodSummary>& summaries) {
   std::string out =
-      "| method | ok/epochs | mean (m) | median (m) | SD (m) | RMSE (m) | p90 (m) | p95 (m) | improvement vs NWLS "
-      "| too_few_anchors | degenerate | not_converged | median cond |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| method | ok/epochs | availability | mean (m) | median (m) | SD (m) | RMSE (m) | p90 (m) | p95 (m) "
+      "| improvement vs NWLS | too_few_anchors | degenerate | not_converged | median cond |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const MethodSummary& s : summaries) {
     std::string improvement;
     if (s.method == Method::kNwls) {
@@ -111,9 +113,10 @@ std::string FormatSummaryTable(const std::vector<MethodSummary>& summaries) {
       improvement = Fixed(s.improvement_pct, 2) + "%";
     }
     char line[512];
-    std::snprintf(line, sizeof(line), "| %s | %d/%d | %s | %s | %s | %s | %s | %s | %s | %d | %d | %d | %s |\n",
+    std::snprintf(line, sizeof(line), "| %s | %d/%d | %s | %s | %s | %s | %s | %s | %s | %s | %d | %d | %d | %s |\n",
                   MethodName(s.method), s.status_counts[static_cast<int>(SolveStatus::kOk)], s.n_epochs,
-                  Fixed(s.error.mean_m, 3).c_str(), Fixed(s.error.median_m, 3).c_str(), Fixed(s.error.sd_m, 3).c_str(),
+                  Fixed(s.availability, 3).c_str(), Fixed(s.error.mean_m, 3).c_str(), Fixed(s.error.median_m, 3).c_str(),
+                  Fixed(s.error.sd_m, 3).c_str(),
                   Fixed(s.error.rmse_m, 3).c_str(), Fixed(s.error.p90_m, 3).c_str(), Fixed(s.error.p95_m, 3).c_str(),
                   improvement.c_str(), s.status_counts[static_cast<int>(SolveStatus::kTooFewAnchors)],
                   s.status_counts[static_cast<int>(SolveStatus::kDegenerate)],

@@ -32,7 +32,11 @@ struct MethodSummary {
   Method method = Method::kNwls;
   int n_epochs = 0;
   std::array<int, 4> status_counts{};  // indexed by static_cast<int>(SolveStatus)
-  ErrorStatistics error;               // over the "ok" epochs with a ground truth
+  // The share of the epochs solved with status "ok", in [0, 1]; NaN without epochs. What counts the
+  // failures (too_few_anchors, including ticks where no anchor was heard when the log's tick schedule is
+  // known; degenerate; not_converged), which `error` and the CDFs leave out.
+  double availability = core::kNaN;
+  ErrorStatistics error;               // over the "ok" epochs with a ground truth only
   // (mean_nwls - mean) / mean_nwls * 100; NaN for nwls itself or when nwls is absent.
   double improvement_pct = core::kNaN;
   double condition_median = core::kNaN;  // median condition number of "ok" epochs (NaN if not known)
@@ -42,11 +46,13 @@ struct MethodSummary {
 // Summaries per method, in order of first appearance in `results`.
 std::vector<MethodSummary> Summarize(const std::vector<core::EpochEstimate>& results);
 
-// The paper's table (Markdown): method, ok/epochs, mean, median, SD, RMSE, p90, p95 (m), improvement of
-// the mean vs NWLS (%), then the counts of too_few_anchors / degenerate / not_converged epochs.
+// The paper's table (Markdown): method, ok/epochs, availability (the share ok, 3 decimals), mean, median,
+// SD, RMSE, p90, p95 (m; over the ok epochs only), improvement of the mean vs NWLS (%), then the counts of
+// too_few_anchors / degenerate / not_converged epochs and the median condition number.
 std::string FormatSummaryTable(const std::vector<MethodSummary>& summaries);
 
-// CSV "method,error_m,cdf": per method, its sorted errors e_(1) <= ... <= e_(n) with cdf k / n.
+// CSV "method,error_m,cdf": per method, the sorted errors e_(1) <= ... <= e_(n) of its ok epochs with
+// cdf k / n. The failed epochs are not in it (availability counts them).
 std::string FormatErrorCdfCsv(const std::vector<core::EpochEstimate>& results);
 
 }  // namespace uwb::localization

@@ -66,6 +66,11 @@ bool LocalizeOptions::IsValid(std::string* why) const {
   if (!(epoch_window_s >= 0.0) || !std::isfinite(epoch_window_s)) {
     return fail("epoch_window_s: expected a finite window >= 0 s");
   }
+  if (ticks) {
+    std::string tick_why;
+    if (!ticks->IsValid(&tick_why)) return fail("ticks: " + tick_why);
+    if (epoch_window_s != 0.0) return fail("ticks: a tick schedule defines the epochs; expected epoch_window_s 0");
+  }
   if (p_WT_start && !(std::isfinite(p_WT_start->x()) && std::isfinite(p_WT_start->y()))) {
     return fail("start: expected a finite position");
   }
@@ -87,7 +92,9 @@ LocalizeRun Localize(const std::string& source, const std::vector<core::Measurem
 
   LocalizeRun run;
   run.dims = options.solver.dims;
-  run.epochs = GroupEpochs(source, measurements, options.epoch_window_s);  // throws on duplicates
+  // Both throw on duplicates.
+  run.epochs = options.ticks ? GroupEpochsByTick(source, measurements, *options.ticks)
+                             : GroupEpochs(source, measurements, options.epoch_window_s);
   const int dims = run.dims;
   const double tag_z_m = dims == 2 ? options.tag_z_m : 0.0;
   EpochSolver solver(options.solver);

@@ -19,6 +19,11 @@ struct LocalizeOptions {
   std::vector<Method> methods = {Method::kNwls, Method::kRobust};
   SolverOptions solver;         // solver.dims selects 2-D or 3-D
   double epoch_window_s = 0.0;  // see GroupEpochs: 0 = identical t_s, > 0 = time window in seconds
+  // The log's tick schedule, when it is known (a simulated run's metadata records it). With one, every
+  // tick is an epoch (GroupEpochsByTick), including ticks where no anchor was heard: those get status
+  // too_few_anchors and n_anchors 0 from every method, so availability counts them. Without one (real
+  // logs), the epochs are those the rows form (GroupEpochs). Needs epoch_window_s == 0.
+  std::optional<TickSchedule> ticks;
   // Known start position (W, metres) seeding the first epoch of every method, as in the paper. Without one,
   // the first solvable epoch is seeded by LinearizedMultilateration. Afterwards each method's last "ok"
   // estimate seeds its next epoch; epochs with another status leave the seed unchanged. 2-D: z ignored.
@@ -28,7 +33,8 @@ struct LocalizeOptions {
   double tag_z_m = core::kNaN;
 
   // False with the reason for no or repeated methods, invalid solver options, a negative / non-finite
-  // window, a non-finite start, or (2-D) a missing or non-finite tag height.
+  // window, an invalid tick schedule or one given with a window > 0, a non-finite start, or (2-D) a
+  // missing or non-finite tag height.
   bool IsValid(std::string* why) const;
 };
 
@@ -44,14 +50,17 @@ struct LocalizeRun {
   // Epoch-major: for each epoch, one row per method in options.methods order. error_m is NaN (see
   // Evaluate).
   std::vector<core::EpochEstimate> estimates;
-  std::vector<Epoch> epochs;  // the epochs solved, in order; estimates[e * methods + k] is epoch e
+  // The epochs solved, in order; estimates[e * methods + k] is epoch e. With a tick schedule, one per tick
+  // (an epoch without rows is a tick where no anchor was heard).
+  std::vector<Epoch> epochs;
   int dims = 2;
 };
 
 // Localizes every epoch with every method. `source` names the data in messages. Validates everything
 // before solving: throws core::InputError for invalid options, a measurement without a finite t_s or
-// anchor position, a NaN / infinite / negative range, a duplicate anchor id in an epoch, wls-paper / wls
-// without P(LOS), oracle without its weights, weights of the wrong size or outside [0, 1].
+// anchor position, a NaN / infinite / negative range, a duplicate anchor id in an epoch, a row outside
+// the tick schedule, wls-paper / wls without P(LOS), oracle without its weights, weights of the wrong
+// size or outside [0, 1].
 LocalizeRun Localize(const std::string& source, const std::vector<core::Measurement>& measurements,
                      const RangeWeights& weights, const LocalizeOptions& options);
 

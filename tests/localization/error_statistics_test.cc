@@ -53,7 +53,10 @@ TEST(Summarize, CountsStatusesAndImprovementOfTheMeanOverNwls) {
   EXPECT_EQ(s[1].status_counts[static_cast<int>(SolveStatus::kNotConverged)], 1);
   EXPECT_DOUBLE_EQ(s[1].condition_median, 2.0);
   const std::string table = FormatSummaryTable(s);
-  EXPECT_NE(table.find("| nwls | 2/3 | 2.000 | 2.000 | 1.000 |"), std::string::npos) << table;
+  EXPECT_DOUBLE_EQ(s[0].availability, 2.0 / 3.0);  // ok epochs over all epochs, failures included
+  EXPECT_DOUBLE_EQ(s[1].availability, 2.0 / 3.0);
+  EXPECT_NE(table.find("| ok/epochs | availability | mean (m) |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| nwls | 2/3 | 0.667 | 2.000 | 2.000 | 1.000 |"), std::string::npos) << table;
   EXPECT_NE(table.find("25.00%"), std::string::npos) << table;
 }
 

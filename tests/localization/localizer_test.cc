@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "localization/epochs.h"
 #include "localization/evaluation.h"
+#include "localization/error_statistics.h"
 #include "log_builder.h"
 
 namespace uwb::localization {
@@ -128,6 +129,47 @@ TEST(Localize, OracleDownweightsTrueNlosRanges) {
   EXPECT_LT(run.results[1].error_m, 0.5 * run.results[0].error_m);
 }
 
+TEST(Localize, WithATickScheduleEveryTickIsAnEpochAndSilentTicksFailForEveryMethod) {
+  // 6 ticks at 10 Hz; ticks 1 and 4 heard no anchor, tick 3 only two.
+  core::MeasurementLog log = EmptyLog();
+  const Eigen::Vector3d p(4.0, 3.0, 0.0);
+  for (int k : {0, 2, 5}) AddEpoch(&log, 0.1 * k, p, RoomAnchors(), {0, 1, 2, 3, 4});
+  AddEpoch(&log, 0.3, p, RoomAnchors(), {0, 1});
+  LocalizeOptions options = Options2d(0.0);
+  options.ticks = TickSchedule{0.0, 10.0, 6};
+  const std::vector<Method> methods = {Method::kNwls, Method::kRobust, Method::kOracle};
+  const Evaluated run = LocalizeAndEvaluate(log, methods, {}, options);
+  EXPECT_EQ(run.n_epochs, 6);
+  ASSERT_EQ(run.results.size(), 6u * methods.size());
+  for (size_t i = 0; i < run.results.size(); ++i) {
+    const core::EpochEstimate& r = run.results[i];
+    const size_t tick = i / methods.size();
+    EXPECT_EQ(r.method, methods[i % methods.size()]);
+    EXPECT_NEAR(r.t_s, 0.1 * static_cast<double>(tick), 1e-12) << i;
+    if (tick == 1 || tick == 4) {
+      EXPECT_EQ(r.status, SolveStatus::kTooFewAnchors) << i;
+      EXPECT_EQ(r.n_anchors, 0) << i;
+      EXPECT_FALSE(r.p_WT.allFinite()) << i;
+      EXPECT_TRUE(std::isnan(r.error_m)) << i;
+    } else if (tick == 3) {
+      EXPECT_EQ(r.status, SolveStatus::kTooFewAnchors) << i;
+      EXPECT_EQ(r.n_anchors, 2) << i;
+    } else {
+      ASSERT_EQ(r.status, SolveStatus::kOk) << i;
+      EXPECT_LT(r.error_m, 1e-6) << i;
+    }
+  }
+  for (const MethodSummary& s : Summarize(run.results)) {
+    EXPECT_EQ(s.n_epochs, 6) << MethodName(s.method);
+    EXPECT_DOUBLE_EQ(s.availability, 0.5) << MethodName(s.method);
+  }
+  // Without the schedule, only the epochs present count: the two silent ticks vanish.
+  options.ticks.reset();
+  const Evaluated present = LocalizeAndEvaluate(log, methods, {}, options);
+  EXPECT_EQ(present.n_epochs, 4);
+  EXPECT_DOUBLE_EQ(Summarize(present.results)[0].availability, 0.75);
+}
+
 TEST(Localize, ModelWeightsReachWlsAndWlsPaper) {
   core::MeasurementLog log = EmptyLog();
   const Eigen::Vector3d p(4.0, 3.0, 0.0);
@@ -192,6 +234,17 @@ TEST(Localize, RefusesBadInputWithAClearMessage) {
       {"bad dims", [](auto*, auto*, auto*, auto* options) { options->solver.dims = 1; }, "dims: expected 2 or 3"},
       {"negative window", [](auto*, auto*, auto*, auto* options) { options->epoch_window_s = -1.0; },
        "epoch_window_s: expected a finite window >= 0 s"},
+      {"tick schedule with a window",
+       [](auto*, auto*, auto*, auto* options) {
+         options->ticks = TickSchedule{0.0, 10.0, 1};
+         options->epoch_window_s = 0.05;
+       },
+       "ticks: a tick schedule defines the epochs; expected epoch_window_s 0"},
+      {"bad tick schedule", [](auto*, auto*, auto*, auto* options) { options->ticks = TickSchedule{0.0, -5.0, 1}; },
+       "ticks: rate_hz: expected a finite rate > 0 Hz"},
+      {"row outside the tick schedule",
+       [](auto*, auto*, auto*, auto* options) { options->ticks = TickSchedule{1.0, 10.0, 3}; },
+       "data row 1: t_s=0.000000 is outside the run's tick schedule"},
   };
   for (const BadInput& row : table) {
     core::MeasurementLog log = EmptyLog();
