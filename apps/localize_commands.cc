@@ -47,8 +47,13 @@ void RunLocalize(LocalizeArgs& args) {
   if (!args.start.empty()) job.localize.p_WT_start = ParseStart(args.start);
   const pipeline::LocalizeReport r = pipeline::LocalizeAndEvaluate(job, StderrMessages(args.quiet));
   if (args.quiet) return;
-  std::fprintf(stderr, "localize: %s: %ld ranges, %d epochs (window %g s), %d-D", job.data.c_str(), r.ranges, r.epochs,
-               job.localize.epoch_window_s, job.localize.solver.dims);
+  if (r.ticks) {
+    std::fprintf(stderr, "localize: %s: %ld ranges, %d epochs (one per tick at %g Hz, heard or not), %d-D",
+                 job.data.c_str(), r.ranges, r.epochs, r.ticks->rate_hz, job.localize.solver.dims);
+  } else {
+    std::fprintf(stderr, "localize: %s: %ld ranges, %d epochs (window %g s), %d-D", job.data.c_str(), r.ranges,
+                 r.epochs, job.localize.epoch_window_s, job.localize.solver.dims);
+  }
   if (job.localize.solver.dims == 2) {
     std::fprintf(stderr, ", tag z %.3f m%s", r.tag_z_m,
                  r.tag_z_source == pipeline::TagZSource::kRunMetadata ? " (from the run metadata)" : "");

@@ -27,6 +27,7 @@ nlohmann::json SummaryJson(const std::vector<localization::MethodSummary>& summa
     methods.push_back({{"method", core::MethodName(s.method)},
                        {"epochs", s.n_epochs},
                        {"status_counts", statuses},
+                       {"availability", NumberOrNull(s.availability)},
                        {"errors", s.error.n},
                        {"mean_m", NumberOrNull(s.error.mean_m)},
                        {"median_m", NumberOrNull(s.error.median_m)},
@@ -72,10 +73,17 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
   LocalizeReport report;
   report.source = log.source;
   report.ranges = static_cast<long>(log.measurements.size());
+  const std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
+  // Every tick of a simulated run is an epoch, heard or not; a schedule given by the caller wins. A window
+  // regroups the rows by time instead, so the schedule does not apply then.
+  if (!localize.ticks && meta && meta->tick_count && localize.epoch_window_s == 0.0) {
+    localize.ticks = localization::TickSchedule{meta->t0_s, meta->rate_hz, *meta->tick_count};
+  }
+  report.ticks = localize.ticks;
   if (localize.solver.dims == 2) {
     if (std::isfinite(localize.tag_z_m)) {
       report.tag_z_source = TagZSource::kOption;
-    } else if (const std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data)) {
+    } else if (meta) {
       localize.tag_z_m = meta->tag_z_m;
       report.tag_z_source = TagZSource::kRunMetadata;
     } else {
@@ -102,6 +110,13 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
 
   const localization::LocalizeRun run = localization::Localize(log.source, log.measurements, weights, localize);
   report.epochs = static_cast<int>(run.epochs.size());
+  if (!report.ticks) {
+    const std::string why = meta && meta->tick_count ? "the epoch window regroups the rows, so the tick schedule in " +
+                                                           io::RunMetadataPath(options.data) + " is not used"
+                                                     : "no tick schedule in " + options.data;
+    messages.Note("localize: " + why + ": availability counts the " + std::to_string(report.epochs) +
+                  " epochs present, not ticks with no anchor heard");
+  }
   if (localize.epoch_window_s == 0.0 && report.epochs == static_cast<int>(log.measurements.size()) &&
       report.epochs > 1) {
     messages.Warn("localize: warning: every range has its own t_s, so every epoch has one anchor; this log is not "
@@ -125,6 +140,10 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
                         {"epoch_window_s", localize.epoch_window_s},
                         {"tag_z_m", localize.solver.dims == 2 ? NumberOrNull(report.tag_z_m) : nlohmann::json()},
                         {"epochs", report.epochs},
+                        {"tick_schedule", report.ticks ? nlohmann::json{{"t0_s", report.ticks->t0_s},
+                                                                        {"rate_hz", report.ticks->rate_hz},
+                                                                        {"count", report.ticks->count}}
+                                                       : nlohmann::json()},
                         {"methods", SummaryJson(report.summaries)}};
     core::WriteFileAtomically(options.summary_json, j.dump(2) + "\n");
   }

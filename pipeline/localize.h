@@ -33,7 +33,11 @@ enum class TagZSource { kNotUsed, kOption, kRunMetadata };
 struct LocalizeReport {
   std::string source;
   long ranges = 0;
+  // The epochs localized: with a tick schedule, one per tick (heard or not); without, those the rows form.
   int epochs = 0;
+  // The tick schedule used: the caller's (localize.ticks), else the run metadata's (tick_count, t0_s,
+  // rate_hz) when the epoch window is 0; nothing for a real log or an old sidecar.
+  std::optional<localization::TickSchedule> ticks;
   double tag_z_m = core::kNaN;
   TagZSource tag_z_source = TagZSource::kNotUsed;
   bool p_los_from_column = false;  // P(LOS) came from the log's p_los column rather than a model
@@ -42,8 +46,10 @@ struct LocalizeReport {
   std::vector<localization::MethodSummary> summaries;
 };
 
-// Runs the whole job and writes the results (and the JSON summary). Warnings (an ignored p_los column,
-// a log that is not tick-synchronised, mostly degenerate 3-D epochs) go to messages.warning.
+// Runs the whole job and writes the results (and the JSON summary, with each method's availability, the
+// share of epochs solved "ok"). A log without a tick schedule gets a note (messages.note) that availability
+// counts the epochs present, not ticks with no anchor heard. Warnings (an ignored p_los column, a log that
+// is not tick-synchronised, mostly degenerate 3-D epochs) go to messages.warning.
 // Throws core::InputError naming the field: "methods" for a weighted method without P(LOS), "tag_z_m"
 // for 2-D without a tag height, and whatever the readers and the localizer refuse.
 LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Messages& messages = {});

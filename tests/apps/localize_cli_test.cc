@@ -71,6 +71,11 @@ TEST_F(LocalizeCli, WritesResultsSummaryAndTheTableThatEvaluateRecomputes) {
   const std::string json = testing::ReadFile(dir_ + "/s.json");
   EXPECT_NE(json.find("\"improvement_vs_nwls_pct\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"method\": \"robust\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"availability\": 1.0"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"tick_schedule\": null"), std::string::npos) << json;
+  // A CSV without a sidecar has no tick schedule, and localize says what availability counts instead.
+  EXPECT_NE(out.find("no tick schedule in " + log + ": availability counts the 20 epochs present"), std::string::npos)
+      << out;
 
   std::string eval;
   ASSERT_EQ(Run("evaluate --results " + dir_ + "/r.csv --cdf-out " + dir_ + "/cdf.csv", &eval), 0) << eval;
