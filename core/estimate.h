@@ -14,7 +14,10 @@ enum class Method {
   kWlsPaper,  // "wls-paper": sum (beta_i*d_i - |x - X_i|)^2, exactly the paper's Section III-C equation.
   kWls,       // "wls":       sum max(beta_i, floor) * (d_i - |x - X_i|)^2, the usual weighted residual.
   kRobust,    // "robust":    sum rho(d_i - |x - X_i|), rho = Huber or Cauchy; no model.
-  kOracle,    // "oracle":    like "wls" with beta_i = 1 for true LOS, 0 for true NLOS (evaluation only).
+  // "oracle": like "wls" with beta_i = 1 for true LOS, 0 for true NLOS (evaluation only), but a perfect
+  // classifier's bound: whenever the LOS ranges alone make a fix (>= 3 in 2-D, >= 4 in 3-D, anchors not
+  // collinear / coplanar) the NLOS ranges get weight exactly 0; otherwise the weight floor keeps them in.
+  kOracle,
 };
 
 // "nwls", "wls-paper", "wls", "robust", "oracle".

@@ -98,34 +98,6 @@ struct TinyRanges {
   }
 };
 
-// Per-anchor residual target t_i and scale s_i for a method (see Objective in the header).
-void ResidualForm(Method method, const EpochProblem& problem, const SolverOptions& options,
-                  std::vector<double>* target_m, std::vector<double>* scale) {
-  const size_t n = problem.range_m.size();
-  target_m->resize(n);
-  scale->resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const double d = problem.range_m[i];
-    switch (method) {
-      case Method::kNwls:
-      case Method::kRobust:
-        (*target_m)[i] = d;
-        (*scale)[i] = 1.0;
-        break;
-      case Method::kWlsPaper:
-        // The paper's equation scales the range itself: beta_i * d_i - |x - X_i|.
-        (*target_m)[i] = problem.beta[i] * d;
-        (*scale)[i] = 1.0;
-        break;
-      case Method::kWls:
-      case Method::kOracle:
-        (*target_m)[i] = d;
-        (*scale)[i] = std::sqrt(std::max(problem.beta[i], options.weight_floor));
-        break;
-    }
-  }
-}
-
 // The robust method's loss at options.robust_scale_m (Ceres' Huber or Cauchy rho).
 std::unique_ptr<ceres::LossFunction> MakeLoss(const SolverOptions& options) {
   if (options.robust_loss == RobustLoss::kHuber) return std::make_unique<ceres::HuberLoss>(options.robust_scale_m);
@@ -168,6 +140,51 @@ double AnchorSpreadRatio(const std::vector<Eigen::Vector3d>& p_WA, int dims) {
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const auto& a : p_WA) scatter += (a - mean) * (a - mean).transpose();
   return SingularValueRatio(scatter, dims);
+}
+
+// oracle's labels are 0 / 1; anything above one half counts as LOS.
+bool IsLos(double beta) { return beta > 0.5; }
+
+// True when the epoch's LOS ranges alone give oracle a fix: at least dims + 1 of them, from anchors that
+// are not collinear (2-D) / coplanar (3-D) by the solver's own spread test. Then oracle weighs the NLOS
+// ranges 0, as a perfect classifier would; the weight floor exists only to keep the fix when they are needed.
+bool LosRangesFix(const EpochProblem& problem, const SolverOptions& options) {
+  std::vector<Eigen::Vector3d> los;
+  for (size_t i = 0; i < problem.beta.size(); ++i) {
+    if (IsLos(problem.beta[i])) los.push_back(problem.p_WA[i]);
+  }
+  return static_cast<int>(los.size()) >= options.dims + 1 &&
+         AnchorSpreadRatio(los, options.dims) >= options.min_anchor_spread_ratio;
+}
+
+// Per-anchor residual target t_i and scale s_i for a method (see Objective in the header).
+void ResidualForm(Method method, const EpochProblem& problem, const SolverOptions& options,
+                  std::vector<double>* target_m, std::vector<double>* scale) {
+  const size_t n = problem.range_m.size();
+  target_m->resize(n);
+  scale->resize(n);
+  const bool drop_nlos = method == Method::kOracle && LosRangesFix(problem, options);
+  for (size_t i = 0; i < n; ++i) {
+    const double d = problem.range_m[i];
+    switch (method) {
+      case Method::kNwls:
+      case Method::kRobust:
+        (*target_m)[i] = d;
+        (*scale)[i] = 1.0;
+        break;
+      case Method::kWlsPaper:
+        // The paper's equation scales the range itself: beta_i * d_i - |x - X_i|.
+        (*target_m)[i] = problem.beta[i] * d;
+        (*scale)[i] = 1.0;
+        break;
+      case Method::kWls:
+      case Method::kOracle:
+        (*target_m)[i] = d;
+        (*scale)[i] = drop_nlos && !IsLos(problem.beta[i]) ? 0.0
+                                                           : std::sqrt(std::max(problem.beta[i], options.weight_floor));
+        break;
+    }
+  }
 }
 
 // sum of squared (or, with a loss, 2 rho of squared) residuals s_i (t_i - |x - X_i|).

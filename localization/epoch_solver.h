@@ -16,7 +16,9 @@ enum class RobustLoss { kHuber, kCauchy };
 // Options of EpochSolver (Ceres Solver::Options style: inline defaults plus IsValid).
 struct SolverOptions {
   int dims = 2;                     // 2: solve (x, y) with the tag height known; 3: solve (x, y, z)
-  double weight_floor = 0.05;       // wls / oracle: beta_i is raised to at least this, so no range drops out
+  // wls: beta_i is raised to at least this, so no range drops out. oracle: the same, but only on epochs
+  // whose LOS ranges alone cannot fix (see Objective); otherwise its NLOS ranges weigh exactly 0.
+  double weight_floor = 0.05;
   RobustLoss robust_loss = RobustLoss::kHuber;
   double robust_scale_m = 0.3;      // robust: residual (metres) where the loss leaves its quadratic part
   int max_iterations = 200;         // trust-region iterations per epoch (wls-paper converges linearly)
@@ -87,6 +89,9 @@ class EpochSolver {
 //   nwls       sum (d_i - |x - X_i|)^2
 //   wls-paper  sum (beta_i d_i - |x - X_i|)^2                        (the paper's equation, verbatim)
 //   wls/oracle sum max(beta_i, weight_floor) (d_i - |x - X_i|)^2
+//   oracle, when the LOS ranges (beta_i > 0.5) alone make a fix (at least dims + 1, from anchors not
+//              collinear in 2-D / coplanar in 3-D by min_anchor_spread_ratio): the NLOS terms weigh 0,
+//              sum over LOS i of max(beta_i, weight_floor) (d_i - |x - X_i|)^2 (a perfect classifier's bound)
 //   robust     sum 2 rho((d_i - |x - X_i|)^2)   with Ceres' Huber / Cauchy rho at robust_scale_m
 // (Ceres minimises half of this; the factor does not move the minimum.)
 double Objective(Method method, const EpochProblem& problem, const Eigen::Vector3d& p_WT,

@@ -113,6 +113,62 @@ TEST(EpochSolver, WeightFloorKeepsRankWhenTheModelDistrustsAllButOneAnchor) {
   EXPECT_FALSE(unfloored.p_WT.allFinite());
 }
 
+TEST(EpochSolver, OracleDropsNlosRangesWhenTheLosRangesAloneFix) {
+  // 4 anchors in 2-D, one true NLOS range 3 m too long: three LOS ranges remain, enough for a fix.
+  const Eigen::Vector3d p_true(4.0, 3.0, 0.0);
+  EpochProblem problem = NoiseFree({{0.0, 0.0, 2.5}, {10.0, 0.0, 0.5}, {10.0, 8.0, 2.5}, {0.0, 8.0, 0.5}}, p_true);
+  problem.range_m[2] += 3.0;
+  problem.beta = {1.0, 1.0, 0.0, 1.0};
+  const SolverOptions options;  // floor 0.05
+  EpochSolver solver(options);
+  const EpochSolution oracle = solver.Solve(Method::kOracle, problem, Eigen::Vector3d(5.0, 4.0, 0.0));
+  const EpochSolution wls = solver.Solve(Method::kWls, problem, Eigen::Vector3d(5.0, 4.0, 0.0));
+  ASSERT_EQ(oracle.status, SolveStatus::kOk);
+  ASSERT_EQ(wls.status, SolveStatus::kOk);
+  EXPECT_EQ(oracle.n_anchors, 4);
+  const double e_oracle = (oracle.p_WT - p_true).norm();
+  const double e_wls = (wls.p_WT - p_true).norm();
+  EXPECT_LT(e_oracle, 1e-7);
+  EXPECT_GT(e_wls, 0.05);  // the floored NLOS range still pulls wls off
+  // The objective has no NLOS term: zero at the truth, where wls's floored term is 0.05 * 3^2.
+  EXPECT_LT(Objective(Method::kOracle, problem, p_true, options), 1e-20);
+  EXPECT_NEAR(Objective(Method::kWls, problem, p_true, options), 0.05 * 9.0, 1e-9);
+}
+
+TEST(EpochSolver, OracleKeepsTheFlooredNlosRangesWhenTooFewLosRangesRemain) {
+  const SolverOptions options;
+  EpochSolver solver(options);
+  const Eigen::Vector3d p_true(4.0, 3.0, 0.0);
+  // Two LOS ranges cannot fix (x, y): oracle falls back to the floored weights, exactly wls's objective.
+  EpochProblem two_los = NoiseFree({{0.0, 0.0, 2.5}, {10.0, 0.0, 0.5}, {10.0, 8.0, 2.5}, {0.0, 8.0, 0.5}}, p_true);
+  two_los.range_m[2] += 3.0;
+  two_los.range_m[3] += 1.0;
+  two_los.beta = {1.0, 1.0, 0.0, 0.0};
+  const EpochSolution oracle = solver.Solve(Method::kOracle, two_los, Eigen::Vector3d(5.0, 4.0, 0.0));
+  const EpochSolution wls = solver.Solve(Method::kWls, two_los, Eigen::Vector3d(5.0, 4.0, 0.0));
+  ASSERT_EQ(oracle.status, SolveStatus::kOk);
+  ASSERT_EQ(wls.status, SolveStatus::kOk);
+  EXPECT_LT((oracle.p_WT - wls.p_WT).norm(), 1e-9);
+  EXPECT_GT(Objective(Method::kOracle, two_los, p_true, options), 0.05 * 9.0);
+  // Three LOS ranges from collinear anchors are not a fix either (their mirror image fits as well): the
+  // floored NLOS range keeps the epoch solvable instead of degenerate.
+  EpochProblem collinear_los =
+      NoiseFree({{0.0, 0.0, 1.0}, {5.0, 0.0, 1.0}, {10.0, 0.0, 1.0}, {5.0, 8.0, 1.0}}, p_true);
+  collinear_los.range_m[3] += 3.0;
+  collinear_los.beta = {1.0, 1.0, 1.0, 0.0};
+  const EpochSolution kept = solver.Solve(Method::kOracle, collinear_los, Eigen::Vector3d(5.0, 4.0, 0.0));
+  ASSERT_EQ(kept.status, SolveStatus::kOk);
+  EXPECT_GT(Objective(Method::kOracle, collinear_los, p_true, options), 0.05 * 9.0 - 1e-9);
+  // In 3-D the same four anchors with three LOS ranges are one short of a fix: the floor applies again.
+  SolverOptions three_d;
+  three_d.dims = 3;
+  EpochProblem four = NoiseFree({{0.0, 0.0, 2.5}, {10.0, 0.0, 0.5}, {10.0, 8.0, 2.5}, {0.0, 8.0, 0.5}}, p_true);
+  four.range_m[2] += 3.0;
+  four.beta = {1.0, 1.0, 0.0, 1.0};
+  EXPECT_NEAR(Objective(Method::kOracle, four, p_true, three_d), 0.05 * 9.0, 1e-9);
+  EXPECT_LT(Objective(Method::kOracle, four, p_true, options), 1e-20);  // the 2-D branch drops it
+}
+
 TEST(EpochSolver, RobustLossBeatsLeastSquaresWithAnNlosOutlier) {
   const Eigen::Vector3d p_true(4.0, 4.0, 0.0);
   std::vector<Eigen::Vector3d> anchors = {{0, 0, 0}, {10, 0, 0}, {10, 8, 0}, {0, 8, 0}, {5, -2, 0}, {5, 10, 0}};
