@@ -357,7 +357,7 @@ class Runner {
                               {"too_few_anchors", s.status_counts[static_cast<int>(core::SolveStatus::kTooFewAnchors)]},
                               {"degenerate", s.status_counts[static_cast<int>(core::SolveStatus::kDegenerate)]},
                               {"not_converged", s.status_counts[static_cast<int>(core::SolveStatus::kNotConverged)]},
-                              {"availability", s.n_epochs > 0 ? Json(static_cast<double>(ok) / s.n_epochs) : Json()},
+                              {"availability", NumberOrNull(s.availability)},
                               {"errors", s.error.n},
                               {"mean_m", NumberOrNull(s.error.mean_m)},
                               {"median_m", NumberOrNull(s.error.median_m)},

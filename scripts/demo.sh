@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, and simulates the corridor with 9 anchors, printing a
-# summary of the labelled measurements written to out/corridor_9.csv.
+# The main job: installs what is missing, builds, and runs the paper's experiment (quick profile) end to
+# end: office training data, the five models of Tables II-V and the lobby model of Tables VI-VII, the
+# lobby, office and corridor test runs, every method. Prints each table's headline and where the report is.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
-mkdir -p out
-build/apps/uwbsim generate --scene corridor --anchors 9 --trajectory test --seed 1 --out out/corridor_9.csv
+build/apps/uwbsim experiment --out results/experiment
+echo "report: results/experiment/report.md (tables beside the paper's, plots); machine-readable: results/experiment/summary.json"

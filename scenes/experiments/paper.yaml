@@ -27,13 +27,16 @@ training:
   office: {scene: office, los: train_los, nlos: train_nlos}
   lobby:  {scene: lobby,  los: train_los, nlos: train_nlos}
 
-# The inputs of Tables II-V.
+# The inputs of Tables II-V (the paper's five), plus uwbsim's range-compensated set.
 feature_sets:
   all:     {label: All inputs, features: [rx, fp, rssd, std]}
   no_fp:   {label: No FpRssi,  features: [rx, rssd, std]}
   no_rx:   {label: No RxRssi,  features: [fp, rssd, std]}
   no_rssd: {label: No RSSD,    features: [rx, fp, std]}
   no_std:  {label: No STD,     features: [rx, fp, rssd]}
+  # uwbsim's range-compensated inputs (model/README.md): the powers relative to the training data's LOS
+  # path-loss law, and the STD after removing the window's linear trend (the robot's own motion).
+  compensated: {label: compensated, features: [fp_rel, rx_rel, rssd, std_dt]}
 
 tests:
   lobby_5:    {scene: lobby,    layout: default, trajectory: test, label: "lobby, 5 anchors"}
@@ -48,7 +51,7 @@ tables:
   - id: II
     caption: office-trained models, lobby test, 5 anchors
     training: office
-    feature_sets: [all, no_fp, no_rx, no_rssd, no_std]
+    feature_sets: [all, no_fp, no_rx, no_rssd, no_std, compensated]
     tests: [lobby_5]
     paper:
       - [NWLS, 2.79, 2.65, 1.43, null]
@@ -60,7 +63,7 @@ tables:
   - id: III
     caption: office-trained models, corridor test, 5 anchors
     training: office
-    feature_sets: [all, no_fp, no_rx, no_rssd, no_std]
+    feature_sets: [all, no_fp, no_rx, no_rssd, no_std, compensated]
     tests: [corridor_5]
     paper:
       - [NWLS, 3.41, 2.88, 2.47, null]
@@ -72,7 +75,7 @@ tables:
   - id: IV
     caption: office-trained models, corridor test, 8 anchors
     training: office
-    feature_sets: [all, no_fp, no_rx, no_rssd, no_std]
+    feature_sets: [all, no_fp, no_rx, no_rssd, no_std, compensated]
     tests: [corridor_8]
     paper:
       - [NWLS, 2.97, 2.64, 1.96, null]
@@ -84,7 +87,7 @@ tables:
   - id: V
     caption: office-trained models, corridor test, 9 anchors
     training: office
-    feature_sets: [all, no_fp, no_rx, no_rssd, no_std]
+    feature_sets: [all, no_fp, no_rx, no_rssd, no_std, compensated]
     tests: [corridor_9]
     paper:
       - [NWLS, 3.39, 3.29, 1.75, null]
@@ -96,7 +99,7 @@ tables:
   - id: VI
     caption: lobby-trained model (all inputs), office test, 5 anchors
     training: lobby
-    feature_sets: [all]
+    feature_sets: [all, compensated]
     tests: [office_5]
     paper:
       - [NWLS, 2.02, 1.98, 0.67, null]
@@ -104,7 +107,7 @@ tables:
   - id: VII
     caption: lobby-trained model (all inputs), corridor test, 5, 8 and 9 anchors
     training: lobby
-    feature_sets: [all]
+    feature_sets: [all, compensated]
     tests: [corridor_5, corridor_8, corridor_9]
     paper:
       - [NWLS 5 UWB, 3.41, 2.88, 2.47, null]

@@ -28,7 +28,7 @@ TEST(ExperimentConfig, BuiltInConfigHasThePapersTablesAndFigures) {
   const ExperimentConfig c = ReadExperimentConfig(testing::RepoPath("scenes/experiments/paper.yaml"));
   ASSERT_EQ(c.tables.size(), 6u);
   EXPECT_EQ(c.tables[0].id, "II");
-  EXPECT_EQ(c.tables[0].feature_sets.size(), 5u);
+  EXPECT_EQ(c.tables[0].feature_sets.size(), 6u);  // the paper's five and uwbsim's compensated
   ASSERT_EQ(c.tables[0].paper.size(), 6u);
   EXPECT_DOUBLE_EQ(c.tables[0].paper[0].mean_m, 2.79);
   EXPECT_TRUE(std::isnan(c.tables[0].paper[0].improvement_pct));
