@@ -1,6 +1,10 @@
 #include "pipeline/experiment.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -453,11 +457,18 @@ class Runner {
     const std::string model_path = EnsureModel(job.training, job.feature_set, nullptr);
     const std::string results = ResultsPath(job.test, "video");
     Localize(run, model_path, {Method::kNwls, Method::kWls}, results);
+    // The run with the model's P(LOS) per range, so the video shows what the classifier said.
+    ClassifyOptions c;
+    c.model = model_path;
+    c.data = run;
+    c.out = Path("video/" + job.test + "-p_los.csv");
+    fs::create_directories(fs::path(c.out).parent_path());
+    Classify(c, Messages{});
     const io::ExperimentTest& t = *plan_.config.Test(job.test);
     RenderJobOptions r;
     r.scene = SceneSource(plan_, t.scene);
     r.layout = t.layout;
-    r.data = run;
+    r.data = c.out;
     r.results = results;
     r.playback.out_path = Path("video/" + job.test + ".mp4");
     fs::create_directories(fs::path(r.playback.out_path).parent_path());
@@ -534,6 +545,55 @@ std::vector<std::string> WritePlots(const Plan& plan, const std::string& out, co
   return Plot(p);
 }
 
+// The report's figures: each gnuplot run waits mostly on gnuplot itself (about 1 s a figure), so they run
+// two at a time after the text is built; the markdown holds a placeholder per figure set until then.
+class PlotQueue {
+ public:
+  // Queues a figure set; returns its placeholder. `alt` names the images (empty: the file stem).
+  std::string Add(std::function<std::vector<std::string>()> task, const std::string& alt) {
+    tasks_.push_back(std::move(task));
+    alts_.push_back(alt);
+    return Placeholder(tasks_.size() - 1);
+  }
+
+  // Runs every queued set and replaces each placeholder in `md` by its image lines (paths relative to out).
+  std::string RunAndFill(std::string md, const std::string& out) {
+    std::vector<std::vector<std::string>> pngs(tasks_.size());
+    std::vector<std::exception_ptr> errors(tasks_.size());
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t i = next++; i < tasks_.size(); i = next++) {
+        try {
+          pngs[i] = tasks_[i]();
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+      }
+    };
+    std::thread other(worker);
+    worker();
+    other.join();
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+    for (size_t i = 0; i < tasks_.size(); ++i) {
+      std::string lines;
+      for (const std::string& png : pngs[i]) {
+        lines += "![" + (alts_[i].empty() ? fs::path(png).stem().string() : alts_[i]) + "](" +
+                 fs::relative(png, out).string() + ")\n";
+      }
+      const std::string token = Placeholder(i);
+      md.replace(md.find(token), token.size(), lines);
+    }
+    return md;
+  }
+
+ private:
+  static std::string Placeholder(size_t i) { return "\x01plots " + std::to_string(i) + "\x01"; }
+  std::vector<std::function<std::vector<std::string>()>> tasks_;
+  std::vector<std::string> alts_;
+};
+
 struct Summary {
   Json json;
   std::string markdown;
@@ -564,6 +624,7 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
   j["availability_rule"] = "availability = epochs solved with status ok / epochs; a fix needs >= 3 anchors (2-D). "
                            "mean, median, SD and p95 cover the solved epochs only.";
 
+  PlotQueue plots;
   std::string md;
   md += "# uwbsim experiment: the paper's Section IV on synthetic data\n\n";
   md += "Profile `" + plan.profile.name + "`, seed " + std::to_string(plan.seed) + ". Network " + plan.profile.hidden +
@@ -613,9 +674,7 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
     p.spearman = (fs::path(out) / "data" / (name + "-nlos.csv")).string();
     p.title_scene = name + " NLOS training recording";
     p.plot.out_dir = dir.string();
-    for (const std::string& png : Plot(p)) {
-      md += "![Fig. 3, " + name + "](" + fs::relative(png, out).string() + ")\n";
-    }
+    md += plots.Add([p] { return Plot(p); }, "Fig. 3, " + name);
   }
   md += "\n";
 
@@ -664,14 +723,12 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
                       " m, " + first_wls["row"].get<std::string>() + " " + Fixed(NumberOr(first_wls, "mean_m"), 2) +
                       " m (" + SignedPct(NumberOr(first_wls, "improvement_vs_nwls_pct")) + ")\n";
       // Plots: NWLS, robust and oracle with the first model's wls, on the test's floor plan.
-      const std::vector<std::string> pngs =
-          WritePlots(plan, out, table, test, results.at("baseline-" + test).at("results").get<std::string>(),
-                     results.at("model-" + ModelName(table.training, table.feature_sets.front()))
-                         .at("tests").at(test).at("results").get<std::string>());
-      for (const std::string& png : pngs) {
-        md += "![" + fs::path(png).stem().string() + "](" + fs::relative(png, out).string() + ")\n";
-      }
-      if (!pngs.empty()) md += "\n";
+      const std::string baseline_rel = results.at("baseline-" + test).at("results").get<std::string>();
+      const std::string model_rel = results.at("model-" + ModelName(table.training, table.feature_sets.front()))
+                                        .at("tests").at(test).at("results").get<std::string>();
+      md += plots.Add([&plan, out, &table, test, baseline_rel, model_rel] {
+        return WritePlots(plan, out, table, test, baseline_rel, model_rel);
+      }, "") + "\n";
     }
     tj["tests"] = tests;
     Json paper = Json::array();
@@ -743,8 +800,14 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
     md += "\n";
   }
   j["hyperparameters"] = sweep;
-  if (results.count("video")) j["video"] = results["video"].at("video");
-  sum.markdown = md;
+  if (results.count("video")) {
+    j["video"] = results["video"].at("video");
+    md += "## Video\n\n[" + results["video"].at("video").get<std::string>() + "](" +
+          results["video"].at("video").get<std::string>() + "): the " + plan.video_test +
+          " test run with the NWLS and WLS (" + ModelName(plan.video_training, plan.video_feature_set) +
+          ") estimates, the rays coloured by condition and each anchor's P(LOS).\n\n";
+  }
+  sum.markdown = plots.RunAndFill(md, out);
   (void)messages;
   return sum;
 }
