@@ -1,11 +1,15 @@
 #include "core/atomic_file.h"
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <vector>
 
 #include "core/error.h"
 
@@ -71,6 +75,31 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   AtomicFile file(path);
   file.Write(contents);
   file.Commit();
+}
+
+bool IsStaleTemporaryName(const std::string& name) {
+  const size_t at = name.rfind(".tmp.");
+  if (name.size() < 2 || name[0] != '.' || at == std::string::npos) return false;
+  const long pid = std::atol(name.c_str() + at + 5);
+  return pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
+}
+
+int RemoveStaleTemporaries(const std::string& dir, bool recursive) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  if (recursive) {
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (IsStaleTemporaryName(it->path().filename().string())) stale.push_back(it->path());
+    }
+  } else {
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (IsStaleTemporaryName(e.path().filename().string())) stale.push_back(e.path());
+    }
+  }
+  int removed = 0;
+  for (const fs::path& p : stale) removed += fs::remove(p, ec) ? 1 : 0;
+  return removed;
 }
 
 }  // namespace uwb::core

@@ -34,6 +34,14 @@ class AtomicFile {
   bool direct_ = false;  // writing straight into a device or pipe
 };
 
+// True for the name of a hidden temporary a killed AtomicFile left (".<name>.tmp.<pid>.<n>") whose process
+// is gone; a live process's may be another uwbsim writing into the same folder.
+bool IsStaleTemporaryName(const std::string& name);
+
+// Removes the stale temporaries (IsStaleTemporaryName) in `dir` and, when `recursive`, its subfolders.
+// Returns how many were removed.
+int RemoveStaleTemporaries(const std::string& dir, bool recursive);
+
 // Writes `contents` to `path` atomically (AtomicFile + Commit).
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 

@@ -112,15 +112,6 @@ std::string PartialName(const ShardSpec& s) {
 
 bool IsPartialName(const std::string& name) { return name.rfind("partial-", 0) == 0 && name.size() > 13 && name.substr(name.size() - 5) == ".json"; }
 
-// A hidden temporary left by a killed AtomicFile (".<name>.tmp.<pid>.<n>") whose process is gone (a live
-// one may be another uwbsim writing into the same folder).
-bool IsStaleTemporary(const std::string& name) {
-  const size_t at = name.rfind(".tmp.");
-  if (name.size() < 2 || name[0] != '.' || at == std::string::npos) return false;
-  const long pid = std::atol(name.c_str() + at + 5);
-  return pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH);
-}
-
 std::vector<std::string> Entries(const std::string& dir) {
   std::vector<std::string> names;
   std::error_code ec;
@@ -404,7 +395,7 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
   }
   if (options.resume) {
     for (const std::string& name : Entries(dir)) {
-      if (IsStaleTemporary(name)) std::remove(Join(dir, name).c_str());
+      if (core::IsStaleTemporaryName(name)) std::remove(Join(dir, name).c_str());
     }
   }
 

@@ -84,6 +84,10 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
   std::error_code ec;
   fs::create_directories(fs::path(options.out) / "jobs", ec);
   if (ec) core::ThrowInputError(options.out, "cannot create the output folder (" + ec.message() + ")");
+  if (options.resume) {
+    const int removed = core::RemoveStaleTemporaries(options.out, /*recursive=*/true);
+    if (removed > 0) messages.Note(plan.kind + ": removed " + std::to_string(removed) + " temporary file(s) a killed run left");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   JobsRun run;
   run.results.resize(plan.job_ids.size());
