@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/estimate.h"
 #include "pipeline/messages.h"
 
 namespace uwb::apps {
@@ -22,10 +23,20 @@ void AddTrainCommand(CLI::App& app);     // model_commands.cc
 void AddClassifyCommand(CLI::App& app);  // model_commands.cc
 void AddDatasetCommand(CLI::App& app);   // dataset_command.cc (dataset and merge)
 void AddExperimentCommand(CLI::App& app);  // experiment_command.cc
+void AddLayoutCheckCommand(CLI::App& app);  // layout_check_command.cc
+
+// Thrown by a callback whose command ran to completion with an outcome scripts test for (layout-check: a
+// limit failed): main() returns `code` and prints nothing more.
+struct CommandExit {
+  int code = 1;
+};
 
 // Library messages name options by their field (tag_z_m, epoch_window_s, set <key>, ...); the CLI says
 // which flag sets each. Returns `message` with those names replaced by their flags.
 std::string WithFlagNames(const std::string& message);
+
+// The localization methods by their flag names: nwls, wls-paper, wls, robust, oracle (localize_commands.cc).
+const std::vector<std::pair<std::string, core::Method>>& MethodNames();
 
 // A CLI11 transform for an enum flag: maps each name to its value, and refuses anything else with
 // "expected a, b or c, got 'x'" (CheckedTransformer's own message lists the enum's integers).

@@ -63,7 +63,8 @@ void AddDatasetCommand(CLI::App& app) {
       "Reads each folder's partial-K-of-N.json, checks that they come from one recipe or configuration\n"
       "(fingerprint, shard count, uwbsim version) and together hold every shard once, copies the files into --out\n"
       "(atomically; nothing is copied onto itself when --out is one of the inputs) and writes what an unsharded\n"
-      "run writes: a dataset's manifest.json, or an experiment's report.md and summary.json (the same bytes).\n"
+      "run writes: a dataset's manifest.json, or an experiment's report.md and summary.json (the same bytes),\n"
+      "or a layout-check's summary.json (the same bytes) and junit.xml, printing its limit table.\n"
       "Example: uwbsim merge part1 part2 part3 --out data/training");
   m->add_option("inputs", merge->inputs, "Partial output folders")->required();
   m->add_option("--out", merge->out, "Output folder (created)")->required();

@@ -64,6 +64,15 @@ void RunEvaluate(const pipeline::EvaluateJobOptions& options) {
 
 }  // namespace
 
+const std::vector<std::pair<std::string, core::Method>>& MethodNames() {
+  static const std::vector<std::pair<std::string, core::Method>> names = {{"nwls", core::Method::kNwls},
+                                                                          {"wls-paper", core::Method::kWlsPaper},
+                                                                          {"wls", core::Method::kWls},
+                                                                          {"robust", core::Method::kRobust},
+                                                                          {"oracle", core::Method::kOracle}};
+  return names;
+}
+
 void AddLocalizeCommand(CLI::App& app) {
   auto args = std::make_shared<LocalizeArgs>();
   pipeline::LocalizeJobOptions& job = args->job;
@@ -76,17 +85,12 @@ void AddLocalizeCommand(CLI::App& app) {
       "See localization/README.md.");
   cmd->add_option("--data", job.data, "Measurement log (measurement CSV: uwbsim's, Hanyang's; LinkTrack)")->required();
   cmd->add_option("--model", job.model, "Classifier model file giving P(LOS) for wls-paper and wls (wins over a p_los column)");
-  const std::vector<std::pair<std::string, core::Method>> methods = {{"nwls", core::Method::kNwls},
-                                                                     {"wls-paper", core::Method::kWlsPaper},
-                                                                     {"wls", core::Method::kWls},
-                                                                     {"robust", core::Method::kRobust},
-                                                                     {"oracle", core::Method::kOracle}};
   cmd->add_option("--methods", job.methods,
                   "Comma-separated: nwls, wls-paper (the paper's sum (b*d - |x - X|)^2), wls (sum b (d - |x - X|)^2),\n"
                   "robust (Huber/Cauchy, no model), oracle (true labels). Default: nwls,robust, plus wls-paper,wls\n"
                   "with P(LOS)")
       ->delimiter(',')
-      ->transform(EnumNames(methods));
+      ->transform(EnumNames(MethodNames()));
   cmd->add_option("--dims", solver.dims, "2: (x, y) with the tag height known; 3: (x, y, z)")
       ->check(CLI::IsMember({2, 3}))->capture_default_str();
   cmd->add_option("--start", args->start,

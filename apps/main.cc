@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddClassifyCommand(app);
   uwb::apps::AddDatasetCommand(app);
   uwb::apps::AddExperimentCommand(app);
+  uwb::apps::AddLayoutCheckCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -101,6 +102,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "uwbsim: error: " << e.what() << " (see `uwbsim --help`)\n";
     return 2;
+  } catch (const uwb::apps::CommandExit& e) {
+    return e.code;
   } catch (const uwb::core::InputError& e) {
     std::cerr << "uwbsim: error: " << uwb::apps::WithFlagNames(e.what()) << "\n";
     return 2;

@@ -224,6 +224,15 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("generate options", why);
   sim::Scene scene = sim::LoadScene(options.scene);
+  if (options.extra_layout) {
+    for (const sim::AnchorLayout& l : scene.layouts) {
+      if (l.name == options.extra_layout->name) {
+        core::ThrowInputError("layout", "scene " + scene.name + " already has a layout '" + l.name +
+                                            "': a planned layout needs another name");
+      }
+    }
+    scene.layouts.push_back(*options.extra_layout);
+  }
   sim::ChannelOptions channel;
   std::vector<std::pair<std::string, double>> draws;
   if (options.randomize) {

@@ -3,6 +3,7 @@
 // NodeFrame2 stream, with the run metadata sidecar `<out>.meta.json` beside it (io/run_metadata.h).
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,6 +20,9 @@ enum class DataFormat { kCsv, kLinkTrack };
 struct GenerateOptions {
   std::string scene;                 // built-in name (office, lobby, corridor) or a scene YAML path
   std::string layout;                // anchor layout; empty = the scene's default_layout
+  // A planned layout added to the scene's own before the run (sim::LoadAnchorLayoutFile reads and checks
+  // one); `layout` selects it by name. Its name must not be one of the scene's layouts.
+  std::optional<sim::AnchorLayout> extra_layout;
   std::string trajectory;            // empty = the scene's default_trajectory
   double duration_s = 0.0;           // 0 = one lap of the trajectory
   double rate_hz = 50.0;             // tick rate; the paper's LinkTrack ranges at 50 Hz (Section IV-A1)

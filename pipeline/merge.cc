@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "pipeline/experiment.h"
 #include "pipeline/jobs.h"
+#include "pipeline/layout_check.h"
 
 namespace uwb::pipeline {
 
@@ -16,6 +17,11 @@ std::string Merge(const MergeOptions& options, const Messages& messages) {
   if (merged.kind == "experiment") {
     const ExperimentReport r = FinishMergedExperiment(merged, options.out, messages);
     return "wrote " + r.report_md + " and " + r.summary_json + ": " + std::to_string(r.jobs_planned) + " job(s)";
+  }
+  if (merged.kind == "layout-check") {
+    const LayoutCheckReport r = FinishMergedLayoutCheck(merged, options.out, messages);
+    return r.table + "wrote " + r.summary_json + " and " + r.junit_xml + ": " + std::to_string(r.jobs_planned) +
+           " seed(s), " + (r.pass ? "every limit holds" : "a limit FAILED");
   }
   core::ThrowInputError(options.inputs.front(), "partial results of kind '" + merged.kind + "', which this uwbsim cannot merge");
 }

@@ -9,7 +9,8 @@
 
 namespace uwb::pipeline {
 
-// Merges the partial folders and returns one line for the terminal ("wrote DIR/summary.json: ...").
+// Merges the partial folders and returns what to print: one line ("wrote DIR/summary.json: ..."), after the
+// limit table for a layout-check.
 // Throws core::InputError as MergeDatasets / MergeJobs do, and for partials of a kind this build does not
 // know.
 std::string Merge(const MergeOptions& options, const Messages& messages = {});

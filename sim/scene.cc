@@ -266,41 +266,68 @@ void CheckPathAvoidsSolids(const Ctx& ctx, const Scene& scene, const Trajectory&
   }
 }
 
+// One layout: a list of >= 3 anchors with unique ids in 0..255, each in free space (inside no wall or
+// obstacle of `scene`).
+AnchorLayout ParseLayout(const Ctx& ctx, const std::string& name, const YAML::Node& node, const Scene& scene) {
+  AnchorLayout layout;
+  layout.name = name;
+  const std::string f = "anchor_layouts." + layout.name;
+  const YAML::Node list = ctx.Sequence(node, f);
+  std::set<int> ids;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string fa = f + "[" + std::to_string(i) + "]";
+    core::Anchor a;
+    const YAML::Node id = ctx.Require(list[i], "id", fa);
+    const double id_value = ctx.Number(id, fa + ".id");
+    if (id_value < 0 || id_value > 255 || id_value != std::floor(id_value)) {
+      ctx.Fail(id, fa + ".id", "expected an integer id in [0, 255] (a LinkTrack node id is one byte)");
+    }
+    a.id = static_cast<int>(id_value);
+    if (!ids.insert(a.id).second) ctx.Fail(id, fa + ".id", "duplicate anchor id " + std::to_string(a.id) + " in the layout");
+    const YAML::Node pos = ctx.Require(list[i], "position", fa);
+    a.p_WA = ctx.Vector(pos, fa + ".position", 3);
+    for (const auto* solids : {&scene.walls, &scene.obstacles}) {
+      for (const Solid& s : *solids) {
+        if (PointInsideSolid(s, a.p_WA)) {
+          ctx.Fail(pos, fa + ".position", "anchor " + std::to_string(a.id) + " is inside " + s.name +
+                                              ", expected a position in free space");
+        }
+      }
+    }
+    layout.anchors.push_back(a);
+  }
+  if (layout.anchors.size() < 3) {
+    ctx.Fail(node, f, "expected at least 3 anchors, got " + std::to_string(layout.anchors.size()));
+  }
+  return layout;
+}
+
 void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
   if (!layouts.IsMap() || layouts.size() == 0) ctx.Fail(layouts, "anchor_layouts", "expected a non-empty map of layout name: [anchors]");
   for (const auto& item : layouts) {
-    AnchorLayout layout;
-    layout.name = item.first.as<std::string>();
-    const std::string f = "anchor_layouts." + layout.name;
-    const YAML::Node list = ctx.Sequence(item.second, f);
-    std::set<int> ids;
-    for (size_t i = 0; i < list.size(); ++i) {
-      const std::string fa = f + "[" + std::to_string(i) + "]";
-      core::Anchor a;
-      const YAML::Node id = ctx.Require(list[i], "id", fa);
-      const double id_value = ctx.Number(id, fa + ".id");
-      if (id_value < 0 || id_value > 255 || id_value != std::floor(id_value)) {
-        ctx.Fail(id, fa + ".id", "expected an integer id in [0, 255] (a LinkTrack node id is one byte)");
-      }
-      a.id = static_cast<int>(id_value);
-      if (!ids.insert(a.id).second) ctx.Fail(id, fa + ".id", "duplicate anchor id " + std::to_string(a.id) + " in the layout");
-      const YAML::Node pos = ctx.Require(list[i], "position", fa);
-      a.p_WA = ctx.Vector(pos, fa + ".position", 3);
-      for (const auto* solids : {&scene->walls, &scene->obstacles}) {
-        for (const Solid& s : *solids) {
-          if (PointInsideSolid(s, a.p_WA)) {
-            ctx.Fail(pos, fa + ".position", "anchor " + std::to_string(a.id) + " is inside " + s.name +
-                                                ", expected a position in free space");
-          }
-        }
-      }
-      layout.anchors.push_back(a);
-    }
-    if (layout.anchors.size() < 3) {
-      ctx.Fail(item.second, f, "expected at least 3 anchors, got " + std::to_string(layout.anchors.size()));
-    }
-    scene->layouts.push_back(layout);
+    scene->layouts.push_back(ParseLayout(ctx, item.first.as<std::string>(), item.second, *scene));
+  }
+}
+
+// The YAML document of `text`; throws core::InputError "<source>:<line>: not valid YAML: ...".
+YAML::Node LoadYaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    ThrowInputError(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
+  }
+}
+
+// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
+void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
+                       const std::vector<std::string>& known) {
+  if (!node.IsMap()) return;
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
+             "unknown key, expected " + core::JoinList(known, " or "));
   }
 }
 
@@ -407,12 +434,7 @@ std::string DataDir() {
 }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    ThrowInputError(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = LoadYaml(yaml_text, source);
   const Ctx ctx{source};
   if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, materials, walls, anchor_layouts, trajectories");
   Scene scene;
@@ -493,6 +515,60 @@ Scene LoadScene(const std::string& name_or_path) {
   std::stringstream text;
   text << in.rdbuf();
   return ParseScene(text.str(), path);
+}
+
+AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& source, const Scene& scene) {
+  const YAML::Node root = LoadYaml(yaml_text, source);
+  const Ctx ctx{source};
+  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with anchor_layouts: {name: [anchors]} (scenes/README.md)");
+  RefuseUnknownKeys(ctx, root, "", {"anchor_layouts", "scene"});
+  if (root["scene"]) {
+    const std::string planned_for = ctx.String(root["scene"], "scene");
+    if (planned_for != scene.name) {
+      ctx.Fail(root["scene"], "scene", "the layout is planned for scene '" + planned_for + "', expected '" + scene.name +
+                                           "' (the scene it is checked in)");
+    }
+  }
+  const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
+  if (!layouts.IsMap() || layouts.size() != 1) {
+    ctx.Fail(layouts, "anchor_layouts", "expected a map with exactly one layout name: [anchors]");
+  }
+  const auto item = *layouts.begin();
+  const std::string name = ctx.String(item.first, "anchor_layouts");
+  const std::string f = "anchor_layouts." + name;
+  if (item.second.IsSequence()) {
+    for (size_t i = 0; i < item.second.size(); ++i) {
+      RefuseUnknownKeys(ctx, item.second[i], f + "[" + std::to_string(i) + "]", {"id", "position"});
+    }
+  }
+  for (const AnchorLayout& l : scene.layouts) {
+    if (l.name == name) {
+      ctx.Fail(item.first, f, "scene " + scene.name + " has a layout '" + name + "' of its own, expected another name");
+    }
+  }
+  AnchorLayout layout = ParseLayout(ctx, name, item.second, scene);
+  // Inside the building: within the scene's walls, obstacles and own anchors (Bounds), in x, y and z.
+  const Eigen::AlignedBox3d bounds = scene.Bounds();
+  for (size_t i = 0; i < layout.anchors.size(); ++i) {
+    const core::Anchor& a = layout.anchors[i];
+    if (bounds.isEmpty() || bounds.contains(a.p_WA)) continue;
+    char box[160];
+    std::snprintf(box, sizeof box, "x %.4g..%.4g, y %.4g..%.4g, z %.4g..%.4g m", bounds.min().x(), bounds.max().x(),
+                  bounds.min().y(), bounds.max().y(), bounds.min().z(), bounds.max().z());
+    ctx.Fail(item.second[i]["position"], f + "[" + std::to_string(i) + "].position",
+             "anchor " + std::to_string(a.id) + " at " + Point(a.p_WA.head<2>()) + ", z " + Metres(a.p_WA.z()) +
+                 ", is outside the building (scene " + scene.name + ": " + box +
+                 "), expected a position inside its walls");
+  }
+  return layout;
+}
+
+AnchorLayout LoadAnchorLayoutFile(const std::string& path, const Scene& scene) {
+  std::ifstream in(path);
+  if (!in) ThrowInputError(path, "no such anchor layout file, expected a YAML file with anchor_layouts: {name: [anchors]}");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseAnchorLayout(text.str(), path, scene);
 }
 
 bool ApplySceneOverride(Scene* scene, const std::string& key, const std::string& value) {

@@ -95,6 +95,19 @@ Scene LoadScene(const std::string& name_or_path);
 // Parses a scene from YAML text (for tests); `source` names it in messages.
 Scene ParseScene(const std::string& yaml_text, const std::string& source);
 
+// A planned anchor layout in a file of its own, in the scene's YAML form (scenes/README.md, "Planned
+// layouts"): `anchor_layouts:` with exactly one `name: [{id, position}, ...]`, and optionally `scene: NAME`
+// (the scene it is planned for, checked against scene.name). Checked against `scene` as the scene loader
+// checks its own layouts (>= 3 anchors, unique integer ids in 0..255, no anchor inside a wall or obstacle),
+// and further: every anchor inside the building (within scene.Bounds(), in x, y and z), a name that is not
+// one of the scene's own layouts, and no unknown key. Throws core::InputError "<file>:<line>: <field>:
+// ..." naming the anchor, e.g. "f.yaml:4: anchor_layouts.plan[2].position: anchor 7 is inside walls[1], ...".
+// The layout is not added to `scene`: the caller adds it (GenerateOptions::extra_layout).
+AnchorLayout LoadAnchorLayoutFile(const std::string& path, const Scene& scene);
+
+// The same from YAML text; `source` names it in messages.
+AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& source, const Scene& scene);
+
 // Applies a scene override "material.<name>.<field>=<value>" (fields: relative_permittivity,
 // attenuation_db_per_m, reflection_loss_db). Returns false if `key` is not a scene key (so the caller can
 // try the channel's keys); throws core::InputError for a scene key with a bad value or unknown material.

@@ -3,6 +3,7 @@ uwb_add_test(NAME pipeline_tests
   SOURCES
     dataset_test.cc
     generate_test.cc
+    layout_check_test.cc
     localize_test.cc
     models_test.cc
   LIBS uwb::pipeline nlohmann_json::nlohmann_json)

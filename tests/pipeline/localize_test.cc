@@ -9,6 +9,7 @@
 #include "io/run_metadata.h"
 #include "pipeline/generate.h"
 #include "pipeline/models.h"
+#include "tests/pipeline/tiny_model.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::pipeline {
@@ -18,25 +19,14 @@ class LocalizeJob : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(testing::MakeTempDir());
+    testing_util::MakeTinyOfficeModel(*dir_);
     GenerateOptions g;
     g.scene = "office";
     g.duration_s = 6.0;
     g.seed = 3;
-    g.trajectory = "train_los";
-    g.out = *dir_ + "/los.csv";
-    Generate(g);
-    g.trajectory = "train_nlos";
-    g.out = *dir_ + "/nlos.csv";
-    Generate(g);
     g.trajectory = "test";
     g.out = *dir_ + "/test.csv";
     Generate(g);
-    TrainJobOptions t;
-    t.data = {*dir_ + "/los.csv", *dir_ + "/nlos.csv"};
-    t.train.hidden = {8};
-    t.train.epochs = 2;
-    t.out = *dir_ + "/m.uwbmodel";
-    Train(t, nullptr);
   }
   static void TearDownTestSuite() { delete dir_; }
 

@@ -320,5 +320,103 @@ TEST(SceneLoader, MissingFileNamesBuiltIns) {
   }
 }
 
+// ---- planned layouts in their own file (LoadAnchorLayoutFile, ParseAnchorLayout) -------------------
+
+// kGoodScene's bounds: x 0..10 (the south wall), y -0.1..9 (the anchors reach y 9), z 0..3.
+const char* kPlannedLayout = R"(scene: box_room
+anchor_layouts:
+  plan:
+    - {id: 7, position: [2, 3, 2.8]}
+    - {id: 8, position: [8, 3, 2.8]}
+    - {id: 9, position: [8, 7, 2.8]}
+)";
+
+TEST(PlannedLayout, ParsesOneLayoutCheckedAgainstTheScene) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  const AnchorLayout layout = ParseAnchorLayout(kPlannedLayout, "plan.yaml", scene);
+  EXPECT_EQ(layout.name, "plan");
+  ASSERT_EQ(layout.anchors.size(), 3u);
+  EXPECT_EQ(layout.anchors[2].id, 9);
+  EXPECT_EQ(layout.anchors[2].p_WA, Eigen::Vector3d(8, 7, 2.8));
+  EXPECT_EQ(scene.layouts.size(), 1u) << "the caller adds the layout, not the parser";
+}
+
+TEST(PlannedLayout, TheRepositoryExampleFitsTheOffice) {
+  const Scene office = LoadScene("office");
+  const AnchorLayout layout = LoadAnchorLayoutFile(DataDir() + "/scenes/layouts/office_ceiling_6.yaml", office);
+  EXPECT_EQ(layout.name, "ceiling_6");
+  EXPECT_EQ(layout.anchors.size(), 6u);
+}
+
+struct BadLayout {
+  const char* name;
+  const char* from;  // replaced in kPlannedLayout
+  const char* to;
+  const char* expected;  // substring of the message, after "plan.yaml:<line>: "
+};
+
+class PlannedLayoutBad : public ::testing::TestWithParam<BadLayout> {};
+
+TEST_P(PlannedLayoutBad, IsRefusedNamingTheLineFieldAndAnchor) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  std::string text = kPlannedLayout;
+  const size_t at = text.find(GetParam().from);
+  ASSERT_NE(at, std::string::npos) << GetParam().from;
+  text.replace(at, std::string(GetParam().from).size(), GetParam().to);
+  try {
+    ParseAnchorLayout(text, "plan.yaml", scene);
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("plan.yaml:", 0), 0u) << what;
+    EXPECT_NE(what.find(GetParam().expected), std::string::npos) << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, PlannedLayoutBad,
+    ::testing::Values(
+        // walls[1] is the box at x 4.9..5.1, y 3..7, z 0..3.
+        BadLayout{"anchor_in_wall", "[8, 3, 2.8]", "[5, 5, 2.8]",
+                  "plan.yaml:5: anchor_layouts.plan[1].position: anchor 8 is inside walls[1]"},
+        BadLayout{"anchor_in_obstacle", "[8, 7, 2.8]", "[8, 8, 1.0]",
+                  "plan.yaml:6: anchor_layouts.plan[2].position: anchor 9 is inside obstacles[0]"},
+        BadLayout{"anchor_outside_in_x", "[8, 7, 2.8]", "[12, 7, 2.8]",
+                  "plan.yaml:6: anchor_layouts.plan[2].position: anchor 9 at (12, 7), z 2.8 m, is outside the building"},
+        BadLayout{"anchor_outside_in_y", "[2, 3, 2.8]", "[2, -3, 2.8]",
+                  "plan.yaml:4: anchor_layouts.plan[0].position: anchor 7 at (2, -3), z 2.8 m, is outside the building"},
+        BadLayout{"anchor_above_the_walls", "[2, 3, 2.8]", "[2, 3, 4.5]", "anchor 7 at (2, 3), z 4.5 m, is outside"},
+        BadLayout{"duplicate_id", "{id: 9,", "{id: 7,", "plan.yaml:6: anchor_layouts.plan[2].id: duplicate anchor id 7"},
+        BadLayout{"id_not_a_byte", "{id: 9,", "{id: 300,", "anchor_layouts.plan[2].id: expected an integer id in [0, 255]"},
+        BadLayout{"two_anchors", "    - {id: 9, position: [8, 7, 2.8]}\n", "",
+                  "anchor_layouts.plan: expected at least 3 anchors, got 2"},
+        BadLayout{"position_not_numbers", "[8, 7, 2.8]", "[8, seven, 2.8]",
+                  "anchor_layouts.plan[2].position[1]: expected a number, got 'seven'"},
+        BadLayout{"position_two_numbers", "[8, 7, 2.8]", "[8, 7]", "anchor_layouts.plan[2].position: expected a list of 3"},
+        BadLayout{"missing_position", "{id: 9, position: [8, 7, 2.8]}", "{id: 9}",
+                  "anchor_layouts.plan[2].position: missing required field"},
+        BadLayout{"unknown_anchor_key", "{id: 9,", "{id: 9, height: 2,", "plan.yaml:6: anchor_layouts.plan[2].height: unknown key"},
+        BadLayout{"unknown_top_level_key", "scene: box_room", "scene: box_room\nfloor: 2",
+                  "plan.yaml:2: floor: unknown key, expected anchor_layouts or scene"},
+        BadLayout{"other_scene", "scene: box_room", "scene: office",
+                  "plan.yaml:1: scene: the layout is planned for scene 'office', expected 'box_room'"},
+        BadLayout{"name_of_a_scene_layout", "  plan:", "  four:", "anchor_layouts.four: scene box_room has a layout 'four'"},
+        BadLayout{"two_layouts", "    - {id: 9, position: [8, 7, 2.8]}\n",
+                  "    - {id: 9, position: [8, 7, 2.8]}\n  other:\n    - {id: 1, position: [2, 3, 2]}\n",
+                  "anchor_layouts: expected a map with exactly one layout"},
+        BadLayout{"no_layouts", "anchor_layouts:", "layouts:", "layouts: unknown key"},
+        BadLayout{"invalid_yaml", "anchor_layouts:", "anchor_layouts: [", "not valid YAML"}),
+    [](const ::testing::TestParamInfo<BadLayout>& info) { return std::string(info.param.name); });
+
+TEST(PlannedLayout, AMissingFileIsNamed) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  try {
+    LoadAnchorLayoutFile("/nonexistent/plan.yaml", scene);
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/plan.yaml: no such anchor layout file", 0), 0u) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace uwb::sim
