@@ -51,8 +51,9 @@ std::string SeedId(uint64_t seed) { return "seed-" + std::to_string(seed); }
 std::string RunRel(uint64_t seed) { return "runs/" + SeedId(seed) + ".csv"; }
 std::string ResultsRel(uint64_t seed) { return "results/" + SeedId(seed) + ".csv"; }
 
-// The ticks a run simulated: sim::Generator's schedule, floor(duration * rate), at least one.
+// The ticks a run simulated: the tick schedule generate records in the sidecar.
 long TickCount(const io::RunMetadata& meta) {
+  if (meta.tick_count) return *meta.tick_count;
   return std::max<long>(1, static_cast<long>(std::floor(meta.duration_s * meta.rate_hz + 1e-9)));
 }
 
