@@ -12,6 +12,9 @@ endif()
 option(UWB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UWB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(UWB_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# Off: the same bytes on every x86-64 host (shards built elsewhere merge exactly). On: the MLP kernels use
+# -march=native (model/CMakeLists.txt); bench/README.md says what that gains.
+option(UWB_NATIVE "Build the MLP kernels with -march=native (results then depend on the build CPU)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(UWB_SANITIZE)

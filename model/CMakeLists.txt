@@ -14,9 +14,15 @@ add_library(uwb::model ALIAS uwb_model)
 target_include_directories(uwb_model PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads)
 target_compile_options(uwb_model PRIVATE -O3)
-# Only the GEMM kernels are built for this machine (the build machine is the run machine). Their Eigen is
-# renamed inside internal/dense_kernels.cc, so no AVX-512 Eigen symbol can be mixed with the rest of the program.
+# The GEMM kernels, and only they, can be built for the build machine with -DUWB_NATIVE=ON (-march=native).
+# Off by default: shards run on other hosts must merge to the same bytes, and a -march=native binary gives
+# other float results (FMA contraction, AVX-512 reduction order) and may not even start on an older CPU.
+# bench/README.md ("-march=native") says what it gains. Their Eigen is renamed inside
+# internal/dense_kernels.cc, so no AVX-512 Eigen symbol can be mixed with the rest of the program.
 # -fno-math-errno lets GCC vectorize sqrt in the Adam update (we never read errno).
 # -Wno-maybe-uninitialized: GCC 12 false positive inside its own avx512fintrin.h (GCC bug 105593).
-set_source_files_properties(internal/dense_kernels.cc PROPERTIES COMPILE_OPTIONS
-  "-march=native;-fno-math-errno;-Wno-maybe-uninitialized")
+set(uwb_kernel_options "-fno-math-errno;-Wno-maybe-uninitialized")
+if(UWB_NATIVE)
+  list(PREPEND uwb_kernel_options "-march=native")
+endif()
+set_source_files_properties(internal/dense_kernels.cc PROPERTIES COMPILE_OPTIONS "${uwb_kernel_options}")

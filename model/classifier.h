@@ -1,7 +1,7 @@
 #pragma once
 // The NLOS classifier as the rest of uwbsim sees it: load a model file, check a log can feed it, and
-// get P(LOS) for every measurement. No Eigen type appears here (model/ is built with -march=native
-// kernels kept private; see model/README.md).
+// get P(LOS) for every measurement. No Eigen type appears here (model/'s kernels, optionally built
+// with -march=native, are kept private; see model/README.md).
 #include <string>
 #include <vector>
 

@@ -9,6 +9,12 @@ packages=(
   libgtest-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libstb-dev
   ffmpeg gnuplot-nox fonts-dejavu-core
   parallel  # GNU parallel: the sharded-dataset test runs its shards through it
+  # Slurm and munge: tests/sharding/slurm_shards_test.sh runs a private single-node cluster of its own
+  # (own munge key and socket, own slurm.conf, state and free ports in a temp folder). The packages'
+  # services do not get in its way: in a container policy-rc.d keeps them from starting; under systemd
+  # munge.service uses /run/munge and the system key, and slurmd/slurmctld.service start only when
+  # /etc/slurm/slurm.conf exists (the packages install none).
+  slurm-wlm munge
   python3 python3-numpy
 )
 if [[ "${1:-}" == "--with-bench" ]]; then

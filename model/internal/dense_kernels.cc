@@ -1,5 +1,5 @@
-// Built with -O3 -march=native (see model/CMakeLists.txt). Eigen is renamed so its instantiations here,
-// compiled for AVX-512 with 64-byte alignment, are distinct symbols from the SSE2 ones elsewhere in the
+// Built with -O3, and -march=native when UWB_NATIVE is on (model/CMakeLists.txt). Eigen is renamed so its
+// instantiations here, possibly compiled for AVX-512 with 64-byte alignment, are distinct symbols from the SSE2 ones elsewhere in the
 // program; otherwise the linker could pick either copy of e.g. Eigen::internal::aligned_malloc.
 #define Eigen uwb_model_native_eigen
 // Threads are ours (trainer.cc splits batches; Mlp::PredictParallel splits samples). Eigen's own OpenMP

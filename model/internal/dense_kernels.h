@@ -1,6 +1,6 @@
 #pragma once
 // The MLP's hot loops on raw float buffers. Implemented in dense_kernels.cc, the only file of uwb_model
-// built with -O3 -march=native; it includes Eigen under a private namespace so that its AVX-512 Eigen
+// built with -O3 (and -march=native with -DUWB_NATIVE=ON); it includes Eigen under a private namespace so that its AVX-512 Eigen
 // code (and 64-byte alignment) never meets the rest of the program's Eigen instantiations (ODR).
 // Internal to model/: not for other modules.
 #include <memory>
