@@ -32,7 +32,9 @@ if [[ -z "$python" ]]; then
 fi
 
 if [[ ! -x "$build/bench/model/model_bench" && ! -x "$build/bench_model/model_bench" ]]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # The figures in bench/README.md ("Classifier") are of the -march=native kernels; UWB_NATIVE=OFF for the
+  # portable default build.
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DUWB_NATIVE="${UWB_NATIVE:-ON}" >/dev/null
   cmake --build "$build" --target model_bench -j2 >/dev/null
 fi
 bench="$build/bench/model/model_bench"

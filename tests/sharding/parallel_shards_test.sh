@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs `uwbsim COMMAND ARGS...` once whole and as 3 shards through GNU parallel (`--shard {}/3`, each to
-# its own --out), merges the shards with `uwbsim merge`, and checks the merge is byte-identical to the
-# unsharded run (tests/sharding/CMakeLists.txt registers one line per command).
+# its own --out; the shards with glibc's FMA/AVX code paths switched off, as on another host), merges the
+# shards with `uwbsim merge`, and checks the merge is byte-identical to the unsharded run
+# (tests/sharding/CMakeLists.txt registers one line per command).
 # Usage: parallel_shards_test.sh UWBSIM COMMAND [ARGS...]   (ARGS without --out and --shard)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -17,8 +18,11 @@ trap 'rm -rf "$work"' EXIT
 shards=3
 
 "$bin" "$@" --out "$work/whole" || fail "the unsharded run exited $?"
+# The shards run as on an older host: GLIBC_TUNABLES hides AVX, AVX2, FMA and AVX-512 from glibc, so its
+# libm (exp, log, sin, ...) takes the SSE2 code paths instead of the FMA ones this machine picks for the
+# whole run. The merge must still be the same bytes (the default build has no -march=native code).
 # -q: hand the arguments over as they are (no shell re-splitting); --halt: a failed shard fails the run.
-parallel --will-cite --halt now,fail=1 -j "$shards" -q "$bin" "$@" --out "$work/part-{}" --shard "{}/$shards" \
+GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX,-AVX2,-FMA,-FMA4,-AVX512F parallel --will-cite --halt now,fail=1 -j "$shards" -q "$bin" "$@" --out "$work/part-{}" --shard "{}/$shards" \
   ::: $(seq "$shards") || fail "a shard failed under GNU parallel (exit $?)"
 parts=()
 for k in $(seq "$shards"); do parts+=("$work/part-$k"); done

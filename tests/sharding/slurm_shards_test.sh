@@ -28,6 +28,7 @@ shards=3
 work="$(mktemp -d "${TMPDIR:-/tmp}/uwbsim-slurm.XXXXXX")"
 chmod 755 "$work"
 pids=()
+names=()
 print_logs() {
   local f
   for f in "$work"/log/*; do
@@ -55,12 +56,24 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# wait_for SECONDS WHAT COMMAND...: polls COMMAND every 0.2 s until it succeeds.
+# start NAME COMMAND...: runs a daemon in the foreground of a background job, output to log/NAME.out.
+start() {
+  local name="$1"
+  shift
+  "$@" >"$work/log/$name.out" 2>&1 &
+  pids+=($!)
+  names+=("$name")
+}
+# wait_for SECONDS WHAT COMMAND...: polls COMMAND every 0.2 s until it succeeds; fails at once when a
+# daemon started here has exited, and after SECONDS.
 wait_for() {
-  local seconds="$1" what="$2" deadline
+  local seconds="$1" what="$2" deadline i
   shift 2
   deadline=$(($(date +%s) + seconds))
   until "$@" >/dev/null 2>&1; do
+    for i in "${!pids[@]}"; do
+      kill -0 "${pids[i]}" 2>/dev/null || fail "$what: ${names[i]} (pid ${pids[i]}) exited (log/${names[i]}.out below)"
+    done
     (($(date +%s) < deadline)) || fail "$what: not within $seconds s"
     sleep 0.2
   done
@@ -72,10 +85,8 @@ chmod 700 "$work/munge-key"
 dd if=/dev/urandom of="$work/munge-key/munge.key" bs=1024 count=1 status=none
 chmod 600 "$work/munge-key/munge.key"
 socket="$work/munge/munge.socket"
-munged --foreground --force --socket="$socket" --key-file="$work/munge-key/munge.key" \
-  --log-file="$work/log/munged.log" --pid-file="$work/munge/munged.pid" --seed-file="$work/munge/munged.seed" \
-  >"$work/log/munged.out" 2>&1 &
-pids+=($!)
+start munged munged --foreground --force --socket="$socket" --key-file="$work/munge-key/munge.key" \
+  --log-file="$work/log/munged.log" --pid-file="$work/munge/munged.pid" --seed-file="$work/munge/munged.seed"
 munge_round_trip() { munge -n -S "$socket" | unmunge -S "$socket"; }
 wait_for 20 "munged answering on $socket" munge_round_trip
 
@@ -121,10 +132,8 @@ NodeName=$host CPUs=$cpus RealMemory=256 State=UNKNOWN
 PartitionName=uwbsimtest Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$conf"
-slurmctld -D -f "$conf" >"$work/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D -f "$conf" >"$work/log/slurmd.out" 2>&1 &
-pids+=($!)
+start slurmctld slurmctld -D -f "$conf"
+start slurmd slurmd -D -f "$conf"
 node_idle() { [[ "$(sinfo -h -n "$host" -o %T 2>/dev/null)" == idle ]]; }
 wait_for 60 "Slurm node $host idle (slurmctld port $ctld_port, slurmd port $slurmd_port)" node_idle
 echo "ok: Slurm cluster up: node $host, $cpus CPUs, slurmctld :$ctld_port, slurmd :$slurmd_port"
