@@ -1,4 +1,6 @@
 // uwbsim: UWB NLOS simulation, classification and localization testbench.
+#include <unistd.h>
+
 #include <cctype>
 #include <cstdio>
 #include <exception>
@@ -65,8 +67,31 @@ std::string WithFlagNames(const std::string& message) {
 
 pipeline::Messages StderrMessages(bool quiet) {
   pipeline::Messages m;
-  if (!quiet) m.note = [](const std::string& text) { std::fprintf(stderr, "%s\n", text.c_str()); };
-  m.warning = [](const std::string& text) { std::fprintf(stderr, "%s\n", WithFlagNames(text).c_str()); };
+  // On a terminal, progress redraws one status line in place ("\r", then erase to the end of the line);
+  // a note or warning first erases it, so lines never mix.
+  static bool status_shown = false;
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  auto clear = [tty] {
+    if (tty && status_shown) std::fputs("\r\033[K", stderr);
+    status_shown = false;
+  };
+  if (!quiet) {
+    m.note = [clear](const std::string& text) {
+      clear();
+      std::fprintf(stderr, "%s\n", text.c_str());
+    };
+    if (tty) {
+      m.progress = [](const std::string& text) {
+        std::fprintf(stderr, "\r\033[K%s", text.c_str());
+        std::fflush(stderr);
+        status_shown = true;
+      };
+    }
+  }
+  m.warning = [clear](const std::string& text) {
+    clear();
+    std::fprintf(stderr, "%s\n", WithFlagNames(text).c_str());
+  };
   return m;
 }
 

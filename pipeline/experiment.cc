@@ -239,6 +239,14 @@ Plan PlanFromIdentity(const std::string& identity_json, const std::string& sourc
   return MakePlan(config, yaml, options);
 }
 
+// "  train office-all: epoch 3/10 [######              ]" for the terminal's status line.
+std::string EpochBar(const std::string& what, int epoch, int epochs) {
+  constexpr int kWidth = 30;
+  const int filled = epochs > 0 ? kWidth * epoch / epochs : kWidth;
+  return "  train " + what + ": epoch " + std::to_string(epoch) + "/" + std::to_string(epochs) + " [" +
+         std::string(filled, '#') + std::string(kWidth - filled, ' ') + "]";
+}
+
 // ---- running one job -----------------------------------------------------------------------------
 
 // Files already made in this process, so jobs sharing a run or a model make it once.
@@ -335,7 +343,9 @@ class Runner {
       t.out = path;
       messages_.Note("  train " + ModelName(training, feature_set) + " (" + plan_.profile.hidden + ", " +
                      std::to_string(plan_.profile.epochs) + " epochs)");
-      Train(t, model::ProgressFn{}, Messages{});
+      const std::string name = ModelName(training, feature_set);
+      Train(t, [this, name](const model::EpochStats& e) { messages_.Progress(EpochBar(name, e.epoch, e.epochs)); },
+            Messages{});
       made_.files.insert(path);
     }
     if (val_accuracy) *val_accuracy = model::Classifier::Load(path).provenance().val_accuracy;
@@ -445,11 +455,14 @@ class Runner {
     s.sweep.train = t.train;
     s.sweep.epoch_scale = 1.0;
     messages_.Note("  sweep " + SweepName(job.sweep));
-    const SweepReport r = Sweep(s, model::ProgressFn{}, Messages{});
+    const std::string name = "sweep " + SweepName(job.sweep);
+    const SweepReport r =
+        Sweep(s, [this, name](const model::EpochStats& e) { messages_.Progress(EpochBar(name, e.epoch, e.epochs)); },
+              Messages{});
     const model::SweepRow& row = r.result.rows.at(0);
     return {{"layers", row.config.layers}, {"neurons", row.config.neurons}, {"epochs", row.epochs_run},
             {"train_rows", r.result.train_rows}, {"test_rows", r.result.test_rows},
-            {"accuracy", row.accuracy}, {"precision", row.precision}, {"seconds", row.seconds}};
+            {"accuracy", row.accuracy}, {"precision", row.precision}};
   }
 
   Json VideoJob(const Job& job) {
@@ -786,7 +799,6 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
     for (const Job& job : plan.jobs) {
       if (job.kind != JobKind::kSweep) continue;
       Json r = results[job.id];
-      r.erase("seconds");
       sweep.push_back(r);
       const io::PaperSweepRow* paper = nullptr;
       for (const io::PaperSweepRow& p : config.hyperparameters.paper) {

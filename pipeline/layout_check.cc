@@ -161,7 +161,6 @@ Plan MakePlan(const LayoutCheckOptions& options) {
 // ---- one job: one seed -----------------------------------------------------------------------------
 
 Json RunSeed(const LayoutCheckOptions& options, const Plan& plan, uint64_t seed, const std::string& out) {
-  const auto t0 = std::chrono::steady_clock::now();
   const std::string run = (fs::path(out) / RunRel(seed)).string();
   const std::string results = (fs::path(out) / ResultsRel(seed)).string();
   fs::create_directories(fs::path(run).parent_path());
@@ -183,8 +182,8 @@ Json RunSeed(const LayoutCheckOptions& options, const Plan& plan, uint64_t seed,
   l.localize.solver.dims = kDims;
   l.out = results;
   LocalizeAndEvaluate(l, Messages{});
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return {{"seed", seed}, {"ticks", TickCount(generated.metadata)}, {"results", ResultsRel(seed)}, {"seconds", seconds}};
+  // No wall time in the result: job files must be the same bytes whichever host or shard ran them.
+  return {{"seed", seed}, {"ticks", TickCount(generated.metadata)}, {"results", ResultsRel(seed)}};
 }
 
 // ---- the summary -----------------------------------------------------------------------------------
@@ -264,10 +263,10 @@ Summary BuildSummary(const Json& config, const std::vector<std::string>& result_
   std::map<std::string, MethodPool> pools;
   Json per_seed = Json::array();
   long ticks = 0, covered = 0;
-  double seconds = 0.0;
+  // JUnit's time attribute stays 0: the XML is the same bytes for a sharded and an unsharded run.
+  const double seconds = 0.0;
   for (const std::string& text : result_texts) {
     const Json r = Json::parse(text);
-    seconds += NumberOr(r, "seconds");
     const std::string results = (fs::path(out) / r.at("results").get<std::string>()).string();
     const std::vector<core::EpochEstimate> estimates = core::ReadEstimatesCsv(results);
     std::map<std::string, MethodPool> seed_pools;

@@ -18,3 +18,7 @@ function(uwb_add_shard_tests name)
 endfunction()
 
 uwb_add_shard_tests(dataset dataset --quiet --recipe "${CMAKE_CURRENT_SOURCE_DIR}/small_recipe.yaml")
+uwb_add_shard_tests(experiment experiment --quiet --profile tiny
+                    --config "${CMAKE_CURRENT_SOURCE_DIR}/small_experiment.yaml")
+uwb_add_shard_tests(layout_check layout-check --quiet --scene office --anchors default --method nwls
+                    --seeds 3 --duration 10 --max-mean-m 5)
