@@ -19,6 +19,10 @@ profiles:
     test_duration_s: 0
     hidden: 10x300
     epochs: 300
+    # 300 epochs of the 814,201-parameter network cost about 0.15 ms a row on the 2-core reference
+    # machine (portable build, bench/README.md): 8,000 rows (6,400 trained on, 1,600 validated) a model
+    # keep all eight models and the Table I grid inside an hour.
+    max_rows: 8000
     hyperparameters: true
 
 # Training data: separate LOS and NLOS recordings, each labelled as a whole (the paper's protocol); the
