@@ -824,6 +824,37 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
   return sum;
 }
 
+// The report's "Cost" section: the wall time of the jobs, by kind (report.md only: summary.json holds no
+// timings, so it is the same bytes on any host, sharded or not).
+std::string CostSection(const Plan& plan, const std::vector<double>& seconds) {
+  const char* names[] = {"test-run baselines", "models (train + localize every test)", "Table I grid rows", "video"};
+  double by_kind[4] = {0, 0, 0, 0};
+  int count[4] = {0, 0, 0, 0};
+  int unknown = 0;
+  double total = 0.0;
+  for (size_t i = 0; i < plan.jobs.size(); ++i) {
+    const int k = static_cast<int>(plan.jobs[i].kind);
+    if (i < seconds.size() && std::isfinite(seconds[i])) {
+      by_kind[k] += seconds[i];
+      total += seconds[i];
+      ++count[k];
+    } else {
+      ++unknown;
+    }
+  }
+  std::string md = "## Cost\n\nWall time of the jobs on this machine (`--profile " + plan.profile.name + "`, " +
+                   plan.profile.hidden + ", " + std::to_string(plan.profile.epochs) + " epochs): " + Fixed(total, 1) +
+                   " s in all";
+  md += unknown > 0 ? " for the " + std::to_string(plan.jobs.size() - unknown) + " jobs run now (" +
+                          std::to_string(unknown) + " kept from an earlier run or not timed).\n\n"
+                    : ".\n\n";
+  md += "| jobs | count | wall time (s) |\n|---|---|---|\n";
+  for (int k = 0; k < 4; ++k) {
+    if (count[k] > 0) md += std::string("| ") + names[k] + " | " + std::to_string(count[k]) + " | " + Fixed(by_kind[k], 1) + " |\n";
+  }
+  return md + "\n";
+}
+
 }  // namespace
 
 bool ExperimentOptions::IsValid(std::string* why) const {
@@ -860,7 +891,8 @@ ExperimentReport RunExperiment(const ExperimentOptions& options, const Messages&
   report.jobs_kept = run.kept;
   report.partial = run.partial;
   if (!options.shard.whole()) return report;
-  const Summary summary = BuildSummary(plan, run.results, options.out, messages);
+  Summary summary = BuildSummary(plan, run.results, options.out, messages);
+  summary.markdown += CostSection(plan, run.seconds);
   report.summary_json = (fs::path(options.out) / "summary.json").string();
   report.report_md = (fs::path(options.out) / "report.md").string();
   core::WriteFileAtomically(report.summary_json, summary.json.dump(2) + "\n");
@@ -874,7 +906,8 @@ ExperimentReport FinishMergedExperiment(const MergedJobs& merged, const std::str
   if (plan.jobs_plan.fingerprint != merged.fingerprint) {
     core::ThrowInputError(out, "the partials' configuration does not plan the same jobs in this uwbsim version");
   }
-  const Summary summary = BuildSummary(plan, merged.results, out, messages);
+  Summary summary = BuildSummary(plan, merged.results, out, messages);
+  summary.markdown += CostSection(plan, merged.seconds);
   ExperimentReport report;
   report.jobs_planned = static_cast<int>(plan.jobs.size());
   report.summary_json = (fs::path(out) / "summary.json").string();

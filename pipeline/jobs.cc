@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +92,7 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
   const auto t0 = std::chrono::steady_clock::now();
   JobsRun run;
   run.results.resize(plan.job_ids.size());
+  run.seconds.assign(plan.job_ids.size(), std::nan(""));
   size_t in_shard = 0;
   for (size_t i = 0; i < plan.job_ids.size(); ++i) in_shard += options.shard.Contains(i);
   size_t done = 0;
@@ -114,7 +116,9 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
     std::snprintf(line, sizeof line, "%s: job %zu/%zu %s (%.1f s elapsed)", plan.kind.c_str(), done, in_shard, id.c_str(),
                   elapsed);
     messages.Note(line);
+    const auto job_t0 = std::chrono::steady_clock::now();
     const std::string result = run_job(i, options.out);
+    run.seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - job_t0).count();
     Json parsed = Json::parse(result);
     Json j = {{"format", kJobFormat}, {"kind", plan.kind}, {"fingerprint", plan.fingerprint}, {"job", id},
               {"result", parsed}};
@@ -124,8 +128,11 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
   }
   if (!options.shard.whole()) {
     Json ids = Json::array();
+    Json seconds = Json::object();
     for (size_t i = 0; i < plan.job_ids.size(); ++i) {
-      if (options.shard.Contains(i)) ids.push_back(plan.job_ids[i]);
+      if (!options.shard.Contains(i)) continue;
+      ids.push_back(plan.job_ids[i]);
+      if (std::isfinite(run.seconds[i])) seconds[plan.job_ids[i]] = run.seconds[i];
     }
     Json partial = {{"format", kPartialFormat},
                     {"kind", plan.kind},
@@ -135,7 +142,8 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
                     {"jobs_planned", plan.job_ids.size()},
                     {"config", Json::parse(plan.config_json)},
                     {"job_ids", Json(plan.job_ids)},
-                    {"jobs", ids}};
+                    {"jobs", ids},
+                    {"seconds", seconds}};
     run.partial = (fs::path(options.out) / PartialName(options.shard)).string();
     core::WriteFileAtomically(run.partial, partial.dump(2) + "\n");
   }
@@ -182,6 +190,7 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
   int shard_count = 0;
   std::string version;
   std::map<std::string, std::string> job_dir;  // job id -> the folder holding its result
+  std::map<std::string, double> job_seconds;
   for (const std::string& dir : dirs) {
     const std::string path = FindPartial(dir);
     if (path.empty()) core::ThrowInputError(dir, "no partial-K-of-N.json: not the output of a --shard K/N run");
@@ -213,6 +222,11 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
       core::ThrowInputError(path, "shard " + shard.ToString() + " is given twice");
     }
     for (const std::string& id : j["jobs"].get<std::vector<std::string>>()) job_dir[id] = dir;
+    if (j.contains("seconds") && j["seconds"].is_object()) {
+      for (const auto& [id, v] : j["seconds"].items()) {
+        if (v.is_number()) job_seconds[id] = v.get<double>();
+      }
+    }
   }
   if (static_cast<int>(shards_seen.size()) != shard_count) {
     std::string missing;
@@ -222,6 +236,11 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
     core::ThrowInputError("inputs", "shard(s) " + missing + " of " + std::to_string(shard_count) + " missing");
   }
   merged.results.resize(merged.job_ids.size());
+  merged.seconds.assign(merged.job_ids.size(), std::nan(""));
+  for (size_t i = 0; i < merged.job_ids.size(); ++i) {
+    const auto it = job_seconds.find(merged.job_ids[i]);
+    if (it != job_seconds.end()) merged.seconds[i] = it->second;
+  }
   for (size_t i = 0; i < merged.job_ids.size(); ++i) {
     const std::string& id = merged.job_ids[i];
     const auto it = job_dir.find(id);

@@ -10,7 +10,8 @@
 // so a job is complete exactly when its JSON exists with the plan's fingerprint. A whole run then builds its
 // summary from every job's result; a shard K of N instead writes `partial-K-of-N.json`:
 //   {"format": "uwbsim-partial", "kind": ..., "fingerprint": ..., "uwbsim_version": ..., "shard": "K/N",
-//    "jobs_planned": J, "config": {...the resolved configuration...}, "jobs": ["<id>", ...]}
+//    "jobs_planned": J, "config": {...the resolved configuration...}, "job_ids": [every id],
+//    "jobs": ["<id>", ...], "seconds": {"<id>": wall seconds, ...}}
 // and MergeJobs combines N such folders: it checks one fingerprint and every shard once, copies every file
 // (a file two shards both wrote, such as a shared training run, must be byte-identical), and returns the
 // configuration and all results for the command to build the same summary.
@@ -46,6 +47,9 @@ struct JobsOptions {
 struct JobsRun {
   // Result JSON text of every job of this shard, by job index (empty for jobs of other shards).
   std::vector<std::string> results;
+  // Wall seconds of each job run now, by job index (NaN for jobs kept or of other shards). Never part of a
+  // job's result: results must be the same bytes on any host.
+  std::vector<double> seconds;
   int run = 0;   // jobs run now
   int kept = 0;  // jobs kept (resume)
   std::string partial;  // the partial manifest written (shards only), else empty
@@ -65,6 +69,7 @@ struct MergedJobs {
   std::string fingerprint;
   std::vector<std::string> job_ids;
   std::vector<std::string> results;  // every job's result JSON, by job index
+  std::vector<double> seconds;       // wall seconds each shard recorded per job (NaN when kept or unknown)
 };
 
 // True when `dir` holds a job partial (partial-K-of-N.json of format uwbsim-partial).

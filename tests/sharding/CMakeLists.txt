@@ -20,5 +20,8 @@ endfunction()
 uwb_add_shard_tests(dataset dataset --quiet --recipe "${CMAKE_CURRENT_SOURCE_DIR}/small_recipe.yaml")
 uwb_add_shard_tests(experiment experiment --quiet --profile tiny
                     --config "${CMAKE_CURRENT_SOURCE_DIR}/small_experiment.yaml")
+# report.md ends in its "## Cost" section of wall times; everything before it must be the same bytes.
+set_tests_properties(experiment_parallel_shards experiment_slurm_shards PROPERTIES
+                     ENVIRONMENT "UWB_SOURCE_DIR=${UWB_SOURCE_DIR};UWB_SHARD_TIMED=report.md:##_Cost")
 uwb_add_shard_tests(layout_check layout-check --quiet --scene office --anchors default --method nwls
                     --seeds 3 --duration 10 --max-mean-m 5)

@@ -30,9 +30,23 @@ check_same_files() {  # check_same_files WHOLE MERGED
   if ! diff <(list_files "$whole") <(list_files "$merged") >&2; then
     fail "$merged does not hold the same files as $whole (diff above: < whole, > merged)"
   fi
-  local f
+  # UWB_SHARD_TIMED="FILE:HEADING ..." names files that end in a section of wall times (a report's
+  # "## Cost"): they are compared up to that heading's line, and must both have it.
+  local f timed spec
   while IFS= read -r f; do
-    cmp "$whole/$f" "$merged/$f" >&2 || fail "$f differs between the unsharded run and the merge"
+    timed=""
+    for spec in ${UWB_SHARD_TIMED:-}; do
+      [[ "./${spec%%:*}" == "$f" ]] && timed="${spec#*:}"
+    done
+    if [[ -n "$timed" ]]; then
+      timed="${timed//_/ }"
+      grep -qx -- "$timed" "$whole/$f" && grep -qx -- "$timed" "$merged/$f" || fail "$f lacks its '$timed' section"
+      cmp <(awk -v h="$timed" '$0 == h { exit } { print }' "$whole/$f") \
+          <(awk -v h="$timed" '$0 == h { exit } { print }' "$merged/$f") >&2 ||
+        fail "$f differs between the unsharded run and the merge (before its '$timed' section)"
+    else
+      cmp "$whole/$f" "$merged/$f" >&2 || fail "$f differs between the unsharded run and the merge"
+    fi
   done < <(list_files "$whole")
   echo "ok: the merge of the shards equals the unsharded run, $n files byte for byte"
 }
