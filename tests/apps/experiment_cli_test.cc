@@ -103,9 +103,9 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 
 TEST_F(ExperimentCli, AKilledRunLeavesCompleteFilesAndResumeFinishesIt) {
-  // 300 s recordings: long enough that the kill lands after the first job and before the last.
+  // 60 s recordings: the kill lands once the first job is complete, while the next generates its data.
   std::string text = kConfig;
-  text.replace(text.find("train_duration_s: 20"), 20, "train_duration_s: 300");
+  text.replace(text.find("train_duration_s: 20"), 20, "train_duration_s: 60");
   const std::string config = Config(text);
   const std::string killed = dir_ + "/killed";
   const std::string first = killed + "/jobs/baseline-t.json";
