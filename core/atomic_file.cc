@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 #include "core/error.h"
@@ -75,6 +77,14 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   AtomicFile file(path);
   file.Write(contents);
   file.Commit();
+}
+
+std::string ReadWholeFile(const std::string& path, const std::string& missing) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInputError(path, missing);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 bool IsStaleTemporaryName(const std::string& name) {

@@ -42,6 +42,9 @@ bool IsStaleTemporaryName(const std::string& name);
 // Returns how many were removed.
 int RemoveStaleTemporaries(const std::string& dir, bool recursive);
 
+// The bytes of a whole file. Throws InputError "<path>: <missing>" when it cannot be opened.
+std::string ReadWholeFile(const std::string& path, const std::string& missing = "cannot open the file");
+
 // Writes `contents` to `path` atomically (AtomicFile + Commit).
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 

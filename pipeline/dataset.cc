@@ -120,14 +120,6 @@ std::vector<std::string> Entries(const std::string& dir) {
   return names;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, "cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // What the manifest says about a run (also what a partial manifest carries).
 Json RunEntry(const DatasetRun& run, const io::RunMetadata& meta, const RowCounts& counts, long bytes) {
   Json sets = Json::array();
@@ -197,7 +189,7 @@ Manifest ReadManifest(const std::string& path) {
   m.path = path;
   Json j;
   try {
-    j = Json::parse(ReadText(path));
+    j = Json::parse(core::ReadWholeFile(path));
   } catch (const Json::parse_error& e) {
     core::ThrowInputError(path, std::string("invalid JSON: ") + e.what());
   }

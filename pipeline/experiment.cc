@@ -42,14 +42,6 @@ using core::Method;
 constexpr const char* kKind = "experiment";
 constexpr const char* kSummaryFormat = "uwbsim-experiment-summary";
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, "cannot open the experiment config");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 double NumberOr(const Json& j, const char* key) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : core::kNaN;
@@ -875,7 +867,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& options, const Messages&
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("experiment options", why);
   const std::string path = options.config.empty() ? BuiltInExperimentConfig() : options.config;
-  const std::string text = ReadText(path);
+  const std::string text = core::ReadWholeFile(path, "cannot open the experiment config");
   const io::ExperimentConfig config = io::ParseExperimentConfig(text, path);
   const Plan plan = MakePlan(config, text, options);
   Runner runner(plan, options.out, options.resume, messages);

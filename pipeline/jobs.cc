@@ -25,14 +25,6 @@ using Json = nlohmann::ordered_json;
 constexpr const char* kJobFormat = "uwbsim-job";
 constexpr const char* kPartialFormat = "uwbsim-partial";
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, "cannot read");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string PartialName(const ShardSpec& shard) {
   return "partial-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json";
 }
@@ -41,7 +33,7 @@ std::string PartialName(const ShardSpec& shard) {
 std::string ReadJobResult(const std::string& path, const std::string& fingerprint, const std::string& id) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return "";
-  const Json j = Json::parse(ReadFile(path), nullptr, /*allow_exceptions=*/false);
+  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || j.value("format", "") != kJobFormat || j.value("fingerprint", "") != fingerprint ||
       j.value("job", "") != id || !j.contains("result") || !j["result"].is_object()) {
     return "";
@@ -52,7 +44,7 @@ std::string ReadJobResult(const std::string& path, const std::string& fingerprin
 bool SameBytes(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   if (fs::file_size(a, ec) != fs::file_size(b, ec)) return false;
-  return ReadFile(a.string()) == ReadFile(b.string());
+  return core::ReadWholeFile(a.string()) == core::ReadWholeFile(b.string());
 }
 
 // Copies `from` onto `to` through a temporary in to's folder, so `to` appears only complete.
@@ -178,7 +170,7 @@ bool IsJobsPartial(const std::string& dir) {
     return false;
   }
   if (path.empty()) return false;
-  const Json j = Json::parse(ReadFile(path), nullptr, false);
+  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, false);
   return j.is_object() && j.value("format", "") == kPartialFormat;
 }
 
@@ -194,7 +186,7 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
   for (const std::string& dir : dirs) {
     const std::string path = FindPartial(dir);
     if (path.empty()) core::ThrowInputError(dir, "no partial-K-of-N.json: not the output of a --shard K/N run");
-    const Json j = Json::parse(ReadFile(path), nullptr, false);
+    const Json j = Json::parse(core::ReadWholeFile(path), nullptr, false);
     if (!j.is_object() || j.value("format", "") != kPartialFormat || !j.contains("config") ||
         !j.contains("jobs") || !j.contains("job_ids") || !j.contains("shard")) {
       core::ThrowInputError(path, "expected a uwbsim-partial manifest (format, kind, fingerprint, shard, config, jobs)");

@@ -33,15 +33,6 @@ constexpr const char* kSummaryFormat = "uwbsim-layout-check";
 constexpr int kDims = 2;         // a ground robot's tag height is known: 2-D fixes
 constexpr int kMinAnchors = 3;   // anchors a 2-D fix needs
 
-// The bytes of a file; `missing` is the message when it cannot be opened.
-std::string ReadText(const std::string& path, const std::string& missing) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, missing);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(); }
 double NumberOr(const Json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : core::kNaN;
@@ -72,7 +63,7 @@ struct Plan {
 
 // The checked methods' statistics of a baseline (an earlier --json), or throws naming the file.
 Json LoadBaseline(const std::string& path, const std::vector<core::Method>& methods) {
-  const std::string text = ReadText(path, "cannot open the baseline");
+  const std::string text = core::ReadWholeFile(path, "cannot open the baseline");
   const Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || j.value("format", "") != kSummaryFormat || !j.contains("methods") || !j["methods"].is_array()) {
     core::ThrowInputError(path, std::string("baseline: expected the JSON of an earlier layout-check (--json or its "
@@ -116,14 +107,14 @@ Plan MakePlan(const LayoutCheckOptions& options) {
   std::string anchors_yaml;
   if (!options.anchors_file.empty()) {
     plan.layout = sim::LoadAnchorLayoutFile(options.anchors_file, scene);
-    anchors_yaml = ReadText(options.anchors_file, "cannot read the anchors file");
+    anchors_yaml = core::ReadWholeFile(options.anchors_file, "cannot read the anchors file");
     plan.planned_layout = true;
   } else {
     plan.layout = scene.Layout(options.layout);
   }
   plan.trajectory = scene.FindTrajectory(options.trajectory.empty() ? scene.default_trajectory : options.trajectory).name;
   const std::string model_bytes =
-      options.model.empty() ? std::string() : ReadText(options.model, "cannot open the model file");
+      options.model.empty() ? std::string() : core::ReadWholeFile(options.model, "cannot open the model file");
   if (!options.model.empty()) model::Classifier::Load(options.model);  // refuses a file that is not a model
   for (int i = 0; i < options.seeds; ++i) plan.seeds.push_back(options.first_seed + static_cast<uint64_t>(i));
 
