@@ -8,6 +8,7 @@ add_executable(uwbsim
   localize_commands.cc
   model_commands.cc
   render_commands.cc
+  stress_command.cc
 )
 target_include_directories(uwbsim PRIVATE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(uwbsim PRIVATE uwb::pipeline CLI11::CLI11)

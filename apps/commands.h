@@ -22,6 +22,7 @@ void AddTrainCommand(CLI::App& app);     // model_commands.cc
 void AddClassifyCommand(CLI::App& app);  // model_commands.cc
 void AddDatasetCommand(CLI::App& app);   // dataset_command.cc (dataset and merge)
 void AddExperimentCommand(CLI::App& app);  // experiment_command.cc
+void AddStressCommand(CLI::App& app);      // stress_command.cc
 
 // Library messages name options by their field (tag_z_m, epoch_window_s, set <key>, ...); the CLI says
 // which flag sets each. Returns `message` with those names replaced by their flags.
@@ -56,6 +57,11 @@ std::string NameOf(const std::vector<std::pair<std::string, Enum>>& names, Enum 
   }
   return "";
 }
+
+// The line a --shard K/N run prints on stdout: the partial written, the jobs run and kept of those planned,
+// the seconds taken, and that `uwbsim merge` finishes it.
+void PrintPartialWritten(const std::string& partial, const std::string& shard, int run, int kept, int planned,
+                         double seconds);
 
 // Messages that print notes and warnings to stderr (notes dropped when `quiet`).
 pipeline::Messages StderrMessages(bool quiet = false);

@@ -32,9 +32,7 @@ void RunExperiment(ExperimentArgs& args) {
   const pipeline::ExperimentReport r = pipeline::RunExperiment(args.options, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.partial.empty()) {
-    std::printf("wrote %s: shard %s, %d job(s) run, %d kept, of %d planned (%.1f s); merge the shards with "
-                "`uwbsim merge`\n", r.partial.c_str(), args.options.shard.ToString().c_str(), r.jobs_run, r.jobs_kept,
-                r.jobs_planned, s);
+    PrintPartialWritten(r.partial, args.options.shard.ToString(), r.jobs_run, r.jobs_kept, r.jobs_planned, s);
     return;
   }
   std::printf("%s", r.headline.c_str());

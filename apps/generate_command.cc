@@ -60,6 +60,13 @@ void AddGenerateCommand(CLI::App& app) {
   cmd->add_flag("--escort", o.escort,
                 "An operator walks with the robot (0.5 m behind, 0.45 m left of the base): people near the tag\n"
                 "shadow it for the anchors behind them");
+  cmd->add_option("--people", o.people,
+                  "Walking people: the first N of the scene's (-1 = all; more than the scene has is an error)")
+      ->capture_default_str();
+  cmd->add_option("--anchor-error", o.anchor_position_error_m,
+                  "Anchor survey error, metres: the written anchor positions are the true ones moved horizontally\n"
+                  "by exactly this much, each anchor in its own seeded direction (the rays use the true ones)")
+      ->capture_default_str();
   cmd->add_option("--robot", o.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");
   cmd->add_option("--tag-link", o.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
   cmd->add_option("--format", o.format, "Output format: csv (measurements with ground truth) or linktrack\n"

@@ -24,7 +24,8 @@ std::string WithFlagNames(const std::string& message) {
   // The struct a message names first goes: the flag says it.
   static const std::vector<std::string> kStructs = {"localize options: ", "generator options: ", "sweep options: ",
                                                     "train options: ",    "generate options: ",  "render options: ",
-                                                    "plot options: ",     "solver options: ",  "dataset options: "};
+                                                    "plot options: ",     "solver options: ",  "dataset options: ",
+                                                    "stress options: "};
   // Common words, replaced only where a message starts with them (the field a message is about).
   static const std::vector<std::pair<std::string, std::string>> kLeading = {
       {"set ", "--set "},         {"set", "--set"},         {"channel options", "--set"}, {"methods", "--methods"},
@@ -33,7 +34,9 @@ std::string WithFlagNames(const std::string& message) {
       {"epochs", "--epochs"},     {"batch", "--batch"},     {"lr", "--lr"},               {"val_fraction", "--val-fraction"},
       {"patience", "--patience"}, {"threads", "--threads"}, {"dims", "--dims"},           {"std_window_s", "--std-window"},
       {"max_rows", "--max-rows"}, {"size", "--size"},       {"fps", "--fps"},             {"speed", "--speed"},
-      {"shard", "--shard"},       {"recipe", "--recipe"}};
+      {"shard", "--shard"},       {"recipe", "--recipe"},   {"people", "--people"},
+      {"anchor_position_error_m", "--anchor-error"},
+      {"vary", "--vary"},         {"seeds", "--seeds"},     {"model", "--model"}};
   auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
   std::string s = message;
   for (const std::string& prefix : kStructs) {
@@ -63,6 +66,12 @@ std::string WithFlagNames(const std::string& message) {
   return s;
 }
 
+void PrintPartialWritten(const std::string& partial, const std::string& shard, int run, int kept, int planned,
+                         double seconds) {
+  std::printf("wrote %s: shard %s, %d job(s) run, %d kept, of %d planned (%.1f s); merge the shards with "
+              "`uwbsim merge`\n", partial.c_str(), shard.c_str(), run, kept, planned, seconds);
+}
+
 pipeline::Messages StderrMessages(bool quiet) {
   pipeline::Messages m;
   if (!quiet) m.note = [](const std::string& text) { std::fprintf(stderr, "%s\n", text.c_str()); };
@@ -90,6 +99,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddClassifyCommand(app);
   uwb::apps::AddDatasetCommand(app);
   uwb::apps::AddExperimentCommand(app);
+  uwb::apps::AddStressCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -69,6 +69,8 @@ std::string FormatRunMetadata(const RunMetadata& m) {
   for (const auto& [key, value] : m.randomization) draws.push_back(Json{{"key", key}, {"value", value}});
   j["randomization"] = Json{{"enabled", m.randomized}, {"draws", draws}};
   j["escort"] = m.escort;
+  j["people"] = m.people;
+  j["anchor_position_error_m"] = m.anchor_position_error_m;
   return j.dump(2) + "\n";
 }
 
@@ -131,6 +133,15 @@ RunMetadata ReadRunMetadata(const std::string& path) {
   if (escort != j.end()) {
     if (!escort->is_boolean()) Bad(path, "escort", "true or false");
     m.escort = escort->get<bool>();
+  }
+  const auto people = j.find("people");
+  if (people != j.end()) {
+    if (!people->is_number_integer() || people->get<long>() < -1) Bad(path, "people", "an integer >= -1");
+    m.people = people->get<int>();
+  }
+  if (j.contains("anchor_position_error_m")) {
+    m.anchor_position_error_m = Number(j, path, "anchor_position_error_m");
+    if (m.anchor_position_error_m < 0.0) Bad(path, "anchor_position_error_m", "a distance >= 0 m");
   }
   return m;
 }

@@ -30,6 +30,11 @@ struct RunMetadata {
   std::vector<std::pair<std::string, double>> randomization;
   // An operator walked with the robot (generate --escort). Absent in older sidecars: false.
   bool escort = false;
+  // Stress knobs (generate --people, --anchor-error): how many of the scene's walking people were
+  // simulated (its first N; -1 in older sidecars: all of them), and the survey error of the anchor positions
+  // written in the data, metres (the simulation used the true ones; sim::SurveyedAnchors). Absent: -1, 0.
+  int people = -1;
+  double anchor_position_error_m = 0.0;
 };
 
 // "<data path>.meta.json".

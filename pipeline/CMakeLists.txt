@@ -14,6 +14,7 @@ add_library(uwb_pipeline
   models.cc
   render.cc
   shard.cc
+  stress.cc
 )
 add_library(uwb::pipeline ALIAS uwb_pipeline)
 target_include_directories(uwb_pipeline PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -196,6 +196,17 @@ std::string Summary(const GenerateOptions& options, const sim::Scene& scene, con
 
 }  // namespace
 
+void LimitPeople(int people, sim::Scene* scene) {
+  if (people < 0) return;
+  const size_t available = scene->people.size();
+  if (static_cast<size_t>(people) > available) {
+    core::ThrowInputError("people", "scene " + scene->name + " has " + std::to_string(available) +
+                                        " walking " + (available == 1 ? "person" : "people") + "; expected 0.." +
+                                        std::to_string(available) + ", got " + std::to_string(people));
+  }
+  scene->people.resize(static_cast<size_t>(people));
+}
+
 bool GenerateOptions::IsValid(std::string* why) const {
   if (scene.empty()) {
     *why = "scene: expected a built-in scene name or a scene YAML file";
@@ -203,6 +214,14 @@ bool GenerateOptions::IsValid(std::string* why) const {
   }
   if (out.empty()) {
     *why = "out: expected an output file";
+    return false;
+  }
+  if (people < -1) {
+    *why = "people: expected a number of walking people >= 0 (-1 = all of the scene's)";
+    return false;
+  }
+  if (!(anchor_position_error_m >= 0.0 && anchor_position_error_m <= 1000.0)) {
+    *why = "anchor_position_error_m: expected a survey error in [0, 1000] m";
     return false;
   }
   return true;
@@ -224,6 +243,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("generate options", why);
   sim::Scene scene = sim::LoadScene(options.scene);
+  LimitPeople(options.people, &scene);
   sim::ChannelOptions channel;
   std::vector<std::pair<std::string, double>> draws;
   if (options.randomize) {
@@ -246,6 +266,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   generator_options.seed = options.seed;
   generator_options.escort = options.escort;
   generator_options.diffraction = diffraction;
+  generator_options.anchor_position_error_m = options.anchor_position_error_m;
   sim::Generator gen(scene, robot, channel, generator_options);
 
   GenerateReport report;
@@ -262,6 +283,8 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   meta.randomized = options.randomize;
   meta.escort = options.escort;
   meta.randomization = draws;
+  meta.people = static_cast<int>(scene.people.size());
+  meta.anchor_position_error_m = options.anchor_position_error_m;
   // Relative for the built-in robot, so the sidecar's bytes do not depend on where uwbsim is checked out.
   meta.robot_urdf = options.robot_urdf.empty() ? "robots/diff_drive.urdf" : options.robot_urdf;
   meta.tag_link = robot.tag_link;
@@ -282,7 +305,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   if (options.format == DataFormat::kCsv) {
     sink = std::make_unique<CsvSink>(options.out);
   } else {
-    sink = std::make_unique<LinkTrackSink>(options.out, gen.layout().anchors);
+    sink = std::make_unique<LinkTrackSink>(options.out, gen.surveyed_anchors());
   }
   sim::Tick tick;
   long done = 0;

@@ -35,10 +35,18 @@ struct GenerateOptions {
   // An operator walks with the robot (sim::GeneratorOptions::escort): people near the tag. Recorded in
   // the run metadata.
   bool escort = false;
+  // Walking people: the first `people` of the scene's (in its YAML order); -1 = all of them. More than
+  // the scene has is an error naming how many it has. Recorded in the run metadata.
+  int people = -1;
+  // Survey error of the anchor positions, metres (sim::GeneratorOptions::anchor_position_error_m): the
+  // rays run to the true anchors, the written anchor_x/y/z (and a LinkTrack stream's anchor sidecar)
+  // carry positions moved horizontally by exactly this much, each anchor in its own direction drawn from
+  // `seed`. Recorded in the run metadata. Random packet loss is the channel key packet_loss_probability.
+  double anchor_position_error_m = 0.0;
   DataFormat format = DataFormat::kCsv;
   std::string out;                   // output file; written to a temporary name and renamed when complete
 
-  // False with the reason for an empty scene or out.
+  // False with the reason for an empty scene or out, people < -1, or a negative or non-finite survey error.
   bool IsValid(std::string* why) const;
 };
 
@@ -58,6 +66,10 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
 // Checks one override as Generate applies it (a scene material key, the generator's "diffraction" 0/1, or
 // a channel key with a valid value), without running anything. Throws core::InputError naming the key.
 void CheckSet(const sim::Scene& scene, const std::string& key, const std::string& value);
+
+// Keeps the first `people` walking people of the scene (-1: all). Throws core::InputError "people: scene
+// <name> has N walking people; expected 0..N, got M" for more than it has.
+void LimitPeople(int people, sim::Scene* scene);
 
 // Parses "key=value" (as --set gives it). Throws core::InputError "set <text>: expected key=value".
 std::pair<std::string, std::string> ParseSet(const std::string& text);

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "pipeline/experiment.h"
 #include "pipeline/jobs.h"
+#include "pipeline/stress.h"
 
 namespace uwb::pipeline {
 
@@ -16,6 +17,10 @@ std::string Merge(const MergeOptions& options, const Messages& messages) {
   if (merged.kind == "experiment") {
     const ExperimentReport r = FinishMergedExperiment(merged, options.out, messages);
     return "wrote " + r.report_md + " and " + r.summary_json + ": " + std::to_string(r.jobs_planned) + " job(s)";
+  }
+  if (merged.kind == "stress") {
+    const StressReport r = FinishMergedStress(merged, options.out, messages);
+    return "wrote " + r.table_csv + ", " + r.table_md + " and " + r.summary_json + ": " + std::to_string(r.jobs_planned) + " job(s)";
   }
   core::ThrowInputError(options.inputs.front(), "partial results of kind '" + merged.kind + "', which this uwbsim cannot merge");
 }

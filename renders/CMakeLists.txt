@@ -7,10 +7,12 @@ add_library(uwb_renders
   gl_frame_renderer.cc
   internal/frame_layout.cc
   internal/gl_text.cc
+  internal/gnuplot.cc
   internal/subprocess.cc
   playback.cc
   plots.cc
   render_inputs.cc
+  sweep_plots.cc
   video_output.cc
 )
 add_library(uwb::renders ALIAS uwb_renders)

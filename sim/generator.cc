@@ -1,6 +1,7 @@
 #include "sim/generator.h"
 
 #include <cmath>
+#include <random>
 
 #include "core/error.h"
 
@@ -19,11 +20,27 @@ bool GeneratorOptions::IsValid(std::string* why) const {
     *why = "escort_offset_R: expected a finite offset in metres";
     return false;
   }
+  if (!(anchor_position_error_m >= 0.0 && anchor_position_error_m <= 1000.0)) {
+    *why = "anchor_position_error_m: expected a survey error in [0, 1000] m";
+    return false;
+  }
   if (!(std_window_s > 0.0)) {
     *why = "std window: expected a positive number of seconds";
     return false;
   }
   return true;
+}
+
+std::vector<core::Anchor> SurveyedAnchors(const std::vector<core::Anchor>& anchors, double error_m, uint64_t seed) {
+  // A stream of its own (not the channel's), so turning the survey error on changes no noise draw.
+  std::mt19937_64 rng(seed ^ 0x9E3779B97F4A7C15ULL);
+  std::vector<core::Anchor> surveyed = anchors;
+  for (core::Anchor& a : surveyed) {
+    // Our own uniform from the raw 64-bit draw: the same angle on every standard library.
+    const double angle_rad = 6.283185307179586 * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    if (error_m > 0.0) a.p_WA += error_m * Eigen::Vector3d(std::cos(angle_rad), std::sin(angle_rad), 0.0);
+  }
+  return surveyed;
 }
 
 Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelOptions& channel,
@@ -48,6 +65,7 @@ Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelO
                             "no anchor " + std::to_string(id) + " in layout " + layout_->name + " (anchors: " + ids + ")");
     }
   }
+  surveyed_anchors_ = SurveyedAnchors(layout_->anchors, options_.anchor_position_error_m, options_.seed);
   materials_ = scene.materials;
   const int robot_material = EnsureRobotMaterial(&materials_);
   const int human_material = options_.escort ? EnsureHumanMaterial(&materials_) : -1;
@@ -81,7 +99,8 @@ bool Generator::Next(Tick* tick) {
   }
   world_->SetTime(t_s);
 
-  for (const core::Anchor& anchor : layout_->anchors) {
+  for (size_t k = 0; k < layout_->anchors.size(); ++k) {
+    const core::Anchor& anchor = layout_->anchors[k];
     const DirectPath direct = world_->CastDirect(tick->p_WT, anchor.p_WA);
     ReflectedPath reflection;
     DiffractedPath diffraction;
@@ -109,7 +128,7 @@ bool Generator::Next(Tick* tick) {
     m.rx_rssi_dbm = out->rx_rssi_dbm;
     m.fp_rssi_dbm = out->fp_rssi_dbm;
     m.range_std_m = std_tracker_.Update(anchor.id, t_s, out->range_m);
-    m.p_WA = anchor.p_WA;
+    m.p_WA = surveyed_anchors_[k].p_WA;  // what the module was told; the ray above used the truth
     core::GroundTruth& g = row.truth;
     g.condition = out->condition;
     g.los = out->condition == core::Condition::kLos ? 1 : 0;  // the paper labels both NLOS kinds 0

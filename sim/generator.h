@@ -31,6 +31,10 @@ struct GeneratorOptions {
   // for anchors behind them at short and long range alike. Off by default.
   bool escort = false;
   Eigen::Vector2d escort_offset_R = Eigen::Vector2d(-0.5, 0.45);  // metres, base frame (x forward, y left)
+  // Survey error: the anchor positions the module is told (each row's Measurement::p_WA, what a
+  // localizer sees) are the true ones moved horizontally by exactly this distance, metres, each anchor in
+  // its own direction drawn from `seed` (SurveyedAnchors). The rays still run to the true anchors. 0 = exact.
+  double anchor_position_error_m = 0.0;
 
   bool IsValid(std::string* why) const;
 };
@@ -71,6 +75,8 @@ class Generator {
   long num_ticks() const { return num_ticks_; }
   double duration_s() const { return duration_s_; }
   const AnchorLayout& layout() const { return *layout_; }
+  // The anchors as surveyed (what rows report in p_WA): the layout's, moved by anchor_position_error_m.
+  const std::vector<core::Anchor>& surveyed_anchors() const { return surveyed_anchors_; }
   const Trajectory& trajectory() const { return *trajectory_; }
   const World& world() const { return *world_; }
 
@@ -95,6 +101,13 @@ class Generator {
   long next_tick_ = 0;
   long escort_ = -1;  // companion index in the world, -1 without an escort
   GeneratorSummary summary_;
+  std::vector<core::Anchor> surveyed_anchors_;  // layout order
 };
+
+// The anchors as a survey with error `error_m` (metres, >= 0) reports them: each moved in the horizontal
+// plane by exactly error_m, in a direction drawn uniformly per anchor (layout order) from `seed`; z kept.
+// The directions depend only on the seed and the anchor's place in the list, so a larger error moves every
+// anchor further along the same line (a sweep over error_m stays one family of layouts).
+std::vector<core::Anchor> SurveyedAnchors(const std::vector<core::Anchor>& anchors, double error_m, uint64_t seed);
 
 }  // namespace uwb::sim

@@ -25,6 +25,8 @@ RunMetadata Sample() {
   m.data_format = "csv";
   m.randomized = true;
   m.escort = true;
+  m.people = 2;
+  m.anchor_position_error_m = 0.35;
   m.randomization = {{"fp_slope", 1.0123456789012345}, {"anchor_offset.3", -0.0215}};
   return m;
 }
@@ -55,6 +57,8 @@ TEST(RunMetadata, RoundTripsEveryField) {
   EXPECT_EQ(m.randomization[0].second, 1.0123456789012345);  // exactly: shortest round-trip numbers
   EXPECT_EQ(m.randomization[1].first, "anchor_offset.3");
   EXPECT_EQ(m.randomization[1].second, -0.0215);
+  EXPECT_EQ(m.people, 2);
+  EXPECT_EQ(m.anchor_position_error_m, 0.35);
 }
 
 TEST(RunMetadata, SidecarWithoutRandomizationReadsAsNotRandomized) {
@@ -68,6 +72,8 @@ TEST(RunMetadata, SidecarWithoutRandomizationReadsAsNotRandomized) {
   EXPECT_FALSE(m.randomized);
   EXPECT_FALSE(m.escort);
   EXPECT_TRUE(m.randomization.empty());
+  EXPECT_EQ(m.people, -1);  // all the scene's people
+  EXPECT_EQ(m.anchor_position_error_m, 0.0);
   EXPECT_EQ(m.data_format, "csv");
 }
 
@@ -106,6 +112,8 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       {replace("\"key\": \"nlos_bias_scale\"", "\"key\": 3"), "sets[0]"},
       {replace("\"enabled\": true", "\"enabled\": 1"), "field 'randomization.enabled'"},
       {replace("\"escort\": true", "\"escort\": \"yes\""), "field 'escort'"},
+      {replace("\"people\": 2", "\"people\": 1.5"), "field 'people'"},
+      {replace("\"anchor_position_error_m\": 0.35", "\"anchor_position_error_m\": -1"), "field 'anchor_position_error_m'"},
       {replace("\"value\": -0.0215", "\"value\": \"small\""), "randomization.draws[1]"},
       {replace("\"draws\": [", "\"draws\": 5, \"x\": ["), "field 'randomization.draws'"},
   };

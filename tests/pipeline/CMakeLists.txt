@@ -5,4 +5,5 @@ uwb_add_test(NAME pipeline_tests
     generate_test.cc
     localize_test.cc
     models_test.cc
+    stress_test.cc
   LIBS uwb::pipeline nlohmann_json::nlohmann_json)

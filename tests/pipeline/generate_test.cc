@@ -191,6 +191,87 @@ TEST(Generate, LinkTrackRunGetsMetadataToo) {
   EXPECT_TRUE(testing::FileExists(dir + "/run.bin.anchors.yaml"));
 }
 
+TEST(Generate, PeopleCountKeepsTheFirstNWalkersAndChangesTheRows) {
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions o = Short(dir + "/all.csv");
+  o.scene = "lobby";  // three visitors
+  o.layout = "";
+  o.sets = {};
+  o.duration_s = 20.0;
+  Generate(o);
+  o.people = 0;
+  o.out = dir + "/none.csv";
+  Generate(o);
+  o.people = 3;
+  o.out = dir + "/three.csv";
+  Generate(o);
+  EXPECT_EQ(io::ReadRunMetadata(dir + "/all.csv.meta.json").people, 3);
+  EXPECT_EQ(io::ReadRunMetadata(dir + "/none.csv.meta.json").people, 0);
+  EXPECT_EQ(testing::ReadFile(dir + "/three.csv"), testing::ReadFile(dir + "/all.csv")) << "3 of 3 is all";
+  // Without the visitors, fewer paths are shadowed: fewer NLOS rows than with them.
+  auto nlos = [](const std::string& path) {
+    long n = 0;
+    for (const core::GroundTruth& g : core::ReadMeasurementCsv(path).truth) n += g.los == 0;
+    return n;
+  };
+  EXPECT_NE(testing::ReadFile(dir + "/none.csv"), testing::ReadFile(dir + "/all.csv"));
+  EXPECT_LT(nlos(dir + "/none.csv"), nlos(dir + "/all.csv"));
+  o.people = 4;
+  o.out = dir + "/four.csv";
+  try {
+    Generate(o);
+    FAIL() << "more people than the scene has accepted";
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("people"), std::string::npos) << what;
+    EXPECT_NE(what.find("has 3 walking people"), std::string::npos) << what;
+  }
+  EXPECT_FALSE(testing::FileExists(dir + "/four.csv"));
+}
+
+TEST(Generate, AnchorPositionErrorMovesTheWrittenAnchorsByItsMagnitude) {
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions o = Short(dir + "/exact.csv");
+  Generate(o);
+  o.anchor_position_error_m = 0.25;
+  o.out = dir + "/surveyed.csv";
+  Generate(o);
+  EXPECT_EQ(io::ReadRunMetadata(dir + "/surveyed.csv.meta.json").anchor_position_error_m, 0.25);
+  EXPECT_EQ(io::ReadRunMetadata(dir + "/exact.csv.meta.json").anchor_position_error_m, 0.0);
+  const core::MeasurementLog exact = core::ReadMeasurementCsv(dir + "/exact.csv");
+  const core::MeasurementLog surveyed = core::ReadMeasurementCsv(dir + "/surveyed.csv");
+  ASSERT_EQ(exact.measurements.size(), surveyed.measurements.size());
+  ASSERT_FALSE(exact.measurements.empty());
+  std::map<int, Eigen::Vector3d> moved;
+  for (size_t i = 0; i < exact.measurements.size(); ++i) {
+    const core::Measurement &a = exact.measurements[i], &b = surveyed.measurements[i];
+    ASSERT_EQ(a.anchor_id, b.anchor_id);
+    EXPECT_EQ(a.range_m, b.range_m) << "the simulation used the true anchors";
+    EXPECT_EQ(exact.truth[i].true_range_m, surveyed.truth[i].true_range_m);
+    EXPECT_NEAR((b.p_WA - a.p_WA).head<2>().norm(), 0.25, 1.5e-3);  // the CSV's 1 mm
+    EXPECT_NEAR(b.p_WA.z(), a.p_WA.z(), 1e-9);
+    moved[b.anchor_id] = b.p_WA - a.p_WA;
+  }
+  EXPECT_GE(moved.size(), 3u);
+  o.anchor_position_error_m = -1.0;
+  EXPECT_THROW(Generate(o), core::InputError);
+}
+
+TEST(Generate, PacketLossDropsAboutTheShareAsked) {
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions o = Short(dir + "/none.csv");
+  o.duration_s = 20.0;
+  o.sets = {};
+  const long all = Generate(o).rows;
+  o.sets = {{"packet_loss_probability", "0.3"}};
+  o.out = dir + "/lossy.csv";
+  const long kept = Generate(o).rows;
+  ASSERT_GT(all, 2000);
+  // Binomial: the kept share's SD is sqrt(0.3 * 0.7 / all) < 0.01; 4 SD.
+  EXPECT_NEAR(static_cast<double>(kept) / all, 0.7, 0.04) << kept << " of " << all;
+  EXPECT_EQ(io::ReadRunMetadata(dir + "/lossy.csv.meta.json").sets.at(0).first, "packet_loss_probability");
+}
+
 TEST(Generate, BadSetNamesTheKeyWithoutCliWords) {
   GenerateOptions o = Short(testing::MakeTempDir() + "/run.csv");
   o.sets = {{"no_such_key", "1"}};

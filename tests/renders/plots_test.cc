@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/find_executable.h"
+#include "renders/sweep_plots.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::renders {
@@ -157,6 +158,70 @@ TEST(SpearmanHeatmap, RefusesFewerThanTwoColumns) {
   m.names = {"x"};
   m.rho = Eigen::MatrixXd::Ones(1, 1);
   EXPECT_THROW(PlotSpearmanHeatmap(m, Options(uwb::testing::MakeTempDir())), core::InputError);
+}
+
+SweepCurve Curve(const std::string& method, double scale) {
+  SweepCurve c;
+  c.method = method;
+  for (int i = 0; i < 4; ++i) {
+    c.x.push_back(0.1 * i);
+    c.mean_m.push_back(scale * (0.2 + 0.1 * i));
+    c.mean_lo_m.push_back(scale * (0.15 + 0.1 * i));
+    c.mean_hi_m.push_back(scale * (0.3 + 0.1 * i));
+    c.p95_m.push_back(scale * (0.5 + 0.2 * i));
+    c.p95_lo_m.push_back(scale * (0.4 + 0.2 * i));
+    c.p95_hi_m.push_back(scale * (0.7 + 0.2 * i));
+    c.availability.push_back(1.0 - 0.2 * i);
+  }
+  c.mean_m[2] = core::kNaN;  // no run of that point solved an epoch
+  return c;
+}
+
+TEST(SweepPlots, DrawsEachMethodWithItsSpreadBesideDataAndScript) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  PlotOptions o;
+  o.out_dir = uwb::testing::MakeTempDir();
+  SweepPlot p;
+  p.stem = "sweep-packet_loss";
+  p.title = "Stress sweep of packet_loss";
+  p.x_label = "Packet loss probability";
+  p.note = "bars: smallest..largest run";
+  p.curves = {Curve("nwls", 1.0), Curve("wls", 0.8)};
+  const std::string png = PlotSweep(p, o);
+  EXPECT_EQ(png, o.out_dir + "/sweep-packet_loss.png");
+  EXPECT_TRUE(IsPng(png));
+  const std::string csv = uwb::testing::ReadFile(o.out_dir + "/sweep-packet_loss.csv");
+  EXPECT_EQ(csv.rfind("method,x,mean_m,mean_lo_m,mean_hi_m,p95_m,p95_lo_m,p95_hi_m,availability_pct\n", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\nwls,0.2,NaN,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nnwls,0.3,0.5000,0.4500,0.6000,1.1000,1.0000,1.3000,40.00\n"), std::string::npos) << csv;
+  const std::string gp = uwb::testing::ReadFile(o.out_dir + "/sweep-packet_loss.gp");
+  EXPECT_NE(gp.find("yerrorlines"), std::string::npos);
+  EXPECT_NE(gp.find("'Packet loss probability'"), std::string::npos);
+
+  p.curves[1].p95_m.pop_back();
+  EXPECT_THROW(PlotSweep(p, o), core::InputError);
+}
+
+TEST(SweepPlots, HeatmapNeedsAGridOfTheAxesSize) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  PlotOptions o;
+  o.out_dir = uwb::testing::MakeTempDir();
+  SweepHeatmap h;
+  h.stem = "heatmap-wls";
+  h.title = "wls mean error";
+  h.x_label = "Packet loss probability";
+  h.y_label = "Anchor position error [m]";
+  h.value_label = "Mean localization error [m]";
+  h.x = {0.0, 0.3, 0.6};
+  h.y = {0.0, 0.5};
+  h.value = Eigen::MatrixXd(2, 3);
+  h.value << 0.2, 0.25, 0.3, 0.5, core::kNaN, 0.7;
+  EXPECT_TRUE(IsPng(PlotSweepHeatmap(h, o)));
+  const std::string csv = uwb::testing::ReadFile(o.out_dir + "/heatmap-wls.csv");
+  EXPECT_NE(csv.find("\n2,1,0.6,0.5,0.7000\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1,1,0.3,0.5,NaN\n"), std::string::npos) << csv;
+  h.value = Eigen::MatrixXd::Zero(3, 2);
+  EXPECT_THROW(PlotSweepHeatmap(h, o), core::InputError);
 }
 
 }  // namespace

@@ -182,5 +182,63 @@ TEST_F(GeneratorTest, BlockedAnchorsDiffractInsteadOfReportingWholeReflectionDet
   EXPECT_GT(with[with.size() / 10], 0.0);  // still a positive NLOS bias
 }
 
+TEST(SurveyedAnchors, MovesEachAnchorHorizontallyByExactlyTheErrorInItsOwnSeededDirection) {
+  std::vector<core::Anchor> truth;
+  for (int i = 0; i < 6; ++i) truth.push_back({i, Eigen::Vector3d(1.0 * i, 2.0, 2.5 + 0.1 * i)});
+  const std::vector<core::Anchor> a = SurveyedAnchors(truth, 0.4, 11);
+  ASSERT_EQ(a.size(), truth.size());
+  std::vector<double> angles;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const Eigen::Vector3d d = a[i].p_WA - truth[i].p_WA;
+    EXPECT_EQ(a[i].id, truth[i].id);
+    EXPECT_NEAR(d.head<2>().norm(), 0.4, 1e-12) << "anchor " << i;
+    EXPECT_EQ(d.z(), 0.0) << "the survey error is horizontal";
+    angles.push_back(std::atan2(d.y(), d.x()));
+  }
+  std::sort(angles.begin(), angles.end());
+  EXPECT_GT(angles.back() - angles.front(), 0.5) << "every anchor its own direction";
+  // The same seed gives the same survey; a larger error moves along the same directions; 0 is exact.
+  EXPECT_EQ(SurveyedAnchors(truth, 0.4, 11)[3].p_WA, a[3].p_WA);
+  EXPECT_NE(SurveyedAnchors(truth, 0.4, 12)[3].p_WA, a[3].p_WA);
+  const Eigen::Vector3d twice = SurveyedAnchors(truth, 0.8, 11)[2].p_WA - truth[2].p_WA;
+  EXPECT_NEAR((twice - 2.0 * (a[2].p_WA - truth[2].p_WA)).norm(), 0.0, 1e-12);
+  for (size_t i = 0; i < truth.size(); ++i) EXPECT_EQ(SurveyedAnchors(truth, 0.0, 11)[i].p_WA, truth[i].p_WA);
+}
+
+TEST_F(GeneratorTest, AnchorPositionErrorMovesTheReportedAnchorsButNotTheRays) {
+  GeneratorOptions options;
+  options.duration_s = 4.0;
+  options.seed = 5;
+  options.anchor_position_error_m = 0.3;
+  Generator gen(office_, robot_, ChannelOptions{}, options);
+  const std::vector<core::Anchor>& truth = gen.layout().anchors;
+  Tick tick;
+  long rows = 0;
+  while (gen.Next(&tick)) {
+    for (const GeneratedRow& row : tick.rows) {
+      const auto it = std::find_if(truth.begin(), truth.end(),
+                                   [&](const core::Anchor& a) { return a.id == row.measurement.anchor_id; });
+      ASSERT_NE(it, truth.end());
+      EXPECT_NEAR((row.measurement.p_WA - it->p_WA).head<2>().norm(), 0.3, 1e-9);
+      EXPECT_NEAR(row.measurement.p_WA.z(), it->p_WA.z(), 1e-12);
+      // The truth (and the simulated range) still belongs to the true anchor.
+      EXPECT_NEAR(row.truth.true_range_m, (it->p_WA - row.truth.p_WT).norm(), 1e-9);
+      ++rows;
+    }
+  }
+  EXPECT_GT(rows, 100);
+  // The same ranges as a run without the error: only what the module is told changes.
+  GeneratorOptions exact = options;
+  exact.anchor_position_error_m = 0.0;
+  Generator a(office_, robot_, ChannelOptions{}, exact), b(office_, robot_, ChannelOptions{}, options);
+  Tick ta, tb;
+  while (a.Next(&ta) && b.Next(&tb)) {
+    ASSERT_EQ(ta.rows.size(), tb.rows.size());
+    for (size_t i = 0; i < ta.rows.size(); ++i) EXPECT_EQ(ta.rows[i].measurement.range_m, tb.rows[i].measurement.range_m);
+  }
+  options.anchor_position_error_m = -0.1;
+  EXPECT_THROW(Generator(office_, robot_, ChannelOptions{}, options), core::InputError);
+}
+
 }  // namespace
 }  // namespace uwb::sim
