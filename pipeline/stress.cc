@@ -158,6 +158,20 @@ void CheckOneSet(const sim::Scene& scene, const std::string& flag, const std::st
   }
 }
 
+// A per-anchor channel key (anchor_offset.<id>, anchor_gain_db.<id>) must name an anchor of the layout;
+// Generate would refuse it only when the first job runs.
+void CheckAnchorKey(const sim::AnchorLayout& layout, const std::string& flag, const std::string& key) {
+  for (const char* prefix : {"anchor_offset.", "anchor_gain_db."}) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    std::string ids;
+    for (const core::Anchor& a : layout.anchors) {
+      if (key == prefix + std::to_string(a.id)) return;
+      ids += (ids.empty() ? "" : ", ") + std::to_string(a.id);
+    }
+    core::ThrowInputError(flag + " " + key, "no such anchor in layout " + layout.name + " (anchors: " + ids + ")");
+  }
+}
+
 void CheckVaried(const sim::Scene& scene, const StressVary& v) {
   for (double value : v.Values()) {
     const std::string text = FormatStressValue(value);
@@ -601,8 +615,14 @@ StressReport RunStress(const StressOptions& options, const Messages& messages) {
   const sim::Trajectory& trajectory =
       scene.FindTrajectory(options.trajectory.empty() ? scene.default_trajectory : options.trajectory);
   model::Classifier::Load(options.model);
-  for (const auto& [key, value] : options.sets) CheckOneSet(scene, "set", key, key, value);
-  for (const StressVary& v : options.vary) CheckVaried(scene, v);
+  for (const auto& [key, value] : options.sets) {
+    CheckOneSet(scene, "set", key, key, value);
+    CheckAnchorKey(layout, "set", key);
+  }
+  for (const StressVary& v : options.vary) {
+    CheckVaried(scene, v);
+    CheckAnchorKey(layout, "vary", v.key);
+  }
   if (options.plots) {
     renders::PlotOptions p;
     renders::RequireGnuplot(p);

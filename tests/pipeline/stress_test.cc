@@ -151,6 +151,7 @@ TEST_F(StressTest, BadKeysValuesSceneAndModelAreRefusedBeforeAnyJob) {
       {[](StressOptions* o) { o->vary = {ParseVary("packet_loss=0:1.5:2")}; }, "vary packet_loss=1.5: packet_loss_probability: expected a probability"},
       {[](StressOptions* o) { o->vary = {ParseVary("anchor_position_error_m=-1:0:2")}; }, "vary anchor_position_error_m=-1"},
       {[](StressOptions* o) { o->sets = {{"sigma_los_m", "-3"}}; }, "set sigma_los_m=-3: "},
+      {[](StressOptions* o) { o->vary = {ParseVary("anchor_offset.99=0:0.1:2")}; }, "vary anchor_offset.99: no such anchor"},
       {[](StressOptions* o) { o->scene = "no_such_scene"; }, "no_such_scene"},
       {[](StressOptions* o) { o->layout = "no_such_layout"; }, "no_such_layout"},
       {[](StressOptions* o) { o->model = "/nonexistent/m.uwbmodel"; }, "/nonexistent/m.uwbmodel"},
