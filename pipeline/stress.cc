@@ -230,6 +230,22 @@ Json RunJob(const StressOptions& options, const Plan& plan, const Job& job, cons
   g.out = (fs::path(out) / "runs" / (job.id + ".csv")).string();
   const GenerateReport generated = Generate(g, Messages{});
 
+  Json methods = Json::array();
+  if (generated.rows == 0) {
+    // Nothing heard all run (packet_loss 1, say): no method solves anything. An expected outcome of a
+    // sweep, not bad input, so it is a row of availability 0 rather than the empty-log error of localize.
+    for (const std::string& name : plan.methods) {
+      methods.push_back({{"method", name}, {"epochs", 0}, {"ok", 0}, {"availability", 0.0}, {"errors", 0},
+                         {"mean_m", nullptr}, {"median_m", nullptr}, {"p95_m", nullptr}});
+    }
+    if (!options.keep_runs) {
+      std::error_code ec;
+      fs::remove(g.out, ec);
+      fs::remove(generated.metadata_path, ec);
+    }
+    return {{"point", job.point}, {"seed", g.seed}, {"values", values_json}, {"ranges", 0}, {"methods", methods}};
+  }
+
   LocalizeJobOptions l;
   l.data = g.out;
   l.model = options.model;
@@ -243,7 +259,6 @@ Json RunJob(const StressOptions& options, const Plan& plan, const Job& job, cons
   warnings.warning = messages.warning;
   const LocalizeReport r = LocalizeAndEvaluate(l, warnings);
 
-  Json methods = Json::array();
   for (const localization::MethodSummary& s : r.summaries) {
     const int ok = s.status_counts[static_cast<int>(core::SolveStatus::kOk)];
     methods.push_back({{"method", core::MethodName(s.method)},

@@ -24,7 +24,8 @@
 // table.csv columns: <key>[,<key2>],method,seeds,mean_m,mean_sd_m,mean_min_m,mean_max_m,p95_m,p95_sd_m,
 //   p95_min_m,p95_max_m,availability,availability_min. mean_m (p95_m) is the mean over seeds of each run's
 //   mean (p95) error over its solved epochs; _sd is the SD over seeds (n - 1; 0 for one seed), _min/_max
-//   the smallest and largest run; availability the mean over seeds of the share of epochs solved.
+//   the smallest and largest run; availability the mean over seeds of the share of epochs solved (a run
+//   in which no range was heard at all, e.g. packet_loss 1, counts with availability 0 and no error).
 #include <cstdint>
 #include <string>
 #include <utility>

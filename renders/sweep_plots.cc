@@ -51,6 +51,7 @@ std::string PlotSweep(const SweepPlot& plot, const PlotOptions& o) {
   std::string methods;
   double x_min = HUGE_VAL, x_max = -HUGE_VAL;
   int used = 0;
+  bool any_mean = false, any_p95 = false;
   for (const SweepCurve& c : plot.curves) {
     const size_t n = c.x.size();
     if (c.mean_m.size() != n || c.mean_lo_m.size() != n || c.mean_hi_m.size() != n || c.p95_m.size() != n ||
@@ -60,6 +61,10 @@ std::string PlotSweep(const SweepPlot& plot, const PlotOptions& o) {
     bool any = false;
     for (size_t i = 0; i < n; ++i) any = any || std::isfinite(c.mean_m[i]) || std::isfinite(c.availability[i]);
     if (!any) continue;
+    for (size_t i = 0; i < n; ++i) {
+      any_mean = any_mean || std::isfinite(c.mean_m[i]);
+      any_p95 = any_p95 || std::isfinite(c.p95_m[i]);
+    }
     ++used;
     methods += (methods.empty() ? "" : " ") + c.method;
     for (size_t i = 0; i < n; ++i) {
@@ -107,14 +112,20 @@ std::string PlotSweep(const SweepPlot& plot, const PlotOptions& o) {
   s += "set multiplot layout 1,3 title " + DoubleQuoted(plot.title + (plot.note.empty() ? "" : "\n" + plot.note)) +
        " font ',13' margins 0.06,0.98,0.14,0.84 spacing 0.07,0.1\n";
   const std::string xshift = "($2 + (i - (n + 1) / 2.0) * dx)";
-  s += "set title 'Mean localization error' font ',12'\nset ylabel 'Error [m]'\nset yrange [0:*]\n";
+  // A panel with no value at all (no run solved an epoch) gets a fixed range and says so: gnuplot cannot
+  // autoscale nothing.
+  auto y_range = [](bool any) {
+    return any ? std::string("set yrange [0:*]\nunset label 1\nset key on\n")
+               : std::string("set yrange [0:1]\nset label 1 'no solved epochs' at graph 0.5, 0.5 center\nset key off\n");
+  };
+  s += "set title 'Mean localization error' font ',12'\nset ylabel 'Error [m]'\n" + y_range(any_mean);
   s += "plot for [i=1:n] datafile skip 1 using (strcol(1) eq word(methods,i) ? " + xshift +
        " : NaN):3:4:5 with yerrorlines lt i lw 2 pt 7 ps 0.8 title word(methods,i)\n";
-  s += "set title 'p95 localization error' font ',12'\nset ylabel 'Error [m]'\nset yrange [0:*]\n";
+  s += "set title 'p95 localization error' font ',12'\nset ylabel 'Error [m]'\n" + y_range(any_p95);
   s += "plot for [i=1:n] datafile skip 1 using (strcol(1) eq word(methods,i) ? " + xshift +
        " : NaN):6:7:8 with yerrorlines lt i lw 2 pt 7 ps 0.8 title word(methods,i)\n";
   s += "set title 'Availability (epochs solved)' font ',12'\nset ylabel 'Availability [%]'\n";
-  s += "set offsets 0, 0, 0, 0\nset yrange [0:130]\nset ytics 0, 20, 100\n";
+  s += "unset label 1\nset key on\nset offsets 0, 0, 0, 0\nset yrange [0:130]\nset ytics 0, 20, 100\n";
   s += "plot for [i=1:n] datafile skip 1 using (strcol(1) eq word(methods,i) ? " + xshift +
        " : NaN):9 with linespoints lt i lw 2 pt 7 ps 0.8 title word(methods,i)\n";
   s += "unset multiplot\n";
@@ -154,7 +165,9 @@ std::string PlotSweepHeatmap(const SweepHeatmap& h, const PlotOptions& o) {
   s += "unset grid\nunset key\nset tics scale 0\n";
   s += "set xlabel " + GnuplotQuote(h.x_label) + "\nset ylabel " + GnuplotQuote(h.y_label) + "\n";
   s += "set cblabel " + GnuplotQuote(h.value_label) + "\n";
-  s += "set palette defined (0 '#ffffe5', 0.5 '#fec44f', 1 '#e6550d')\nset cbrange [0:*]\n";
+  const bool any = (h.value.array() == h.value.array()).any();  // some cell is not NaN
+  s += "set palette defined (0 '#ffffe5', 0.5 '#fec44f', 1 '#e6550d')\n";
+  s += any ? "set cbrange [0:*]\n" : "set cbrange [0:1]\nset label 1 'no solved epochs' at graph 0.5, 0.5 center front\n";
   s += "plot datafile skip 1 using 1:2:5 with image notitle";
   if (nx * ny <= 400) {
     s += ", \\\n     datafile skip 1 using 1:2:(strcol(5) eq 'NaN' ? '' : sprintf('%.2f', $5)) with labels "

@@ -256,6 +256,23 @@ TEST_F(StressTest, ShardsMergeToTheUnshardedTableAndSummary) {
   }
 }
 
+TEST_F(StressTest, RunsWithNothingHeardAreRowsOfAvailabilityZero) {
+  StressOptions o = Tiny(testing::MakeTempDir() + "/sweep");
+  o.vary = {ParseVary("packet_loss=1:1:1"), ParseVary("people=0:1:2")};  // nothing heard
+  o.seeds = 1;
+  const StressReport r = RunStress(o);
+  ASSERT_EQ(r.rows.size(), 4u);
+  EXPECT_EQ(r.rows[0].availability, 0.0);
+  EXPECT_EQ(r.rows[3].values, (std::vector<double>{1.0, 1.0}));
+  EXPECT_EQ(r.rows[3].availability, 0.0);
+  EXPECT_EQ(r.rows[3].seeds, 0) << "no run with an error value";
+  EXPECT_NE(testing::ReadFile(o.out + "/table.csv").find("\n1,1,wls,0,,,,,,,,,0.0000,0.0000\n"), std::string::npos)
+      << testing::ReadFile(o.out + "/table.csv");
+  // The figures are still drawn, saying there is nothing to show.
+  EXPECT_EQ(r.plots.size(), 4u);
+  EXPECT_NE(testing::ReadFile(o.out + "/plots/sweep-packet_loss.gp").find("no solved epochs"), std::string::npos);
+}
+
 TEST_F(StressTest, ResumeKeepsTheCompleteJobs) {
   const std::string out = testing::MakeTempDir() + "/sweep";
   StressOptions o = Tiny(out);
