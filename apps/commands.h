@@ -24,6 +24,7 @@ void AddClassifyCommand(CLI::App& app);  // model_commands.cc
 void AddDatasetCommand(CLI::App& app);   // dataset_command.cc (dataset and merge)
 void AddExperimentCommand(CLI::App& app);  // experiment_command.cc
 void AddLayoutCheckCommand(CLI::App& app);  // layout_check_command.cc
+void AddStressCommand(CLI::App& app);      // stress_command.cc
 
 // Thrown by a callback whose command ran to completion with an outcome scripts test for (layout-check: a
 // limit failed): main() returns `code` and prints nothing more.
@@ -67,6 +68,11 @@ std::string NameOf(const std::vector<std::pair<std::string, Enum>>& names, Enum 
   }
   return "";
 }
+
+// The line a --shard K/N run prints on stdout: the partial written, the jobs run and kept of those planned,
+// the seconds taken, and that `uwbsim merge` finishes it.
+void PrintPartialWritten(const std::string& partial, const std::string& shard, int run, int kept, int planned,
+                         double seconds);
 
 // Messages that print notes and warnings to stderr (notes dropped when `quiet`).
 pipeline::Messages StderrMessages(bool quiet = false);

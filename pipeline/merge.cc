@@ -4,6 +4,7 @@
 #include "pipeline/experiment.h"
 #include "pipeline/jobs.h"
 #include "pipeline/layout_check.h"
+#include "pipeline/stress.h"
 
 namespace uwb::pipeline {
 
@@ -22,6 +23,10 @@ std::string Merge(const MergeOptions& options, const Messages& messages) {
     const LayoutCheckReport r = FinishMergedLayoutCheck(merged, options.out, messages);
     return r.table + "wrote " + r.summary_json + " and " + r.junit_xml + ": " + std::to_string(r.jobs_planned) +
            " seed(s), " + (r.pass ? "every limit holds" : "a limit FAILED");
+  }
+  if (merged.kind == "stress") {
+    const StressReport r = FinishMergedStress(merged, options.out, messages);
+    return "wrote " + r.table_csv + ", " + r.table_md + " and " + r.summary_json + ": " + std::to_string(r.jobs_planned) + " job(s)";
   }
   core::ThrowInputError(options.inputs.front(), "partial results of kind '" + merged.kind + "', which this uwbsim cannot merge");
 }

@@ -27,6 +27,8 @@ RunMetadata Sample() {
   m.data_format = "csv";
   m.randomized = true;
   m.escort = true;
+  m.people = 2;
+  m.anchor_position_error_m = 0.35;
   m.randomization = {{"fp_slope", 1.0123456789012345}, {"anchor_offset.3", -0.0215}};
   return m;
 }
@@ -60,6 +62,8 @@ TEST(RunMetadata, RoundTripsEveryField) {
   EXPECT_EQ(m.randomization[0].second, 1.0123456789012345);  // exactly: shortest round-trip numbers
   EXPECT_EQ(m.randomization[1].first, "anchor_offset.3");
   EXPECT_EQ(m.randomization[1].second, -0.0215);
+  EXPECT_EQ(m.people, 2);
+  EXPECT_EQ(m.anchor_position_error_m, 0.35);
 }
 
 TEST(RunMetadata, SidecarWithoutRandomizationReadsAsNotRandomized) {
@@ -73,6 +77,8 @@ TEST(RunMetadata, SidecarWithoutRandomizationReadsAsNotRandomized) {
   EXPECT_FALSE(m.randomized);
   EXPECT_FALSE(m.escort);
   EXPECT_TRUE(m.randomization.empty());
+  EXPECT_EQ(m.people, -1);  // all the scene's people
+  EXPECT_EQ(m.anchor_position_error_m, 0.0);
   EXPECT_EQ(m.data_format, "csv");
 }
 
@@ -137,6 +143,8 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       {replace("\"tick_count\": 625", "\"tick_count\": 62.5"), "field 'tick_count': expected an integer >= 0"},
       {replace("\"t0_s\": 0.25,", ""), "field 't0_s'"},
       {replace("\"t0_s\": 0.25", "\"t0_s\": \"soon\""), "field 't0_s': expected a finite number"},
+      {replace("\"people\": 2", "\"people\": 1.5"), "field 'people'"},
+      {replace("\"anchor_position_error_m\": 0.35", "\"anchor_position_error_m\": -1"), "field 'anchor_position_error_m'"},
       {replace("\"value\": -0.0215", "\"value\": \"small\""), "randomization.draws[1]"},
       {replace("\"draws\": [", "\"draws\": 5, \"x\": ["), "field 'randomization.draws'"},
   };

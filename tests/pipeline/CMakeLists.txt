@@ -7,4 +7,5 @@ uwb_add_test(NAME pipeline_tests
     layout_check_test.cc
     localize_test.cc
     models_test.cc
+    stress_test.cc
   LIBS uwb::pipeline nlohmann_json::nlohmann_json)
