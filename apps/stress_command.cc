@@ -73,7 +73,8 @@ void AddStressCommand(CLI::App& app) {
   cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
   cmd->add_option("--anchors", o.layout, "Anchor layout name (default: the scene's default_layout)");
   cmd->add_option("--trajectory", o.trajectory, "Trajectory name (default: the scene's default_trajectory)");
-  cmd->add_option("--model", o.model, "Classifier model file (P(LOS) for wls and wls-paper)")->required();
+  cmd->add_option("--model", o.model, "Classifier model file (P(LOS) for wls and wls-paper; not needed with --methods "
+                                      "nwls,robust,oracle)");
   cmd->add_option("--vary", args->vary, "KEY=START:STOP:STEPS; once or twice (a grid)")->required();
   cmd->add_option("--seeds", o.seeds, "Runs per sweep point")->capture_default_str();
   cmd->add_option("--seed", o.seed, "First seed")->capture_default_str();

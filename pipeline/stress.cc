@@ -14,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "localization/method.h"
 #include "core/hash.h"
 #include "core/text.h"
 #include "model/classifier.h"
@@ -128,14 +129,6 @@ Plan MakePlan(const Json& config) {
   for (const Job& j : plan.jobs) plan.jobs_plan.job_ids.push_back(j.id);
   plan.jobs_plan.Fingerprint();
   return plan;
-}
-
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError("model " + path, "cannot read the model file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // A set as Generate checks it, rethrown as the --vary (or --set) it came from: "vary <key>=<value>: why".
@@ -371,7 +364,7 @@ std::string Describe(const Json& c) {
 std::string TableMd(const Plan& plan, const std::vector<StressRow>& rows) {
   const Json& c = plan.config;
   std::string md = "# uwbsim stress sweep\n\n";
-  md += Describe(c) + "; model " + c.at("model").get<std::string>() + "; " + std::to_string(plan.seeds) +
+  md += Describe(c) + "; model " + (c.at("model").is_null() ? std::string("none") : c.at("model").get<std::string>()) + "; " + std::to_string(plan.seeds) +
         " seed(s) per point (" + std::to_string(plan.seed) + ".." + std::to_string(plan.seed + plan.seeds - 1) +
         "), " + (c.at("duration_s").get<double>() > 0 ? FixedOrDash(c.at("duration_s").get<double>(), 1) + " s" : "one lap") +
         " at " + FixedOrDash(c.at("rate_hz").get<double>(), 0) + " Hz per run";
@@ -577,8 +570,9 @@ bool StressOptions::IsValid(std::string* why) const {
     *why = "scene: expected a built-in scene name or a scene YAML file";
     return false;
   }
-  if (model.empty()) {
-    *why = "model: expected a classifier model file";
+  if (model.empty() && std::any_of(methods.begin(), methods.end(), localization::MethodNeedsModel)) {
+    *why = "model: wls-paper and wls weigh ranges by a classifier's P(LOS): expected a model file, or methods "
+           "without one (nwls, robust, oracle)";
     return false;
   }
   if (out.empty()) {
@@ -629,7 +623,7 @@ StressReport RunStress(const StressOptions& options, const Messages& messages) {
   const sim::AnchorLayout& layout = scene.Layout(options.layout.empty() ? scene.default_layout : options.layout);
   const sim::Trajectory& trajectory =
       scene.FindTrajectory(options.trajectory.empty() ? scene.default_trajectory : options.trajectory);
-  model::Classifier::Load(options.model);
+  if (!options.model.empty()) model::Classifier::Load(options.model);
   for (const auto& [key, value] : options.sets) {
     CheckOneSet(scene, "set", key, key, value);
     CheckAnchorKey(layout, "set", key);
@@ -649,8 +643,10 @@ StressReport RunStress(const StressOptions& options, const Messages& messages) {
   config["layout"] = layout.name;
   config["trajectory"] = trajectory.name;
   // The model by name and content, so partials run on hosts with the model at another path still match.
-  config["model"] = fs::path(options.model).filename().string();
-  config["model_fnv1a64"] = core::Hex64(core::Fnv1a64(ReadBytes(options.model)));
+  config["model"] = options.model.empty() ? Json() : Json(fs::path(options.model).filename().string());
+  config["model_fnv1a64"] = options.model.empty()
+                                ? Json()
+                                : Json(core::Hex64(core::Fnv1a64(core::ReadWholeFile(options.model, "cannot read the model file"))));
   Json vary = Json::array();
   for (const StressVary& v : options.vary) {
     vary.push_back({{"key", v.key}, {"start", v.start}, {"stop", v.stop}, {"steps", v.steps}, {"values", v.Values()}});

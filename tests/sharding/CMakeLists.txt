@@ -25,3 +25,5 @@ set_tests_properties(experiment_parallel_shards experiment_slurm_shards PROPERTI
                      ENVIRONMENT "UWB_SOURCE_DIR=${UWB_SOURCE_DIR};UWB_SHARD_TIMED=report.md:##_Cost")
 uwb_add_shard_tests(layout_check layout-check --quiet --scene office --anchors default --method nwls
                     --seeds 3 --duration 10 --max-mean-m 5)
+uwb_add_shard_tests(stress stress --quiet --scene office --vary packet_loss=0:0.5:3 --methods nwls,robust
+                    --seeds 2 --duration 10)
