@@ -606,8 +606,8 @@ struct Summary {
 };
 
 std::string MdTableHeader() {
-  return "| row | mean (m) | median (m) | SD (m) | improvement vs NWLS | p95 (m) | solved / epochs | availability |\n"
-         "|---|---|---|---|---|---|---|---|\n";
+  return "| row | mean (m) | median (m) | SD (m) | improvement vs NWLS | p95 (m) | solved / epochs | too few anchors | "
+         "availability |\n|---|---|---|---|---|---|---|---|---|\n";
 }
 
 Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_texts, const std::string& out,
@@ -640,7 +640,8 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
         ", " + Fixed(config.rate_hz, 0) + " Hz. Test runs use seed " + std::to_string(plan.seed + 1) + ".\n\n";
   md += "Rows: the paper's `wls-paper` (Σ(βᵢd̂ᵢ − ‖x − Xᵢ‖)²) first, then uwbsim's `wls` (weights P(LOS) with a "
         "floor), `robust` (Huber, no model) and `oracle` (the true labels: NLOS weight 0 whenever enough LOS ranges "
-        "remain). Error statistics cover the solved epochs only; *availability* is the share of epochs solved. "
+        "remain). Error statistics and the CDFs cover the solved epochs only; *availability* is the share of "
+        "epochs solved, every tick of a run counted (ticks where no anchor was heard are *too few anchors*). "
         "Improvement is of the mean over NWLS. The paper's figures beside each table were measured on its real "
         "data, not on these scenes.\n\n";
 
@@ -677,7 +678,7 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
     const fs::path dir = fs::path(out) / "plots" / ("training-" + name);
     PlotJobOptions p;
     p.spearman = (fs::path(out) / "data" / (name + "-nlos.csv")).string();
-    p.title_scene = name + " NLOS training recording";
+    p.title_scene = name + ", NLOS";  // the title must fit the 1000 px figure
     p.plot.out_dir = dir.string();
     md += plots.Add([p] { return Plot(p); }, "Fig. 3, " + name);
   }
@@ -687,7 +688,7 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
   Json tables = Json::array();
   for (const io::ExperimentTable& table : config.tables) {
     Json tj = {{"id", table.id}, {"caption", table.caption}, {"training", table.training}};
-    md += "## Table " + table.id + ": " + table.caption + "\n\n";
+    md += "## Table " + table.id + (table.caption.empty() ? "" : ": " + table.caption) + "\n\n";
     Json tests = Json::array();
     for (const std::string& test : table.tests) {
       const Json& base = results.at("baseline-" + test).at("methods");
@@ -718,8 +719,8 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
               Fixed(NumberOr(r, "median_m"), 2) + " | " + Fixed(NumberOr(r, "sd_m"), 2) + " | " +
               (r["method"] == "nwls" ? std::string("–") : SignedPct(NumberOr(r, "improvement_vs_nwls_pct"))) + " | " +
               Fixed(NumberOr(r, "p95_m"), 2) + " | " + std::to_string(r["solved"].get<int>()) + " / " +
-              std::to_string(r["epochs"].get<int>()) + " | " + Fixed(100.0 * NumberOr(r, "availability"), 1) +
-              " % |\n";
+              std::to_string(r["epochs"].get<int>()) + " | " + std::to_string(r["too_few_anchors"].get<int>()) + " | " +
+              Fixed(100.0 * NumberOr(r, "availability"), 1) + " % |\n";
       }
       md += "\n";
       // Headline: NWLS vs wls with the table's first feature set.
