@@ -27,6 +27,7 @@
 #include "model/mlp.h"
 #include "model/sweep.h"
 #include "pipeline/generate.h"
+#include "pipeline/internal/json_numbers.h"
 #include "pipeline/localize.h"
 #include "pipeline/models.h"
 #include "pipeline/render.h"
@@ -42,10 +43,8 @@ using core::Method;
 constexpr const char* kKind = "experiment";
 constexpr const char* kSummaryFormat = "uwbsim-experiment-summary";
 
-Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(); }
-double NumberOr(const Json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : core::kNaN;
-}
+using internal::NumberOr;
+using internal::NumberOrNull;
 
 std::string Fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "–";
@@ -241,11 +240,6 @@ std::string EpochBar(const std::string& what, int epoch, int epochs) {
 
 // ---- running one job -----------------------------------------------------------------------------
 
-// Files already made in this process, so jobs sharing a run or a model make it once.
-struct Made {
-  std::set<std::string> files;
-};
-
 class Runner {
  public:
   Runner(const Plan& plan, const std::string& out, bool resume, const Messages& messages)
@@ -272,7 +266,7 @@ class Runner {
   // Whether `path` may be reused: made earlier in this process, or complete from a killed run (--resume;
   // files are renamed into place only when complete, and a run's sidecar is written after its data).
   bool Reusable(const std::string& path, bool needs_sidecar) const {
-    if (made_.files.count(path)) return true;
+    if (made_.count(path)) return true;
     if (!resume_) return false;
     std::error_code ec;
     return fs::is_regular_file(path, ec) && (!needs_sidecar || fs::is_regular_file(path + ".meta.json", ec));
@@ -292,7 +286,7 @@ class Runner {
     g.out = path;
     messages_.Note("  generate " + fs::path(path).filename().string());
     Generate(g, Messages{});
-    made_.files.insert(path);
+    made_.insert(path);
   }
 
   std::pair<std::string, std::string> EnsureTrainingData(const std::string& training) {
@@ -338,7 +332,7 @@ class Runner {
       const std::string name = ModelName(training, feature_set);
       Train(t, [this, name](const model::EpochStats& e) { messages_.Progress(EpochBar(name, e.epoch, e.epochs)); },
             Messages{});
-      made_.files.insert(path);
+      made_.insert(path);
     }
     if (val_accuracy) *val_accuracy = model::Classifier::Load(path).provenance().val_accuracy;
     return path;
@@ -401,7 +395,9 @@ class Runner {
 
   Json ClassifierMetrics(const std::string& model_path, const std::string& run) {
     const model::Classifier classifier = model::Classifier::Load(model_path);
-    const core::MeasurementLog log = LoadLog(run, Messages{});
+    auto it = logs_.find(run);
+    if (it == logs_.end()) it = logs_.emplace(run, LoadLog(run, Messages{})).first;
+    const core::MeasurementLog& log = it->second;
     const std::vector<double> p = classifier.PredictLos(log);
     std::vector<float> y(log.truth.size());
     for (size_t i = 0; i < y.size(); ++i) y[i] = log.truth[i].los == 1 ? 1.0f : 0.0f;
@@ -486,7 +482,9 @@ class Runner {
   std::string out_;
   bool resume_;
   const Messages& messages_;
-  Made made_;
+  std::set<std::string> made_;  // runs and models made in this process, so jobs sharing one make it once
+  // Test runs loaded for the classifier metrics, by path: every model of a test is scored on the same log.
+  std::map<std::string, core::MeasurementLog> logs_;
 };
 
 // ---- the summary and the report ------------------------------------------------------------------
@@ -610,8 +608,7 @@ std::string MdTableHeader() {
          "availability |\n|---|---|---|---|---|---|---|---|---|\n";
 }
 
-Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_texts, const std::string& out,
-                     const Messages& messages) {
+Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_texts, const std::string& out) {
   std::map<std::string, Json> results;
   for (size_t i = 0; i < plan.jobs.size(); ++i) results[plan.jobs[i].id] = Json::parse(result_texts.at(i));
   const io::ExperimentConfig& config = plan.config;
@@ -813,7 +810,6 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
           ") estimates, the rays coloured by condition and each anchor's P(LOS).\n\n";
   }
   sum.markdown = plots.RunAndFill(md, out);
-  (void)messages;
   return sum;
 }
 
@@ -884,7 +880,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& options, const Messages&
   report.jobs_kept = run.kept;
   report.partial = run.partial;
   if (!options.shard.whole()) return report;
-  Summary summary = BuildSummary(plan, run.results, options.out, messages);
+  Summary summary = BuildSummary(plan, run.results, options.out);
   summary.markdown += CostSection(plan, run.seconds);
   report.summary_json = (fs::path(options.out) / "summary.json").string();
   report.report_md = (fs::path(options.out) / "report.md").string();
@@ -899,7 +895,8 @@ ExperimentReport FinishMergedExperiment(const MergedJobs& merged, const std::str
   if (plan.jobs_plan.fingerprint != merged.fingerprint) {
     core::ThrowInputError(out, "the partials' configuration does not plan the same jobs in this uwbsim version");
   }
-  Summary summary = BuildSummary(plan, merged.results, out, messages);
+  messages.Note("experiment: the report of " + std::to_string(plan.jobs.size()) + " merged job(s)");
+  Summary summary = BuildSummary(plan, merged.results, out);
   summary.markdown += CostSection(plan, merged.seconds);
   ExperimentReport report;
   report.jobs_planned = static_cast<int>(plan.jobs.size());

@@ -19,6 +19,7 @@
 #include "localization/method.h"
 #include "model/classifier.h"
 #include "pipeline/generate.h"
+#include "pipeline/internal/json_numbers.h"
 #include "pipeline/localize.h"
 #include "sim/scene.h"
 
@@ -33,10 +34,8 @@ constexpr const char* kSummaryFormat = "uwbsim-layout-check";
 constexpr int kDims = 2;         // a ground robot's tag height is known: 2-D fixes
 constexpr int kMinAnchors = 3;   // anchors a 2-D fix needs
 
-Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(); }
-double NumberOr(const Json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : core::kNaN;
-}
+using internal::NumberOr;
+using internal::NumberOrNull;
 
 std::string SeedId(uint64_t seed) { return "seed-" + std::to_string(seed); }
 std::string RunRel(uint64_t seed) { return "runs/" + SeedId(seed) + ".csv"; }

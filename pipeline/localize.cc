@@ -9,13 +9,14 @@
 #include "core/estimate_csv.h"
 #include "io/run_metadata.h"
 #include "localization/evaluation.h"
+#include "pipeline/internal/json_numbers.h"
 #include "model/classifier.h"
 #include "pipeline/models.h"
 
 namespace uwb::pipeline {
 namespace {
 
-nlohmann::json NumberOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
+nlohmann::json NumberOrNull(double value) { return internal::NumberOrNull<nlohmann::json>(value); }
 
 nlohmann::json SummaryJson(const std::vector<localization::MethodSummary>& summaries) {
   nlohmann::json methods = nlohmann::json::array();

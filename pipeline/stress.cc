@@ -19,6 +19,7 @@
 #include "core/text.h"
 #include "model/classifier.h"
 #include "pipeline/generate.h"
+#include "pipeline/internal/json_numbers.h"
 #include "pipeline/localize.h"
 #include "renders/sweep_plots.h"
 #include "sim/channel_model.h"
@@ -33,10 +34,8 @@ using Json = nlohmann::ordered_json;
 constexpr const char* kKind = "stress";
 constexpr const char* kSummaryFormat = "uwbsim-stress-summary";
 
-Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(); }
-double NumberOr(const Json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : core::kNaN;
-}
+using internal::NumberOr;
+using internal::NumberOrNull;
 
 std::string Fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "";

@@ -14,6 +14,7 @@
 #include "pipeline/generate.h"
 #include "pipeline/merge.h"
 #include "pipeline/models.h"
+#include "tests/pipeline/tiny_model.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::pipeline {
@@ -31,27 +32,12 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-// A tiny office model, trained once for the whole suite (seconds of data, one epoch).
+// A tiny office model (tests/pipeline/tiny_model.h), trained once for the whole suite.
 class StressTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(testing::MakeTempDir());
-    GenerateOptions g;
-    g.scene = "office";
-    g.duration_s = 4.0;
-    g.trajectory = "train_los";
-    g.out = *dir_ + "/los.csv";
-    Generate(g);
-    g.trajectory = "train_nlos";
-    g.out = *dir_ + "/nlos.csv";
-    Generate(g);
-    TrainJobOptions t;
-    t.data = {*dir_ + "/los.csv", *dir_ + "/nlos.csv"};
-    t.features.names = {"rx", "fp", "rssd", "std"};
-    t.train.hidden = {4};
-    t.train.epochs = 1;
-    t.out = *dir_ + "/m.uwbmodel";
-    Train(t, nullptr);
+    testing_util::MakeTinyOfficeModel(*dir_);
   }
   static void TearDownTestSuite() { delete dir_; }
 
