@@ -55,7 +55,7 @@ void AddExperimentCommand(CLI::App& app) {
       "--profile quick (default) is fast; --profile paper uses the paper's 10x300 network for 300 epochs and adds\n"
       "Table I. The same seed gives the same summary.json bytes. The work is split into jobs: --shard K/N runs\n"
       "every N-th job into a partial folder and `uwbsim merge` combines them into what one run writes; after a\n"
-      "kill, --resume keeps the jobs that are complete.\n"
+      "kill, --resume keeps the jobs that are complete; --jobs runs jobs at once on the cores.\n"
       "Examples:\n"
       "  uwbsim experiment\n"
       "  uwbsim experiment --profile paper --out results/paper\n"
@@ -66,6 +66,9 @@ void AddExperimentCommand(CLI::App& app) {
   cmd->add_option("--out", args->options.out, "Output folder (created)")->capture_default_str();
   cmd->add_flag("--video", args->options.video, "Also render the corridor 9-anchor test with the WLS estimate (MP4)");
   cmd->add_flag("--resume", args->options.resume, "Keep the jobs a killed run completed in --out and run the rest");
+  cmd->add_option("--jobs", args->options.jobs,
+                  "Jobs at once, each training on one core (default 0: one per core); the outputs are the same bytes")
+      ->capture_default_str();
   cmd->add_option("--shard", args->shard, "Run only shard K of N (K/N), writing a partial folder for `uwbsim merge`");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { RunExperiment(*args); });

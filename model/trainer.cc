@@ -55,6 +55,7 @@ bool TrainOptions::IsValid(std::string* why) const {
   if (early_stop_patience < 0) return fail("patience: expected >= 0");
   if (early_stop_patience > 0 && val_fraction <= 0.0) return fail("patience: early stopping needs a validation split");
   if (threads < 1 || threads > 256) return fail("threads: expected 1..256, got " + std::to_string(threads));
+  if (workers < 0 || workers > 256) return fail("workers: expected 0..256, got " + std::to_string(workers));
   return true;
 }
 
@@ -319,24 +320,25 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   if (!options.IsValid(&why)) core::ThrowInputError("training options", why);
   if (train.empty()) core::ThrowInputError("training data", "no training rows after the validation split");
   const int d = x.cols;
-  const int threads = options.threads;
+  const int workers = options.workers > 0 ? options.workers : options.threads;  // who runs the slices
   Mlp mlp(d, options.hidden);
   mlp.InitHe(options.seed);
   const size_t p = mlp.params().size();
 
-  // The batch is cut into `threads` fixed slices, claimed dynamically: a thread that a busy machine has
-  // not scheduled yet never holds the step back (the caller takes its slice too). Slice k always lands in
-  // gradient buffer k and the buffers are summed in order, so the bytes depend only on options.threads.
-  // (2 slices per thread balanced better but took ~1.9x the CPU time: smaller GEMMs, twice the buffers.)
-  const int chunks = threads;
+  // The batch is cut into options.threads fixed slices, claimed dynamically by the `workers` threads: a
+  // thread that a busy machine has not scheduled yet never holds the step back (the caller takes slices
+  // too). Slice k always lands in gradient buffer k and the buffers are summed in order, so the bytes depend
+  // only on options.threads. (2 slices per thread balanced better but took ~1.9x the CPU time: smaller
+  // GEMMs, twice the buffers.)
+  const int chunks = options.threads;
   std::vector<FloatBuffer> grads(chunks, FloatBuffer(p));
   std::vector<const float*> grad_ptrs(chunks);
   for (int k = 0; k < chunks; ++k) grad_ptrs[k] = grads[k].data();
   FloatBuffer m(p, 0.0f), v(p, 0.0f);
-  std::vector<kernels::Workspace> ws(threads);
+  std::vector<kernels::Workspace> ws(workers);
   const int max_chunk = (options.batch + chunks - 1) / chunks;
-  std::vector<FloatBuffer> xb(threads, FloatBuffer(static_cast<size_t>(max_chunk) * d));
-  std::vector<FloatBuffer> yb(threads, FloatBuffer(max_chunk));
+  std::vector<FloatBuffer> xb(workers, FloatBuffer(static_cast<size_t>(max_chunk) * d));
+  std::vector<FloatBuffer> yb(workers, FloatBuffer(max_chunk));
   std::vector<double> loss_part(chunks);
   // Adam is element-wise, so its slices may go to any thread.
   constexpr int kAdamSlices = 16;
@@ -348,7 +350,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   }
   std::vector<float> pv(val.size());
 
-  ThreadPool pool(threads);
+  ThreadPool pool(workers);
   std::vector<int> order = train;
   std::mt19937_64 rng(options.seed ^ 0x0badc0ffee0ddf00ULL);
   const std::vector<int>& sizes = mlp.sizes();
@@ -415,7 +417,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
                                             std::to_string(epoch) + ": expected a finite loss; try a lower learning rate (lr)");
     }
     if (!val.empty()) {
-      mlp.PredictParallel(xv.data(), static_cast<int>(val.size()), pv.data(), threads);
+      mlp.PredictParallel(xv.data(), static_cast<int>(val.size()), pv.data(), workers);
       double vl = 0.0;
       long correct = 0;
       for (size_t k = 0; k < val.size(); ++k) {

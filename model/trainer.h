@@ -3,7 +3,7 @@
 // split and optional early stopping. Data-parallel over a small thread pool (internal/thread_pool.h): every batch
 // is cut into fixed slices (one per thread) claimed dynamically, each slice's gradient has its own buffer
 // and the buffers are summed in slice order, so the model depends only on (seed, threads), never on
-// scheduling.
+// scheduling or on how many workers run the slices.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -30,7 +30,10 @@ struct TrainOptions {
   uint64_t seed = 1;             // He init, split and shuffling
   double val_fraction = 0.2;     // share of rows held out for validation (0 = none)
   int early_stop_patience = 0;   // stop after this many epochs without a better val loss (0 = off)
-  int threads = 2;               // training threads; part of the determinism key
+  int threads = 2;               // gradient slices per batch (one per thread); part of the determinism key
+  // Threads that run those slices (0 = `threads`). Not part of the determinism key: any count gives the
+  // same bytes, so a caller training two models at once can give each one worker (pipeline experiment --jobs).
+  int workers = 0;
 
   bool IsValid(std::string* why) const;
   // "hidden=3x100 epochs=20 batch=64 lr=0.001 seed=1 val=0.2 patience=0 threads=2", stored in models.

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -82,6 +84,7 @@ struct Plan {
   std::string video_test, video_training, video_feature_set;
   std::vector<Job> jobs;
   JobsPlan jobs_plan;
+  int parallel = 1;  // jobs at once (not part of the plan's identity: any count gives the same bytes)
 };
 
 std::string SceneSource(const Plan& plan, const std::string& scene) {
@@ -238,6 +241,47 @@ std::string EpochBar(const std::string& what, int epoch, int epochs) {
          std::string(filled, '#') + std::string(kWidth - filled, ' ') + "]";
 }
 
+// The progress line of the trainings running now: one bar, or "a 12/300 | b 40/300" when jobs run at once.
+class EpochBars {
+ public:
+  explicit EpochBars(const Messages& messages) : messages_(messages) {}
+  void Show(const std::string& name, int epoch, int epochs) {
+    std::lock_guard<std::mutex> lock(mu_);
+    now_[name] = {epoch, epochs};
+    if (now_.size() == 1) {
+      messages_.Progress(EpochBar(name, epoch, epochs));
+      return;
+    }
+    std::string line = "  train";
+    for (const auto& [n, e] : now_) {
+      line += (line.size() > 7 ? " | " : " ") + n + " " + std::to_string(e.first) + "/" + std::to_string(e.second);
+    }
+    messages_.Progress(line);
+  }
+  void Done(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mu_);
+    now_.erase(name);
+  }
+
+ private:
+  const Messages& messages_;
+  std::mutex mu_;
+  std::map<std::string, std::pair<int, int>> now_;
+};
+
+// `messages` behind one lock, for jobs that report at once.
+Messages Serialized(const Messages& messages) {
+  auto mu = std::make_shared<std::mutex>();
+  const auto locked = [mu](const std::function<void(const std::string&)>& f) -> std::function<void(const std::string&)> {
+    if (!f) return nullptr;
+    return [mu, f](const std::string& text) {
+      std::lock_guard<std::mutex> lock(*mu);
+      f(text);
+    };
+  };
+  return {locked(messages.note), locked(messages.warning), locked(messages.progress)};
+}
+
 // ---- running one job -----------------------------------------------------------------------------
 
 class Runner {
@@ -265,15 +309,30 @@ class Runner {
 
   // Whether `path` may be reused: made earlier in this process, or complete from a killed run (--resume;
   // files are renamed into place only when complete, and a run's sidecar is written after its data).
-  bool Reusable(const std::string& path, bool needs_sidecar) const {
-    if (made_.count(path)) return true;
+  bool Reusable(const std::string& path, bool needs_sidecar) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (made_.count(path)) return true;
+    }
     if (!resume_) return false;
     std::error_code ec;
     return fs::is_regular_file(path, ec) && (!needs_sidecar || fs::is_regular_file(path + ".meta.json", ec));
   }
 
+  // The lock of one file that jobs running at once may both need (a training run, a test run, a model):
+  // the first makes it while the others wait, then finds it made.
+  std::mutex& FileLock(const std::string& path) {
+    std::lock_guard<std::mutex> lock(mu_);
+    return file_locks_[path];
+  }
+  void MarkMade(const std::string& path) {
+    std::lock_guard<std::mutex> lock(mu_);
+    made_.insert(path);
+  }
+
   void EnsureRun(const std::string& path, const std::string& scene, const std::string& layout,
                  const std::string& trajectory, double duration_s, uint64_t seed) {
+    std::lock_guard<std::mutex> file_lock(FileLock(path));
     if (Reusable(path, true)) return;
     fs::create_directories(fs::path(path).parent_path());
     GenerateOptions g;
@@ -286,7 +345,7 @@ class Runner {
     g.out = path;
     messages_.Note("  generate " + fs::path(path).filename().string());
     Generate(g, Messages{});
-    made_.insert(path);
+    MarkMade(path);
   }
 
   std::pair<std::string, std::string> EnsureTrainingData(const std::string& training) {
@@ -315,6 +374,7 @@ class Runner {
     t.train.hidden = model::ParseHidden(plan_.profile.hidden, "hidden");
     t.train.epochs = plan_.profile.epochs;
     t.train.seed = plan_.seed;
+    t.train.workers = plan_.parallel > 1 ? 1 : 0;  // one core per job when jobs run at once; same bytes
     t.max_rows = plan_.profile.max_rows;
     return t;
   }
@@ -323,6 +383,7 @@ class Runner {
   // stores it (so a kept model reports the same figure as a new one).
   std::string EnsureModel(const std::string& training, const std::string& feature_set, double* val_accuracy) {
     const std::string path = Path("models/" + ModelName(training, feature_set) + ".uwbmodel");
+    std::lock_guard<std::mutex> file_lock(FileLock(path));
     if (!Reusable(path, false)) {
       fs::create_directories(fs::path(path).parent_path());
       TrainJobOptions t = TrainOptionsFor(training, feature_set);
@@ -330,9 +391,9 @@ class Runner {
       messages_.Note("  train " + ModelName(training, feature_set) + " (" + plan_.profile.hidden + ", " +
                      std::to_string(plan_.profile.epochs) + " epochs)");
       const std::string name = ModelName(training, feature_set);
-      Train(t, [this, name](const model::EpochStats& e) { messages_.Progress(EpochBar(name, e.epoch, e.epochs)); },
-            Messages{});
-      made_.insert(path);
+      Train(t, [this, name](const model::EpochStats& e) { bars_.Show(name, e.epoch, e.epochs); }, Messages{});
+      bars_.Done(name);
+      MarkMade(path);
     }
     if (val_accuracy) *val_accuracy = model::Classifier::Load(path).provenance().val_accuracy;
     return path;
@@ -393,11 +454,21 @@ class Runner {
             {"nlos_recording_geometric_los_rows", disagree[0]}};
   }
 
+  // The test run at `run`, loaded once (std::map nodes stay put, so the reference outlives the lock).
+  const core::MeasurementLog& Log(const std::string& run) {
+    std::lock_guard<std::mutex> file_lock(FileLock(run + " (loaded)"));
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (auto it = logs_.find(run); it != logs_.end()) return it->second;
+    }
+    core::MeasurementLog log = LoadLog(run, Messages{});
+    std::lock_guard<std::mutex> lock(mu_);
+    return logs_.emplace(run, std::move(log)).first->second;
+  }
+
   Json ClassifierMetrics(const std::string& model_path, const std::string& run) {
     const model::Classifier classifier = model::Classifier::Load(model_path);
-    auto it = logs_.find(run);
-    if (it == logs_.end()) it = logs_.emplace(run, LoadLog(run, Messages{})).first;
-    const core::MeasurementLog& log = it->second;
+    const core::MeasurementLog& log = Log(run);
     const std::vector<double> p = classifier.PredictLos(log);
     std::vector<float> y(log.truth.size());
     for (size_t i = 0; i < y.size(); ++i) y[i] = log.truth[i].los == 1 ? 1.0f : 0.0f;
@@ -481,10 +552,13 @@ class Runner {
   const Plan& plan_;
   std::string out_;
   bool resume_;
-  const Messages& messages_;
+  const Messages& messages_;  // safe to call from jobs running at once (RunExperiment serializes it)
+  EpochBars bars_{messages_};
+  std::mutex mu_;  // guards made_, logs_ and file_locks_
   std::set<std::string> made_;  // runs and models made in this process, so jobs sharing one make it once
   // Test runs loaded for the classifier metrics, by path: every model of a test is scored on the same log.
   std::map<std::string, core::MeasurementLog> logs_;
+  std::map<std::string, std::mutex> file_locks_;
 };
 
 // ---- the summary and the report ------------------------------------------------------------------
@@ -855,6 +929,10 @@ bool ExperimentOptions::IsValid(std::string* why) const {
     *why = "profile: expected a profile name (quick, paper)";
     return false;
   }
+  if (jobs < 0 || jobs > 64) {
+    *why = "jobs: expected 0 (one per core) to 64, got " + std::to_string(jobs);
+    return false;
+  }
   return true;
 }
 
@@ -866,14 +944,18 @@ ExperimentReport RunExperiment(const ExperimentOptions& options, const Messages&
   const std::string path = options.config.empty() ? BuiltInExperimentConfig() : options.config;
   const std::string text = core::ReadWholeFile(path, "cannot open the experiment config");
   const io::ExperimentConfig config = io::ParseExperimentConfig(text, path);
-  const Plan plan = MakePlan(config, text, options);
-  Runner runner(plan, options.out, options.resume, messages);
+  Plan plan = MakePlan(config, text, options);
+  plan.parallel = options.jobs > 0 ? options.jobs : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
+  const Messages serialized = Serialized(messages);
+  Runner runner(plan, options.out, options.resume, serialized);
   JobsOptions jobs_options;
   jobs_options.out = options.out;
   jobs_options.shard = options.shard;
   jobs_options.resume = options.resume;
+  jobs_options.parallel = plan.parallel;
   const JobsRun run = RunJobs(
-      plan.jobs_plan, jobs_options, [&](size_t i, const std::string&) { return runner.Run(plan.jobs[i]); }, messages);
+      plan.jobs_plan, jobs_options, [&](size_t i, const std::string&) { return runner.Run(plan.jobs[i]); },
+      serialized);
   ExperimentReport report;
   report.jobs_planned = static_cast<int>(plan.jobs.size());
   report.jobs_run = run.run;

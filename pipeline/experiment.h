@@ -36,8 +36,11 @@ struct ExperimentOptions {
   bool video = false;               // add the corridor 9-anchor video job (renders/)
   bool resume = false;              // keep the jobs that are complete (jobs/<id>.json with this plan)
   ShardSpec shard;                  // 1/1 = the whole experiment
+  // Jobs run at once, each training on one core (0 = one per core). The outputs are the same bytes for any
+  // count: a model's bytes depend on its slices (TrainOptions::threads), not on the cores that ran them.
+  int jobs = 0;
 
-  // False with the reason for an empty out or profile.
+  // False with the reason for an empty out or profile, or jobs outside 0..64.
   bool IsValid(std::string* why) const;
 };
 

@@ -2,15 +2,21 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -72,8 +78,21 @@ std::string JobResultPath(const std::string& out_dir, const std::string& id) {
   return (fs::path(out_dir) / "jobs" / (id + ".json")).string();
 }
 
+bool JobsOptions::IsValid(std::string* why) const {
+  if (out.empty()) {
+    *why = "out: expected an output folder";
+    return false;
+  }
+  if (parallel < 1 || parallel > 64) {
+    *why = "jobs: expected 1..64 jobs at once, got " + std::to_string(parallel);
+    return false;
+  }
+  return true;
+}
+
 JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& run_job, const Messages& messages) {
-  if (options.out.empty()) core::ThrowInputError("out", "expected an output folder");
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("jobs options", why);
   std::error_code ec;
   fs::create_directories(fs::path(options.out) / "jobs", ec);
   if (ec) core::ThrowInputError(options.out, "cannot create the output folder (" + ec.message() + ")");
@@ -85,39 +104,70 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
   JobsRun run;
   run.results.resize(plan.job_ids.size());
   run.seconds.assign(plan.job_ids.size(), std::nan(""));
-  size_t in_shard = 0;
-  for (size_t i = 0; i < plan.job_ids.size(); ++i) in_shard += options.shard.Contains(i);
-  size_t done = 0;
+  std::vector<size_t> mine;  // this shard's jobs, in plan order
   for (size_t i = 0; i < plan.job_ids.size(); ++i) {
-    if (!options.shard.Contains(i)) continue;
-    const std::string& id = plan.job_ids[i];
-    const std::string path = JobResultPath(options.out, id);
-    ++done;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    char line[512];
-    if (options.resume) {
-      run.results[i] = ReadJobResult(path, plan.fingerprint, id);
-      if (!run.results[i].empty()) {
-        ++run.kept;
-        std::snprintf(line, sizeof line, "%s: job %zu/%zu %s: complete, kept (%.1f s elapsed)", plan.kind.c_str(), done,
-                      in_shard, id.c_str(), elapsed);
-        messages.Note(line);
-        continue;
+    if (options.shard.Contains(i)) mine.push_back(i);
+  }
+  // Workers claim the jobs in plan order; each job's result lands in its own slot, so the results do not
+  // depend on how many run at once. Notes are serialized; after a job throws, no new job starts.
+  std::mutex mu;
+  std::atomic<size_t> next{0};
+  std::atomic<int> run_now{0}, kept{0};
+  std::exception_ptr error;
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  const auto note = [&](const std::string& text) {
+    std::lock_guard<std::mutex> lock(mu);
+    messages.Note(text);
+  };
+  const auto worker = [&] {
+    for (size_t n; (n = next++) < mine.size();) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (error) return;
+      }
+      const size_t i = mine[n];
+      const std::string& id = plan.job_ids[i];
+      const std::string path = JobResultPath(options.out, id);
+      char line[512];
+      try {
+        if (options.resume) {
+          std::string kept_result = ReadJobResult(path, plan.fingerprint, id);
+          if (!kept_result.empty()) {
+            run.results[i] = std::move(kept_result);
+            ++kept;
+            std::snprintf(line, sizeof line, "%s: job %zu/%zu %s: complete, kept (%.1f s elapsed)", plan.kind.c_str(),
+                          n + 1, mine.size(), id.c_str(), elapsed());
+            note(line);
+            continue;
+          }
+        }
+        std::snprintf(line, sizeof line, "%s: job %zu/%zu %s (%.1f s elapsed)", plan.kind.c_str(), n + 1, mine.size(),
+                      id.c_str(), elapsed());
+        note(line);
+        const auto job_t0 = std::chrono::steady_clock::now();
+        const std::string result = run_job(i, options.out);
+        run.seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - job_t0).count();
+        Json parsed = Json::parse(result);
+        Json j = {{"format", kJobFormat}, {"kind", plan.kind}, {"fingerprint", plan.fingerprint}, {"job", id},
+                  {"result", parsed}};
+        core::WriteFileAtomically(path, j.dump(2) + "\n");
+        run.results[i] = parsed.dump();
+        ++run_now;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        return;
       }
     }
-    std::snprintf(line, sizeof line, "%s: job %zu/%zu %s (%.1f s elapsed)", plan.kind.c_str(), done, in_shard, id.c_str(),
-                  elapsed);
-    messages.Note(line);
-    const auto job_t0 = std::chrono::steady_clock::now();
-    const std::string result = run_job(i, options.out);
-    run.seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - job_t0).count();
-    Json parsed = Json::parse(result);
-    Json j = {{"format", kJobFormat}, {"kind", plan.kind}, {"fingerprint", plan.fingerprint}, {"job", id},
-              {"result", parsed}};
-    core::WriteFileAtomically(path, j.dump(2) + "\n");
-    run.results[i] = parsed.dump();
-    ++run.run;
-  }
+  };
+  const int parallel = std::max(1, std::min<int>(options.parallel, static_cast<int>(mine.size())));
+  std::vector<std::thread> others;
+  for (int t = 1; t < parallel; ++t) others.emplace_back(worker);
+  worker();
+  for (std::thread& t : others) t.join();
+  if (error) std::rethrow_exception(error);
+  run.run = run_now;
+  run.kept = kept;
   if (!options.shard.whole()) {
     Json ids = Json::array();
     Json seconds = Json::object();

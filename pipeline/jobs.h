@@ -42,6 +42,11 @@ struct JobsOptions {
   std::string out;     // output folder (created)
   ShardSpec shard;     // 1/1 = every job
   bool resume = false; // keep jobs whose jobs/<id>.json is complete with this plan's fingerprint
+  // Jobs run at once (>= 1), each on its own thread, claimed in plan order; run_job must then be safe to
+  // call concurrently. The results are the same for any count.
+  int parallel = 1;
+
+  bool IsValid(std::string* why) const;
 };
 
 struct JobsRun {
@@ -55,9 +60,10 @@ struct JobsRun {
   std::string partial;  // the partial manifest written (shards only), else empty
 };
 
-// Runs the plan's jobs of `options.shard` in order; `run_job` does the work. One note per job
-// ("<kind>: job i/J <id> (<s> s elapsed)"). Without resume, existing job results are ignored and redone.
-// Throws core::InputError for an unwritable folder, and whatever run_job throws.
+// Runs the plan's jobs of `options.shard` in order, `options.parallel` at a time; `run_job` does the work.
+// One note per job ("<kind>: job i/J <id> (<s> s elapsed)"), never two at once. Without resume, existing
+// job results are ignored and redone. Throws core::InputError for invalid options or an unwritable folder,
+// and the first exception a job throws (no job starts after it; the running ones finish).
 JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& run_job, const Messages& messages = {});
 
 // The path of job `id`'s result inside `out_dir`.

@@ -1,5 +1,6 @@
 #include "renders/video_output.h"
 
+#include <atomic>
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -56,7 +57,7 @@ void RemoveTree(const std::string& dir) {
 }
 
 std::string UniqueSuffix() {
-  static int counter = 0;
+  static std::atomic<int> counter{0};  // jobs may render at once (experiment --jobs)
   return std::to_string(::getpid()) + "." + std::to_string(counter++);
 }
 

@@ -161,6 +161,34 @@ TEST(Trainer, SameSeedAndThreadsGiveIdenticalBytesOtherSeedDiffers) {
   EXPECT_EQ(d1.params(), d2.params());
 }
 
+// The slices, not the threads that run them, decide the bytes: 3 slices run by 1, 2 or 5 workers give one
+// model (experiment --jobs trains two models at once with one worker each), and 3 slices differ from 1.
+TEST(Trainer, WorkerCountDoesNotChangeTheModel) {
+  FeatureMatrix x;
+  std::vector<float> y;
+  Blobs(560, 3, &x, &y);
+  const RowSplit split = SplitRows(x.rows, 0.2, 1);
+  TrainOptions options;
+  options.hidden = {24, 24};
+  options.epochs = 3;
+  options.batch = 50;
+  options.threads = 3;
+  const Mlp base = TrainMlp(x, y, split.train, split.val, options, nullptr, nullptr);
+  for (int workers : {1, 2, 5}) {
+    options.workers = workers;
+    TrainResult r;
+    const Mlp m = TrainMlp(x, y, split.train, split.val, options, nullptr, &r);
+    EXPECT_EQ(m.params(), base.params()) << "workers=" << workers;
+  }
+  options.workers = 1;
+  options.threads = 1;
+  EXPECT_NE(TrainMlp(x, y, split.train, split.val, options, nullptr, nullptr).params(), base.params());
+  options.workers = -1;
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("workers"), std::string::npos) << why;
+}
+
 TEST(Trainer, EarlyStoppingKeepsTheBestEpoch) {
   FeatureMatrix x;
   std::vector<float> y;

@@ -4,6 +4,7 @@ uwb_add_test(NAME pipeline_tests
     dataset_test.cc
     experiment_test.cc
     generate_test.cc
+    jobs_test.cc
     layout_check_test.cc
     localize_test.cc
     models_test.cc

@@ -55,7 +55,9 @@ class ExperimentTest : public ::testing::Test {
 };
 
 TEST_F(ExperimentTest, WritesEveryTableRowInThePapersOrderWithAvailability) {
-  const ExperimentReport r = RunExperiment(Options("whole"));
+  ExperimentOptions one_at_a_time = Options("whole");
+  one_at_a_time.jobs = 1;
+  const ExperimentReport r = RunExperiment(one_at_a_time);
   EXPECT_EQ(r.jobs_planned, 4);
   EXPECT_EQ(r.jobs_run, 4);
   const nlohmann::json s = nlohmann::json::parse(ReadFile(r.summary_json));
@@ -88,9 +90,19 @@ TEST_F(ExperimentTest, WritesEveryTableRowInThePapersOrderWithAvailability) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir_ + "/whole/models/office-no_std.uwbmodel"));
   EXPECT_TRUE(std::filesystem::is_regular_file(dir_ + "/whole/results/t--baseline.csv"));
 
-  // The same seed gives the same bytes; another seed does not.
-  const ExperimentReport again = RunExperiment(Options("again"));
+  // The same seed gives the same bytes, also with two jobs at once each training on one core (the models'
+  // bytes depend on their gradient slices, not on the cores); another seed does not.
+  ExperimentOptions two_at_once = Options("again");
+  two_at_once.jobs = 2;
+  const ExperimentReport again = RunExperiment(two_at_once);
   EXPECT_EQ(ReadFile(again.summary_json), ReadFile(r.summary_json));
+  for (const char* file : {"models/office-all.uwbmodel", "models/office-no_std.uwbmodel", "results/t--office-all.csv",
+                           "runs/t.csv", "data/office-nlos.csv"}) {
+    EXPECT_EQ(ReadFile(dir_ + "/again/" + file), ReadFile(dir_ + "/whole/" + file)) << file;
+  }
+  ExperimentOptions too_many = Options("x");
+  too_many.jobs = 65;
+  EXPECT_THROW(RunExperiment(too_many), core::InputError);
   ExperimentOptions other = Options("other");
   other.seed = 4;
   EXPECT_NE(ReadFile(RunExperiment(other).summary_json), ReadFile(r.summary_json));
