@@ -172,7 +172,12 @@ std::string Classifier::Serialize() const {
   for (const std::string& s : provenance_.training_data) h << "training_data: " << OneLine(s) << "\n";
   h << "training_rows: " << provenance_.training_rows << "\n"
     << "train_options: " << OneLine(provenance_.train_options) << "\n"
-    << "val_accuracy: " << FloatText(static_cast<float>(provenance_.val_accuracy)) << "\n"
+    << "val_accuracy: " << FloatText(static_cast<float>(provenance_.val_accuracy)) << "\n";
+  if (!provenance_.feature_lo.empty()) {
+    h << "feature_p0.5: " << FloatList(provenance_.feature_lo) << "\n"
+      << "feature_p99.5: " << FloatList(provenance_.feature_hi) << "\n";
+  }
+  h
     << "weights: " << mlp_.params().size() << "\n"
     << "weights_layout: float32 little-endian; per layer l: W_l row-major (layers[l+1] x layers[l]), then b_l\n"
     << "end_header\n";
@@ -311,6 +316,20 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
   if (header.Has("training_rows")) provenance.training_rows = header.Integer("training_rows");
   if (header.Has("train_options")) provenance.train_options = header.Text("train_options");
   if (header.Has("val_accuracy")) provenance.val_accuracy = header.Number("val_accuracy");
+  if (header.Has("feature_p0.5") || header.Has("feature_p99.5")) {
+    provenance.feature_lo = header.Floats("feature_p0.5");
+    provenance.feature_hi = header.Floats("feature_p99.5");
+    if (provenance.feature_lo.size() != spec.names.size() || provenance.feature_hi.size() != spec.names.size()) {
+      core::ThrowInputError(header.Where("feature_p0.5"), "expected one value per feature (" +
+                                                              std::to_string(spec.names.size()) + ")");
+    }
+    for (size_t k = 0; k < spec.names.size(); ++k) {
+      if (provenance.feature_lo[k] > provenance.feature_hi[k]) {
+        core::ThrowInputError(header.Where("feature_p99.5"), "feature '" + spec.names[k] +
+                                                                 "': expected p99.5 >= p0.5");
+      }
+    }
+  }
   return Classifier(std::move(spec), std::move(standardizer), std::move(mlp), std::move(provenance));
 }
 
@@ -343,10 +362,47 @@ std::vector<float> Classifier::PredictFeatures(const FeatureMatrix& x) const {
   return p;
 }
 
-std::vector<double> Classifier::PredictLos(const core::MeasurementLog& log) const {
+std::vector<double> Classifier::PredictLos(const core::MeasurementLog& log, RangeCheck* range_check) const {
   CheckCompatible(log);
-  const std::vector<float> p = PredictFeatures(ComputeFeatures(log, features_));
+  const FeatureMatrix x = ComputeFeatures(log, features_);
+  const std::vector<float> p = PredictFeatures(x);
+  if (range_check != nullptr) *range_check = CheckRanges(x);
   return std::vector<double>(p.begin(), p.end());
+}
+
+RangeCheck Classifier::CheckRanges(const FeatureMatrix& x) const {
+  UWB_CHECK(x.cols == mlp_.inputs());
+  RangeCheck check;
+  check.rows = x.rows;
+  const std::vector<float>& lo = provenance_.feature_lo;
+  const std::vector<float>& hi = provenance_.feature_hi;
+  if (lo.size() != static_cast<size_t>(x.cols)) return check;
+  check.outside_per_feature.assign(x.cols, 0);
+  for (int i = 0; i < x.rows; ++i) {
+    bool outside = false;
+    for (int k = 0; k < x.cols; ++k) {
+      const float v = x.data[static_cast<size_t>(i) * x.cols + k];
+      if (v < lo[k] || v > hi[k]) {
+        ++check.outside_per_feature[k];
+        outside = true;
+      }
+    }
+    check.rows_outside += outside;
+  }
+  return check;
+}
+
+std::string RangeCheck::Describe(const std::vector<std::string>& names, const ModelProvenance& provenance) const {
+  std::string text;
+  for (size_t k = 0; k < outside_per_feature.size() && k < names.size(); ++k) {
+    if (outside_per_feature[k] == 0) continue;
+    char part[160];
+    std::snprintf(part, sizeof part, "%s%s %.1f %% (trained on %.4g..%.4g)", text.empty() ? "" : ", ", names[k].c_str(),
+                  100.0 * static_cast<double>(outside_per_feature[k]) / std::max(1L, rows), provenance.feature_lo[k],
+                  provenance.feature_hi[k]);
+    text += part;
+  }
+  return text;
 }
 
 }  // namespace uwb::model

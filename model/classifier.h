@@ -18,7 +18,23 @@ struct ModelProvenance {
   long training_rows = 0;                  // rows used for fitting (validation rows excluded)
   std::string train_options;               // "epochs=300 batch=64 lr=0.001 seed=1 threads=2 ..."
   double val_accuracy = -1.0;              // accuracy on the validation split at the kept epoch, -1 if none
+  // The central 99 % of each training feature (the 0.5 % and 99.5 % quantiles of the fitting rows, raw
+  // units, in feature order): the domain the model was fitted on. Empty for a model file without them.
+  std::vector<float> feature_lo, feature_hi;
 };
+
+// How much of some data lies outside a model's training ranges (ModelProvenance::feature_lo/hi).
+struct RangeCheck {
+  long rows = 0;
+  long rows_outside = 0;                   // rows with any feature outside its range
+  std::vector<long> outside_per_feature;   // by feature, in the model's order (empty: no ranges known)
+  double OutsideShare() const { return rows > 0 ? static_cast<double>(rows_outside) / rows : 0.0; }
+  // "fp 31.0 % (trained on -97.1..-79.4), rx 12.5 % (...)" for the features with rows outside.
+  std::string Describe(const std::vector<std::string>& names, const ModelProvenance& provenance) const;
+};
+
+// The share above which `classify` and `localize` warn that the model extrapolates (issue 12: 10 %).
+inline constexpr double kOutOfRangeWarnShare = 0.10;
 
 // A trained MLP with the feature list it expects and the input standardization fitted on its training
 // data. Copyable; all methods are const and thread-safe after construction.
@@ -46,7 +62,10 @@ class Classifier {
   // P(LOS) in [0, 1] per measurement, in the order of log.measurements. Features are recomputed as
   // needed (rssd from rx and fp; std over the model's window when the log has no range_std_m).
   // Throws core::InputError as CheckCompatible does, or naming the row when a feature is NaN or inf.
-  std::vector<double> PredictLos(const core::MeasurementLog& log) const;
+  // With `range_check`, also counts the rows outside the training ranges (from the same features).
+  std::vector<double> PredictLos(const core::MeasurementLog& log, RangeCheck* range_check = nullptr) const;
+  // Counts the raw feature rows of x outside the training ranges.
+  RangeCheck CheckRanges(const FeatureMatrix& x) const;
 
   // P(LOS) for raw (unstandardized) feature rows laid out as FeatureMatrix (sample-major). Throws
   // core::InputError for a NaN or inf value. Precondition: x.cols == feature_names().size().

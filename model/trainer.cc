@@ -451,6 +451,28 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   return mlp;
 }
 
+namespace {
+
+// The 0.5 % and 99.5 % quantiles (nearest rank) of each feature over the fitting rows: the domain a model
+// was fitted on, so classify/localize can say when data falls outside it (ModelProvenance).
+void TrainingRanges(const FeatureMatrix& x, const std::vector<int>& rows, std::vector<float>* lo, std::vector<float>* hi) {
+  lo->assign(x.cols, 0.0f);
+  hi->assign(x.cols, 0.0f);
+  std::vector<float> column(rows.size());
+  const size_t n = rows.size();
+  const size_t lo_rank = static_cast<size_t>(0.005 * static_cast<double>(n - 1));
+  const size_t hi_rank = static_cast<size_t>(std::ceil(0.995 * static_cast<double>(n - 1)));
+  for (int k = 0; k < x.cols; ++k) {
+    for (size_t i = 0; i < n; ++i) column[i] = x.data[static_cast<size_t>(rows[i]) * x.cols + k];
+    std::nth_element(column.begin(), column.begin() + lo_rank, column.end());
+    (*lo)[k] = column[lo_rank];
+    std::nth_element(column.begin(), column.begin() + hi_rank, column.end());
+    (*hi)[k] = column[hi_rank];
+  }
+}
+
+}  // namespace
+
 Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
                            const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
                            TrainResult* result) {
@@ -472,6 +494,8 @@ Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, c
                                                " rows: expected both classes");
   }
   Standardizer standardizer = Standardizer::Fit(data.x, train);
+  std::vector<float> feature_lo, feature_hi;
+  TrainingRanges(data.x, train, &feature_lo, &feature_hi);
   standardizer.Apply(&data.x);  // in place: the caller gave the data away, so no second matrix
   TrainResult local;
   TrainResult* r = result != nullptr ? result : &local;
@@ -481,6 +505,8 @@ Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, c
   provenance.training_rows = static_cast<long>(train.size());
   provenance.train_options = options.Describe();
   provenance.val_accuracy = r->val_accuracy;
+  provenance.feature_lo = std::move(feature_lo);
+  provenance.feature_hi = std::move(feature_hi);
   return Classifier(spec, std::move(standardizer), std::move(mlp), std::move(provenance));
 }
 

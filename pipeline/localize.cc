@@ -100,7 +100,11 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
     const model::Classifier classifier = model::Classifier::Load(options.model);
     classifier.CheckCompatible(log);
     if (column) messages.Warn("localize: the data's p_los column is ignored: P(LOS) comes from " + options.model);
-    if (needs_p_los) weights.p_los = classifier.PredictLos(log);
+    if (needs_p_los) {
+      model::RangeCheck range;
+      weights.p_los = classifier.PredictLos(log, &range);
+      WarnOutsideTrainingRanges("localize", classifier, options.model, range, options.data, messages);
+    }
   } else if (column && needs_p_los) {
     weights.p_los = log.p_los;
     report.p_los_from_column = true;

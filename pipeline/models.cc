@@ -300,6 +300,17 @@ SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_ep
 
 // ---- classify -----------------------------------------------------------------------------------
 
+void WarnOutsideTrainingRanges(const std::string& what, const model::Classifier& classifier,
+                               const std::string& model_path, const model::RangeCheck& range, const std::string& data,
+                               const Messages& messages) {
+  if (range.OutsideShare() <= model::kOutOfRangeWarnShare) return;
+  char share[32];
+  std::snprintf(share, sizeof share, "%.1f %%", 100.0 * range.OutsideShare());
+  messages.Warn(what + ": " + share + " of the rows of " + data + " are outside the ranges " + model_path +
+                " was trained on (its central 99 %): " + range.Describe(classifier.feature_names(), classifier.provenance()) +
+                "; P(LOS) there is an extrapolation, so retrain on data like this site's");
+}
+
 std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& title) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
@@ -317,8 +328,9 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
   const core::MeasurementLog log = LoadLog(options.data, messages);
   clf.CheckCompatible(log);
   const auto t0 = Clock::now();
-  const std::vector<double> p = clf.PredictLos(log);
   ClassifyReport report;
+  const std::vector<double> p = clf.PredictLos(log, &report.range);
+  WarnOutsideTrainingRanges("classify", clf, options.model, report.range, options.data, messages);
   report.seconds = SecondsSince(t0);
   report.rows = static_cast<long>(p.size());
   report.source = log.source;

@@ -90,11 +90,19 @@ struct ClassifyReport {
   bool labelled = false;          // the log has a true label on every row
   model::BinaryMetrics metrics;   // when labelled
   std::string source;
+  model::RangeCheck range;        // the rows outside the model's training ranges
 };
 
 // Classifies every row and writes `out`: a CSV input keeps every one of its columns (known to uwbsim or
 // not) with p_los appended; a LinkTrack input is written in the measurement CSV schema plus p_los.
 ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages = {});
+
+// Warns (messages.warning) when more than model::kOutOfRangeWarnShare of `range`'s rows lie outside the
+// model's training ranges, naming the features: "<what>: 34.0 % of the rows of <data> are outside the
+// ranges <model> was trained on: fp 30.1 % (trained on -97..-79), ...; its P(LOS) there is extrapolated".
+void WarnOutsideTrainingRanges(const std::string& what, const model::Classifier& classifier,
+                               const std::string& model_path, const model::RangeCheck& range, const std::string& data,
+                               const Messages& messages);
 
 // The classification metrics block as `classify` prints it.
 std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& title);

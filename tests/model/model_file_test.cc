@@ -63,6 +63,38 @@ TEST(ModelFile, RoundTripGivesIdenticalBytesAndPredictions) {
   EXPECT_EQ(loaded.PredictLos(test), model.PredictLos(test));
 }
 
+// The model records the central 99 % of each training feature; data like the training data lies inside
+// it, data from another site (fp 25 dB weaker) does not, and the check names the feature.
+TEST(ModelFile, RecordsTrainingRangesAndCountsRowsOutside) {
+  const Classifier model = SmallModel({"rx", "fp", "rssd"});
+  const ModelProvenance& p = model.provenance();
+  ASSERT_EQ(p.feature_lo.size(), 3u);
+  ASSERT_EQ(p.feature_hi.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) EXPECT_LT(p.feature_lo[k], p.feature_hi[k]);
+  EXPECT_NEAR(p.feature_lo[0], -82.0 - 6.0 - 2.6 * 2.0, 2.5);  // rx: NLOS mean -88 dB, SD 2 dB, p0.5 at -2.6 SD
+  const Classifier loaded = Classifier::Deserialize(model.Serialize(), "m.uwbmodel");
+  EXPECT_EQ(loaded.provenance().feature_lo, p.feature_lo);
+  EXPECT_EQ(loaded.provenance().feature_hi, p.feature_hi);
+  EXPECT_NE(model.Serialize().find("\nfeature_p0.5: "), std::string::npos);
+
+  RangeCheck same;
+  model.PredictLos(testing::SeparableLog(2000, 7), &same);
+  EXPECT_EQ(same.rows, 2000);
+  EXPECT_LT(same.OutsideShare(), 0.05);
+  core::MeasurementLog other = testing::SeparableLog(2000, 7);
+  for (core::Measurement& m : other.measurements) {
+    m.fp_rssi_dbm -= 25.0;  // rssd grows by 25 dB too
+  }
+  RangeCheck shifted;
+  model.PredictLos(other, &shifted);
+  EXPECT_GT(shifted.OutsideShare(), 0.95);
+  EXPECT_EQ(shifted.outside_per_feature[0], same.outside_per_feature[0]);  // rx unchanged
+  const std::string text = shifted.Describe(model.feature_names(), p);
+  EXPECT_GT(shifted.outside_per_feature[1], 1900);  // fp, 25 dB below the training data's
+  EXPECT_NE(text.find(", fp 99."), std::string::npos) << text;
+  EXPECT_NE(text.find("rssd 100.0 % (trained on "), std::string::npos) << text;
+}
+
 TEST(ModelFile, RangeCompensatedModelCarriesItsLosLawsAndPaperModelsDoNot) {
   const core::MeasurementLog log = testing::SeparableLog(600, 1);
   FeatureSpec spec;
@@ -128,6 +160,18 @@ TEST(ModelFile, BadFilesAreRejectedWithClearMessages) {
       {"corrupted checksum", [](const std::string& s) { return s.substr(0, s.size() - 3) + "zz\n"; }, "corrupted"},
       {"edited header, old checksum", [](const std::string& s) { return Replace(s, "training_rows: 480", "training_rows: 481"); },
        "checksum mismatch"},
+      {"training ranges of the wrong length",
+       [](const std::string& s) {
+         const size_t at = s.find("feature_p0.5: ");
+         return Reseal(s.substr(0, at) + "feature_p0.5: 1,2\n" + s.substr(s.find('\n', at) + 1));
+       },
+       "field 'feature_p0.5': expected one value per feature (4)"},
+      {"training ranges upside down",
+       [](const std::string& s) {
+         const size_t at = s.find("feature_p99.5: ");
+         return Reseal(s.substr(0, at) + "feature_p99.5: -1000,-1000,-1000,-1000\n" + s.substr(s.find('\n', at) + 1));
+       },
+       "expected p99.5 >= p0.5"},
       {"wrong version", [](const std::string& s) { return Replace(s, "version: 1\n", "version: 2\n"); },
        "unsupported model file version 2, expected 1"},
       {"features do not match the input width",

@@ -50,6 +50,27 @@ TEST(Classify, KeepsEveryInputColumnIncludingUnknownOnes) {
   const core::MeasurementLog back = core::ReadMeasurementCsv(dir + "/real_p.csv");
   ASSERT_EQ(back.p_los.size(), 2u);
   EXPECT_GT(back.p_los[0], back.p_los[1]) << "the strong, low-RSSD range is the likelier LOS";
+
+  // Rows like the training data give no warning; a site 30 dB weaker than the office does, naming the
+  // features outside the model's training ranges.
+  std::vector<std::string> warnings;
+  Messages m;
+  m.warning = [&](const std::string& w) { warnings.push_back(w); };
+  testing::WriteFile(dir + "/far.csv",
+                     "range_m,rx_rssi_dbm,fp_rssi_dbm\n3.2,-112.0,-116.0\n7.9,-113.0,-118.5\n5.0,-80.0,-84.0\n");
+  c.data = dir + "/far.csv";
+  c.out = dir + "/far_p.csv";
+  const ClassifyReport far = Classify(c, m);
+  EXPECT_EQ(far.range.rows_outside, 2);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("classify: 66.7 % of the rows of " + c.data + " are outside the ranges"), std::string::npos)
+      << warnings[0];
+  EXPECT_NE(warnings[0].find("rx 66.7 % (trained on "), std::string::npos) << warnings[0];
+  warnings.clear();
+  c.data = dir + "/los.csv";
+  c.out = dir + "/los_p.csv";
+  EXPECT_LT(Classify(c, m).range.OutsideShare(), 0.05);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
 }
 
 TEST(Features, TableIsTheErrorRowOfTheMatrixPlotDraws) {
