@@ -51,7 +51,7 @@ bool RenderOptions::IsValid(std::string* why) const {
     return false;
   }
   if (!(trail_s >= 0.0)) {
-    *why = "trail: expected seconds >= 0 (0 = whole history), got " + std::to_string(trail_s);
+    *why = "trail: expected seconds >= 0 (0 = the whole history), got " + std::to_string(trail_s);
     return false;
   }
   if (font_path.empty()) {

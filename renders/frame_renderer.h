@@ -3,6 +3,7 @@
 // a legend and a heads-up line. Drawn from core's plain snapshot structs only; the GL backend (OSMesa)
 // is hidden behind MakeFrameRenderer, so no GL type appears here.
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -29,7 +30,8 @@ struct RenderOptions {
   // TrueType font for all text (stb_truetype). Debian: fonts-dejavu-core.
   std::string font_path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
   double font_px = 16.0;  // text height, pixels
-  double trail_s = 0.0;   // trails show the last trail_s seconds; 0 = the whole history
+  // Trails show the last trail_s seconds; 0 = the whole history (which tangles on long runs).
+  double trail_s = 10.0;
   // Returns false and says why when a value is out of range.
   bool IsValid(std::string* why) const;
 };
@@ -40,6 +42,9 @@ struct Trail {
   Eigen::Vector4f rgba = Eigen::Vector4f(0.f, 0.f, 0.f, 1.f);
   std::vector<double> t_s;                 // sorted ascending, seconds
   std::vector<Eigen::Vector3d> points_W;   // same size as t_s, metres in W
+  // Indices k (ascending, 0 < k < size) where no line joins point k-1 to point k: a gap in time or failed
+  // epochs between them.
+  std::vector<std::size_t> breaks;
 };
 
 // Everything a renderer needs that does not change from frame to frame.

@@ -156,11 +156,20 @@ class GlFrameRenderer final : public FrameRenderer {
       context_ = nullptr;
       throw;
     }
-    layout_ = internal::MakeFrameLayout(options_, content_.scene);
+    BuildLegendEntries();
+    // In `both`, the legend gets a band of its own under the two panes, so it covers neither.
+    int band_h = 0;
+    if (options_.view == View::kBoth) {
+      std::vector<float> widths;
+      for (const auto& e : legend_) widths.push_back(font_->Width(e.name));
+      legend_rows_ = internal::LayOutLegendRows(widths, static_cast<float>(options_.width_px), options_.font_px);
+      band_h = std::min(static_cast<int>(std::ceil(legend_rows_.h_px)), options_.height_px / 3);
+    }
+    layout_ = internal::MakeFrameLayout(options_, content_.scene, band_h);
     BuildUnitMeshes();
     BuildStaticLists();
     for (const PaneLayout& pane : layout_.panes) walls_lists_.push_back(BuildWallsList(pane));
-    BuildLegend();
+    PlaceLegendPanel();
     hud_.reserve(512);
   }
 
@@ -351,7 +360,7 @@ class GlFrameRenderer final : public FrameRenderer {
     return list;
   }
 
-  void BuildLegend() {
+  void BuildLegendEntries() {
     legend_ = {
         {"LOS", RayColor(core::Condition::kLos, false), false},
         {"NLOS through wall", RayColor(core::Condition::kNlosSoft, false), false},
@@ -359,6 +368,9 @@ class GlFrameRenderer final : public FrameRenderer {
         {"lost", RayColor(core::Condition::kUnknown, true), true},
     };
     for (const auto& t : content_.trails) legend_.push_back({t.name + " trail", t.rgba, false});
+  }
+
+  void PlaceLegendPanel() {
     float lw = 0.f;
     for (const auto& e : legend_) lw = std::max(lw, font_->Width(e.name));
     legend_box_ = internal::MeasureLegend(lw, legend_.size(), options_.font_px);
@@ -426,7 +438,15 @@ class GlFrameRenderer final : public FrameRenderer {
       if (n < 2) continue;
       Color(trail.rgba);
       glVertexPointer(3, GL_DOUBLE, sizeof(Vector3d), trail.points_W.data());
-      glDrawArrays(GL_LINE_STRIP, first, n);
+      // One strip per run between the trail's breaks: no line across failed epochs or a pause.
+      int from = first;
+      const int last = first + n;
+      for (auto it = std::upper_bound(trail.breaks.begin(), trail.breaks.end(), static_cast<size_t>(first));
+           it != trail.breaks.end() && static_cast<int>(*it) < last; ++it) {
+        if (static_cast<int>(*it) - from >= 2) glDrawArrays(GL_LINE_STRIP, from, static_cast<int>(*it) - from);
+        from = static_cast<int>(*it);
+      }
+      if (last - from >= 2) glDrawArrays(GL_LINE_STRIP, from, last - from);
     }
     glDisableClientState(GL_VERTEX_ARRAY);
 
@@ -448,10 +468,82 @@ class GlFrameRenderer final : public FrameRenderer {
       if (ray.lost) glDisable(GL_LINE_STIPPLE);
     }
     glLineWidth(1.f);
+    DrawRobotMarker(frame.X_WR);
 
     glCallList(walls_list);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_SCISSOR_TEST);
+  }
+
+  // A disc on the floor around the robot, sized to the scene (the robot itself is a few pixels on a large
+  // floor), with a line along its heading.
+  void DrawRobotMarker(const Eigen::Isometry3d& X_WR) const {
+    const double r = internal::RobotMarkerRadiusM(layout_);
+    const Vector3d c(X_WR.translation().x(), X_WR.translation().y(), 0.03);
+    Vector3d heading = X_WR.linear().col(0);
+    heading.z() = 0;
+    heading = heading.norm() > 1e-9 ? heading.normalized() : Vector3d::UnitX();
+    glDisable(GL_LIGHTING);
+    // On top of the trails and rays that pass over it (they run at the tag's height), so it is never lost.
+    glDisable(GL_DEPTH_TEST);
+    glColor4f(1.f, 0.84f, 0.f, 0.35f);
+    glBegin(GL_TRIANGLE_FAN);
+    glVertex3d(c.x(), c.y(), c.z());
+    for (int i = 0; i <= kSlices; ++i) {
+      const double a = 2 * kPi * i / kSlices;
+      glVertex3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), c.z());
+    }
+    glEnd();
+    glLineWidth(2.5f);
+    glColor4f(0.15f, 0.12f, 0.02f, 1.f);
+    glBegin(GL_LINE_LOOP);
+    for (int i = 0; i < kSlices; ++i) {
+      const double a = 2 * kPi * i / kSlices;
+      glVertex3d(c.x() + r * std::cos(a), c.y() + r * std::sin(a), c.z());
+    }
+    glEnd();
+    glBegin(GL_LINES);
+    glVertex3d(c.x(), c.y(), c.z());
+    glVertex3d(c.x() + 1.5 * r * heading.x(), c.y() + 1.5 * r * heading.y(), c.z());
+    glEnd();
+    glLineWidth(1.f);
+    glEnable(GL_DEPTH_TEST);
+  }
+
+  // Each trail's latest point when it lies outside the pane: an arrow at the pane's edge pointing toward
+  // it, in the trail's colour, with the trail's name.
+  void DrawOffscreenArrows(const PaneLayout& pane, double t_s) const {
+    const float f = static_cast<float>(options_.font_px);
+    const float dark[4] = {0.10f, 0.10f, 0.12f, 1.f};
+    const float halo[4] = {1.f, 1.f, 1.f, 0.80f};
+    for (const Trail& trail : content_.trails) {
+      const auto end = std::upper_bound(trail.t_s.begin(), trail.t_s.end(), t_s);
+      if (end == trail.t_s.begin()) continue;
+      const size_t k = static_cast<size_t>(end - trail.t_s.begin()) - 1;
+      // An estimate older than the trail is no longer shown, so it gets no arrow either.
+      if (options_.trail_s > 0 && t_s - trail.t_s[k] > options_.trail_s) continue;
+      internal::EdgeArrow arrow;
+      if (!internal::EdgeArrowFor(pane, layout_.height_px, trail.points_W[k], 1.2 * f, &arrow)) continue;
+      const Eigen::Vector2f tip = arrow.tip_px.cast<float>(), d = arrow.direction.cast<float>();
+      const Eigen::Vector2f n(-d.y(), d.x());
+      const float len = 1.7f * f, half = 0.65f * f;
+      const Eigen::Vector2f b0 = tip - len * d + half * n, b1 = tip - len * d - half * n;
+      glColor4f(trail.rgba[0], trail.rgba[1], trail.rgba[2], 1.f);
+      glBegin(GL_TRIANGLES);
+      glVertex2f(tip.x(), tip.y()); glVertex2f(b0.x(), b0.y()); glVertex2f(b1.x(), b1.y());
+      glEnd();
+      glLineWidth(1.5f);
+      glColor4fv(dark);
+      glBegin(GL_LINE_LOOP);
+      glVertex2f(tip.x(), tip.y()); glVertex2f(b0.x(), b0.y()); glVertex2f(b1.x(), b1.y());
+      glEnd();
+      glLineWidth(1.f);
+      const float w = font_->Width(trail.name);
+      const Eigen::Vector2f a = tip - (len + 0.5f * f) * d;
+      const float lx = a.x() - (d.x() > 0.3f ? w : d.x() < -0.3f ? 0.f : 0.5f * w);
+      const float ly = a.y() + (d.y() > 0.3f ? 0.f : d.y() < -0.3f ? f : 0.35f * f);
+      Label(lx, ly, trail.name.c_str(), dark, halo);
+    }
   }
 
   // Switches to a pixel projection over the whole frame: x right, y down, origin at the top left.
@@ -527,12 +619,14 @@ class GlFrameRenderer final : public FrameRenderer {
         Label(static_cast<float>(px.x() + 0.6 * options_.font_px), static_cast<float>(px.y() - 0.4 * options_.font_px),
               buf, dark, halo);
       }
+      DrawOffscreenArrows(pane, frame.t_s);
       glDisable(GL_SCISSOR_TEST);
     }
     if (layout_.panes.size() == 2) {
       const float line[4] = {0.35f, 0.36f, 0.40f, 1.f};
       const float x = static_cast<float>(layout_.panes[1].x);
-      Rect(x - 1, static_cast<float>(layout_.hud_h_px), x + 1, static_cast<float>(options_.height_px), line);
+      Rect(x - 1, static_cast<float>(layout_.hud_h_px), x + 1,
+           static_cast<float>(options_.height_px - layout_.legend_band_h_px), line);
     }
     (void)none;
 
@@ -571,13 +665,24 @@ class GlFrameRenderer final : public FrameRenderer {
     if (!any_p) hud_ += "   (no classifier output in the data)";
     font_->Draw(pad, y2, hud_, white);
 
-    // Legend, where BuildLegend placed it.
+    // Legend: in its band (`both`), else in the corner PlaceLegendPanel chose.
     const float lh = legend_box_.row_h_px, box_w = legend_box_.w_px, box_h = legend_box_.h_px;
-    const float x0 = legend_xy_.x(), y0 = legend_xy_.y();
     const float panel[4] = {1.f, 1.f, 1.f, 0.82f};
-    Rect(x0, y0, x0 + box_w, y0 + box_h, panel);
-    float y = y0 + 0.3f * lh + 0.5f * lh;
-    for (const auto& e : legend_) {
+    const bool in_band = layout_.legend_band_h_px > 0;
+    const float band_y0 = static_cast<float>(options_.height_px - layout_.legend_band_h_px);
+    if (in_band) {
+      const float band_bg[4] = {0.97f, 0.97f, 0.96f, 1.f};
+      Rect(0, band_y0, static_cast<float>(options_.width_px), static_cast<float>(options_.height_px), band_bg);
+    } else {
+      Rect(legend_xy_.x(), legend_xy_.y(), legend_xy_.x() + box_w, legend_xy_.y() + box_h, panel);
+    }
+    for (size_t i = 0; i < legend_.size(); ++i) {
+      const LegendEntry& e = legend_[i];
+      float x0 = legend_xy_.x(), y = legend_xy_.y() + 0.3f * lh + 0.5f * lh + lh * static_cast<float>(i);
+      if (in_band) {
+        x0 = legend_rows_.offset_px[i].x();
+        y = band_y0 + legend_rows_.offset_px[i].y() + 0.5f * legend_rows_.row_h_px;
+      }
       glLineWidth(3.f);
       if (e.dashed) {
         glEnable(GL_LINE_STIPPLE);
@@ -591,7 +696,6 @@ class GlFrameRenderer final : public FrameRenderer {
       if (e.dashed) glDisable(GL_LINE_STIPPLE);
       font_->Draw(x0 + 14 + 1.8f * static_cast<float>(options_.font_px), y + 0.35f * static_cast<float>(options_.font_px),
                   e.name, dark);
-      y += lh;
     }
     glLineWidth(1.f);
   }
@@ -613,6 +717,7 @@ class GlFrameRenderer final : public FrameRenderer {
   std::vector<GLuint> walls_lists_;  // per layout_.panes entry: its translucent solids, sorted for its camera
   std::vector<LegendEntry> legend_;
   internal::LegendBox legend_box_;
+  internal::LegendRows legend_rows_;  // `both`: the entries in the band under the panes
   Eigen::Vector2f legend_xy_ = Eigen::Vector2f(10.f, 10.f);  // top-left frame pixel of the legend
   std::string hud_;
 };

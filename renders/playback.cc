@@ -28,13 +28,19 @@ std::vector<Trail> BuildTrails(const std::vector<double>& truth_t_s, const std::
     Trail trail;
     trail.name = tracks[i].method;
     trail.rgba = MethodColor(i);
-    for (std::size_t k = 0; k < tracks[i].t_s.size(); ++k) {
-      if (!tracks[i].p_W[k].head<2>().allFinite()) continue;
-      trail.t_s.push_back(tracks[i].t_s[k]);
-      // Estimates are drawn at the tag's height so trails and truth overlay in the 3D view.
-      Eigen::Vector3d p = tracks[i].p_W[k];
-      if (!std::isfinite(p.z())) p.z() = truth_p_W.empty() ? 0.0 : truth_p_W.front().z();
-      trail.points_W.push_back(p);
+    const MethodTrack& track = tracks[i];
+    std::vector<bool> valid(track.t_s.size());
+    for (std::size_t k = 0; k < track.t_s.size(); ++k) valid[k] = track.p_W[k].head<2>().allFinite();
+    // The same breaks as the trajectory plot: no line across failed epochs, a pause or a jump.
+    for (const IndexRun& run : SplitAtJumps(ContinuousRuns(track.t_s, valid, MaxJoinStepS(track.t_s)), track.t_s, track.p_W)) {
+      if (!trail.t_s.empty()) trail.breaks.push_back(trail.t_s.size());
+      for (std::size_t k = run.begin; k < run.end; ++k) {
+        trail.t_s.push_back(track.t_s[k]);
+        // Estimates are drawn at the tag's height so trails and truth overlay in the 3D view.
+        Eigen::Vector3d p = track.p_W[k];
+        if (!std::isfinite(p.z())) p.z() = truth_p_W.empty() ? 0.0 : truth_p_W.front().z();
+        trail.points_W.push_back(p);
+      }
     }
     trails.push_back(std::move(trail));
   }

@@ -26,8 +26,9 @@ Eigen::Vector4f TruthColor();
 // The trails of a run: one per method in `tracks` order (named after the method, MethodColor(i)), then
 // the truth ("truth", TruthColor()) last, so that it is drawn on top. truth_t_s and truth_p_W are the
 // ground-truth track (same size, times ascending, metres in W). Estimates whose x or y is not finite
-// are left out; one whose z is not finite is drawn at the truth's first height (0 without a truth
-// track), so that estimates and truth overlay in the 3D view.
+// are left out, and a method's trail breaks (Trail::breaks) where ContinuousRuns with MaxJoinStepS splits
+// its track (at failed epochs and at time gaps) and SplitAtJumps splits it further. One whose z is not
+// finite is drawn at the truth's first height (0 without a truth track), so that estimates and truth overlay in the 3D view.
 std::vector<Trail> BuildTrails(const std::vector<double>& truth_t_s, const std::vector<Eigen::Vector3d>& truth_p_W,
                                const std::vector<MethodTrack>& tracks);
 

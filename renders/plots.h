@@ -33,13 +33,32 @@ void RequireGnuplot(const PlotOptions& options);
 // error value, or when gnuplot fails.
 std::string PlotErrorCdf(const std::vector<MethodTrack>& tracks, const PlotOptions& options);
 
-// Fig. 7a/8a: top view of the ground truth (may be empty) against each method, with the anchors.
-// Writes trajectory.{csv,gp,png}; returns the PNG path.
+// One run of a comparison (`uwbsim plot --results a.csv,b.csv --labels A,B`): its label and its tracks.
+struct LabeledRun {
+  std::string label;  // e.g. a layout name; no comma or newline
+  std::vector<MethodTrack> tracks;
+};
+
+// The error CDFs of several runs on one figure: a curve per run and method, titled "<label>: <method>",
+// coloured by method (the same colour in every run) and dashed by run. Writes
+// error_cdf_compare.{csv,gp,png}; returns the PNG path. Throws core::InputError for a label with a comma
+// or newline, a run without a finite error, or when gnuplot fails.
+std::string PlotErrorCdfComparison(const std::vector<LabeledRun>& runs, const PlotOptions& options);
+
+// Fig. 7a/8a: top view of the ground truth (may be empty) against each method, with the anchors and the
+// floor plan. The axes frame the floor plan's footprints, the anchors and the truth (plus a margin of
+// 4 % + 0.5 m); fixes outside that frame are counted and drawn as triangles on its border, with their
+// count in the key and in a note. Lines break at failed epochs, at time gaps (ContinuousRuns with
+// MaxJoinStepS), at outliers and at jumps (SplitAtJumps): each run is a block of the CSV ended by a
+// blank line. The truth is drawn over the
+// estimates, the key right of the axes. Writes trajectory.{csv,gp,png}; returns the PNG path.
 std::string PlotTrajectory(const std::vector<MethodTrack>& tracks, const std::vector<double>& truth_t_s,
                            const std::vector<Eigen::Vector3d>& truth_p_W, const std::vector<core::Anchor>& anchors,
                            const PlotOptions& options);
 
-// Localization error of each method over time. Writes error_over_time.{csv,gp,png}; returns the PNG path.
+// Localization error of each method over time. Lines break at epochs without an error (failed) and at
+// time gaps, as in the trajectory; each failed epoch (no x, y) is a tick along the time axis, one row
+// of ticks per method, with their count in the key. Writes error_over_time.{csv,gp,png}; returns the PNG path.
 std::string PlotErrorOverTime(const std::vector<MethodTrack>& tracks, const PlotOptions& options);
 
 // The three localization figures at once (what `uwbsim plot --results` draws): error CDF, trajectory (truth may be empty) and error over time. Returns the PNG paths. Checks gnuplot

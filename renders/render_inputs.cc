@@ -58,6 +58,55 @@ RenderData MakeRenderData(const core::MeasurementLog& log) {
 
 RenderData ReadRenderData(const std::string& path) { return MakeRenderData(core::ReadMeasurementCsv(path)); }
 
+double MaxJoinStepS(const std::vector<double>& t_s) {
+  // Five median steps: a few dropped epochs in a row still read as one path, a pause of seconds does not.
+  constexpr double kMinS = 0.5;
+  if (t_s.size() < 2) return kMinS;
+  std::vector<double> steps;
+  steps.reserve(t_s.size() - 1);
+  for (size_t i = 1; i < t_s.size(); ++i) steps.push_back(t_s[i] - t_s[i - 1]);
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  return std::max(kMinS, 5.0 * steps[steps.size() / 2]);
+}
+
+// No robot or walker moves faster than 3 m/s: such a step is the estimator jumping, not the tag moving.
+std::vector<IndexRun> SplitAtJumps(const std::vector<IndexRun>& runs, const std::vector<double>& t_s,
+                              const std::vector<Eigen::Vector3d>& p_W) {
+  constexpr double kMinJumpM = 1.0, kMaxSpeedMps = 3.0;
+  std::vector<IndexRun> out;
+  for (const IndexRun& run : runs) {
+    out.push_back({run.begin, run.begin + 1});
+    for (size_t k = run.begin + 1; k < run.end; ++k) {
+      const double step_m = (p_W[k].head<2>() - p_W[k - 1].head<2>()).norm();
+      if (step_m > kMinJumpM && step_m > kMaxSpeedMps * (t_s[k] - t_s[k - 1])) {
+        out.push_back({k, k + 1});
+      } else {
+        out.back().end = k + 1;
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<IndexRun> ContinuousRuns(const std::vector<double>& t_s, const std::vector<bool>& valid, double max_step_s) {
+  UWB_CHECK(valid.size() == t_s.size());
+  std::vector<IndexRun> runs;
+  bool open = false;
+  for (size_t k = 0; k < t_s.size(); ++k) {
+    if (!valid[k]) {
+      open = false;
+      continue;
+    }
+    if (open && t_s[k] - t_s[k - 1] <= max_step_s) {
+      runs.back().end = k + 1;
+      continue;
+    }
+    runs.push_back({k, k + 1});
+    open = true;
+  }
+  return runs;
+}
+
 std::vector<MethodTrack> GroupByMethod(const std::vector<core::EpochEstimate>& estimates) {
   std::vector<MethodTrack> tracks;
   std::map<core::Method, size_t> index;
@@ -86,6 +135,14 @@ std::vector<MethodTrack> GroupByMethod(const std::vector<core::EpochEstimate>& e
     t = std::move(s);
   }
   return tracks;
+}
+
+std::vector<core::Anchor> AnchorsInData(const RenderData& data) {
+  std::map<int, Eigen::Vector3d> first;
+  for (const auto& r : data.rows) first.emplace(r.anchor_id, r.p_WA);
+  std::vector<core::Anchor> anchors;
+  for (const auto& [id, p_WA] : first) anchors.push_back({id, p_WA});
+  return anchors;
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // Inputs of `uwbsim render` and `uwbsim plot`, read and checked without the simulator: the measurement
 // log (rays, tag pose, P(LOS)), the localization estimates per method, and the per-tick ray state.
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -52,8 +53,31 @@ struct MethodTrack {
   std::vector<double> error_m;
 };
 
+// The longest step between two consecutive epochs of a track that is still drawn as a line, seconds: five
+// times the median step between its times (t_s ascending), at least 0.5 s; 0.5 s with fewer than two times.
+// A longer step is a gap (a logging pause, epochs missing from the results).
+double MaxJoinStepS(const std::vector<double>& t_s);
+
+// A maximal run [begin, end) of consecutive entries that a plot joins with one line.
+struct IndexRun {
+  std::size_t begin = 0, end = 0;
+};
+// Splits a track into the runs a line may join: entries with valid[k] false (a failed epoch, an epoch
+// without error) end a run and belong to none, and so does a step t_s[k] - t_s[k-1] > max_step_s. t_s
+// ascending, valid.size() == t_s.size(). Runs in order; a run may have a single entry.
+std::vector<IndexRun> ContinuousRuns(const std::vector<double>& t_s, const std::vector<bool>& valid, double max_step_s);
+
+// Splits runs further where consecutive fixes (x, y of p_W, indexed as t_s) jump farther than 1 m and
+// faster than 3 m/s: the estimator jumping, not the tag moving, which a line would show as a path. The
+// fixes on either side stay in their runs (a run may shrink to a single fix).
+std::vector<IndexRun> SplitAtJumps(const std::vector<IndexRun>& runs, const std::vector<double>& t_s,
+                              const std::vector<Eigen::Vector3d>& p_W);
+
 // Groups estimates (core/estimate_csv.h) by method (first-appearance order), each sorted by time.
 std::vector<MethodTrack> GroupByMethod(const std::vector<core::EpochEstimate>& estimates);
+
+// The anchors a log reports: each id once, at the position of its first row, sorted by id.
+std::vector<core::Anchor> AnchorsInData(const RenderData& data);
 
 // Throws core::InputError when the data or results cannot belong to `scene`:
 // - data with a scene and layout by name (from its run metadata) naming another scene or layout;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -72,9 +73,35 @@ Eigen::AlignedBox3d FitBounds(const core::StaticSceneSnapshot& scene) {
 }
 
 FrameLayout MakeFrameLayout(const RenderOptions& options, const core::StaticSceneSnapshot& scene) {
+  return MakeFrameLayout(options, scene, 0);
+}
+
+LegendRows LayOutLegendRows(const std::vector<float>& label_w_px, float width_px, double font_px) {
+  const float f = static_cast<float>(font_px);
+  LegendRows rows;
+  rows.row_h_px = 1.35f * f;
+  const float pad = 10.f;
+  float x = pad, y = 0.3f * rows.row_h_px;
+  for (float w : label_w_px) {
+    // Swatch (8 px in, 1.8 font long), 6 px, the label, then a gap of 1.5 font before the next entry.
+    const float entry_w = 14.f + 1.8f * f + w + 1.5f * f;
+    if (x > pad && x + entry_w > width_px - pad) {
+      x = pad;
+      y += rows.row_h_px;
+    }
+    rows.offset_px.emplace_back(x, y);
+    x += entry_w;
+  }
+  rows.h_px = y + rows.row_h_px + 0.3f * rows.row_h_px;
+  return rows;
+}
+
+FrameLayout MakeFrameLayout(const RenderOptions& options, const core::StaticSceneSnapshot& scene,
+                            int legend_band_h_px) {
   std::string why;
   UWB_CHECK_MSG(options.IsValid(&why), why);
   FrameLayout layout;
+  layout.legend_band_h_px = legend_band_h_px;
   const int W = options.width_px, H = options.height_px;
   layout.width_px = W;
   layout.height_px = H;
@@ -85,7 +112,8 @@ FrameLayout MakeFrameLayout(const RenderOptions& options, const core::StaticScen
   layout.grid_min_W = Vector3d(std::floor(b.min().x()), std::floor(b.min().y()), 0);
   layout.grid_max_W = Vector3d(std::ceil(b.max().x()), std::ceil(b.max().y()), 0);
 
-  const int ph = std::max(8, H - layout.hud_h_px);
+  UWB_CHECK(legend_band_h_px >= 0);
+  const int ph = std::max(8, H - layout.hud_h_px - legend_band_h_px);
   std::vector<std::pair<View, int>> kinds;
   if (options.view == View::kBoth) {
     kinds = {{View::kTop, 0}, {View::k3d, W / 2}};
@@ -98,7 +126,7 @@ FrameLayout MakeFrameLayout(const RenderOptions& options, const core::StaticScen
     PaneLayout p;
     p.kind = kind;
     p.x = x;
-    p.y = 0;
+    p.y = legend_band_h_px;
     p.w = pw;
     p.h = ph;
     const double aspect = static_cast<double>(pw) / ph;
@@ -180,9 +208,11 @@ Eigen::Vector2f PlaceLegend(const FrameLayout& layout, float box_w_px, float box
   const float m = 10.f;
   std::vector<std::pair<float, float>> corners;
   for (const PaneLayout& pane : layout.panes) {
+    // In `both`, the 3-D pane is left whole: its perspective fills its corners with the scene.
+    if (layout.panes.size() > 1 && pane.kind != View::kTop) continue;
     const float x0 = static_cast<float>(pane.x) + m, x1 = static_cast<float>(pane.x + pane.w) - m - box_w_px;
     const float y0 = static_cast<float>(layout.hud_h_px) + m;
-    const float y1 = static_cast<float>(layout.height_px) - m - box_h_px;
+    const float y1 = static_cast<float>(layout.height_px - layout.legend_band_h_px) - m - box_h_px;
     corners.insert(corners.end(), {{x0, y1}, {x1, y1}, {x0, y0}, {x1, y0}});
   }
   // Sample the floor and the wall tops: what the legend should hide least of.
@@ -212,6 +242,29 @@ Eigen::Vector2f PlaceLegend(const FrameLayout& layout, float box_w_px, float box
     }
   }
   return best_xy;
+}
+
+bool EdgeArrowFor(const PaneLayout& pane, int frame_height_px, const Vector3d& p_W, double inset_px,
+                  EdgeArrow* arrow) {
+  Eigen::Vector2d px;
+  if (!ProjectToPixel(pane, frame_height_px, p_W, &px)) return false;
+  // The pane in frame pixels (rows down), shrunk by the inset.
+  const double x0 = pane.x + inset_px, x1 = pane.x + pane.w - inset_px;
+  const double y0 = frame_height_px - (pane.y + pane.h) + inset_px, y1 = frame_height_px - pane.y - inset_px;
+  if (px.x() >= x0 && px.x() <= x1 && px.y() >= y0 && px.y() <= y1) return false;
+  const Eigen::Vector2d c(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+  const Eigen::Vector2d d = (px - c).normalized();
+  double t = std::numeric_limits<double>::infinity();
+  if (std::abs(d.x()) > 1e-12) t = std::min(t, 0.5 * (x1 - x0) / std::abs(d.x()));
+  if (std::abs(d.y()) > 1e-12) t = std::min(t, 0.5 * (y1 - y0) / std::abs(d.y()));
+  arrow->tip_px = c + t * d;
+  arrow->direction = d;
+  return true;
+}
+
+double RobotMarkerRadiusM(const FrameLayout& layout) {
+  const Eigen::Vector3d size = layout.bounds_W.sizes();
+  return std::max(0.35, 0.025 * std::max(size.x(), size.y()));
 }
 
 }  // namespace uwb::renders::internal

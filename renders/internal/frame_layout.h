@@ -63,6 +63,7 @@ struct FrameLayout {
   int width_px = 0, height_px = 0;  // the whole frame
   int hud_line_px = 0;              // height of one heads-up text line, pixels
   int hud_h_px = 0;                 // the heads-up band across the top of the frame; panes sit below it
+  int legend_band_h_px = 0;         // a band across the bottom for the legend (0: none); panes sit above it
   Eigen::AlignedBox3d bounds_W;     // FitBounds(scene): what the cameras are fitted to
   // Corners of the floor grid (z = 0): bounds_W's footprint rounded out to whole metres.
   Eigen::Vector3d grid_min_W = Eigen::Vector3d::Zero(), grid_max_W = Eigen::Vector3d::Zero();
@@ -76,6 +77,20 @@ struct FrameLayout {
 // the labels. 3D view: perspective from the south-west (azimuth -112 deg, 48 deg up), fitted to the
 // bounds' horizontal diagonal. Requires options.IsValid() (checked; aborts otherwise).
 FrameLayout MakeFrameLayout(const RenderOptions& options, const core::StaticSceneSnapshot& scene);
+// The same with a legend band `legend_band_h_px` tall (>= 0, less than the frame below the heads-up band)
+// across the bottom of the frame: the panes sit between the heads-up band and it.
+FrameLayout MakeFrameLayout(const RenderOptions& options, const core::StaticSceneSnapshot& scene,
+                            int legend_band_h_px);
+
+// Legend entries in rows across a band: entry i (a swatch and a label label_w_px[i] wide, text font_px
+// high) at offset_px[i] from the band's top-left corner, left to right, wrapping to a new row when the
+// next entry would cross width_px - 10 px. h_px: the band's height for all rows, with padding.
+struct LegendRows {
+  std::vector<Eigen::Vector2f> offset_px;
+  float row_h_px = 0.f;
+  float h_px = 0.f;
+};
+LegendRows LayOutLegendRows(const std::vector<float>& label_w_px, float width_px, double font_px);
 
 // The pane showing `kind` (kTop or k3d), or nullptr when the layout has none.
 const PaneLayout* FindPane(const FrameLayout& layout, View kind);
@@ -103,7 +118,23 @@ LegendBox MeasureLegend(float max_label_w_px, std::size_t n_entries, double font
 // Top-left frame pixel of a legend panel box_w_px x box_h_px: the pane corner (10 px in, below the
 // heads-up band) under which the fewest points of a 25 x 25 grid over the floor and the top of
 // bounds_W land, as seen in every pane. Ties go to the first candidate: per pane (left to right)
-// bottom left, bottom right, top left, top right.
+// bottom left, bottom right, top left, top right. In the `both` view only the top view's corners are
+// candidates, so the legend never covers the 3-D pane.
 Eigen::Vector2f PlaceLegend(const FrameLayout& layout, float box_w_px, float box_h_px);
+
+// An estimate outside a pane, drawn as an arrow at the pane's edge pointing toward it.
+struct EdgeArrow {
+  Eigen::Vector2d tip_px = Eigen::Vector2d::Zero();        // frame pixels, `inset_px` inside the pane's edge
+  Eigen::Vector2d direction = Eigen::Vector2d::UnitX();    // unit, frame pixels (row down), pane centre -> point
+};
+// Returns true and the arrow when p_W (metres in W) projects outside `pane` shrunk by inset_px on every
+// side, or lies behind its camera (then no arrow: false). The tip is where the line from the pane's centre
+// to the projected point crosses the shrunk rectangle. Requires inset_px < half the pane's smaller side.
+bool EdgeArrowFor(const PaneLayout& pane, int frame_height_px, const Eigen::Vector3d& p_W, double inset_px,
+                  EdgeArrow* arrow);
+
+// Radius of the robot's marker on the floor, metres: 2.5 % of the larger horizontal side of bounds_W, at least
+// 0.35 m, so the robot stays visible on a 30 m floor as on a 5 m one.
+double RobotMarkerRadiusM(const FrameLayout& layout);
 
 }  // namespace uwb::renders::internal

@@ -231,14 +231,46 @@ TEST(Legend, GoesToTheBottomLeftUnlessThatHidesMoreOfTheScene) {
   const Eigen::Vector2f wide = PlaceLegend(persp, 250.f, 60.f);
   EXPECT_FLOAT_EQ(wide.x(), 380.f);
   EXPECT_FLOAT_EQ(wide.y(), 410.f);
-  // Both views: in the top pane the bottom-left corner would cover the room's south-west corner, in
-  // the 3D pane it covers nothing, so the legend goes there, 10 px right of the split.
+  // Both views: the 3D pane's bottom-left corner would cover nothing, but the legend must never cover
+  // the 3-D pane, so it stays in a corner of the top view (left of the split at x = 640).
   const FrameLayout both = MakeFrameLayout(Options(View::kBoth, 1280, 480), SmallScene().scene);
   const Eigen::Vector2f split = PlaceLegend(both, 150.f, 100.f);
-  EXPECT_FLOAT_EQ(split.x(), 650.f);
-  EXPECT_FLOAT_EQ(split.y(), 370.f);
+  EXPECT_LE(split.x() + 150.f, 640.f - 10.f + 1e-3f);
+  EXPECT_TRUE(split.x() == 10.f || split.x() == 640.f - 10.f - 150.f) << split.x();
   // Always below the heads-up band.
   for (const Eigen::Vector2f& xy : {small, wide, split}) EXPECT_GE(xy.y(), 56.f + 10.f);
+}
+
+TEST(EdgeArrow, PointsFromTheEdgeTowardAnEstimateOutsideThePane) {
+  const FrameLayout top = MakeFrameLayout(Options(View::kTop), SmallScene().scene);
+  const PaneLayout& pane = top.panes[0];
+  EdgeArrow arrow;
+  // The room's centre is on screen: no arrow.
+  EXPECT_FALSE(EdgeArrowFor(pane, top.height_px, top.bounds_W.center(), 20.0, &arrow));
+  // 200 m east of the room at the centre's height: the arrow sits on the right edge, 20 px in, at the
+  // centre's row, and points right.
+  Eigen::Vector2d centre_px;
+  ASSERT_TRUE(ProjectToPixel(pane, top.height_px, top.bounds_W.center(), &centre_px));
+  const Eigen::Vector3d far_east = top.bounds_W.center() + Eigen::Vector3d(200, 0, 0);
+  ASSERT_TRUE(EdgeArrowFor(pane, top.height_px, far_east, 20.0, &arrow));
+  EXPECT_NEAR(arrow.tip_px.x(), pane.x + pane.w - 20.0, 1e-6);
+  EXPECT_NEAR(arrow.direction.x(), 1.0, 1e-3);
+  EXPECT_NEAR(arrow.direction.y(), 0.0, 1e-3);
+  // South-west far away: left or bottom edge, pointing down-left (rows grow downwards).
+  ASSERT_TRUE(EdgeArrowFor(pane, top.height_px, top.bounds_W.center() + Eigen::Vector3d(-50, -50, 0), 20.0, &arrow));
+  EXPECT_LT(arrow.direction.x(), 0.0);
+  EXPECT_GT(arrow.direction.y(), 0.0);
+  const bool on_left = std::abs(arrow.tip_px.x() - (pane.x + 20.0)) < 1e-6;
+  const bool on_bottom = std::abs(arrow.tip_px.y() - (top.height_px - pane.y - 20.0)) < 1e-6;
+  EXPECT_TRUE(on_left || on_bottom) << arrow.tip_px.transpose();
+}
+
+TEST(RobotMarker, GrowsWithTheSceneButNeverBelowItsFloor) {
+  FrameLayout layout;
+  layout.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(5, 4, 3));
+  EXPECT_DOUBLE_EQ(RobotMarkerRadiusM(layout), 0.35);
+  layout.bounds_W = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(30, 60, 3));
+  EXPECT_DOUBLE_EQ(RobotMarkerRadiusM(layout), 1.5);
 }
 
 }  // namespace

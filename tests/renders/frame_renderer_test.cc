@@ -79,6 +79,49 @@ TEST(FrameRenderer, TopViewDrawsLosRayWallAndBackground) {
   EXPECT_TRUE(Near(bg, ToRgb(BackgroundColor()), 2)) << Str(bg);
 }
 
+TEST(FrameRenderer, AnOffScreenEstimateIsAnArrowAtTheEdgeTowardIt) {
+  SceneContent content = SmallScene();
+  Trail far;
+  far.name = "nwls";
+  far.rgba = Eigen::Vector4f(0.84f, 0.15f, 0.16f, 1.f);
+  far.t_s = {1.8, 1.9, 2.0};
+  far.points_W = {{4, 4, 0.68}, {4.1, 4, 0.68}, {80, 3.75, 0.68}};
+  far.breaks = {2};  // no line to the far fix, so only the arrow can be red at the edge
+  content.trails.push_back(far);
+  const RenderOptions o = Options(View::kTop);
+  auto renderer = MakeFrameRenderer(o, content);
+  const internal::FrameLayout layout = internal::MakeFrameLayout(o, content.scene);
+  internal::EdgeArrow arrow;
+  ASSERT_TRUE(internal::EdgeArrowFor(layout.panes[0], 480, far.points_W[2], 1.2 * o.font_px, &arrow));
+  const Eigen::Vector2d inside = arrow.tip_px - 0.8 * o.font_px * arrow.direction;
+  const Rgb at_arrow = PixelAt(renderer->Render(SmallFrame(), FrameText{}), 640, inside);
+  EXPECT_TRUE(Near(at_arrow, ToRgb(far.rgba), 3)) << Str(at_arrow);
+  // Once the far fix is older than the trail (10 s), the arrow is gone.
+  core::FrameSnapshot later = SmallFrame();
+  later.t_s = 12.5;
+  const Rgb gone = PixelAt(renderer->Render(later, FrameText{}), 640, inside);
+  EXPECT_FALSE(Near(gone, ToRgb(far.rgba), 40)) << Str(gone);
+}
+
+TEST(FrameRenderer, TrailBreaksLeaveNoLineAcrossTheGap) {
+  SceneContent content = SmallScene();
+  Trail t;
+  t.name = "nwls";
+  t.rgba = Eigen::Vector4f(0.84f, 0.15f, 0.16f, 1.f);
+  t.t_s = {1.0, 1.1, 1.2, 1.3};
+  t.points_W = {{1, 2, 0.68}, {1.5, 2, 0.68}, {3.5, 2, 0.68}, {4, 2, 0.68}};
+  auto renderer_joined = MakeFrameRenderer(Options(View::kTop), content);
+  Eigen::Vector2d mid;
+  ASSERT_TRUE(renderer_joined->ProjectToPixel(View::kTop, Eigen::Vector3d(2.5, 2, 0.68), &mid));
+  content.trails.push_back(t);
+  auto joined = MakeFrameRenderer(Options(View::kTop), content);
+  EXPECT_TRUE(Near(PixelAt(joined->Render(SmallFrame(), FrameText{}), 640, mid), ToRgb(t.rgba), 3));
+  content.trails.back().breaks = {2};
+  auto broken = MakeFrameRenderer(Options(View::kTop), content);
+  const Rgb gap = PixelAt(broken->Render(SmallFrame(), FrameText{}), 640, mid);
+  EXPECT_FALSE(Near(gap, ToRgb(t.rgba), 40)) << Str(gap);
+}
+
 TEST(FrameRenderer, NlosHardRayBendsAtTheReflectionPoint) {
   auto renderer = MakeFrameRenderer(Options(View::kTop), SmallScene());
   const auto& rgba = renderer->Render(SmallFrame(), FrameText{});
@@ -136,9 +179,10 @@ TEST(FrameRenderer, SameInputGivesSameBytes) {
 
 TEST(FrameRenderer, ProjectsThroughItsFrameLayout) {
   // The pixel checks above locate things with ProjectToPixel; it must be the layout the frame is drawn with.
-  auto renderer = MakeFrameRenderer(Options(View::kBoth, 1280, 480), SmallScene());
-  const internal::FrameLayout layout = internal::MakeFrameLayout(Options(View::kBoth, 1280, 480), SmallScene().scene);
+  // (In `both` the renderer adds a legend band under the panes; the pixel checks of BothPanes cover it.)
   for (View pane : {View::kTop, View::k3d}) {
+    auto renderer = MakeFrameRenderer(Options(pane, 1280, 480), SmallScene());
+    const internal::FrameLayout layout = internal::MakeFrameLayout(Options(pane, 1280, 480), SmallScene().scene);
     for (const Eigen::Vector3d& p : {Eigen::Vector3d(4.0, 3.5, 0.68), Eigen::Vector3d(9.5, 0.5, 2.0)}) {
       Eigen::Vector2d from_renderer, from_layout;
       ASSERT_TRUE(renderer->ProjectToPixel(pane, p, &from_renderer));
@@ -146,6 +190,21 @@ TEST(FrameRenderer, ProjectsThroughItsFrameLayout) {
       EXPECT_EQ(from_renderer, from_layout) << ViewName(pane) << " " << p.transpose();
     }
   }
+}
+
+TEST(FrameRenderer, BothViewKeepsTheLegendInABandUnderThePanes) {
+  // The bottom rows of a `both` frame are the legend band: its light background across both halves,
+  // and the panes end above it, so the legend covers neither the top view nor the 3-D pane.
+  auto renderer = MakeFrameRenderer(Options(View::kBoth, 1280, 480), SmallScene());
+  const auto& rgba = renderer->Render(SmallFrame(), FrameText{});
+  const Rgb band{247, 247, 245};
+  EXPECT_TRUE(Near(PixelAt(rgba, 1280, {900.0, 478.0}), band, 3)) << Str(PixelAt(rgba, 1280, {900.0, 478.0}));
+  EXPECT_TRUE(Near(PixelAt(rgba, 1280, {1270.0, 478.0}), band, 3));
+  const internal::FrameLayout no_band = internal::MakeFrameLayout(Options(View::kBoth, 1280, 480), SmallScene().scene);
+  Eigen::Vector2d with_band, without;
+  ASSERT_TRUE(renderer->ProjectToPixel(View::k3d, Eigen::Vector3d(4.0, 3.5, 0.68), &with_band));
+  ASSERT_TRUE(internal::ProjectToPixel(no_band, View::k3d, Eigen::Vector3d(4.0, 3.5, 0.68), &without));
+  EXPECT_LT(with_band.y(), without.y());  // the panes moved up to make room
 }
 
 TEST(FrameRenderer, RejectsBadOptions) {

@@ -56,6 +56,28 @@ TEST(BuildTrails, MethodsInOrderThenTheTruthLastOnTop) {
   EXPECT_TRUE(trails[2].points_W[2].isApprox(truth_p[2]));
 }
 
+TEST(BuildTrails, BreaksAMethodsTrailAtFailedEpochsAndTimeGaps) {
+  // 10 Hz: a failed epoch at 0.2 s, then a 3 s pause after 0.4 s. The max step is 0.5 s.
+  const std::vector<MethodTrack> tracks = {Track(
+      "nwls", {0.0, 0.1, 0.2, 0.3, 0.4, 3.4, 3.5},
+      {{0, 0, 0}, {0.1, 0, 0}, {kNaN, kNaN, kNaN}, {0.3, 0, 0}, {0.4, 0, 0}, {0.5, 0, 0}, {0.6, 0, 0}},
+      {0.1, 0.1, kNaN, 0.1, 0.1, 0.1, 0.1})};
+  const std::vector<Trail> trails = BuildTrails({}, {}, tracks);
+  ASSERT_EQ(trails[0].t_s.size(), 6u);
+  // Kept points: 0.0 0.1 | 0.3 0.4 | 3.4 3.5: no line from 0.1 to 0.3 nor from 0.4 to 3.4.
+  EXPECT_EQ(trails[0].breaks, (std::vector<std::size_t>{2, 4}));
+  EXPECT_TRUE(trails[1].breaks.empty());  // the truth track has none here
+  // A 5 m jump in 0.1 s (50 m/s) is the estimator jumping: the trail breaks there too.
+  const std::vector<Trail> jumpy = BuildTrails(
+      {}, {}, {Track("nwls", {0.0, 0.1, 0.2, 0.3}, {{0, 0, 0}, {0.1, 0, 0}, {5.1, 0, 0}, {5.2, 0, 0}}, {0, 0, 0, 0})});
+  EXPECT_EQ(jumpy[0].breaks, (std::vector<std::size_t>{2}));
+}
+
+TEST(RenderOptions, TrailDefaultsToTenSeconds) {
+  // A whole-history trail tangles on long runs; 10 s shows where each estimate has just been.
+  EXPECT_DOUBLE_EQ(RenderOptions().trail_s, 10.0);
+}
+
 TEST(BuildTrails, WithoutATruthTrackEstimatesWithoutHeightSitOnTheFloor) {
   const std::vector<Trail> trails = BuildTrails({}, {}, {Track("nwls", {0.0}, {{3, 4, kNaN}}, {kNaN})});
   ASSERT_EQ(trails.size(), 2u);

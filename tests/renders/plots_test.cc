@@ -114,6 +114,90 @@ TEST(Plots, TrajectoryDrawsTheFloorPlan) {
   EXPECT_TRUE(IsPng(dir + "/trajectory.png"));
 }
 
+// 10 Hz for 2 s; a failed epoch at 0.5 s, a 5 s pause after 1 s, and two fixes far outside the room.
+MethodTrack GappyTrack() {
+  MethodTrack t;
+  t.method = "nwls";
+  for (int i = 0; i < 20; ++i) {
+    const double time = i < 10 ? 0.1 * i : 5.0 + 0.1 * i;
+    t.t_s.push_back(time);
+    t.p_W.push_back({1.0 + 0.1 * i, 1.0, 0.7});
+    t.error_m.push_back(0.2);
+  }
+  t.p_W[5] = Eigen::Vector3d::Constant(core::kNaN);
+  t.error_m[5] = core::kNaN;
+  t.p_W[12] = {40.0, 1.0, 0.7};
+  t.p_W[13] = {1.0, -20.0, 0.7};
+  return t;
+}
+
+TEST(Plots, TrajectoryBreaksAtGapsFramesTheRoomAndCountsOutliers) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  const std::string dir = uwb::testing::MakeTempDir();
+  PlotOptions o = Options(dir);
+  core::ShapeSnapshot wall;  // the room's footprint: 0..6 x 0..4 m
+  wall.X_PS.translation() << 3.0, 2.0, 1.5;
+  wall.size_m << 6.0, 4.0, 3.0;
+  o.footprints_W = {wall};
+  PlotTrajectory({GappyTrack()}, {0.0, 0.1}, {{1, 1, 0.7}, {1.1, 1, 0.7}}, {{0, {0.0, 0.0, 2.4}}}, o);
+  const std::string csv = uwb::testing::ReadFile(dir + "/trajectory.csv");
+  // The failed epoch at 0.5 s ends a run: a blank line between the fixes at 0.4 s and 0.6 s.
+  EXPECT_NE(csv.find("nwls,0.400,1.400,1.000,\n\nnwls,0.600,1.600,1.000,\n"), std::string::npos) << csv;
+  // The 5 s pause ends one too.
+  EXPECT_NE(csv.find("nwls,0.900,1.900,1.000,\n\nnwls,6.000,2.000,1.000,\n"), std::string::npos) << csv;
+  // Frame: 0..6 x 0..4 grown by 4 % of 6 m + 0.5 m = 0.74 m. The two outliers are drawn on its border.
+  EXPECT_NE(csv.find("outside:nwls,6.200,6.740,1.000,\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("outside:nwls,6.300,1.000,-0.740,\n"), std::string::npos) << csv;
+  const std::string gp = uwb::testing::ReadFile(dir + "/trajectory.gp");
+  EXPECT_NE(gp.find("set xrange [-0.740:6.740]\nset yrange [-0.740:4.740]\n"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("'2 of 19 fixes lie outside this frame"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("outside = '2'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set key outside"), std::string::npos) << gp;
+  // The truth is drawn after (on top of) the estimates.
+  EXPECT_LT(gp.find("word(methods,i) ? $3"), gp.find("'truth' ? $3"));
+  EXPECT_TRUE(IsPng(dir + "/trajectory.png"));
+}
+
+TEST(Plots, TrajectoryWithoutOutliersHasNoOutlierNote) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  const std::string dir = uwb::testing::MakeTempDir();
+  MethodTrack t = GappyTrack();
+  t.p_W[12] = {2.2, 1.0, 0.7};
+  t.p_W[13] = {2.3, 1.0, 0.7};
+  PlotTrajectory({t}, {}, {}, {{0, {0.0, 0.0, 2.4}}, {1, {6.0, 4.0, 2.4}}}, Options(dir));
+  const std::string gp = uwb::testing::ReadFile(dir + "/trajectory.gp");
+  EXPECT_EQ(gp.find("outside this frame"), std::string::npos) << gp;
+  EXPECT_EQ(uwb::testing::ReadFile(dir + "/trajectory.csv").find("outside:"), std::string::npos);
+}
+
+TEST(Plots, ErrorOverTimeBreaksAtFailedEpochsAndTicksThem) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  const std::string dir = uwb::testing::MakeTempDir();
+  PlotErrorOverTime({GappyTrack()}, Options(dir));
+  const std::string csv = uwb::testing::ReadFile(dir + "/error_over_time.csv");
+  EXPECT_NE(csv.find("nwls,0.400,0.2000\n\nnwls,0.600,0.2000\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("nwls,0.900,0.2000\n\nnwls,6.000,0.2000\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("failed:nwls,0.500,\n"), std::string::npos) << csv;
+  const std::string gp = uwb::testing::ReadFile(dir + "/error_over_time.gp");
+  EXPECT_NE(gp.find("failed = '1'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("with vectors nohead"), std::string::npos) << gp;
+  EXPECT_TRUE(IsPng(dir + "/error_over_time.png"));
+}
+
+TEST(Plots, ComparisonOverlaysEveryRunsCdfsColouredByMethodDashedByRun) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  const std::string dir = uwb::testing::MakeTempDir();
+  const std::vector<LabeledRun> runs = {{"default", TwoMethods()}, {"sparse 5", TwoMethods()}};
+  EXPECT_EQ(PlotErrorCdfComparison(runs, Options(dir)), dir + "/error_cdf_compare.png");
+  EXPECT_TRUE(IsPng(dir + "/error_cdf_compare.png"));
+  const std::string csv = uwb::testing::ReadFile(dir + "/error_cdf_compare.csv");
+  EXPECT_NE(csv.find("\nsparse 5: wls_paper,0.0000,0.0000\n"), std::string::npos) << csv;
+  const std::string gp = uwb::testing::ReadFile(dir + "/error_cdf_compare.gp");
+  EXPECT_NE(gp.find("lt 2 dt 2 title 'sparse 5: wls_paper'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("lt 1 dt 1 title 'default: nwls'"), std::string::npos) << gp;
+  EXPECT_THROW(PlotErrorCdfComparison({{"a,b", TwoMethods()}}, Options(dir)), core::InputError);
+}
+
 TEST(Plots, ErrorCdfNeedsSomeErrors) {
   ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
   const std::string dir = uwb::testing::MakeTempDir();

@@ -105,6 +105,52 @@ TEST(ReadRenderData, RejectsBadFiles) {
   }
 }
 
+TEST(ContinuousRuns, SplitsAtInvalidEntriesAndLongSteps) {
+  const std::vector<double> t = {0.0, 0.1, 0.2, 0.3, 0.4, 2.0, 2.1, 2.2};
+  const std::vector<bool> valid = {true, true, false, true, true, true, true, false};
+  const std::vector<IndexRun> runs = ContinuousRuns(t, valid, 0.5);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[0].begin, 0u);
+  EXPECT_EQ(runs[0].end, 2u);
+  EXPECT_EQ(runs[1].begin, 3u);
+  EXPECT_EQ(runs[1].end, 5u);
+  EXPECT_EQ(runs[2].begin, 5u);  // 1.6 s after 0.4 s: a gap
+  EXPECT_EQ(runs[2].end, 7u);
+  EXPECT_TRUE(ContinuousRuns({}, {}, 0.5).empty());
+}
+
+TEST(SplitAtJumps, BreaksWhereAFixJumpsFartherThanAMetreFasterThanThreeMetresPerSecond) {
+  const std::vector<double> t = {0.0, 0.1, 0.2, 0.3, 2.3};
+  const std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {0.2, 0, 0}, {4, 0, 0}, {4.2, 0, 0}, {8.2, 0, 0}};
+  // 3.8 m in 0.1 s: a jump. 4 m in 2 s (2 m/s): walking pace, still joined.
+  const std::vector<IndexRun> runs = SplitAtJumps({{0, 5}}, t, p);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].end, 2u);
+  EXPECT_EQ(runs[1].begin, 2u);
+  EXPECT_EQ(runs[1].end, 5u);
+}
+
+TEST(MaxJoinStepS, FiveMedianStepsAtLeastHalfASecond) {
+  EXPECT_DOUBLE_EQ(MaxJoinStepS({0.0, 0.02, 0.04, 0.06}), 0.5);           // 50 Hz: the floor
+  EXPECT_NEAR(MaxJoinStepS({0.0, 1.0, 2.0, 3.0, 30.0}), 5.0, 1e-12);      // 1 Hz with one pause
+  EXPECT_DOUBLE_EQ(MaxJoinStepS({1.0}), 0.5);
+}
+
+TEST(AnchorsInData, EachIdOnceAtItsFirstPositionSortedById) {
+  RenderData data;
+  for (const auto& [id, x] : std::vector<std::pair<int, double>>{{3, 1.0}, {1, 2.0}, {3, 9.0}}) {
+    RayRow r;
+    r.anchor_id = id;
+    r.p_WA = Eigen::Vector3d(x, 0, 2);
+    data.rows.push_back(r);
+  }
+  const std::vector<core::Anchor> anchors = AnchorsInData(data);
+  ASSERT_EQ(anchors.size(), 2u);
+  EXPECT_EQ(anchors[0].id, 1);
+  EXPECT_EQ(anchors[1].id, 3);
+  EXPECT_DOUBLE_EQ(anchors[1].p_WA.x(), 1.0);
+}
+
 TEST(GroupByMethod, SortsEachMethodsEstimatesByTime) {
   std::vector<core::EpochEstimate> e(4);
   e[0] = {0.1, core::Method::kNwls, core::SolveStatus::kOk, {4.1, 3.5, 0.68}, 2, 0.10};
