@@ -8,6 +8,7 @@
 
 #include "apps/commands.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "pipeline/render.h"
 
 namespace uwb::apps {
@@ -40,12 +41,37 @@ void RunRender(RenderArgs& args) {
 
 struct PlotArgs {
   pipeline::PlotJobOptions job;
+  std::string results;  // one CSV, or several separated by commas (a comparison)
+  std::string labels;   // one per results CSV, comma-separated
   std::string size = SizeText(job.plot.width_px, job.plot.height_px);
   bool quiet = false;
 };
 
+// The file name without directory and extension: a comparison's default label.
+std::string Stem(const std::string& path) {
+  std::string name = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  const size_t dot = name.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
 void RunPlot(PlotArgs& args) {
   renders::ParseSize(args.size, "--size", &args.job.plot.width_px, &args.job.plot.height_px);
+  const std::vector<std::string> results = core::SplitList(args.results, ',');
+  if (results.size() > 1 || !args.labels.empty()) {
+    // A comparison: several runs (or one, labelled) on one CDF and one table.
+    args.job.compare_results = results;
+    if (args.labels.empty()) {
+      for (const auto& r : results) args.job.compare_labels.push_back(Stem(r));
+    } else {
+      args.job.compare_labels = core::SplitList(args.labels, ',');
+    }
+    if (args.job.compare_labels.size() != results.size()) {
+      core::ThrowInputError("--labels", "expected " + std::to_string(results.size()) +
+                             " labels, one per --results file, got " + std::to_string(args.job.compare_labels.size()));
+    }
+  } else {
+    args.job.results = args.results;
+  }
   const std::vector<std::string> written = pipeline::Plot(args.job);
   if (args.quiet) return;
   for (const auto& w : written) std::fprintf(stderr, "plot: %s (+ .csv, .gp)\n", w.c_str());
@@ -62,9 +88,12 @@ void AddRenderCommand(CLI::App& app) {
       "directory) or one --snapshot frame, off-screen through OSMesa: walls and obstacles by material, anchors,\n"
       "the robot, people, one ray per anchor coloured by condition, trails of the truth and of each method.\n"
       "The data must come from the scene and layout given: by name from its run metadata (<data>.meta.json),\n"
-      "or, for logs without one, by anchor positions within 1 cm of the layout's.");
+      "or, for logs without one, by anchor positions within 1 cm of the layout's. Without --anchors, the layout\n"
+      "is the data's (its run metadata's, or the positions in the CSV). The view frames the scene; an estimate\n"
+      "outside it is an arrow at the frame's edge pointing toward it.");
   cmd->add_option("--scene", job.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
-  cmd->add_option("--anchors", job.layout, "Anchor layout name (default: the scene's default_layout)");
+  cmd->add_option("--anchors", job.layout,
+                  "Anchor layout name (default: the data's, from its run metadata or its anchor positions)");
   cmd->add_option("--robot", job.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");
   cmd->add_option("--tag-link", job.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
   cmd->add_option("--data", job.data, "Measurement CSV from `uwbsim generate` (optionally with p_los)")->required();
@@ -78,7 +107,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--fps", p.video.fps, "Video frames per second")->capture_default_str();
   cmd->add_option("--speed", p.speed, "Playback speed: seconds of data per second of video")->capture_default_str();
   cmd->add_option("--snapshot", p.snapshot_s, "Write only the frame at this time (seconds) to --out FILE.png");
-  cmd->add_option("--trail", p.frame.trail_s, "Seconds of trail behind the robot and each estimate (0 = all)")
+  cmd->add_option("--trail", p.frame.trail_s, "Seconds of trail behind the robot and each estimate (0 = the whole history)")
       ->capture_default_str();
   cmd->add_option("--preset", p.video.preset, "x264 preset (ultrafast .. veryslow)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
@@ -91,14 +120,23 @@ void AddPlotCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("plot", "Write the paper's figures (CDF, trajectory, error over time, Spearman) as PNG");
   cmd->footer("Write the paper's figures as PNG through gnuplot, each beside its data (.csv) and script (.gp):\n"
       "error_cdf (Figs. 7b/8b), trajectory (Figs. 7a/8a), error_over_time, spearman heatmap (Fig. 3, the same\n"
-      "numbers as `uwbsim features`). Titles name the scene and layout of the data's run metadata, or --scene.");
-  cmd->add_option("--results", job.results, "Localize results CSV: CDF, trajectory and error over time");
+      "numbers as `uwbsim features`). Titles name the scene and layout of the data's run metadata, or --scene.\n"
+      "The trajectory is framed on the floor plan, anchors and truth; fixes outside are counted and drawn on the\n"
+      "border; lines break at failed epochs and time gaps, and failed epochs are ticks under the error over time.\n"
+      "Without --anchors, the anchors are the data's (its run metadata's layout, or the positions in the CSV).\n"
+      "Comparing runs or layouts: --results a.csv,b.csv --labels A,B draws their CDFs on one figure\n"
+      "(error_cdf_compare.png) and writes summary.md and summary.csv (epochs, availability, mean, median, p95).");
+  cmd->add_option("--results", args->results,
+                  "Localize results CSV: CDF, trajectory and error over time; several, comma-separated, to compare them");
+  cmd->add_option("--labels", args->labels,
+                  "Comparison: one label per --results file, comma-separated (default: the file names)");
   cmd->add_option("--data", job.data,
                   "Measurement CSV of the same run: ground-truth track and anchors for the trajectory; "
                   "also the Spearman heatmap when --spearman is not given and it has true ranges");
   cmd->add_option("--spearman", job.spearman, "Measurement log with true ranges for the Spearman heatmap");
   cmd->add_option("--scene", job.scene, "Scene (name or YAML) to check the results against and draw as a floor plan");
-  cmd->add_option("--anchors", job.layout, "Anchor layout of --scene (default: the scene's default_layout)");
+  cmd->add_option("--anchors", job.layout,
+                  "Anchor layout of --scene (default: the data's, from its run metadata or its anchor positions)");
   cmd->add_option("--title-scene", job.title_scene, "Scene name for the titles (overrides --scene and the data)");
   cmd->add_option("--layout", job.title_layout, "Anchor layout name for the titles");
   cmd->add_option("--out", job.plot.out_dir, "Output directory (created if missing)")->required();

@@ -1,14 +1,18 @@
 #include "pipeline/render.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
+#include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/estimate_csv.h"
 #include "core/measurement_csv.h"
 #include "io/measurement_log.h"
 #include "io/run_metadata.h"
+#include "localization/error_statistics.h"
 #include "model/features.h"
 #include "renders/render_inputs.h"
 #include "sim/robot.h"
@@ -56,6 +60,44 @@ renders::SpearmanMatrix SpearmanFor(const core::MeasurementLog& log) {
   return out;
 }
 
+// The scene as drawn for the data when no layout is given (`--anchors` absent), so that the anchor positions
+// need not be repeated on the command line:
+// - data whose run metadata names this scene and one of its layouts: that layout;
+// - metadata naming this scene and a layout it lacks (a planned layout file given to generate): the
+//   scene with the data's anchors, under the metadata's layout name;
+// - metadata naming another scene: the default layout (CheckInputsMatchScene then says what is wrong);
+// - no metadata (a real log): the layout whose anchors all lie within 1 cm of the data's, else the scene
+//   with the data's own anchors, named after the file.
+core::StaticSceneSnapshot SnapshotForData(const sim::Scene& scene, const std::string& layout,
+                                          const renders::RenderData& data, const std::string& data_path) {
+  if (!layout.empty() || data.rows.empty()) return sim::MakeStaticSceneSnapshot(scene, layout);
+  const auto has_layout = [&](const std::string& name) {
+    return std::any_of(scene.layouts.begin(), scene.layouts.end(),
+                       [&](const sim::AnchorLayout& l) { return l.name == name; });
+  };
+  const std::vector<core::Anchor> in_data = renders::AnchorsInData(data);
+  if (!data.scene_name.empty()) {
+    if (data.scene_name != scene.name || has_layout(data.layout_name)) {
+      return sim::MakeStaticSceneSnapshot(scene, data.scene_name == scene.name ? data.layout_name : "");
+    }
+    core::StaticSceneSnapshot snap = sim::MakeStaticSceneSnapshot(scene, "");
+    snap.anchors = in_data;
+    snap.layout_name = data.layout_name;
+    return snap;
+  }
+  for (const sim::AnchorLayout& l : scene.layouts) {
+    const bool all_match = std::all_of(in_data.begin(), in_data.end(), [&](const core::Anchor& a) {
+      return std::any_of(l.anchors.begin(), l.anchors.end(),
+                         [&](const core::Anchor& b) { return b.id == a.id && (b.p_WA - a.p_WA).norm() <= 0.01; });
+    });
+    if (all_match) return sim::MakeStaticSceneSnapshot(scene, l.name);
+  }
+  core::StaticSceneSnapshot snap = sim::MakeStaticSceneSnapshot(scene, "");
+  snap.anchors = in_data;
+  snap.layout_name = "from " + std::filesystem::path(data_path).filename().string();
+  return snap;
+}
+
 }  // namespace
 
 renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages& messages) {
@@ -67,12 +109,12 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
   if (!playback.IsValid(&why)) core::ThrowInputError("render options", why);
   // Everything is read and checked before anything is written.
   const sim::Scene scene = sim::LoadScene(options.scene);
+  const renders::RenderData data = RenderDataOf(io::LoadMeasurementLog(options.data), options.data);
   renders::SceneContent content;
-  content.scene = sim::MakeStaticSceneSnapshot(scene, options.layout);
+  content.scene = SnapshotForData(scene, options.layout, data, options.data);
   const sim::RobotModel robot =
       sim::LoadRobot(options.robot_urdf.empty() ? sim::DefaultRobotPath() : options.robot_urdf, options.tag_link);
   content.robot_shapes_R = sim::RobotVisualSnapshot(robot);
-  const renders::RenderData data = RenderDataOf(io::LoadMeasurementLog(options.data), options.data);
   std::vector<renders::MethodTrack> tracks;
   if (!options.results.empty()) tracks = renders::GroupByMethod(core::ReadEstimatesCsv(options.results));
   renders::CheckInputsMatchScene(content.scene, data, tracks, options.data, options.results);
@@ -86,11 +128,103 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
 }
 
 bool PlotJobOptions::IsValid(std::string* why) const {
+  if (!compare_results.empty() || !compare_labels.empty()) {
+    if (compare_labels.size() != compare_results.size()) {
+      *why = "labels: expected one label per results file (" + std::to_string(compare_results.size()) + "), got " +
+             std::to_string(compare_labels.size());
+      return false;
+    }
+    for (const std::string& path : compare_results) {
+      if (path.empty()) {
+        *why = "results: expected a results CSV between the commas, got an empty name";
+        return false;
+      }
+    }
+    for (const std::string& label : compare_labels) {
+      if (label.empty() || label.find_first_of(",\n\r") != std::string::npos) {
+        *why = "labels: expected non-empty labels without comma or newline, got '" + label + "'";
+        return false;
+      }
+    }
+    if (!results.empty() || !data.empty() || !spearman.empty() || !scene.empty()) {
+      *why = "results: a comparison of several results files takes no data, spearman or scene (each run has its own)";
+      return false;
+    }
+    return true;
+  }
   if (results.empty() && spearman.empty() && data.empty()) {
     *why = "results: expected a results CSV and/or a measurement log with true ranges (data, spearman)";
     return false;
   }
   return true;
+}
+
+namespace {
+
+void AppendCell(std::string* md, std::string* csv, double value, int decimals) {
+  *md += " | ";
+  *csv += ",";
+  if (!std::isfinite(value)) {
+    *md += "-";
+    return;
+  }
+  core::AppendFixed(md, value, decimals);
+  core::AppendFixed(csv, value, decimals);
+}
+
+void CreateOutDir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) core::ThrowInputError("out_dir " + dir, "cannot create the directory: " + ec.message());
+}
+
+std::vector<std::string> PlotComparison(const PlotJobOptions& options, const renders::PlotOptions& plot) {
+  // Every file is read (and a malformed one reported) before anything is written.
+  std::vector<std::vector<core::EpochEstimate>> estimates;
+  std::vector<renders::LabeledRun> runs;
+  for (size_t i = 0; i < options.compare_results.size(); ++i) {
+    estimates.push_back(core::ReadEstimatesCsv(options.compare_results[i]));
+    if (estimates.back().empty()) {
+      core::ThrowInputError(options.compare_results[i], "expected at least one estimate row, got none");
+    }
+    runs.push_back({options.compare_labels[i], renders::GroupByMethod(estimates.back())});
+  }
+  renders::PlotOptions o = plot;
+  if (!options.title_scene.empty()) o.scene_name = options.title_scene;
+  if (!options.title_layout.empty()) o.layout_name = options.title_layout;
+  CreateOutDir(o.out_dir);
+  const std::string png = renders::PlotErrorCdfComparison(runs, o);
+  const ComparisonTables tables = FormatComparison(options.compare_labels, estimates);
+  core::WriteFileAtomically(o.out_dir + "/summary.md", tables.markdown);
+  core::WriteFileAtomically(o.out_dir + "/summary.csv", tables.csv);
+  return {png};
+}
+
+}  // namespace
+
+ComparisonTables FormatComparison(const std::vector<std::string>& labels,
+                                  const std::vector<std::vector<core::EpochEstimate>>& runs) {
+  UWB_CHECK(labels.size() == runs.size());
+  ComparisonTables t;
+  t.markdown = "| run | method | epochs | ok | availability | mean [m] | median [m] | p95 [m] |\n"
+               "|---|---|---:|---:|---:|---:|---:|---:|\n";
+  t.csv = "run,method,epochs,ok,availability,mean_m,median_m,p95_m\n";
+  for (size_t r = 0; r < runs.size(); ++r) {
+    for (const localization::MethodSummary& m : localization::Summarize(runs[r])) {
+      const std::string head = labels[r] + "," + core::MethodName(m.method) + "," + std::to_string(m.n_epochs) + "," +
+                               std::to_string(m.status_counts[static_cast<int>(core::SolveStatus::kOk)]);
+      t.markdown += "| " + labels[r] + " | " + core::MethodName(m.method) + " | " + std::to_string(m.n_epochs) +
+                    " | " + std::to_string(m.status_counts[static_cast<int>(core::SolveStatus::kOk)]);
+      t.csv += head;
+      AppendCell(&t.markdown, &t.csv, m.availability, 3);
+      AppendCell(&t.markdown, &t.csv, m.error.mean_m, 3);
+      AppendCell(&t.markdown, &t.csv, m.error.median_m, 3);
+      AppendCell(&t.markdown, &t.csv, m.error.p95_m, 3);
+      t.markdown += " |\n";
+      t.csv += "\n";
+    }
+  }
+  return t;
 }
 
 std::vector<std::string> Plot(const PlotJobOptions& options) {
@@ -100,6 +234,7 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   // The options are checked before the inputs are read; out_dir is created last, so it need not exist.
   if (!plot.IsValid(&why)) core::ThrowInputError("plot options", why);
   renders::RequireGnuplot(plot);
+  if (!options.compare_results.empty()) return PlotComparison(options, plot);
 
   // Read and check every input before writing anything.
   std::vector<renders::MethodTrack> tracks;
@@ -110,18 +245,12 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
     log = io::LoadMeasurementLog(options.data);
     data = RenderDataOf(*log, options.data);
   }
-  std::vector<core::Anchor> anchors;
-  for (const auto& r : data.rows) {
-    if (std::none_of(anchors.begin(), anchors.end(), [&](const core::Anchor& a) { return a.id == r.anchor_id; })) {
-      anchors.push_back({r.anchor_id, r.p_WA});
-    }
-  }
-  std::sort(anchors.begin(), anchors.end(), [](const core::Anchor& a, const core::Anchor& b) { return a.id < b.id; });
+  const std::vector<core::Anchor> anchors = renders::AnchorsInData(data);
   plot.scene_name = data.scene_name;
   plot.layout_name = data.layout_name;
   if (!options.scene.empty()) {
     const sim::Scene scene = sim::LoadScene(options.scene);
-    const core::StaticSceneSnapshot snap = sim::MakeStaticSceneSnapshot(scene, options.layout);
+    const core::StaticSceneSnapshot snap = SnapshotForData(scene, options.layout, data, options.data);
     renders::CheckInputsMatchScene(snap, data, tracks, options.data, options.results);
     plot.scene_name = snap.scene_name;
     plot.layout_name = snap.layout_name;
@@ -143,9 +272,7 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
     matrix = SpearmanFor(*log);
   }
   // Only now that every input is checked is anything created.
-  std::error_code ec;
-  std::filesystem::create_directories(plot.out_dir, ec);
-  if (ec) core::ThrowInputError("out_dir " + plot.out_dir, "cannot create the directory: " + ec.message());
+  CreateOutDir(plot.out_dir);
 
   std::vector<std::string> written;
   if (!tracks.empty()) written = renders::PlotLocalization(tracks, truth_t, truth_p, anchors, plot);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/estimate.h"
 #include "pipeline/messages.h"
 #include "renders/frame_renderer.h"
 #include "renders/playback.h"
@@ -25,10 +26,21 @@ struct RenderJobOptions {
   bool scale_font = true;
 };
 
+// Reads and checks everything, then renders. When `layout` is empty, the anchors come from the data: the
+// layout its run metadata names, or for a log without one the scene's layout that matches the data's
+// anchor positions (within 1 cm), else the data's own anchor positions. Throws core::InputError for bad
+// options or inputs (data or results of another scene, layout or run), with nothing written.
 renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages& messages = {});
 
 struct PlotJobOptions {
   std::string results;      // results CSV: CDF, trajectory, error over time
+  // A comparison of runs or layouts (`plot --results a.csv,b.csv --labels A,B`): instead of `results`'
+  // figures, their error CDFs on one figure (error_cdf_compare.png) and a table of every run and method
+  // (summary.md and summary.csv: epochs, ok, availability, mean, median and p95 error in metres). One label
+  // per results CSV, none empty or with a comma; `results`, `data`, `spearman` and `scene` stay empty
+  // (each run has its own data).
+  std::vector<std::string> compare_results;
+  std::vector<std::string> compare_labels;
   std::string data;         // measurement log of the same run: truth track, anchors, and the Spearman heatmap
   std::string spearman;     // measurement log for the Spearman heatmap (default: data, when it has truth)
   bool spearman_from_data = true;  // false: no heatmap unless `spearman` is given
@@ -41,7 +53,21 @@ struct PlotJobOptions {
   bool IsValid(std::string* why) const;
 };
 
-// Returns the PNG paths written.
+// Returns the PNG paths written (for a comparison, the CDF figure; the table is written beside it). Throws
+// core::InputError for invalid options or inputs (a malformed results CSV: file, line and column), before
+// anything is written. When --anchors (layout) is absent, the scene is drawn with the data's own anchors
+// (see Render).
 std::vector<std::string> Plot(const PlotJobOptions& options);
+
+// The comparison table of several runs: one row per run and method, in the given order. Markdown
+// ("| run | method | epochs | ok | availability | mean [m] | median [m] | p95 [m] |", "-" for no value) and
+// CSV ("run,method,epochs,ok,availability,mean_m,median_m,p95_m", empty for no value); availability is the
+// share of epochs solved ok, errors are over the ok epochs with a ground truth.
+struct ComparisonTables {
+  std::string markdown;
+  std::string csv;
+};
+ComparisonTables FormatComparison(const std::vector<std::string>& labels,
+                                  const std::vector<std::vector<core::EpochEstimate>>& runs);
 
 }  // namespace uwb::pipeline

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/find_executable.h"
+#include "core/text.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::renders {
@@ -134,6 +135,107 @@ TEST_F(RenderCli, PlotWritesTheFourFigures) {
   }
   EXPECT_EQ(uwb::testing::ListDir(plots).size(), 12u);
   EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("scene office, anchors default"), std::string::npos);
+}
+
+TEST_F(RenderCli, WithoutAnchorsTheLayoutComesFromTheData) {
+  // A corridor run with its 5-anchor layout (the scene's default is 9): render and plot need no --anchors.
+  std::string out;
+  const std::string data = dir_ + "/corridor5.csv";
+  ASSERT_EQ(Run("generate --scene corridor --anchors 5 --duration 1 --quiet --out " + data, &out), 0) << out;
+  const std::string png = out_dir_ + "/c5.png";
+  ASSERT_EQ(Run("render --scene corridor --data " + data + " --size 320x240 --snapshot 0.5 --out " + png, &out), 0)
+      << out;
+  EXPECT_EQ(uwb::testing::ReadFile(png).substr(1, 3), "PNG");
+  const std::string results = dir_ + "/c5-loc.csv";
+  uwb::testing::WriteFile(results, ResultsFromTruth(data, 0, 0));
+  const std::string plots = out_dir_ + "/plots";
+  ASSERT_EQ(Run("plot --results " + results + " --data " + data + " --scene corridor --out " + plots, &out), 0) << out;
+  EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("scene corridor, anchors 5"), std::string::npos);
+  // An explicit --anchors still wins, and is still checked against the data.
+  EXPECT_EQ(Run("plot --results " + results + " --data " + data + " --scene corridor --anchors 9 --out " + plots, &out),
+            2) << out;
+  EXPECT_NE(out.find("layout '9'"), std::string::npos) << out;
+  // Without the run metadata (a real log), the layout whose positions match the CSV's anchors.
+  ASSERT_EQ(std::remove((data + ".meta.json").c_str()), 0);
+  ASSERT_EQ(Run("plot --results " + results + " --data " + data + " --scene corridor --out " + plots, &out), 0) << out;
+  EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("scene corridor, anchors 5"), std::string::npos);
+  // And a log whose anchors match no layout is drawn with its own, named after the file.
+  const std::string moved = uwb::testing::ReadFile(data);
+  const std::string shifted = dir_ + "/shifted.csv";
+  {
+    // Anchor 0's x moved by 2 m in every row: no layout of the corridor has it there.
+    std::istringstream in(moved);
+    std::string line, text;
+    std::getline(in, line);
+    text = line + "\n";
+    const std::vector<std::string> header = core::SplitList(line, ',');
+    size_t id_col = 0, x_col = 0;
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == "anchor_id") id_col = i;
+      if (header[i] == "anchor_x") x_col = i;
+    }
+    while (std::getline(in, line)) {
+      std::vector<std::string> f = core::SplitList(line, ',');
+      if (f.size() > x_col && f[id_col] == "0") f[x_col] = std::to_string(std::atof(f[x_col].c_str()) + 2.0);
+      for (size_t i = 0; i < f.size(); ++i) text += (i ? "," : "") + f[i];
+      text += "\n";
+    }
+    uwb::testing::WriteFile(shifted, text);
+  }
+  ASSERT_EQ(Run("plot --results " + results + " --data " + shifted + " --scene corridor --out " + plots, &out), 0)
+      << out;
+  EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("anchors from shifted.csv"), std::string::npos);
+}
+
+TEST_F(RenderCli, PlotComparesRunsOnOneCdfAndOneTable) {
+  std::string gnuplot;
+  ASSERT_TRUE(core::FindExecutable("gnuplot", &gnuplot)) << "gnuplot not on PATH: install it with scripts/setup.sh";
+  std::string out;
+  const std::string worse = dir_ + "/worse.csv";
+  // The same track 0.5 m off with half its epochs failed.
+  std::string text = ResultsFromTruth(data_, 0.3, 0.0);
+  std::istringstream in(text);
+  std::string line, failed;
+  int k = 0;
+  while (std::getline(in, line)) {
+    if (k++ % 2 == 0 || line.rfind("t_s", 0) == 0) {
+      failed += line + "\n";
+    } else {
+      failed += line.substr(0, line.find(",nwls,")) + ",nwls,,,,too_few_anchors,2,\n";
+    }
+  }
+  uwb::testing::WriteFile(worse, failed);
+  const std::string plots = out_dir_ + "/cmp";
+  ASSERT_EQ(Run("plot --results " + results_ + "," + worse + " --labels full,lossy --out " + plots, &out), 0) << out;
+  EXPECT_TRUE(uwb::testing::FileExists(plots + "/error_cdf_compare.png"));
+  const std::string md = uwb::testing::ReadFile(plots + "/summary.md");
+  EXPECT_EQ(md.rfind("| run | method | epochs | ok | availability | mean [m] | median [m] | p95 [m] |\n", 0), 0u) << md;
+  EXPECT_NE(md.find("| full | nwls | 100 | 100 | 1.000 | 0.200 | 0.200 | 0.200 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| lossy | nwls | 100 | 50 | 0.500 |"), std::string::npos) << md;
+  const std::string csv = uwb::testing::ReadFile(plots + "/summary.csv");
+  EXPECT_NE(csv.find("\nfull,nwls,100,100,1.000,0.200,0.200,0.200\n"), std::string::npos) << csv;
+  // Default labels: the file names.
+  ASSERT_EQ(Run("plot --results " + results_ + "," + worse + " --out " + plots, &out), 0) << out;
+  EXPECT_NE(uwb::testing::ReadFile(plots + "/summary.csv").find("\nworse,nwls,"), std::string::npos);
+
+  const std::string bad = dir_ + "/bad.csv";
+  uwb::testing::WriteFile(bad, "t_s,method,x,y,z,status,n_anchors,error_m\n0.0,nwls,1,2,0.8,maybe,4,0.1\n");
+  struct Row {
+    std::string args, expect;
+  };
+  const std::string none = out_dir_ + "/none";
+  const std::vector<Row> rows = {
+      {"plot --results " + results_ + "," + worse + " --labels one --out " + none, "--labels"},
+      {"plot --results " + results_ + "," + bad + " --labels a,b --out " + none, "bad.csv"},
+      {"plot --results " + results_ + "," + worse + " --labels a,b --data " + data_ + " --out " + none, "data"},
+      {"plot --results " + results_ + ", --labels a,b --out " + none, "results"},
+  };
+  for (const Row& r : rows) {
+    EXPECT_EQ(Run(r.args, &out), 2) << r.args << "\n" << out;
+    EXPECT_NE(out.find("uwbsim: error:"), std::string::npos) << r.args << "\n" << out;
+    EXPECT_NE(out.find(r.expect), std::string::npos) << r.args << "\n" << out;
+    EXPECT_FALSE(uwb::testing::FileExists(none)) << r.args;
+  }
 }
 
 }  // namespace
