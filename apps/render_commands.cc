@@ -75,6 +75,9 @@ void RunPlot(PlotArgs& args) {
   const std::vector<std::string> written = pipeline::Plot(args.job);
   if (args.quiet) return;
   for (const auto& w : written) std::fprintf(stderr, "plot: %s (+ .csv, .gp)\n", w.c_str());
+  if (!args.job.compare_results.empty()) {
+    std::fprintf(stderr, "plot: %s/summary.md (+ summary.csv)\n", args.job.plot.out_dir.c_str());
+  }
 }
 
 }  // namespace

@@ -516,6 +516,7 @@ class GlFrameRenderer final : public FrameRenderer {
     const float f = static_cast<float>(options_.font_px);
     const float dark[4] = {0.10f, 0.10f, 0.12f, 1.f};
     const float halo[4] = {1.f, 1.f, 1.f, 0.80f};
+    placed_tips_.clear();
     for (const Trail& trail : content_.trails) {
       const auto end = std::upper_bound(trail.t_s.begin(), trail.t_s.end(), t_s);
       if (end == trail.t_s.begin()) continue;
@@ -524,8 +525,17 @@ class GlFrameRenderer final : public FrameRenderer {
       if (options_.trail_s > 0 && t_s - trail.t_s[k] > options_.trail_s) continue;
       internal::EdgeArrow arrow;
       if (!internal::EdgeArrowFor(pane, layout_.height_px, trail.points_W[k], 1.2 * f, &arrow)) continue;
-      const Eigen::Vector2f tip = arrow.tip_px.cast<float>(), d = arrow.direction.cast<float>();
+      Eigen::Vector2f tip = arrow.tip_px.cast<float>();
+      const Eigen::Vector2f d = arrow.direction.cast<float>();
       const Eigen::Vector2f n(-d.y(), d.x());
+      // Estimates off in the same direction would stack their arrows: move later ones along the edge.
+      for (int tries = 0; tries < 8; ++tries) {
+        const bool clash = std::any_of(placed_tips_.begin(), placed_tips_.end(),
+                                       [&](const Eigen::Vector2f& q) { return (q - tip).norm() < 2.2f * f; });
+        if (!clash) break;
+        tip += 2.2f * f * n;
+      }
+      placed_tips_.push_back(tip);
       const float len = 1.7f * f, half = 0.65f * f;
       const Eigen::Vector2f b0 = tip - len * d + half * n, b1 = tip - len * d - half * n;
       glColor4f(trail.rgba[0], trail.rgba[1], trail.rgba[2], 1.f);
@@ -717,6 +727,7 @@ class GlFrameRenderer final : public FrameRenderer {
   std::vector<GLuint> walls_lists_;  // per layout_.panes entry: its translucent solids, sorted for its camera
   std::vector<LegendEntry> legend_;
   internal::LegendBox legend_box_;
+  mutable std::vector<Eigen::Vector2f> placed_tips_;  // per pane and frame: the off-screen arrows drawn so far
   internal::LegendRows legend_rows_;  // `both`: the entries in the band under the panes
   Eigen::Vector2f legend_xy_ = Eigen::Vector2f(10.f, 10.f);  // top-left frame pixel of the legend
   std::string hud_;

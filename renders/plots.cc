@@ -108,6 +108,7 @@ std::string PlotErrorCdfComparison(const std::vector<LabeledRun>& runs, const Pl
   std::vector<std::string> method_order;  // colour per method, the same in every run
   std::string csv = "series,error_m,cdf\n";
   std::vector<std::string> clauses;
+  double x_cut_m = 0.0, x_max_m = 0.0;  // the largest 99th percentile and the largest error of any curve
   for (size_t r = 0; r < runs.size(); ++r) {
     const LabeledRun& run = runs[r];
     if (run.label.find_first_of(",\n\r") != std::string::npos) {
@@ -122,6 +123,8 @@ std::string PlotErrorCdfComparison(const std::vector<LabeledRun>& runs, const Pl
       const size_t colour = static_cast<size_t>(it - method_order.begin()) + 1;
       if (it == method_order.end()) method_order.push_back(t.method);
       const std::string series = run.label + ": " + t.method;
+      x_cut_m = std::max(x_cut_m, cdf.x[static_cast<size_t>(0.99 * static_cast<double>(cdf.x.size() - 1))]);
+      x_max_m = std::max(x_max_m, cdf.x.back());
       csv += series + ",0.0000,0.0000\n";
       for (size_t i = 0; i < cdf.x.size(); ++i) {
         csv += series + ",";
@@ -138,7 +141,20 @@ std::string PlotErrorCdfComparison(const std::vector<LabeledRun>& runs, const Pl
   if (clauses.empty()) core::ThrowInputError("results", "expected at least one run to compare");
   std::string s = ScriptHeader("error_cdf_compare", o, Title("CDF of localization error, runs compared", o));
   s += "set xlabel 'Localization error [m]'\nset ylabel 'Cumulative probability'\n";
-  s += "set yrange [0:1.02]\nset xrange [0:*]\nset key bottom right\n";
+  s += "set yrange [0:1.02]\nset key bottom right\n";
+  // A comparison is read where the curves differ: up to the largest 99th percentile (+10 %), not out to
+  // the longest tail; the figure says where it was cut.
+  const double cut_m = 1.1 * x_cut_m;
+  if (cut_m > 0.0 && cut_m < x_max_m) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "set xrange [0:%.3f]\nset label 1 'x axis cut at 1.1 x the largest 99th percentile; "
+                  "largest error %.2f m' at graph 0.98, graph 0.3 right font ',10'\n",
+                  cut_m, x_max_m);
+    s += line;
+  } else {
+    s += "set xrange [0:*]\n";
+  }
   std::string plot = "plot ";
   for (size_t i = 0; i < clauses.size(); ++i) plot += (i ? ", \\\n     " : "") + clauses[i];
   s += plot + "\n";

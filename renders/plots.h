@@ -40,7 +40,8 @@ struct LabeledRun {
 };
 
 // The error CDFs of several runs on one figure: a curve per run and method, titled "<label>: <method>",
-// coloured by method (the same colour in every run) and dashed by run. Writes
+// coloured by method (the same colour in every run) and dashed by run; the x axis ends at 1.1 times the
+// largest 99th percentile of any curve when that cuts a tail, with a note giving the largest error. Writes
 // error_cdf_compare.{csv,gp,png}; returns the PNG path. Throws core::InputError for a label with a comma
 // or newline, a run without a finite error, or when gnuplot fails.
 std::string PlotErrorCdfComparison(const std::vector<LabeledRun>& runs, const PlotOptions& options);

@@ -195,7 +195,20 @@ TEST(Plots, ComparisonOverlaysEveryRunsCdfsColouredByMethodDashedByRun) {
   const std::string gp = uwb::testing::ReadFile(dir + "/error_cdf_compare.gp");
   EXPECT_NE(gp.find("lt 2 dt 2 title 'sparse 5: wls_paper'"), std::string::npos) << gp;
   EXPECT_NE(gp.find("lt 1 dt 1 title 'default: nwls'"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("x axis cut"), std::string::npos) << gp;  // no long tail: the whole range
   EXPECT_THROW(PlotErrorCdfComparison({{"a,b", TwoMethods()}}, Options(dir)), core::InputError);
+  // One 50 m outlier among 200 errors under 0.5 m: the axis ends at 1.1 x the 99th percentile, and says so.
+  MethodTrack tail;
+  tail.method = "nwls";
+  for (int i = 0; i < 200; ++i) {
+    tail.t_s.push_back(0.1 * i);
+    tail.p_W.push_back({1, 1, 0});
+    tail.error_m.push_back(i == 100 ? 50.0 : 0.1 + 0.002 * i);
+  }
+  PlotErrorCdfComparison({{"A", {tail}}, {"B", TwoMethods()}}, Options(dir));
+  const std::string cut = uwb::testing::ReadFile(dir + "/error_cdf_compare.gp");
+  EXPECT_NE(cut.find("set xrange [0:0.5"), std::string::npos) << cut;  // 1.1 x about 0.5 m
+  EXPECT_NE(cut.find("largest error 50.00 m"), std::string::npos) << cut;
 }
 
 TEST(Plots, ErrorCdfNeedsSomeErrors) {
