@@ -125,7 +125,8 @@ void AddPlotCommand(CLI::App& app) {
       "error_cdf (Figs. 7b/8b), trajectory (Figs. 7a/8a), error_over_time, spearman heatmap (Fig. 3, the same\n"
       "numbers as `uwbsim features`). Titles name the scene and layout of the data's run metadata, or --scene.\n"
       "The trajectory is framed on the floor plan, anchors and truth; fixes outside are counted and drawn on the\n"
-      "border; lines break at failed epochs and time gaps, and failed epochs are ticks under the error over time.\n"
+      "border; lines break at failed epochs, time gaps and estimator jumps, and failed epochs are ticks under the\n"
+      "error over time.\n"
       "Without --anchors, the anchors are the data's (its run metadata's layout, or the positions in the CSV).\n"
       "Comparing runs or layouts: --results a.csv,b.csv --labels A,B draws their CDFs on one figure\n"
       "(error_cdf_compare.png) and writes summary.md and summary.csv (epochs, availability, mean, median, p95).");

@@ -158,6 +158,19 @@ TEST(Plots, TrajectoryBreaksAtGapsFramesTheRoomAndCountsOutliers) {
   EXPECT_TRUE(IsPng(dir + "/trajectory.png"));
 }
 
+TEST(Plots, SameInputsGiveTheSameBytes) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  const std::string a = uwb::testing::MakeTempDir(), b = uwb::testing::MakeTempDir();
+  for (const std::string& dir : {a, b}) {
+    PlotTrajectory({GappyTrack()}, {0.0, 0.1}, {{1, 1, 0.7}, {1.1, 1, 0.7}}, {{0, {0.0, 0.0, 2.4}}}, Options(dir));
+    PlotErrorOverTime({GappyTrack()}, Options(dir));
+  }
+  for (const char* file : {"trajectory.csv", "trajectory.gp", "trajectory.png", "error_over_time.csv",
+                           "error_over_time.gp", "error_over_time.png"}) {
+    EXPECT_EQ(uwb::testing::ReadFile(a + "/" + file), uwb::testing::ReadFile(b + "/" + file)) << file;
+  }
+}
+
 TEST(Plots, TrajectoryWithoutOutliersHasNoOutlierNote) {
   ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
   const std::string dir = uwb::testing::MakeTempDir();
