@@ -66,8 +66,8 @@ renders::SpearmanMatrix SpearmanFor(const core::MeasurementLog& log) {
 // - metadata naming this scene and a layout it lacks (a planned layout file given to generate): the
 //   scene with the data's anchors, under the metadata's layout name;
 // - metadata naming another scene: the default layout (CheckInputsMatchScene then says what is wrong);
-// - no metadata (a real log): the layout whose anchors all lie within 1 cm of the data's, else the scene
-//   with the data's own anchors, named after the file.
+// - no metadata (a real log): the layout with the fewest anchors among those holding every anchor of the
+//   data within 1 cm, else the scene with the data's own anchors, named after the file.
 core::StaticSceneSnapshot SnapshotForData(const sim::Scene& scene, const std::string& layout,
                                           const renders::RenderData& data, const std::string& data_path) {
   if (!layout.empty() || data.rows.empty()) return sim::MakeStaticSceneSnapshot(scene, layout);
@@ -85,13 +85,17 @@ core::StaticSceneSnapshot SnapshotForData(const sim::Scene& scene, const std::st
     snap.layout_name = data.layout_name;
     return snap;
   }
+  // The tightest layout that has every anchor of the data: a 5-anchor run is drawn with the 5-anchor
+  // layout even when a 9-anchor one contains the same five.
+  const sim::AnchorLayout* best = nullptr;
   for (const sim::AnchorLayout& l : scene.layouts) {
     const bool all_match = std::all_of(in_data.begin(), in_data.end(), [&](const core::Anchor& a) {
       return std::any_of(l.anchors.begin(), l.anchors.end(),
                          [&](const core::Anchor& b) { return b.id == a.id && (b.p_WA - a.p_WA).norm() <= 0.01; });
     });
-    if (all_match) return sim::MakeStaticSceneSnapshot(scene, l.name);
+    if (all_match && (best == nullptr || l.anchors.size() < best->anchors.size())) best = &l;
   }
+  if (best != nullptr) return sim::MakeStaticSceneSnapshot(scene, best->name);
   core::StaticSceneSnapshot snap = sim::MakeStaticSceneSnapshot(scene, "");
   snap.anchors = in_data;
   snap.layout_name = "from " + std::filesystem::path(data_path).filename().string();

@@ -187,6 +187,31 @@ TEST_F(RenderCli, WithoutAnchorsTheLayoutComesFromTheData) {
   EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("anchors from shifted.csv"), std::string::npos);
 }
 
+TEST_F(RenderCli, WithoutMetadataTheTightestMatchingLayoutIsChosen) {
+  // The office with a 6-anchor layout listed before its default: both hold the default run's five
+  // anchors, and the run is drawn with the five, not with one anchor that never reports.
+  std::string yaml = uwb::testing::ReadFile(uwb::testing::SourceDir() + "/scenes/office.yaml");
+  const std::string key = "anchor_layouts:\n";
+  const size_t at = yaml.find(key);
+  ASSERT_NE(at, std::string::npos);
+  yaml.insert(at + key.size(),
+              "  superset:\n"
+              "    - {id: 0, position: [4.5, 0.5, 2.4]}\n"
+              "    - {id: 1, position: [11.5, 0.5, 2.7]}\n"
+              "    - {id: 2, position: [11.5, 7.5, 2.1]}\n"
+              "    - {id: 3, position: [4.5, 7.5, 2.9]}\n"
+              "    - {id: 4, position: [8.0, 0.4, 1.9]}\n"
+              "    - {id: 5, position: [1.0, 4.0, 2.5]}\n");
+  const std::string scene = dir_ + "/office6.yaml";
+  uwb::testing::WriteFile(scene, yaml);
+  ASSERT_EQ(std::remove((data_ + ".meta.json").c_str()), 0);
+  std::string out;
+  const std::string plots = out_dir_ + "/plots";
+  ASSERT_EQ(Run("plot --results " + results_ + " --data " + data_ + " --scene " + scene + " --out " + plots, &out), 0)
+      << out;
+  EXPECT_NE(uwb::testing::ReadFile(plots + "/trajectory.gp").find("anchors default"), std::string::npos);
+}
+
 TEST_F(RenderCli, PlotComparesRunsOnOneCdfAndOneTable) {
   std::string gnuplot;
   ASSERT_TRUE(core::FindExecutable("gnuplot", &gnuplot)) << "gnuplot not on PATH: install it with scripts/setup.sh";
