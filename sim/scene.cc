@@ -266,6 +266,136 @@ void CheckPathAvoidsSolids(const Ctx& ctx, const Scene& scene, const Trajectory&
   }
 }
 
+// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
+void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
+                       const std::vector<std::string>& known) {
+  if (!node.IsMap()) return;
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
+             "unknown key, expected " + core::JoinList(known, " or "));
+  }
+}
+
+// Orientation of c about the line a -> b: > 0 left, < 0 right, 0 on it.
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+// True when the closed segments p1-p2 and q1-q2 share a point (touching and collinear overlap included).
+bool SegmentsTouch(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Vector2d& q1,
+                   const Eigen::Vector2d& q2) {
+  const double d1 = Cross(q1, q2, p1), d2 = Cross(q1, q2, p2), d3 = Cross(p1, p2, q1), d4 = Cross(p1, p2, q2);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  const auto on = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, double d) {
+    return d == 0.0 && c.x() >= std::min(a.x(), b.x()) && c.x() <= std::max(a.x(), b.x()) &&
+           c.y() >= std::min(a.y(), b.y()) && c.y() <= std::max(a.y(), b.y());
+  };
+  return on(q1, q2, p1, d1) || on(q1, q2, p2, d2) || on(p1, p2, q1, d3) || on(p1, p2, q2, d4);
+}
+
+double SignedArea(const std::vector<Eigen::Vector2d>& polygon) {
+  double twice = 0.0;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * twice;
+}
+
+// Smallest zone the loader accepts, m^2: a zone is a region a robot or a person can be in.
+constexpr double kMinZoneAreaM2 = 1e-6;
+
+// zones[i]: {name, rect: [[x0, y0], [x1, y1]]} or {name, polygon: [[x, y], ...]} (scenes/README.md).
+Zone ParseZone(const Ctx& ctx, const YAML::Node& z, const std::string& f) {
+  if (!z.IsMap()) ctx.Fail(z, f, "expected a map {name, rect: [[x0, y0], [x1, y1]]} or {name, polygon: [[x, y], ...]}");
+  RefuseUnknownKeys(ctx, z, f, {"name", "rect", "polygon"});
+  Zone zone;
+  zone.name = ctx.String(ctx.Require(z, "name", f), f + ".name");
+  if (zone.name.empty()) ctx.Fail(z["name"], f + ".name", "expected a non-empty name");
+  if (static_cast<bool>(z["rect"]) == static_cast<bool>(z["polygon"])) {
+    ctx.Fail(z, f, "zone '" + zone.name + "': expected exactly one of rect: [[x0, y0], [x1, y1]] or polygon: [[x, y], ...]");
+  }
+  if (z["rect"]) {
+    const YAML::Node rect = z["rect"];
+    if (!rect.IsSequence() || rect.size() != 2) {
+      ctx.Fail(rect, f + ".rect", "expected two opposite corners [[x0, y0], [x1, y1]], metres");
+    }
+    const Eigen::Vector2d a = ctx.Vector(rect[0], f + ".rect[0]", 2);
+    const Eigen::Vector2d b = ctx.Vector(rect[1], f + ".rect[1]", 2);
+    const Eigen::Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+    if ((hi - lo).minCoeff() <= 0.0) {
+      ctx.Fail(rect, f + ".rect", "zone '" + zone.name + "': " + Point(a) + " and " + Point(b) +
+                                      " span no area, expected corners that differ in both x and y");
+    }
+    zone.polygon_W = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+    return zone;
+  }
+  const YAML::Node poly = ctx.Sequence(z["polygon"], f + ".polygon");
+  for (size_t i = 0; i < poly.size(); ++i) {
+    zone.polygon_W.push_back(ctx.Vector(poly[i], f + ".polygon[" + std::to_string(i) + "]", 2));
+  }
+  const size_t n = zone.polygon_W.size();
+  if (n < 3) ctx.Fail(poly, f + ".polygon", "expected at least 3 vertices, got " + std::to_string(n));
+  for (size_t i = 0; i < n; ++i) {
+    if ((zone.polygon_W[(i + 1) % n] - zone.polygon_W[i]).norm() < 1e-9) {
+      const size_t j = (i + 1) % n;
+      ctx.Fail(poly[j], f + ".polygon[" + std::to_string(j) + "]",
+               j == 0 ? "the last vertex repeats the first, expected an open list (the closing edge is implied)"
+                      : "repeats the previous vertex, expected distinct consecutive vertices");
+    }
+  }
+  // Simple: no two edges meet except consecutive ones at their shared vertex, and those do not fold back.
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = zone.polygon_W[i];
+    const Eigen::Vector2d& b = zone.polygon_W[(i + 1) % n];
+    for (size_t j = i + 1; j < n; ++j) {
+      const Eigen::Vector2d& c = zone.polygon_W[j];
+      const Eigen::Vector2d& d = zone.polygon_W[(j + 1) % n];
+      const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
+      bool bad = false;
+      if (adjacent) {
+        // Shared vertex: b == c (j == i + 1) or a == d (the closing pair). Bad when the edges overlap.
+        const Eigen::Vector2d& shared = j == i + 1 ? b : a;
+        const Eigen::Vector2d& p = j == i + 1 ? a : b;
+        const Eigen::Vector2d& q = j == i + 1 ? d : c;
+        bad = Cross(p, shared, q) == 0.0 && (p - shared).dot(q - shared) > 0.0;
+      } else {
+        bad = SegmentsTouch(a, b, c, d);
+      }
+      if (bad) {
+        ctx.Fail(poly[j], f + ".polygon",
+                 "zone '" + zone.name + "': edges " + std::to_string(i) + "-" + std::to_string((i + 1) % n) + " and " +
+                     std::to_string(j) + "-" + std::to_string((j + 1) % n) +
+                     " cross or overlap, expected a simple polygon (vertices in order round its boundary)");
+      }
+    }
+  }
+  const double area = SignedArea(zone.polygon_W);
+  if (std::abs(area) < kMinZoneAreaM2) {
+    ctx.Fail(poly, f + ".polygon", "zone '" + zone.name + "' has no area (collinear vertices), expected a region of the floor");
+  }
+  if (area < 0.0) std::reverse(zone.polygon_W.begin(), zone.polygon_W.end());
+  return zone;
+}
+
+void ParseZones(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
+  if (!root["zones"]) return;
+  const YAML::Node zones = ctx.Sequence(root["zones"], "zones");
+  for (size_t i = 0; i < zones.size(); ++i) {
+    const std::string f = "zones[" + std::to_string(i) + "]";
+    Zone zone = ParseZone(ctx, zones[i], f);
+    for (const Zone& other : scene->zones) {
+      if (other.name == zone.name) {
+        ctx.Fail(zones[i]["name"], f + ".name", "duplicate zone name '" + zone.name + "', expected unique names");
+      }
+    }
+    scene->zones.push_back(std::move(zone));
+  }
+}
+
 // One layout: a list of >= 3 anchors with unique ids in 0..255, each in free space (inside no wall or
 // obstacle of `scene`).
 AnchorLayout ParseLayout(const Ctx& ctx, const std::string& name, const YAML::Node& node, const Scene& scene) {
@@ -316,18 +446,6 @@ YAML::Node LoadYaml(const std::string& text, const std::string& source) {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     ThrowInputError(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
-  }
-}
-
-// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
-void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
-                       const std::vector<std::string>& known) {
-  if (!node.IsMap()) return;
-  for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
-             "unknown key, expected " + core::JoinList(known, " or "));
   }
 }
 
@@ -405,6 +523,40 @@ const Trajectory& Scene::FindTrajectory(const std::string& trajectory) const {
   ThrowInputError(source, "trajectory '" + trajectory + "' not found, expected one of: " + known);
 }
 
+bool Zone::Contains(double x_m, double y_m) const {
+  const Eigen::Vector2d p(x_m, y_m);
+  const size_t n = polygon_W.size();
+  bool inside = false;
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Eigen::Vector2d& a = polygon_W[j];
+    const Eigen::Vector2d& b = polygon_W[i];
+    // On an edge counts as inside.
+    const Eigen::Vector2d ab = b - a;
+    const double u = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    if ((a + u * ab - p).norm() <= 1e-9) return true;
+    // Crossing number: edges that straddle the horizontal line through p, crossing it right of p.
+    if ((a.y() > y_m) != (b.y() > y_m) && x_m < a.x() + (y_m - a.y()) * ab.x() / ab.y()) inside = !inside;
+  }
+  return inside;
+}
+
+double Zone::Area() const { return std::abs(SignedArea(polygon_W)); }
+
+Eigen::AlignedBox2d Zone::Bounds() const {
+  Eigen::AlignedBox2d box;
+  for (const Eigen::Vector2d& p : polygon_W) box.extend(p);
+  return box;
+}
+
+const Zone& Scene::FindZone(const std::string& zone) const {
+  std::string known;
+  for (const Zone& z : zones) {
+    if (z.name == zone) return z;
+    known += (known.empty() ? "" : ", ") + z.name;
+  }
+  ThrowInputError(source, "zone '" + zone + "' not found, expected one of: " + (known.empty() ? "(the scene has no zones)" : known));
+}
+
 Eigen::AlignedBox3d Scene::Bounds() const {
   Eigen::AlignedBox3d box;
   for (const auto* solids : {&walls, &obstacles}) {
@@ -479,6 +631,8 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   if (!trajectory_found) {
     ctx.Fail(root["default_trajectory"], "default_trajectory", "unknown trajectory '" + scene.default_trajectory + "'");
   }
+
+  ParseZones(ctx, root, &scene);
 
   if (root["people"]) {
     const YAML::Node people = ctx.Sequence(root["people"], "people");

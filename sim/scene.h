@@ -42,6 +42,24 @@ struct Person {
   Trajectory path;         // loop is always true
 };
 
+// A named region of the floor (YAML `zones:`), for per-zone statistics (coverage of an aisle, a room).
+// Given as an axis-aligned rectangle or as a simple polygon; stored as a polygon either way.
+struct Zone {
+  std::string name;
+  // x, y in W, metres: >= 3 vertices of a simple (not self-intersecting) polygon, counter-clockwise (the
+  // loader reorders a clockwise one), not closed (the last vertex is not the first again). A rectangle
+  // [[x0, y0], [x1, y1]] is stored as (x0, y0), (x1, y0), (x1, y1), (x0, y1).
+  std::vector<Eigen::Vector2d> polygon_W;
+
+  // True when (x_m, y_m) in W is inside the polygon or on its boundary (within 1e-9 m), so a point on the
+  // edge two zones share belongs to both.
+  bool Contains(double x_m, double y_m) const;
+  // Area of the polygon, m^2 (> 0 for a zone the loader accepted).
+  double Area() const;
+  // Axis-aligned bounds of the polygon, metres in W.
+  Eigen::AlignedBox2d Bounds() const;
+};
+
 struct AnchorLayout {
   std::string name;
   std::vector<core::Anchor> anchors;  // >= 3, ids unique
@@ -58,6 +76,7 @@ struct Scene {
   std::vector<Trajectory> trajectories;
   std::string default_trajectory;
   std::vector<Person> people;
+  std::vector<Zone> zones;  // optional; names unique
   // The robot's footprint for the path check (YAML `robot_radius`, `robot_height`): the radius of the
   // circle around the base that contains it, metres, and its height above the floor, metres. The defaults
   // fit robots/diff_drive.urdf: a 0.50 x 0.40 m base (half-diagonal 0.32 m; the wheels stay inside it) and
@@ -70,6 +89,8 @@ struct Scene {
   // Throws core::InputError naming the scene file and the available names when absent.
   const AnchorLayout& Layout(const std::string& name) const;
   const Trajectory& FindTrajectory(const std::string& name) const;
+  // Throws core::InputError naming the scene file and the zones it has when absent.
+  const Zone& FindZone(const std::string& name) const;
   // Axis-aligned bounds of walls and obstacles.
   Eigen::AlignedBox3d Bounds() const;
 };

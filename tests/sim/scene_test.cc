@@ -216,7 +216,33 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"robot_radius_negative", "trajectories:", "robot_radius: -0.3\ntrajectories:",
                  "robot_radius: expected a positive number, got '-0.3'"},
         BadScene{"robot_height_zero", "trajectories:", "robot_height: 0\ntrajectories:",
-                 "robot_height: expected a positive number, got '0'"}),
+                 "robot_height: expected a positive number, got '0'"},
+        BadScene{"zone_duplicate_name", "people:", "zones:\n  - {name: a, rect: [[1, 1], [2, 2]]}\n  - {name: a, rect: [[3, 3], [4, 4]]}\npeople:",
+                 "bad.yaml:22: zones[1].name: duplicate zone name 'a', expected unique names"},
+        BadScene{"zone_flat_rect", "people:", "zones:\n  - {name: a, rect: [[1, 1], [4, 1]]}\npeople:",
+                 "zones[0].rect: zone 'a': (1, 1) and (4, 1) span no area, expected corners that differ in both x and y"},
+        BadScene{"zone_rect_one_corner", "people:", "zones:\n  - {name: a, rect: [[1, 1]]}\npeople:",
+                 "zones[0].rect: expected two opposite corners [[x0, y0], [x1, y1]], metres"},
+        BadScene{"zone_two_vertices", "people:", "zones:\n  - {name: a, polygon: [[1, 1], [2, 2]]}\npeople:",
+                 "zones[0].polygon: expected at least 3 vertices, got 2"},
+        BadScene{"zone_bow_tie", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [2, 2], [2, 0], [0, 2]]}\npeople:",
+                 "zones[0].polygon: zone 'a': edges 0-1 and 2-3 cross or overlap, expected a simple polygon"},
+        BadScene{"zone_collinear", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 1], [3, 3]]}\npeople:",
+                 "zones[0].polygon: zone 'a': edges 0-1 and 2-0 cross or overlap"},
+        BadScene{"zone_closed_list", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 0], [1, 1], [0, 0]]}\npeople:",
+                 "zones[0].polygon[0]: the last vertex repeats the first"},
+        BadScene{"zone_both_shapes", "people:", "zones:\n  - {name: a, rect: [[0, 0], [1, 1]], polygon: [[0, 0], [1, 0], [1, 1]]}\npeople:",
+                 "zones[0]: zone 'a': expected exactly one of rect"},
+        BadScene{"zone_neither_shape", "people:", "zones:\n  - {name: a}\npeople:",
+                 "zones[0]: zone 'a': expected exactly one of rect"},
+        BadScene{"zone_unknown_key", "people:", "zones:\n  - {name: a, rectangle: [[0, 0], [1, 1]]}\npeople:",
+                 "zones[0].rectangle: unknown key, expected name or rect or polygon"},
+        BadScene{"zone_without_name", "people:", "zones:\n  - {rect: [[0, 0], [1, 1]]}\npeople:",
+                 "zones[0].name: missing required field"},
+        BadScene{"zone_bad_vertex", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 0], [1]]}\npeople:",
+                 "zones[0].polygon[2]: expected a list of 2 numbers"},
+        BadScene{"zones_not_a_list", "people:", "zones:\n  a: [[0, 0], [1, 1]]\npeople:",
+                 "zones: expected a list"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 TEST(SceneLoader, PassableSolidsMayBeCrossedAndStillAttenuate) {
@@ -265,6 +291,47 @@ TEST(SceneLoader, SolidsAboveTheMoverDoNotBlockItsPath) {
   }
   text.replace(text.find("[[3, 2.5], [7, 2.5]]"), 20, "[[3, 1.2], [7, 1.2]]");
   EXPECT_NO_THROW(ParseScene(text, "slab.yaml"));
+}
+
+TEST(SceneZones, RectanglesAndPolygonsContainTheirPointsAndEdges) {
+  std::string text = kGoodScene;
+  text.replace(text.find("people:"), 7,
+               "zones:\n"
+               "  - {name: south, rect: [[8, 3], [1, 1]]}\n"                               // corners in any order
+               "  - {name: ell, polygon: [[0, 4], [0, 9], [4, 9], [4, 8], [1, 8], [1, 4]]}\n"  // clockwise, concave
+               "people:");
+  const Scene scene = ParseScene(text, "zones.yaml");
+  ASSERT_EQ(scene.zones.size(), 2u);
+  const Zone& south = scene.FindZone("south");
+  EXPECT_EQ(south.polygon_W.size(), 4u);
+  EXPECT_TRUE(south.polygon_W[0].isApprox(Eigen::Vector2d(1, 1)));  // stored from the lower-left corner
+  EXPECT_DOUBLE_EQ(south.Area(), 14.0);
+  EXPECT_TRUE(south.Contains(4, 2));
+  EXPECT_TRUE(south.Contains(1, 2));    // on the west edge
+  EXPECT_TRUE(south.Contains(8, 3));    // a corner
+  EXPECT_FALSE(south.Contains(8.01, 2));
+  EXPECT_FALSE(south.Contains(4, 0.99));
+  const Zone& ell = scene.FindZone("ell");
+  EXPECT_DOUBLE_EQ(ell.Area(), 8.0);  // the stem 1 x 5 m and the foot 3 x 1 m
+  double twice_signed_area = 0.0;
+  for (size_t i = 0; i < ell.polygon_W.size(); ++i) {
+    const Eigen::Vector2d& a = ell.polygon_W[i];
+    const Eigen::Vector2d& b = ell.polygon_W[(i + 1) % ell.polygon_W.size()];
+    twice_signed_area += a.x() * b.y() - b.x() * a.y();
+  }
+  EXPECT_DOUBLE_EQ(twice_signed_area, 16.0);  // reordered counter-clockwise
+  EXPECT_TRUE(ell.Contains(0.5, 6));    // in the stem
+  EXPECT_TRUE(ell.Contains(3, 8.5));    // in the foot
+  EXPECT_FALSE(ell.Contains(3, 6));     // in the notch: inside the bounds, outside the polygon
+  EXPECT_TRUE(ell.Contains(2, 8));      // on the inner edge
+  EXPECT_TRUE(ell.Bounds().isApprox(Eigen::AlignedBox2d(Eigen::Vector2d(0, 4), Eigen::Vector2d(4, 9))));
+  try {
+    scene.FindZone("north");
+    ADD_FAILURE() << "found a zone the scene lacks";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("zone 'north' not found, expected one of: south, ell"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(ParseScene(kGoodScene, "good.yaml").zones.empty());  // zones are optional
 }
 
 TEST(FootprintDistance, BoxCylinderAndYaw) {
