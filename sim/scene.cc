@@ -90,49 +90,94 @@ struct Ctx {
   }
 };
 
-int MaterialOrFail(const Ctx& ctx, const Scene& scene, const YAML::Node& node, const std::string& field) {
-  const std::string name = ctx.String(node, field);
-  const int index = scene.MaterialIndex(name);
-  if (index < 0) {
-    std::string known;
-    for (const Material& m : scene.materials) known += (known.empty() ? "" : ", ") + m.name;
-    ctx.Fail(node, field, "unknown material '" + name + "', expected one of: " + known);
+// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
+void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
+                       const std::vector<std::string>& known) {
+  if (!node.IsMap()) return;
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
+             "unknown key, expected " + core::JoinList(known, " or "));
   }
-  return index;
 }
 
-void ParseMaterials(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
-  const YAML::Node materials = ctx.Require(root, "materials", "");
-  if (!materials.IsMap() || materials.size() == 0) ctx.Fail(materials, "materials", "expected a non-empty map of name: {...}");
-  for (const auto& item : materials) {
-    Material m;
-    m.name = item.first.as<std::string>();
-    const std::string f = "materials." + m.name;
-    const YAML::Node& v = item.second;
-    if (!v.IsMap()) ctx.Fail(v, f, "expected a map with relative_permittivity, attenuation_db_per_m, reflection_loss_db");
-    m.relative_permittivity = ctx.Number(ctx.Require(v, "relative_permittivity", f), f + ".relative_permittivity");
-    if (m.relative_permittivity < 1.0) {
-      ctx.Fail(v["relative_permittivity"], f + ".relative_permittivity", "expected a number >= 1 (vacuum is 1)");
-    }
-    m.attenuation_db_per_m = ctx.NonNegative(ctx.Require(v, "attenuation_db_per_m", f), f + ".attenuation_db_per_m");
-    m.reflection_loss_db = ctx.NonNegative(ctx.Require(v, "reflection_loss_db", f), f + ".reflection_loss_db");
-    if (v["color"]) {
-      const Eigen::VectorXd c = ctx.Vector(v["color"], f + ".color", 4);
-      for (int k = 0; k < 4; ++k) {
-        if (c[k] < 0.0 || c[k] > 1.0) ctx.Fail(v["color"], f + ".color", "expected RGBA values in [0, 1]");
-      }
-      m.rgba = c.cast<float>();
-    }
+// The scene's material `name`: one of its own, else the built-in library's (appended to the scene's table
+// on first use, so a scene's table holds only what it defines or uses, in a fixed order), else an error
+// listing both.
+int MaterialOrFail(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& node,
+                   const std::string& field) {
+  const std::string name = ctx.String(node, field);
+  int index = scene->MaterialIndex(name);
+  if (index >= 0) return index;
+  for (const Material& m : library) {
+    if (m.name != name) continue;
     scene->materials.push_back(m);
+    return static_cast<int>(scene->materials.size()) - 1;
+  }
+  std::vector<std::string> known;
+  for (const Material& m : scene->materials) known.push_back(m.name);
+  for (const Material& m : library) {
+    if (std::find(known.begin(), known.end(), m.name) == known.end()) known.push_back(m.name);
+  }
+  ctx.Fail(node, field, "unknown material '" + name + "', expected one of: " + core::JoinList(known, ", "));
+}
+
+// One `materials:` entry. A name of `library` starts from the library's values and every field is
+// optional (the ones given override); a new name needs relative_permittivity, attenuation_db_per_m and
+// reflection_loss_db.
+Material ParseMaterial(const Ctx& ctx, const std::string& name, const YAML::Node& v, const std::string& f,
+                       const std::vector<Material>& library) {
+  const Material* base = nullptr;
+  for (const Material& m : library) {
+    if (m.name == name) base = &m;
+  }
+  if (!v.IsMap()) ctx.Fail(v, f, "expected a map with relative_permittivity, attenuation_db_per_m, reflection_loss_db");
+  RefuseUnknownKeys(ctx, v, f, {"relative_permittivity", "attenuation_db_per_m", "reflection_loss_db", "color"});
+  Material m = base != nullptr ? *base : Material{};
+  m.name = name;
+  const auto field = [&](const char* key) {
+    if (!v[key] && base == nullptr) {
+      ctx.Fail(v, f + "." + key, "missing required field ('" + name + "' is not a built-in material, so it needs "
+                                 "relative_permittivity, attenuation_db_per_m and reflection_loss_db)");
+    }
+    return v[key];
+  };
+  if (const YAML::Node eps = field("relative_permittivity")) {
+    m.relative_permittivity = ctx.Number(eps, f + ".relative_permittivity");
+    if (m.relative_permittivity < 1.0) ctx.Fail(eps, f + ".relative_permittivity", "expected a number >= 1 (vacuum is 1)");
+  }
+  if (const YAML::Node a = field("attenuation_db_per_m")) m.attenuation_db_per_m = ctx.NonNegative(a, f + ".attenuation_db_per_m");
+  if (const YAML::Node r = field("reflection_loss_db")) m.reflection_loss_db = ctx.NonNegative(r, f + ".reflection_loss_db");
+  if (v["color"]) {
+    const Eigen::VectorXd c = ctx.Vector(v["color"], f + ".color", 4);
+    for (int k = 0; k < 4; ++k) {
+      if (c[k] < 0.0 || c[k] > 1.0) ctx.Fail(v["color"], f + ".color", "expected RGBA values in [0, 1]");
+    }
+    m.rgba = c.cast<float>();
+  }
+  return m;
+}
+
+// The scene's own `materials:` (optional), in file order.
+void ParseMaterials(const Ctx& ctx, const YAML::Node& root, const std::vector<Material>& library, Scene* scene) {
+  const YAML::Node materials = root["materials"];
+  if (!materials) return;
+  if (materials.IsNull()) return;  // `materials:` with nothing under it
+  if (!materials.IsMap()) ctx.Fail(materials, "materials", "expected a map of name: {...}");
+  for (const auto& item : materials) {
+    const std::string name = ctx.String(item.first, "materials");
+    scene->materials.push_back(ParseMaterial(ctx, name, item.second, "materials." + name, library));
   }
 }
 
 // A wall given either as a segment {from, to, thickness, height} or as a box {center, size, yaw}.
-Solid ParseWall(const Ctx& ctx, const Scene& scene, const YAML::Node& w, const std::string& f) {
+Solid ParseWall(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& w,
+                const std::string& f) {
   Solid s;
   s.shape = Solid::Shape::kBox;
   s.name = w["name"] ? ctx.String(w["name"], f + ".name") : f;
-  s.material_index = MaterialOrFail(ctx, scene, ctx.Require(w, "material", f), f + ".material");
+  s.material_index = MaterialOrFail(ctx, scene, library, ctx.Require(w, "material", f), f + ".material");
   s.passable = w["passable"] ? ctx.Bool(w["passable"], f + ".passable") : false;
   if (w["from"] || w["to"]) {
     const Eigen::Vector2d a = ctx.Vector(ctx.Require(w, "from", f), f + ".from", 2);
@@ -157,11 +202,12 @@ Solid ParseWall(const Ctx& ctx, const Scene& scene, const YAML::Node& w, const s
   return s;
 }
 
-Solid ParseObstacle(const Ctx& ctx, const Scene& scene, const YAML::Node& o, const std::string& f) {
+Solid ParseObstacle(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& o,
+                    const std::string& f) {
   Solid s;
   s.name = o["name"] ? ctx.String(o["name"], f + ".name") : f;
   const std::string type = ctx.String(ctx.Require(o, "type", f), f + ".type");
-  s.material_index = MaterialOrFail(ctx, scene, ctx.Require(o, "material", f), f + ".material");
+  s.material_index = MaterialOrFail(ctx, scene, library, ctx.Require(o, "material", f), f + ".material");
   s.passable = o["passable"] ? ctx.Bool(o["passable"], f + ".passable") : false;
   s.center_W = ctx.Vector(ctx.Require(o, "center", f), f + ".center", 3);
   s.yaw_rad = o["yaw"] ? ctx.Number(o["yaw"], f + ".yaw") : 0.0;
@@ -263,18 +309,6 @@ void CheckPathAvoidsSolids(const Ctx& ctx, const Scene& scene, const Trajectory&
                      "), expected a path around it, or passable: true on a door or curtain");
       }
     }
-  }
-}
-
-// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
-void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
-                       const std::vector<std::string>& known) {
-  if (!node.IsMap()) return;
-  for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
-             "unknown key, expected " + core::JoinList(known, " or "));
   }
 }
 
@@ -585,24 +619,57 @@ std::string DataDir() {
   return UWB_SOURCE_DIR;
 }
 
-Scene ParseScene(const std::string& yaml_text, const std::string& source) {
+std::string MaterialLibraryPath() { return DataDir() + "/scenes/materials.yaml"; }
+
+std::vector<Material> ParseMaterialLibrary(const std::string& yaml_text, const std::string& source) {
   const YAML::Node root = LoadYaml(yaml_text, source);
   const Ctx ctx{source};
-  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, materials, walls, anchor_layouts, trajectories");
+  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with materials: {name: {...}}");
+  RefuseUnknownKeys(ctx, root, "", {"materials"});
+  const YAML::Node materials = ctx.Require(root, "materials", "");
+  if (!materials.IsMap() || materials.size() == 0) ctx.Fail(materials, "materials", "expected a non-empty map of name: {...}");
+  std::vector<Material> library;
+  for (const auto& item : materials) {
+    const std::string name = ctx.String(item.first, "materials");
+    library.push_back(ParseMaterial(ctx, name, item.second, "materials." + name, /*library=*/{}));
+  }
+  return library;
+}
+
+std::vector<Material> LoadMaterialLibrary() {
+  const std::string path = MaterialLibraryPath();
+  std::ifstream in(path);
+  if (!in) {
+    ThrowInputError(path, "no such file, expected the built-in material library (set UWBSIM_DATA_DIR to the folder "
+                          "holding scenes/)");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseMaterialLibrary(text.str(), path);
+}
+
+Scene ParseScene(const std::string& yaml_text, const std::string& source) {
+  return ParseScene(yaml_text, source, LoadMaterialLibrary());
+}
+
+Scene ParseScene(const std::string& yaml_text, const std::string& source, const std::vector<Material>& library) {
+  const YAML::Node root = LoadYaml(yaml_text, source);
+  const Ctx ctx{source};
+  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, walls, anchor_layouts, trajectories");
   Scene scene;
   scene.source = source;
   scene.name = ctx.String(ctx.Require(root, "name", ""), "name");
-  ParseMaterials(ctx, root, &scene);
+  ParseMaterials(ctx, root, library, &scene);
   if (root["walls"]) {
     const YAML::Node walls = ctx.Sequence(root["walls"], "walls");
     for (size_t i = 0; i < walls.size(); ++i) {
-      scene.walls.push_back(ParseWall(ctx, scene, walls[i], "walls[" + std::to_string(i) + "]"));
+      scene.walls.push_back(ParseWall(ctx, &scene, library, walls[i], "walls[" + std::to_string(i) + "]"));
     }
   }
   if (root["obstacles"]) {
     const YAML::Node obstacles = ctx.Sequence(root["obstacles"], "obstacles");
     for (size_t i = 0; i < obstacles.size(); ++i) {
-      scene.obstacles.push_back(ParseObstacle(ctx, scene, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+      scene.obstacles.push_back(ParseObstacle(ctx, &scene, library, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
     }
   }
   ParseLayouts(ctx, root, &scene);
@@ -648,8 +715,13 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
                             Mover{"person " + p.name, f + ".radius", p.radius_m, p.height_m});
       scene.people.push_back(p);
     }
-    if (scene.MaterialIndex("human") < 0) {
-      ctx.Fail(root["people"], "materials.human", "scenes with people need a 'human' material");
+    // People are made of the `human` material: the scene's own, else the library's.
+    if (!scene.people.empty() && scene.MaterialIndex("human") < 0) {
+      const auto human = std::find_if(library.begin(), library.end(), [](const Material& m) { return m.name == "human"; });
+      if (human == library.end()) {
+        ctx.Fail(root["people"], "materials.human", "scenes with people need a 'human' material (the library has none)");
+      }
+      scene.materials.push_back(*human);
     }
   }
   return scene;

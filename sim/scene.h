@@ -113,8 +113,23 @@ std::string DataDir();
 // the mover's height), and so on.
 Scene LoadScene(const std::string& name_or_path);
 
-// Parses a scene from YAML text (for tests); `source` names it in messages.
+// Parses a scene from YAML text (for tests); `source` names it in messages. Materials the scene names
+// without defining come from LoadMaterialLibrary().
 Scene ParseScene(const std::string& yaml_text, const std::string& source);
+// The same with an explicit material library in place of the built-in one.
+Scene ParseScene(const std::string& yaml_text, const std::string& source, const std::vector<Material>& library);
+
+// The built-in material library: concrete, brick, plasterboard, wood, glass, metal, human, read from
+// MaterialLibraryPath() (values and sources in scenes/README.md). A scene uses these names without defining
+// them; its `materials:` may override fields of one (the rest are kept) or add new names. A scene's table
+// (Scene::materials) holds its own entries in file order, then the library materials it uses, in the order
+// of first use. Throws core::InputError naming the file when it is missing or malformed.
+std::vector<Material> LoadMaterialLibrary();
+// DataDir() + "/scenes/materials.yaml".
+std::string MaterialLibraryPath();
+// Parses a library file's text ({materials: {name: {relative_permittivity, attenuation_db_per_m,
+// reflection_loss_db, color?}}}, every field but color required); `source` names it in messages.
+std::vector<Material> ParseMaterialLibrary(const std::string& yaml_text, const std::string& source);
 
 // A planned anchor layout in a file of its own, in the scene's YAML form (scenes/README.md, "Planned
 // layouts"): `anchor_layouts:` with exactly one `name: [{id, position}, ...]`, and optionally `scene: NAME`

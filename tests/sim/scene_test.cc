@@ -175,7 +175,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"missing_thickness", "thickness: 0.2, ", "", "walls[0].thickness: missing required field"},
         BadScene{"negative_thickness", "thickness: 0.2", "thickness: -0.2", "walls[0].thickness: expected a positive number, got '-0.2'"},
         BadScene{"unknown_material", "radius: 0.3, height: 3.0, material: concrete", "radius: 0.3, height: 3.0, material: cheese",
-                 "obstacles[0].material: unknown material 'cheese', expected one of: concrete, human"},
+                 "obstacles[0].material: unknown material 'cheese', expected one of: concrete, human, brick, plasterboard, "
+                 "wood, glass, metal"},
+        BadScene{"new_material_missing_field", "  human: {", "  cardboard: {relative_permittivity: 2.0, reflection_loss_db: 12}\n  human: {",
+                 "bad.yaml:5: materials.cardboard.attenuation_db_per_m: missing required field ('cardboard' is not a built-in "
+                 "material"},
+        BadScene{"material_unknown_key", "concrete: {relative_permittivity: 5.24,", "concrete: {permittivity: 5.24,",
+                 "materials.concrete.permittivity: unknown key, expected relative_permittivity or attenuation_db_per_m or "
+                 "reflection_loss_db or color"},
+        BadScene{"material_override_out_of_range", "concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 97.6, ",
+                 "concrete: {relative_permittivity: 0.5, ", "materials.concrete.relative_permittivity: expected a number >= 1"},
+        BadScene{"materials_not_a_map", "materials:\n", "materials: [concrete]\nmaterials_were:\n", "materials: expected a map of name: {...}"},
         BadScene{"anchor_in_wall", "{id: 1, position: [1, 1, 2.5]}", "{id: 1, position: [5, 5, 1.0]}",
                  "anchor_layouts.four[0].position: anchor 1 is inside walls[1]"},
         BadScene{"two_anchors", "    - {id: 3, position: [9, 9, 2.5]}\n    - {id: 4, position: [1, 9, 2.5]}\n", "",
@@ -189,8 +199,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"not_a_number", "height: 3.0, material: concrete}\n  - {center", "height: tall, material: concrete}\n  - {center",
                  "walls[0].height: expected a number, got 'tall'"},
         BadScene{"bad_vector", "center: [8, 8, 1.5]", "center: [8, 8]", "obstacles[0].center: expected a list of 3 numbers"},
-        BadScene{"people_without_human", "  human: {relative_permittivity: 2.25, attenuation_db_per_m: 24.0, reflection_loss_db: 10.0}\n", "",
-                 "materials.human"},
         BadScene{"invalid_yaml", "walls:", "walls: [", "not valid YAML"},
         // Paths that cross solids (kGoodScene: walls[1] spans x 4.9..5.1, y 3..7; obstacles[0] is a cylinder
         // of radius 0.3 at (8, 8); obstacles[1] a 1 m box at (2, 8)).
@@ -291,6 +299,107 @@ TEST(SceneLoader, SolidsAboveTheMoverDoNotBlockItsPath) {
   }
   text.replace(text.find("[[3, 2.5], [7, 2.5]]"), 20, "[[3, 1.2], [7, 1.2]]");
   EXPECT_NO_THROW(ParseScene(text, "slab.yaml"));
+}
+
+// A scene with no `materials:` at all: every name it uses comes from scenes/materials.yaml.
+const char* kMinimalScene = R"(
+name: minimal
+walls:
+  - {from: [0, 0], to: [6, 0], thickness: 0.2, height: 3.0, material: brick}
+  - {from: [3, 1], to: [3, 3], thickness: 0.03, height: 2.0, material: glass}
+obstacles:
+  - {type: box, center: [5, 3, 0.4], size: [1, 0.6, 0.8], material: wood}
+anchor_layouts:
+  three:
+    - {id: 1, position: [0.5, 0.5, 2.5]}
+    - {id: 2, position: [5.5, 0.5, 2.5]}
+    - {id: 3, position: [0.5, 4.0, 2.5]}
+trajectories:
+  line: {waypoints: [[1, 1.5], [2, 1.5]], speed: 0.5}
+people:
+  - {name: p, waypoints: [[1, 4], [2, 4]], speed: 1.0}
+)";
+
+TEST(MaterialLibrary, HoldsTheSevenCitedMaterials) {
+  const std::vector<Material> library = LoadMaterialLibrary();
+  std::vector<std::string> names;
+  for (const Material& m : library) names.push_back(m.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"concrete", "brick", "plasterboard", "wood", "glass", "metal", "human"}));
+  // The scenes/README.md table (ITU-R P.2040-1 Table 3 at 3.99 GHz; metal and human are assumptions).
+  EXPECT_DOUBLE_EQ(library[0].relative_permittivity, 5.24);
+  EXPECT_DOUBLE_EQ(library[0].attenuation_db_per_m, 97.6);
+  EXPECT_DOUBLE_EQ(library[0].reflection_loss_db, 8.1);
+  EXPECT_DOUBLE_EQ(library[4].attenuation_db_per_m, 15.0);
+  EXPECT_DOUBLE_EQ(library[5].attenuation_db_per_m, 2000.0);
+}
+
+TEST(MaterialLibrary, BuiltInScenesDefineTheLibrarysValues) {
+  // The built-in scenes keep their own tables (so their output never depends on the library file); the two
+  // must agree, or the README's single table would be wrong for one of them.
+  const std::vector<Material> library = LoadMaterialLibrary();
+  for (const std::string& name : BuiltInSceneNames()) {
+    const Scene scene = LoadScene(name);
+    ASSERT_EQ(scene.materials.size(), library.size()) << name;
+    for (size_t i = 0; i < library.size(); ++i) {
+      EXPECT_EQ(scene.materials[i].name, library[i].name) << name;
+      EXPECT_EQ(scene.materials[i].relative_permittivity, library[i].relative_permittivity) << name;
+      EXPECT_EQ(scene.materials[i].attenuation_db_per_m, library[i].attenuation_db_per_m) << name;
+      EXPECT_EQ(scene.materials[i].reflection_loss_db, library[i].reflection_loss_db) << name;
+      EXPECT_EQ(scene.materials[i].rgba, library[i].rgba) << name;
+    }
+  }
+}
+
+TEST(MaterialLibrary, SceneWithoutMaterialsTakesWhatItUsesInOrderOfUse) {
+  const Scene scene = ParseScene(kMinimalScene, "minimal.yaml");
+  std::vector<std::string> names;
+  for (const Material& m : scene.materials) names.push_back(m.name);
+  // Only the materials used, in the order of first use; `human` for the walking person.
+  EXPECT_EQ(names, (std::vector<std::string>{"brick", "glass", "wood", "human"}));
+  EXPECT_EQ(scene.walls[1].material_index, scene.MaterialIndex("glass"));
+  EXPECT_DOUBLE_EQ(scene.materials[scene.MaterialIndex("brick")].attenuation_db_per_m, 24.6);
+  EXPECT_DOUBLE_EQ(scene.materials[scene.MaterialIndex("human")].relative_permittivity, 2.25);
+}
+
+TEST(MaterialLibrary, SceneOverridesSomeFieldsAndAddsMaterials) {
+  std::string text = kMinimalScene;
+  text.replace(text.find("walls:"), 6,
+               "materials:\n"
+               "  brick: {attenuation_db_per_m: 40.0}\n"
+               "  cardboard: {relative_permittivity: 1.5, attenuation_db_per_m: 8.0, reflection_loss_db: 20.0}\n"
+               "walls:");
+  text.replace(text.find("material: wood"), 14, "material: cardboard");
+  const Scene scene = ParseScene(text, "override.yaml");
+  const Material& brick = scene.materials[scene.MaterialIndex("brick")];
+  EXPECT_DOUBLE_EQ(brick.attenuation_db_per_m, 40.0);   // overridden
+  EXPECT_DOUBLE_EQ(brick.relative_permittivity, 3.91);  // kept from the library
+  EXPECT_DOUBLE_EQ(brick.reflection_loss_db, 9.7);
+  EXPECT_EQ(scene.materials[0].name, "brick");  // the scene's own entries first, in file order
+  EXPECT_EQ(scene.materials[1].name, "cardboard");
+  EXPECT_EQ(scene.obstacles[0].material_index, 1);
+  EXPECT_LT(scene.MaterialIndex("wood"), 0);  // no longer used, so not in the table
+}
+
+TEST(MaterialLibrary, PeopleNeedAHumanMaterialSomewhere) {
+  std::vector<Material> library = LoadMaterialLibrary();
+  library.pop_back();  // drop `human`
+  try {
+    ParseScene(kMinimalScene, "nohuman.yaml", library);
+    ADD_FAILURE() << "accepted people without a human material";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("materials.human: scenes with people need a 'human' material"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(MaterialLibrary, MalformedLibraryNamesItsFile) {
+  EXPECT_THROW(ParseMaterialLibrary("materials:\n  x: {relative_permittivity: 2}\n", "lib.yaml"), core::InputError);
+  try {
+    ParseMaterialLibrary("materials:\n  x: {relative_permittivity: 2}\n", "lib.yaml");
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("lib.yaml:2: materials.x.attenuation_db_per_m: missing required field", 0), 0u)
+        << e.what();
+  }
 }
 
 TEST(SceneZones, RectanglesAndPolygonsContainTheirPointsAndEdges) {
