@@ -90,6 +90,19 @@ struct Ctx {
   }
 };
 
+// "(3, 4)" with up to 4 significant decimals, for messages.
+std::string Point(const Eigen::Vector2d& p) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "(%.4g, %.4g)", p.x(), p.y());
+  return buffer;
+}
+
+std::string Metres(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g m", v);
+  return buffer;
+}
+
 // Refuses a key of `node` (a map) that is not in `known`, naming the first one.
 void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
                        const std::vector<std::string>& known) {
@@ -229,6 +242,136 @@ Solid ParseObstacle(const Ctx& ctx, Scene* scene, const std::vector<Material>& l
   return s;
 }
 
+// Rack part sizes (scenes/README.md, "Racks"). Assumptions, the sections of common selective pallet racking:
+// an 80 mm upright, a 100 x 50 mm box beam, and a deck taken as its formed panel's 40 mm envelope (so that
+// at metal's 2000 dB/m a ray through a deck loses >= 80 dB, as through the solid steel panel it stands for).
+constexpr double kRackUprightM = 0.08;
+constexpr double kRackBeamHeightM = 0.10;
+constexpr double kRackBeamThicknessM = 0.05;
+constexpr double kRackDeckThicknessM = 0.04;
+
+// racks[i]: {from, to, depth, height, levels?, bay_width?, bottom?, fill?, material?, deck_material?,
+// goods_material?, name?}. Appends the rack's parts to scene->obstacles.
+Rack ParseRack(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& r,
+               const std::string& f, int rack_index) {
+  if (!r.IsMap()) ctx.Fail(r, f, "expected a map {from, to, depth, height, ...} (scenes/README.md, Racks)");
+  RefuseUnknownKeys(ctx, r, f,
+                    {"name", "from", "to", "depth", "height", "levels", "bay_width", "bottom", "fill", "material",
+                     "deck_material", "goods_material"});
+  Rack rack;
+  rack.name = r["name"] ? ctx.String(r["name"], f + ".name") : f;
+  const Eigen::Vector2d a = ctx.Vector(ctx.Require(r, "from", f), f + ".from", 2);
+  const Eigen::Vector2d b = ctx.Vector(ctx.Require(r, "to", f), f + ".to", 2);
+  const double length = (b - a).norm();
+  if (length <= 0.0) ctx.Fail(r["to"], f + ".to", "expected 'from' and 'to' to differ");
+  const double depth = ctx.Positive(ctx.Require(r, "depth", f), f + ".depth");
+  if (depth <= 2.0 * kRackUprightM) {
+    ctx.Fail(r["depth"], f + ".depth", "expected more than " + Metres(2.0 * kRackUprightM) + " (an upright front and back)");
+  }
+  const double height = ctx.Positive(ctx.Require(r, "height", f), f + ".height");
+  if (r["levels"]) {
+    const double levels = ctx.Number(r["levels"], f + ".levels");
+    if (levels < 1 || levels > 100 || levels != std::floor(levels)) {
+      ctx.Fail(r["levels"], f + ".levels", "expected an integer number of decks in 1..100, got '" + r["levels"].Scalar() + "'");
+    }
+    rack.levels = static_cast<int>(levels);
+  }
+  double bay_width = 2.7;
+  if (r["bay_width"]) {
+    bay_width = ctx.Positive(r["bay_width"], f + ".bay_width");
+    if (bay_width <= 2.0 * kRackUprightM) {
+      ctx.Fail(r["bay_width"], f + ".bay_width", "expected more than " + Metres(2.0 * kRackUprightM) + " (two uprights)");
+    }
+  }
+  rack.bays = std::max(1, static_cast<int>(std::lround(length / bay_width)));
+  if (r["bottom"]) rack.bottom_m = ctx.Number(r["bottom"], f + ".bottom");
+  if (rack.bottom_m < kRackBeamHeightM || rack.bottom_m >= height) {
+    ctx.Fail(r["bottom"] ? r["bottom"] : r, f + ".bottom",
+             "expected the bottom deck's top at >= " + Metres(kRackBeamHeightM) + " (the beam under it) and below height " +
+                 Metres(height) + ", got " + Metres(rack.bottom_m));
+  }
+  if (r["fill"]) {
+    rack.fill = ctx.Number(r["fill"], f + ".fill");
+    if (rack.fill < 0.0 || rack.fill > 1.0) {
+      ctx.Fail(r["fill"], f + ".fill", "expected a share of the clear height in [0, 1], got '" + r["fill"].Scalar() + "'");
+    }
+  }
+  const double spacing = (height - rack.bottom_m) / rack.levels;
+  if (spacing <= kRackBeamHeightM) {
+    ctx.Fail(r["levels"] ? r["levels"] : r, f + ".levels",
+             "levels " + std::to_string(rack.levels) + " between bottom " + Metres(rack.bottom_m) + " and height " +
+                 Metres(height) + " are " + Metres(spacing) + " apart, expected more than " + Metres(kRackBeamHeightM) +
+                 " (a beam)");
+  }
+  const double bay_pitch = (length - kRackUprightM) / rack.bays;  // upright centre to upright centre
+  const double bay_clear = bay_pitch - kRackUprightM;
+  if (bay_clear <= 0.0) ctx.Fail(r, f + ".bay_width", "expected bays wider than two uprights");
+  const auto material = [&](const char* key, const std::string& fallback) {
+    if (!r[key]) {
+      YAML::Node name(fallback);
+      return MaterialOrFail(ctx, scene, library, name, f + "." + key);
+    }
+    return MaterialOrFail(ctx, scene, library, r[key], f + "." + key);
+  };
+  const int frame_material = material("material", "metal");
+  const int deck_material = r["deck_material"] ? material("deck_material", "") : frame_material;
+  const int goods_material = rack.fill > 0.0 ? material("goods_material", "wood") : -1;
+  if (rack.fill == 0.0 && r["goods_material"]) material("goods_material", "");  // still checked
+
+  const double yaw = std::atan2(b.y() - a.y(), b.x() - a.x());
+  const Eigen::Vector2d mid = 0.5 * (a + b);
+  const Eigen::Vector2d ex(std::cos(yaw), std::sin(yaw)), ey(-std::sin(yaw), std::cos(yaw));
+  rack.footprint.name = rack.name;
+  rack.footprint.center_W << mid, 0.5 * height;
+  rack.footprint.yaw_rad = yaw;
+  rack.footprint.size_m << length, depth, height;
+  rack.footprint.material_index = frame_material;
+  rack.footprint.rack_index = rack_index;
+
+  rack.first_part = scene->obstacles.size();
+  // A part centred at (x, y) in the rack frame (x along from -> to from its midpoint, y to the left), its
+  // z span [z0, z1], extents (sx, sy) in the rack frame.
+  const auto add = [&](const std::string& part, double x, double y, double z0, double z1, double sx, double sy, int m) {
+    Solid s;
+    s.shape = Solid::Shape::kBox;
+    s.name = rack.name + "." + part;
+    s.center_W << mid + x * ex + y * ey, 0.5 * (z0 + z1);
+    s.yaw_rad = yaw;
+    s.size_m << sx, sy, z1 - z0;
+    s.material_index = m;
+    s.rack_index = rack_index;
+    scene->obstacles.push_back(s);
+  };
+  const double x0 = -0.5 * length + 0.5 * kRackUprightM;  // centre of the first upright frame
+  const double y_upright = 0.5 * depth - 0.5 * kRackUprightM;
+  const double y_beam = 0.5 * depth - 0.5 * kRackBeamThicknessM;
+  const double inner = depth - 2.0 * kRackBeamThicknessM;  // between the front and back beams
+  for (int k = 0; k <= rack.bays; ++k) {
+    for (const double side : {1.0, -1.0}) {
+      add("upright[" + std::to_string(k) + "]" + (side > 0 ? ".left" : ".right"), x0 + k * bay_pitch, side * y_upright,
+          0.0, height, kRackUprightM, kRackUprightM, frame_material);
+    }
+  }
+  for (int j = 0; j < rack.levels; ++j) {
+    const double z = rack.bottom_m + j * spacing;  // top of deck j
+    // Goods stand on the deck up to `fill` of the clear height: to the underside of the next deck, or to
+    // the top of the uprights on the highest level.
+    const double ceiling = j + 1 < rack.levels ? z + spacing - kRackDeckThicknessM : height;
+    for (int k = 0; k < rack.bays; ++k) {
+      const double x = x0 + (k + 0.5) * bay_pitch;
+      const std::string at = "[" + std::to_string(j) + "][" + std::to_string(k) + "]";
+      for (const double side : {1.0, -1.0}) {
+        add("beam" + at + (side > 0 ? ".left" : ".right"), x, side * y_beam, z - kRackBeamHeightM, z, bay_clear,
+            kRackBeamThicknessM, frame_material);
+      }
+      add("deck" + at, x, 0.0, z - kRackDeckThicknessM, z, bay_clear, inner, deck_material);
+      if (rack.fill > 0.0) add("goods" + at, x, 0.0, z, z + rack.fill * (ceiling - z), bay_clear, inner, goods_material);
+    }
+  }
+  rack.num_parts = scene->obstacles.size() - rack.first_part;
+  return rack;
+}
+
 Trajectory ParseTrajectory(const Ctx& ctx, const YAML::Node& t, const std::string& name, const std::string& f,
                            bool force_loop) {
   Trajectory traj;
@@ -259,19 +402,6 @@ bool PointInsideSolid(const Solid& s, const Eigen::Vector3d& p_W) {
   return local.head<2>().norm() < s.size_m.x();  // cylinder: size_m.x() is the radius
 }
 
-// "(3, 4)" with up to 4 significant decimals, for messages.
-std::string Point(const Eigen::Vector2d& p) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "(%.4g, %.4g)", p.x(), p.y());
-  return buffer;
-}
-
-std::string Metres(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.4g m", v);
-  return buffer;
-}
-
 // Who moves along a path and how big it is, for the solid check and its message.
 struct Mover {
   std::string what;          // "trajectory test", "person visitor_2"
@@ -279,6 +409,22 @@ struct Mover {
   double radius_m = 0.0;
   double height_m = 0.0;
 };
+
+// The one line for segment i of `path` crossing solid `s` (a "wall", "obstacle" or "rack").
+[[noreturn]] void FailCrossing(const Ctx& ctx, const Trajectory& path, const YAML::Node& waypoints,
+                               const std::string& field, const Mover& mover, size_t i, const std::string& kind,
+                               const Solid& s) {
+  const size_t n = path.waypoints_W.size();
+  const size_t j = (i + 1) % n;
+  const bool closing = path.loop && i == n - 1;
+  const std::string segment = "waypoints " + std::to_string(i) + "-" + std::to_string(j) +
+                              (closing ? " (the segment closing the loop)" : "");
+  ctx.Fail(waypoints[i], field + ".waypoints[" + std::to_string(i) + "]",
+           mover.what + ": " + segment + ", " + Point(path.waypoints_W[i]) + " -> " + Point(path.waypoints_W[j]) +
+               ", crosses " + kind + " '" + s.name + "' (its footprint widened by " + mover.radius_field + " " +
+               Metres(mover.radius_m) + "), expected a path around it" +
+               (kind == "rack" ? " (a rack is never passable)" : ", or passable: true on a door or curtain"));
+}
 
 // Refuses a path with a segment (the closing one too, when it loops) whose swept disc of the mover's
 // radius overlaps a solid that is not passable. A solid entirely above the mover (its underside at or over
@@ -294,20 +440,19 @@ void CheckPathAvoidsSolids(const Ctx& ctx, const Scene& scene, const Trajectory&
     const Eigen::Vector2d& b = path.waypoints_W[j];
     for (const auto* solids : {&scene.walls, &scene.obstacles}) {
       for (const Solid& s : *solids) {
-        if (s.passable) continue;
+        if (s.passable || s.rack_index >= 0) continue;  // a rack's parts: its footprint is checked below
         const double bottom_m = s.center_W.z() - 0.5 * s.size_m.z();
         const double top_m = s.center_W.z() + 0.5 * s.size_m.z();
         if (bottom_m >= mover.height_m || top_m <= 0.0) continue;
         const double distance_m = FootprintDistance(s, a, b);
         if (distance_m >= mover.radius_m - 1e-9) continue;
-        const std::string kind = solids == &scene.walls ? "wall" : "obstacle";
-        const std::string segment = "waypoints " + std::to_string(i) + "-" + std::to_string(j) +
-                                    (closes && i == n - 1 ? " (the segment closing the loop)" : "");
-        ctx.Fail(waypoints[i], field + ".waypoints[" + std::to_string(i) + "]",
-                 mover.what + ": " + segment + ", " + Point(a) + " -> " + Point(b) + ", crosses " + kind + " '" +
-                     s.name + "' (its footprint widened by " + mover.radius_field + " " + Metres(mover.radius_m) +
-                     "), expected a path around it, or passable: true on a door or curtain");
+        FailCrossing(ctx, path, waypoints, field, mover, i, solids == &scene.walls ? "wall" : "obstacle", s);
       }
+    }
+    for (const Rack& r : scene.racks) {
+      // The whole rack, floor to top: its bottom deck and beams leave no way under it for a ground mover.
+      if (FootprintDistance(r.footprint, a, b) >= mover.radius_m - 1e-9) continue;
+      FailCrossing(ctx, path, waypoints, field, mover, i, "rack", r.footprint);
     }
   }
 }
@@ -670,6 +815,13 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
     const YAML::Node obstacles = ctx.Sequence(root["obstacles"], "obstacles");
     for (size_t i = 0; i < obstacles.size(); ++i) {
       scene.obstacles.push_back(ParseObstacle(ctx, &scene, library, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+    }
+  }
+  if (root["racks"]) {
+    const YAML::Node racks = ctx.Sequence(root["racks"], "racks");
+    for (size_t i = 0; i < racks.size(); ++i) {
+      scene.racks.push_back(
+          ParseRack(ctx, &scene, library, racks[i], "racks[" + std::to_string(i) + "]", static_cast<int>(i)));
     }
   }
   ParseLayouts(ctx, root, &scene);

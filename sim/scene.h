@@ -24,6 +24,26 @@ struct Solid {
   // True for a door or curtain the robot and people may move through. The radio side is unchanged: the
   // solid still attenuates and reflects (the channel model sees it closed).
   bool passable = false;
+  // For a part of a rack (an upright, beam, deck or goods box): its index in Scene::racks; -1 otherwise.
+  // The path check tests the rack's whole footprint (Rack::footprint) in place of its parts.
+  int rack_index = -1;
+};
+
+// Open shelving (YAML `racks:`, scenes/README.md "Racks"): a row of bays between upright frames, with a
+// deck on each level and stored goods filling part of each bay's clear height. Its parts are ordinary box
+// solids in Scene::obstacles (marked with Solid::rack_index), so the radio sees uprights, beams, decks and
+// goods, and the gaps between them, exactly as it sees any box.
+struct Rack {
+  std::string name;        // the YAML `name`, else "racks[i]"
+  // The rack's bounding box: centre line from -> to, `depth` across it, from the floor to `height`, with
+  // the frame's material. Used by the path check (a mover may not enter the rack at all) and for messages.
+  Solid footprint;
+  int levels = 4;          // decks, the bottom one included
+  int bays = 1;            // equal bays along the run: round(length / bay_width), at least 1
+  double bottom_m = 0.15;  // top of the bottom deck above the floor, metres
+  double fill = 0.0;       // share of each level's clear height taken by goods, 0..1
+  size_t first_part = 0;   // its parts are Scene::obstacles[first_part, first_part + num_parts)
+  size_t num_parts = 0;
 };
 
 // A polyline the robot (or a person) follows at constant speed.
@@ -70,7 +90,8 @@ struct Scene {
   std::string source;  // file it was read from
   std::vector<Material> materials;
   std::vector<Solid> walls;
-  std::vector<Solid> obstacles;
+  std::vector<Solid> obstacles;  // boxes and cylinders, then the parts of every rack
+  std::vector<Rack> racks;
   std::vector<AnchorLayout> layouts;
   std::string default_layout;
   std::vector<Trajectory> trajectories;

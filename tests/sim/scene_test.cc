@@ -249,6 +249,36 @@ INSTANTIATE_TEST_SUITE_P(
                  "zones[0].name: missing required field"},
         BadScene{"zone_bad_vertex", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 0], [1]]}\npeople:",
                  "zones[0].polygon[2]: expected a list of 2 numbers"},
+        BadScene{"rack_fill_above_one", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, fill: 1.5}\ntrajectories:",
+                 "racks[0].fill: expected a share of the clear height in [0, 1], got '1.5'"},
+        BadScene{"rack_zero_levels", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, levels: 0}\ntrajectories:",
+                 "racks[0].levels: expected an integer number of decks in 1..100, got '0'"},
+        BadScene{"rack_fractional_levels", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, levels: 2.5}\ntrajectories:",
+                 "racks[0].levels: expected an integer number of decks in 1..100"},
+        BadScene{"rack_levels_too_close", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, levels: 30}\ntrajectories:",
+                 "racks[0].levels: levels 30 between bottom 0.15 m and height 2 m are 0.06167 m apart, expected more than 0.1 m (a beam)"},
+        BadScene{"rack_too_shallow", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 0.1, height: 2.0}\ntrajectories:",
+                 "racks[0].depth: expected more than 0.16 m (an upright front and back)"},
+        BadScene{"rack_bottom_below_beam", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, bottom: 0.05}\ntrajectories:",
+                 "racks[0].bottom: expected the bottom deck's top at >= 0.1 m (the beam under it) and below height 2 m, got 0.05 m"},
+        BadScene{"rack_narrow_bays", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, bay_width: 0.1}\ntrajectories:",
+                 "racks[0].bay_width: expected more than 0.16 m (two uprights)"},
+        BadScene{"rack_missing_depth", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], height: 2.0}\ntrajectories:",
+                 "racks[0].depth: missing required field"},
+        BadScene{"rack_same_ends", "trajectories:", "racks:\n  - {from: [6, 5], to: [6, 5], depth: 1.0, height: 2.0}\ntrajectories:",
+                 "racks[0].to: expected 'from' and 'to' to differ"},
+        BadScene{"rack_unknown_key", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, colour: red}\ntrajectories:",
+                 "racks[0].colour: unknown key, expected name or from or to"},
+        BadScene{"rack_unknown_goods_material", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, fill: 0.5, goods_material: cheese}\ntrajectories:",
+                 "racks[0].goods_material: unknown material 'cheese'"},
+        BadScene{"rack_unknown_material", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, material: tin}\ntrajectories:",
+                 "racks[0].material: unknown material 'tin'"},
+        BadScene{"trajectory_through_rack", "trajectories:", "racks:\n  - {name: row_a, from: [6, 2.2], to: [9, 2.2], depth: 0.6, height: 2.0}\ntrajectories:",
+                 "trajectories.square.waypoints[0]: trajectory square: waypoints 0-1, (2, 2) -> (8, 2), crosses rack 'row_a' (its footprint widened by robot_radius 0.32 m), expected a path around it (a rack is never passable)"},
+        BadScene{"person_within_radius_of_rack", "trajectories:", "racks:\n  - {name: row_b, from: [5.3, 3.2], to: [6.3, 3.2], depth: 1.0, height: 2.0}\ntrajectories:",
+                 "people[0].waypoints[0]: person p: waypoints 0-1, (3, 2.5) -> (7, 2.5), crosses rack 'row_b' (its footprint widened by people[0].radius 0.25 m)"},
+        BadScene{"anchor_in_upright", "trajectories:", "racks:\n  - {name: row_c, from: [0.96, 9.45], to: [4, 9.45], depth: 1.0, height: 3.0}\ntrajectories:",
+                 "anchor_layouts.four[3].position: anchor 4 is inside row_c.upright[0].right"},
         BadScene{"zones_not_a_list", "people:", "zones:\n  a: [[0, 0], [1, 1]]\npeople:",
                  "zones: expected a list"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
@@ -399,6 +429,97 @@ TEST(MaterialLibrary, MalformedLibraryNamesItsFile) {
   } catch (const core::InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("lib.yaml:2: materials.x.attenuation_db_per_m: missing required field", 0), 0u)
         << e.what();
+  }
+}
+
+// One 10.08 m rack of 4 bays (2.5 m pitch: upright frames at x = 2.04, 4.54, 7.04, 9.54, 12.04) and 4
+// levels (deck tops at z = 0.15, 1.1125, 2.075, 3.0375), half full, beside an aisle.
+const char* kRackScene = R"(
+name: shelves
+walls:
+  - {from: [0, 0], to: [14, 0], thickness: 0.2, height: 4.5, material: concrete}
+racks:
+  - {name: row_a, from: [2, 4], to: [12.08, 4], depth: 1.0, height: 4.0, levels: 4, bay_width: 2.5, fill: 0.5}
+anchor_layouts:
+  three:
+    - {id: 1, position: [1, 1, 3]}
+    - {id: 2, position: [13, 1, 3]}
+    - {id: 3, position: [7, 7, 3]}
+trajectories:
+  aisle: {waypoints: [[1, 2.5], [13, 2.5]], speed: 1.0}
+)";
+
+TEST(SceneRacks, BuildsUprightsBeamsDecksAndGoodsAsObstacles) {
+  const Scene scene = ParseScene(kRackScene, "rack.yaml");
+  ASSERT_EQ(scene.racks.size(), 1u);
+  const Rack& rack = scene.racks[0];
+  EXPECT_EQ(rack.bays, 4);
+  EXPECT_EQ(rack.levels, 4);
+  // 2 uprights per frame, 5 frames; per level and bay 2 beams, a deck and a goods box.
+  EXPECT_EQ(rack.num_parts, 10u + 4u * 4u * 4u);
+  EXPECT_EQ(rack.first_part, 0u);
+  ASSERT_EQ(scene.obstacles.size(), rack.num_parts);
+  EXPECT_TRUE(rack.footprint.size_m.isApprox(Eigen::Vector3d(10.08, 1.0, 4.0)));
+  EXPECT_TRUE(rack.footprint.center_W.isApprox(Eigen::Vector3d(7.04, 4.0, 2.0)));
+  const auto part = [&](const std::string& name) -> const Solid& {
+    for (const Solid& s : scene.obstacles) {
+      if (s.name == name) return s;
+    }
+    ADD_FAILURE() << "no part " << name;
+    return scene.obstacles.front();
+  };
+  const Solid& upright = part("row_a.upright[1].left");
+  EXPECT_TRUE(upright.center_W.isApprox(Eigen::Vector3d(4.54, 4.46, 2.0)));
+  EXPECT_TRUE(upright.size_m.isApprox(Eigen::Vector3d(0.08, 0.08, 4.0)));
+  EXPECT_EQ(scene.materials[upright.material_index].name, "metal");  // the library's, by default
+  const Solid& deck = part("row_a.deck[1][0]");
+  EXPECT_NEAR(deck.center_W.z() + 0.5 * deck.size_m.z(), 1.1125, 1e-12);  // top of deck 1
+  EXPECT_NEAR(deck.size_m.x(), 2.42, 1e-12);                              // between two uprights
+  EXPECT_NEAR(deck.size_m.y(), 0.9, 1e-12);                               // between the front and back beams
+  const Solid& goods = part("row_a.goods[1][0]");
+  EXPECT_EQ(scene.materials[goods.material_index].name, "wood");
+  EXPECT_NEAR(goods.center_W.z() - 0.5 * goods.size_m.z(), 1.1125, 1e-12);  // standing on the deck
+  EXPECT_NEAR(goods.size_m.z(), 0.5 * (0.9625 - 0.04), 1e-12);             // half the clear height to deck 2
+  const Solid& top_goods = part("row_a.goods[3][2]");
+  EXPECT_NEAR(top_goods.size_m.z(), 0.5 * (4.0 - 3.0375), 1e-12);          // the top level: up to the uprights
+  for (const Solid& s : scene.obstacles) EXPECT_EQ(s.rack_index, 0) << s.name;
+  // The parts are solids like any other: in the bounds, and no anchor may sit inside one.
+  EXPECT_NEAR(scene.Bounds().max().z(), 4.5, 1e-12);
+}
+
+TEST(SceneRacks, EmptyRackHasNoGoodsAndTakesSceneMaterials) {
+  std::string text = kRackScene;
+  text.replace(text.find(", fill: 0.5}"), 12, ", material: steel, deck_material: mesh}");
+  text.replace(text.find("walls:"), 6,
+               "materials:\n"
+               "  steel: {relative_permittivity: 1.0, attenuation_db_per_m: 3000, reflection_loss_db: 0.5}\n"
+               "  mesh: {relative_permittivity: 1.0, attenuation_db_per_m: 150, reflection_loss_db: 6}\n"
+               "walls:");
+  const Scene scene = ParseScene(text, "empty_rack.yaml");
+  EXPECT_EQ(scene.racks[0].num_parts, 10u + 4u * 4u * 3u);  // no goods
+  for (const Solid& s : scene.obstacles) {
+    const std::string& m = scene.materials[s.material_index].name;
+    EXPECT_EQ(m, s.name.find(".deck") != std::string::npos ? "mesh" : "steel") << s.name;
+  }
+  EXPECT_LT(scene.MaterialIndex("wood"), 0);
+}
+
+TEST(SceneRacks, AislePathsPassAndPathsThroughTheRackFail) {
+  // The aisle at y = 2.5 keeps 1.0 m from the rack's south face (y = 3.5). One at y = 3.2 comes within
+  // 0.3 m, inside robot_radius 0.32 m; one across the rack between two uprights still enters its footprint.
+  EXPECT_NO_THROW(ParseScene(kRackScene, "rack.yaml"));
+  for (const auto& [path, segment] : std::vector<std::pair<std::string, std::string>>{
+           {"[[1, 3.2], [13, 3.2]]", "waypoints 0-1, (1, 3.2) -> (13, 3.2), crosses rack 'row_a'"},
+           {"[[1, 2.5], [3.3, 2.5], [3.3, 6]]", "waypoints 1-2, (3.3, 2.5) -> (3.3, 6), crosses rack 'row_a'"}}) {
+    std::string text = kRackScene;
+    text.replace(text.find("[[1, 2.5], [13, 2.5]]"), 21, path);
+    try {
+      ParseScene(text, "through.yaml");
+      ADD_FAILURE() << "accepted " << path;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("trajectories.aisle.waypoints"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(segment), std::string::npos) << e.what();
+    }
   }
 }
 

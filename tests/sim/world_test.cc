@@ -29,6 +29,43 @@ Scene BaseScene() {
   return scene;
 }
 
+TEST(WorldRays, RackRaysSeeItsPartsAndItsGaps) {
+  // A 10.08 m rack, 4 bays of 2.5 m pitch (upright frames at x = 2.04, 4.54, ...), 1 m deep (y 3.5..4.5),
+  // decks topped at z = 0.15, 1.1125, 2.075, 3.0375, goods half the clear height (level 1: z 1.1125..1.574).
+  const Scene scene = ParseScene(R"(
+name: shelves
+racks:
+  - {name: row_a, from: [2, 4], to: [12.08, 4], depth: 1.0, height: 4.0, levels: 4, bay_width: 2.5, fill: 0.5}
+anchor_layouts:
+  three: [{id: 1, position: [1, 1, 3]}, {id: 2, position: [13, 1, 3]}, {id: 3, position: [7, 7, 3]}]
+trajectories:
+  aisle: {waypoints: [[1, 2.5], [13, 2.5]], speed: 1.0}
+)",
+                                 "rack.yaml");
+  World world(scene, nullptr, -1);
+  // Through the gap of bay 0 above its goods and below the beam of level 2 (z 1.975): nothing.
+  EXPECT_TRUE(world.CastDirect({3.29, 2, 1.8}, {3.29, 6, 1.8}).crossings.empty());
+  EXPECT_TRUE(world.SegmentClear({3.29, 2, 1.8}, {3.29, 6, 1.8}));
+  // The same height along an upright frame: the front and the back upright, 0.08 m of metal each.
+  const DirectPath upright = world.CastDirect({2.04, 2, 1.8}, {2.04, 6, 1.8});
+  ASSERT_EQ(upright.crossings.size(), 2u);
+  for (const Crossing& c : upright.crossings) {
+    EXPECT_EQ(scene.materials[c.material_index].name, "metal");
+    EXPECT_NEAR(c.thickness_m, 0.08, 1e-9);
+  }
+  // Lower, through the goods of bay 0 level 1: 0.9 m of wood (between the beams).
+  const DirectPath goods = world.CastDirect({3.29, 2, 1.3}, {3.29, 6, 1.3});
+  ASSERT_EQ(goods.crossings.size(), 1u);
+  EXPECT_EQ(scene.materials[goods.crossings[0].material_index].name, "wood");
+  EXPECT_NEAR(goods.crossings[0].thickness_m, 0.9, 1e-9);
+  // Through deck 1 and its two beams (z 1.0125..1.1125): beam, deck, beam.
+  const DirectPath deck = world.CastDirect({3.29, 2, 1.1}, {3.29, 6, 1.1});
+  ASSERT_EQ(deck.crossings.size(), 3u);
+  EXPECT_NEAR(deck.crossings[0].thickness_m, 0.05, 1e-9);
+  EXPECT_NEAR(deck.crossings[1].thickness_m, 0.9, 1e-9);
+  EXPECT_NEAR(deck.crossings[2].thickness_m, 0.05, 1e-9);
+}
+
 TEST(WorldRays, ThroughWallPathRecordsThicknessAndMaterial) {
   Scene scene = BaseScene();
   scene.walls.push_back(Box({5, 0, 1.5}, {0.2, 10, 3}));
