@@ -17,6 +17,7 @@
 #include "sim/generator.h"
 #include "sim/robot.h"
 #include "sim/scene.h"
+#include "sim/trajectory.h"
 
 namespace uwb::pipeline {
 namespace {
@@ -179,6 +180,10 @@ std::string Summary(const GenerateOptions& options, const sim::Scene& scene, con
                             gen.trajectory().name.c_str(), gen.duration_s(), options.rate_hz,
                             static_cast<unsigned long long>(options.seed));
   text += Format("  ticks %ld, ranges written %ld, no signal %ld (%.1f %%)\n", s.ticks, s.rows, s.lost, pct(s.lost));
+  // Availability is a share of time: ticks, not anchor-ticks (a tick with no row at all counts, as none).
+  auto tick_pct = [&](long n) { return s.ticks > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(s.ticks) : 0.0; };
+  text += Format("  ticks with >= 3 anchors heard %ld (%.1f %%), with >= 3 LOS anchors heard %ld (%.1f %%)\n",
+                 s.ticks_3_heard, tick_pct(s.ticks_3_heard), s.ticks_3_los, tick_pct(s.ticks_3_los));
   text += Format("  los %ld (%.1f %%), nlos_soft %ld (%.1f %%), nlos_hard %ld (%.1f %%)\n", count(core::Condition::kLos),
                  pct(count(core::Condition::kLos)), count(core::Condition::kNlosSoft),
                  pct(count(core::Condition::kNlosSoft)), count(core::Condition::kNlosHard),
@@ -192,6 +197,21 @@ std::string Summary(const GenerateOptions& options, const sim::Scene& scene, con
   text += Format("\n  wrote %s in %.2f s (%.0f ranges/s, %.0fx real time)", options.out.c_str(), wall_s,
                  wall_s > 0 ? static_cast<double>(s.rows) / wall_s : 0.0, wall_s > 0 ? gen.duration_s() / wall_s : 0.0);
   return text;
+}
+
+// A non-looping trajectory stops at its last waypoint; a longer run parks the robot there for the rest.
+void WarnIfParked(const GenerateOptions& options, const sim::Generator& gen, const Messages& messages) {
+  const sim::Trajectory& t = gen.trajectory();
+  if (t.loop || options.duration_s <= 0.0) return;  // 0: one lap, which never outlasts the path
+  const double path_s = sim::TrajectoryFollower(t).LapDuration();
+  const double parked_s = gen.duration_s() - path_s;
+  if (parked_s <= 1.0 / options.rate_hz) return;  // within a tick of the end: nothing parks
+  const Eigen::Vector2d& last = t.waypoints_W.back();
+  messages.Warn(Format("generate: warning: duration_s %.6g s outlasts trajectory %s, which does not loop (loop: false): it "
+                       "reaches its last waypoint (%.4g, %.4g) at %.1f s, so the robot stands parked there for the last "
+                       "%.1f s (%.0f %% of the run); set loop: true on it to drive it again, or a duration of at most %.1f s",
+                       gen.duration_s(), t.name.c_str(), last.x(), last.y(), path_s, parked_s,
+                       100.0 * parked_s / gen.duration_s(), path_s));
 }
 
 }  // namespace
@@ -277,6 +297,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   generator_options.diffraction = diffraction;
   generator_options.anchor_position_error_m = options.anchor_position_error_m;
   sim::Generator gen(scene, robot, channel, generator_options);
+  WarnIfParked(options, gen, messages);
 
   GenerateReport report;
   io::RunMetadata& meta = report.metadata;
@@ -337,6 +358,9 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.rows = gen.summary().rows;
+  report.ticks = gen.summary().ticks;
+  report.ticks_3_heard = gen.summary().ticks_3_heard;
+  report.ticks_3_los = gen.summary().ticks_3_los;
   report.summary = Summary(options, scene, gen, report.wall_s);
   return report;
 }

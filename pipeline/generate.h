@@ -59,11 +59,17 @@ struct GenerateReport {
   std::string metadata_path;
   std::string summary;       // multi-line human summary (counts per condition and anchor, speed)
   long rows = 0;
+  // Ticks run, and of them those with >= 3 anchors heard and with >= 3 LOS anchors heard
+  // (sim::GeneratorSummary::ticks_3_heard, ticks_3_los); the summary prints their shares.
+  long ticks = 0;
+  long ticks_3_heard = 0;
+  long ticks_3_los = 0;
   double wall_s = 0.0;
 };
 
 // Runs the whole generation. Progress lines (every 10 % for long runs) and the LinkTrack frame count go
-// to messages.note. Throws core::InputError for a bad scene, robot, key or value (naming the field; a
+// to messages.note; a warning goes to messages.warning when `duration_s` outlasts a trajectory that does
+// not loop (naming how long the robot stands parked at its last waypoint). Throws core::InputError for a bad scene, robot, key or value (naming the field; a
 // --set key is named "set <key>").
 GenerateReport Generate(const GenerateOptions& options, const Messages& messages = {});
 

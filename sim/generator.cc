@@ -1,5 +1,6 @@
 #include "sim/generator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -141,6 +142,10 @@ bool Generator::Next(Tick* tick) {
     ++summary_.rows_by_anchor[anchor.id];
   }
   ++summary_.ticks;
+  const long los = std::count_if(tick->rows.begin(), tick->rows.end(),
+                                 [](const GeneratedRow& r) { return r.truth.condition == core::Condition::kLos; });
+  if (tick->rows.size() >= 3) ++summary_.ticks_3_heard;
+  if (los >= 3) ++summary_.ticks_3_los;
   return true;
 }
 

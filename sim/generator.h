@@ -61,6 +61,11 @@ struct GeneratorSummary {
   std::map<core::Condition, long> rows_by_condition;
   std::map<int, long> rows_by_anchor;
   std::map<int, long> lost_by_anchor;
+  // Ticks (moments, not anchor-ticks) at which >= 3 anchors were heard (a range written), and at which >= 3
+  // of the anchors heard were LOS (core::Condition::kLos): the share of time a 2-D fix (known tag height) is
+  // possible at all, and possible from LOS ranges alone.
+  long ticks_3_heard = 0;
+  long ticks_3_los = 0;
 };
 
 class Generator {

@@ -276,6 +276,84 @@ TEST(Generate, PacketLossDropsAboutTheShareAsked) {
   EXPECT_EQ(io::ReadRunMetadata(dir + "/lossy.csv.meta.json").sets.at(0).first, "packet_loss_probability");
 }
 
+// An open 6 x 4 m room with no `materials:` (the library's concrete) and a 1 m path at 0.5 m/s: 2 s to
+// its end.
+std::string WriteOpenRoom(const std::string& dir, bool loop) {
+  const std::string path = dir + "/room.yaml";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  std::fprintf(f,
+               "name: room\n"
+               "walls:\n"
+               "  - {from: [0, 0], to: [6, 0], thickness: 0.2, height: 3.0, material: concrete}\n"
+               "anchor_layouts:\n"
+               "  four: [{id: 1, position: [0.5, 0.5, 2.5]}, {id: 2, position: [5.5, 0.5, 2.5]},\n"
+               "         {id: 3, position: [5.5, 3.5, 2.5]}, {id: 4, position: [0.5, 3.5, 2.5]}]\n"
+               "trajectories:\n"
+               "  line: {waypoints: [[2, 2], [3, 2]], speed: 0.5%s}\n",
+               loop ? ", loop: true" : "");
+  std::fclose(f);
+  return path;
+}
+
+TEST(Generate, WarnsWhenTheDurationOutlastsATrajectoryThatDoesNotLoop) {
+  const std::string dir = testing::MakeTempDir();
+  std::vector<std::string> warnings;
+  Messages messages;
+  messages.warning = [&](const std::string& text) { warnings.push_back(text); };
+  GenerateOptions o;
+  o.scene = WriteOpenRoom(dir, /*loop=*/false);
+  o.out = dir + "/run.csv";
+  o.duration_s = 5.0;
+  Generate(o, messages);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("duration_s 5 s outlasts trajectory line, which does not loop (loop: false): it reaches its "
+                             "last waypoint (3, 2) at 2.0 s, so the robot stands parked there for the last 3.0 s (60 % of "
+                             "the run)"),
+            std::string::npos)
+      << warnings[0];
+  // One lap (duration 0), a duration within the path, or a looping path: no warning.
+  for (const auto& [duration_s, loop] : std::vector<std::pair<double, bool>>{{0.0, false}, {1.5, false}, {5.0, true}}) {
+    warnings.clear();
+    o.scene = WriteOpenRoom(dir, loop);
+    o.duration_s = duration_s;
+    Generate(o, messages);
+    EXPECT_TRUE(warnings.empty()) << duration_s << " s, loop " << loop << ": " << warnings.front();
+  }
+}
+
+TEST(Generate, CountsTheShareOfTicksWithThreeAnchorsHeardAndThreeInLos) {
+  // The office's test lap enters the meeting room, where the partition hides anchors: a mix of ticks.
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions o;
+  o.scene = "office";
+  o.trajectory = "test";
+  o.duration_s = 40.0;
+  o.out = dir + "/run.csv";
+  const GenerateReport report = Generate(o);
+  EXPECT_EQ(report.ticks, 2000);
+  // Recounted from the rows written, grouped by tick time.
+  const core::MeasurementLog log = core::ReadMeasurementCsv(o.out);
+  std::map<double, std::pair<int, int>> per_tick;  // t_s -> (heard, LOS)
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    auto& [heard, los] = per_tick[log.measurements[i].t_s];
+    ++heard;
+    if (log.truth[i].los == 1) ++los;  // the label: condition kLos
+  }
+  long heard3 = 0, los3 = 0;
+  for (const auto& [t, counts] : per_tick) {
+    heard3 += counts.first >= 3;
+    los3 += counts.second >= 3;
+  }
+  EXPECT_EQ(report.ticks_3_heard, heard3);
+  EXPECT_EQ(report.ticks_3_los, los3);
+  EXPECT_GT(report.ticks_3_heard, report.ticks_3_los);  // the meeting room: heard, but not in LOS
+  EXPECT_GT(report.ticks_3_los, 0);
+  char line[160];
+  std::snprintf(line, sizeof line, "ticks with >= 3 anchors heard %ld (%.1f %%), with >= 3 LOS anchors heard %ld (%.1f %%)",
+                heard3, 100.0 * heard3 / 2000, los3, 100.0 * los3 / 2000);
+  EXPECT_NE(report.summary.find(line), std::string::npos) << report.summary;
+}
+
 TEST(Generate, BadSetNamesTheKeyWithoutCliWords) {
   GenerateOptions o = Short(testing::MakeTempDir() + "/run.csv");
   o.sets = {{"no_such_key", "1"}};
