@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "sim/trajectory.h"
 
 namespace uwb::sim {
 namespace {
@@ -372,22 +373,73 @@ Rack ParseRack(const Ctx& ctx, Scene* scene, const std::vector<Material>& librar
   return rack;
 }
 
+// trajectories.<name>.sweep: {rect: [[x0, y0], [x1, y1]], lane_spacing, along?} or {aisles: [[[x, y], [x,
+// y]], ...]}, expanded to waypoints (sim/trajectory.h; scenes/README.md, "Sweeps").
+std::vector<Eigen::Vector2d> ParseSweep(const Ctx& ctx, const YAML::Node& sweep, const std::string& f) {
+  if (!sweep.IsMap()) ctx.Fail(sweep, f, "expected a map {rect, lane_spacing, along?} or {aisles}");
+  RefuseUnknownKeys(ctx, sweep, f, {"rect", "lane_spacing", "along", "aisles"});
+  if (static_cast<bool>(sweep["rect"]) == static_cast<bool>(sweep["aisles"])) {
+    ctx.Fail(sweep, f, "expected exactly one of rect: [[x0, y0], [x1, y1]] (with lane_spacing) or aisles: [[[x0, y0], [x1, y1]], ...]");
+  }
+  std::string why;
+  if (sweep["rect"]) {
+    const YAML::Node rect = sweep["rect"];
+    if (!rect.IsSequence() || rect.size() != 2) ctx.Fail(rect, f + ".rect", "expected two opposite corners [[x0, y0], [x1, y1]]");
+    RectangleSweep r;
+    r.corner_a_W = ctx.Vector(rect[0], f + ".rect[0]", 2);
+    r.corner_b_W = ctx.Vector(rect[1], f + ".rect[1]", 2);
+    r.lane_spacing_m = ctx.Positive(ctx.Require(sweep, "lane_spacing", f), f + ".lane_spacing");
+    if (sweep["along"]) {
+      const std::string along = ctx.String(sweep["along"], f + ".along");
+      if (along != "x" && along != "y") ctx.Fail(sweep["along"], f + ".along", "expected x or y, got '" + along + "'");
+      r.lanes_along_x = along == "x";
+    }
+    if (!r.IsValid(&why)) ctx.Fail(rect, f + ".rect", why);
+    return SweepWaypoints(r);
+  }
+  if (sweep["lane_spacing"] || sweep["along"]) {
+    ctx.Fail(sweep, f, "lane_spacing and along belong to a rect sweep, expected aisles alone");
+  }
+  const YAML::Node aisles = ctx.Sequence(sweep["aisles"], f + ".aisles");
+  AisleSweep a;
+  for (size_t i = 0; i < aisles.size(); ++i) {
+    const std::string fa = f + ".aisles[" + std::to_string(i) + "]";
+    if (!aisles[i].IsSequence() || aisles[i].size() != 2) ctx.Fail(aisles[i], fa, "expected an aisle's two ends [[x0, y0], [x1, y1]]");
+    const Eigen::Vector2d from = ctx.Vector(aisles[i][0], fa + "[0]", 2);  // in order, for the message
+    const Eigen::Vector2d to = ctx.Vector(aisles[i][1], fa + "[1]", 2);
+    a.aisles_W.emplace_back(from, to);
+    if (!a.IsValid(&why)) ctx.Fail(aisles[i], fa, "expected two different ends");
+  }
+  if (!a.IsValid(&why)) ctx.Fail(aisles, f + ".aisles", why);
+  return SweepWaypoints(a);
+}
+
 Trajectory ParseTrajectory(const Ctx& ctx, const YAML::Node& t, const std::string& name, const std::string& f,
                            bool force_loop) {
   Trajectory traj;
   traj.name = name;
-  const YAML::Node wps = ctx.Sequence(ctx.Require(t, "waypoints", f), f + ".waypoints");
-  for (size_t i = 0; i < wps.size(); ++i) {
-    traj.waypoints_W.push_back(ctx.Vector(wps[i], f + ".waypoints[" + std::to_string(i) + "]", 2));
-  }
-  if (traj.waypoints_W.size() < 2) ctx.Fail(wps, f + ".waypoints", "expected at least 2 waypoints");
-  for (size_t i = 1; i < traj.waypoints_W.size(); ++i) {
-    if ((traj.waypoints_W[i] - traj.waypoints_W[i - 1]).norm() < 1e-9) {
-      ctx.Fail(wps[i], f + ".waypoints[" + std::to_string(i) + "]", "expected a waypoint different from the previous one");
+  if (!t.IsMap()) ctx.Fail(t, f, "expected a map {waypoints, speed, loop?}");
+  if (!force_loop && t["sweep"]) {
+    if (t["waypoints"]) ctx.Fail(t["sweep"], f + ".sweep", "expected either waypoints or sweep, not both");
+    traj.waypoints_W = ParseSweep(ctx, t["sweep"], f + ".sweep");
+  } else {
+    const YAML::Node wps = ctx.Sequence(ctx.Require(t, "waypoints", f), f + ".waypoints");
+    for (size_t i = 0; i < wps.size(); ++i) {
+      traj.waypoints_W.push_back(ctx.Vector(wps[i], f + ".waypoints[" + std::to_string(i) + "]", 2));
+    }
+    if (traj.waypoints_W.size() < 2) ctx.Fail(wps, f + ".waypoints", "expected at least 2 waypoints");
+    for (size_t i = 1; i < traj.waypoints_W.size(); ++i) {
+      if ((traj.waypoints_W[i] - traj.waypoints_W[i - 1]).norm() < 1e-9) {
+        ctx.Fail(wps[i], f + ".waypoints[" + std::to_string(i) + "]", "expected a waypoint different from the previous one");
+      }
     }
   }
   traj.speed_mps = ctx.Positive(ctx.Require(t, "speed", f), f + ".speed");
   traj.loop = force_loop ? true : (t["loop"] ? ctx.Bool(t["loop"], f + ".loop") : false);
+  if (!force_loop && t["sweep"]) {
+    // A looping sweep drives back along its lanes: the straight way home would cut across what they go round.
+    if (traj.loop) traj.waypoints_W = Retraced(traj.waypoints_W);
+  }
   return traj;
 }
 
@@ -419,8 +471,10 @@ struct Mover {
   const bool closing = path.loop && i == n - 1;
   const std::string segment = "waypoints " + std::to_string(i) + "-" + std::to_string(j) +
                               (closing ? " (the segment closing the loop)" : "");
-  ctx.Fail(waypoints[i], field + ".waypoints[" + std::to_string(i) + "]",
-           mover.what + ": " + segment + ", " + Point(path.waypoints_W[i]) + " -> " + Point(path.waypoints_W[j]) +
+  // A sweep's waypoints are not in the file: the message names the sweep and the expanded path's segment.
+  const bool listed = waypoints.IsSequence();
+  ctx.Fail(listed ? waypoints[i] : waypoints, field + (listed ? ".waypoints[" + std::to_string(i) + "]" : ".sweep"),
+           mover.what + ": " + (listed ? "" : "the sweep's path, ") + segment + ", " + Point(path.waypoints_W[i]) + " -> " + Point(path.waypoints_W[j]) +
                ", crosses " + kind + " '" + s.name + "' (its footprint widened by " + mover.radius_field + " " +
                Metres(mover.radius_m) + "), expected a path around it" +
                (kind == "rack" ? " (a rack is never passable)" : ", or passable: true on a door or curtain"));
@@ -840,7 +894,8 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
     const std::string name = item.first.as<std::string>();
     const std::string f = "trajectories." + name;
     scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
-    CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(), item.second["waypoints"], f,
+    CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(),
+                          item.second["sweep"] ? item.second["sweep"] : item.second["waypoints"], f,
                           Mover{"trajectory " + name, "robot_radius", scene.robot_radius_m, scene.robot_height_m});
   }
   scene.default_trajectory = root["default_trajectory"] ? ctx.String(root["default_trajectory"], "default_trajectory")

@@ -279,6 +279,24 @@ INSTANTIATE_TEST_SUITE_P(
                  "people[0].waypoints[0]: person p: waypoints 0-1, (3, 2.5) -> (7, 2.5), crosses rack 'row_b' (its footprint widened by people[0].radius 0.25 m)"},
         BadScene{"anchor_in_upright", "trajectories:", "racks:\n  - {name: row_c, from: [0.96, 9.45], to: [4, 9.45], depth: 1.0, height: 3.0}\ntrajectories:",
                  "anchor_layouts.four[3].position: anchor 4 is inside row_c.upright[0].right"},
+        BadScene{"sweep_and_waypoints", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {waypoints: [[2, 2], [8, 2]], sweep: {aisles: [[[2, 2], [8, 2]]]}, speed: 0.5}",
+                 "trajectories.square.sweep: expected either waypoints or sweep, not both"},
+        BadScene{"sweep_rect_without_spacing", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [8, 2.5]]}, speed: 0.5}",
+                 "trajectories.square.sweep.lane_spacing: missing required field"},
+        BadScene{"sweep_rect_no_length", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [2, 2.5]], lane_spacing: 0.5}, speed: 0.5}",
+                 "trajectories.square.sweep.rect: expected corners that differ in x, the direction of the lanes"},
+        BadScene{"sweep_bad_axis", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [8, 2.5]], lane_spacing: 0.5, along: z}, speed: 0.5}",
+                 "trajectories.square.sweep.along: expected x or y, got 'z'"},
+        BadScene{"sweep_both_kinds", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [8, 2.5]], lane_spacing: 0.5, aisles: [[[2, 2], [8, 2]]]}, speed: 0.5}",
+                 "trajectories.square.sweep: expected exactly one of rect"},
+        BadScene{"sweep_aisle_one_end", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {aisles: [[[2, 2], [2, 2]]]}, speed: 0.5}",
+                 "trajectories.square.sweep.aisles[0]: expected two different ends"},
+        BadScene{"sweep_aisle_not_a_pair", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {aisles: [[2, 2], [8, 2]]}, speed: 0.5}",
+                 "trajectories.square.sweep.aisles[0][0]: expected a list of 2 numbers"},
+        BadScene{"sweep_aisles_with_spacing", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {aisles: [[[2, 2], [8, 2]]], lane_spacing: 1}, speed: 0.5}",
+                 "trajectories.square.sweep: lane_spacing and along belong to a rect sweep"},
+        BadScene{"sweep_unknown_key", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {area: [[2, 2], [8, 2]]}, speed: 0.5}",
+                 "trajectories.square.sweep.area: unknown key"},
         BadScene{"zones_not_a_list", "people:", "zones:\n  a: [[0, 0], [1, 1]]\npeople:",
                  "zones: expected a list"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
@@ -520,6 +538,37 @@ TEST(SceneRacks, AislePathsPassAndPathsThroughTheRackFail) {
       EXPECT_NE(std::string(e.what()).find("trajectories.aisle.waypoints"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(segment), std::string::npos) << e.what();
     }
+  }
+}
+
+TEST(SceneSweeps, RectAndAisleSweepsExpandToWaypointsAndAreChecked) {
+  std::string text = kRackScene;
+  text.replace(text.find("  aisle: {waypoints: [[1, 2.5], [13, 2.5]], speed: 1.0}"), 55,
+               "  floor: {sweep: {rect: [[1, 1], [13, 3]], lane_spacing: 1.0}, speed: 0.8}\n"
+               "  round: {sweep: {aisles: [[[1, 2.5], [13, 2.5]], [[1, 5.5], [13, 5.5]]]}, speed: 1.0, loop: true}\n"
+               "  column: {sweep: {rect: [[1, 1], [1.5, 3]], lane_spacing: 0.5, along: y}, speed: 0.5}");
+  const Scene scene = ParseScene(text, "sweep.yaml");
+  const Trajectory& floor = scene.FindTrajectory("floor");
+  ASSERT_EQ(floor.waypoints_W.size(), 6u);  // lanes at y = 1, 2, 3
+  EXPECT_TRUE(floor.waypoints_W[3].isApprox(Eigen::Vector2d(1, 2)));
+  EXPECT_FALSE(floor.loop);
+  EXPECT_DOUBLE_EQ(floor.speed_mps, 0.8);
+  // Looping: out along both aisles (the second one backwards, from its east end) and back again.
+  const Trajectory& round = scene.FindTrajectory("round");
+  ASSERT_EQ(round.waypoints_W.size(), 7u);
+  EXPECT_TRUE(round.waypoints_W[2].isApprox(Eigen::Vector2d(13, 5.5)));
+  EXPECT_TRUE(round.waypoints_W.back().isApprox(round.waypoints_W.front()));
+  EXPECT_EQ(scene.FindTrajectory("column").waypoints_W.size(), 4u);  // lanes along y at x = 1, 1.5
+  // A lane spacing of 3 puts the second lane at y = 4: through the rack (y 3.5 .. 4.5).
+  text.replace(text.find("[[1, 1], [13, 3]], lane_spacing: 1.0"), 36, "[[1, 1], [13, 4]], lane_spacing: 3.0");
+  try {
+    ParseScene(text, "sweep.yaml");
+    ADD_FAILURE() << "accepted a sweep lane through the rack";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectories.floor.sweep: trajectory floor: the sweep's path, waypoints 2-3, "
+                                         "(13, 4) -> (1, 4), crosses rack 'row_a'"),
+              std::string::npos)
+        << e.what();
   }
 }
 
