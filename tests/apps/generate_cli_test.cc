@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "io/linktrack_log.h"
 #include "core/measurement_csv.h"
@@ -107,6 +109,53 @@ TEST_F(GenerateCli, BadSceneFileNamesFileAndField) {
   EXPECT_EQ(Run("generate --scene " + scene + " --out " + dir_ + "/o.csv", &out), 2);
   EXPECT_NE(out.find(scene), std::string::npos) << out;
   EXPECT_NE(out.find("walls[0].thickness: expected a positive number"), std::string::npos) << out;
+}
+
+// A scene of its own with no `materials:` (the library's), a rack, a zone and a sweep that does not loop.
+const char* kAuthoredScene = R"(name: authored
+walls:
+  - {from: [0, 0], to: [14, 0], thickness: 0.2, height: 4.5, material: concrete}
+racks:
+  - {name: row_a, from: [2, 4], to: [12, 4], depth: 1.0, height: 4.0, fill: 0.5}
+zones:
+  - {name: aisle, rect: [[1, 1], [13, 3]]}
+anchor_layouts:
+  three: [{id: 1, position: [1, 1, 3]}, {id: 2, position: [13, 1, 3]}, {id: 3, position: [7, 7, 3]}]
+trajectories:
+  sweep: {sweep: {rect: [[1, 1.5], [13, 2.5]], lane_spacing: 1.0}, speed: 1.0}
+)";
+
+TEST_F(GenerateCli, AuthoredSceneRunsAndWarnsWhenTheRobotParks) {
+  const std::string scene = dir_ + "/authored.yaml";
+  testing::WriteFile(scene, kAuthoredScene);
+  std::string out;
+  // The sweep is 12 + 1 + 12 = 25 m at 1 m/s.
+  ASSERT_EQ(Run("generate --scene " + scene + " --duration 30 --out " + dir_ + "/a.csv", &out), 0) << out;
+  EXPECT_NE(out.find("warning: --duration 30 s outlasts trajectory sweep, which does not loop"), std::string::npos) << out;
+  EXPECT_NE(out.find("parked there for the last 5.0 s"), std::string::npos) << out;
+  EXPECT_NE(out.find("ticks with >= 3 anchors heard"), std::string::npos) << out;
+  EXPECT_GT(core::ReadMeasurementCsv(dir_ + "/a.csv").measurements.size(), 100u);
+}
+
+TEST_F(GenerateCli, BadZoneRackOrSweepIsOneLineAndExitTwo) {
+  const std::string base = kAuthoredScene;
+  for (const auto& [from, to, expected] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"rect: [[1, 1], [13, 3]]", "rect: [[1, 1], [1, 3]]", "zones[0].rect: zone 'aisle'"},
+           {"fill: 0.5", "fill: 2", "racks[0].fill: expected a share of the clear height in [0, 1]"},
+           {"[[1, 1.5], [13, 2.5]], lane_spacing: 1.0", "[[1, 1.5], [13, 4]], lane_spacing: 2.5",
+            "trajectories.sweep.sweep: trajectory sweep: the sweep's path, waypoints 2-3, (13, 4) -> (1, 4), crosses rack "
+            "'row_a'"}}) {
+    std::string text = base;
+    text.replace(text.find(from), from.size(), to);
+    const std::string scene = dir_ + "/bad.yaml";
+    testing::WriteFile(scene, text);
+    std::string out;
+    EXPECT_EQ(Run("generate --scene " + scene + " --out " + dir_ + "/o.csv", &out), 2) << out;
+    EXPECT_EQ(out.rfind("uwbsim: error: " + scene + ":", 0), 0u) << out;
+    EXPECT_NE(out.find(expected), std::string::npos) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+    EXPECT_FALSE(testing::FileExists(dir_ + "/o.csv"));
+  }
 }
 
 TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
