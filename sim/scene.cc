@@ -250,6 +250,8 @@ constexpr double kRackUprightM = 0.08;
 constexpr double kRackBeamHeightM = 0.10;
 constexpr double kRackBeamThicknessM = 0.05;
 constexpr double kRackDeckThicknessM = 0.04;
+// Bays x levels of one rack at most: 4 parts each, so a mistyped bay_width cannot make millions of solids.
+constexpr int kRackMaxCells = 20000;
 
 // racks[i]: {from, to, depth, height, levels?, bay_width?, bottom?, fill?, material?, deck_material?,
 // goods_material?, name?}. Appends the rack's parts to scene->obstacles.
@@ -284,7 +286,13 @@ Rack ParseRack(const Ctx& ctx, Scene* scene, const std::vector<Material>& librar
       ctx.Fail(r["bay_width"], f + ".bay_width", "expected more than " + Metres(2.0 * kRackUprightM) + " (two uprights)");
     }
   }
-  rack.bays = std::max(1, static_cast<int>(std::lround(length / bay_width)));
+  const double bays = std::max(1.0, std::round(length / bay_width));
+  if (bays * rack.levels > kRackMaxCells) {
+    ctx.Fail(r, f, "rack '" + rack.name + "' would have " + std::to_string(static_cast<long long>(bays)) + " bays of " +
+                       std::to_string(rack.levels) + " levels, expected at most " + std::to_string(kRackMaxCells) +
+                       " bay-levels (check bay_width and the units of from/to)");
+  }
+  rack.bays = static_cast<int>(bays);
   if (r["bottom"]) rack.bottom_m = ctx.Number(r["bottom"], f + ".bottom");
   if (rack.bottom_m < kRackBeamHeightM || rack.bottom_m >= height) {
     ctx.Fail(r["bottom"] ? r["bottom"] : r, f + ".bottom",

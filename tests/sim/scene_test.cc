@@ -263,6 +263,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "racks[0].bottom: expected the bottom deck's top at >= 0.1 m (the beam under it) and below height 2 m, got 0.05 m"},
         BadScene{"rack_narrow_bays", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, bay_width: 0.1}\ntrajectories:",
                  "racks[0].bay_width: expected more than 0.16 m (two uprights)"},
+        BadScene{"rack_too_many_bays", "trajectories:", "racks:\n  - {from: [6, 5], to: [3006, 5], depth: 1.0, height: 2.0, bay_width: 0.17, levels: 100}\ntrajectories:",
+                 "racks[0]: rack 'racks[0]' would have 17647 bays of 100 levels, expected at most 20000 bay-levels"},
         BadScene{"rack_missing_depth", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], height: 2.0}\ntrajectories:",
                  "racks[0].depth: missing required field"},
         BadScene{"rack_same_ends", "trajectories:", "racks:\n  - {from: [6, 5], to: [6, 5], depth: 1.0, height: 2.0}\ntrajectories:",
