@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "sim/trajectory.h"
 
 namespace uwb::sim {
 namespace {
@@ -90,49 +91,107 @@ struct Ctx {
   }
 };
 
-int MaterialOrFail(const Ctx& ctx, const Scene& scene, const YAML::Node& node, const std::string& field) {
-  const std::string name = ctx.String(node, field);
-  const int index = scene.MaterialIndex(name);
-  if (index < 0) {
-    std::string known;
-    for (const Material& m : scene.materials) known += (known.empty() ? "" : ", ") + m.name;
-    ctx.Fail(node, field, "unknown material '" + name + "', expected one of: " + known);
-  }
-  return index;
+// "(3, 4)" with up to 4 significant decimals, for messages.
+std::string Point(const Eigen::Vector2d& p) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "(%.4g, %.4g)", p.x(), p.y());
+  return buffer;
 }
 
-void ParseMaterials(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
-  const YAML::Node materials = ctx.Require(root, "materials", "");
-  if (!materials.IsMap() || materials.size() == 0) ctx.Fail(materials, "materials", "expected a non-empty map of name: {...}");
-  for (const auto& item : materials) {
-    Material m;
-    m.name = item.first.as<std::string>();
-    const std::string f = "materials." + m.name;
-    const YAML::Node& v = item.second;
-    if (!v.IsMap()) ctx.Fail(v, f, "expected a map with relative_permittivity, attenuation_db_per_m, reflection_loss_db");
-    m.relative_permittivity = ctx.Number(ctx.Require(v, "relative_permittivity", f), f + ".relative_permittivity");
-    if (m.relative_permittivity < 1.0) {
-      ctx.Fail(v["relative_permittivity"], f + ".relative_permittivity", "expected a number >= 1 (vacuum is 1)");
-    }
-    m.attenuation_db_per_m = ctx.NonNegative(ctx.Require(v, "attenuation_db_per_m", f), f + ".attenuation_db_per_m");
-    m.reflection_loss_db = ctx.NonNegative(ctx.Require(v, "reflection_loss_db", f), f + ".reflection_loss_db");
-    if (v["color"]) {
-      const Eigen::VectorXd c = ctx.Vector(v["color"], f + ".color", 4);
-      for (int k = 0; k < 4; ++k) {
-        if (c[k] < 0.0 || c[k] > 1.0) ctx.Fail(v["color"], f + ".color", "expected RGBA values in [0, 1]");
-      }
-      m.rgba = c.cast<float>();
-    }
+std::string Metres(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g m", v);
+  return buffer;
+}
+
+// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
+void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
+                       const std::vector<std::string>& known) {
+  if (!node.IsMap()) return;
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
+             "unknown key, expected " + core::JoinList(known, " or "));
+  }
+}
+
+// The scene's material `name`: one of its own, else the built-in library's (appended to the scene's table
+// on first use, so a scene's table holds only what it defines or uses, in a fixed order), else an error
+// listing both.
+int MaterialOrFail(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& node,
+                   const std::string& field) {
+  const std::string name = ctx.String(node, field);
+  int index = scene->MaterialIndex(name);
+  if (index >= 0) return index;
+  for (const Material& m : library) {
+    if (m.name != name) continue;
     scene->materials.push_back(m);
+    return static_cast<int>(scene->materials.size()) - 1;
+  }
+  std::vector<std::string> known;
+  for (const Material& m : scene->materials) known.push_back(m.name);
+  for (const Material& m : library) {
+    if (std::find(known.begin(), known.end(), m.name) == known.end()) known.push_back(m.name);
+  }
+  ctx.Fail(node, field, "unknown material '" + name + "', expected one of: " + core::JoinList(known, ", "));
+}
+
+// One `materials:` entry. A name of `library` starts from the library's values and every field is
+// optional (the ones given override); a new name needs relative_permittivity, attenuation_db_per_m and
+// reflection_loss_db.
+Material ParseMaterial(const Ctx& ctx, const std::string& name, const YAML::Node& v, const std::string& f,
+                       const std::vector<Material>& library) {
+  const Material* base = nullptr;
+  for (const Material& m : library) {
+    if (m.name == name) base = &m;
+  }
+  if (!v.IsMap()) ctx.Fail(v, f, "expected a map with relative_permittivity, attenuation_db_per_m, reflection_loss_db");
+  RefuseUnknownKeys(ctx, v, f, {"relative_permittivity", "attenuation_db_per_m", "reflection_loss_db", "color"});
+  Material m = base != nullptr ? *base : Material{};
+  m.name = name;
+  const auto field = [&](const char* key) {
+    if (!v[key] && base == nullptr) {
+      ctx.Fail(v, f + "." + key, "missing required field ('" + name + "' is not a built-in material, so it needs "
+                                 "relative_permittivity, attenuation_db_per_m and reflection_loss_db)");
+    }
+    return v[key];
+  };
+  if (const YAML::Node eps = field("relative_permittivity")) {
+    m.relative_permittivity = ctx.Number(eps, f + ".relative_permittivity");
+    if (m.relative_permittivity < 1.0) ctx.Fail(eps, f + ".relative_permittivity", "expected a number >= 1 (vacuum is 1)");
+  }
+  if (const YAML::Node a = field("attenuation_db_per_m")) m.attenuation_db_per_m = ctx.NonNegative(a, f + ".attenuation_db_per_m");
+  if (const YAML::Node r = field("reflection_loss_db")) m.reflection_loss_db = ctx.NonNegative(r, f + ".reflection_loss_db");
+  if (v["color"]) {
+    const Eigen::VectorXd c = ctx.Vector(v["color"], f + ".color", 4);
+    for (int k = 0; k < 4; ++k) {
+      if (c[k] < 0.0 || c[k] > 1.0) ctx.Fail(v["color"], f + ".color", "expected RGBA values in [0, 1]");
+    }
+    m.rgba = c.cast<float>();
+  }
+  return m;
+}
+
+// The scene's own `materials:` (optional), in file order.
+void ParseMaterials(const Ctx& ctx, const YAML::Node& root, const std::vector<Material>& library, Scene* scene) {
+  const YAML::Node materials = root["materials"];
+  if (!materials) return;
+  if (materials.IsNull()) return;  // `materials:` with nothing under it
+  if (!materials.IsMap()) ctx.Fail(materials, "materials", "expected a map of name: {...}");
+  for (const auto& item : materials) {
+    const std::string name = ctx.String(item.first, "materials");
+    scene->materials.push_back(ParseMaterial(ctx, name, item.second, "materials." + name, library));
   }
 }
 
 // A wall given either as a segment {from, to, thickness, height} or as a box {center, size, yaw}.
-Solid ParseWall(const Ctx& ctx, const Scene& scene, const YAML::Node& w, const std::string& f) {
+Solid ParseWall(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& w,
+                const std::string& f) {
   Solid s;
   s.shape = Solid::Shape::kBox;
   s.name = w["name"] ? ctx.String(w["name"], f + ".name") : f;
-  s.material_index = MaterialOrFail(ctx, scene, ctx.Require(w, "material", f), f + ".material");
+  s.material_index = MaterialOrFail(ctx, scene, library, ctx.Require(w, "material", f), f + ".material");
   s.passable = w["passable"] ? ctx.Bool(w["passable"], f + ".passable") : false;
   if (w["from"] || w["to"]) {
     const Eigen::Vector2d a = ctx.Vector(ctx.Require(w, "from", f), f + ".from", 2);
@@ -157,11 +216,12 @@ Solid ParseWall(const Ctx& ctx, const Scene& scene, const YAML::Node& w, const s
   return s;
 }
 
-Solid ParseObstacle(const Ctx& ctx, const Scene& scene, const YAML::Node& o, const std::string& f) {
+Solid ParseObstacle(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& o,
+                    const std::string& f) {
   Solid s;
   s.name = o["name"] ? ctx.String(o["name"], f + ".name") : f;
   const std::string type = ctx.String(ctx.Require(o, "type", f), f + ".type");
-  s.material_index = MaterialOrFail(ctx, scene, ctx.Require(o, "material", f), f + ".material");
+  s.material_index = MaterialOrFail(ctx, scene, library, ctx.Require(o, "material", f), f + ".material");
   s.passable = o["passable"] ? ctx.Bool(o["passable"], f + ".passable") : false;
   s.center_W = ctx.Vector(ctx.Require(o, "center", f), f + ".center", 3);
   s.yaw_rad = o["yaw"] ? ctx.Number(o["yaw"], f + ".yaw") : 0.0;
@@ -183,22 +243,211 @@ Solid ParseObstacle(const Ctx& ctx, const Scene& scene, const YAML::Node& o, con
   return s;
 }
 
+// Rack part sizes (scenes/README.md, "Racks"). Assumptions, the sections of common selective pallet racking:
+// an 80 mm upright, a 100 x 50 mm box beam, and a deck taken as its formed panel's 40 mm envelope (so that
+// at metal's 2000 dB/m a ray through a deck loses >= 80 dB, as through the solid steel panel it stands for).
+constexpr double kRackUprightM = 0.08;
+constexpr double kRackBeamHeightM = 0.10;
+constexpr double kRackBeamThicknessM = 0.05;
+constexpr double kRackDeckThicknessM = 0.04;
+// Bays x levels of one rack at most: 4 parts each, so a mistyped bay_width cannot make millions of solids.
+constexpr int kRackMaxCells = 20000;
+
+// racks[i]: {from, to, depth, height, levels?, bay_width?, bottom?, fill?, material?, deck_material?,
+// goods_material?, name?}. Appends the rack's parts to scene->obstacles.
+Rack ParseRack(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& r,
+               const std::string& f, int rack_index) {
+  if (!r.IsMap()) ctx.Fail(r, f, "expected a map {from, to, depth, height, ...} (scenes/README.md, Racks)");
+  RefuseUnknownKeys(ctx, r, f,
+                    {"name", "from", "to", "depth", "height", "levels", "bay_width", "bottom", "fill", "material",
+                     "deck_material", "goods_material"});
+  Rack rack;
+  rack.name = r["name"] ? ctx.String(r["name"], f + ".name") : f;
+  const Eigen::Vector2d a = ctx.Vector(ctx.Require(r, "from", f), f + ".from", 2);
+  const Eigen::Vector2d b = ctx.Vector(ctx.Require(r, "to", f), f + ".to", 2);
+  const double length = (b - a).norm();
+  if (length <= 0.0) ctx.Fail(r["to"], f + ".to", "expected 'from' and 'to' to differ");
+  const double depth = ctx.Positive(ctx.Require(r, "depth", f), f + ".depth");
+  if (depth <= 2.0 * kRackUprightM) {
+    ctx.Fail(r["depth"], f + ".depth", "expected more than " + Metres(2.0 * kRackUprightM) + " (an upright front and back)");
+  }
+  const double height = ctx.Positive(ctx.Require(r, "height", f), f + ".height");
+  if (r["levels"]) {
+    const double levels = ctx.Number(r["levels"], f + ".levels");
+    if (levels < 1 || levels > 100 || levels != std::floor(levels)) {
+      ctx.Fail(r["levels"], f + ".levels", "expected an integer number of decks in 1..100, got '" + r["levels"].Scalar() + "'");
+    }
+    rack.levels = static_cast<int>(levels);
+  }
+  double bay_width = 2.7;
+  if (r["bay_width"]) {
+    bay_width = ctx.Positive(r["bay_width"], f + ".bay_width");
+    if (bay_width <= 2.0 * kRackUprightM) {
+      ctx.Fail(r["bay_width"], f + ".bay_width", "expected more than " + Metres(2.0 * kRackUprightM) + " (two uprights)");
+    }
+  }
+  const double bays = std::max(1.0, std::round(length / bay_width));
+  if (bays * rack.levels > kRackMaxCells) {
+    ctx.Fail(r, f, "rack '" + rack.name + "' would have " + std::to_string(static_cast<long long>(bays)) + " bays of " +
+                       std::to_string(rack.levels) + " levels, expected at most " + std::to_string(kRackMaxCells) +
+                       " bay-levels (check bay_width and the units of from/to)");
+  }
+  rack.bays = static_cast<int>(bays);
+  if (r["bottom"]) rack.bottom_m = ctx.Number(r["bottom"], f + ".bottom");
+  if (rack.bottom_m < kRackBeamHeightM || rack.bottom_m >= height) {
+    ctx.Fail(r["bottom"] ? r["bottom"] : r, f + ".bottom",
+             "expected the bottom deck's top at >= " + Metres(kRackBeamHeightM) + " (the beam under it) and below height " +
+                 Metres(height) + ", got " + Metres(rack.bottom_m));
+  }
+  if (r["fill"]) {
+    rack.fill = ctx.Number(r["fill"], f + ".fill");
+    if (rack.fill < 0.0 || rack.fill > 1.0) {
+      ctx.Fail(r["fill"], f + ".fill", "expected a share of the clear height in [0, 1], got '" + r["fill"].Scalar() + "'");
+    }
+  }
+  const double spacing = (height - rack.bottom_m) / rack.levels;
+  if (spacing <= kRackBeamHeightM) {
+    ctx.Fail(r["levels"] ? r["levels"] : r, f + ".levels",
+             "levels " + std::to_string(rack.levels) + " between bottom " + Metres(rack.bottom_m) + " and height " +
+                 Metres(height) + " are " + Metres(spacing) + " apart, expected more than " + Metres(kRackBeamHeightM) +
+                 " (a beam)");
+  }
+  const double bay_pitch = (length - kRackUprightM) / rack.bays;  // upright centre to upright centre
+  const double bay_clear = bay_pitch - kRackUprightM;
+  if (bay_clear <= 0.0) ctx.Fail(r, f + ".bay_width", "expected bays wider than two uprights");
+  const auto material = [&](const char* key, const std::string& fallback) {
+    if (!r[key]) {
+      YAML::Node name(fallback);
+      return MaterialOrFail(ctx, scene, library, name, f + "." + key);
+    }
+    return MaterialOrFail(ctx, scene, library, r[key], f + "." + key);
+  };
+  const int frame_material = material("material", "metal");
+  const int deck_material = r["deck_material"] ? material("deck_material", "") : frame_material;
+  const int goods_material = rack.fill > 0.0 ? material("goods_material", "wood") : -1;
+  if (rack.fill == 0.0 && r["goods_material"]) material("goods_material", "");  // still checked
+
+  const double yaw = std::atan2(b.y() - a.y(), b.x() - a.x());
+  const Eigen::Vector2d mid = 0.5 * (a + b);
+  const Eigen::Vector2d ex(std::cos(yaw), std::sin(yaw)), ey(-std::sin(yaw), std::cos(yaw));
+  rack.footprint.name = rack.name;
+  rack.footprint.center_W << mid, 0.5 * height;
+  rack.footprint.yaw_rad = yaw;
+  rack.footprint.size_m << length, depth, height;
+  rack.footprint.material_index = frame_material;
+  rack.footprint.rack_index = rack_index;
+
+  rack.first_part = scene->obstacles.size();
+  // A part centred at (x, y) in the rack frame (x along from -> to from its midpoint, y to the left), its
+  // z span [z0, z1], extents (sx, sy) in the rack frame.
+  const auto add = [&](const std::string& part, double x, double y, double z0, double z1, double sx, double sy, int m) {
+    Solid s;
+    s.shape = Solid::Shape::kBox;
+    s.name = rack.name + "." + part;
+    s.center_W << mid + x * ex + y * ey, 0.5 * (z0 + z1);
+    s.yaw_rad = yaw;
+    s.size_m << sx, sy, z1 - z0;
+    s.material_index = m;
+    s.rack_index = rack_index;
+    scene->obstacles.push_back(s);
+  };
+  const double x0 = -0.5 * length + 0.5 * kRackUprightM;  // centre of the first upright frame
+  const double y_upright = 0.5 * depth - 0.5 * kRackUprightM;
+  const double y_beam = 0.5 * depth - 0.5 * kRackBeamThicknessM;
+  const double inner = depth - 2.0 * kRackBeamThicknessM;  // between the front and back beams
+  for (int k = 0; k <= rack.bays; ++k) {
+    for (const double side : {1.0, -1.0}) {
+      add("upright[" + std::to_string(k) + "]" + (side > 0 ? ".left" : ".right"), x0 + k * bay_pitch, side * y_upright,
+          0.0, height, kRackUprightM, kRackUprightM, frame_material);
+    }
+  }
+  for (int j = 0; j < rack.levels; ++j) {
+    const double z = rack.bottom_m + j * spacing;  // top of deck j
+    // Goods stand on the deck up to `fill` of the clear height: to the underside of the next deck, or to
+    // the top of the uprights on the highest level.
+    const double ceiling = j + 1 < rack.levels ? z + spacing - kRackDeckThicknessM : height;
+    for (int k = 0; k < rack.bays; ++k) {
+      const double x = x0 + (k + 0.5) * bay_pitch;
+      const std::string at = "[" + std::to_string(j) + "][" + std::to_string(k) + "]";
+      for (const double side : {1.0, -1.0}) {
+        add("beam" + at + (side > 0 ? ".left" : ".right"), x, side * y_beam, z - kRackBeamHeightM, z, bay_clear,
+            kRackBeamThicknessM, frame_material);
+      }
+      add("deck" + at, x, 0.0, z - kRackDeckThicknessM, z, bay_clear, inner, deck_material);
+      if (rack.fill > 0.0) add("goods" + at, x, 0.0, z, z + rack.fill * (ceiling - z), bay_clear, inner, goods_material);
+    }
+  }
+  rack.num_parts = scene->obstacles.size() - rack.first_part;
+  return rack;
+}
+
+// trajectories.<name>.sweep: {rect: [[x0, y0], [x1, y1]], lane_spacing, along?} or {aisles: [[[x, y], [x,
+// y]], ...]}, expanded to waypoints (sim/trajectory.h; scenes/README.md, "Sweeps").
+std::vector<Eigen::Vector2d> ParseSweep(const Ctx& ctx, const YAML::Node& sweep, const std::string& f) {
+  if (!sweep.IsMap()) ctx.Fail(sweep, f, "expected a map {rect, lane_spacing, along?} or {aisles}");
+  RefuseUnknownKeys(ctx, sweep, f, {"rect", "lane_spacing", "along", "aisles"});
+  if (static_cast<bool>(sweep["rect"]) == static_cast<bool>(sweep["aisles"])) {
+    ctx.Fail(sweep, f, "expected exactly one of rect: [[x0, y0], [x1, y1]] (with lane_spacing) or aisles: [[[x0, y0], [x1, y1]], ...]");
+  }
+  std::string why;
+  if (sweep["rect"]) {
+    const YAML::Node rect = sweep["rect"];
+    if (!rect.IsSequence() || rect.size() != 2) ctx.Fail(rect, f + ".rect", "expected two opposite corners [[x0, y0], [x1, y1]]");
+    RectangleSweep r;
+    r.corner_a_W = ctx.Vector(rect[0], f + ".rect[0]", 2);
+    r.corner_b_W = ctx.Vector(rect[1], f + ".rect[1]", 2);
+    r.lane_spacing_m = ctx.Positive(ctx.Require(sweep, "lane_spacing", f), f + ".lane_spacing");
+    if (sweep["along"]) {
+      const std::string along = ctx.String(sweep["along"], f + ".along");
+      if (along != "x" && along != "y") ctx.Fail(sweep["along"], f + ".along", "expected x or y, got '" + along + "'");
+      r.lanes_along_x = along == "x";
+    }
+    if (!r.IsValid(&why)) ctx.Fail(rect, f + ".rect", why);
+    return SweepWaypoints(r);
+  }
+  if (sweep["lane_spacing"] || sweep["along"]) {
+    ctx.Fail(sweep, f, "lane_spacing and along belong to a rect sweep, expected aisles alone");
+  }
+  const YAML::Node aisles = ctx.Sequence(sweep["aisles"], f + ".aisles");
+  AisleSweep a;
+  for (size_t i = 0; i < aisles.size(); ++i) {
+    const std::string fa = f + ".aisles[" + std::to_string(i) + "]";
+    if (!aisles[i].IsSequence() || aisles[i].size() != 2) ctx.Fail(aisles[i], fa, "expected an aisle's two ends [[x0, y0], [x1, y1]]");
+    const Eigen::Vector2d from = ctx.Vector(aisles[i][0], fa + "[0]", 2);  // in order, for the message
+    const Eigen::Vector2d to = ctx.Vector(aisles[i][1], fa + "[1]", 2);
+    a.aisles_W.emplace_back(from, to);
+    if (!a.IsValid(&why)) ctx.Fail(aisles[i], fa, "expected two different ends");
+  }
+  if (!a.IsValid(&why)) ctx.Fail(aisles, f + ".aisles", why);
+  return SweepWaypoints(a);
+}
+
 Trajectory ParseTrajectory(const Ctx& ctx, const YAML::Node& t, const std::string& name, const std::string& f,
                            bool force_loop) {
   Trajectory traj;
   traj.name = name;
-  const YAML::Node wps = ctx.Sequence(ctx.Require(t, "waypoints", f), f + ".waypoints");
-  for (size_t i = 0; i < wps.size(); ++i) {
-    traj.waypoints_W.push_back(ctx.Vector(wps[i], f + ".waypoints[" + std::to_string(i) + "]", 2));
-  }
-  if (traj.waypoints_W.size() < 2) ctx.Fail(wps, f + ".waypoints", "expected at least 2 waypoints");
-  for (size_t i = 1; i < traj.waypoints_W.size(); ++i) {
-    if ((traj.waypoints_W[i] - traj.waypoints_W[i - 1]).norm() < 1e-9) {
-      ctx.Fail(wps[i], f + ".waypoints[" + std::to_string(i) + "]", "expected a waypoint different from the previous one");
+  if (!t.IsMap()) ctx.Fail(t, f, "expected a map {waypoints, speed, loop?}");
+  if (!force_loop && t["sweep"]) {
+    if (t["waypoints"]) ctx.Fail(t["sweep"], f + ".sweep", "expected either waypoints or sweep, not both");
+    traj.waypoints_W = ParseSweep(ctx, t["sweep"], f + ".sweep");
+  } else {
+    const YAML::Node wps = ctx.Sequence(ctx.Require(t, "waypoints", f), f + ".waypoints");
+    for (size_t i = 0; i < wps.size(); ++i) {
+      traj.waypoints_W.push_back(ctx.Vector(wps[i], f + ".waypoints[" + std::to_string(i) + "]", 2));
+    }
+    if (traj.waypoints_W.size() < 2) ctx.Fail(wps, f + ".waypoints", "expected at least 2 waypoints");
+    for (size_t i = 1; i < traj.waypoints_W.size(); ++i) {
+      if ((traj.waypoints_W[i] - traj.waypoints_W[i - 1]).norm() < 1e-9) {
+        ctx.Fail(wps[i], f + ".waypoints[" + std::to_string(i) + "]", "expected a waypoint different from the previous one");
+      }
     }
   }
   traj.speed_mps = ctx.Positive(ctx.Require(t, "speed", f), f + ".speed");
   traj.loop = force_loop ? true : (t["loop"] ? ctx.Bool(t["loop"], f + ".loop") : false);
+  if (!force_loop && t["sweep"]) {
+    // A looping sweep drives back along its lanes: the straight way home would cut across what they go round.
+    if (traj.loop) traj.waypoints_W = Retraced(traj.waypoints_W);
+  }
   return traj;
 }
 
@@ -213,19 +462,6 @@ bool PointInsideSolid(const Solid& s, const Eigen::Vector3d& p_W) {
   return local.head<2>().norm() < s.size_m.x();  // cylinder: size_m.x() is the radius
 }
 
-// "(3, 4)" with up to 4 significant decimals, for messages.
-std::string Point(const Eigen::Vector2d& p) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "(%.4g, %.4g)", p.x(), p.y());
-  return buffer;
-}
-
-std::string Metres(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.4g m", v);
-  return buffer;
-}
-
 // Who moves along a path and how big it is, for the solid check and its message.
 struct Mover {
   std::string what;          // "trajectory test", "person visitor_2"
@@ -233,6 +469,24 @@ struct Mover {
   double radius_m = 0.0;
   double height_m = 0.0;
 };
+
+// The one line for segment i of `path` crossing solid `s` (a "wall", "obstacle" or "rack").
+[[noreturn]] void FailCrossing(const Ctx& ctx, const Trajectory& path, const YAML::Node& waypoints,
+                               const std::string& field, const Mover& mover, size_t i, const std::string& kind,
+                               const Solid& s) {
+  const size_t n = path.waypoints_W.size();
+  const size_t j = (i + 1) % n;
+  const bool closing = path.loop && i == n - 1;
+  const std::string segment = "waypoints " + std::to_string(i) + "-" + std::to_string(j) +
+                              (closing ? " (the segment closing the loop)" : "");
+  // A sweep's waypoints are not in the file: the message names the sweep and the expanded path's segment.
+  const bool listed = waypoints.IsSequence();
+  ctx.Fail(listed ? waypoints[i] : waypoints, field + (listed ? ".waypoints[" + std::to_string(i) + "]" : ".sweep"),
+           mover.what + ": " + (listed ? "" : "the sweep's path, ") + segment + ", " + Point(path.waypoints_W[i]) + " -> " + Point(path.waypoints_W[j]) +
+               ", crosses " + kind + " '" + s.name + "' (its footprint widened by " + mover.radius_field + " " +
+               Metres(mover.radius_m) + "), expected a path around it" +
+               (kind == "rack" ? " (a rack is never passable)" : ", or passable: true on a door or curtain"));
+}
 
 // Refuses a path with a segment (the closing one too, when it loops) whose swept disc of the mover's
 // radius overlaps a solid that is not passable. A solid entirely above the mover (its underside at or over
@@ -248,21 +502,138 @@ void CheckPathAvoidsSolids(const Ctx& ctx, const Scene& scene, const Trajectory&
     const Eigen::Vector2d& b = path.waypoints_W[j];
     for (const auto* solids : {&scene.walls, &scene.obstacles}) {
       for (const Solid& s : *solids) {
-        if (s.passable) continue;
+        if (s.passable || s.rack_index >= 0) continue;  // a rack's parts: its footprint is checked below
         const double bottom_m = s.center_W.z() - 0.5 * s.size_m.z();
         const double top_m = s.center_W.z() + 0.5 * s.size_m.z();
         if (bottom_m >= mover.height_m || top_m <= 0.0) continue;
         const double distance_m = FootprintDistance(s, a, b);
         if (distance_m >= mover.radius_m - 1e-9) continue;
-        const std::string kind = solids == &scene.walls ? "wall" : "obstacle";
-        const std::string segment = "waypoints " + std::to_string(i) + "-" + std::to_string(j) +
-                                    (closes && i == n - 1 ? " (the segment closing the loop)" : "");
-        ctx.Fail(waypoints[i], field + ".waypoints[" + std::to_string(i) + "]",
-                 mover.what + ": " + segment + ", " + Point(a) + " -> " + Point(b) + ", crosses " + kind + " '" +
-                     s.name + "' (its footprint widened by " + mover.radius_field + " " + Metres(mover.radius_m) +
-                     "), expected a path around it, or passable: true on a door or curtain");
+        FailCrossing(ctx, path, waypoints, field, mover, i, solids == &scene.walls ? "wall" : "obstacle", s);
       }
     }
+    for (const Rack& r : scene.racks) {
+      // The whole rack, floor to top: its bottom deck and beams leave no way under it for a ground mover.
+      if (FootprintDistance(r.footprint, a, b) >= mover.radius_m - 1e-9) continue;
+      FailCrossing(ctx, path, waypoints, field, mover, i, "rack", r.footprint);
+    }
+  }
+}
+
+// Orientation of c about the line a -> b: > 0 left, < 0 right, 0 on it.
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+// True when the closed segments p1-p2 and q1-q2 share a point (touching and collinear overlap included).
+bool SegmentsTouch(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Vector2d& q1,
+                   const Eigen::Vector2d& q2) {
+  const double d1 = Cross(q1, q2, p1), d2 = Cross(q1, q2, p2), d3 = Cross(p1, p2, q1), d4 = Cross(p1, p2, q2);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  const auto on = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, double d) {
+    return d == 0.0 && c.x() >= std::min(a.x(), b.x()) && c.x() <= std::max(a.x(), b.x()) &&
+           c.y() >= std::min(a.y(), b.y()) && c.y() <= std::max(a.y(), b.y());
+  };
+  return on(q1, q2, p1, d1) || on(q1, q2, p2, d2) || on(p1, p2, q1, d3) || on(p1, p2, q2, d4);
+}
+
+double SignedArea(const std::vector<Eigen::Vector2d>& polygon) {
+  double twice = 0.0;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * twice;
+}
+
+// Smallest zone the loader accepts, m^2: a zone is a region a robot or a person can be in.
+constexpr double kMinZoneAreaM2 = 1e-6;
+
+// zones[i]: {name, rect: [[x0, y0], [x1, y1]]} or {name, polygon: [[x, y], ...]} (scenes/README.md).
+Zone ParseZone(const Ctx& ctx, const YAML::Node& z, const std::string& f) {
+  if (!z.IsMap()) ctx.Fail(z, f, "expected a map {name, rect: [[x0, y0], [x1, y1]]} or {name, polygon: [[x, y], ...]}");
+  RefuseUnknownKeys(ctx, z, f, {"name", "rect", "polygon"});
+  Zone zone;
+  zone.name = ctx.String(ctx.Require(z, "name", f), f + ".name");
+  if (zone.name.empty()) ctx.Fail(z["name"], f + ".name", "expected a non-empty name");
+  if (static_cast<bool>(z["rect"]) == static_cast<bool>(z["polygon"])) {
+    ctx.Fail(z, f, "zone '" + zone.name + "': expected exactly one of rect: [[x0, y0], [x1, y1]] or polygon: [[x, y], ...]");
+  }
+  if (z["rect"]) {
+    const YAML::Node rect = z["rect"];
+    if (!rect.IsSequence() || rect.size() != 2) {
+      ctx.Fail(rect, f + ".rect", "expected two opposite corners [[x0, y0], [x1, y1]], metres");
+    }
+    const Eigen::Vector2d a = ctx.Vector(rect[0], f + ".rect[0]", 2);
+    const Eigen::Vector2d b = ctx.Vector(rect[1], f + ".rect[1]", 2);
+    const Eigen::Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+    if ((hi - lo).minCoeff() <= 0.0) {
+      ctx.Fail(rect, f + ".rect", "zone '" + zone.name + "': " + Point(a) + " and " + Point(b) +
+                                      " span no area, expected corners that differ in both x and y");
+    }
+    zone.polygon_W = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+    return zone;
+  }
+  const YAML::Node poly = ctx.Sequence(z["polygon"], f + ".polygon");
+  for (size_t i = 0; i < poly.size(); ++i) {
+    zone.polygon_W.push_back(ctx.Vector(poly[i], f + ".polygon[" + std::to_string(i) + "]", 2));
+  }
+  const size_t n = zone.polygon_W.size();
+  if (n < 3) ctx.Fail(poly, f + ".polygon", "expected at least 3 vertices, got " + std::to_string(n));
+  for (size_t i = 0; i < n; ++i) {
+    if ((zone.polygon_W[(i + 1) % n] - zone.polygon_W[i]).norm() < 1e-9) {
+      const size_t j = (i + 1) % n;
+      ctx.Fail(poly[j], f + ".polygon[" + std::to_string(j) + "]",
+               j == 0 ? "the last vertex repeats the first, expected an open list (the closing edge is implied)"
+                      : "repeats the previous vertex, expected distinct consecutive vertices");
+    }
+  }
+  // Simple: no two edges meet except consecutive ones at their shared vertex, and those do not fold back.
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = zone.polygon_W[i];
+    const Eigen::Vector2d& b = zone.polygon_W[(i + 1) % n];
+    for (size_t j = i + 1; j < n; ++j) {
+      const Eigen::Vector2d& c = zone.polygon_W[j];
+      const Eigen::Vector2d& d = zone.polygon_W[(j + 1) % n];
+      const bool adjacent = j == i + 1 || (i == 0 && j == n - 1);
+      bool bad = false;
+      if (adjacent) {
+        // Shared vertex: b == c (j == i + 1) or a == d (the closing pair). Bad when the edges overlap.
+        const Eigen::Vector2d& shared = j == i + 1 ? b : a;
+        const Eigen::Vector2d& p = j == i + 1 ? a : b;
+        const Eigen::Vector2d& q = j == i + 1 ? d : c;
+        bad = Cross(p, shared, q) == 0.0 && (p - shared).dot(q - shared) > 0.0;
+      } else {
+        bad = SegmentsTouch(a, b, c, d);
+      }
+      if (bad) {
+        ctx.Fail(poly[j], f + ".polygon",
+                 "zone '" + zone.name + "': edges " + std::to_string(i) + "-" + std::to_string((i + 1) % n) + " and " +
+                     std::to_string(j) + "-" + std::to_string((j + 1) % n) +
+                     " cross or overlap, expected a simple polygon (vertices in order round its boundary)");
+      }
+    }
+  }
+  const double area = SignedArea(zone.polygon_W);
+  if (std::abs(area) < kMinZoneAreaM2) {
+    ctx.Fail(poly, f + ".polygon", "zone '" + zone.name + "' has no area (collinear vertices), expected a region of the floor");
+  }
+  if (area < 0.0) std::reverse(zone.polygon_W.begin(), zone.polygon_W.end());
+  return zone;
+}
+
+void ParseZones(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
+  if (!root["zones"]) return;
+  const YAML::Node zones = ctx.Sequence(root["zones"], "zones");
+  for (size_t i = 0; i < zones.size(); ++i) {
+    const std::string f = "zones[" + std::to_string(i) + "]";
+    Zone zone = ParseZone(ctx, zones[i], f);
+    for (const Zone& other : scene->zones) {
+      if (other.name == zone.name) {
+        ctx.Fail(zones[i]["name"], f + ".name", "duplicate zone name '" + zone.name + "', expected unique names");
+      }
+    }
+    scene->zones.push_back(std::move(zone));
   }
 }
 
@@ -316,18 +687,6 @@ YAML::Node LoadYaml(const std::string& text, const std::string& source) {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     ThrowInputError(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
-  }
-}
-
-// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
-void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
-                       const std::vector<std::string>& known) {
-  if (!node.IsMap()) return;
-  for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
-             "unknown key, expected " + core::JoinList(known, " or "));
   }
 }
 
@@ -405,6 +764,40 @@ const Trajectory& Scene::FindTrajectory(const std::string& trajectory) const {
   ThrowInputError(source, "trajectory '" + trajectory + "' not found, expected one of: " + known);
 }
 
+bool Zone::Contains(double x_m, double y_m) const {
+  const Eigen::Vector2d p(x_m, y_m);
+  const size_t n = polygon_W.size();
+  bool inside = false;
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Eigen::Vector2d& a = polygon_W[j];
+    const Eigen::Vector2d& b = polygon_W[i];
+    // On an edge counts as inside.
+    const Eigen::Vector2d ab = b - a;
+    const double u = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    if ((a + u * ab - p).norm() <= 1e-9) return true;
+    // Crossing number: edges that straddle the horizontal line through p, crossing it right of p.
+    if ((a.y() > y_m) != (b.y() > y_m) && x_m < a.x() + (y_m - a.y()) * ab.x() / ab.y()) inside = !inside;
+  }
+  return inside;
+}
+
+double Zone::Area() const { return std::abs(SignedArea(polygon_W)); }
+
+Eigen::AlignedBox2d Zone::Bounds() const {
+  Eigen::AlignedBox2d box;
+  for (const Eigen::Vector2d& p : polygon_W) box.extend(p);
+  return box;
+}
+
+const Zone& Scene::FindZone(const std::string& zone) const {
+  std::string known;
+  for (const Zone& z : zones) {
+    if (z.name == zone) return z;
+    known += (known.empty() ? "" : ", ") + z.name;
+  }
+  ThrowInputError(source, "zone '" + zone + "' not found, expected one of: " + (known.empty() ? "(the scene has no zones)" : known));
+}
+
 Eigen::AlignedBox3d Scene::Bounds() const {
   Eigen::AlignedBox3d box;
   for (const auto* solids : {&walls, &obstacles}) {
@@ -433,24 +826,64 @@ std::string DataDir() {
   return UWB_SOURCE_DIR;
 }
 
-Scene ParseScene(const std::string& yaml_text, const std::string& source) {
+std::string MaterialLibraryPath() { return DataDir() + "/scenes/materials.yaml"; }
+
+std::vector<Material> ParseMaterialLibrary(const std::string& yaml_text, const std::string& source) {
   const YAML::Node root = LoadYaml(yaml_text, source);
   const Ctx ctx{source};
-  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, materials, walls, anchor_layouts, trajectories");
+  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with materials: {name: {...}}");
+  RefuseUnknownKeys(ctx, root, "", {"materials"});
+  const YAML::Node materials = ctx.Require(root, "materials", "");
+  if (!materials.IsMap() || materials.size() == 0) ctx.Fail(materials, "materials", "expected a non-empty map of name: {...}");
+  std::vector<Material> library;
+  for (const auto& item : materials) {
+    const std::string name = ctx.String(item.first, "materials");
+    library.push_back(ParseMaterial(ctx, name, item.second, "materials." + name, /*library=*/{}));
+  }
+  return library;
+}
+
+std::vector<Material> LoadMaterialLibrary() {
+  const std::string path = MaterialLibraryPath();
+  std::ifstream in(path);
+  if (!in) {
+    ThrowInputError(path, "no such file, expected the built-in material library (set UWBSIM_DATA_DIR to the folder "
+                          "holding scenes/)");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseMaterialLibrary(text.str(), path);
+}
+
+Scene ParseScene(const std::string& yaml_text, const std::string& source) {
+  return ParseScene(yaml_text, source, LoadMaterialLibrary());
+}
+
+Scene ParseScene(const std::string& yaml_text, const std::string& source, const std::vector<Material>& library) {
+  const YAML::Node root = LoadYaml(yaml_text, source);
+  const Ctx ctx{source};
+  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, walls, anchor_layouts, trajectories");
   Scene scene;
   scene.source = source;
   scene.name = ctx.String(ctx.Require(root, "name", ""), "name");
-  ParseMaterials(ctx, root, &scene);
+  ParseMaterials(ctx, root, library, &scene);
   if (root["walls"]) {
     const YAML::Node walls = ctx.Sequence(root["walls"], "walls");
     for (size_t i = 0; i < walls.size(); ++i) {
-      scene.walls.push_back(ParseWall(ctx, scene, walls[i], "walls[" + std::to_string(i) + "]"));
+      scene.walls.push_back(ParseWall(ctx, &scene, library, walls[i], "walls[" + std::to_string(i) + "]"));
     }
   }
   if (root["obstacles"]) {
     const YAML::Node obstacles = ctx.Sequence(root["obstacles"], "obstacles");
     for (size_t i = 0; i < obstacles.size(); ++i) {
-      scene.obstacles.push_back(ParseObstacle(ctx, scene, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+      scene.obstacles.push_back(ParseObstacle(ctx, &scene, library, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+    }
+  }
+  if (root["racks"]) {
+    const YAML::Node racks = ctx.Sequence(root["racks"], "racks");
+    for (size_t i = 0; i < racks.size(); ++i) {
+      scene.racks.push_back(
+          ParseRack(ctx, &scene, library, racks[i], "racks[" + std::to_string(i) + "]", static_cast<int>(i)));
     }
   }
   ParseLayouts(ctx, root, &scene);
@@ -469,7 +902,8 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
     const std::string name = item.first.as<std::string>();
     const std::string f = "trajectories." + name;
     scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
-    CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(), item.second["waypoints"], f,
+    CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(),
+                          item.second["sweep"] ? item.second["sweep"] : item.second["waypoints"], f,
                           Mover{"trajectory " + name, "robot_radius", scene.robot_radius_m, scene.robot_height_m});
   }
   scene.default_trajectory = root["default_trajectory"] ? ctx.String(root["default_trajectory"], "default_trajectory")
@@ -479,6 +913,8 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
   if (!trajectory_found) {
     ctx.Fail(root["default_trajectory"], "default_trajectory", "unknown trajectory '" + scene.default_trajectory + "'");
   }
+
+  ParseZones(ctx, root, &scene);
 
   if (root["people"]) {
     const YAML::Node people = ctx.Sequence(root["people"], "people");
@@ -494,8 +930,13 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
                             Mover{"person " + p.name, f + ".radius", p.radius_m, p.height_m});
       scene.people.push_back(p);
     }
-    if (scene.MaterialIndex("human") < 0) {
-      ctx.Fail(root["people"], "materials.human", "scenes with people need a 'human' material");
+    // People are made of the `human` material: the scene's own, else the library's.
+    if (!scene.people.empty() && scene.MaterialIndex("human") < 0) {
+      const auto human = std::find_if(library.begin(), library.end(), [](const Material& m) { return m.name == "human"; });
+      if (human == library.end()) {
+        ctx.Fail(root["people"], "materials.human", "scenes with people need a 'human' material (the library has none)");
+      }
+      scene.materials.push_back(*human);
     }
   }
   return scene;

@@ -24,6 +24,26 @@ struct Solid {
   // True for a door or curtain the robot and people may move through. The radio side is unchanged: the
   // solid still attenuates and reflects (the channel model sees it closed).
   bool passable = false;
+  // For a part of a rack (an upright, beam, deck or goods box): its index in Scene::racks; -1 otherwise.
+  // The path check tests the rack's whole footprint (Rack::footprint) in place of its parts.
+  int rack_index = -1;
+};
+
+// Open shelving (YAML `racks:`, scenes/README.md "Racks"): a row of bays between upright frames, with a
+// deck on each level and stored goods filling part of each bay's clear height. Its parts are ordinary box
+// solids in Scene::obstacles (marked with Solid::rack_index), so the radio sees uprights, beams, decks and
+// goods, and the gaps between them, exactly as it sees any box.
+struct Rack {
+  std::string name;        // the YAML `name`, else "racks[i]"
+  // The rack's bounding box: centre line from -> to, `depth` across it, from the floor to `height`, with
+  // the frame's material. Used by the path check (a mover may not enter the rack at all) and for messages.
+  Solid footprint;
+  int levels = 4;          // decks, the bottom one included
+  int bays = 1;            // equal bays along the run: round(length / bay_width), at least 1
+  double bottom_m = 0.15;  // top of the bottom deck above the floor, metres
+  double fill = 0.0;       // share of each level's clear height taken by goods, 0..1
+  size_t first_part = 0;   // its parts are Scene::obstacles[first_part, first_part + num_parts)
+  size_t num_parts = 0;
 };
 
 // A polyline the robot (or a person) follows at constant speed.
@@ -42,6 +62,24 @@ struct Person {
   Trajectory path;         // loop is always true
 };
 
+// A named region of the floor (YAML `zones:`), for per-zone statistics (coverage of an aisle, a room).
+// Given as an axis-aligned rectangle or as a simple polygon; stored as a polygon either way.
+struct Zone {
+  std::string name;
+  // x, y in W, metres: >= 3 vertices of a simple (not self-intersecting) polygon, counter-clockwise (the
+  // loader reorders a clockwise one), not closed (the last vertex is not the first again). A rectangle
+  // [[x0, y0], [x1, y1]] is stored as (x0, y0), (x1, y0), (x1, y1), (x0, y1).
+  std::vector<Eigen::Vector2d> polygon_W;
+
+  // True when (x_m, y_m) in W is inside the polygon or on its boundary (within 1e-9 m), so a point on the
+  // edge two zones share belongs to both.
+  bool Contains(double x_m, double y_m) const;
+  // Area of the polygon, m^2 (> 0 for a zone the loader accepted).
+  double Area() const;
+  // Axis-aligned bounds of the polygon, metres in W.
+  Eigen::AlignedBox2d Bounds() const;
+};
+
 struct AnchorLayout {
   std::string name;
   std::vector<core::Anchor> anchors;  // >= 3, ids unique
@@ -52,12 +90,14 @@ struct Scene {
   std::string source;  // file it was read from
   std::vector<Material> materials;
   std::vector<Solid> walls;
-  std::vector<Solid> obstacles;
+  std::vector<Solid> obstacles;  // boxes and cylinders, then the parts of every rack
+  std::vector<Rack> racks;
   std::vector<AnchorLayout> layouts;
   std::string default_layout;
   std::vector<Trajectory> trajectories;
   std::string default_trajectory;
   std::vector<Person> people;
+  std::vector<Zone> zones;  // optional; names unique
   // The robot's footprint for the path check (YAML `robot_radius`, `robot_height`): the radius of the
   // circle around the base that contains it, metres, and its height above the floor, metres. The defaults
   // fit robots/diff_drive.urdf: a 0.50 x 0.40 m base (half-diagonal 0.32 m; the wheels stay inside it) and
@@ -70,6 +110,8 @@ struct Scene {
   // Throws core::InputError naming the scene file and the available names when absent.
   const AnchorLayout& Layout(const std::string& name) const;
   const Trajectory& FindTrajectory(const std::string& name) const;
+  // Throws core::InputError naming the scene file and the zones it has when absent.
+  const Zone& FindZone(const std::string& name) const;
   // Axis-aligned bounds of walls and obstacles.
   Eigen::AlignedBox3d Bounds() const;
 };
@@ -92,8 +134,23 @@ std::string DataDir();
 // the mover's height), and so on.
 Scene LoadScene(const std::string& name_or_path);
 
-// Parses a scene from YAML text (for tests); `source` names it in messages.
+// Parses a scene from YAML text (for tests); `source` names it in messages. Materials the scene names
+// without defining come from LoadMaterialLibrary().
 Scene ParseScene(const std::string& yaml_text, const std::string& source);
+// The same with an explicit material library in place of the built-in one.
+Scene ParseScene(const std::string& yaml_text, const std::string& source, const std::vector<Material>& library);
+
+// The built-in material library: concrete, brick, plasterboard, wood, glass, metal, human, read from
+// MaterialLibraryPath() (values and sources in scenes/README.md). A scene uses these names without defining
+// them; its `materials:` may override fields of one (the rest are kept) or add new names. A scene's table
+// (Scene::materials) holds its own entries in file order, then the library materials it uses, in the order
+// of first use. Throws core::InputError naming the file when it is missing or malformed.
+std::vector<Material> LoadMaterialLibrary();
+// DataDir() + "/scenes/materials.yaml".
+std::string MaterialLibraryPath();
+// Parses a library file's text ({materials: {name: {relative_permittivity, attenuation_db_per_m,
+// reflection_loss_db, color?}}}, every field but color required); `source` names it in messages.
+std::vector<Material> ParseMaterialLibrary(const std::string& yaml_text, const std::string& source);
 
 // A planned anchor layout in a file of its own, in the scene's YAML form (scenes/README.md, "Planned
 // layouts"): `anchor_layouts:` with exactly one `name: [{id, position}, ...]`, and optionally `scene: NAME`

@@ -175,7 +175,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"missing_thickness", "thickness: 0.2, ", "", "walls[0].thickness: missing required field"},
         BadScene{"negative_thickness", "thickness: 0.2", "thickness: -0.2", "walls[0].thickness: expected a positive number, got '-0.2'"},
         BadScene{"unknown_material", "radius: 0.3, height: 3.0, material: concrete", "radius: 0.3, height: 3.0, material: cheese",
-                 "obstacles[0].material: unknown material 'cheese', expected one of: concrete, human"},
+                 "obstacles[0].material: unknown material 'cheese', expected one of: concrete, human, brick, plasterboard, "
+                 "wood, glass, metal"},
+        BadScene{"new_material_missing_field", "  human: {", "  cardboard: {relative_permittivity: 2.0, reflection_loss_db: 12}\n  human: {",
+                 "bad.yaml:5: materials.cardboard.attenuation_db_per_m: missing required field ('cardboard' is not a built-in "
+                 "material"},
+        BadScene{"material_unknown_key", "concrete: {relative_permittivity: 5.24,", "concrete: {permittivity: 5.24,",
+                 "materials.concrete.permittivity: unknown key, expected relative_permittivity or attenuation_db_per_m or "
+                 "reflection_loss_db or color"},
+        BadScene{"material_override_out_of_range", "concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 97.6, ",
+                 "concrete: {relative_permittivity: 0.5, ", "materials.concrete.relative_permittivity: expected a number >= 1"},
+        BadScene{"materials_not_a_map", "materials:\n", "materials: [concrete]\nmaterials_were:\n", "materials: expected a map of name: {...}"},
         BadScene{"anchor_in_wall", "{id: 1, position: [1, 1, 2.5]}", "{id: 1, position: [5, 5, 1.0]}",
                  "anchor_layouts.four[0].position: anchor 1 is inside walls[1]"},
         BadScene{"two_anchors", "    - {id: 3, position: [9, 9, 2.5]}\n    - {id: 4, position: [1, 9, 2.5]}\n", "",
@@ -189,8 +199,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"not_a_number", "height: 3.0, material: concrete}\n  - {center", "height: tall, material: concrete}\n  - {center",
                  "walls[0].height: expected a number, got 'tall'"},
         BadScene{"bad_vector", "center: [8, 8, 1.5]", "center: [8, 8]", "obstacles[0].center: expected a list of 3 numbers"},
-        BadScene{"people_without_human", "  human: {relative_permittivity: 2.25, attenuation_db_per_m: 24.0, reflection_loss_db: 10.0}\n", "",
-                 "materials.human"},
         BadScene{"invalid_yaml", "walls:", "walls: [", "not valid YAML"},
         // Paths that cross solids (kGoodScene: walls[1] spans x 4.9..5.1, y 3..7; obstacles[0] is a cylinder
         // of radius 0.3 at (8, 8); obstacles[1] a 1 m box at (2, 8)).
@@ -216,7 +224,83 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"robot_radius_negative", "trajectories:", "robot_radius: -0.3\ntrajectories:",
                  "robot_radius: expected a positive number, got '-0.3'"},
         BadScene{"robot_height_zero", "trajectories:", "robot_height: 0\ntrajectories:",
-                 "robot_height: expected a positive number, got '0'"}),
+                 "robot_height: expected a positive number, got '0'"},
+        BadScene{"zone_duplicate_name", "people:", "zones:\n  - {name: a, rect: [[1, 1], [2, 2]]}\n  - {name: a, rect: [[3, 3], [4, 4]]}\npeople:",
+                 "bad.yaml:22: zones[1].name: duplicate zone name 'a', expected unique names"},
+        BadScene{"zone_flat_rect", "people:", "zones:\n  - {name: a, rect: [[1, 1], [4, 1]]}\npeople:",
+                 "zones[0].rect: zone 'a': (1, 1) and (4, 1) span no area, expected corners that differ in both x and y"},
+        BadScene{"zone_rect_one_corner", "people:", "zones:\n  - {name: a, rect: [[1, 1]]}\npeople:",
+                 "zones[0].rect: expected two opposite corners [[x0, y0], [x1, y1]], metres"},
+        BadScene{"zone_two_vertices", "people:", "zones:\n  - {name: a, polygon: [[1, 1], [2, 2]]}\npeople:",
+                 "zones[0].polygon: expected at least 3 vertices, got 2"},
+        BadScene{"zone_bow_tie", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [2, 2], [2, 0], [0, 2]]}\npeople:",
+                 "zones[0].polygon: zone 'a': edges 0-1 and 2-3 cross or overlap, expected a simple polygon"},
+        BadScene{"zone_collinear", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 1], [3, 3]]}\npeople:",
+                 "zones[0].polygon: zone 'a': edges 0-1 and 2-0 cross or overlap"},
+        BadScene{"zone_closed_list", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 0], [1, 1], [0, 0]]}\npeople:",
+                 "zones[0].polygon[0]: the last vertex repeats the first"},
+        BadScene{"zone_both_shapes", "people:", "zones:\n  - {name: a, rect: [[0, 0], [1, 1]], polygon: [[0, 0], [1, 0], [1, 1]]}\npeople:",
+                 "zones[0]: zone 'a': expected exactly one of rect"},
+        BadScene{"zone_neither_shape", "people:", "zones:\n  - {name: a}\npeople:",
+                 "zones[0]: zone 'a': expected exactly one of rect"},
+        BadScene{"zone_unknown_key", "people:", "zones:\n  - {name: a, rectangle: [[0, 0], [1, 1]]}\npeople:",
+                 "zones[0].rectangle: unknown key, expected name or rect or polygon"},
+        BadScene{"zone_without_name", "people:", "zones:\n  - {rect: [[0, 0], [1, 1]]}\npeople:",
+                 "zones[0].name: missing required field"},
+        BadScene{"zone_bad_vertex", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 0], [1]]}\npeople:",
+                 "zones[0].polygon[2]: expected a list of 2 numbers"},
+        BadScene{"rack_fill_above_one", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, fill: 1.5}\ntrajectories:",
+                 "racks[0].fill: expected a share of the clear height in [0, 1], got '1.5'"},
+        BadScene{"rack_zero_levels", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, levels: 0}\ntrajectories:",
+                 "racks[0].levels: expected an integer number of decks in 1..100, got '0'"},
+        BadScene{"rack_fractional_levels", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, levels: 2.5}\ntrajectories:",
+                 "racks[0].levels: expected an integer number of decks in 1..100"},
+        BadScene{"rack_levels_too_close", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, levels: 30}\ntrajectories:",
+                 "racks[0].levels: levels 30 between bottom 0.15 m and height 2 m are 0.06167 m apart, expected more than 0.1 m (a beam)"},
+        BadScene{"rack_too_shallow", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 0.1, height: 2.0}\ntrajectories:",
+                 "racks[0].depth: expected more than 0.16 m (an upright front and back)"},
+        BadScene{"rack_bottom_below_beam", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, bottom: 0.05}\ntrajectories:",
+                 "racks[0].bottom: expected the bottom deck's top at >= 0.1 m (the beam under it) and below height 2 m, got 0.05 m"},
+        BadScene{"rack_narrow_bays", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, bay_width: 0.1}\ntrajectories:",
+                 "racks[0].bay_width: expected more than 0.16 m (two uprights)"},
+        BadScene{"rack_too_many_bays", "trajectories:", "racks:\n  - {from: [6, 5], to: [3006, 5], depth: 1.0, height: 2.0, bay_width: 0.17, levels: 100}\ntrajectories:",
+                 "racks[0]: rack 'racks[0]' would have 17647 bays of 100 levels, expected at most 20000 bay-levels"},
+        BadScene{"rack_missing_depth", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], height: 2.0}\ntrajectories:",
+                 "racks[0].depth: missing required field"},
+        BadScene{"rack_same_ends", "trajectories:", "racks:\n  - {from: [6, 5], to: [6, 5], depth: 1.0, height: 2.0}\ntrajectories:",
+                 "racks[0].to: expected 'from' and 'to' to differ"},
+        BadScene{"rack_unknown_key", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, colour: red}\ntrajectories:",
+                 "racks[0].colour: unknown key, expected name or from or to"},
+        BadScene{"rack_unknown_goods_material", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, fill: 0.5, goods_material: cheese}\ntrajectories:",
+                 "racks[0].goods_material: unknown material 'cheese'"},
+        BadScene{"rack_unknown_material", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, material: tin}\ntrajectories:",
+                 "racks[0].material: unknown material 'tin'"},
+        BadScene{"trajectory_through_rack", "trajectories:", "racks:\n  - {name: row_a, from: [6, 2.2], to: [9, 2.2], depth: 0.6, height: 2.0}\ntrajectories:",
+                 "trajectories.square.waypoints[0]: trajectory square: waypoints 0-1, (2, 2) -> (8, 2), crosses rack 'row_a' (its footprint widened by robot_radius 0.32 m), expected a path around it (a rack is never passable)"},
+        BadScene{"person_within_radius_of_rack", "trajectories:", "racks:\n  - {name: row_b, from: [5.3, 3.2], to: [6.3, 3.2], depth: 1.0, height: 2.0}\ntrajectories:",
+                 "people[0].waypoints[0]: person p: waypoints 0-1, (3, 2.5) -> (7, 2.5), crosses rack 'row_b' (its footprint widened by people[0].radius 0.25 m)"},
+        BadScene{"anchor_in_upright", "trajectories:", "racks:\n  - {name: row_c, from: [0.96, 9.45], to: [4, 9.45], depth: 1.0, height: 3.0}\ntrajectories:",
+                 "anchor_layouts.four[3].position: anchor 4 is inside row_c.upright[0].right"},
+        BadScene{"sweep_and_waypoints", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {waypoints: [[2, 2], [8, 2]], sweep: {aisles: [[[2, 2], [8, 2]]]}, speed: 0.5}",
+                 "trajectories.square.sweep: expected either waypoints or sweep, not both"},
+        BadScene{"sweep_rect_without_spacing", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [8, 2.5]]}, speed: 0.5}",
+                 "trajectories.square.sweep.lane_spacing: missing required field"},
+        BadScene{"sweep_rect_no_length", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [2, 2.5]], lane_spacing: 0.5}, speed: 0.5}",
+                 "trajectories.square.sweep.rect: expected corners that differ in x, the direction of the lanes"},
+        BadScene{"sweep_bad_axis", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [8, 2.5]], lane_spacing: 0.5, along: z}, speed: 0.5}",
+                 "trajectories.square.sweep.along: expected x or y, got 'z'"},
+        BadScene{"sweep_both_kinds", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {rect: [[2, 2], [8, 2.5]], lane_spacing: 0.5, aisles: [[[2, 2], [8, 2]]]}, speed: 0.5}",
+                 "trajectories.square.sweep: expected exactly one of rect"},
+        BadScene{"sweep_aisle_one_end", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {aisles: [[[2, 2], [2, 2]]]}, speed: 0.5}",
+                 "trajectories.square.sweep.aisles[0]: expected two different ends"},
+        BadScene{"sweep_aisle_not_a_pair", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {aisles: [[2, 2], [8, 2]]}, speed: 0.5}",
+                 "trajectories.square.sweep.aisles[0][0]: expected a list of 2 numbers"},
+        BadScene{"sweep_aisles_with_spacing", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {aisles: [[[2, 2], [8, 2]]], lane_spacing: 1}, speed: 0.5}",
+                 "trajectories.square.sweep: lane_spacing and along belong to a rect sweep"},
+        BadScene{"sweep_unknown_key", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {area: [[2, 2], [8, 2]]}, speed: 0.5}",
+                 "trajectories.square.sweep.area: unknown key"},
+        BadScene{"zones_not_a_list", "people:", "zones:\n  a: [[0, 0], [1, 1]]\npeople:",
+                 "zones: expected a list"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 TEST(SceneLoader, PassableSolidsMayBeCrossedAndStillAttenuate) {
@@ -265,6 +349,270 @@ TEST(SceneLoader, SolidsAboveTheMoverDoNotBlockItsPath) {
   }
   text.replace(text.find("[[3, 2.5], [7, 2.5]]"), 20, "[[3, 1.2], [7, 1.2]]");
   EXPECT_NO_THROW(ParseScene(text, "slab.yaml"));
+}
+
+// A scene with no `materials:` at all: every name it uses comes from scenes/materials.yaml.
+const char* kMinimalScene = R"(
+name: minimal
+walls:
+  - {from: [0, 0], to: [6, 0], thickness: 0.2, height: 3.0, material: brick}
+  - {from: [3, 1], to: [3, 3], thickness: 0.03, height: 2.0, material: glass}
+obstacles:
+  - {type: box, center: [5, 3, 0.4], size: [1, 0.6, 0.8], material: wood}
+anchor_layouts:
+  three:
+    - {id: 1, position: [0.5, 0.5, 2.5]}
+    - {id: 2, position: [5.5, 0.5, 2.5]}
+    - {id: 3, position: [0.5, 4.0, 2.5]}
+trajectories:
+  line: {waypoints: [[1, 1.5], [2, 1.5]], speed: 0.5}
+people:
+  - {name: p, waypoints: [[1, 4], [2, 4]], speed: 1.0}
+)";
+
+TEST(MaterialLibrary, HoldsTheSevenCitedMaterials) {
+  const std::vector<Material> library = LoadMaterialLibrary();
+  std::vector<std::string> names;
+  for (const Material& m : library) names.push_back(m.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"concrete", "brick", "plasterboard", "wood", "glass", "metal", "human"}));
+  // The scenes/README.md table (ITU-R P.2040-1 Table 3 at 3.99 GHz; metal and human are assumptions).
+  EXPECT_DOUBLE_EQ(library[0].relative_permittivity, 5.24);
+  EXPECT_DOUBLE_EQ(library[0].attenuation_db_per_m, 97.6);
+  EXPECT_DOUBLE_EQ(library[0].reflection_loss_db, 8.1);
+  EXPECT_DOUBLE_EQ(library[4].attenuation_db_per_m, 15.0);
+  EXPECT_DOUBLE_EQ(library[5].attenuation_db_per_m, 2000.0);
+}
+
+TEST(MaterialLibrary, BuiltInScenesDefineTheLibrarysValues) {
+  // The built-in scenes keep their own tables (so their output never depends on the library file); the two
+  // must agree, or the README's single table would be wrong for one of them.
+  const std::vector<Material> library = LoadMaterialLibrary();
+  for (const std::string& name : BuiltInSceneNames()) {
+    const Scene scene = LoadScene(name);
+    ASSERT_EQ(scene.materials.size(), library.size()) << name;
+    for (size_t i = 0; i < library.size(); ++i) {
+      EXPECT_EQ(scene.materials[i].name, library[i].name) << name;
+      EXPECT_EQ(scene.materials[i].relative_permittivity, library[i].relative_permittivity) << name;
+      EXPECT_EQ(scene.materials[i].attenuation_db_per_m, library[i].attenuation_db_per_m) << name;
+      EXPECT_EQ(scene.materials[i].reflection_loss_db, library[i].reflection_loss_db) << name;
+      EXPECT_EQ(scene.materials[i].rgba, library[i].rgba) << name;
+    }
+  }
+}
+
+TEST(MaterialLibrary, SceneWithoutMaterialsTakesWhatItUsesInOrderOfUse) {
+  const Scene scene = ParseScene(kMinimalScene, "minimal.yaml");
+  std::vector<std::string> names;
+  for (const Material& m : scene.materials) names.push_back(m.name);
+  // Only the materials used, in the order of first use; `human` for the walking person.
+  EXPECT_EQ(names, (std::vector<std::string>{"brick", "glass", "wood", "human"}));
+  EXPECT_EQ(scene.walls[1].material_index, scene.MaterialIndex("glass"));
+  EXPECT_DOUBLE_EQ(scene.materials[scene.MaterialIndex("brick")].attenuation_db_per_m, 24.6);
+  EXPECT_DOUBLE_EQ(scene.materials[scene.MaterialIndex("human")].relative_permittivity, 2.25);
+}
+
+TEST(MaterialLibrary, SceneOverridesSomeFieldsAndAddsMaterials) {
+  std::string text = kMinimalScene;
+  text.replace(text.find("walls:"), 6,
+               "materials:\n"
+               "  brick: {attenuation_db_per_m: 40.0}\n"
+               "  cardboard: {relative_permittivity: 1.5, attenuation_db_per_m: 8.0, reflection_loss_db: 20.0}\n"
+               "walls:");
+  text.replace(text.find("material: wood"), 14, "material: cardboard");
+  const Scene scene = ParseScene(text, "override.yaml");
+  const Material& brick = scene.materials[scene.MaterialIndex("brick")];
+  EXPECT_DOUBLE_EQ(brick.attenuation_db_per_m, 40.0);   // overridden
+  EXPECT_DOUBLE_EQ(brick.relative_permittivity, 3.91);  // kept from the library
+  EXPECT_DOUBLE_EQ(brick.reflection_loss_db, 9.7);
+  EXPECT_EQ(scene.materials[0].name, "brick");  // the scene's own entries first, in file order
+  EXPECT_EQ(scene.materials[1].name, "cardboard");
+  EXPECT_EQ(scene.obstacles[0].material_index, 1);
+  EXPECT_LT(scene.MaterialIndex("wood"), 0);  // no longer used, so not in the table
+}
+
+TEST(MaterialLibrary, PeopleNeedAHumanMaterialSomewhere) {
+  std::vector<Material> library = LoadMaterialLibrary();
+  library.pop_back();  // drop `human`
+  try {
+    ParseScene(kMinimalScene, "nohuman.yaml", library);
+    ADD_FAILURE() << "accepted people without a human material";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("materials.human: scenes with people need a 'human' material"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(MaterialLibrary, MalformedLibraryNamesItsFile) {
+  EXPECT_THROW(ParseMaterialLibrary("materials:\n  x: {relative_permittivity: 2}\n", "lib.yaml"), core::InputError);
+  try {
+    ParseMaterialLibrary("materials:\n  x: {relative_permittivity: 2}\n", "lib.yaml");
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("lib.yaml:2: materials.x.attenuation_db_per_m: missing required field", 0), 0u)
+        << e.what();
+  }
+}
+
+// One 10.08 m rack of 4 bays (2.5 m pitch: upright frames at x = 2.04, 4.54, 7.04, 9.54, 12.04) and 4
+// levels (deck tops at z = 0.15, 1.1125, 2.075, 3.0375), half full, beside an aisle.
+const char* kRackScene = R"(
+name: shelves
+walls:
+  - {from: [0, 0], to: [14, 0], thickness: 0.2, height: 4.5, material: concrete}
+racks:
+  - {name: row_a, from: [2, 4], to: [12.08, 4], depth: 1.0, height: 4.0, levels: 4, bay_width: 2.5, fill: 0.5}
+anchor_layouts:
+  three:
+    - {id: 1, position: [1, 1, 3]}
+    - {id: 2, position: [13, 1, 3]}
+    - {id: 3, position: [7, 7, 3]}
+trajectories:
+  aisle: {waypoints: [[1, 2.5], [13, 2.5]], speed: 1.0}
+)";
+
+TEST(SceneRacks, BuildsUprightsBeamsDecksAndGoodsAsObstacles) {
+  const Scene scene = ParseScene(kRackScene, "rack.yaml");
+  ASSERT_EQ(scene.racks.size(), 1u);
+  const Rack& rack = scene.racks[0];
+  EXPECT_EQ(rack.bays, 4);
+  EXPECT_EQ(rack.levels, 4);
+  // 2 uprights per frame, 5 frames; per level and bay 2 beams, a deck and a goods box.
+  EXPECT_EQ(rack.num_parts, 10u + 4u * 4u * 4u);
+  EXPECT_EQ(rack.first_part, 0u);
+  ASSERT_EQ(scene.obstacles.size(), rack.num_parts);
+  EXPECT_TRUE(rack.footprint.size_m.isApprox(Eigen::Vector3d(10.08, 1.0, 4.0)));
+  EXPECT_TRUE(rack.footprint.center_W.isApprox(Eigen::Vector3d(7.04, 4.0, 2.0)));
+  const auto part = [&](const std::string& name) -> const Solid& {
+    for (const Solid& s : scene.obstacles) {
+      if (s.name == name) return s;
+    }
+    ADD_FAILURE() << "no part " << name;
+    return scene.obstacles.front();
+  };
+  const Solid& upright = part("row_a.upright[1].left");
+  EXPECT_TRUE(upright.center_W.isApprox(Eigen::Vector3d(4.54, 4.46, 2.0)));
+  EXPECT_TRUE(upright.size_m.isApprox(Eigen::Vector3d(0.08, 0.08, 4.0)));
+  EXPECT_EQ(scene.materials[upright.material_index].name, "metal");  // the library's, by default
+  const Solid& deck = part("row_a.deck[1][0]");
+  EXPECT_NEAR(deck.center_W.z() + 0.5 * deck.size_m.z(), 1.1125, 1e-12);  // top of deck 1
+  EXPECT_NEAR(deck.size_m.x(), 2.42, 1e-12);                              // between two uprights
+  EXPECT_NEAR(deck.size_m.y(), 0.9, 1e-12);                               // between the front and back beams
+  const Solid& goods = part("row_a.goods[1][0]");
+  EXPECT_EQ(scene.materials[goods.material_index].name, "wood");
+  EXPECT_NEAR(goods.center_W.z() - 0.5 * goods.size_m.z(), 1.1125, 1e-12);  // standing on the deck
+  EXPECT_NEAR(goods.size_m.z(), 0.5 * (0.9625 - 0.04), 1e-12);             // half the clear height to deck 2
+  const Solid& top_goods = part("row_a.goods[3][2]");
+  EXPECT_NEAR(top_goods.size_m.z(), 0.5 * (4.0 - 3.0375), 1e-12);          // the top level: up to the uprights
+  for (const Solid& s : scene.obstacles) EXPECT_EQ(s.rack_index, 0) << s.name;
+  // The parts are solids like any other: in the bounds, and no anchor may sit inside one.
+  EXPECT_NEAR(scene.Bounds().max().z(), 4.5, 1e-12);
+}
+
+TEST(SceneRacks, EmptyRackHasNoGoodsAndTakesSceneMaterials) {
+  std::string text = kRackScene;
+  text.replace(text.find(", fill: 0.5}"), 12, ", material: steel, deck_material: mesh}");
+  text.replace(text.find("walls:"), 6,
+               "materials:\n"
+               "  steel: {relative_permittivity: 1.0, attenuation_db_per_m: 3000, reflection_loss_db: 0.5}\n"
+               "  mesh: {relative_permittivity: 1.0, attenuation_db_per_m: 150, reflection_loss_db: 6}\n"
+               "walls:");
+  const Scene scene = ParseScene(text, "empty_rack.yaml");
+  EXPECT_EQ(scene.racks[0].num_parts, 10u + 4u * 4u * 3u);  // no goods
+  for (const Solid& s : scene.obstacles) {
+    const std::string& m = scene.materials[s.material_index].name;
+    EXPECT_EQ(m, s.name.find(".deck") != std::string::npos ? "mesh" : "steel") << s.name;
+  }
+  EXPECT_LT(scene.MaterialIndex("wood"), 0);
+}
+
+TEST(SceneRacks, AislePathsPassAndPathsThroughTheRackFail) {
+  // The aisle at y = 2.5 keeps 1.0 m from the rack's south face (y = 3.5). One at y = 3.2 comes within
+  // 0.3 m, inside robot_radius 0.32 m; one across the rack between two uprights still enters its footprint.
+  EXPECT_NO_THROW(ParseScene(kRackScene, "rack.yaml"));
+  for (const auto& [path, segment] : std::vector<std::pair<std::string, std::string>>{
+           {"[[1, 3.2], [13, 3.2]]", "waypoints 0-1, (1, 3.2) -> (13, 3.2), crosses rack 'row_a'"},
+           {"[[1, 2.5], [3.3, 2.5], [3.3, 6]]", "waypoints 1-2, (3.3, 2.5) -> (3.3, 6), crosses rack 'row_a'"}}) {
+    std::string text = kRackScene;
+    text.replace(text.find("[[1, 2.5], [13, 2.5]]"), 21, path);
+    try {
+      ParseScene(text, "through.yaml");
+      ADD_FAILURE() << "accepted " << path;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("trajectories.aisle.waypoints"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(segment), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(SceneSweeps, RectAndAisleSweepsExpandToWaypointsAndAreChecked) {
+  std::string text = kRackScene;
+  text.replace(text.find("  aisle: {waypoints: [[1, 2.5], [13, 2.5]], speed: 1.0}"), 55,
+               "  floor: {sweep: {rect: [[1, 1], [13, 3]], lane_spacing: 1.0}, speed: 0.8}\n"
+               "  round: {sweep: {aisles: [[[1, 2.5], [13, 2.5]], [[1, 5.5], [13, 5.5]]]}, speed: 1.0, loop: true}\n"
+               "  column: {sweep: {rect: [[1, 1], [1.5, 3]], lane_spacing: 0.5, along: y}, speed: 0.5}");
+  const Scene scene = ParseScene(text, "sweep.yaml");
+  const Trajectory& floor = scene.FindTrajectory("floor");
+  ASSERT_EQ(floor.waypoints_W.size(), 6u);  // lanes at y = 1, 2, 3
+  EXPECT_TRUE(floor.waypoints_W[3].isApprox(Eigen::Vector2d(1, 2)));
+  EXPECT_FALSE(floor.loop);
+  EXPECT_DOUBLE_EQ(floor.speed_mps, 0.8);
+  // Looping: out along both aisles (the second one backwards, from its east end) and back again.
+  const Trajectory& round = scene.FindTrajectory("round");
+  ASSERT_EQ(round.waypoints_W.size(), 7u);
+  EXPECT_TRUE(round.waypoints_W[2].isApprox(Eigen::Vector2d(13, 5.5)));
+  EXPECT_TRUE(round.waypoints_W.back().isApprox(round.waypoints_W.front()));
+  EXPECT_EQ(scene.FindTrajectory("column").waypoints_W.size(), 4u);  // lanes along y at x = 1, 1.5
+  // A lane spacing of 3 puts the second lane at y = 4: through the rack (y 3.5 .. 4.5).
+  text.replace(text.find("[[1, 1], [13, 3]], lane_spacing: 1.0"), 36, "[[1, 1], [13, 4]], lane_spacing: 3.0");
+  try {
+    ParseScene(text, "sweep.yaml");
+    ADD_FAILURE() << "accepted a sweep lane through the rack";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectories.floor.sweep: trajectory floor: the sweep's path, waypoints 2-3, "
+                                         "(13, 4) -> (1, 4), crosses rack 'row_a'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SceneZones, RectanglesAndPolygonsContainTheirPointsAndEdges) {
+  std::string text = kGoodScene;
+  text.replace(text.find("people:"), 7,
+               "zones:\n"
+               "  - {name: south, rect: [[8, 3], [1, 1]]}\n"                               // corners in any order
+               "  - {name: ell, polygon: [[0, 4], [0, 9], [4, 9], [4, 8], [1, 8], [1, 4]]}\n"  // clockwise, concave
+               "people:");
+  const Scene scene = ParseScene(text, "zones.yaml");
+  ASSERT_EQ(scene.zones.size(), 2u);
+  const Zone& south = scene.FindZone("south");
+  EXPECT_EQ(south.polygon_W.size(), 4u);
+  EXPECT_TRUE(south.polygon_W[0].isApprox(Eigen::Vector2d(1, 1)));  // stored from the lower-left corner
+  EXPECT_DOUBLE_EQ(south.Area(), 14.0);
+  EXPECT_TRUE(south.Contains(4, 2));
+  EXPECT_TRUE(south.Contains(1, 2));    // on the west edge
+  EXPECT_TRUE(south.Contains(8, 3));    // a corner
+  EXPECT_FALSE(south.Contains(8.01, 2));
+  EXPECT_FALSE(south.Contains(4, 0.99));
+  const Zone& ell = scene.FindZone("ell");
+  EXPECT_DOUBLE_EQ(ell.Area(), 8.0);  // the stem 1 x 5 m and the foot 3 x 1 m
+  double twice_signed_area = 0.0;
+  for (size_t i = 0; i < ell.polygon_W.size(); ++i) {
+    const Eigen::Vector2d& a = ell.polygon_W[i];
+    const Eigen::Vector2d& b = ell.polygon_W[(i + 1) % ell.polygon_W.size()];
+    twice_signed_area += a.x() * b.y() - b.x() * a.y();
+  }
+  EXPECT_DOUBLE_EQ(twice_signed_area, 16.0);  // reordered counter-clockwise
+  EXPECT_TRUE(ell.Contains(0.5, 6));    // in the stem
+  EXPECT_TRUE(ell.Contains(3, 8.5));    // in the foot
+  EXPECT_FALSE(ell.Contains(3, 6));     // in the notch: inside the bounds, outside the polygon
+  EXPECT_TRUE(ell.Contains(2, 8));      // on the inner edge
+  EXPECT_TRUE(ell.Bounds().isApprox(Eigen::AlignedBox2d(Eigen::Vector2d(0, 4), Eigen::Vector2d(4, 9))));
+  try {
+    scene.FindZone("north");
+    ADD_FAILURE() << "found a zone the scene lacks";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("zone 'north' not found, expected one of: south, ell"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(ParseScene(kGoodScene, "good.yaml").zones.empty());  // zones are optional
 }
 
 TEST(FootprintDistance, BoxCylinderAndYaw) {
