@@ -4,6 +4,7 @@ add_executable(uwbsim
   dataset_command.cc
   experiment_command.cc
   generate_command.cc
+  coverage_command.cc
   layout_check_command.cc
   linktrack_command.cc
   localize_commands.cc

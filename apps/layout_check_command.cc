@@ -18,6 +18,7 @@ struct LayoutCheckArgs {
   // Numbers as text, parsed here so that a bad one is named by its flag.
   std::string seeds, first_seed, duration, rate, max_mean, max_p95, min_coverage, min_availability, max_regression;
   std::string shard;
+  std::vector<std::string> zone_limits;
   bool quiet = false;
 };
 
@@ -57,13 +58,15 @@ void RunLayoutCheck(LayoutCheckArgs& args) {
   SetNumber(args.min_coverage, "--min-coverage", &o.limits.min_coverage);
   SetNumber(args.min_availability, "--min-availability", &o.limits.min_availability);
   SetNumber(args.max_regression, "--max-regression-pct", &o.limits.max_regression_pct);
+  for (const std::string& z : args.zone_limits) o.zone_limits.push_back(pipeline::ParseZoneLimits(z, "--zone-limit"));
   std::string why;
   if (!o.IsValid(&why)) {
     // The options' fields by their flags.
     static const std::vector<std::pair<std::string, std::string>> kFlags = {
         {"anchors", "--anchors"}, {"methods", "--method"}, {"model", "--model"}, {"seeds", "--seeds"},
         {"max_mean_m", "--max-mean-m"}, {"max_p95_m", "--max-p95-m"}, {"min_coverage", "--min-coverage"},
-        {"min_availability", "--min-availability"}, {"max_regression_pct", "--max-regression-pct"}};
+        {"min_availability", "--min-availability"}, {"max_regression_pct", "--max-regression-pct"},
+        {"zone_limits", "--zone-limit"}};
     for (const auto& [field, flag] : kFlags) {
       if (why.rfind(field + ":", 0) == 0) why = flag + why.substr(field.size());
     }
@@ -135,6 +138,10 @@ void AddLayoutCheckCommand(CLI::App& app) {
       ->type_name("F");
   cmd->add_option("--min-availability", args->min_availability, "Limit: share of ticks solved with status ok, 0..1")
       ->type_name("F");
+  cmd->add_option("--zone-limit", args->zone_limits,
+                  "Limits while the robot is in a zone of the scene (repeatable): ZONE:key=value,... with keys\n"
+                  "max_mean_m, max_p95_m, min_availability, e.g. south_aisle:min_availability=0.9,max_p95_m=1.5")
+      ->type_name("ZONE:LIMITS");
   cmd->add_option("--baseline", o.baseline, "An earlier layout-check's --json (or summary.json) to compare with");
   cmd->add_option("--max-regression-pct", args->max_regression,
                   "Limit: increase of the mean and of the p95 over the baseline's, percent")->type_name("P");

@@ -126,6 +126,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddExperimentCommand(app);
   uwb::apps::AddLayoutCheckCommand(app);
   uwb::apps::AddStressCommand(app);
+  uwb::apps::AddCoverageCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -8,6 +8,7 @@ add_library(uwb_pipeline
   frames.cc
   generate.cc
   jobs.cc
+  coverage.cc
   layout_check.cc
   localize.cc
   merge.cc

@@ -10,11 +10,13 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/estimate_csv.h"
 #include "core/hash.h"
+#include "core/text.h"
 #include "localization/error_statistics.h"
 #include "localization/method.h"
 #include "model/classifier.h"
@@ -22,6 +24,7 @@
 #include "pipeline/internal/json_numbers.h"
 #include "pipeline/localize.h"
 #include "sim/scene.h"
+#include "sim/trajectory.h"
 
 namespace uwb::pipeline {
 namespace {
@@ -139,6 +142,26 @@ Plan MakePlan(const LayoutCheckOptions& options) {
   c["duration_s"] = options.duration_s;
   c["rate_hz"] = options.rate_hz;
   c["limits"] = LimitsJson(options.limits);
+  // Zone limits carry the zone's polygon and the trajectory's path, so the summary (and a merge) can tell
+  // which ticks the robot spent in the zone without the scene.
+  Json zones = Json::array();
+  for (const ZoneLimits& z : options.zone_limits) {
+    const sim::Zone& zone = scene.FindZone(z.zone);
+    Json polygon = Json::array();
+    for (const Eigen::Vector2d& p : zone.polygon_W) polygon.push_back({p.x(), p.y()});
+    zones.push_back({{"zone", z.zone},
+                     {"polygon", polygon},
+                     {"max_mean_m", NumberOrNull(z.max_mean_m)},
+                     {"max_p95_m", NumberOrNull(z.max_p95_m)},
+                     {"min_availability", NumberOrNull(z.min_availability)}});
+  }
+  c["zone_limits"] = zones;
+  if (!options.zone_limits.empty()) {
+    const sim::Trajectory& t = scene.FindTrajectory(plan.trajectory);
+    Json waypoints = Json::array();
+    for (const Eigen::Vector2d& p : t.waypoints_W) waypoints.push_back({p.x(), p.y()});
+    c["trajectory_path"] = {{"waypoints", waypoints}, {"speed_mps", t.speed_mps}, {"loop", t.loop}};
+  }
   c["baseline"] = options.baseline.empty() ? Json() : LoadBaseline(options.baseline, options.methods);
 
   plan.jobs_plan.kind = kKind;
@@ -240,6 +263,65 @@ std::string LimitTable(const std::vector<LayoutLimitResult>& limits) {
   return t;
 }
 
+// Per zone with limits: the ticks the robot base spent inside it (its true position on the trajectory at
+// each tick time), and each method's availability and error statistics over those ticks; the zone's
+// limits are appended to *limits.
+Json ZoneStatistics(const Json& config, const std::vector<std::string>& result_texts, const std::string& out,
+                    const std::vector<std::string>& methods, std::vector<LayoutLimitResult>* limits) {
+  Json zones = Json::array();
+  if (!config.contains("zone_limits") || config.at("zone_limits").empty()) return zones;
+  const Json& path = config.at("trajectory_path");
+  sim::Trajectory t;
+  for (const Json& p : path.at("waypoints")) t.waypoints_W.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+  t.speed_mps = path.at("speed_mps").get<double>();
+  t.loop = path.at("loop").get<bool>();
+  const sim::TrajectoryFollower follower(t);
+  const double rate_hz = config.at("rate_hz").get<double>();
+  for (const Json& zl : config.at("zone_limits")) {
+    sim::Zone zone;
+    zone.name = zl.at("zone").get<std::string>();
+    for (const Json& p : zl.at("polygon")) zone.polygon_W.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+    long zone_ticks = 0;
+    std::map<std::string, MethodPool> pools;
+    for (const std::string& text : result_texts) {
+      const Json r = Json::parse(text);
+      const long seed_ticks = r.at("ticks").get<long>();
+      // Tick k is at k / rate (the generator's schedule starts at 0).
+      std::vector<char> inside(static_cast<size_t>(seed_ticks));
+      for (long k = 0; k < seed_ticks; ++k) {
+        const Eigen::Vector2d p = follower.PoseAt(static_cast<double>(k) / rate_hz).p_W;
+        inside[k] = zone.Contains(p.x(), p.y());
+        zone_ticks += inside[k];
+      }
+      const std::string results = (fs::path(out) / r.at("results").get<std::string>()).string();
+      for (const core::EpochEstimate& e : core::ReadEstimatesCsv(results)) {
+        const long k = std::lround(e.t_s * rate_hz);
+        if (k < 0 || k >= seed_ticks || !inside[k]) continue;
+        MethodPool& p = pools[core::MethodName(e.method)];
+        ++p.status[static_cast<int>(e.status)];
+        if (e.status == core::SolveStatus::kOk && std::isfinite(e.error_m)) p.errors_m.push_back(e.error_m);
+      }
+    }
+    Json mj = Json::array();
+    for (const std::string& m : methods) {
+      const MethodPool& p = pools[m];
+      const localization::ErrorStatistics s = localization::ComputeErrorStatistics(p.errors_m);
+      const long ok = p.status[static_cast<int>(core::SolveStatus::kOk)];
+      const double availability = zone_ticks > 0 ? static_cast<double>(ok) / zone_ticks : core::kNaN;
+      mj.push_back({{"method", m}, {"ok", ok}, {"availability", NumberOrNull(availability)}, {"errors", s.n},
+                    {"mean_m", NumberOrNull(s.mean_m)}, {"p95_m", NumberOrNull(s.p95_m)}});
+      const std::string name = "zone." + zone.name + "." + m;
+      const double max_mean = NumberOr(zl, "max_mean_m"), max_p95 = NumberOr(zl, "max_p95_m");
+      const double min_avail = NumberOr(zl, "min_availability");
+      if (std::isfinite(max_mean)) limits->push_back(Check(name + ".mean_m", "<=", s.mean_m, max_mean, "m"));
+      if (std::isfinite(max_p95)) limits->push_back(Check(name + ".p95_m", "<=", s.p95_m, max_p95, "m"));
+      if (std::isfinite(min_avail)) limits->push_back(Check(name + ".availability", ">=", availability, min_avail, "share"));
+    }
+    zones.push_back({{"zone", zone.name}, {"ticks", zone_ticks}, {"methods", mj}});
+  }
+  return zones;
+}
+
 struct Summary {
   Json json;
   std::vector<LayoutLimitResult> limits;
@@ -296,6 +378,8 @@ Summary BuildSummary(const Json& config, const std::vector<std::string>& result_
   }
 
   Summary sum;
+  std::vector<LayoutLimitResult> zone_checks;
+  const Json zone_stats = ZoneStatistics(config, result_texts, out, methods, &zone_checks);
   const double coverage = ticks > 0 ? static_cast<double>(covered) / ticks : core::kNaN;
   const Json& limits = config.at("limits");
   const Json& baseline = config.at("baseline");
@@ -348,6 +432,7 @@ Summary BuildSummary(const Json& config, const std::vector<std::string>& result_
     }
   }
 
+  sum.limits.insert(sum.limits.end(), zone_checks.begin(), zone_checks.end());  // the zones' limits last
   Json limits_json = Json::array();
   for (const LayoutLimitResult& r : sum.limits) {
     sum.pass = sum.pass && r.pass;
@@ -373,6 +458,7 @@ Summary BuildSummary(const Json& config, const std::vector<std::string>& result_
   j["methods"] = methods_json;
   j["per_seed"] = per_seed;
   j["baseline"] = baseline;
+  j["zones"] = zone_stats;
   j["limits"] = limits_json;
   j["pass"] = sum.pass;
 
@@ -475,8 +561,55 @@ bool LayoutCheckOptions::IsValid(std::string* why) const {
   if (!std::isnan(limits.max_regression_pct) && baseline.empty()) {
     return fail("max_regression_pct: needs a baseline to compare with (--baseline FILE.json)");
   }
+  for (size_t i = 0; i < zone_limits.size(); ++i) {
+    const ZoneLimits& z = zone_limits[i];
+    if (z.zone.empty()) return fail("zone_limits: expected a zone name");
+    for (size_t j = 0; j < i; ++j) {
+      if (zone_limits[j].zone == z.zone) return fail("zone_limits: zone '" + z.zone + "' is given twice");
+    }
+    if (std::isnan(z.max_mean_m) && std::isnan(z.max_p95_m) && std::isnan(z.min_availability)) {
+      return fail("zone_limits: zone '" + z.zone + "' has no limit (max_mean_m, max_p95_m or min_availability)");
+    }
+    for (const auto& [name, value, max] : {std::tuple<const char*, double, double>{"max_mean_m", z.max_mean_m, HUGE_VAL},
+                                           {"max_p95_m", z.max_p95_m, HUGE_VAL},
+                                           {"min_availability", z.min_availability, 1.0}}) {
+      if (!std::isnan(value) && (!std::isfinite(value) || value < 0.0 || value > max)) {
+        return fail("zone_limits: zone '" + z.zone + "' " + name + ": expected a number " +
+                    (max == 1.0 ? "in [0, 1] (a share)" : ">= 0") + ", got " + std::to_string(value));
+      }
+    }
+  }
   if (out.empty()) return fail("out: expected an output folder");
   return true;
+}
+
+ZoneLimits ParseZoneLimits(const std::string& text, const std::string& flag) {
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 >= text.size()) {
+    core::ThrowInputError(flag, "expected ZONE:key=value[,key=value] (keys max_mean_m, max_p95_m, min_availability), "
+                                "got '" + text + "'");
+  }
+  ZoneLimits z;
+  z.zone = text.substr(0, colon);
+  for (const std::string& item : core::SplitList(text.substr(colon + 1))) {
+    const size_t eq = item.find('=');
+    double v = 0.0;
+    if (eq == std::string::npos || !core::ParseFiniteDouble(item.substr(eq + 1), &v)) {
+      core::ThrowInputError(flag, "zone " + z.zone + ": expected key=number, got '" + item + "'");
+    }
+    const std::string key = item.substr(0, eq);
+    if (key == "max_mean_m") {
+      z.max_mean_m = v;
+    } else if (key == "max_p95_m") {
+      z.max_p95_m = v;
+    } else if (key == "min_availability") {
+      z.min_availability = v;
+    } else {
+      core::ThrowInputError(flag, "zone " + z.zone + ": unknown limit '" + key +
+                                      "', expected max_mean_m, max_p95_m or min_availability");
+    }
+  }
+  return z;
 }
 
 std::string FormatLayoutJunit(const std::string& suite_name, const std::string& classname,

@@ -34,6 +34,19 @@ struct LayoutLimits {
   double max_regression_pct = core::kNaN;
 };
 
+// Limits on the ticks when the robot is inside one of the scene's zones (YAML `zones:`), by the robot base's
+// true position on the trajectory; NaN = not checked. Each applies to every method.
+struct ZoneLimits {
+  std::string zone;                     // a zone of the scene
+  double max_mean_m = core::kNaN;       // mean 2-D error over the solved epochs in the zone, metres
+  double max_p95_m = core::kNaN;        // their 95th percentile, metres
+  double min_availability = core::kNaN; // share of the zone's ticks solved with status ok, [0, 1]
+};
+
+// Parses "ZONE:key=value,key=value" with keys max_mean_m, max_p95_m, min_availability (the form of
+// `layout-check --zone-limit`). Throws core::InputError naming `flag` for a malformed text or an unknown key.
+ZoneLimits ParseZoneLimits(const std::string& text, const std::string& flag);
+
 struct LayoutCheckOptions {
   std::string scene;         // built-in name or scene YAML path
   std::string layout;        // one of the scene's layouts; or
@@ -46,6 +59,7 @@ struct LayoutCheckOptions {
   double duration_s = 0.0;   // per run; 0 = one lap of the trajectory
   double rate_hz = 50.0;     // tick rate
   LayoutLimits limits;
+  std::vector<ZoneLimits> zone_limits;  // per zone of the scene (each zone at most once)
   std::string baseline;      // optional: the summary.json / --json of an earlier layout-check
   std::string json;          // optional: also write summary.json's bytes here
   std::string junit;         // optional: also write junit.xml's bytes here
@@ -55,7 +69,8 @@ struct LayoutCheckOptions {
 
   // False with the reason for an empty scene, model or out, neither or both of layout and anchors_file,
   // no methods, seeds < 1, a duration < 0 or a rate <= 0, a limit that is not finite or out of range
-  // (shares in [0, 1], metres and percent >= 0), or max_regression_pct without a baseline.
+  // (shares in [0, 1], metres and percent >= 0), or max_regression_pct without a baseline, a zone limit
+  // without a zone name or a limit, or a zone given twice.
   bool IsValid(std::string* why) const;
 };
 

@@ -3,6 +3,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(uwb_renders
+  coverage_plots.cc
   frame_renderer.cc
   gl_frame_renderer.cc
   internal/frame_layout.cc

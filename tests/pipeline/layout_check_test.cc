@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "pipeline/merge.h"
+#include "sim/scene.h"
 #include "tests/pipeline/tiny_model.h"
 #include "tests/testing/testing.h"
 
@@ -74,6 +75,52 @@ TEST_F(LayoutCheck, GenerousLimitsPassAndImpossibleOnesFail) {
   EXPECT_NEAR(fail.limits[1].margin, 1e-6 - fail.limits[1].value, 1e-12);
   EXPECT_NE(fail.table.find("FAIL"), std::string::npos) << fail.table;
   EXPECT_EQ(Summary(fail)["pass"], false);
+}
+
+// Zone limits count the ticks the robot spends in the zone: the office test lap passes through a zone drawn
+// round its west room, never through one drawn in the north-east corner (no tick: no value, so it fails).
+TEST_F(LayoutCheck, ZoneLimitsCheckTheTicksSpentInTheZone) {
+  std::string scene = testing::ReadFile(sim::DataDir() + "/scenes/office.yaml");
+  scene += "\nzones:\n  - {name: west_room, rect: [[0.2, 0.2], [3.9, 7.8]]}\n"
+           "  - {name: ne_corner, rect: [[11.0, 7.0], [11.8, 7.8]]}\n";
+  testing::WriteFile(*dir_ + "/office_zones.yaml", scene);
+  LayoutCheckOptions o = Options("zones");
+  o.scene = *dir_ + "/office_zones.yaml";
+  o.seeds = 1;
+  o.zone_limits = {ParseZoneLimits("west_room:min_availability=0.5,max_p95_m=50", "--zone-limit"),
+                   ParseZoneLimits("ne_corner:min_availability=0.1", "--zone-limit")};
+  const LayoutCheckReport r = RunLayoutCheck(o);
+  ASSERT_EQ(r.limits.size(), 3u);
+  EXPECT_EQ(r.limits[0].name, "zone.west_room.wls.p95_m");
+  EXPECT_TRUE(r.limits[0].pass) << r.table;
+  EXPECT_EQ(r.limits[1].name, "zone.west_room.wls.availability");
+  EXPECT_TRUE(r.limits[1].pass) << r.table;
+  EXPECT_EQ(r.limits[2].name, "zone.ne_corner.wls.availability");
+  EXPECT_FALSE(r.limits[2].pass);
+  EXPECT_FALSE(r.pass);
+  const Json j = Summary(r);
+  // The lap (11 waypoints, 0.5 m/s) spends a good share of its 20 s west of x = 3.9 m.
+  const long west_ticks = j["zones"][0]["ticks"].get<long>();
+  EXPECT_GT(west_ticks, 200);
+  EXPECT_LT(west_ticks, 1000);
+  EXPECT_EQ(j["zones"][1]["ticks"], 0);
+  EXPECT_LE(j["zones"][0]["methods"][0]["ok"].get<long>(), west_ticks);
+
+  // An unknown zone names the scene's zones; a malformed limit names the flag.
+  o.zone_limits = {ParseZoneLimits("aisle:min_availability=0.5", "--zone-limit")};
+  try {
+    RunLayoutCheck(o);
+    ADD_FAILURE() << "accepted an unknown zone";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("west_room"), std::string::npos) << e.what();
+  }
+  for (const char* bad : {"west_room", "west_room:min_availability", "west_room:max_p99_m=1", ":max_p95_m=1"}) {
+    EXPECT_THROW(ParseZoneLimits(bad, "--zone-limit"), core::InputError) << bad;
+  }
+  o.zone_limits = {ParseZoneLimits("west_room:min_availability=1.5", "--zone-limit")};
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("min_availability: expected a number in [0, 1]"), std::string::npos) << why;
 }
 
 TEST_F(LayoutCheck, TheSameSeedsGiveTheSameSummaryBytes) {

@@ -1,0 +1,147 @@
+#include "renders/coverage_plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+#include "renders/internal/gnuplot.h"
+
+namespace uwb::renders {
+namespace {
+
+std::string Number(double v) {
+  if (!std::isfinite(v)) return "NaN";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// Walls and obstacles drawn opaque over the cells (a heatmap under a translucent wall reads as a value).
+std::string SolidObjects(const std::vector<core::ShapeSnapshot>& shapes, int* id) {
+  std::string s;
+  for (const core::ShapeSnapshot& shape : shapes) {
+    const Eigen::Vector3d c = shape.X_PS.translation();
+    char line[512];
+    if (shape.kind == core::ShapeSnapshot::Kind::kBox) {
+      const Eigen::Vector3d ex = shape.X_PS.linear().col(0) * (0.5 * shape.size_m.x());
+      const Eigen::Vector3d ey = shape.X_PS.linear().col(1) * (0.5 * shape.size_m.y());
+      const Eigen::Vector3d p[4] = {c - ex - ey, c + ex - ey, c + ex + ey, c - ex + ey};
+      std::snprintf(line, sizeof line,
+                    "set object %d polygon from %.3f,%.3f to %.3f,%.3f to %.3f,%.3f to %.3f,%.3f to %.3f,%.3f "
+                    "front fc rgb '#404040' fs solid 1.0 noborder\n",
+                    (*id)++, p[0].x(), p[0].y(), p[1].x(), p[1].y(), p[2].x(), p[2].y(), p[3].x(), p[3].y(),
+                    p[0].x(), p[0].y());
+    } else {
+      std::snprintf(line, sizeof line, "set object %d circle at %.3f,%.3f size %.3f front fc rgb '#404040' fs solid 1.0 noborder\n",
+                    (*id)++, c.x(), c.y(), shape.size_m.x());
+    }
+    s += line;
+  }
+  return s;
+}
+
+std::string ZoneObjects(const std::vector<ZoneOutline>& zones, int* id) {
+  std::string s;
+  int label = 1;
+  for (const ZoneOutline& z : zones) {
+    if (z.polygon_W.size() < 3) continue;
+    std::string poly = "set object " + std::to_string((*id)++) + " polygon from ";
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (size_t k = 0; k <= z.polygon_W.size(); ++k) {
+      const Eigen::Vector2d& p = z.polygon_W[k % z.polygon_W.size()];
+      if (k < z.polygon_W.size()) centre += p;
+      poly += (k ? " to " : "") + Number(p.x()) + "," + Number(p.y());
+    }
+    centre /= static_cast<double>(z.polygon_W.size());
+    s += poly + " front fs empty border lc rgb '#1f3f8f' dashtype 2 lw 1.5\n";
+    s += "set label " + std::to_string(label++) + " " + internal::GnuplotQuote(z.name) + " at " + Number(centre.x()) +
+         "," + Number(centre.y()) + " center front tc rgb '#1f3f8f' font ',10'\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+bool CoverageGrid::IsValid(std::string* why) const {
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) {
+    *why = "grid: expected a positive cell size";
+    return false;
+  }
+  if (nx < 1 || ny < 1 || static_cast<long>(nx) * ny > 4'000'000) {
+    *why = "grid: expected 1..4,000,000 cells, got " + std::to_string(nx) + " x " + std::to_string(ny);
+    return false;
+  }
+  if (!std::isfinite(x0_m) || !std::isfinite(y0_m)) {
+    *why = "grid: expected a finite origin";
+    return false;
+  }
+  return true;
+}
+
+std::string PlotCoverageMaps(const CoverageGrid& grid, const std::vector<CoveragePanel>& panels,
+                             const CoverageMetric& metric, const std::vector<ZoneOutline>& zones,
+                             const PlotOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("plot options", why);
+  if (!grid.IsValid(&why)) core::ThrowInputError("coverage plot", why);
+  if (panels.empty()) core::ThrowInputError("coverage plot", "expected at least one layout");
+  if (!(metric.lo < metric.hi) || !std::isfinite(metric.lo) || !std::isfinite(metric.hi)) {
+    core::ThrowInputError("coverage plot", metric.stem + ": expected a colour scale lo < hi");
+  }
+  const size_t cells = static_cast<size_t>(grid.nx) * grid.ny;
+  for (const CoveragePanel& p : panels) {
+    if (p.values.size() != cells) {
+      core::ThrowInputError("coverage plot", p.label + ": expected " + std::to_string(cells) + " values, got " +
+                                                 std::to_string(p.values.size()));
+    }
+  }
+
+  std::string csv = "x_m,y_m";
+  for (const CoveragePanel& p : panels) csv += "," + p.label;
+  csv += "\n";
+  for (int iy = 0; iy < grid.ny; ++iy) {
+    for (int ix = 0; ix < grid.nx; ++ix) {
+      csv += Number(grid.x0_m + ix * grid.step_m) + "," + Number(grid.y0_m + iy * grid.step_m);
+      for (const CoveragePanel& p : panels) csv += "," + Number(p.values[static_cast<size_t>(iy) * grid.nx + ix]);
+      csv += "\n";
+    }
+  }
+
+  // The frame: the grid's cells (they cover the scene's footprint) and a margin.
+  const double x_lo = grid.x0_m - grid.step_m, x_hi = grid.x0_m + (grid.nx - 0.0) * grid.step_m;
+  const double y_lo = grid.y0_m - grid.step_m, y_hi = grid.y0_m + (grid.ny - 0.0) * grid.step_m;
+  const int n = static_cast<int>(panels.size());
+  std::string s = internal::GnuplotScriptHeader(metric.stem, options, metric.title);
+  s += "unset title\nunset grid\nunset key\n";
+  s += "set xrange [" + Number(x_lo) + ":" + Number(x_hi) + "]\nset yrange [" + Number(y_lo) + ":" + Number(y_hi) + "]\n";
+  s += "set size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n";
+  s += "set cbrange [" + Number(metric.lo) + ":" + Number(metric.hi) + "]\n";
+  s += "set cblabel " + internal::GnuplotQuote(metric.label) + "\n";
+  // Red (bad) through yellow to green (good), the same scale on every panel.
+  s += metric.higher_is_better ? "set palette defined (0 '#b2182b', 0.5 '#fee08b', 1 '#1a9850')\n"
+                               : "set palette defined (0 '#1a9850', 0.5 '#fee08b', 1 '#b2182b')\n";
+  s += "set multiplot layout 1," + std::to_string(n) + " title " + internal::GnuplotQuote(metric.title) + " font ',14'\n";
+  for (int i = 0; i < n; ++i) {
+    const CoveragePanel& p = panels[i];
+    int id = 1;
+    s += "unset object\nunset label\n";
+    s += SolidObjects(options.footprints_W, &id);
+    s += ZoneObjects(zones, &id);
+    s += "set title " + internal::GnuplotQuote(p.label + " (" + std::to_string(p.anchors.size()) + " anchors)") +
+         " font ',12'\n";
+    s += "$anchors" + std::to_string(i) + " << EOD\n";
+    for (const core::Anchor& a : p.anchors) {
+      s += std::to_string(a.id) + "," + Number(a.p_WA.x()) + "," + Number(a.p_WA.y()) + "\n";
+    }
+    s += "EOD\n";
+    const std::string block = "$anchors" + std::to_string(i);
+    s += "plot datafile skip 1 using 1:2:" + std::to_string(3 + i) + " with image, \\\n"
+         "     " + block + " using 2:3 with points pt 5 ps 1.6 lc rgb '#000000', \\\n"
+         "     " + block + " using 2:3:(sprintf('A%d', $1)) with labels offset 0,1.1 font ',10' tc rgb '#000000'\n";
+  }
+  s += "unset multiplot\n";
+  return internal::RunGnuplot(metric.stem, csv, s, options);
+}
+
+}  // namespace uwb::renders
