@@ -55,6 +55,7 @@ bool TrainOptions::IsValid(std::string* why) const {
   if (early_stop_patience < 0) return fail("patience: expected >= 0");
   if (early_stop_patience > 0 && val_fraction <= 0.0) return fail("patience: early stopping needs a validation split");
   if (threads < 1 || threads > 256) return fail("threads: expected 1..256, got " + std::to_string(threads));
+  if (workers < 0 || workers > 256) return fail("workers: expected 0..256, got " + std::to_string(workers));
   return true;
 }
 
@@ -319,24 +320,25 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   if (!options.IsValid(&why)) core::ThrowInputError("training options", why);
   if (train.empty()) core::ThrowInputError("training data", "no training rows after the validation split");
   const int d = x.cols;
-  const int threads = options.threads;
+  const int workers = options.workers > 0 ? options.workers : options.threads;  // who runs the slices
   Mlp mlp(d, options.hidden);
   mlp.InitHe(options.seed);
   const size_t p = mlp.params().size();
 
-  // The batch is cut into `threads` fixed slices, claimed dynamically: a thread that a busy machine has
-  // not scheduled yet never holds the step back (the caller takes its slice too). Slice k always lands in
-  // gradient buffer k and the buffers are summed in order, so the bytes depend only on options.threads.
-  // (2 slices per thread balanced better but took ~1.9x the CPU time: smaller GEMMs, twice the buffers.)
-  const int chunks = threads;
+  // The batch is cut into options.threads fixed slices, claimed dynamically by the `workers` threads: a
+  // thread that a busy machine has not scheduled yet never holds the step back (the caller takes slices
+  // too). Slice k always lands in gradient buffer k and the buffers are summed in order, so the bytes depend
+  // only on options.threads. (2 slices per thread balanced better but took ~1.9x the CPU time: smaller
+  // GEMMs, twice the buffers.)
+  const int chunks = options.threads;
   std::vector<FloatBuffer> grads(chunks, FloatBuffer(p));
   std::vector<const float*> grad_ptrs(chunks);
   for (int k = 0; k < chunks; ++k) grad_ptrs[k] = grads[k].data();
   FloatBuffer m(p, 0.0f), v(p, 0.0f);
-  std::vector<kernels::Workspace> ws(threads);
+  std::vector<kernels::Workspace> ws(workers);
   const int max_chunk = (options.batch + chunks - 1) / chunks;
-  std::vector<FloatBuffer> xb(threads, FloatBuffer(static_cast<size_t>(max_chunk) * d));
-  std::vector<FloatBuffer> yb(threads, FloatBuffer(max_chunk));
+  std::vector<FloatBuffer> xb(workers, FloatBuffer(static_cast<size_t>(max_chunk) * d));
+  std::vector<FloatBuffer> yb(workers, FloatBuffer(max_chunk));
   std::vector<double> loss_part(chunks);
   // Adam is element-wise, so its slices may go to any thread.
   constexpr int kAdamSlices = 16;
@@ -348,7 +350,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   }
   std::vector<float> pv(val.size());
 
-  ThreadPool pool(threads);
+  ThreadPool pool(workers);
   std::vector<int> order = train;
   std::mt19937_64 rng(options.seed ^ 0x0badc0ffee0ddf00ULL);
   const std::vector<int>& sizes = mlp.sizes();
@@ -415,7 +417,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
                                             std::to_string(epoch) + ": expected a finite loss; try a lower learning rate (lr)");
     }
     if (!val.empty()) {
-      mlp.PredictParallel(xv.data(), static_cast<int>(val.size()), pv.data(), threads);
+      mlp.PredictParallel(xv.data(), static_cast<int>(val.size()), pv.data(), workers);
       double vl = 0.0;
       long correct = 0;
       for (size_t k = 0; k < val.size(); ++k) {
@@ -449,6 +451,28 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   return mlp;
 }
 
+namespace {
+
+// The 0.5 % and 99.5 % quantiles (nearest rank) of each feature over the fitting rows: the domain a model
+// was fitted on, so classify/localize can say when data falls outside it (ModelProvenance).
+void TrainingRanges(const FeatureMatrix& x, const std::vector<int>& rows, std::vector<float>* lo, std::vector<float>* hi) {
+  lo->assign(x.cols, 0.0f);
+  hi->assign(x.cols, 0.0f);
+  std::vector<float> column(rows.size());
+  const size_t n = rows.size();
+  const size_t lo_rank = static_cast<size_t>(0.005 * static_cast<double>(n - 1));
+  const size_t hi_rank = static_cast<size_t>(std::ceil(0.995 * static_cast<double>(n - 1)));
+  for (int k = 0; k < x.cols; ++k) {
+    for (size_t i = 0; i < n; ++i) column[i] = x.data[static_cast<size_t>(rows[i]) * x.cols + k];
+    std::nth_element(column.begin(), column.begin() + lo_rank, column.end());
+    (*lo)[k] = column[lo_rank];
+    std::nth_element(column.begin(), column.begin() + hi_rank, column.end());
+    (*hi)[k] = column[hi_rank];
+  }
+}
+
+}  // namespace
+
 Classifier TrainClassifier(const LabelledData& data, const std::vector<int>& train, const std::vector<int>& val,
                            const FeatureSpec& spec, const TrainOptions& options, const ProgressFn& progress,
                            TrainResult* result) {
@@ -470,6 +494,8 @@ Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, c
                                                " rows: expected both classes");
   }
   Standardizer standardizer = Standardizer::Fit(data.x, train);
+  std::vector<float> feature_lo, feature_hi;
+  TrainingRanges(data.x, train, &feature_lo, &feature_hi);
   standardizer.Apply(&data.x);  // in place: the caller gave the data away, so no second matrix
   TrainResult local;
   TrainResult* r = result != nullptr ? result : &local;
@@ -479,6 +505,8 @@ Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, c
   provenance.training_rows = static_cast<long>(train.size());
   provenance.train_options = options.Describe();
   provenance.val_accuracy = r->val_accuracy;
+  provenance.feature_lo = std::move(feature_lo);
+  provenance.feature_hi = std::move(feature_hi);
   return Classifier(spec, std::move(standardizer), std::move(mlp), std::move(provenance));
 }
 
