@@ -35,6 +35,8 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
+using internal::NumberOrNull;
+
 constexpr const char* kCellTrajectory = "uwbsim-coverage-cell";
 constexpr const char* kSummaryFormat = "uwbsim-coverage";
 
@@ -84,6 +86,57 @@ bool RobotFits(const sim::Scene& scene, const Eigen::Vector2d& p_W) {
          std::all_of(scene.obstacles.begin(), scene.obstacles.end(), clear);
 }
 
+// The cells the robot can reach: a flood fill over the cells where it fits, from the cells of the scene's
+// trajectory waypoints, stepping to a 4-neighbour only when the step between the two centres clears every
+// solid that is not passable. So the floor outside the building (inside its bounding box, beyond the walls)
+// and closed rooms no trajectory enters are not sampled. A scene whose waypoints all lie in cells where the
+// robot does not fit falls back to every cell where it fits.
+std::vector<char> ReachableCells(const sim::Scene& scene, const renders::CoverageGrid& grid) {
+  const size_t n = static_cast<size_t>(grid.nx) * grid.ny;
+  auto centre = [&](size_t c) {
+    return Eigen::Vector2d(grid.x0_m + static_cast<double>(c % grid.nx) * grid.step_m,
+                           grid.y0_m + static_cast<double>(c / grid.nx) * grid.step_m);
+  };
+  std::vector<char> fits(n);
+  for (size_t c = 0; c < n; ++c) fits[c] = RobotFits(scene, centre(c));
+  auto step_clear = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    auto clear = [&](const sim::Solid& s) {
+      if (s.passable) return true;
+      const sim::Solid& body = s.rack_index >= 0 ? scene.racks[s.rack_index].footprint : s;
+      return sim::FootprintDistance(body, a, b) >= scene.robot_radius_m;
+    };
+    return std::all_of(scene.walls.begin(), scene.walls.end(), clear) &&
+           std::all_of(scene.obstacles.begin(), scene.obstacles.end(), clear);
+  };
+  std::vector<char> reached(n, 0);
+  std::vector<size_t> queue;
+  for (const sim::Trajectory& t : scene.trajectories) {
+    for (const Eigen::Vector2d& p : t.waypoints_W) {
+      const long ix = std::lround((p.x() - grid.x0_m) / grid.step_m), iy = std::lround((p.y() - grid.y0_m) / grid.step_m);
+      if (ix < 0 || iy < 0 || ix >= grid.nx || iy >= grid.ny) continue;
+      const size_t c = static_cast<size_t>(iy) * grid.nx + static_cast<size_t>(ix);
+      if (fits[c] && !reached[c]) {
+        reached[c] = 1;
+        queue.push_back(c);
+      }
+    }
+  }
+  if (queue.empty()) return fits;
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const size_t c = queue[head];
+    const long ix = static_cast<long>(c % grid.nx), iy = static_cast<long>(c / grid.nx);
+    const long next[4][2] = {{ix + 1, iy}, {ix - 1, iy}, {ix, iy + 1}, {ix, iy - 1}};
+    for (const auto& q : next) {
+      if (q[0] < 0 || q[1] < 0 || q[0] >= grid.nx || q[1] >= grid.ny) continue;
+      const size_t d = static_cast<size_t>(q[1]) * grid.nx + static_cast<size_t>(q[0]);
+      if (reached[d] || !fits[d] || !step_clear(centre(c), centre(d))) continue;
+      reached[d] = 1;
+      queue.push_back(d);
+    }
+  }
+  return reached;
+}
+
 struct Setup {
   sim::Scene scene;                // with the layouts asked for (anchors files added) and the cell trajectory
   std::vector<std::string> layout_names;
@@ -131,11 +184,6 @@ Setup Prepare(const CoverageOptions& options) {
   s.tag_z_m = s.robot.X_RT.translation().z();
   s.classifier = model::Classifier::Load(options.model);
 
-  sim::Trajectory cell;
-  cell.name = kCellTrajectory;
-  cell.waypoints_W = {Eigen::Vector2d::Zero(), Eigen::Vector2d(1e-3, 0.0)};
-  cell.speed_mps = 1e-3;
-  s.scene.trajectories.push_back(cell);
 
   const Eigen::AlignedBox3d b = s.scene.Bounds();
   s.grid.step_m = options.grid_m;
@@ -146,19 +194,19 @@ Setup Prepare(const CoverageOptions& options) {
   s.grid.y0_m = 0.5 * (b.min().y() + b.max().y()) - 0.5 * (s.grid.ny - 1) * options.grid_m;
   std::string why;
   if (!s.grid.IsValid(&why)) core::ThrowInputError("grid", why);
-  s.sampled.assign(static_cast<size_t>(s.grid.nx) * s.grid.ny, 0);
-  int any = 0;
-  for (int iy = 0; iy < s.grid.ny; ++iy) {
-    for (int ix = 0; ix < s.grid.nx; ++ix) {
-      const Eigen::Vector2d p(s.grid.x0_m + ix * s.grid.step_m, s.grid.y0_m + iy * s.grid.step_m);
-      any += s.sampled[static_cast<size_t>(iy) * s.grid.nx + ix] = RobotFits(s.scene, p);
-    }
-  }
+  s.sampled = ReachableCells(s.scene, s.grid);
+  const long any = std::count(s.sampled.begin(), s.sampled.end(), 1);
   if (any == 0) {
     core::ThrowInputError("grid", "scene " + s.scene.name + " has no cell of " + Fixed(options.grid_m, 2) +
                                       " m where the robot (radius " + Fixed(s.scene.robot_radius_m, 2) +
                                       " m) can stand: expected an open floor");
   }
+  // The still tag's path, moved to each cell in turn (after the flood fill: it must not seed it).
+  sim::Trajectory cell;
+  cell.name = kCellTrajectory;
+  cell.waypoints_W = {Eigen::Vector2d::Zero(), Eigen::Vector2d(1e-3, 0.0)};
+  cell.speed_mps = 1e-3;
+  s.scene.trajectories.push_back(cell);
   return s;
 }
 
@@ -208,8 +256,9 @@ CellResult RunCell(const CoverageOptions& options, const Setup& setup, sim::Scen
       if (!std::isfinite(p_WT_first.x())) p_WT_first = tick.p_WT;
     }
     r.ticks += static_cast<long>(truth.size());
+    if (log.measurements.empty()) continue;  // nothing heard: no fix at any tick
     localization::RangeWeights weights;
-    if (localization::MethodNeedsModel(options.method) && !log.measurements.empty()) {
+    if (localization::MethodNeedsModel(options.method)) {
       weights.p_los = setup.classifier.PredictLos(log);
     }
     localization::LocalizeOptions l;
@@ -416,7 +465,8 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
   plot.footprints_W.insert(plot.footprints_W.end(), snapshot.obstacles.begin(), snapshot.obstacles.end());
   const double aspect = static_cast<double>(setup.grid.ny) / setup.grid.nx;
   plot.width_px = std::clamp(static_cast<int>(120 + 620 * layouts), 400, 8000);
-  plot.height_px = std::clamp(static_cast<int>(260 + 560 * aspect), 300, 8000);
+  // Each panel's plot area is about its width less 150 px (axis labels, colour bar) wide, at the floor's aspect.
+  plot.height_px = std::clamp(static_cast<int>(190 + 470 * aspect), 300, 8000);
   std::vector<renders::ZoneOutline> zones;
   for (const sim::Zone& z : setup.scene.zones) zones.push_back({z.name, z.polygon_W});
   size_t most_anchors = 0;

@@ -73,10 +73,9 @@ TEST_F(CoverageTest, MapsEveryOpenCellOfEachLayoutWithZoneStatistics) {
   const CoverageReport r = RunCoverage(o);
   EXPECT_EQ(r.nx, 10);
   EXPECT_EQ(r.ny, 6);
-  // The cells within the robot's radius (0.32 m) of a wall are not sampled: the room's edge and the inner
-  // wall's line (y = 3) leave 10 x 4 cells, less none (cells sit at 0.5, 1.5, ... from the walls).
-  EXPECT_GT(r.cells_sampled, 30);
-  EXPECT_LT(r.cells_sampled, 60);
+  // Cells sit at 0.5, 1.5, ... m, 0.4 m from the nearest wall surface, beyond the robot's radius (0.32 m):
+  // every one is sampled (the narrow scene below has none).
+  EXPECT_EQ(r.cells_sampled, 60);
   ASSERT_EQ(r.floors.size(), 2u);
   const CoverageStats& corners = r.floors[0];
   const CoverageStats& east = r.floors[1];
