@@ -9,6 +9,7 @@ add_library(uwb_pipeline
   generate.cc
   jobs.cc
   coverage.cc
+  internal/coverage_cells.cc
   layout_check.cc
   localize.cc
   merge.cc

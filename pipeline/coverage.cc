@@ -22,6 +22,7 @@
 #include "localization/method.h"
 #include "model/classifier.h"
 #include "pipeline/generate.h"
+#include "pipeline/internal/coverage_cells.h"
 #include "pipeline/internal/json_numbers.h"
 #include "renders/coverage_plots.h"
 #include "sim/generator.h"
@@ -37,281 +38,13 @@ using Json = nlohmann::ordered_json;
 
 using internal::NumberOrNull;
 
-constexpr const char* kCellTrajectory = "uwbsim-coverage-cell";
 constexpr const char* kSummaryFormat = "uwbsim-coverage";
-
-// What one cell gave, pooled over its draws.
-struct CellResult {
-  bool sampled = false;
-  long ticks = 0;
-  long heard_sum = 0, los_sum = 0;  // anchor-ticks
-  long heard3 = 0, los3 = 0, fixes = 0;  // ticks
-  double hdop = core::kNaN;
-  std::vector<double> errors_m;  // of the fixes
-};
 
 std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return "";
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
-}
-
-// Horizontal dilution of precision at p_WT of the anchors at p_WA, for a 2-D fix with the height known:
-// each range's gradient in (x, y) is the horizontal part of the unit vector to the anchor, so
-// HDOP = sqrt(trace((H^T H)^-1)). NaN for fewer than 3 anchors or a singular geometry.
-double Hdop(const Eigen::Vector3d& p_WT, const std::vector<Eigen::Vector3d>& p_WA) {
-  if (p_WA.size() < 3) return core::kNaN;
-  Eigen::Matrix2d hth = Eigen::Matrix2d::Zero();
-  for (const Eigen::Vector3d& a : p_WA) {
-    const Eigen::Vector3d d = a - p_WT;
-    const double r = d.norm();
-    if (r < 1e-6) continue;
-    const Eigen::Vector2d g = d.head<2>() / r;
-    hth += g * g.transpose();
-  }
-  if (std::abs(hth.determinant()) < 1e-9) return core::kNaN;
-  return std::sqrt(hth.inverse().trace());
-}
-
-// Whether the robot can stand at (x, y): its footprint clears every solid that is not passable (a rack's
-// whole footprint, not its parts, as the path check does).
-bool RobotFits(const sim::Scene& scene, const Eigen::Vector2d& p_W) {
-  auto clear = [&](const sim::Solid& s) {
-    if (s.passable) return true;
-    const sim::Solid& body = s.rack_index >= 0 ? scene.racks[s.rack_index].footprint : s;
-    return sim::FootprintDistance(body, p_W, p_W) >= scene.robot_radius_m;
-  };
-  return std::all_of(scene.walls.begin(), scene.walls.end(), clear) &&
-         std::all_of(scene.obstacles.begin(), scene.obstacles.end(), clear);
-}
-
-// The cells the robot can reach: a flood fill over the cells where it fits, from the cells of the scene's
-// trajectory waypoints, stepping to a 4-neighbour only when the step between the two centres clears every
-// solid that is not passable. So the floor outside the building (inside its bounding box, beyond the walls)
-// and closed rooms no trajectory enters are not sampled. A scene whose waypoints all lie in cells where the
-// robot does not fit falls back to every cell where it fits.
-std::vector<char> ReachableCells(const sim::Scene& scene, const renders::CoverageGrid& grid) {
-  const size_t n = static_cast<size_t>(grid.nx) * grid.ny;
-  auto centre = [&](size_t c) {
-    return Eigen::Vector2d(grid.x0_m + static_cast<double>(c % grid.nx) * grid.step_m,
-                           grid.y0_m + static_cast<double>(c / grid.nx) * grid.step_m);
-  };
-  std::vector<char> fits(n);
-  for (size_t c = 0; c < n; ++c) fits[c] = RobotFits(scene, centre(c));
-  auto step_clear = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    auto clear = [&](const sim::Solid& s) {
-      if (s.passable) return true;
-      const sim::Solid& body = s.rack_index >= 0 ? scene.racks[s.rack_index].footprint : s;
-      return sim::FootprintDistance(body, a, b) >= scene.robot_radius_m;
-    };
-    return std::all_of(scene.walls.begin(), scene.walls.end(), clear) &&
-           std::all_of(scene.obstacles.begin(), scene.obstacles.end(), clear);
-  };
-  std::vector<char> reached(n, 0);
-  std::vector<size_t> queue;
-  for (const sim::Trajectory& t : scene.trajectories) {
-    for (const Eigen::Vector2d& p : t.waypoints_W) {
-      const long ix = std::lround((p.x() - grid.x0_m) / grid.step_m), iy = std::lround((p.y() - grid.y0_m) / grid.step_m);
-      if (ix < 0 || iy < 0 || ix >= grid.nx || iy >= grid.ny) continue;
-      const size_t c = static_cast<size_t>(iy) * grid.nx + static_cast<size_t>(ix);
-      if (fits[c] && !reached[c]) {
-        reached[c] = 1;
-        queue.push_back(c);
-      }
-    }
-  }
-  if (queue.empty()) return fits;
-  for (size_t head = 0; head < queue.size(); ++head) {
-    const size_t c = queue[head];
-    const long ix = static_cast<long>(c % grid.nx), iy = static_cast<long>(c / grid.nx);
-    const long next[4][2] = {{ix + 1, iy}, {ix - 1, iy}, {ix, iy + 1}, {ix, iy - 1}};
-    for (const auto& q : next) {
-      if (q[0] < 0 || q[1] < 0 || q[0] >= grid.nx || q[1] >= grid.ny) continue;
-      const size_t d = static_cast<size_t>(q[1]) * grid.nx + static_cast<size_t>(q[0]);
-      if (reached[d] || !fits[d] || !step_clear(centre(c), centre(d))) continue;
-      reached[d] = 1;
-      queue.push_back(d);
-    }
-  }
-  return reached;
-}
-
-struct Setup {
-  sim::Scene scene;                // with the layouts asked for (anchors files added) and the cell trajectory
-  std::vector<std::string> layout_names;
-  sim::RobotModel robot;
-  model::Classifier classifier;
-  renders::CoverageGrid grid;
-  std::vector<char> sampled;       // by cell
-  double tag_z_m = 0.0;
-};
-
-Setup Prepare(const CoverageOptions& options) {
-  Setup s;
-  s.scene = sim::LoadScene(options.scene);
-  LimitPeople(options.people, &s.scene);
-  for (const std::string& l : options.layouts) {
-    bool known = false;
-    for (const sim::AnchorLayout& have : s.scene.layouts) known = known || have.name == l;
-    if (known) {
-      s.layout_names.push_back(l);
-      continue;
-    }
-    std::error_code ec;
-    if (!fs::is_regular_file(l, ec)) {
-      std::string names;
-      for (const sim::AnchorLayout& have : s.scene.layouts) names += (names.empty() ? "" : ", ") + have.name;
-      core::ThrowInputError("anchors", "'" + l + "' is neither a layout of scene " + s.scene.name + " (" + names +
-                                           ") nor an anchors file");
-    }
-    sim::AnchorLayout planned = sim::LoadAnchorLayoutFile(l, s.scene);
-    for (const std::string& taken : s.layout_names) {
-      if (taken == planned.name) core::ThrowInputError(l, "layout name '" + planned.name + "' is given twice");
-    }
-    s.layout_names.push_back(planned.name);
-    s.scene.layouts.push_back(std::move(planned));
-  }
-  for (size_t i = 0; i < s.layout_names.size(); ++i) {
-    for (size_t j = 0; j < i; ++j) {
-      if (s.layout_names[i] == s.layout_names[j]) {
-        core::ThrowInputError("anchors", "layout '" + s.layout_names[i] + "' is given twice");
-      }
-    }
-  }
-  s.robot = sim::LoadRobot(sim::DefaultRobotPath());
-  if (std::isfinite(options.height_m)) s.robot.X_RT.translation().z() = options.height_m;
-  s.tag_z_m = s.robot.X_RT.translation().z();
-  s.classifier = model::Classifier::Load(options.model);
-
-
-  const Eigen::AlignedBox3d b = s.scene.Bounds();
-  s.grid.step_m = options.grid_m;
-  s.grid.nx = std::max(1, static_cast<int>(std::floor((b.max().x() - b.min().x()) / options.grid_m)));
-  s.grid.ny = std::max(1, static_cast<int>(std::floor((b.max().y() - b.min().y()) / options.grid_m)));
-  // Centre the cells in the footprint.
-  s.grid.x0_m = 0.5 * (b.min().x() + b.max().x()) - 0.5 * (s.grid.nx - 1) * options.grid_m;
-  s.grid.y0_m = 0.5 * (b.min().y() + b.max().y()) - 0.5 * (s.grid.ny - 1) * options.grid_m;
-  std::string why;
-  if (!s.grid.IsValid(&why)) core::ThrowInputError("grid", why);
-  s.sampled = ReachableCells(s.scene, s.grid);
-  const long any = std::count(s.sampled.begin(), s.sampled.end(), 1);
-  if (any == 0) {
-    core::ThrowInputError("grid", "scene " + s.scene.name + " has no cell of " + Fixed(options.grid_m, 2) +
-                                      " m where the robot (radius " + Fixed(s.scene.robot_radius_m, 2) +
-                                      " m) can stand: expected an open floor");
-  }
-  // The still tag's path, moved to each cell in turn (after the flood fill: it must not seed it).
-  sim::Trajectory cell;
-  cell.name = kCellTrajectory;
-  cell.waypoints_W = {Eigen::Vector2d::Zero(), Eigen::Vector2d(1e-3, 0.0)};
-  cell.speed_mps = 1e-3;
-  s.scene.trajectories.push_back(cell);
-  return s;
-}
-
-// Simulates, classifies and localizes one cell with one layout. `scene` is the caller's own copy (the cell
-// trajectory is moved to the cell).
-CellResult RunCell(const CoverageOptions& options, const Setup& setup, sim::Scene* scene, size_t layout, size_t cell) {
-  const int ix = static_cast<int>(cell % setup.grid.nx), iy = static_cast<int>(cell / setup.grid.nx);
-  const Eigen::Vector2d p_W(setup.grid.x0_m + ix * setup.grid.step_m, setup.grid.y0_m + iy * setup.grid.step_m);
-  sim::Trajectory& path = scene->trajectories.back();
-  CellResult r;
-  r.sampled = true;
-  const sim::AnchorLayout& anchors = scene->Layout(setup.layout_names[layout]);
-  std::map<int, long> heard_by_anchor;
-  Eigen::Vector3d p_WT_first = Eigen::Vector3d::Constant(core::kNaN);
-  for (int d = 0; d < options.draws; ++d) {
-    // The robot faces another way in every draw, so its body shadows other anchors.
-    const double yaw = 2.0 * M_PI * d / options.draws;
-    path.waypoints_W = {p_W, p_W + 1e-3 * Eigen::Vector2d(std::cos(yaw), std::sin(yaw))};
-    sim::GeneratorOptions g;
-    g.layout = setup.layout_names[layout];
-    g.trajectory = kCellTrajectory;
-    g.duration_s = options.dwell_s;
-    g.rate_hz = options.rate_hz;
-    // A seed per (seed, draw, cell): neighbouring cells do not share one noise sequence.
-    g.seed = core::SplitMix64(options.seed + 0x9e3779b97f4a7c15ULL * (d + 1) + 0xbf58476d1ce4e5b9ULL * cell);
-    sim::Generator gen(*scene, setup.robot, sim::ChannelOptions{}, g);
-    core::MeasurementLog log;
-    log.source = "coverage cell (" + Fixed(p_W.x(), 2) + ", " + Fixed(p_W.y(), 2) + ")";
-    log.columns.t_s = log.columns.anchor_id = log.columns.range_m = true;
-    log.columns.rx_rssi_dbm = log.columns.fp_rssi_dbm = log.columns.range_std_m = true;
-    std::vector<Eigen::Vector3d> truth;
-    sim::Tick tick;
-    while (gen.Next(&tick)) {
-      int los = 0;
-      for (const sim::GeneratedRow& row : tick.rows) {
-        log.measurements.push_back(row.measurement);
-        log.truth.push_back(row.truth);
-        los += row.truth.condition == core::Condition::kLos;
-        ++heard_by_anchor[row.measurement.anchor_id];
-      }
-      const int heard = static_cast<int>(tick.rows.size());
-      r.heard_sum += heard;
-      r.los_sum += los;
-      r.heard3 += heard >= 3;
-      r.los3 += los >= 3;
-      truth.push_back(tick.p_WT);
-      if (!std::isfinite(p_WT_first.x())) p_WT_first = tick.p_WT;
-    }
-    r.ticks += static_cast<long>(truth.size());
-    if (log.measurements.empty()) continue;  // nothing heard: no fix at any tick
-    localization::RangeWeights weights;
-    if (localization::MethodNeedsModel(options.method)) {
-      weights.p_los = setup.classifier.PredictLos(log);
-    }
-    localization::LocalizeOptions l;
-    l.methods = {options.method};
-    l.tag_z_m = setup.tag_z_m;
-    l.ticks = localization::TickSchedule{gen.tick_time_s(0), options.rate_hz, gen.num_ticks()};
-    const localization::LocalizeRun run = localization::Localize(log.source, log.measurements, weights, l);
-    for (size_t e = 0; e < run.estimates.size() && e < truth.size(); ++e) {
-      const core::EpochEstimate& est = run.estimates[e];
-      if (est.status != core::SolveStatus::kOk) continue;
-      ++r.fixes;
-      r.errors_m.push_back((est.p_WT.head<2>() - truth[e].head<2>()).norm());
-    }
-  }
-  // HDOP of the anchors a fix can count on: those heard in at least half the ticks.
-  std::vector<Eigen::Vector3d> reliable;
-  for (const core::Anchor& a : anchors.anchors) {
-    const auto it = heard_by_anchor.find(a.id);
-    if (it != heard_by_anchor.end() && 2 * it->second >= r.ticks) reliable.push_back(a.p_WA);
-  }
-  r.hdop = Hdop(p_WT_first, reliable);
-  return r;
-}
-
-CoverageStats Pool(const std::string& layout, const std::string& zone, const std::vector<const CellResult*>& cells) {
-  CoverageStats s;
-  s.layout = layout;
-  s.zone = zone;
-  std::vector<double> errors, hdops;
-  for (const CellResult* c : cells) {
-    ++s.cells;
-    s.ticks += c->ticks;
-    s.heard3 += c->heard3;
-    s.los3 += c->los3;
-    s.p_fix += c->fixes;
-    errors.insert(errors.end(), c->errors_m.begin(), c->errors_m.end());
-    if (std::isfinite(c->hdop)) hdops.push_back(c->hdop);
-  }
-  if (s.ticks > 0) {
-    s.heard3 /= s.ticks;
-    s.los3 /= s.ticks;
-    s.p_fix /= s.ticks;
-  }
-  if (!errors.empty()) {
-    const localization::ErrorStatistics e = localization::ComputeErrorStatistics(errors);
-    s.error_mean_m = e.mean_m;
-    s.error_p95_m = e.p95_m;
-  }
-  if (!hdops.empty()) {
-    std::nth_element(hdops.begin(), hdops.begin() + hdops.size() / 2, hdops.end());
-    s.hdop_median = hdops[hdops.size() / 2];
-  }
-  return s;
 }
 
 Json StatsJson(const CoverageStats& s) {
@@ -364,7 +97,7 @@ bool CoverageOptions::IsValid(std::string* why) const {
 CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("coverage options", why);
-  const Setup setup = Prepare(options);
+  const internal::CoverageSetup setup = internal::PrepareCoverage(options);
   std::error_code ec;
   fs::create_directories(options.out, ec);
   if (ec) core::ThrowInputError(options.out, "cannot create the output folder (" + ec.message() + ")");
@@ -376,8 +109,8 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
     if (!setup.sampled[c]) continue;
     for (size_t l = 0; l < layouts; ++l) work.push_back(l * cells + c);
   }
-  std::vector<CellResult> results(layouts * cells);
-  const int threads = options.jobs > 0 ? options.jobs : std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
+  std::vector<internal::CellResult> results(layouts * cells);
+  const int threads = internal::CoverageThreads(options.jobs);
   std::atomic<size_t> next{0}, done{0};
   std::mutex mu;
   std::exception_ptr error;
@@ -388,7 +121,10 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
     sim::Scene scene = setup.scene;  // each thread moves its own cell trajectory
     for (size_t k; (k = next++) < work.size();) {
       try {
-        results[work[k]] = RunCell(options, setup, &scene, work[k] / cells, work[k] % cells);
+        const size_t l = work[k] / cells;
+        const std::string& name = setup.layout_names[l];
+        const internal::CellSamples samples = internal::SimulateCell(options, setup, &scene, name, work[k] % cells);
+        results[work[k]] = internal::EvaluateCell(options, setup, samples, scene.Layout(name).anchors);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
@@ -417,7 +153,7 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
   std::string csv = "layout,x_m,y_m,heard,los,heard3,los3,hdop,p_fix,error_m,error_p95_m\n";
   for (size_t l = 0; l < layouts; ++l) {
     for (size_t c = 0; c < cells; ++c) {
-      const CellResult& r = results[l * cells + c];
+      const internal::CellResult& r = results[l * cells + c];
       if (!r.sampled) continue;
       const double t = static_cast<double>(std::max(1L, r.ticks));
       const localization::ErrorStatistics e = localization::ComputeErrorStatistics(r.errors_m);
@@ -432,20 +168,20 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
   // Pooled statistics: the floor, then each zone.
   report.table = "layout           zone           cells  >=3 heard   >=3 LOS      fixes  mean (m)   p95 (m)   HDOP\n";
   for (size_t l = 0; l < layouts; ++l) {
-    std::vector<const CellResult*> all;
+    std::vector<const internal::CellResult*> all;
     for (size_t c = 0; c < cells; ++c) {
       if (results[l * cells + c].sampled) all.push_back(&results[l * cells + c]);
     }
-    report.floors.push_back(Pool(setup.layout_names[l], "", all));
+    report.floors.push_back(internal::PoolCells(setup.layout_names[l], "", all));
     report.table += StatsRow(report.floors.back());
     for (const sim::Zone& z : setup.scene.zones) {
-      std::vector<const CellResult*> in;
+      std::vector<const internal::CellResult*> in;
       for (size_t c = 0; c < cells; ++c) {
         const double x = setup.grid.x0_m + (c % setup.grid.nx) * setup.grid.step_m;
         const double y = setup.grid.y0_m + (c / setup.grid.nx) * setup.grid.step_m;
         if (results[l * cells + c].sampled && z.Contains(x, y)) in.push_back(&results[l * cells + c]);
       }
-      report.zones.push_back(Pool(setup.layout_names[l], z.name, in));
+      report.zones.push_back(internal::PoolCells(setup.layout_names[l], z.name, in));
       report.table += StatsRow(report.zones.back());
     }
   }
@@ -478,14 +214,14 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
   const std::string method = core::MethodName(options.method);
   struct MetricDef {
     renders::CoverageMetric metric;
-    std::function<double(const CellResult&)> value;
+    std::function<double(const internal::CellResult&)> value;
   };
   const std::vector<MetricDef> metrics = {
       {{"coverage_p_fix", "Probability of a fix (" + method + "), " + setup.scene.name, "P(fix)", 0.0, 1.0, true},
-       [](const CellResult& r) { return static_cast<double>(r.fixes) / std::max(1L, r.ticks); }},
+       [](const internal::CellResult& r) { return static_cast<double>(r.fixes) / std::max(1L, r.ticks); }},
       {{"coverage_error", "Mean 2-D error of the fixes (" + method + "), " + setup.scene.name, "error (m)", 0.0,
         worst_p95, false},
-       [](const CellResult& r) {
+       [](const internal::CellResult& r) {
          if (r.errors_m.empty()) return core::kNaN;
          double sum = 0.0;
          for (double e : r.errors_m) sum += e;
@@ -493,13 +229,13 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
        }},
       {{"coverage_heard", "Anchors heard per tick, " + setup.scene.name, "anchors heard", 0.0,
         static_cast<double>(most_anchors), true},
-       [](const CellResult& r) { return static_cast<double>(r.heard_sum) / std::max(1L, r.ticks); }},
+       [](const internal::CellResult& r) { return static_cast<double>(r.heard_sum) / std::max(1L, r.ticks); }},
       {{"coverage_los", "Anchors in line of sight per tick, " + setup.scene.name, "LOS anchors", 0.0,
         static_cast<double>(most_anchors), true},
-       [](const CellResult& r) { return static_cast<double>(r.los_sum) / std::max(1L, r.ticks); }},
+       [](const internal::CellResult& r) { return static_cast<double>(r.los_sum) / std::max(1L, r.ticks); }},
       {{"coverage_hdop", "HDOP of the anchors heard in >= half the ticks, " + setup.scene.name, "HDOP (clipped at 5)",
         1.0, 5.0, false},
-       [](const CellResult& r) { return r.hdop; }},
+       [](const internal::CellResult& r) { return r.hdop; }},
   };
   for (const MetricDef& m : metrics) {
     std::vector<renders::CoveragePanel> panels;

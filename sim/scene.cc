@@ -1004,6 +1004,94 @@ AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& 
   return layout;
 }
 
+std::vector<Mount> ParseMounts(const std::string& yaml_text, const std::string& source, const Scene& scene) {
+  const YAML::Node root = LoadYaml(yaml_text, source);
+  const Ctx ctx{source};
+  if (!root.IsMap() || (!root["mounts"] && !root["segments"])) {
+    ThrowInputError(source, "expected a YAML map with mounts: [{id, position, cost}] and/or segments: [{from, to, "
+                            "spacing, cost}] (scenes/README.md, \"Candidate mounts\")");
+  }
+  RefuseUnknownKeys(ctx, root, "", {"mounts", "segments", "scene"});
+  const Eigen::AlignedBox3d bounds = scene.Bounds();
+  std::vector<Mount> mounts;
+  std::set<int> ids;
+  auto add = [&](Mount m, const YAML::Node& node, const std::string& field) {
+    if (m.id < 0) {
+      m.id = 0;
+      while (ids.count(m.id)) ++m.id;
+    }
+    if (m.id > 255) ctx.Fail(node, field, "more than 256 mounts: expected at most 256 (anchor ids are one byte)");
+    if (!ids.insert(m.id).second) ctx.Fail(node, field, "duplicate mount id " + std::to_string(m.id));
+    for (const auto* solids : {&scene.walls, &scene.obstacles}) {
+      for (const Solid& s : *solids) {
+        if (PointInsideSolid(s, m.p_WA)) {
+          ctx.Fail(node, field, m.source + " at " + Point(m.p_WA.head<2>()) + ", z " + Metres(m.p_WA.z()) + " is inside " +
+                                    s.name + ", expected a position in free space (on the wall's face, not in it)");
+        }
+      }
+    }
+    if (!bounds.isEmpty() && !bounds.contains(m.p_WA)) {
+      ctx.Fail(node, field, m.source + " at " + Point(m.p_WA.head<2>()) + ", z " + Metres(m.p_WA.z()) +
+                                " is outside the building (scene " + scene.name + "), expected a position inside its walls");
+    }
+    mounts.push_back(m);
+  };
+  auto cost_of = [&](const YAML::Node& item, const std::string& f) {
+    if (!item["cost"]) return 1.0;
+    const double c = ctx.Number(item["cost"], f + ".cost");
+    if (c < 0.0) ctx.Fail(item["cost"], f + ".cost", "expected a cost >= 0, got '" + item["cost"].Scalar() + "'");
+    return c;
+  };
+  if (root["mounts"]) {
+    const YAML::Node list = ctx.Sequence(root["mounts"], "mounts");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string f = "mounts[" + std::to_string(i) + "]";
+      RefuseUnknownKeys(ctx, list[i], f, {"id", "position", "cost"});
+      Mount m;
+      m.source = f;
+      if (list[i]["id"]) {
+        const double id = ctx.Number(list[i]["id"], f + ".id");
+        if (id < 0 || id > 255 || id != std::floor(id)) ctx.Fail(list[i]["id"], f + ".id", "expected an integer id in [0, 255]");
+        m.id = static_cast<int>(id);
+      }
+      const YAML::Node pos = ctx.Require(list[i], "position", f);
+      m.p_WA = ctx.Vector(pos, f + ".position", 3);
+      m.cost = cost_of(list[i], f);
+      add(m, pos, f + ".position");
+    }
+  }
+  if (root["segments"]) {
+    const YAML::Node list = ctx.Sequence(root["segments"], "segments");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string f = "segments[" + std::to_string(i) + "]";
+      RefuseUnknownKeys(ctx, list[i], f, {"from", "to", "spacing", "cost"});
+      const Eigen::Vector3d a = ctx.Vector(ctx.Require(list[i], "from", f), f + ".from", 3);
+      const Eigen::Vector3d b = ctx.Vector(ctx.Require(list[i], "to", f), f + ".to", 3);
+      const double spacing = ctx.Positive(ctx.Require(list[i], "spacing", f), f + ".spacing");
+      const double cost = cost_of(list[i], f);
+      const int steps = static_cast<int>(std::floor((b - a).norm() / spacing + 1e-9));
+      if (steps > 255) ctx.Fail(list[i]["spacing"], f + ".spacing", "more than 256 points: expected a larger spacing");
+      for (int k = 0; k <= steps; ++k) {
+        Mount m;
+        m.source = f + " point " + std::to_string(k);
+        m.p_WA = steps == 0 ? a : Eigen::Vector3d(a + (b - a).normalized() * (spacing * k));
+        m.cost = cost;
+        add(m, list[i]["from"], f);
+      }
+    }
+  }
+  if (mounts.empty()) ThrowInputError(source, "no mounts: expected at least one candidate");
+  return mounts;
+}
+
+std::vector<Mount> LoadMountsFile(const std::string& path, const Scene& scene) {
+  std::ifstream in(path);
+  if (!in) ThrowInputError(path, "no such mounts file, expected a YAML file with mounts: and/or segments:");
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseMounts(text.str(), path, scene);
+}
+
 AnchorLayout LoadAnchorLayoutFile(const std::string& path, const Scene& scene) {
   std::ifstream in(path);
   if (!in) ThrowInputError(path, "no such anchor layout file, expected a YAML file with anchor_layouts: {name: [anchors]}");

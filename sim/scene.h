@@ -162,6 +162,24 @@ std::vector<Material> ParseMaterialLibrary(const std::string& yaml_text, const s
 // The layout is not added to `scene`: the caller adds it (GenerateOptions::extra_layout).
 AnchorLayout LoadAnchorLayoutFile(const std::string& path, const Scene& scene);
 
+// A candidate place for an anchor (`layout-optimize --mounts`), with what it costs to install there.
+struct Mount {
+  int id = -1;                                          // 0..255, unique; the anchor id it gets
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();       // W, metres
+  double cost = 1.0;                                    // >= 0, in the user's unit (e.g. hours, euros)
+  std::string source;                                   // "mounts[2]" or "segments[0] point 3", for messages
+};
+
+// Reads candidate mounts (scenes/README.md, "Candidate mounts"): a YAML map with
+//   mounts:   [{id: 0, position: [x, y, z], cost: 1.0}, ...]           (ids optional: numbered in order)
+//   segments: [{from: [x, y, z], to: [x, y, z], spacing: 1.0, cost: 1.0}, ...]  (a point every
+//             `spacing` metres from `from` towards `to`, not beyond it)
+// at least one of the two. Every point must be inside the building (scene.Bounds()) and in free space.
+// Throws core::InputError "<file>:<line>: <field>: ..." naming the mount for one inside a solid, outside
+// the building, a duplicate id, more than 256 mounts, a non-positive spacing or a negative cost.
+std::vector<Mount> LoadMountsFile(const std::string& path, const Scene& scene);
+std::vector<Mount> ParseMounts(const std::string& yaml_text, const std::string& source, const Scene& scene);
+
 // The same from YAML text; `source` names it in messages.
 AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& source, const Scene& scene);
 
