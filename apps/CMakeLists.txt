@@ -6,6 +6,7 @@ add_executable(uwbsim
   generate_command.cc
   coverage_command.cc
   layout_check_command.cc
+  layout_optimize_command.cc
   linktrack_command.cc
   localize_commands.cc
   model_commands.cc

@@ -26,6 +26,7 @@ void AddExperimentCommand(CLI::App& app);  // experiment_command.cc
 void AddLayoutCheckCommand(CLI::App& app);  // layout_check_command.cc
 void AddStressCommand(CLI::App& app);      // stress_command.cc
 void AddCoverageCommand(CLI::App& app);    // coverage_command.cc
+void AddLayoutOptimizeCommand(CLI::App& app);  // layout_optimize_command.cc
 
 // Thrown by a callback whose command ran to completion with an outcome scripts test for (layout-check: a
 // limit failed): main() returns `code` and prints nothing more.

@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddLayoutCheckCommand(app);
   uwb::apps::AddStressCommand(app);
   uwb::apps::AddCoverageCommand(app);
+  uwb::apps::AddLayoutOptimizeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -11,6 +11,7 @@ add_library(uwb_pipeline
   coverage.cc
   internal/coverage_cells.cc
   layout_check.cc
+  layout_optimize.cc
   localize.cc
   merge.cc
   messages.cc

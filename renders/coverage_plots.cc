@@ -144,4 +144,23 @@ std::string PlotCoverageMaps(const CoverageGrid& grid, const std::vector<Coverag
   return internal::RunGnuplot(metric.stem, csv, s, options);
 }
 
+std::string PlotSearchProgress(const std::vector<std::pair<double, double>>& points, const std::string& title,
+                               const std::string& y_label, const PlotOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("plot options", why);
+  if (points.empty()) core::ThrowInputError("search progress", "expected at least one point");
+  std::string csv = "layouts_scored,objective\n";
+  for (const auto& [x, y] : points) csv += Number(x) + "," + Number(y) + "\n";
+  std::string s = internal::GnuplotScriptHeader("search_progress", options, title);
+  s += "unset key\nset xlabel 'layouts scored'\nset ylabel " + internal::GnuplotQuote(y_label) + "\n";
+  s += "set xrange [0:*]\n";
+  // A miss penalty makes the first values tens of times the last: a log axis keeps the later gains visible.
+  bool positive = true;
+  for (const auto& p : points) positive = positive && p.second > 0.0;
+  if (positive) s += "set logscale y\n";
+  s += "plot datafile skip 1 using 1:2 with steps lw 2 lc rgb '#1f3f8f', datafile skip 1 using 1:2 with points pt 7 "
+       "ps 1.2 lc rgb '#1f3f8f'\n";
+  return internal::RunGnuplot("search_progress", csv, s, options);
+}
+
 }  // namespace uwb::renders

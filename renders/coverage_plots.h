@@ -5,6 +5,7 @@
 // <stem>.png, each under its final name only when complete.
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/measurement.h"
@@ -50,5 +51,10 @@ struct CoverageMetric {
 std::string PlotCoverageMaps(const CoverageGrid& grid, const std::vector<CoveragePanel>& panels,
                              const CoverageMetric& metric, const std::vector<ZoneOutline>& zones,
                              const PlotOptions& options);
+
+// A search's progress: the best objective (y) after each number of layouts scored (x), as steps. Writes
+// <stem> "search_progress". Throws core::InputError for no points or gnuplot failing. Returns the PNG path.
+std::string PlotSearchProgress(const std::vector<std::pair<double, double>>& points, const std::string& title,
+                               const std::string& y_label, const PlotOptions& options);
 
 }  // namespace uwb::renders

@@ -7,6 +7,7 @@ uwb_add_test(NAME pipeline_tests
     generate_test.cc
     jobs_test.cc
     layout_check_test.cc
+    layout_optimize_test.cc
     localize_test.cc
     models_test.cc
     stress_test.cc

@@ -1,0 +1,114 @@
+// `uwbsim layout-optimize`: flags into pipeline::LayoutOptimizeOptions, then pipeline/layout_optimize.h.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <type_traits>
+
+#include "apps/commands.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "pipeline/layout_optimize.h"
+
+namespace uwb::apps {
+namespace {
+
+struct LayoutOptimizeArgs {
+  pipeline::LayoutOptimizeOptions options;
+  // Numbers as text, parsed here so that a bad one is named by its flag.
+  std::string count, budget, grid, height, dwell, draws, seed, jobs;
+  bool quiet = false;
+};
+
+void SetNumber(const std::string& text, const char* flag, double* value) {
+  if (text.empty()) return;
+  if (!core::ParseFiniteDouble(text, value)) core::ThrowInputError(flag, "expected a number, got '" + text + "'");
+}
+
+template <typename Int>
+void SetInteger(const std::string& text, const char* flag, Int* value) {
+  if (text.empty()) return;
+  long v = 0;
+  if (!core::ParseInteger(text, &v)) core::ThrowInputError(flag, "expected an integer, got '" + text + "'");
+  if (std::is_unsigned_v<Int> && v < 0) core::ThrowInputError(flag, "expected a non-negative integer, got '" + text + "'");
+  *value = static_cast<Int>(v);
+}
+
+void RunLayoutOptimize(LayoutOptimizeArgs& args) {
+  pipeline::LayoutOptimizeOptions& o = args.options;
+  SetInteger(args.count, "--count", &o.count);
+  SetNumber(args.budget, "--budget", &o.budget_s);
+  SetNumber(args.grid, "--grid", &o.sampling.grid_m);
+  SetNumber(args.height, "--height", &o.sampling.height_m);
+  SetNumber(args.dwell, "--dwell", &o.sampling.dwell_s);
+  SetInteger(args.draws, "--draws", &o.sampling.draws);
+  SetInteger(args.seed, "--seed", &o.sampling.seed);
+  SetInteger(args.jobs, "--jobs", &o.sampling.jobs);
+  std::string why;
+  if (!o.IsValid(&why)) {
+    static const std::vector<std::pair<std::string, std::string>> kFlags = {
+        {"mounts", "--mounts"}, {"count", "--count"}, {"budget", "--budget"}, {"model", "--model"},
+        {"grid", "--grid"}, {"height", "--height"}, {"dwell", "--dwell"}, {"draws", "--draws"},
+        {"jobs", "--jobs"}, {"method", "--method"}, {"out", "--out"}, {"name", "--name"}};
+    for (const auto& [field, flag] : kFlags) {
+      if (why.rfind(field + ":", 0) == 0) why = flag + why.substr(field.size());
+    }
+    core::ThrowInputError("layout-optimize", why);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const pipeline::LayoutOptimizeReport r = pipeline::RunLayoutOptimize(o, StderrMessages(args.quiet));
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s", r.table.c_str());
+  std::printf("wrote %s and %s: %d layouts scored%s (%.1f s)\n", r.layout_yaml.c_str(), r.report_md.c_str(),
+              r.evaluations, r.budget_hit ? ", the budget ran out" : "", s);
+}
+
+}  // namespace
+
+void AddLayoutOptimizeCommand(CLI::App& app) {
+  auto args = std::make_shared<LayoutOptimizeArgs>();
+  pipeline::LayoutOptimizeOptions& o = args->options;
+  o.sampling.grid_m = 1.0;  // the search scores hundreds of layouts: a coarser grid than `coverage`'s default
+  CLI::App* cmd = app.add_subcommand("layout-optimize", "Choose N of the candidate anchor mounts that optimise p95 "
+                                                        "error, mean error or availability over the floor");
+  cmd->footer(
+      "Simulates every floor cell the robot reaches (as `coverage` does) once with all the candidate mounts, then\n"
+      "scores layouts by localizing each cell's ticks from their anchors' rows only: a farthest-point start of 3,\n"
+      "greedy growth to --count, then swaps of one chosen mount for one unchosen until none improves or --budget\n"
+      "seconds are spent (pipeline/layout_optimize.h says why). A tick without a fix counts as an error of the\n"
+      "floor's diagonal. Writes --out (the layout, for `layout-check --anchors-file`) and a report folder\n"
+      "(--report, default <out>-report/): report.md with the chosen layout against the scene's own layout of the\n"
+      "same size, coverage maps side by side and the search's progress curve.\n"
+      "The mounts file (scenes/README.md, \"Candidate mounts\"):\n"
+      "  mounts:   [{id: 0, position: [x, y, z], cost: 1}, ...]\n"
+      "  segments: [{from: [x, y, z], to: [x, y, z], spacing: 1.0, cost: 1}, ...]   # sampled along a wall\n"
+      "Example:\n"
+      "  uwbsim layout-optimize --scene corridor --mounts scenes/layouts/corridor_mounts.yaml --count 5 \\\n"
+      "      --model m.uwbmodel --out corridor_5.yaml && uwbsim layout-check --scene corridor --anchors-file corridor_5.yaml ...");
+  cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--mounts", o.mounts, "Candidate mounts YAML (mounts: and/or segments:)")->required();
+  cmd->add_option("--count", args->count, "Anchors to place (>= 3)")->required()->type_name("N");
+  cmd->add_option("--objective", o.objective, "p95, mean or availability (default: p95)")
+      ->transform(EnumNames(std::vector<std::pair<std::string, pipeline::LayoutObjective>>{
+          {"p95", pipeline::LayoutObjective::kP95},
+          {"mean", pipeline::LayoutObjective::kMean},
+          {"availability", pipeline::LayoutObjective::kAvailability}}));
+  cmd->add_option("--model", o.model, "Classifier model file (P(LOS) for wls and wls-paper)");
+  cmd->add_option("--method", o.method, "Localization method: nwls, wls-paper, wls or robust (default: wls)")
+      ->transform(EnumNames(MethodNames()));
+  cmd->add_option("--budget", args->budget, "Seconds for the search (default: 300)")->type_name("S");
+  cmd->add_option("--grid", args->grid, "Cell size, metres (default: 1)")->type_name("M");
+  cmd->add_option("--height", args->height, "Tag height, metres (default: the robot's tag, 0.80)")->type_name("M");
+  cmd->add_option("--dwell", args->dwell, "Seconds the tag stands still per cell and draw (default: 1)")->type_name("S");
+  cmd->add_option("--draws", args->draws, "Noise draws per cell (default: 3)")->type_name("N");
+  cmd->add_option("--seed", args->seed, "Seed (default: 1)")->type_name("SEED");
+  cmd->add_option("--jobs", args->jobs, "Threads (default 0: one per core); the result does not depend on it")
+      ->type_name("N");
+  cmd->add_option("--name", o.name, "Name of the chosen layout in --out")->capture_default_str();
+  cmd->add_option("--out", o.out, "The chosen layout (YAML)")->capture_default_str();
+  cmd->add_option("--report", o.report, "Report folder (default: <out without .yaml>-report)");
+  cmd->add_flag("--quiet", args->quiet, "No progress lines");
+  cmd->callback([args] { RunLayoutOptimize(*args); });
+}
+
+}  // namespace uwb::apps

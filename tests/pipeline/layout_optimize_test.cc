@@ -1,0 +1,122 @@
+// pipeline::RunLayoutOptimize: on the corridor, with the built-in 9-anchor positions among the candidates,
+// the chosen 5-anchor layout beats the built-in 5-anchor layout on availability and p95, and its file is a
+// layout layout-check reads; bad mounts, counts and grids are refused naming them.
+#include "pipeline/layout_optimize.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/error.h"
+#include "sim/scene.h"
+#include "tests/pipeline/tiny_model.h"
+#include "tests/testing/testing.h"
+
+namespace uwb::pipeline {
+namespace {
+
+class LayoutOptimizeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(uwb::testing::MakeTempDir());
+    model_ = new std::string(testing_util::MakeTinyOfficeModel(*dir_));
+  }
+  LayoutOptimizeOptions Options(const std::string& name) const {
+    LayoutOptimizeOptions o;
+    o.scene = "corridor";
+    o.mounts = sim::DataDir() + "/scenes/layouts/corridor_mounts.yaml";
+    o.count = 5;
+    o.model = *model_;
+    o.sampling.grid_m = 1.0;
+    o.sampling.draws = 2;
+    o.out = *dir_ + "/" + name + ".yaml";
+    return o;
+  }
+  static std::string* dir_;
+  static std::string* model_;
+};
+std::string* LayoutOptimizeTest::dir_ = nullptr;
+std::string* LayoutOptimizeTest::model_ = nullptr;
+
+TEST_F(LayoutOptimizeTest, ChosenFiveBeatTheBuiltInFiveOnTheCorridor) {
+  const LayoutOptimizeReport r = RunLayoutOptimize(Options("corridor_5"));
+  ASSERT_EQ(r.chosen_ids.size(), 5u);
+  EXPECT_EQ(r.compared_with, "5");
+  EXPECT_GT(r.evaluations, 20);
+  ASSERT_FALSE(r.progress.empty());
+  for (size_t i = 1; i < r.progress.size(); ++i) {
+    EXPECT_LE(r.progress[i].objective, r.progress[i - 1].objective + 1e-9) << "the best never gets worse";
+  }
+  // The report's coverage maps re-simulate both layouts alone on the same cells.
+  const std::string md = uwb::testing::ReadFile(r.report_md);
+  EXPECT_NE(md.find("![coverage_p_fix](coverage/coverage_p_fix.png)"), std::string::npos) << md;
+  EXPECT_NE(md.find("![progress](search_progress.png)"), std::string::npos) << md;
+  const nlohmann::json maps = nlohmann::json::parse(uwb::testing::ReadFile(
+      (std::filesystem::path(r.report_md).parent_path() / "coverage" / "summary.json").string()));
+  ASSERT_EQ(maps["floor"].size(), 2u);
+  const nlohmann::json& builtin = maps["floor"][0];
+  const nlohmann::json& chosen = maps["floor"][1];
+  EXPECT_EQ(builtin["layout"], "5");
+  EXPECT_EQ(chosen["layout"], "optimized");
+  EXPECT_GE(chosen["p_fix"].get<double>(), builtin["p_fix"].get<double>());
+  EXPECT_LT(chosen["error_p95_m"].get<double>(), builtin["error_p95_m"].get<double>());
+
+  // The layout file is one layout-check reads.
+  const sim::Scene corridor = sim::LoadScene("corridor");
+  const sim::AnchorLayout layout = sim::LoadAnchorLayoutFile(r.layout_yaml, corridor);
+  EXPECT_EQ(layout.name, "optimized");
+  ASSERT_EQ(layout.anchors.size(), 5u);
+  for (size_t i = 0; i < 5; ++i) EXPECT_EQ(layout.anchors[i].id, r.chosen_ids[i]);
+}
+
+TEST_F(LayoutOptimizeTest, RefusesBadMountsCountsAndGrids) {
+  auto expect_error = [&](const LayoutOptimizeOptions& o, const std::string& text) {
+    try {
+      RunLayoutOptimize(o);
+      ADD_FAILURE() << "accepted; expected: " << text;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(o.out)) << "nothing written";
+  };
+  uwb::testing::WriteFile(*dir_ + "/inside.yaml",
+                          "mounts:\n  - {id: 0, position: [2.0, 0.4, 2.5]}\n  - {id: 1, position: [6.0, 0.3, 2.0]}\n"
+                          "  - {id: 2, position: [39.6, 0.4, 2.8]}\n");
+  LayoutOptimizeOptions o = Options("bad");
+  o.mounts = *dir_ + "/inside.yaml";
+  o.count = 3;
+  expect_error(o, *dir_ + "/inside.yaml:3: mounts[1].position: mounts[1] at (6, 0.3), z 2 m is inside pillar_s06");
+  o = Options("bad");
+  o.count = 17;
+  expect_error(o, "count: expected at most the 16 mounts of ");
+  o = Options("bad");
+  o.count = 2;
+  expect_error(o, "count: expected at least 3 anchors");
+  o = Options("bad");
+  o.mounts = *dir_ + "/none.yaml";
+  expect_error(o, *dir_ + "/none.yaml: no such mounts file");
+  uwb::testing::WriteFile(*dir_ + "/empty.yaml", "mounts: []\n");
+  o.mounts = *dir_ + "/empty.yaml";
+  expect_error(o, "no mounts: expected at least one candidate");
+  // A scene where the robot fits nowhere: an empty grid.
+  uwb::testing::WriteFile(*dir_ + "/narrow.yaml",
+                          "name: narrow\nwalls:\n"
+                          "  - {from: [0, 0], to: [4, 0], thickness: 0.2, height: 3.0, material: concrete}\n"
+                          "  - {from: [0, 0.5], to: [4, 0.5], thickness: 0.2, height: 3.0, material: concrete}\n"
+                          "anchor_layouts:\n  a:\n    - {id: 0, position: [0.5, 0.25, 2.5]}\n"
+                          "    - {id: 1, position: [2, 0.25, 2.5]}\n    - {id: 2, position: [3.5, 0.25, 2.5]}\n"
+                          "trajectories:\n  t: {waypoints: [[-1, -1], [-2, -1]], speed: 0.5}\n");
+  uwb::testing::WriteFile(*dir_ + "/narrow_mounts.yaml",
+                          "mounts:\n  - {position: [0.5, 0.25, 2.5]}\n  - {position: [2, 0.25, 2.5]}\n"
+                          "  - {position: [3.5, 0.25, 2.5]}\n");
+  o = Options("bad");
+  o.scene = *dir_ + "/narrow.yaml";
+  o.mounts = *dir_ + "/narrow_mounts.yaml";
+  o.count = 3;
+  expect_error(o, "has no cell of 1.00 m where the robot (radius 0.32 m) can stand");
+}
+
+}  // namespace
+}  // namespace uwb::pipeline
