@@ -48,11 +48,17 @@ double Hdop(const Eigen::Vector3d& p_WT, const std::vector<Eigen::Vector3d>& p_W
   return std::sqrt(hth.inverse().trace());
 }
 
+// A solid whose bottom is above the robot (a lintel over a door, a beam) does not stop it, as in the scene's
+// path check (robot_height).
+bool AboveRobot(const sim::Scene& scene, const sim::Solid& s) {
+  return s.center_W.z() - 0.5 * s.size_m.z() >= scene.robot_height_m;
+}
+
 // Whether the robot can stand at (x, y): its footprint clears every solid that is not passable (a rack's
 // whole footprint, not its parts, as the path check does).
 bool RobotFits(const sim::Scene& scene, const Eigen::Vector2d& p_W) {
   auto clear = [&](const sim::Solid& s) {
-    if (s.passable) return true;
+    if (s.passable || AboveRobot(scene, s)) return true;
     const sim::Solid& body = s.rack_index >= 0 ? scene.racks[s.rack_index].footprint : s;
     return sim::FootprintDistance(body, p_W, p_W) >= scene.robot_radius_m;
   };
@@ -75,7 +81,7 @@ std::vector<char> ReachableCells(const sim::Scene& scene, const renders::Coverag
   for (size_t c = 0; c < n; ++c) fits[c] = RobotFits(scene, centre(c));
   auto step_clear = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     auto clear = [&](const sim::Solid& s) {
-      if (s.passable) return true;
+      if (s.passable || AboveRobot(scene, s)) return true;
       const sim::Solid& body = s.rack_index >= 0 ? scene.racks[s.rack_index].footprint : s;
       return sim::FootprintDistance(body, a, b) >= scene.robot_radius_m;
     };

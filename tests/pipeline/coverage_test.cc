@@ -17,8 +17,8 @@ namespace {
 
 using testing::ReadFile;
 
-// A 10 x 6 m room of the built-in materials (no materials: table), a concrete wall across its west half,
-// two zones, and two layouts: four corner anchors, and three anchors crowded in the east.
+// A 10 x 6 m room of the built-in materials (no materials: table), a concrete wall across its west half, a
+// ceiling beam, two zones, and two layouts: four corner anchors, and three anchors crowded in the east.
 constexpr const char* kRoom =
     "name: room\n"
     "walls:\n"
@@ -27,6 +27,8 @@ constexpr const char* kRoom =
     "  - {from: [10, 6], to: [0, 6], thickness: 0.2, height: 3.0, material: concrete}\n"
     "  - {from: [0, 6], to: [0, 0], thickness: 0.2, height: 3.0, material: concrete}\n"
     "  - {name: inner, from: [0.1, 3.0], to: [5.0, 3.0], thickness: 0.2, height: 3.0, material: concrete}\n"
+    "obstacles:\n"  // a beam under the ceiling across the room, above the rays and the robot
+    "  - {name: beam, type: box, center: [6.5, 3.0, 2.9], size: [0.3, 5.6, 0.2], material: plasterboard}\n"
     "anchor_layouts:\n"
     "  corners:\n"
     "    - {id: 0, position: [0.5, 0.5, 2.5]}\n"
@@ -73,8 +75,9 @@ TEST_F(CoverageTest, MapsEveryOpenCellOfEachLayoutWithZoneStatistics) {
   const CoverageReport r = RunCoverage(o);
   EXPECT_EQ(r.nx, 10);
   EXPECT_EQ(r.ny, 6);
-  // Cells sit at 0.5, 1.5, ... m, 0.4 m from the nearest wall surface, beyond the robot's radius (0.32 m):
-  // every one is sampled (the narrow scene below has none).
+  // Cells sit at 0.5, 1.5, ... m, 0.4 m from the nearest wall surface, beyond the robot's radius (0.32 m),
+  // and the beam at x = 6.5 m is above the robot (0.81 m): every cell is sampled and the flood fill crosses
+  // under the beam (the narrow scene below has none).
   EXPECT_EQ(r.cells_sampled, 60);
   ASSERT_EQ(r.floors.size(), 2u);
   const CoverageStats& corners = r.floors[0];
