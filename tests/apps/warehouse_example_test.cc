@@ -3,6 +3,7 @@
 // without racks does not), and the aisle sweep stays in the aisles, clear of the racks, through all five.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -116,6 +117,59 @@ TEST_F(WarehouseExample, TheSweepDrivesEveryAisleClearOfTheRacks) {
   }
   EXPECT_GT(rows, 500) << "at 5 Hz for 121 s, with >= 1 anchor heard most ticks";
   for (int k = 0; k < 5; ++k) EXPECT_GT(on_lane[k], 0) << "lane y = " << lane_y[k];
+}
+
+// zones.csv's `column` for `layout` and `zone`; NaN when the row or column is missing.
+double ZoneValue(const std::string& zones_csv, const std::string& layout, const std::string& zone,
+                 const std::string& column) {
+  std::istringstream in(zones_csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::istringstream fields(line);
+    std::string f;
+    while (std::getline(fields, f, ',')) header.push_back(f);
+  }
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    std::string v;
+    while (std::getline(fields, v, ',')) f.push_back(v);
+    if (f.size() != header.size() || f[0] != layout || f[1] != zone) continue;
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == column) return std::stod(f[i]);
+    }
+  }
+  return std::nan("");
+}
+
+// A coarse map (2 m cells, one 0.5 s dwell each) of both layouts, against what the 0.5 m map measured
+// (scenes/warehouse.md, section 2): the two anchors wall_8 adds at the ends of the middle aisle and on the
+// short walls give more of the middle aisle and of the west cross aisle >= 3 anchors heard than wall_6;
+// and the south aisle hears its own wall's three anchors everywhere, yet, those three being on one line,
+// far fewer of its ticks give a fix.
+TEST_F(WarehouseExample, Wall8HearsMoreOfTheMiddleAisleAndTheSouthAisleIsHeardButDegenerate) {
+  const std::string d = dir_;
+  std::string out;
+  ASSERT_EQ(Run("generate --scene office --trajectory train_los --duration 6 --seed 3 --out " + d + "/los.csv", &out), 0) << out;
+  ASSERT_EQ(Run("generate --scene office --trajectory train_nlos --duration 6 --seed 3 --out " + d + "/nlos.csv", &out), 0) << out;
+  ASSERT_EQ(Run("train --data " + d + "/los.csv," + d + "/nlos.csv --features rx,fp,rssd,std --hidden 8 --epochs 2 --out " + d +
+                    "/m.uwbmodel", &out), 0) << out;
+  ASSERT_EQ(Run("coverage --quiet --scene " + testing::RepoPath("scenes/warehouse.yaml") + " --anchors wall_6,wall_8 --model " + d +
+                    "/m.uwbmodel --grid 2 --draws 1 --dwell 0.5 --out " + d + "/cov", &out), 0) << out;
+  const std::string zones = testing::ReadFile(d + "/cov/zones.csv");
+  for (const char* zone : {"aisle_2_3", "west_cross_aisle"}) {
+    const double six = ZoneValue(zones, "wall_6", zone, "heard3");
+    const double eight = ZoneValue(zones, "wall_8", zone, "heard3");
+    ASSERT_FALSE(std::isnan(six)) << zone << "\n" << zones;
+    ASSERT_FALSE(std::isnan(eight)) << zone << "\n" << zones;
+    EXPECT_LT(six + 0.2, eight) << zone << "\n" << zones;
+  }
+  const double heard = ZoneValue(zones, "wall_6", "south_aisle", "heard3");
+  const double p_fix = ZoneValue(zones, "wall_6", "south_aisle", "p_fix");
+  EXPECT_GE(heard, 0.95) << zones;
+  EXPECT_LT(p_fix, heard - 0.4) << zones;
 }
 
 }  // namespace
