@@ -1,4 +1,4 @@
-# A worked example of planning (issue 12, "A worked example"; walk-through in scenes/README.md, "A worked
+# A worked example of planning (issue 12, "A worked example"; walk-through in scenes/warehouse.md, "A worked
 # example: planning a warehouse"): the building a new user described. 30 x 20 m, concrete shell, four rows
 # of selective pallet racking, a plasterboard office with a glass window and a door in the north-east
 # corner, six wall anchors (`wall_6`) and an eight-anchor alternative (`wall_8`), two people walking, and

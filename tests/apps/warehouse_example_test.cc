@@ -1,4 +1,4 @@
-// The worked example scenes/warehouse.yaml (scenes/README.md, "A worked example: planning a warehouse"),
+// The worked example scenes/warehouse.yaml (walk-through: scenes/warehouse.md),
 // through the CLI: it loads, its racks hide the north wall's anchors from the south aisle (and a copy
 // without racks does not), the aisle sweep stays in the aisles, clear of the racks, through all five, and a
 // coarse coverage map ranks wall_8 above wall_6 in the middle aisle and finds the south aisle degenerate.
