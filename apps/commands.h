@@ -4,10 +4,13 @@
 // throw core::InputError for bad input; main() turns it into one line on stderr and exit code 2.
 #include <CLI/CLI.hpp>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "core/error.h"
 #include "core/estimate.h"
+#include "core/text.h"
 #include "pipeline/messages.h"
 
 namespace uwb::apps {
@@ -37,6 +40,31 @@ struct CommandExit {
 // Library messages name options by their field (tag_z_m, epoch_window_s, set <key>, ...); the CLI says
 // which flag sets each. Returns `message` with those names replaced by their flags.
 std::string WithFlagNames(const std::string& message);
+
+// Flags read as text and parsed here, so that a bad value is named by its flag: sets *value from `text`
+// when it is not empty; throws core::InputError "<flag>: expected a number (an integer, a non-negative
+// integer), got '<text>'".
+inline void SetNumberFlag(const std::string& text, const char* flag, double* value) {
+  if (text.empty()) return;
+  if (!core::ParseFiniteDouble(text, value)) core::ThrowInputError(flag, "expected a number, got '" + text + "'");
+}
+template <typename Int>
+void SetIntegerFlag(const std::string& text, const char* flag, Int* value) {
+  if (text.empty()) return;
+  long v = 0;
+  if (!core::ParseInteger(text, &v)) core::ThrowInputError(flag, "expected an integer, got '" + text + "'");
+  if (std::is_unsigned_v<Int> && v < 0) core::ThrowInputError(flag, "expected a non-negative integer, got '" + text + "'");
+  *value = static_cast<Int>(v);
+}
+
+// An options struct's IsValid reason ("grid: expected ...") with its leading field replaced by the flag that
+// sets it, from `fields` (field, flag) pairs.
+inline std::string FieldAsFlag(std::string why, const std::vector<std::pair<std::string, std::string>>& fields) {
+  for (const auto& [field, flag] : fields) {
+    if (why.rfind(field + ":", 0) == 0) return flag + why.substr(field.size());
+  }
+  return why;
+}
 
 // The localization methods by their flag names: nwls, wls-paper, wls, robust, oracle (localize_commands.cc).
 const std::vector<std::pair<std::string, core::Method>>& MethodNames();

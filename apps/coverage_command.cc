@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <type_traits>
 
 #include "apps/commands.h"
 #include "core/error.h"
@@ -21,41 +20,24 @@ struct CoverageArgs {
   bool quiet = false;
 };
 
-void SetNumber(const std::string& text, const char* flag, double* value) {
-  if (text.empty()) return;
-  if (!core::ParseFiniteDouble(text, value)) core::ThrowInputError(flag, "expected a number, got '" + text + "'");
-}
-
-template <typename Int>
-void SetInteger(const std::string& text, const char* flag, Int* value) {
-  if (text.empty()) return;
-  long v = 0;
-  if (!core::ParseInteger(text, &v)) core::ThrowInputError(flag, "expected an integer, got '" + text + "'");
-  if (std::is_unsigned_v<Int> && v < 0) core::ThrowInputError(flag, "expected a non-negative integer, got '" + text + "'");
-  *value = static_cast<Int>(v);
-}
-
 void RunCoverage(CoverageArgs& args) {
   pipeline::CoverageOptions& o = args.options;
   o.layouts = core::SplitList(args.anchors);
-  SetNumber(args.grid, "--grid", &o.grid_m);
-  SetNumber(args.height, "--height", &o.height_m);
-  SetNumber(args.dwell, "--dwell", &o.dwell_s);
-  SetNumber(args.rate, "--rate", &o.rate_hz);
-  SetInteger(args.draws, "--draws", &o.draws);
-  SetInteger(args.seed, "--seed", &o.seed);
-  SetInteger(args.people, "--people", &o.people);
-  SetInteger(args.jobs, "--jobs", &o.jobs);
+  SetNumberFlag(args.grid, "--grid", &o.grid_m);
+  SetNumberFlag(args.height, "--height", &o.height_m);
+  SetNumberFlag(args.dwell, "--dwell", &o.dwell_s);
+  SetNumberFlag(args.rate, "--rate", &o.rate_hz);
+  SetIntegerFlag(args.draws, "--draws", &o.draws);
+  SetIntegerFlag(args.seed, "--seed", &o.seed);
+  SetIntegerFlag(args.people, "--people", &o.people);
+  SetIntegerFlag(args.jobs, "--jobs", &o.jobs);
   std::string why;
   if (!o.IsValid(&why)) {
     static const std::vector<std::pair<std::string, std::string>> kFlags = {
         {"anchors", "--anchors"}, {"model", "--model"}, {"grid", "--grid"}, {"height", "--height"},
         {"dwell", "--dwell"}, {"rate", "--rate"}, {"draws", "--draws"}, {"people", "--people"},
         {"jobs", "--jobs"}, {"method", "--method"}, {"out", "--out"}, {"scene", "--scene"}};
-    for (const auto& [field, flag] : kFlags) {
-      if (why.rfind(field + ":", 0) == 0) why = flag + why.substr(field.size());
-    }
-    core::ThrowInputError("coverage", why);
+    core::ThrowInputError("coverage", FieldAsFlag(why, kFlags));
   }
   const auto t0 = std::chrono::steady_clock::now();
   const pipeline::CoverageReport r = pipeline::RunCoverage(o, StderrMessages(args.quiet));

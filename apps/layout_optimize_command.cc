@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <type_traits>
 
 #include "apps/commands.h"
 #include "core/error.h"
@@ -20,40 +19,23 @@ struct LayoutOptimizeArgs {
   bool quiet = false;
 };
 
-void SetNumber(const std::string& text, const char* flag, double* value) {
-  if (text.empty()) return;
-  if (!core::ParseFiniteDouble(text, value)) core::ThrowInputError(flag, "expected a number, got '" + text + "'");
-}
-
-template <typename Int>
-void SetInteger(const std::string& text, const char* flag, Int* value) {
-  if (text.empty()) return;
-  long v = 0;
-  if (!core::ParseInteger(text, &v)) core::ThrowInputError(flag, "expected an integer, got '" + text + "'");
-  if (std::is_unsigned_v<Int> && v < 0) core::ThrowInputError(flag, "expected a non-negative integer, got '" + text + "'");
-  *value = static_cast<Int>(v);
-}
-
 void RunLayoutOptimize(LayoutOptimizeArgs& args) {
   pipeline::LayoutOptimizeOptions& o = args.options;
-  SetInteger(args.count, "--count", &o.count);
-  SetNumber(args.budget, "--budget", &o.budget_s);
-  SetNumber(args.grid, "--grid", &o.sampling.grid_m);
-  SetNumber(args.height, "--height", &o.sampling.height_m);
-  SetNumber(args.dwell, "--dwell", &o.sampling.dwell_s);
-  SetInteger(args.draws, "--draws", &o.sampling.draws);
-  SetInteger(args.seed, "--seed", &o.sampling.seed);
-  SetInteger(args.jobs, "--jobs", &o.sampling.jobs);
+  SetIntegerFlag(args.count, "--count", &o.count);
+  SetNumberFlag(args.budget, "--budget", &o.budget_s);
+  SetNumberFlag(args.grid, "--grid", &o.sampling.grid_m);
+  SetNumberFlag(args.height, "--height", &o.sampling.height_m);
+  SetNumberFlag(args.dwell, "--dwell", &o.sampling.dwell_s);
+  SetIntegerFlag(args.draws, "--draws", &o.sampling.draws);
+  SetIntegerFlag(args.seed, "--seed", &o.sampling.seed);
+  SetIntegerFlag(args.jobs, "--jobs", &o.sampling.jobs);
   std::string why;
   if (!o.IsValid(&why)) {
     static const std::vector<std::pair<std::string, std::string>> kFlags = {
         {"mounts", "--mounts"}, {"count", "--count"}, {"budget", "--budget"}, {"model", "--model"},
         {"grid", "--grid"}, {"height", "--height"}, {"dwell", "--dwell"}, {"draws", "--draws"},
         {"jobs", "--jobs"}, {"method", "--method"}, {"out", "--out"}, {"name", "--name"}};
-    for (const auto& [field, flag] : kFlags) {
-      if (why.rfind(field + ":", 0) == 0) why = flag + why.substr(field.size());
-    }
-    core::ThrowInputError("layout-optimize", why);
+    core::ThrowInputError("layout-optimize", FieldAsFlag(why, kFlags));
   }
   const auto t0 = std::chrono::steady_clock::now();
   const pipeline::LayoutOptimizeReport r = pipeline::RunLayoutOptimize(o, StderrMessages(args.quiet));
