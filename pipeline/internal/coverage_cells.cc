@@ -54,17 +54,20 @@ bool AboveRobot(const sim::Scene& scene, const sim::Solid& s) {
   return s.center_W.z() - 0.5 * s.size_m.z() >= scene.robot_height_m;
 }
 
-// Whether the robot can stand at (x, y): its footprint clears every solid that is not passable (a rack's
-// whole footprint, not its parts, as the path check does).
-bool RobotFits(const sim::Scene& scene, const Eigen::Vector2d& p_W) {
+// Whether the robot can drive the straight step a_W -> b_W: its footprint clears every solid that is not
+// passable or above it (a rack's whole footprint, not its parts, as the path check does).
+bool StepClear(const sim::Scene& scene, const Eigen::Vector2d& a_W, const Eigen::Vector2d& b_W) {
   auto clear = [&](const sim::Solid& s) {
     if (s.passable || AboveRobot(scene, s)) return true;
     const sim::Solid& body = s.rack_index >= 0 ? scene.racks[s.rack_index].footprint : s;
-    return sim::FootprintDistance(body, p_W, p_W) >= scene.robot_radius_m;
+    return sim::FootprintDistance(body, a_W, b_W) >= scene.robot_radius_m;
   };
   return std::all_of(scene.walls.begin(), scene.walls.end(), clear) &&
          std::all_of(scene.obstacles.begin(), scene.obstacles.end(), clear);
 }
+
+// Whether the robot can stand at p_W: the step that goes nowhere.
+bool RobotFits(const sim::Scene& scene, const Eigen::Vector2d& p_W) { return StepClear(scene, p_W, p_W); }
 
 // The cells the robot can reach: a flood fill over the cells where it fits, from the cells of the scene's
 // trajectory waypoints, stepping to a 4-neighbour only when the step between the two centres clears every
@@ -79,15 +82,6 @@ std::vector<char> ReachableCells(const sim::Scene& scene, const renders::Coverag
   };
   std::vector<char> fits(n);
   for (size_t c = 0; c < n; ++c) fits[c] = RobotFits(scene, centre(c));
-  auto step_clear = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    auto clear = [&](const sim::Solid& s) {
-      if (s.passable || AboveRobot(scene, s)) return true;
-      const sim::Solid& body = s.rack_index >= 0 ? scene.racks[s.rack_index].footprint : s;
-      return sim::FootprintDistance(body, a, b) >= scene.robot_radius_m;
-    };
-    return std::all_of(scene.walls.begin(), scene.walls.end(), clear) &&
-           std::all_of(scene.obstacles.begin(), scene.obstacles.end(), clear);
-  };
   std::vector<char> reached(n, 0);
   std::vector<size_t> queue;
   for (const sim::Trajectory& t : scene.trajectories) {
@@ -109,7 +103,7 @@ std::vector<char> ReachableCells(const sim::Scene& scene, const renders::Coverag
     for (const auto& q : next) {
       if (q[0] < 0 || q[1] < 0 || q[0] >= grid.nx || q[1] >= grid.ny) continue;
       const size_t d = static_cast<size_t>(q[1]) * grid.nx + static_cast<size_t>(q[0]);
-      if (reached[d] || !fits[d] || !step_clear(centre(c), centre(d))) continue;
+      if (reached[d] || !fits[d] || !StepClear(scene, centre(c), centre(d))) continue;
       reached[d] = 1;
       queue.push_back(d);
     }
