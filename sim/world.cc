@@ -40,6 +40,8 @@ struct EdgeBox {
   Eigen::Vector2d corner[4];    // world frame
   Eigen::Vector2d outward[4];   // unit, horizontal, away from the box centre along the corner's diagonal
   double z_lo = 0.0, z_hi = 0.0;
+  Eigen::Vector2d center;       // of the corners, world frame
+  double radius = 0.0;          // of the circle through the corners about `center`, metres
 };
 
 // A vertical cylinder (pillar): centre, radius and height span, world frame.
@@ -234,6 +236,8 @@ struct World::Impl {
     }
     box.z_lo = s.center_W.z() - h.z();
     box.z_hi = s.center_W.z() + h.z();
+    box.center = s.center_W.head<2>();
+    for (const Eigen::Vector2d& c : box.corner) box.radius = std::max(box.radius, (c - box.center).norm());
     edge_boxes.push_back(box);
   }
 
@@ -472,9 +476,25 @@ bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& 
     return g;
   };
   for (size_t i = 0; i < boxes.size(); ++i) {
+    // Every path round this box's edges is at least as long as the horizontal distances from T and from A
+    // to the circle through its corners: a far box (most of a rack's hundreds of parts) is skipped on that
+    // bound alone, without the twelve paths' geometry. The bound never skips a candidate, so the paths found
+    // are the same.
+    const EdgeBox& box = boxes[i];
+    const double bound_m = std::max(0.0, (p_WT.head<2>() - box.center).norm() - box.radius) +
+                           std::max(0.0, (p_WA.head<2>() - box.center).norm() - box.radius);
+    if (bound_m > max_length_m + 1e-9) continue;
+    // The same bound per corner pair: the horizontal legs and the face between the corners, without the
+    // heights (each hypot is at least its horizontal side).
+    double r1[4], r2[4];
+    for (int k = 0; k < 4; ++k) {
+      r1[k] = (p_WT.head<2>() - box.corner[k]).norm();
+      r2[k] = (p_WA.head<2>() - box.corner[k]).norm();
+    }
     for (int a = 0; a < 4; ++a) {
       for (const int b : {a, (a + 1) % 4, (a + 3) % 4}) {
-        const double length_m = geometry(boxes[i], a, b).length_m;
+        if (r1[a] + (box.corner[a] - box.corner[b]).norm() + r2[b] > max_length_m + 1e-9) continue;
+        const double length_m = geometry(box, a, b).length_m;
         if (length_m <= max_length_m) cands.emplace_back(length_m, i * 16 + a * 4 + b);
       }
     }
