@@ -11,6 +11,7 @@ add_library(uwb_core
   measurement_csv.cc
   range_std.cc
   text.cc
+  text_table.cc
 )
 add_library(uwb::core ALIAS uwb_core)
 target_include_directories(uwb_core PUBLIC "${PROJECT_SOURCE_DIR}")

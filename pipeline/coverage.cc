@@ -16,6 +16,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text_table.h"
 #include "core/hash.h"
 #include "localization/error_statistics.h"
 #include "localization/localizer.h"
@@ -40,12 +41,6 @@ using internal::NumberOrNull;
 
 constexpr const char* kSummaryFormat = "uwbsim-coverage";
 
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 Json StatsJson(const CoverageStats& s) {
   Json j = {{"layout", s.layout}};
@@ -61,13 +56,11 @@ Json StatsJson(const CoverageStats& s) {
   return j;
 }
 
-std::string StatsRow(const CoverageStats& s) {
-  char line[256];
-  std::snprintf(line, sizeof line, "%-16s %-14s %5d %9.1f %% %9.1f %% %9.1f %% %9s %9s %7s\n", s.layout.c_str(),
-                s.zone.empty() ? "(floor)" : s.zone.c_str(), s.cells, 100.0 * s.heard3, 100.0 * s.los3,
-                100.0 * s.p_fix, Fixed(s.error_mean_m, 2).c_str(), Fixed(s.error_p95_m, 2).c_str(),
-                Fixed(s.hdop_median, 2).c_str());
-  return line;
+std::vector<std::string> StatsRow(const CoverageStats& s) {
+  auto pct = [](double share) { return core::FormatFixed(100.0 * share, 1) + " %"; };
+  return {s.layout, s.zone.empty() ? "(floor)" : s.zone, std::to_string(s.cells), pct(s.heard3), pct(s.los3),
+          pct(s.p_fix), core::FormatFixed(s.error_mean_m, 2), core::FormatFixed(s.error_p95_m, 2),
+          core::FormatFixed(s.hdop_median, 2)};
 }
 
 }  // namespace
@@ -81,12 +74,12 @@ bool CoverageOptions::IsValid(std::string* why) const {
   if (layouts.empty()) return fail("anchors: expected at least one layout or anchors file");
   if (model.empty() && localization::MethodNeedsModel(method)) return fail("model: expected a model file for " + std::string(core::MethodName(method)));
   if (out.empty()) return fail("out: expected an output folder");
-  if (!(grid_m >= 0.05 && grid_m <= 10.0)) return fail("grid: expected 0.05..10 m, got " + Fixed(grid_m, 3));
+  if (!(grid_m >= 0.05 && grid_m <= 10.0)) return fail("grid: expected 0.05..10 m, got " + core::FormatFixed(grid_m, 3, ""));
   if (!std::isnan(height_m) && !(height_m >= 0.05 && height_m <= 10.0)) {
-    return fail("height: expected 0.05..10 m, got " + Fixed(height_m, 3));
+    return fail("height: expected 0.05..10 m, got " + core::FormatFixed(height_m, 3, ""));
   }
-  if (!(dwell_s >= 0.5 && dwell_s <= 60.0)) return fail("dwell: expected 0.5..60 s, got " + Fixed(dwell_s, 3));
-  if (!(rate_hz >= 1.0 && rate_hz <= 1000.0)) return fail("rate: expected 1..1000 Hz, got " + Fixed(rate_hz, 3));
+  if (!(dwell_s >= 0.5 && dwell_s <= 60.0)) return fail("dwell: expected 0.5..60 s, got " + core::FormatFixed(dwell_s, 3, ""));
+  if (!(rate_hz >= 1.0 && rate_hz <= 1000.0)) return fail("rate: expected 1..1000 Hz, got " + core::FormatFixed(rate_hz, 3, ""));
   if (draws < 1 || draws > 100) return fail("draws: expected 1..100, got " + std::to_string(draws));
   if (people < -1) return fail("people: expected -1 (all) or more, got " + std::to_string(people));
   if (jobs < 0 || jobs > 64) return fail("jobs: expected 0 (one per core) to 64, got " + std::to_string(jobs));
@@ -114,9 +107,9 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
   std::atomic<size_t> next{0}, done{0};
   std::mutex mu;
   std::exception_ptr error;
-  messages.Note("coverage: " + std::to_string(work.size() / layouts) + " cells of " + Fixed(options.grid_m, 2) + " m x " +
+  messages.Note("coverage: " + std::to_string(work.size() / layouts) + " cells of " + core::FormatFixed(options.grid_m, 2, "") + " m x " +
                 std::to_string(layouts) + " layout(s), " + std::to_string(options.draws) + " draw(s) of " +
-                Fixed(options.dwell_s, 1) + " s each");
+                core::FormatFixed(options.dwell_s, 1, "") + " s each");
   auto worker = [&] {
     sim::Scene scene = setup.scene;  // each thread moves its own cell trajectory
     for (size_t k; (k = next++) < work.size();) {
@@ -157,23 +150,24 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
       if (!r.sampled) continue;
       const double t = static_cast<double>(std::max(1L, r.ticks));
       const localization::ErrorStatistics e = localization::ComputeErrorStatistics(r.errors_m);
-      csv += setup.layout_names[l] + "," + Fixed(setup.grid.x0_m + (c % setup.grid.nx) * setup.grid.step_m, 3) + "," +
-             Fixed(setup.grid.y0_m + (c / setup.grid.nx) * setup.grid.step_m, 3) + "," + Fixed(r.heard_sum / t, 3) +
-             "," + Fixed(r.los_sum / t, 3) + "," + Fixed(r.heard3 / t, 4) + "," + Fixed(r.los3 / t, 4) + "," +
-             Fixed(r.hdop, 3) + "," + Fixed(r.fixes / t, 4) + "," + Fixed(r.errors_m.empty() ? core::kNaN : e.mean_m, 4) +
-             "," + Fixed(r.errors_m.empty() ? core::kNaN : e.p95_m, 4) + "\n";
+      csv += setup.layout_names[l] + "," + core::FormatFixed(setup.grid.x0_m + (c % setup.grid.nx) * setup.grid.step_m, 3, "") + "," +
+             core::FormatFixed(setup.grid.y0_m + (c / setup.grid.nx) * setup.grid.step_m, 3, "") + "," + core::FormatFixed(r.heard_sum / t, 3, "") +
+             "," + core::FormatFixed(r.los_sum / t, 3, "") + "," + core::FormatFixed(r.heard3 / t, 4, "") + "," + core::FormatFixed(r.los3 / t, 4, "") + "," +
+             core::FormatFixed(r.hdop, 3, "") + "," + core::FormatFixed(r.fixes / t, 4, "") + "," + core::FormatFixed(r.errors_m.empty() ? core::kNaN : e.mean_m, 4, "") +
+             "," + core::FormatFixed(r.errors_m.empty() ? core::kNaN : e.p95_m, 4, "") + "\n";
     }
   }
 
   // Pooled statistics: the floor, then each zone.
-  report.table = "layout           zone           cells  >=3 heard   >=3 LOS      fixes  mean (m)   p95 (m)   HDOP\n";
+  std::vector<std::vector<std::string>> table = {
+      {"layout", "zone", "cells", ">=3 heard", ">=3 LOS", "fixes", "mean (m)", "p95 (m)", "HDOP"}};
   for (size_t l = 0; l < layouts; ++l) {
     std::vector<const internal::CellResult*> all;
     for (size_t c = 0; c < cells; ++c) {
       if (results[l * cells + c].sampled) all.push_back(&results[l * cells + c]);
     }
     report.floors.push_back(internal::PoolCells(setup.layout_names[l], "", all));
-    report.table += StatsRow(report.floors.back());
+    table.push_back(StatsRow(report.floors.back()));
     for (const sim::Zone& z : setup.scene.zones) {
       std::vector<const internal::CellResult*> in;
       for (size_t c = 0; c < cells; ++c) {
@@ -182,14 +176,15 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
         if (results[l * cells + c].sampled && z.Contains(x, y)) in.push_back(&results[l * cells + c]);
       }
       report.zones.push_back(internal::PoolCells(setup.layout_names[l], z.name, in));
-      report.table += StatsRow(report.zones.back());
+      table.push_back(StatsRow(report.zones.back()));
     }
   }
+  report.table = core::FormatTextTable(table, 2);
   std::string zones_csv = "layout,zone,cells,ticks,heard3,los3,p_fix,error_mean_m,error_p95_m,hdop_median\n";
   for (const CoverageStats& s : report.zones) {
     zones_csv += s.layout + "," + s.zone + "," + std::to_string(s.cells) + "," + std::to_string(s.ticks) + "," +
-                 Fixed(s.heard3, 4) + "," + Fixed(s.los3, 4) + "," + Fixed(s.p_fix, 4) + "," + Fixed(s.error_mean_m, 4) +
-                 "," + Fixed(s.error_p95_m, 4) + "," + Fixed(s.hdop_median, 3) + "\n";
+                 core::FormatFixed(s.heard3, 4, "") + "," + core::FormatFixed(s.los3, 4, "") + "," + core::FormatFixed(s.p_fix, 4, "") + "," + core::FormatFixed(s.error_mean_m, 4, "") +
+                 "," + core::FormatFixed(s.error_p95_m, 4, "") + "," + core::FormatFixed(s.hdop_median, 3, "") + "\n";
   }
 
   // The maps: one figure per metric, every layout on one colour scale.
@@ -197,8 +192,14 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
   plot.out_dir = options.out;
   plot.scene_name = setup.scene.name;
   const core::StaticSceneSnapshot snapshot = sim::MakeStaticSceneSnapshot(setup.scene, setup.layout_names[0]);
-  plot.footprints_W = snapshot.walls;
-  plot.footprints_W.insert(plot.footprints_W.end(), snapshot.obstacles.begin(), snapshot.obstacles.end());
+  // What stands on the floor is drawn solid; what hangs above the robot (it drives under it, and its cells
+  // are sampled) as an outline.
+  for (const std::vector<core::ShapeSnapshot>* shapes : {&snapshot.walls, &snapshot.obstacles}) {
+    for (const core::ShapeSnapshot& shape : *shapes) {
+      const double bottom_m = shape.X_PS.translation().z() - 0.5 * shape.size_m.z();
+      (bottom_m >= setup.scene.robot_height_m ? plot.overhead_W : plot.footprints_W).push_back(shape);
+    }
+  }
   const double aspect = static_cast<double>(setup.grid.ny) / setup.grid.nx;
   plot.width_px = std::clamp(static_cast<int>(120 + 620 * layouts), 400, 8000);
   // Each panel's plot area is about its width less 150 px (axis labels, colour bar) wide, at the floor's aspect.

@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text_table.h"
 #include "core/estimate_csv.h"
 #include "core/hash.h"
 #include "core/text.h"
@@ -207,25 +208,19 @@ struct MethodPool {
   std::vector<double> errors_m;
 };
 
-std::string Fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
-}
 
 std::string Signed(double v, int decimals) {
   if (!std::isfinite(v)) return "-";
   if (v == 0.0) v = 0.0;  // no "+-0"
-  return (v >= 0 ? "+" : "") + Fixed(v, decimals);
+  return (v >= 0 ? "+" : "") + core::FormatFixed(v, decimals);
 }
 
 // Value text in the limit's unit: metres with 3 decimals, shares as percent, percent with 1 decimal.
 std::string WithUnit(double v, const std::string& unit, bool sign = false) {
   if (!std::isfinite(v)) return "-";
-  if (unit == "m") return (sign ? Signed(v, 3) : Fixed(v, 3)) + " m";
-  if (unit == "share") return (sign ? Signed(100.0 * v, 2) : Fixed(100.0 * v, 2)) + " %";
-  return (sign ? Signed(v, 1) : Fixed(v, 1)) + " %";
+  if (unit == "m") return (sign ? Signed(v, 3) : core::FormatFixed(v, 3)) + " m";
+  if (unit == "share") return (sign ? Signed(100.0 * v, 2) : core::FormatFixed(100.0 * v, 2)) + " %";
+  return (sign ? Signed(v, 1) : core::FormatFixed(v, 1)) + " %";
 }
 
 LayoutLimitResult Check(const std::string& name, const std::string& comparison, double value, double threshold,
@@ -250,17 +245,15 @@ std::string FailureMessage(const LayoutLimitResult& r) {
          " (margin " + WithUnit(r.margin, r.unit, true) + ")";
 }
 
-std::string Pad(const std::string& s, size_t width) { return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' '); }
-
 std::string LimitTable(const std::vector<LayoutLimitResult>& limits) {
   if (limits.empty()) return "no limits given: nothing checked\n";
-  std::string t = Pad("limit", 28) + Pad("value", 12) + Pad("threshold", 14) + Pad("margin", 12) + "result\n";
+  std::vector<std::vector<std::string>> rows = {{"limit", "value", "threshold", "margin", "result"}};
   for (const LayoutLimitResult& r : limits) {
     // A regression is a change: shown with its sign.
-    t += Pad(r.name, 28) + Pad(WithUnit(r.value, r.unit, r.unit == "%"), 12) + Pad(r.comparison + " " + WithUnit(r.threshold, r.unit), 14) +
-         Pad(WithUnit(r.margin, r.unit, true), 12) + (r.pass ? "pass" : "FAIL") + "\n";
+    rows.push_back({r.name, WithUnit(r.value, r.unit, r.unit == "%"), r.comparison + " " + WithUnit(r.threshold, r.unit),
+                    WithUnit(r.margin, r.unit, true), r.pass ? "pass" : "FAIL"});
   }
-  return t;
+  return core::FormatTextTable(rows, 1);
 }
 
 // Per zone with limits: the ticks the robot base spent inside it (its true position on the trajectory at
@@ -616,7 +609,7 @@ std::string FormatLayoutJunit(const std::string& suite_name, const std::string& 
                               const std::vector<LayoutLimitResult>& limits, double time_s) {
   int failures = 0;
   for (const LayoutLimitResult& r : limits) failures += !r.pass;
-  const std::string time = Fixed(std::isfinite(time_s) && time_s > 0 ? time_s : 0.0, 3);
+  const std::string time = core::FormatFixed(std::isfinite(time_s) && time_s > 0 ? time_s : 0.0, 3);
   const std::string counts = " tests=\"" + std::to_string(limits.size()) + "\" failures=\"" + std::to_string(failures) +
                              "\" errors=\"0\"";
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/text_table.h"
 #include "localization/error_statistics.h"
 #include "pipeline/internal/coverage_cells.h"
 #include "renders/coverage_plots.h"
@@ -23,12 +24,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kCandidates = "uwbsim-candidates";
 
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 const char* ObjectiveName(LayoutObjective o) {
   switch (o) {
@@ -150,8 +145,8 @@ std::string LayoutYaml(const std::string& scene_name, const std::string& name, c
   std::string y = "# " + comment + "\nscene: " + scene_name + "\nanchor_layouts:\n  " + name + ":\n";
   for (int i : chosen) {
     const sim::Mount& m = mounts[i];
-    y += "    - {id: " + std::to_string(m.id) + ", position: [" + Fixed(m.p_WA.x(), 3) + ", " + Fixed(m.p_WA.y(), 3) +
-         ", " + Fixed(m.p_WA.z(), 3) + "]}   # " + m.source + ", cost " + Fixed(m.cost, 2) + "\n";
+    y += "    - {id: " + std::to_string(m.id) + ", position: [" + core::FormatFixed(m.p_WA.x(), 3) + ", " + core::FormatFixed(m.p_WA.y(), 3) +
+         ", " + core::FormatFixed(m.p_WA.z(), 3) + "]}   # " + m.source + ", cost " + core::FormatFixed(m.cost, 2) + "\n";
   }
   return y;
 }
@@ -241,8 +236,8 @@ LayoutOptimizeReport RunLayoutOptimize(const LayoutOptimizeOptions& options, con
   auto record = [&](const Score& s, const char* phase) {
     report.progress.push_back({search.evaluations(), elapsed(), s.objective, phase});
     messages.Note(std::string("layout-optimize: ") + phase + ", " + std::to_string(search.evaluations()) +
-                  " layouts scored, " + ObjectiveName(options.objective) + " objective " + Fixed(s.objective, 4) +
-                  " (" + Fixed(elapsed(), 1) + " s)");
+                  " layouts scored, " + ObjectiveName(options.objective) + " objective " + core::FormatFixed(s.objective, 4) +
+                  " (" + core::FormatFixed(elapsed(), 1) + " s)");
   };
 
   // 1. Geometric start; 2. greedy growth to `count`.
@@ -311,7 +306,7 @@ LayoutOptimizeReport RunLayoutOptimize(const LayoutOptimizeOptions& options, con
   // The layout, then the report: coverage maps of the chosen layout beside the scene's of the same size.
   const std::string comment = "uwbsim layout-optimize: " + std::to_string(options.count) + " of " +
                               std::to_string(mounts.size()) + " mounts in " + options.mounts + ", objective " +
-                              ObjectiveName(options.objective) + " = " + Fixed(best.objective, 4);
+                              ObjectiveName(options.objective) + " = " + core::FormatFixed(best.objective, 4);
   const std::string yaml = LayoutYaml(scene.name, options.name, mounts, chosen, comment);
   if (!fs::path(options.out).parent_path().empty()) fs::create_directories(fs::path(options.out).parent_path());
   core::WriteFileAtomically(options.out, yaml);
@@ -336,25 +331,25 @@ LayoutOptimizeReport RunLayoutOptimize(const LayoutOptimizeOptions& options, con
   const std::string progress_png = renders::PlotSearchProgress(
       curve, std::string("Search progress (") + ObjectiveName(options.objective) + ", " + scene.name + ")",
       options.objective == LayoutObjective::kAvailability ? "1 - availability (+ p95 tie-break)"
-                                                          : std::string(ObjectiveName(options.objective)) + " error, misses counted as " + Fixed(penalty_m, 1) + " m (m)",
+                                                          : std::string(ObjectiveName(options.objective)) + " error, misses counted as " + core::FormatFixed(penalty_m, 1) + " m (m)",
       plot);
 
   std::string md = "# layout-optimize: " + scene.name + ", " + std::to_string(options.count) + " anchors\n\n";
   md += "Chose " + std::to_string(options.count) + " of the " + std::to_string(mounts.size()) + " mounts in `" +
         options.mounts + "` for the " + ObjectiveName(options.objective) + " objective, on a " +
-        Fixed(sampling.grid_m, 2) + " m grid (" + std::to_string(cells.size()) + " cells, " +
-        std::to_string(sampling.draws) + " draw(s) of " + Fixed(sampling.dwell_s, 1) + " s each). ";
-  md += "Objective " + std::string(ObjectiveName(options.objective)) + " = " + Fixed(best.objective, 4) + " after " +
-        std::to_string(report.evaluations) + " layouts scored in " + Fixed(search_s, 1) + " s (the cells took " +
-        Fixed(sim_s, 1) + " s to simulate)" + (report.budget_hit ? "; the time budget ran out" : "; no swap improves it") +
+        core::FormatFixed(sampling.grid_m, 2) + " m grid (" + std::to_string(cells.size()) + " cells, " +
+        std::to_string(sampling.draws) + " draw(s) of " + core::FormatFixed(sampling.dwell_s, 1) + " s each). ";
+  md += "Objective " + std::string(ObjectiveName(options.objective)) + " = " + core::FormatFixed(best.objective, 4) + " after " +
+        std::to_string(report.evaluations) + " layouts scored in " + core::FormatFixed(search_s, 1) + " s (the cells took " +
+        core::FormatFixed(sim_s, 1) + " s to simulate)" + (report.budget_hit ? "; the time budget ran out" : "; no swap improves it") +
         ". Layout: `" + options.out + "`.\n\n";
   md += "| layout | cells | >= 3 heard | >= 3 LOS | P(fix) | mean (m) | p95 (m) | median HDOP |\n|---|---|---|---|---|---|---|---|\n";
   for (const CoverageStats& s : coverage.floors) {
-    md += "| " + s.layout + " | " + std::to_string(s.cells) + " | " + Fixed(100 * s.heard3, 1) + " % | " +
-          Fixed(100 * s.los3, 1) + " % | " + Fixed(100 * s.p_fix, 1) + " % | " + Fixed(s.error_mean_m, 2) + " | " +
-          Fixed(s.error_p95_m, 2) + " | " + Fixed(s.hdop_median, 2) + " |\n";
+    md += "| " + s.layout + " | " + std::to_string(s.cells) + " | " + core::FormatFixed(100 * s.heard3, 1) + " % | " +
+          core::FormatFixed(100 * s.los3, 1) + " % | " + core::FormatFixed(100 * s.p_fix, 1) + " % | " + core::FormatFixed(s.error_mean_m, 2) + " | " +
+          core::FormatFixed(s.error_p95_m, 2) + " | " + core::FormatFixed(s.hdop_median, 2) + " |\n";
   }
-  md += "\nThe objective counts a tick without a fix as an error of " + Fixed(penalty_m, 1) +
+  md += "\nThe objective counts a tick without a fix as an error of " + core::FormatFixed(penalty_m, 1) +
         " m (the floor's diagonal); the table's errors are over the fixes only.\n";
   md += "\n(The maps re-simulate the floor with each layout alone, so their figures differ a little from the "
         "search's own, which reuse the candidates' rows.)\n\n";

@@ -17,26 +17,32 @@ std::string Number(double v) {
   return buf;
 }
 
-// Walls and obstacles drawn opaque over the cells (a heatmap under a translucent wall reads as a value).
-std::string SolidObjects(const std::vector<core::ShapeSnapshot>& shapes, int* id) {
+// A box's corners in the floor plane, closed (the first repeated), as a gnuplot polygon's vertices.
+std::string BoxPolygon(const core::ShapeSnapshot& shape) {
+  const Eigen::Vector3d c = shape.X_PS.translation();
+  const Eigen::Vector3d ex = shape.X_PS.linear().col(0) * (0.5 * shape.size_m.x());
+  const Eigen::Vector3d ey = shape.X_PS.linear().col(1) * (0.5 * shape.size_m.y());
+  const Eigen::Vector3d p[5] = {c - ex - ey, c + ex - ey, c + ex + ey, c - ex + ey, c - ex - ey};
+  std::string s = "polygon from ";
+  for (int k = 0; k < 5; ++k) s += (k ? " to " : "") + Number(p[k].x()) + "," + Number(p[k].y());
+  return s;
+}
+
+// Walls and obstacles drawn opaque over the cells (a heatmap under a translucent wall reads as a value);
+// overhead solids as dotted outlines, so the cells under a ceiling keep their colour.
+std::string SolidObjects(const std::vector<core::ShapeSnapshot>& shapes, bool overhead, int* id) {
+  const std::string style = overhead ? " front fs empty border lc rgb '#404040' dashtype 3 lw 1.5\n"
+                                     : " front fc rgb '#404040' fs solid 1.0 noborder\n";
   std::string s;
   for (const core::ShapeSnapshot& shape : shapes) {
-    const Eigen::Vector3d c = shape.X_PS.translation();
-    char line[512];
+    s += "set object " + std::to_string((*id)++) + " ";
     if (shape.kind == core::ShapeSnapshot::Kind::kBox) {
-      const Eigen::Vector3d ex = shape.X_PS.linear().col(0) * (0.5 * shape.size_m.x());
-      const Eigen::Vector3d ey = shape.X_PS.linear().col(1) * (0.5 * shape.size_m.y());
-      const Eigen::Vector3d p[4] = {c - ex - ey, c + ex - ey, c + ex + ey, c - ex + ey};
-      std::snprintf(line, sizeof line,
-                    "set object %d polygon from %.3f,%.3f to %.3f,%.3f to %.3f,%.3f to %.3f,%.3f to %.3f,%.3f "
-                    "front fc rgb '#404040' fs solid 1.0 noborder\n",
-                    (*id)++, p[0].x(), p[0].y(), p[1].x(), p[1].y(), p[2].x(), p[2].y(), p[3].x(), p[3].y(),
-                    p[0].x(), p[0].y());
+      s += BoxPolygon(shape);
     } else {
-      std::snprintf(line, sizeof line, "set object %d circle at %.3f,%.3f size %.3f front fc rgb '#404040' fs solid 1.0 noborder\n",
-                    (*id)++, c.x(), c.y(), shape.size_m.x());
+      const Eigen::Vector3d c = shape.X_PS.translation();
+      s += "circle at " + Number(c.x()) + "," + Number(c.y()) + " size " + Number(shape.size_m.x());
     }
-    s += line;
+    s += style;
   }
   return s;
 }
@@ -55,8 +61,17 @@ std::string ZoneObjects(const std::vector<ZoneOutline>& zones, int* id) {
     }
     centre /= static_cast<double>(z.polygon_W.size());
     s += poly + " front fs empty border lc rgb '#1f3f8f' dashtype 2 lw 1.5\n";
+    // On a white box (readable over any colour), along the zone's longer side (a narrow cross aisle's name
+    // runs up it rather than across its neighbours).
+    Eigen::Vector2d lo = z.polygon_W[0], hi = z.polygon_W[0];
+    for (const Eigen::Vector2d& p : z.polygon_W) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const bool upright = hi.y() - lo.y() > 1.5 * (hi.x() - lo.x());
     s += "set label " + std::to_string(label++) + " " + internal::GnuplotQuote(z.name) + " at " + Number(centre.x()) +
-         "," + Number(centre.y()) + " center front tc rgb '#1f3f8f' font ',10'\n";
+         "," + Number(centre.y()) + " center front tc rgb '#1f3f8f' font ',9' boxed" +
+         (upright ? " rotate by 90" : "") + "\n";
   }
   return s;
 }
@@ -121,12 +136,19 @@ std::string PlotCoverageMaps(const CoverageGrid& grid, const std::vector<Coverag
   // Red (bad) through yellow to green (good), the same scale on every panel.
   s += metric.higher_is_better ? "set palette defined (0 '#b2182b', 0.5 '#fee08b', 1 '#1a9850')\n"
                                : "set palette defined (0 '#1a9850', 0.5 '#fee08b', 1 '#b2182b')\n";
+  s += "set style textbox opaque fc rgb '#ffffff' noborder margins 1,1\n";
   s += "set multiplot layout 1," + std::to_string(n) + " title " + internal::GnuplotQuote(metric.title) + " font ',14'\n";
   for (int i = 0; i < n; ++i) {
     const CoveragePanel& p = panels[i];
     int id = 1;
     s += "unset object\nunset label\n";
-    s += SolidObjects(options.footprints_W, &id);
+    if (i == 0) {
+      s += "set label 999 'white: not reached by the robot (not sampled), or no value (no fix); dark grey: walls, racks "
+           "and obstacles; dotted: overhead (ceilings, lintels); dashed: zones' at screen 0.01, screen 0.02 left "
+           "font ',9' tc rgb '#404040'\n";
+    }
+    s += SolidObjects(options.footprints_W, false, &id);
+    s += SolidObjects(options.overhead_W, true, &id);
     s += ZoneObjects(zones, &id);
     s += "set title " + internal::GnuplotQuote(p.label + " (" + std::to_string(p.anchors.size()) + " anchors)") +
          " font ',12'\n";

@@ -74,15 +74,39 @@ void RequireGnuplot(const PlotOptions& options) {
   }
 }
 
+namespace {
+
+// The CDF's x range. A CDF is read where the curves differ: up to the largest 99th percentile of any curve
+// (+10 %), not out to the longest tail (a few gross outliers stretch it to tens of metres); the figure says
+// where it was cut and how far the tail goes.
+std::string CdfXRange(double largest_p99_m, double largest_m) {
+  const double cut_m = 1.1 * largest_p99_m;
+  if (!(cut_m > 0.0 && cut_m < largest_m)) return "set xrange [0:*]\n";
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "set xrange [0:%.3f]\nset label 1 'x axis cut at 1.1 x the largest 99th percentile; "
+                "largest error %.2f m' at graph 0.98, graph 0.3 right font ',10'\n",
+                cut_m, largest_m);
+  return line;
+}
+
+// The 99th percentile of a CDF's sorted values (the same index rule in every figure).
+double P99(const core::EmpiricalCdf& cdf) { return cdf.x[static_cast<size_t>(0.99 * static_cast<double>(cdf.x.size() - 1))]; }
+
+}  // namespace
+
 std::string PlotErrorCdf(const std::vector<MethodTrack>& tracks, const PlotOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) core::ThrowInputError("plot options", why);
   std::string csv = "method,error_m,cdf\n";
   std::vector<const MethodTrack*> used;
+  double x_cut_m = 0.0, x_max_m = 0.0;  // the largest 99th percentile and the largest error of any curve
   for (const auto& t : tracks) {
     const core::EmpiricalCdf cdf = core::MakeEmpiricalCdf(t.error_m);
     if (cdf.x.empty()) continue;
     used.push_back(&t);
+    x_cut_m = std::max(x_cut_m, P99(cdf));
+    x_max_m = std::max(x_max_m, cdf.x.back());
     // Start each curve at (0, 0) so the step plot begins on the axis.
     csv += t.method + ",0.0000,0.0000\n";
     for (size_t i = 0; i < cdf.x.size(); ++i) {
@@ -96,7 +120,8 @@ std::string PlotErrorCdf(const std::vector<MethodTrack>& tracks, const PlotOptio
   if (used.empty()) core::ThrowInputError("results", "error_m: no finite localization errors to plot a CDF of");
   std::string s = ScriptHeader("error_cdf", o, Title("CDF of localization error", o));
   s += "set xlabel 'Localization error [m]'\nset ylabel 'Cumulative probability'\n";
-  s += "set yrange [0:1.02]\nset xrange [0:*]\nset key bottom right\n";
+  s += "set yrange [0:1.02]\nset key bottom right\n";
+  s += CdfXRange(x_cut_m, x_max_m);
   s += "methods = " + Quote(MethodWords(used)) + "\n";
   s += "plot for [i=1:words(methods)] datafile skip 1 using (strcol(1) eq word(methods,i) ? $2 : NaN):3 "
        "with steps lw 2 title word(methods,i)\n";
@@ -123,7 +148,7 @@ std::string PlotErrorCdfComparison(const std::vector<LabeledRun>& runs, const Pl
       const size_t colour = static_cast<size_t>(it - method_order.begin()) + 1;
       if (it == method_order.end()) method_order.push_back(t.method);
       const std::string series = run.label + ": " + t.method;
-      x_cut_m = std::max(x_cut_m, cdf.x[static_cast<size_t>(0.99 * static_cast<double>(cdf.x.size() - 1))]);
+      x_cut_m = std::max(x_cut_m, P99(cdf));
       x_max_m = std::max(x_max_m, cdf.x.back());
       csv += series + ",0.0000,0.0000\n";
       for (size_t i = 0; i < cdf.x.size(); ++i) {
@@ -142,19 +167,7 @@ std::string PlotErrorCdfComparison(const std::vector<LabeledRun>& runs, const Pl
   std::string s = ScriptHeader("error_cdf_compare", o, Title("CDF of localization error, runs compared", o));
   s += "set xlabel 'Localization error [m]'\nset ylabel 'Cumulative probability'\n";
   s += "set yrange [0:1.02]\nset key bottom right\n";
-  // A comparison is read where the curves differ: up to the largest 99th percentile (+10 %), not out to
-  // the longest tail; the figure says where it was cut.
-  const double cut_m = 1.1 * x_cut_m;
-  if (cut_m > 0.0 && cut_m < x_max_m) {
-    char line[200];
-    std::snprintf(line, sizeof line,
-                  "set xrange [0:%.3f]\nset label 1 'x axis cut at 1.1 x the largest 99th percentile; "
-                  "largest error %.2f m' at graph 0.98, graph 0.3 right font ',10'\n",
-                  cut_m, x_max_m);
-    s += line;
-  } else {
-    s += "set xrange [0:*]\n";
-  }
+  s += CdfXRange(x_cut_m, x_max_m);
   std::string plot = "plot ";
   for (size_t i = 0; i < clauses.size(); ++i) plot += (i ? ", \\\n     " : "") + clauses[i];
   s += plot + "\n";
@@ -384,12 +397,30 @@ std::string PlotErrorOverTime(const std::vector<MethodTrack>& tracks, const Plot
   long n_failed_total = 0;
   for (long c : failed) n_failed_total += c;
   std::string s = ScriptHeader("error_over_time", o, Title("Localization error over time", o));
-  s += "set xlabel 'Time [s]'\nset ylabel 'Localization error [m]'\nset key top right\n";
+  // The time axis is the run's (gnuplot's own rounding adds up to a fifth of empty axis after the last
+  // epoch); the key goes under the axes, where it hides no error.
+  double t_lo = INFINITY, t_hi = -INFINITY;
+  for (const MethodTrack* t : used) {
+    for (double v : t->t_s) {
+      t_lo = std::min(t_lo, v);
+      t_hi = std::max(t_hi, v);
+    }
+  }
+  s += "set xlabel 'Time [s]'\nset ylabel 'Localization error [m]'\nset key below horizontal\n";
+  // gnuplot places a key below the axes over the x label unless the bottom margin leaves room for both.
+  s += n_failed_total > 0 ? "set bmargin 8\n" : "set bmargin 6\n";
+  if (t_hi > t_lo) {
+    char range[96];
+    std::snprintf(range, sizeof range, "set xrange [%.3f:%.3f]\n", t_lo, t_hi);
+    s += range;
+  }
   if (n_failed_total == 0) s += "set yrange [0:*]\n";
   s += "methods = " + Quote(MethodWords(used)) + "\n";
   s += "failed = " + Quote(Words(failed)) + "\n";
+  // One key entry per method, its failed-epoch count in it: the key stays two rows under the axes.
   std::string plot = "plot for [i=1:words(methods)] datafile skip 1 using (strcol(1) eq word(methods,i) ? $2 : NaN):3 "
-                     "with lines lw 1.5 lt i title word(methods,i)";
+                     "with lines lw 1.5 lt i title word(methods,i).(word(failed,i) eq '0' ? '' : "
+                     "' ('.word(failed,i).' failed)')";
   if (n_failed_total > 0) {
     // Failed epochs: a tick per epoch in a band under the zero line, one row of ticks per method, so that
     // low errors never hide them. The band is the bottom `band` of the plot: y runs from below 0 up to
@@ -401,11 +432,11 @@ std::string PlotErrorOverTime(const std::vector<MethodTrack>& tracks, const Plot
          "mag = 10.0**floor(log10(ymax)); ratio = ymax / mag\n"
          "set ytics 0, (ratio < 2 ? 0.2 : ratio < 5 ? 0.5 : 1) * mag\n"
          "set y2range [0:1]\nunset y2tics\n"
-         "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb '#606060' lw 1\n";
+         "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb '#606060' lw 1\n"
+         "set key title 'the ticks under the zero line are the failed epochs, one row per method'\n";
     plot += ", \\\n     for [i=1:words(methods)] datafile skip 1 using "
             "(strcol(1) eq 'failed:'.word(methods,i) ? $2 : NaN):(band * (i - 0.85) / words(methods)):(0):"
-            "(0.7 * band / words(methods)) axes x1y2 with vectors nohead lt i lw 1.5 "
-            "title (word(failed,i) eq '0' ? '' : word(methods,i).': '.word(failed,i).' failed epochs (ticks below 0)')";
+            "(0.7 * band / words(methods)) axes x1y2 with vectors nohead lt i lw 1.5 notitle";
   }
   s += plot + "\n";
   return RunGnuplot("error_over_time", csv, s, o);

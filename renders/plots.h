@@ -22,6 +22,9 @@ struct PlotOptions {
   // Walls and obstacles (boxes, cylinders in W) drawn as filled footprints under the trajectory plot;
   // optional (empty: no floor plan).
   std::vector<core::ShapeSnapshot> footprints_W;
+  // Solids above the movers (a suspended ceiling, a lintel): coverage maps draw them as dotted outlines so
+  // the cells under them stay visible; optional.
+  std::vector<core::ShapeSnapshot> overhead_W;
   bool IsValid(std::string* why) const;
 };
 

@@ -33,16 +33,13 @@ walls:
   - {name: office_south_w, from: [23.44, 15.5], to: [25.0, 15.5], thickness: 0.12, height: 3.0, material: plasterboard}
   # The door: a 0.04 m wooden leaf, drawn closed for the radio, passable for people and the robot.
   - {name: office_door, from: [25.0, 15.5], to: [26.2, 15.5], thickness: 0.04, height: 2.1, material: wood, passable: true}
-  # The lintel and the office ceiling are above every mover, so the path check never sees them; they are
-  # marked passable all the same because `coverage`'s reachability flood fill does not yet skip solids above
-  # robot_height (pipeline/coverage.cc, RobotFits), and without it no office cell is sampled. The radio is
-  # unchanged (passable only affects movers).
-  - {name: office_door_head, from: [25.0, 15.5], to: [26.2, 15.5], thickness: 0.12, height: 0.9, z: 2.1, material: plasterboard, passable: true}
+  # The lintel and the office ceiling are above every mover (robot_height, the people's heights), so neither
+  # the path check nor `coverage`'s reachability flood fill sees them; the radio does.
+  - {name: office_door_head, from: [25.0, 15.5], to: [26.2, 15.5], thickness: 0.12, height: 0.9, z: 2.1, material: plasterboard}
   - {name: office_south_e, from: [26.2, 15.5], to: [29.875, 15.5], thickness: 0.12, height: 3.0, material: plasterboard}
 obstacles:
-  # The office's suspended ceiling, 3.0 - 3.05 m (above the robot and the people, so no path sees it;
-  # passable for coverage's flood fill, see office_door_head).
-  - {name: office_ceiling, type: box, center: [26.69, 17.69, 3.025], size: [6.37, 4.37, 0.05], material: plasterboard, passable: true}
+  # The office's suspended ceiling, 3.0 - 3.05 m (above the robot and the people, so no path sees it).
+  - {name: office_ceiling, type: box, center: [26.69, 17.69, 3.025], size: [6.37, 4.37, 0.05], material: plasterboard}
   - {name: office_desk, type: box, center: [27.5, 18.8, 0.375], size: [1.6, 0.8, 0.75], material: wood}
 racks:
   # Four rows along x, 7 bays of 2.7 m = 18.9 m (x 2.5 - 21.4), centred on y = 4, 8, 12, 16.

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 
 #include "core/error.h"
+#include "core/text_table.h"
 #include "core/hash.h"
 #include "localization/error_statistics.h"
 #include "localization/localizer.h"
@@ -24,12 +25,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kCellTrajectory = "uwbsim-coverage-cell";
 
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 // Horizontal dilution of precision at p_WT of the anchors at p_WA, for a 2-D fix with the height known:
 // each range's gradient in (x, y) is the horizontal part of the unit vector to the anchor, so
@@ -164,8 +159,8 @@ CoverageSetup PrepareCoverage(const CoverageOptions& options, const std::vector<
   s.sampled = ReachableCells(s.scene, s.grid);
   const long any = std::count(s.sampled.begin(), s.sampled.end(), 1);
   if (any == 0) {
-    core::ThrowInputError("grid", "scene " + s.scene.name + " has no cell of " + Fixed(options.grid_m, 2) +
-                                      " m where the robot (radius " + Fixed(s.scene.robot_radius_m, 2) +
+    core::ThrowInputError("grid", "scene " + s.scene.name + " has no cell of " + core::FormatFixed(options.grid_m, 2, "") +
+                                      " m where the robot (radius " + core::FormatFixed(s.scene.robot_radius_m, 2, "") +
                                       " m) can stand: expected an open floor");
   }
   // The still tag's path, moved to each cell in turn (after the flood fill: it must not seed it).
@@ -199,7 +194,7 @@ CellSamples SimulateCell(const CoverageOptions& options, const CoverageSetup& se
     sim::Generator gen(*scene, setup.robot, sim::ChannelOptions{}, g);
     DrawSamples draw;
     core::MeasurementLog log;
-    log.source = "coverage cell (" + Fixed(p_W.x(), 2) + ", " + Fixed(p_W.y(), 2) + ")";
+    log.source = "coverage cell (" + core::FormatFixed(p_W.x(), 2, "") + ", " + core::FormatFixed(p_W.y(), 2, "") + ")";
     log.columns.t_s = log.columns.anchor_id = log.columns.range_m = true;
     log.columns.rx_rssi_dbm = log.columns.fp_rssi_dbm = log.columns.range_std_m = true;
     sim::Tick tick;

@@ -40,8 +40,9 @@ std::string* CoverageCli::model_ = nullptr;
 TEST_F(CoverageCli, WritesTheMapsAndPrintsTheFloorTable) {
   std::string out;
   ASSERT_EQ(Run(Coverage("--out " + dir_ + "/map"), &out), 0) << out;
-  EXPECT_NE(out.find("layout           zone           cells  >=3 heard"), std::string::npos) << out;
-  EXPECT_NE(out.find("\ndefault          (floor)"), std::string::npos) << out;
+  EXPECT_NE(out.find("layout   zone     cells  >=3 heard  >=3 LOS    fixes  mean (m)  p95 (m)  HDOP\n"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("\ndefault  (floor)     29 "), std::string::npos) << out;
   for (const char* f : {"coverage.csv", "zones.csv", "summary.json", "coverage_p_fix.png", "coverage_error.png",
                         "coverage_heard.png", "coverage_los.png", "coverage_hdop.png"}) {
     EXPECT_TRUE(testing::FileExists(dir_ + "/map/" + f)) << f;

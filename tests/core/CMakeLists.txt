@@ -8,6 +8,7 @@ uwb_add_test(NAME core_tests
     measurement_csv_test.cc
     range_std_test.cc
     text_test.cc
+    text_table_test.cc
   LIBS uwb::core)
 
 # UWB_REQUIRE_SHARED_DATA (tests/testing/testing.h) with the data pointed somewhere empty: under CI=true the
