@@ -15,7 +15,7 @@ namespace {
 struct LayoutOptimizeArgs {
   pipeline::LayoutOptimizeOptions options;
   // Numbers as text, parsed here so that a bad one is named by its flag.
-  std::string count, budget, grid, height, dwell, draws, seed, jobs;
+  std::string count, budget, grid, height, dwell, draws, seed, jobs, shard, cells;
   bool quiet = false;
 };
 
@@ -29,18 +29,27 @@ void RunLayoutOptimize(LayoutOptimizeArgs& args) {
   SetIntegerFlag(args.draws, "--draws", &o.sampling.draws);
   SetIntegerFlag(args.seed, "--seed", &o.sampling.seed);
   SetIntegerFlag(args.jobs, "--jobs", &o.sampling.jobs);
+  if (!args.shard.empty()) o.shard = pipeline::ParseShard(args.shard);
+  if (!args.cells.empty()) o.cells = core::SplitList(args.cells);
   std::string why;
   if (!o.IsValid(&why)) {
     static const std::vector<std::pair<std::string, std::string>> kFlags = {
         {"mounts", "--mounts"}, {"count", "--count"}, {"budget", "--budget"}, {"model", "--model"},
         {"grid", "--grid"}, {"height", "--height"}, {"dwell", "--dwell"}, {"draws", "--draws"},
-        {"jobs", "--jobs"}, {"method", "--method"}, {"out", "--out"}, {"name", "--name"}};
+        {"jobs", "--jobs"}, {"method", "--method"}, {"out", "--out"}, {"name", "--name"}, {"shard", "--shard"}};
     core::ThrowInputError("layout-optimize", FieldAsFlag(why, kFlags));
   }
   const auto t0 = std::chrono::steady_clock::now();
   const pipeline::LayoutOptimizeReport r = pipeline::RunLayoutOptimize(o, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!o.shard.whole()) {
+    std::printf("wrote %s: shard %s, %d cells simulated (%.1f s); search all the shards' files with `uwbsim "
+                "layout-optimize ... --cells FILE,FILE,...`\n", r.cells_written.c_str(), o.shard.ToString().c_str(),
+                r.cells_simulated, s);
+    return;
+  }
   std::printf("%s", r.table.c_str());
+  if (!r.cells_written.empty()) std::printf("wrote %s: %d cells simulated\n", r.cells_written.c_str(), r.cells_simulated);
   std::printf("wrote %s and %s: %d layouts scored%s (%.1f s)\n", r.layout_yaml.c_str(), r.report_md.c_str(),
               r.evaluations, r.budget_hit ? ", the budget ran out" : "", s);
 }
@@ -61,12 +70,18 @@ void AddLayoutOptimizeCommand(CLI::App& app) {
       "floor's diagonal. Writes --out (the layout, for `layout-check --anchors-file`) and a report folder\n"
       "(--report, default <out>-report/): report.md with the chosen layout against the scene's own layout of the\n"
       "same size, coverage maps side by side and the search's progress curve.\n"
+      "Shards: the simulation (the costly half) splits over hosts with --shard K/N, each writing its cells to\n"
+      "--out (a cells file, no search); the search then runs on all of them with --cells (the same scene, mounts,\n"
+      "model and sampling flags; a file from other inputs is refused, naming what differs). --save-cells F keeps a\n"
+      "whole run's cells, so another --count or --objective searches again without simulating.\n"
       "The mounts file (scenes/README.md, \"Candidate mounts\"):\n"
       "  mounts:   [{id: 0, position: [x, y, z], cost: 1}, ...]\n"
       "  segments: [{from: [x, y, z], to: [x, y, z], spacing: 1.0, cost: 1}, ...]   # sampled along a wall\n"
       "Example:\n"
       "  uwbsim layout-optimize --scene corridor --mounts scenes/layouts/corridor_mounts.yaml --count 5 \\\n"
-      "      --model m.uwbmodel --out corridor_5.yaml && uwbsim layout-check --scene corridor --anchors-file corridor_5.yaml ...");
+      "      --model m.uwbmodel --out corridor_5.yaml && uwbsim layout-check --scene corridor --anchors-file corridor_5.yaml ...\n"
+      "  parallel uwbsim layout-optimize --scene corridor --mounts M.yaml --count 5 --model m.uwbmodel --shard {}/2 \\\n"
+      "      --out part{}.uwbcells ::: 1 2 && uwbsim layout-optimize ... --cells part1.uwbcells,part2.uwbcells --out c5.yaml");
   cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
   cmd->add_option("--mounts", o.mounts, "Candidate mounts YAML (mounts: and/or segments:)")->required();
   cmd->add_option("--count", args->count, "Anchors to place (>= 3)")->required()->type_name("N");
@@ -89,6 +104,12 @@ void AddLayoutOptimizeCommand(CLI::App& app) {
   cmd->add_option("--name", o.name, "Name of the chosen layout in --out")->capture_default_str();
   cmd->add_option("--out", o.out, "The chosen layout (YAML)")->capture_default_str();
   cmd->add_option("--report", o.report, "Report folder (default: <out without .yaml>-report)");
+  cmd->add_option("--shard", args->shard, "Simulate only shard K of N (K/N) of the cells, writing them to --out")
+      ->type_name("K/N");
+  cmd->add_option("--cells", args->cells, "Search the cells files of every shard (comma-separated) instead of simulating")
+      ->type_name("FILES");
+  cmd->add_option("--save-cells", o.save_cells, "Also write the simulated cells here, for a later --cells")
+      ->type_name("FILE");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { RunLayoutOptimize(*args); });
 }

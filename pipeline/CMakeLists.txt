@@ -9,6 +9,7 @@ add_library(uwb_pipeline
   generate.cc
   jobs.cc
   coverage.cc
+  internal/cell_samples_file.cc
   internal/coverage_cells.cc
   layout_check.cc
   layout_optimize.cc

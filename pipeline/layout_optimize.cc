@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/text_table.h"
 #include "localization/error_statistics.h"
+#include "pipeline/internal/cell_samples_file.h"
 #include "pipeline/internal/coverage_cells.h"
 #include "renders/coverage_plots.h"
 #include "sim/scene.h"
@@ -164,6 +165,10 @@ bool LayoutOptimizeOptions::IsValid(std::string* why) const {
   if (!(budget_s > 0.0) || !std::isfinite(budget_s)) return fail("budget: expected a positive number of seconds");
   if (out.empty()) return fail("out: expected a layout file to write");
   if (name.empty()) return fail("name: expected a layout name");
+  if (!shard.whole() && !cells.empty()) return fail("shard: expected either --shard (simulate) or --cells (search), not both");
+  if (!shard.whole() && out.size() >= 5 && out.compare(out.size() - 5, 5, ".yaml") == 0) {
+    return fail("out: a shard writes a cells file, not a layout: expected a name like part1.uwbcells, got '" + out + "'");
+  }
   CoverageOptions s = sampling;
   s.scene = scene;
   s.model = model;
@@ -200,37 +205,66 @@ LayoutOptimizeReport RunLayoutOptimize(const LayoutOptimizeOptions& options, con
       options.report.empty() ? (fs::path(options.out).parent_path() / (fs::path(options.out).stem().string() + "-report")).string()
                              : options.report;
 
-  // Simulate every reachable cell once with all the candidates.
+  // Simulate every reachable cell once with all the candidates (this shard's cells only), or load them.
   std::vector<size_t> cell_ids;
   for (size_t c = 0; c < setup.sampled.size(); ++c) {
     if (setup.sampled[c]) cell_ids.push_back(c);
   }
-  messages.Note("layout-optimize: simulating " + std::to_string(cell_ids.size()) + " cells with all " +
-                std::to_string(mounts.size()) + " mounts");
+  const std::string fingerprint = internal::CellFingerprint(sampling, options.mounts);
+  LayoutOptimizeReport report;
   const auto t_sim = std::chrono::steady_clock::now();
-  std::vector<internal::CellSamples> cells(cell_ids.size());
-  {
+  std::vector<internal::CellSamples> cells;
+  if (!options.cells.empty()) {
+    cells = internal::LoadCellShards(options.cells, fingerprint);
+    for (size_t i = 0; i < cells.size(); ++i) {
+      if (i >= cell_ids.size() || cells[i].cell != cell_ids[i]) {
+        core::ThrowInputError("cells", "the files' cells are not the " + std::to_string(cell_ids.size()) +
+                                           " cells this scene and grid sample");
+      }
+    }
+    messages.Note("layout-optimize: " + std::to_string(cells.size()) + " cells with all " + std::to_string(mounts.size()) +
+                  " mounts from " + std::to_string(options.cells.size()) + " cells file(s)");
+  } else {
+    std::vector<size_t> mine;
+    for (size_t i = 0; i < cell_ids.size(); ++i) {
+      if (options.shard.Contains(i)) mine.push_back(cell_ids[i]);
+    }
+    messages.Note("layout-optimize: simulating " + std::to_string(mine.size()) + " cells with all " +
+                  std::to_string(mounts.size()) + " mounts" +
+                  (options.shard.whole() ? "" : " (shard " + options.shard.ToString() + " of " +
+                                                    std::to_string(cell_ids.size()) + " cells)"));
+    cells.resize(mine.size());
     const int threads = internal::CoverageThreads(sampling.jobs);
     std::vector<sim::Scene> scenes(static_cast<size_t>(threads), setup.scene);
     std::atomic<size_t> next{0};
     std::atomic<int> slot{0};
     auto worker = [&] {
       sim::Scene& own = scenes[static_cast<size_t>(slot++)];
-      for (size_t i; (i = next++) < cell_ids.size();) {
-        cells[i] = internal::SimulateCell(sampling, setup, &own, kCandidates, cell_ids[i]);
-      }
+      for (size_t i; (i = next++) < mine.size();) cells[i] = internal::SimulateCell(sampling, setup, &own, kCandidates, mine[i]);
     };
     std::vector<std::thread> others;
     for (int t = 1; t < threads; ++t) others.emplace_back(worker);
     worker();
     for (std::thread& t : others) t.join();
+    report.cells_simulated = static_cast<int>(mine.size());
+    const std::string cells_out = options.shard.whole() ? options.save_cells : options.out;
+    if (!cells_out.empty()) {
+      internal::CellSamplesFile file;
+      file.fingerprint = fingerprint;
+      file.shard = options.shard;
+      file.total_cells = cell_ids.size();
+      file.cells = cells;
+      if (!fs::path(cells_out).parent_path().empty()) fs::create_directories(fs::path(cells_out).parent_path());
+      internal::WriteCellSamples(cells_out, file);
+      report.cells_written = cells_out;
+    }
+    if (!options.shard.whole()) return report;
   }
   const double sim_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sim).count();
   const Eigen::AlignedBox3d b = setup.scene.Bounds();
   const double penalty_m = (b.max() - b.min()).head<2>().norm();
   Search search(options, setup, cells, mounts, penalty_m);
 
-  LayoutOptimizeReport report;
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   auto record = [&](const Score& s, const char* phase) {
@@ -340,8 +374,9 @@ LayoutOptimizeReport RunLayoutOptimize(const LayoutOptimizeOptions& options, con
         core::FormatFixed(sampling.grid_m, 2) + " m grid (" + std::to_string(cells.size()) + " cells, " +
         std::to_string(sampling.draws) + " draw(s) of " + core::FormatFixed(sampling.dwell_s, 1) + " s each). ";
   md += "Objective " + std::string(ObjectiveName(options.objective)) + " = " + core::FormatFixed(best.objective, 4) + " after " +
-        std::to_string(report.evaluations) + " layouts scored in " + core::FormatFixed(search_s, 1) + " s (the cells took " +
-        core::FormatFixed(sim_s, 1) + " s to simulate)" + (report.budget_hit ? "; the time budget ran out" : "; no swap improves it") +
+        std::to_string(report.evaluations) + " layouts scored in " + core::FormatFixed(search_s, 1) + " s (" +
+        (options.cells.empty() ? "the cells took " + core::FormatFixed(sim_s, 1) + " s to simulate"
+                               : "the cells came from " + std::to_string(options.cells.size()) + " cells file(s)") + ")" + (report.budget_hit ? "; the time budget ran out" : "; no swap improves it") +
         ". Layout: `" + options.out + "`.\n\n";
   md += "| layout | cells | >= 3 heard | >= 3 LOS | P(fix) | mean (m) | p95 (m) | median HDOP |\n|---|---|---|---|---|---|---|---|\n";
   for (const CoverageStats& s : coverage.floors) {

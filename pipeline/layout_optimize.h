@@ -28,6 +28,7 @@
 #include "core/estimate.h"
 #include "pipeline/coverage.h"
 #include "pipeline/messages.h"
+#include "pipeline/shard.h"
 
 namespace uwb::pipeline {
 
@@ -46,8 +47,15 @@ struct LayoutOptimizeOptions {
   std::string out = "layout.yaml";  // the chosen layout, in the form `layout-check --anchors-file` reads
   std::string name = "optimized";   // its layout name
   std::string report;               // report folder; empty = <out without .yaml>-report
-  // False with the reason for an empty scene, mounts, out or name, a count < 3, a budget <= 0, or invalid
-  // sampling options.
+  // Shards of the simulation (the costly half). With shard K/N (N > 1) only the cells of shard K (the
+  // sampled cells in order, round-robin as pipeline/shard.h) are simulated and written to `out` as a cells
+  // file (pipeline/internal/cell_samples_file.h); nothing is searched. With `cells` (every shard's file of
+  // one simulation with these same inputs) nothing is simulated: the search runs on the files' cells.
+  ShardSpec shard;
+  std::vector<std::string> cells;
+  std::string save_cells;           // also write the whole simulation's cells file here (a later --cells)
+  // False with the reason for an empty scene, mounts, out or name, a count < 3, a budget <= 0, invalid
+  // sampling options, or both a shard and cells.
   bool IsValid(std::string* why) const;
 };
 
@@ -69,6 +77,8 @@ struct LayoutOptimizeReport {
   std::string report_md;              // the report (comparison, coverage maps side by side, progress curve)
   std::string compared_with;          // the scene's layout of the same size, if any
   std::string table;                  // for the terminal
+  std::string cells_written;          // a shard's (or --save-cells') cells file; a shard writes nothing else
+  int cells_simulated = 0;            // 0 when the cells came from files
 };
 
 // Runs the search and writes the layout and the report. Progress: a note per improvement. Throws

@@ -118,5 +118,72 @@ TEST_F(LayoutOptimizeTest, RefusesBadMountsCountsAndGrids) {
   expect_error(o, "has no cell of 1.00 m where the robot (radius 0.32 m) can stand");
 }
 
+// Shards of the simulation, searched together, choose what one whole run chooses; a cells file is refused
+// when it was simulated from other inputs, when a shard is missing or given twice, and when it is corrupt.
+TEST_F(LayoutOptimizeTest, ShardsSearchedTogetherChooseWhatOneRunChooses) {
+  LayoutOptimizeOptions whole = Options("whole");
+  whole.budget_s = 1e6;  // the search runs to the end: the same layouts are scored in both runs
+  whole.save_cells = *dir_ + "/whole.uwbcells";
+  const LayoutOptimizeReport one = RunLayoutOptimize(whole);
+  ASSERT_GT(one.cells_simulated, 0);
+  EXPECT_EQ(one.cells_written, whole.save_cells);
+
+  std::vector<std::string> parts;
+  int simulated = 0;
+  for (int k = 1; k <= 3; ++k) {
+    LayoutOptimizeOptions shard = Options("unused");
+    shard.shard = ParseShard(std::to_string(k) + "/3");
+    shard.out = *dir_ + "/part" + std::to_string(k) + ".uwbcells";
+    const LayoutOptimizeReport r = RunLayoutOptimize(shard);
+    EXPECT_EQ(r.cells_written, shard.out);
+    EXPECT_EQ(r.evaluations, 0) << "a shard searches nothing";
+    simulated += r.cells_simulated;
+    parts.push_back(shard.out);
+  }
+  EXPECT_EQ(simulated, one.cells_simulated);
+  EXPECT_FALSE(std::filesystem::exists(*dir_ + "/unused.yaml"));
+
+  LayoutOptimizeOptions merged = Options("merged");
+  merged.budget_s = 1e6;
+  merged.cells = {parts[2], parts[0], parts[1]};  // any order
+  const LayoutOptimizeReport m = RunLayoutOptimize(merged);
+  EXPECT_EQ(m.cells_simulated, 0);
+  EXPECT_EQ(m.chosen_ids, one.chosen_ids);
+  EXPECT_DOUBLE_EQ(m.objective, one.objective);
+  EXPECT_EQ(m.evaluations, one.evaluations);
+  // The whole run's own file searches again with another count, without simulating.
+  LayoutOptimizeOptions again = Options("again");
+  again.cells = {whole.save_cells};
+  again.count = 4;
+  EXPECT_EQ(RunLayoutOptimize(again).chosen_ids.size(), 4u);
+
+  auto expect_error = [&](LayoutOptimizeOptions o, const std::string& text) {
+    try {
+      RunLayoutOptimize(o);
+      ADD_FAILURE() << "accepted; expected: " << text;
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(o.out)) << o.out;
+  };
+  LayoutOptimizeOptions bad = Options("bad_cells");
+  bad.cells = {parts[0], parts[1]};
+  expect_error(bad, "shard(s) 3/3 missing");
+  bad.cells = {parts[0], parts[1], parts[1]};
+  expect_error(bad, parts[1] + ": holds shard 2/3, as " + parts[1] + " does");
+  bad.cells = parts;
+  bad.sampling.seed = 7;
+  expect_error(bad, parts[0] + ": simulated with other inputs than this run: seed is '1' in the file, '7' in this run");
+  bad = Options("bad_cells");
+  uwb::testing::WriteFile(*dir_ + "/cut.uwbcells", uwb::testing::ReadFile(parts[0]).substr(0, 300));
+  bad.cells = {*dir_ + "/cut.uwbcells"};
+  expect_error(bad, *dir_ + "/cut.uwbcells: not a valid uwbsim cells file: ");
+  bad.cells = {whole.out};
+  expect_error(bad, whole.out + ": not a valid uwbsim cells file: expected the header UWBCELLS");
+  LayoutOptimizeOptions yaml_shard = Options("shard_yaml");
+  yaml_shard.shard = ParseShard("1/2");
+  expect_error(yaml_shard, "out: a shard writes a cells file, not a layout");
+}
+
 }  // namespace
 }  // namespace uwb::pipeline
