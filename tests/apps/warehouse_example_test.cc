@@ -1,7 +1,8 @@
 // The worked example scenes/warehouse.yaml (walk-through: scenes/warehouse.md),
 // through the CLI: it loads, its racks hide the north wall's anchors from the south aisle (and a copy
 // without racks does not), the aisle sweep stays in the aisles, clear of the racks, through all five, and a
-// coarse coverage map ranks wall_8 above wall_6 in the middle aisle and finds the south aisle degenerate.
+// coarse coverage map ranks wall_8 above wall_6 in the middle aisle, finds the south aisle degenerate, and
+// finds layout-optimize's 12 anchors solving the aisles wall_8 does not.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -157,7 +158,8 @@ TEST_F(WarehouseExample, Wall8HearsMoreOfTheMiddleAisleAndTheSouthAisleIsHeardBu
   ASSERT_EQ(Run("generate --scene office --trajectory train_nlos --duration 6 --seed 3 --out " + d + "/nlos.csv", &out), 0) << out;
   ASSERT_EQ(Run("train --data " + d + "/los.csv," + d + "/nlos.csv --features rx,fp,rssd,std --hidden 8 --epochs 2 --out " + d +
                     "/m.uwbmodel", &out), 0) << out;
-  ASSERT_EQ(Run("coverage --quiet --scene " + testing::RepoPath("scenes/warehouse.yaml") + " --anchors wall_6,wall_8 --model " + d +
+  ASSERT_EQ(Run("coverage --quiet --scene " + testing::RepoPath("scenes/warehouse.yaml") + " --anchors wall_6,wall_8," +
+                    testing::RepoPath("scenes/layouts/warehouse_optimized_12.yaml") + " --model " + d +
                     "/m.uwbmodel --grid 2 --draws 1 --dwell 0.5 --out " + d + "/cov", &out), 0) << out;
   const std::string zones = testing::ReadFile(d + "/cov/zones.csv");
   for (const char* zone : {"aisle_2_3", "west_cross_aisle"}) {
@@ -171,6 +173,14 @@ TEST_F(WarehouseExample, Wall8HearsMoreOfTheMiddleAisleAndTheSouthAisleIsHeardBu
   const double p_fix = ZoneValue(zones, "wall_6", "south_aisle", "p_fix");
   EXPECT_GE(heard, 0.95) << zones;
   EXPECT_LT(p_fix, heard - 0.4) << zones;
+  // The walk-through's section 4: layout-optimize's 12 anchors (scenes/layouts/warehouse_optimized_12.yaml)
+  // solve the aisles that wall_8 leaves unsolved.
+  for (const char* zone : {"south_aisle", "aisle_1_2"}) {
+    const double eight = ZoneValue(zones, "wall_8", zone, "p_fix");
+    const double twelve = ZoneValue(zones, "optimized_12", zone, "p_fix");
+    ASSERT_FALSE(std::isnan(twelve)) << zone << "\n" << zones;
+    EXPECT_LT(eight + 0.3, twelve) << zone << "\n" << zones;
+  }
 }
 
 }  // namespace
