@@ -10,7 +10,6 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include <Eigen/Dense>
 
@@ -24,6 +23,7 @@
 #include "model/classifier.h"
 #include "pipeline/generate.h"
 #include "pipeline/internal/coverage_cells.h"
+#include "pipeline/internal/parallel_for.h"
 #include "pipeline/internal/json_numbers.h"
 #include "renders/coverage_plots.h"
 #include "sim/generator.h"
@@ -104,38 +104,24 @@ CoverageReport RunCoverage(const CoverageOptions& options, const Messages& messa
   }
   std::vector<internal::CellResult> results(layouts * cells);
   const int threads = internal::CoverageThreads(options.jobs);
-  std::atomic<size_t> next{0}, done{0};
+  std::atomic<size_t> done{0};
   std::mutex mu;
-  std::exception_ptr error;
   messages.Note("coverage: " + std::to_string(work.size() / layouts) + " cells of " + core::FormatFixed(options.grid_m, 2, "") + " m x " +
                 std::to_string(layouts) + " layout(s), " + std::to_string(options.draws) + " draw(s) of " +
                 core::FormatFixed(options.dwell_s, 1, "") + " s each");
-  auto worker = [&] {
-    sim::Scene scene = setup.scene;  // each thread moves its own cell trajectory
-    for (size_t k; (k = next++) < work.size();) {
-      try {
-        const size_t l = work[k] / cells;
-        const std::string& name = setup.layout_names[l];
-        const internal::CellSamples samples = internal::SimulateCell(options, setup, &scene, name, work[k] % cells);
-        results[work[k]] = internal::EvaluateCell(options, setup, samples, scene.Layout(name).anchors);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        next = work.size();
-        return;
-      }
-      const size_t n = ++done;
-      if (n % std::max<size_t>(1, work.size() / 10) == 0) {
-        std::lock_guard<std::mutex> lock(mu);
-        messages.Note("coverage: " + std::to_string(100 * n / work.size()) + " %");
-      }
+  std::vector<sim::Scene> scenes(static_cast<size_t>(threads), setup.scene);  // each thread moves its own cell path
+  internal::ParallelFor(work.size(), threads, [&](size_t k, int w) {
+    sim::Scene& scene = scenes[static_cast<size_t>(w)];
+    const size_t l = work[k] / cells;
+    const std::string& name = setup.layout_names[l];
+    const internal::CellSamples samples = internal::SimulateCell(options, setup, &scene, name, work[k] % cells);
+    results[work[k]] = internal::EvaluateCell(options, setup, samples, scene.Layout(name).anchors);
+    const size_t n = ++done;
+    if (n % std::max<size_t>(1, work.size() / 10) == 0) {
+      std::lock_guard<std::mutex> lock(mu);
+      messages.Note("coverage: " + std::to_string(100 * n / work.size()) + " %");
     }
-  };
-  std::vector<std::thread> others;
-  for (int t = 1; t < threads; ++t) others.emplace_back(worker);
-  worker();
-  for (std::thread& t : others) t.join();
-  if (error) std::rethrow_exception(error);
+  });
 
   CoverageReport report;
   report.nx = setup.grid.nx;

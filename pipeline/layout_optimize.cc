@@ -1,13 +1,11 @@
 #include "pipeline/layout_optimize.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <set>
-#include <thread>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -15,6 +13,7 @@
 #include "localization/error_statistics.h"
 #include "pipeline/internal/cell_samples_file.h"
 #include "pipeline/internal/coverage_cells.h"
+#include "pipeline/internal/parallel_for.h"
 #include "renders/coverage_plots.h"
 #include "sim/scene.h"
 
@@ -33,19 +32,6 @@ const char* ObjectiveName(LayoutObjective o) {
     case LayoutObjective::kAvailability: return "availability";
   }
   return "?";
-}
-
-// Runs fn(i) for i in [0, n) on `threads` threads.
-template <typename Fn>
-void ParallelFor(size_t n, int threads, const Fn& fn) {
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i; (i = next++) < n;) fn(i);
-  };
-  std::vector<std::thread> others;
-  for (int t = 1; t < threads; ++t) others.emplace_back(worker);
-  worker();
-  for (std::thread& t : others) t.join();
 }
 
 struct Score {
@@ -71,7 +57,7 @@ class Search {
       cost += mounts_[i].cost;
     }
     std::vector<internal::CellResult> results(cells_.size());
-    ParallelFor(cells_.size(), threads_, [&](size_t c) {
+    internal::ParallelFor(cells_.size(), threads_, [&](size_t c, int) {
       results[c] = internal::EvaluateCell(options_.sampling, setup_, cells_[c], anchors);
     });
     std::vector<const internal::CellResult*> all;
@@ -235,17 +221,10 @@ LayoutOptimizeReport RunLayoutOptimize(const LayoutOptimizeOptions& options, con
                                                     std::to_string(cell_ids.size()) + " cells)"));
     cells.resize(mine.size());
     const int threads = internal::CoverageThreads(sampling.jobs);
-    std::vector<sim::Scene> scenes(static_cast<size_t>(threads), setup.scene);
-    std::atomic<size_t> next{0};
-    std::atomic<int> slot{0};
-    auto worker = [&] {
-      sim::Scene& own = scenes[static_cast<size_t>(slot++)];
-      for (size_t i; (i = next++) < mine.size();) cells[i] = internal::SimulateCell(sampling, setup, &own, kCandidates, mine[i]);
-    };
-    std::vector<std::thread> others;
-    for (int t = 1; t < threads; ++t) others.emplace_back(worker);
-    worker();
-    for (std::thread& t : others) t.join();
+    std::vector<sim::Scene> scenes(static_cast<size_t>(threads), setup.scene);  // each thread moves its own cell path
+    internal::ParallelFor(mine.size(), threads, [&](size_t i, int w) {
+      cells[i] = internal::SimulateCell(sampling, setup, &scenes[static_cast<size_t>(w)], kCandidates, mine[i]);
+    });
     report.cells_simulated = static_cast<int>(mine.size());
     const std::string cells_out = options.shard.whole() ? options.save_cells : options.out;
     if (!cells_out.empty()) {
