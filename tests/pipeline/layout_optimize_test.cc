@@ -121,7 +121,15 @@ TEST_F(LayoutOptimizeTest, RefusesBadMountsCountsAndGrids) {
 // Shards of the simulation, searched together, choose what one whole run chooses; a cells file is refused
 // when it was simulated from other inputs, when a shard is missing or given twice, and when it is corrupt.
 TEST_F(LayoutOptimizeTest, ShardsSearchedTogetherChooseWhatOneRunChooses) {
-  LayoutOptimizeOptions whole = Options("whole");
+  // A coarse grid and one draw: the equality, not the layout's quality, is under test.
+  auto coarse = [&](const std::string& name) {
+    LayoutOptimizeOptions o = Options(name);
+    o.sampling.grid_m = 2.0;
+    o.sampling.draws = 1;
+    o.count = 4;
+    return o;
+  };
+  LayoutOptimizeOptions whole = coarse("whole");
   whole.budget_s = 1e6;  // the search runs to the end: the same layouts are scored in both runs
   whole.save_cells = *dir_ + "/whole.uwbcells";
   const LayoutOptimizeReport one = RunLayoutOptimize(whole);
@@ -131,7 +139,7 @@ TEST_F(LayoutOptimizeTest, ShardsSearchedTogetherChooseWhatOneRunChooses) {
   std::vector<std::string> parts;
   int simulated = 0;
   for (int k = 1; k <= 3; ++k) {
-    LayoutOptimizeOptions shard = Options("unused");
+    LayoutOptimizeOptions shard = coarse("unused");
     shard.shard = ParseShard(std::to_string(k) + "/3");
     shard.out = *dir_ + "/part" + std::to_string(k) + ".uwbcells";
     const LayoutOptimizeReport r = RunLayoutOptimize(shard);
@@ -143,7 +151,7 @@ TEST_F(LayoutOptimizeTest, ShardsSearchedTogetherChooseWhatOneRunChooses) {
   EXPECT_EQ(simulated, one.cells_simulated);
   EXPECT_FALSE(std::filesystem::exists(*dir_ + "/unused.yaml"));
 
-  LayoutOptimizeOptions merged = Options("merged");
+  LayoutOptimizeOptions merged = coarse("merged");
   merged.budget_s = 1e6;
   merged.cells = {parts[2], parts[0], parts[1]};  // any order
   const LayoutOptimizeReport m = RunLayoutOptimize(merged);
@@ -152,10 +160,10 @@ TEST_F(LayoutOptimizeTest, ShardsSearchedTogetherChooseWhatOneRunChooses) {
   EXPECT_DOUBLE_EQ(m.objective, one.objective);
   EXPECT_EQ(m.evaluations, one.evaluations);
   // The whole run's own file searches again with another count, without simulating.
-  LayoutOptimizeOptions again = Options("again");
+  LayoutOptimizeOptions again = coarse("again");
   again.cells = {whole.save_cells};
-  again.count = 4;
-  EXPECT_EQ(RunLayoutOptimize(again).chosen_ids.size(), 4u);
+  again.count = 5;
+  EXPECT_EQ(RunLayoutOptimize(again).chosen_ids.size(), 5u);
 
   auto expect_error = [&](LayoutOptimizeOptions o, const std::string& text) {
     try {
@@ -166,7 +174,7 @@ TEST_F(LayoutOptimizeTest, ShardsSearchedTogetherChooseWhatOneRunChooses) {
     }
     EXPECT_FALSE(std::filesystem::exists(o.out)) << o.out;
   };
-  LayoutOptimizeOptions bad = Options("bad_cells");
+  LayoutOptimizeOptions bad = coarse("bad_cells");
   bad.cells = {parts[0], parts[1]};
   expect_error(bad, "shard(s) 3/3 missing");
   bad.cells = {parts[0], parts[1], parts[1]};
@@ -174,13 +182,13 @@ TEST_F(LayoutOptimizeTest, ShardsSearchedTogetherChooseWhatOneRunChooses) {
   bad.cells = parts;
   bad.sampling.seed = 7;
   expect_error(bad, parts[0] + ": simulated with other inputs than this run: seed is '1' in the file, '7' in this run");
-  bad = Options("bad_cells");
+  bad = coarse("bad_cells");
   uwb::testing::WriteFile(*dir_ + "/cut.uwbcells", uwb::testing::ReadFile(parts[0]).substr(0, 300));
   bad.cells = {*dir_ + "/cut.uwbcells"};
   expect_error(bad, *dir_ + "/cut.uwbcells: not a valid uwbsim cells file: ");
   bad.cells = {whole.out};
   expect_error(bad, whole.out + ": not a valid uwbsim cells file: expected the header UWBCELLS");
-  LayoutOptimizeOptions yaml_shard = Options("shard_yaml");
+  LayoutOptimizeOptions yaml_shard = coarse("shard_yaml");
   yaml_shard.shard = ParseShard("1/2");
   expect_error(yaml_shard, "out: a shard writes a cells file, not a layout");
 }
