@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/data_flags.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/localize.h"
@@ -124,6 +125,7 @@ void AddLocalizeCommand(CLI::App& app) {
   cmd->add_flag("--cond-column", job.condition_column,
                 "Append a condition_number column (of the range Jacobian at each fix) to the results CSV");
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
+  AddInvalidRowFlags(cmd, &job.invalid_rows);
   cmd->callback([args] { RunLocalize(*args); });
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/data_flags.h"
 #include "core/error.h"
 #include "model/mlp.h"
 #include "model/sweep.h"
@@ -40,7 +41,7 @@ CLI::Validator FeatureName() {
 
 void RunFeatures(pipeline::FeaturesOptions& options) {
   if (!options.features.empty()) options.features = model::ResolveFeatureNames(options.features, "features");
-  std::fputs(pipeline::Features(options).table.c_str(), stdout);
+  std::fputs(pipeline::Features(options, StderrMessages()).table.c_str(), stdout);
 }
 
 // ---------------------------------------------------------------- train
@@ -66,6 +67,7 @@ void RunTrain(TrainArgs& args) {
     sweep.sweep.configs = model::ParseSweepConfigs(args.sweep_configs);
     sweep.sweep.train = job.train;
     sweep.max_rows = job.max_rows;
+    sweep.invalid_rows = job.invalid_rows;
     sweep.out = job.out;
     std::fputs(pipeline::Sweep(sweep, PrintEpoch, messages).table.c_str(), stdout);
     return;
@@ -104,6 +106,7 @@ void AddFeaturesCommand(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", options->out, "write the table as CSV (feature,spearman_rho,n), atomically");
+  AddInvalidRowFlags(cmd, &options->invalid_rows);
   cmd->callback([options] { RunFeatures(*options); });
 }
 
@@ -158,6 +161,7 @@ void AddTrainCommand(CLI::App& app) {
                   "multiply the sweep's epochs (1 = the paper's; the default keeps the sweep to a few minutes)")
       ->capture_default_str();
   cmd->add_option("--test-fraction", args->sweep_options.test_fraction, "held-out share for --sweep")->capture_default_str();
+  AddInvalidRowFlags(cmd, &job.invalid_rows);
   cmd->callback([args] { RunTrain(*args); });
 }
 
@@ -173,6 +177,7 @@ void AddClassifyCommand(CLI::App& app) {
   cmd->add_option("--model", options->model, "model file from `uwbsim train`")->required();
   cmd->add_option("--data", options->data, "measurement CSV (or LinkTrack .bin)")->required();
   cmd->add_option("--out", options->out, "output CSV: the input rows plus p_los (written atomically)")->required();
+  AddInvalidRowFlags(cmd, &options->invalid_rows);
   cmd->callback([options] { RunClassify(*options); });
 }
 

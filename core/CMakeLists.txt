@@ -1,5 +1,6 @@
 add_library(uwb_core
   atomic_file.cc
+  config_keys.cc
   empirical_cdf.cc
   csv.cc
   error.cc

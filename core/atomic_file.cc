@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace uwb::core {
 namespace {
@@ -80,6 +81,7 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
 }
 
 std::string ReadWholeFile(const std::string& path, const std::string& missing) {
+  ThrowIfDirectory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowInputError(path, missing);
   std::stringstream s;

@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/text.h"
 
 namespace uwb::core {
@@ -93,6 +94,7 @@ std::string_view Trim(std::string_view s) {
 }  // namespace
 
 CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
+  ThrowIfDirectory(path_);
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) ThrowInputError(path_, std::string("cannot open file: ") + std::strerror(errno));
   buffer_.resize(kBlockBytes);
@@ -177,8 +179,9 @@ bool CsvReader::Next() {
       count = fields_.size();
     }
     if (count != header_.size()) {
-      ThrowInputError(Where(), "expected " + std::to_string(header_.size()) + " fields as in the header, got " +
-                                   std::to_string(count));
+      throw CsvRowError(Where() + ": expected " + std::to_string(header_.size()) + " fields as in the header, got " +
+                            std::to_string(count),
+                        "wrong field count");
     }
     return true;
   }
@@ -192,16 +195,31 @@ std::string_view CsvReader::Field(int column) const {
 
 std::string CsvReader::Where() const { return path_ + ":" + std::to_string(line_); }
 
-void CsvReader::Fail(int column, const std::string& expected) const {
-  ThrowInputError(Where(), "column '" + header_[column] + "': expected " + expected + ", got '" +
-                               std::string(Field(column)) + "'");
+void CsvReader::FailRow(int column, const std::string& expected, const std::string& reason) const {
+  throw CsvRowError(Where() + ": column '" + header_[column] + "': expected " + expected + ", got '" +
+                        std::string(Field(column)) + "'",
+                    reason);
 }
+
+namespace {
+
+// Why a field is not a usable number, as skip summaries count it.
+std::string NotANumberReason(std::string_view text, const std::string& name) {
+  if (text.empty()) return "empty field " + name;
+  if (text.front() == '+') text.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  const bool parsed_whole = end == text.data() + text.size() && ec == std::errc();
+  return name + (parsed_whole || ec == std::errc::result_out_of_range ? " not finite" : " not a number");
+}
+
+}  // namespace
 
 double CsvReader::Number(int column) const {
   double value = 0.0;
   const std::string_view text = Field(column);
   if (ParsePlainDecimal(text, &value)) return value;
-  if (!ParseFiniteDouble(text, &value)) Fail(column, "a finite number");
+  if (!ParseFiniteDouble(text, &value)) FailRow(column, "a finite number", NotANumberReason(text, header_[column]));
   return value;
 }
 
@@ -209,21 +227,86 @@ double CsvReader::NumberOrEmpty(int column) const {
   return Field(column).empty() ? std::nan("") : Number(column);
 }
 
-long CsvReader::Integer(int column) const {
-  long value = 0;
-  if (!ParseInteger(Field(column), &value)) Fail(column, "an integer");
+double CsvReader::NumberIn(int column, const ValueRange& range) const {
+  const double value = Number(column);
+  if (value < range.lo || value > range.hi) {
+    FailRow(column, std::string("a value in ") + range.text, header_[column] + " out of range");
+  }
   return value;
 }
 
+double CsvReader::NumberOrEmptyIn(int column, const ValueRange& range) const {
+  return Field(column).empty() ? std::nan("") : NumberIn(column, range);
+}
+
+long CsvReader::Integer(int column) const {
+  long value = 0;
+  if (!ParseInteger(Field(column), &value)) FailRow(column, "an integer", header_[column] + " not an integer");
+  return value;
+}
+
+bool InvalidRowOptions::IsValid(std::string* why) const {
+  if (!(max_fraction >= 0.0 && max_fraction <= 1.0)) {
+    if (why != nullptr) *why = "max_invalid_fraction: expected a share in [0, 1]";
+    return false;
+  }
+  return true;
+}
+
+void InvalidRowTally::Add(const CsvRowError& error, int line) {
+  if (lines_.empty()) first_error_ = error.what();
+  lines_.push_back(line);
+  for (Reason& r : reasons_) {
+    if (r.text == error.reason()) {
+      ++r.count;
+      return;
+    }
+  }
+  reasons_.push_back(Reason{error.reason(), 1, line});
+}
+
+std::string InvalidRowTally::Summary(long records, const std::string& path) const {
+  if (lines_.empty()) return "";
+  std::string s = "skipped " + std::to_string(skipped()) + " invalid row" + (skipped() == 1 ? "" : "s") + " of " +
+                  std::to_string(records) + " in " + path + ":";
+  for (size_t i = 0; i < reasons_.size(); ++i) {
+    s += (i ? ", " : " ") + std::to_string(reasons_[i].count) + " \u00d7 " + reasons_[i].text + " (first at line " +
+         std::to_string(reasons_[i].first_line) + ")";
+  }
+  return s;
+}
+
+void InvalidRowTally::CheckWithin(const InvalidRowOptions& options, long records, const std::string& path) const {
+  if (records <= 0 || static_cast<double>(skipped()) <= options.max_fraction * static_cast<double>(records)) return;
+  char share[64];
+  std::snprintf(share, sizeof share, "%.1f %%", 100.0 * static_cast<double>(skipped()) / static_cast<double>(records));
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%g", options.max_fraction);
+  ThrowInputError(path, std::to_string(skipped()) + " of " + std::to_string(records) + " rows are invalid (" + share +
+                            "), more than max_invalid_fraction " + limit + " allows; first: " + first_error_);
+}
+
 std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
-                                  int decimals) {
+                                  int decimals, const std::vector<int>& dropped_lines) {
   CsvReader csv(path);
   if (csv.ColumnIndex(name) >= 0) {
     ThrowInputError(path + ":1", "already has a '" + name + "' column; use the file it was added to instead");
   }
   std::string out = csv.header_text() + "," + name + "\n";
   size_t row = 0;
-  while (csv.Next()) {
+  auto next_dropped = dropped_lines.begin();
+  auto dropped = [&] {
+    while (next_dropped != dropped_lines.end() && *next_dropped < csv.line()) ++next_dropped;
+    return next_dropped != dropped_lines.end() && *next_dropped == csv.line();
+  };
+  while (true) {
+    try {
+      if (!csv.Next()) break;
+    } catch (const CsvRowError&) {
+      if (dropped()) continue;  // a record of the wrong field count the reader dropped
+      throw;
+    }
+    if (dropped()) continue;
     if (row >= values.size()) ThrowInputError(csv.Where(), "more rows than values for column '" + name + "'");
     out += csv.record();
     out += ',';

@@ -6,7 +6,64 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/error.h"
+
 namespace uwb::core {
+
+// A record that fails a check of its own fields (a bad number, an out-of-range value, a wrong field
+// count): the InputError, plus a short reason a skip summary counts rows by ("rx_rssi_dbm not finite",
+// "empty field range_m", "tag_x out of range").
+class CsvRowError : public InputError {
+ public:
+  CsvRowError(const std::string& what, std::string reason) : InputError(what), reason_(std::move(reason)) {}
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string reason_;
+};
+
+// What a reader does with a record that fails a field check (CsvRowError). By default the first such
+// record refuses the file; with `skip`, such records are dropped and counted, and the file is refused
+// only when more than `max_fraction` of its records were dropped.
+struct InvalidRowOptions {
+  bool skip = false;
+  double max_fraction = 0.01;
+
+  bool IsValid(std::string* why) const;
+};
+
+// The records a read dropped, by reason (CsvRowError::reason), with the first line of each.
+class InvalidRowTally {
+ public:
+  void Add(const CsvRowError& error, int line);
+  long skipped() const { return static_cast<long>(lines_.size()); }
+  // The dropped records' 1-based line numbers, in file order.
+  const std::vector<int>& lines() const { return lines_; }
+  // "skipped 3 invalid rows of 9155 in run.csv: 2 × rx_rssi_dbm not finite (first at line 118), 1 × empty
+  // field range_m (first at line 4001)"; `records` counts every record read, dropped or not. Empty when
+  // nothing was dropped.
+  std::string Summary(long records, const std::string& path) const;
+  // Throws InputError "<path>: 3 of 100 rows are invalid (3.0 %), more than max_invalid_fraction 0.01
+  // allows; first: <the first error>" when the dropped share of `records` is above options.max_fraction.
+  void CheckWithin(const InvalidRowOptions& options, long records, const std::string& path) const;
+
+ private:
+  struct Reason {
+    std::string text;
+    long count = 0;
+    int first_line = 0;
+  };
+  std::vector<Reason> reasons_;  // in order of first appearance
+  std::vector<int> lines_;
+  std::string first_error_;
+};
+
+// The closed interval a column's values must lie in, and how messages print it ("[-1e5, 1e5] m").
+struct ValueRange {
+  double lo;
+  double hi;
+  const char* text;
+};
 
 // Reads a comma-separated file with a header row, one record per line (no quoting: every uwbsim and
 // real log we read is plain numeric/word CSV). Errors are InputError naming "file:line" and the column.
@@ -35,18 +92,25 @@ class CsvReader {
   // without splitting or checking them. Next() then returns false.
   long CountRemainingRecords();
 
-  // Advances to the next non-blank record. Returns false at end of file. Throws InputError when the
-  // record has a different number of fields than the header.
+  // Advances to the next non-blank record. Returns false at end of file. Throws CsvRowError when the
+  // record has a different number of fields than the header (the record is still current: the next call
+  // goes on with the following line).
   bool Next();
 
   // Raw text of field `column` in the current record.
   std::string_view Field(int column) const;
-  // Field as a finite double. Throws InputError "file:line: column 'name': expected a finite number, got 'x'".
+  // Field as a finite double. Throws CsvRowError "file:line: column 'name': expected a finite number, got 'x'".
   double Number(int column) const;
   // Like Number, but an empty field gives NaN (for optional values). "nan"/"inf" text is still an error.
   double NumberOrEmpty(int column) const;
-  // Field as an integer. Throws InputError when it is not one.
+  // Number / NumberOrEmpty within `range`. Throws CsvRowError
+  // "file:line: column 'name': expected a value in [-1e5, 1e5] m, got '1e308'".
+  double NumberIn(int column, const ValueRange& range) const;
+  double NumberOrEmptyIn(int column, const ValueRange& range) const;
+  // Field as an integer. Throws CsvRowError when it is not one.
   long Integer(int column) const;
+  // Throws CsvRowError "file:line: column 'name': expected <expected>, got '<field>'" counted under `reason`.
+  [[noreturn]] void FailRow(int column, const std::string& expected, const std::string& reason) const;
 
   // The current record's text as read (without its line ending), every field untrimmed. Valid until the
   // next call to Next().
@@ -58,7 +122,6 @@ class CsvReader {
   std::string Where() const;
 
  private:
-  [[noreturn]] void Fail(int column, const std::string& expected) const;
   // The next line (without '\n' / "\r\n") as a view into buffer_; false at end of file.
   bool NextLine(std::string_view* line);
 
@@ -79,10 +142,11 @@ class CsvReader {
 
 // The CSV at `path` with one numeric column `name` appended: the header as CsvReader reads it (BOM
 // stripped), then each non-blank record's text unchanged plus ",<value>" (AppendFixed with
-// `decimals`). Every column the file has is kept, known to uwbsim or not. Throws InputError when the file
-// already has a column `name`, cannot be read, or its record count differs from values.size().
+// `decimals`). Every column the file has is kept, known to uwbsim or not. The records on `dropped_lines`
+// (1-based, ascending: InvalidRowTally::lines) are left out and take no value. Throws InputError when the
+// file already has a column `name`, cannot be read, or its record count differs from values.size().
 std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
-                                  int decimals);
+                                  int decimals, const std::vector<int>& dropped_lines = {});
 
 // Appends `value` rounded to exactly `decimals` digits after the point (half away from zero; "-0.000"
 // is written as "0.000"). Locale-independent. NaN is written as an empty field.

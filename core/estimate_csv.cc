@@ -5,8 +5,17 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/measurement_csv.h"
 
 namespace uwb::core {
+namespace {
+
+// An error between two positions in kCoordinateRange is at most 2e5 * sqrt(3) m.
+constexpr ValueRange kErrorRange{0.0, 1e6, "[0, 1e6] m"};
+// An epoch hears at most every anchor id (anchor ids are small integers; LinkTrack's are one byte).
+constexpr long kMaxAnchorCount = 1000000;
+
+}  // namespace
 
 const char* const kEstimatesCsvHeader = "t_s,method,x,y,z,status,n_anchors,error_m";
 
@@ -56,29 +65,30 @@ std::vector<EpochEstimate> ReadEstimatesCsv(const std::string& path) {
   std::vector<EpochEstimate> estimates;
   while (csv.Next()) {
     EpochEstimate r;
-    r.t_s = csv.Number(col[0]);
+    r.t_s = csv.NumberIn(col[0], kTimeRange);
     const std::string method(csv.Field(col[1]));
     if (!ParseMethodName(method, &r.method)) {
       ThrowInputError(csv.Where(), std::string("column 'method': expected one of ") + AllMethodNames() + ", got '" +
                                        method + "'");
     }
-    for (int j = 0; j < 3; ++j) r.p_WT[j] = csv.NumberOrEmpty(col[2 + j]);
+    for (int j = 0; j < 3; ++j) r.p_WT[j] = csv.NumberOrEmptyIn(col[2 + j], kCoordinateRange);
     const std::string status(csv.Field(col[5]));
     if (!ParseSolveStatus(status, &r.status)) {
       ThrowInputError(csv.Where(),
                       "column 'status': expected ok, too_few_anchors, degenerate or not_converged, got '" + status + "'");
     }
-    r.n_anchors = static_cast<int>(csv.Integer(col[6]));
-    r.error_m = csv.NumberOrEmpty(col[7]);
+    const long n_anchors = csv.Integer(col[6]);
+    if (n_anchors < 0 || n_anchors > kMaxAnchorCount) {
+      csv.FailRow(col[6], "a count in [0, " + std::to_string(kMaxAnchorCount) + "]", "n_anchors out of range");
+    }
+    r.n_anchors = static_cast<int>(n_anchors);
+    r.error_m = csv.NumberOrEmptyIn(col[7], kErrorRange);
     if (cond_col >= 0) r.condition_number = csv.NumberOrEmpty(cond_col);
     if (r.status == SolveStatus::kOk && !r.p_WT.allFinite()) {
       ThrowInputError(csv.Where(), "columns 'x,y,z': expected a position on an 'ok' row");
     }
     if (r.status != SolveStatus::kOk && (!std::isnan(r.p_WT.x()) || !std::isnan(r.error_m))) {
       ThrowInputError(csv.Where(), "columns 'x,y,z,error_m': expected empty fields on a '" + status + "' row");
-    }
-    if (!std::isnan(r.error_m) && r.error_m < 0.0) {
-      ThrowInputError(csv.Where(), "column 'error_m': expected >= 0 metres, got a negative error");
     }
     estimates.push_back(r);
   }

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace uwb::core {
 namespace {
@@ -312,6 +313,7 @@ std::vector<NodeFrame2> DecodeNodeFrame2Stream(std::string_view bytes, NodeFrame
 }
 
 std::vector<NodeFrame2> ReadNodeFrame2File(const std::string& path, NodeFrame2StreamStats* stats) {
+  ThrowIfDirectory(path);
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   NodeFrame2StreamReader reader;

@@ -38,7 +38,8 @@ bool FindXyz(const CsvReader& csv, const std::string& prefix, int xyz[3]) {
 }
 
 Eigen::Vector3d ReadXyz(const CsvReader& csv, const int xyz[3]) {
-  return {csv.NumberOrEmpty(xyz[0]), csv.NumberOrEmpty(xyz[1]), csv.NumberOrEmpty(xyz[2])};
+  return {csv.NumberOrEmptyIn(xyz[0], kCoordinateRange), csv.NumberOrEmptyIn(xyz[1], kCoordinateRange),
+          csv.NumberOrEmptyIn(xyz[2], kCoordinateRange)};
 }
 
 // The column indices a read uses (-1 when absent or outside the scope), and the flags they give.
@@ -80,10 +81,62 @@ struct ColumnMap {
     cols.p_los = c_p_los >= 0;
     return cols;
   }
+  // The highest column index a row read uses.
+  int LastUsedColumn() const {
+    int last = -1;
+    for (int c : {c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los}) {
+      last = std::max(last, c);
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (has_anchor) last = std::max(last, c_anchor[k]);
+      if (has_tag) last = std::max(last, c_tag[k]);
+      if (has_refl) last = std::max(last, c_refl[k]);
+    }
+    return last;
+  }
+  // Parses the current record. Throws CsvRowError for a bad field.
+  void ParseRow(const CsvReader& csv, Measurement* m, GroundTruth* g, double* p_los) const;
+
   int c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los;
   int c_anchor[3], c_tag[3], c_refl[3];
   bool has_anchor, has_tag, has_refl;
 };
+
+void ColumnMap::ParseRow(const CsvReader& csv, Measurement* m_out, GroundTruth* g_out, double* p_los) const {
+  Measurement& m = *m_out;
+  GroundTruth& g = *g_out;
+  m.range_m = csv.NumberIn(c_range, kMeasuredRange);
+  if (c_t >= 0) m.t_s = csv.NumberIn(c_t, kTimeRange);
+  if (c_id >= 0) m.anchor_id = static_cast<int>(csv.Integer(c_id));
+  if (c_rx >= 0) m.rx_rssi_dbm = csv.NumberIn(c_rx, kPowerRange);
+  if (c_fp >= 0) m.fp_rssi_dbm = csv.NumberIn(c_fp, kPowerRange);
+  if (c_std >= 0) m.range_std_m = csv.NumberOrEmptyIn(c_std, kDistanceRange);
+  if (has_anchor) m.p_WA = ReadXyz(csv, c_anchor);
+  const int c_label = c_los >= 0 ? c_los : c_nlos;
+  if (c_label >= 0) {
+    const std::string_view field = csv.Field(c_label);
+    // The two labels, as uwbsim writes them, without a number parse.
+    if (field == "1" || field == "0") {
+      const int label = field[0] - '0';
+      g.los = c_los >= 0 ? label : 1 - label;
+    } else if (!field.empty()) {
+      const long label = csv.Integer(c_label);
+      if (label != 0 && label != 1) csv.FailRow(c_label, "0 or 1", csv.header()[c_label] + " not 0 or 1");
+      g.los = c_los >= 0 ? static_cast<int>(label) : static_cast<int>(1 - label);
+    }
+  }
+  if (c_cond >= 0 && !csv.Field(c_cond).empty() && !ParseCondition(std::string(csv.Field(c_cond)), &g.condition)) {
+    csv.FailRow(c_cond, "los, nlos_soft or nlos_hard", "unknown condition");
+  }
+  if (c_true >= 0) g.true_range_m = csv.NumberOrEmptyIn(c_true, kDistanceRange);
+  if (has_tag) g.p_WT = ReadXyz(csv, c_tag);
+  if (c_yaw >= 0) g.tag_yaw_rad = csv.NumberOrEmpty(c_yaw);
+  if (has_refl) g.p_WReflection = ReadXyz(csv, c_refl);
+  if (c_p_los >= 0) {
+    *p_los = csv.Number(c_p_los);
+    if (*p_los < 0.0 || *p_los > 1.0) csv.FailRow(c_p_los, "a probability in [0, 1]", "p_los out of range");
+  }
+}
 
 }  // namespace
 
@@ -93,74 +146,41 @@ MeasurementColumns ReadMeasurementCsvColumns(const std::string& path, Measuremen
 }
 
 long ReadMeasurementCsvRows(const std::string& path, const MeasurementCsvCallbacks& callbacks,
-                            MeasurementCsvScope scope) {
+                            MeasurementCsvScope scope, const InvalidRowOptions& invalid_rows, InvalidRowTally* tally) {
   CsvReader csv(path);
   const ColumnMap map(csv, scope);
-  const auto [c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los] =
-      std::array<int, 12>{map.c_range, map.c_t, map.c_id, map.c_rx, map.c_fp, map.c_std, map.c_los, map.c_nlos,
-                          map.c_cond, map.c_true, map.c_yaw, map.c_p_los};
-  const int* c_anchor = map.c_anchor;
-  const int* c_tag = map.c_tag;
-  const int* c_refl = map.c_refl;
-  const bool has_anchor = map.has_anchor, has_tag = map.has_tag, has_refl = map.has_refl;
-  int last = -1;
-  for (int c : {c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los}) last = std::max(last, c);
-  for (int k = 0; k < 3; ++k) {
-    if (has_anchor) last = std::max(last, c_anchor[k]);
-    if (has_tag) last = std::max(last, c_tag[k]);
-    if (has_refl) last = std::max(last, c_refl[k]);
-  }
-  csv.SetLastUsedColumn(last);
+  csv.SetLastUsedColumn(map.LastUsedColumn());
   if (callbacks.columns) callbacks.columns(map.Flags());
-
-  const int c_label = c_los >= 0 ? c_los : c_nlos;
+  InvalidRowTally local;
+  InvalidRowTally& dropped = tally != nullptr ? *tally : local;
+  long records = 0;
   long rows = 0;
-  while (csv.Next()) {
+  while (true) {
     Measurement m;
     GroundTruth g;
-    m.range_m = csv.Number(c_range);
-    if (c_t >= 0) m.t_s = csv.Number(c_t);
-    if (c_id >= 0) m.anchor_id = static_cast<int>(csv.Integer(c_id));
-    if (c_rx >= 0) m.rx_rssi_dbm = csv.Number(c_rx);
-    if (c_fp >= 0) m.fp_rssi_dbm = csv.Number(c_fp);
-    if (c_std >= 0) m.range_std_m = csv.NumberOrEmpty(c_std);
-    if (has_anchor) m.p_WA = ReadXyz(csv, c_anchor);
-    if (c_label >= 0) {
-      const std::string_view field = csv.Field(c_label);
-      // The two labels, as uwbsim writes them, without a number parse.
-      if (field == "1" || field == "0") {
-        const int label = field[0] - '0';
-        g.los = c_los >= 0 ? label : 1 - label;
-      } else if (!field.empty()) {
-        const long label = csv.Integer(c_label);
-        if (label != 0 && label != 1) ThrowInputError(csv.Where(), "column '" + csv.header()[c_label] + "': expected 0 or 1, got '" + std::string(field) + "'");
-        g.los = c_los >= 0 ? static_cast<int>(label) : static_cast<int>(1 - label);
-      }
-    }
-    if (c_cond >= 0 && !csv.Field(c_cond).empty() && !ParseCondition(std::string(csv.Field(c_cond)), &g.condition)) {
-      ThrowInputError(csv.Where(), "column 'condition': expected los, nlos_soft or nlos_hard, got '" +
-                                       std::string(csv.Field(c_cond)) + "'");
-    }
-    if (c_true >= 0) g.true_range_m = csv.NumberOrEmpty(c_true);
-    if (has_tag) g.p_WT = ReadXyz(csv, c_tag);
-    if (c_yaw >= 0) g.tag_yaw_rad = csv.NumberOrEmpty(c_yaw);
-    if (has_refl) g.p_WReflection = ReadXyz(csv, c_refl);
     double p_los = kNaN;
-    if (c_p_los >= 0) {
-      p_los = csv.Number(c_p_los);
-      if (p_los < 0.0 || p_los > 1.0) {
-        ThrowInputError(csv.Where(), "column 'p_los': expected a probability in [0, 1], got '" +
-                                         std::string(csv.Field(c_p_los)) + "'");
-      }
+    bool counted = false;
+    try {
+      if (!csv.Next()) break;
+      counted = true;
+      ++records;
+      map.ParseRow(csv, &m, &g, &p_los);
+    } catch (const CsvRowError& e) {
+      if (!invalid_rows.skip) throw;
+      records += !counted;  // Next() refused the record (its field count) before it was counted
+      dropped.Add(e, csv.line());
+      continue;
     }
     callbacks.row(m, g, p_los);
     ++rows;
   }
+  dropped.CheckWithin(invalid_rows, records, path);
   if (rows == 0) ThrowInputError(path, "no data rows after the header");
   return rows;
 }
 
-MeasurementLog ReadMeasurementCsv(const std::string& path) {
+MeasurementLog ReadMeasurementCsv(const std::string& path, const InvalidRowOptions& invalid_rows,
+                                  InvalidRowTally* tally) {
   MeasurementLog log;
   log.source = path;
   MeasurementCsvCallbacks callbacks;
@@ -170,7 +190,7 @@ MeasurementLog ReadMeasurementCsv(const std::string& path) {
     log.truth.push_back(g);
     if (log.columns.p_los) log.p_los.push_back(p_los);
   };
-  ReadMeasurementCsvRows(path, callbacks, MeasurementCsvScope::kAll);
+  ReadMeasurementCsvRows(path, callbacks, MeasurementCsvScope::kAll, invalid_rows, tally);
   return log;
 }
 

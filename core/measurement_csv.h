@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/measurement.h"
 
 namespace uwb::core {
@@ -15,6 +16,14 @@ namespace uwb::core {
 // (refl_* is the reflection point of an nlos_hard path, empty otherwise).
 extern const char* const kMeasurementCsvHeader;
 
+// The values a reader accepts (core/README.md, "Value ranges"). Wider than any real module reports, narrow
+// enough that no sum or square of them overflows: a row outside is refused like a non-finite one.
+inline constexpr ValueRange kCoordinateRange{-1e5, 1e5, "[-1e5, 1e5] m"};  // anchor_*, tag_*, refl_*, x/y/z
+inline constexpr ValueRange kMeasuredRange{-1e3, 1e5, "[-1e3, 1e5] m"};    // range_m: small negatives occur
+inline constexpr ValueRange kDistanceRange{0.0, 1e5, "[0, 1e5] m"};        // range_std_m, true_range_m
+inline constexpr ValueRange kPowerRange{-150.0, 0.0, "[-150, 0] dBm"};     // rx_rssi_dbm, fp_rssi_dbm
+inline constexpr ValueRange kTimeRange{0.0, 1e10, "[0, 1e10] s"};          // t_s (Unix seconds fit)
+
 // Reads a measurement CSV. Recognised columns (any order; unknown columns are ignored):
 //   required: range_m
 //   optional: t_s, anchor_id, rx_rssi_dbm, fp_rssi_dbm, range_std_m, anchor_x/y/z,
@@ -23,9 +32,13 @@ extern const char* const kMeasurementCsvHeader;
 //             GroundTruth::p_WReflection), p_los (classify's output, kept in MeasurementLog::p_los)
 // This covers uwbsim's own output, ../shared/data/ewine_features.csv and hanyang_*.csv.
 // Throws InputError naming file:line and column for a missing required column, a non-finite number
-// (NaN or inf never enters a log), a label other than 0/1, a p_los outside [0, 1], or a file with no
-// data rows.
-MeasurementLog ReadMeasurementCsv(const std::string& path);
+// (NaN or inf never enters a log), a value outside its range above, a label other than 0/1, a p_los
+// outside [0, 1], or a file with no data rows.
+// With invalid_rows.skip, a row failing such a field check (or with the wrong field count) is dropped and
+// counted in *tally (optional) instead; the file is still refused when more than invalid_rows.max_fraction
+// of its rows were dropped (InvalidRowTally::CheckWithin), or when none is left.
+MeasurementLog ReadMeasurementCsv(const std::string& path, const InvalidRowOptions& invalid_rows = {},
+                                  InvalidRowTally* tally = nullptr);
 
 // Which columns a streaming read parses.
 enum class MeasurementCsvScope {
@@ -47,10 +60,12 @@ struct MeasurementCsvCallbacks {
 MeasurementColumns ReadMeasurementCsvColumns(const std::string& path,
                                              MeasurementCsvScope scope = MeasurementCsvScope::kAll);
 
-// Streams a measurement CSV with constant memory. Same columns and errors as ReadMeasurementCsv (within
-// `scope`); ReadMeasurementCsv is this with kAll and the rows collected. Returns the number of data rows.
+// Streams a measurement CSV with constant memory. Same columns, errors and invalid-row handling as
+// ReadMeasurementCsv (within `scope`: a column outside it is not checked); ReadMeasurementCsv is this with
+// kAll and the rows collected. Returns the number of data rows given to callbacks.row.
 long ReadMeasurementCsvRows(const std::string& path, const MeasurementCsvCallbacks& callbacks,
-                            MeasurementCsvScope scope = MeasurementCsvScope::kAll);
+                            MeasurementCsvScope scope = MeasurementCsvScope::kAll,
+                            const InvalidRowOptions& invalid_rows = {}, InvalidRowTally* tally = nullptr);
 
 // Writes rows in the schema above to a temporary file and renames it onto `path` on Commit().
 // Memory use is constant: rows are formatted into a buffer and streamed.

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/config_keys.h"
 #include "core/error.h"
 #include "io/internal/yaml_fields.h"
 
@@ -24,13 +25,7 @@ void ForEachKey(const YamlContext& c, const YAML::Node& node, const std::string&
   if (!node.IsMap()) c.Fail(node, where, "expected a mapping, got " + Describe(node));
   for (const auto& kv : node) {
     const std::string name = kv.first.Scalar();
-    bool known = false;
-    for (const std::string& a : allowed) known = known || a == name;
-    if (!known) {
-      std::string list;
-      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      c.Fail(kv.first, (where.empty() ? "" : where + ".") + name, "unknown key, expected one of " + list);
-    }
+    core::RefuseUnknownKey(c.source, core::KeyOf(kv.first), where, allowed);
     on_key(name, kv.second, (where.empty() ? "" : where + ".") + name);
   }
 }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <set>
 
+#include "core/config_keys.h"
 #include "core/error.h"
 
 namespace uwb::io {
@@ -58,6 +59,8 @@ std::vector<Anchor> ReadLinkTrackAnchors(const std::string& yaml_path) {
   std::set<int> ids;
   try {
     if (!root.IsMap()) ThrowInputError(yaml_path, "expected a map with key 'anchors'");
+    core::RefuseDuplicateKeysIn(yaml_path, root);
+    core::RefuseUnknownKeysIn(yaml_path, root, "", {"format", "version", "frame", "anchors"});
     if (const YAML::Node format = root["format"]; format && format.as<std::string>() != "uwbsim-linktrack-anchors") {
       ThrowInputError(Where(yaml_path, format), "format: expected 'uwbsim-linktrack-anchors', got '" +
                                                     format.as<std::string>() + "'");
@@ -70,6 +73,7 @@ std::vector<Anchor> ReadLinkTrackAnchors(const std::string& yaml_path) {
     for (const YAML::Node& entry : list) {
       const std::string where = Where(yaml_path, entry);
       if (!entry.IsMap()) ThrowInputError(where, "anchors: expected a map {id, p_WA}");
+      core::RefuseUnknownKeysIn(yaml_path, entry, "anchors[" + std::to_string(anchors.size()) + "]", {"id", "p_WA"});
       const YAML::Node id = entry["id"];
       const YAML::Node p = entry["p_WA"];
       if (!id) ThrowInputError(where, "anchors: id: missing");
@@ -169,7 +173,11 @@ MeasurementLog ReadLinkTrackLog(const std::string& path, NodeFrame2StreamStats* 
     anchors = ReadLinkTrackAnchors(sidecar);
   }
   if (stats != nullptr) *stats = local;
-  return NodeFramesToLog(frames, anchors, path);
+  MeasurementLog log = NodeFramesToLog(frames, anchors, path);
+  if (log.measurements.empty()) {
+    ThrowInputError(path, "no intact NodeFrame2 frame with a range (" + local.Summary() + "), expected at least one");
+  }
+  return log;
 }
 
 // ---- Writer ---------------------------------------------------------------------------------------

@@ -50,8 +50,10 @@ MeasurementLog NodeFramesToLog(const std::vector<NodeFrame2>& frames, const std:
                                const std::string& source);
 
 // Reads `path` as a NodeFrame2 stream and its sidecar (LinkTrackAnchorsPath(path)) when that exists.
-// Throws InputError naming the file when it cannot be read or is empty, or when the sidecar is bad.
-// A stream with no good frame gives an empty log (not an error); *stats tells what was skipped.
+// Throws InputError naming the file when it cannot be read, is a directory or is empty, when the sidecar
+// is bad, or when no intact frame carries a range ("<path>: no intact NodeFrame2 frame with a range (<stats
+// summary>), expected at least one"): every command that reads data refuses zero rows alike. *stats tells
+// what was skipped.
 MeasurementLog ReadLinkTrackLog(const std::string& path, NodeFrame2StreamStats* stats = nullptr);
 
 // ---- Writer -----------------------------------------------------------------------------------------

@@ -12,8 +12,9 @@ bool IsLinkTrackFile(const std::string& path) {
   return bin_name || core::LooksLikeNodeFrame2File(path);
 }
 
-core::MeasurementLog LoadMeasurementLog(const std::string& path, std::string* note) {
-  if (!IsLinkTrackFile(path)) return core::ReadMeasurementCsv(path);
+core::MeasurementLog LoadMeasurementLog(const std::string& path, std::string* note,
+                                        const core::InvalidRowOptions& invalid_rows, core::InvalidRowTally* tally) {
+  if (!IsLinkTrackFile(path)) return core::ReadMeasurementCsv(path, invalid_rows, tally);
   core::NodeFrame2StreamStats stats;
   core::MeasurementLog log = ReadLinkTrackLog(path, &stats);
   if (note != nullptr) {

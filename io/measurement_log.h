@@ -3,6 +3,7 @@
 // LinkTrack NodeFrame2 stream (a real tag's or `uwbsim generate --format linktrack`'s).
 #include <string>
 
+#include "core/csv.h"
 #include "core/measurement.h"
 
 namespace uwb::io {
@@ -14,10 +15,14 @@ bool IsLinkTrackFile(const std::string& path);
 // Reads `path` into a log.
 // - A LinkTrack file (IsLinkTrackFile) is decoded as a NodeFrame2 stream, with anchor positions from
 //   its sidecar `<path>.anchors.yaml` when present (io/linktrack_log.h). *note (optional) receives a
-//   one-line count of the frames read and skipped. A stream with no good frame gives an EMPTY log (not
-//   an error), so callers must handle zero rows; an empty file is an error.
-// - Anything else is read as a measurement CSV (core::ReadMeasurementCsv), which refuses zero rows.
+//   one-line count of the frames read and skipped. A stream with no intact frame is an error, as is an
+//   empty file.
+// - Anything else is read as a measurement CSV (core::ReadMeasurementCsv).
+// Either way the log has at least one row. `invalid_rows` and *tally (optional) apply to a CSV as in
+// core::ReadMeasurementCsv; a LinkTrack stream has its own frame checks and ignores them.
 // Throws core::InputError naming the file on bad input.
-core::MeasurementLog LoadMeasurementLog(const std::string& path, std::string* note = nullptr);
+core::MeasurementLog LoadMeasurementLog(const std::string& path, std::string* note = nullptr,
+                                        const core::InvalidRowOptions& invalid_rows = {},
+                                        core::InvalidRowTally* tally = nullptr);
 
 }  // namespace uwb::io

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/config_keys.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "io/internal/yaml_fields.h"
@@ -106,9 +107,9 @@ void ParseEntryKeys(const Context& c, const YAML::Node& node, const std::string&
         if (!replaced) e->sets.emplace_back(set_key, value);
       }
     } else {
-      c.Fail(kv.first, key,
-             std::string("unknown key, expected one of ") +
-                 (is_defaults ? "" : "scene, ") + "layouts, trajectories, seeds, duration_s, rate_hz, randomize, set");
+      std::vector<std::string> known = {"layouts", "trajectories", "seeds", "duration_s", "rate_hz", "randomize", "set"};
+      if (!is_defaults) known.insert(known.begin(), "scene");
+      core::RefuseUnknownKey(c.source, core::KeyOf(kv.first), where, known);
     }
   }
 }
@@ -139,7 +140,7 @@ Recipe ParseRecipe(const std::string& yaml_text, const std::string& source, cons
       runs = kv.second;
       have_runs = true;
     } else {
-      c.Fail(kv.first, name, "unknown key, expected one of version, defaults, runs");
+      core::RefuseUnknownKey(c.source, core::KeyOf(kv.first), "", {"version", "defaults", "runs"});
     }
   }
   if (!have_runs) core::ThrowInputError(source, "runs: expected a list of runs (missing required key)");

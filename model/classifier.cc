@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -12,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/text.h"
 
 namespace uwb::model {
@@ -307,8 +309,15 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
   }
   std::memcpy(mlp.params().data(), bytes.data() + pos, 4 * static_cast<size_t>(count));
   for (size_t i = 0; i < mlp.params().size(); ++i) {
-    if (!std::isfinite(mlp.params()[i])) {
+    const float w = mlp.params()[i];
+    if (!std::isfinite(w)) {
       core::ThrowInputError(where, "weight " + std::to_string(i) + " is not finite: expected finite float32 weights");
+    }
+    if (std::abs(w) > kMaxAbsWeight) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", w);
+      core::ThrowInputError(where, "weight " + std::to_string(i) + " is " + value +
+                                       ": expected |w| <= 1e4 (trained networks stay far below)");
     }
   }
   ModelProvenance provenance;
@@ -330,10 +339,13 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
       }
     }
   }
-  return Classifier(std::move(spec), std::move(standardizer), std::move(mlp), std::move(provenance));
+  Classifier classifier(std::move(spec), std::move(standardizer), std::move(mlp), std::move(provenance));
+  classifier.source_ = where;
+  return classifier;
 }
 
 Classifier Classifier::Load(const std::string& path) {
+  core::ThrowIfDirectory(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) core::ThrowInputError(path, std::string("cannot open model file: ") + std::strerror(errno));
   std::ostringstream ss;
@@ -359,6 +371,12 @@ std::vector<float> Classifier::PredictFeatures(const FeatureMatrix& x) const {
   // Large logs use both cores; a 9-anchor tick stays on the calling thread (no fork/join cost).
   mlp_.PredictParallel(xs.data.data(), x.rows, p.data(),
                        std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency()))));
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!std::isfinite(p[i])) {
+      core::ThrowInputError(source_, "P(LOS) of data row " + std::to_string(i + 1) +
+                                         " is not finite (the network overflows there), expected a probability in [0, 1]");
+    }
+  }
   return p;
 }
 

@@ -14,7 +14,7 @@ namespace uwb::model {
 
 // Where a model came from; stored in the model file and printed by `uwbsim classify`.
 struct ModelProvenance {
-  std::vector<std::string> training_data;  // source names of the training logs, in order
+  std::vector<std::string> training_data;  // per training log, in order: TrainingDataFingerprint text
   long training_rows = 0;                  // rows used for fitting (validation rows excluded)
   std::string train_options;               // "epochs=300 batch=64 lr=0.001 seed=1 threads=2 ..."
   double val_accuracy = -1.0;              // accuracy on the validation split at the kept epoch, -1 if none
@@ -45,7 +45,8 @@ class Classifier {
 
   // Reads a model file (format in model/README.md). Throws core::InputError naming the file and the
   // field when it cannot be opened, is truncated, fails its checksum, has another version, or is
-  // inconsistent (e.g. input width differs from the number of features).
+  // inconsistent (e.g. input width differs from the number of features), or has a weight that is not
+  // finite or above kMaxAbsWeight in magnitude.
   static Classifier Load(const std::string& path);
   // Writes the model file atomically (temporary file + rename). Throws core::InputError on I/O failure.
   void Save(const std::string& path) const;
@@ -68,7 +69,9 @@ class Classifier {
   RangeCheck CheckRanges(const FeatureMatrix& x) const;
 
   // P(LOS) for raw (unstandardized) feature rows laid out as FeatureMatrix (sample-major). Throws
-  // core::InputError for a NaN or inf value. Precondition: x.cols == feature_names().size().
+  // core::InputError for a NaN or inf value, and when the network's output is not finite (it overflowed):
+  // "<model file>: P(LOS) of data row 3 is not finite (the network overflows there), expected a probability
+  // in [0, 1]". Precondition: x.cols == feature_names().size().
   std::vector<float> PredictFeatures(const FeatureMatrix& x) const;
 
   // Feature names in the model's input order, e.g. {"rx", "fp", "rssd", "std"}.
@@ -77,12 +80,19 @@ class Classifier {
   const Standardizer& standardizer() const { return standardizer_; }
   const Mlp& mlp() const { return mlp_; }
   const ModelProvenance& provenance() const { return provenance_; }
+  // The file it was loaded from (Deserialize's `where`), or "model" for one built in memory.
+  const std::string& source() const { return source_; }
 
  private:
   FeatureSpec features_;
   Standardizer standardizer_;
   Mlp mlp_;
   ModelProvenance provenance_;
+  std::string source_ = "model";
 };
+
+// The largest weight magnitude a model file may hold. Trained networks stay within a few tens; a weight
+// near float32's limit (3e38) overflows the first layer into inf and the output into NaN.
+inline constexpr float kMaxAbsWeight = 1e4f;
 
 }  // namespace uwb::model

@@ -41,6 +41,7 @@ bool SweepOptions::IsValid(std::string* why) const {
 LabelledData SelectRows(const LabelledData& data, const std::vector<int>& rows) {
   LabelledData out;
   out.sources = data.sources;
+  out.fingerprints = data.fingerprints;
   out.x.cols = data.x.cols;
   out.x.rows = static_cast<int>(rows.size());
   out.x.data.reserve(rows.size() * static_cast<size_t>(data.x.cols));

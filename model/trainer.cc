@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
+#include <limits>
 #include <ctime>
 #include <cmath>
 #include <random>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/hash.h"
 #include "model/internal/dense_kernels.h"
 #include "model/internal/thread_pool.h"
 #include "model/standardizer.h"
@@ -92,6 +95,40 @@ void LabelledDataBuilder::Reserve(long rows) {
   data_.y.reserve(static_cast<size_t>(rows));
 }
 
+TrainingDataFingerprint::TrainingDataFingerprint(const core::MeasurementColumns& c) {
+  const std::pair<bool, const char*> columns[] = {{c.t_s, "t_s"},
+                                                  {c.anchor_id, "anchor_id"},
+                                                  {c.range_m, "range_m"},
+                                                  {c.rx_rssi_dbm, "rx_rssi_dbm"},
+                                                  {c.fp_rssi_dbm, "fp_rssi_dbm"},
+                                                  {c.range_std_m, "range_std_m"},
+                                                  {c.los, "los"}};
+  for (const auto& [present, name] : columns) {
+    if (present) columns_ += (columns_.empty() ? "" : ",") + std::string(name);
+  }
+  hash_ = core::Fnv1a64(columns_);
+}
+
+void TrainingDataFingerprint::AddValue(double v) {
+  if (std::isnan(v)) v = std::numeric_limits<double>::quiet_NaN();
+  char bytes[sizeof v];
+  std::memcpy(bytes, &v, sizeof v);  // x86-64 and aarch64 are little-endian
+  hash_ = core::Fnv1a64(std::string_view(bytes, sizeof bytes), hash_);
+}
+
+void TrainingDataFingerprint::Add(const core::Measurement& m, const core::GroundTruth& truth) {
+  // Absent columns hold the defaults on every row, so hashing all seven keeps this simple and exact.
+  for (double v : {m.t_s, static_cast<double>(m.anchor_id), m.range_m, m.rx_rssi_dbm, m.fp_rssi_dbm, m.range_std_m,
+                   static_cast<double>(truth.los)}) {
+    AddValue(v);
+  }
+  ++rows_;
+}
+
+std::string TrainingDataFingerprint::Text() const {
+  return "rows=" + std::to_string(rows_) + " columns=" + columns_ + " fnv1a64=" + core::Hex64(hash_);
+}
+
 void LabelledDataBuilder::KeepOnly(const std::vector<int>& keep) {
   UWB_CHECK(data_.sources.empty() && !keep_mode_);
   keep_mode_ = true;
@@ -107,6 +144,8 @@ void LabelledDataBuilder::BeginLog(const std::string& source, const core::Measur
   CheckLabelledColumns(source, columns, spec_);
   source_ = source.empty() ? "<log>" : source;
   data_.sources.push_back(source);
+  data_.fingerprints.emplace_back();
+  fingerprint_.emplace(columns);
   row_ = 0;
   first_row_ = data_.x.rows;
   log_first_seen_ = rows_seen_;
@@ -158,6 +197,7 @@ double LabelledDataBuilder::RecomputeStd(long row, const core::Measurement& m) {
 
 void LabelledDataBuilder::Add(const core::Measurement& m, const core::GroundTruth& truth) {
   UWB_CHECK(std_mode_ != StdMode::kReplay);
+  fingerprint_->Add(m, truth);
   double std_m = m.range_std_m;
   if (std_mode_ == StdMode::kRecompute) {
     std_m = RecomputeStd(row_, m);
@@ -249,6 +289,7 @@ bool LabelledDataBuilder::EndLog() {
   dt_tracker_.reset();
   dt_last_t_.clear();
   std_mode_ = StdMode::kNone;
+  data_.fingerprints.back() = fingerprint_->Text();
   return true;
 }
 
@@ -501,7 +542,7 @@ Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, c
   TrainResult* r = result != nullptr ? result : &local;
   Mlp mlp = TrainMlp(data.x, data.y, train, val, options, progress, r);
   ModelProvenance provenance;
-  provenance.training_data = data.sources;
+  provenance.training_data = data.fingerprints;
   provenance.training_rows = static_cast<long>(train.size());
   provenance.train_options = options.Describe();
   provenance.val_accuracy = r->val_accuracy;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <string>
 #include <vector>
@@ -57,7 +58,27 @@ using ProgressFn = std::function<void(const EpochStats&)>;
 struct LabelledData {
   FeatureMatrix x;                  // raw (unstandardized)
   std::vector<float> y;             // 1 LOS, 0 NLOS
-  std::vector<std::string> sources;  // log sources, in order
+  std::vector<std::string> sources;  // log sources, in order (for messages)
+  // Per log, in order: what the model file records as its training data, from the content alone
+  // (TrainingDataFingerprint), so the same data gives the same model bytes whatever its path.
+  std::vector<std::string> fingerprints;
+};
+
+// "rows=N columns=t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,range_std_m,los fnv1a64=<16 hex>": the
+// training columns a log has, its row count, and core::Fnv1a64 over those columns' values row by row
+// (float64 little-endian, every NaN as one pattern; the label as training saw it). A CSV and the same
+// table in memory give the same text.
+class TrainingDataFingerprint {
+ public:
+  explicit TrainingDataFingerprint(const core::MeasurementColumns& columns);
+  void Add(const core::Measurement& m, const core::GroundTruth& truth);
+  std::string Text() const;
+
+ private:
+  void AddValue(double v);
+  std::string columns_;
+  long rows_ = 0;
+  uint64_t hash_ = 0;
 };
 
 // Computes features (per log, so std windows never span two files) and labels. Throws core::InputError
@@ -105,6 +126,7 @@ class LabelledDataBuilder {
   [[noreturn]] void FailFeature(long row, int feature, double v) const;
 
   FeatureSpec spec_;
+  std::optional<TrainingDataFingerprint> fingerprint_;  // of the current log
   std::vector<int> kinds_;  // FeatureKind per column
   int std_col_ = -1;
   LabelledData data_;

@@ -369,7 +369,6 @@ class Runner {
     TrainJobOptions t;
     t.data = {los, nlos};
     t.file_labels = {1, 0};
-    t.source_names = {fs::path(los).filename().string(), fs::path(nlos).filename().string()};
     t.features.names = model::ResolveFeatureNames(plan_.config.FeatureSet(feature_set)->features, "features");
     t.train.hidden = model::ParseHidden(plan_.profile.hidden, "hidden");
     t.train.epochs = plan_.profile.epochs;

@@ -26,16 +26,12 @@ FramesReport Frames(const FramesOptions& options) {
   }
   std::string ids;
   for (int id : anchors) ids += (ids.empty() ? "" : " ") + std::to_string(id);
-  if (log.measurements.empty()) {
-    report.text += "0 rows\n";
-  } else {
-    char line[512];
-    std::snprintf(line, sizeof line, "%zu rows, anchors heard: %s; t_s %.3f .. %.3f; anchor positions: %s\n",
-                  log.measurements.size(), ids.c_str(), t_min, t_max,
-                  log.columns.anchor_position ? io::LinkTrackAnchorsPath(options.in).c_str()
-                                              : "none (no complete sidecar)");
-    report.text += line;
-  }
+  char line[512];
+  std::snprintf(line, sizeof line, "%zu rows, anchors heard: %s; t_s %.3f .. %.3f; anchor positions: %s\n",
+                log.measurements.size(), ids.c_str(), t_min, t_max,
+                log.columns.anchor_position ? io::LinkTrackAnchorsPath(options.in).c_str()
+                                            : "none (no complete sidecar)");
+  report.text += line;
   if (!options.out.empty()) {
     core::MeasurementCsvWriter writer(options.out);
     for (std::size_t i = 0; i < log.measurements.size(); ++i) writer.Write(log.measurements[i], log.truth[i]);

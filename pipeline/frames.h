@@ -16,7 +16,8 @@ struct FramesReport {
   long rows = 0;
 };
 
-// Throws core::InputError for an empty or unreadable stream or a bad anchor sidecar.
+// Throws core::InputError for an empty or unreadable stream, a stream with no intact frame (the error is
+// then the only output: its message carries the frame counts), or a bad anchor sidecar.
 FramesReport Frames(const FramesOptions& options);
 
 }  // namespace uwb::pipeline

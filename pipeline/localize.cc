@@ -59,14 +59,14 @@ bool LocalizeJobOptions::IsValid(std::string* why) const {
   localization::LocalizeOptions check = localize;
   if (!methods.empty()) check.methods = methods;
   if (check.solver.dims == 2 && std::isnan(check.tag_z_m)) check.tag_z_m = 0.0;
-  return check.IsValid(why);
+  return check.IsValid(why) && invalid_rows.IsValid(why);
 }
 
 LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("localize options", why);
   const bool have_model = !options.model.empty();
-  const core::MeasurementLog log = LoadLog(options.data, messages);
+  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows);
   const bool column = log.columns.p_los;
   localization::LocalizeOptions localize = options.localize;
   localize.methods = options.methods.empty() ? DefaultMethods(have_model || column) : options.methods;

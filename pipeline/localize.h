@@ -23,6 +23,7 @@ struct LocalizeJobOptions {
   std::string out;            // results CSV
   bool condition_column = false;
   std::string summary_json;   // optional: the table's statistics as JSON
+  core::InvalidRowOptions invalid_rows;
 
   bool IsValid(std::string* why) const;
 };

@@ -46,6 +46,15 @@ long EstimateCsvRows(const std::string& path) {
   return static_cast<long>(static_cast<double>(size) / (static_cast<double>(n) / static_cast<double>(lines)) * 1.02);
 }
 
+// The rows of a measurement CSV a read with `invalid_rows` keeps (without skipping, every record: the
+// read itself refuses a bad one).
+long CountValidRows(const std::string& path, core::MeasurementCsvScope scope, const core::InvalidRowOptions& invalid_rows) {
+  if (!invalid_rows.skip) return core::CsvReader(path).CountRemainingRecords();
+  core::MeasurementCsvCallbacks count;
+  count.row = [](const core::Measurement&, const core::GroundTruth&, double) {};
+  return core::ReadMeasurementCsvRows(path, count, scope, invalid_rows);
+}
+
 // The features and labels of every file, streamed: a measurement CSV goes row by row into the matrix
 // (no MeasurementLog is kept), a LinkTrack stream (small) is loaded whole. Every file's columns are
 // checked before any row is read, as model::BuildLabelledData does.
@@ -54,7 +63,7 @@ long EstimateCsvRows(const std::string& path) {
 // needs one, a first streamed pass over the same files fits it into *spec (and so into the model file).
 model::LabelledData LoadLabelled(const std::vector<std::string>& given, const std::vector<int>& file_labels,
                                  model::FeatureSpec* spec_in_out, long max_rows, uint64_t seed,
-                                 const Messages& messages) {
+                                 const core::InvalidRowOptions& invalid_rows, const Messages& messages) {
   if (given.empty()) core::ThrowInputError("data", "expected at least one file");
   const std::vector<std::string> paths = ExpandDatasetPaths(given);
   if (!file_labels.empty() && (file_labels.size() != given.size() || paths.size() != given.size())) {
@@ -78,7 +87,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
   long estimate = 0;
   for (size_t i = 0; i < paths.size(); ++i) {
     if (io::IsLinkTrackFile(paths[i])) {
-      linktrack[i] = LoadNonEmptyLog(paths[i], messages);
+      linktrack[i] = LoadLog(paths[i], messages, invalid_rows);
       model::CheckLabelledColumns(paths[i], linktrack[i].columns, column_check);
       estimate += static_cast<long>(linktrack[i].measurements.size());
     } else {
@@ -98,7 +107,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
         callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) {
           fitter.Add(m, labelled(i, g));
         };
-        core::ReadMeasurementCsvRows(paths[i], callbacks, scope);
+        core::ReadMeasurementCsvRows(paths[i], callbacks, scope, invalid_rows);
       }
     }
     fitter.Fit(core::JoinList(paths), &spec);
@@ -111,7 +120,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
     long n = 0;
     for (size_t i = 0; i < paths.size(); ++i) {
       n += io::IsLinkTrackFile(paths[i]) ? static_cast<long>(linktrack[i].measurements.size())
-                                         : core::CsvReader(paths[i]).CountRemainingRecords();
+                                         : CountValidRows(paths[i], scope, invalid_rows);
     }
     if (n > max_rows && n <= std::numeric_limits<int>::max()) {
       std::vector<int> keep = model::SubsampleIndices(static_cast<int>(n), max_rows, seed);
@@ -137,12 +146,14 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
       callbacks.row = [&](const core::Measurement& m, const core::GroundTruth& g, double) {
         builder.Add(m, labelled(i, g));
       };
-      core::ReadMeasurementCsvRows(paths[i], callbacks, scope);
+      core::InvalidRowTally dropped;
+      const long rows = core::ReadMeasurementCsvRows(paths[i], callbacks, scope, invalid_rows, &dropped);
+      WarnInvalidRows(dropped, rows + dropped.skipped(), paths[i], messages);
       if (!builder.EndLog()) {
         // Empty range_std_m fields: std is recomputed for the whole file, on a second read.
         core::MeasurementCsvCallbacks replay;
         replay.row = [&](const core::Measurement& m, const core::GroundTruth&, double) { builder.ReplayStd(m); };
-        core::ReadMeasurementCsvRows(paths[i], replay, scope);
+        core::ReadMeasurementCsvRows(paths[i], replay, scope, invalid_rows);
         builder.EndLog();
       }
     }
@@ -161,23 +172,28 @@ std::string DataSummary(const model::LabelledData& data, const model::FeatureSpe
 
 }  // namespace
 
-core::MeasurementLog LoadLog(const std::string& path, const Messages& messages) {
-  std::string note;
-  core::MeasurementLog log = io::LoadMeasurementLog(path, &note);
-  if (!note.empty()) messages.Note("uwbsim: " + note);
-  return log;
+void WarnInvalidRows(const core::InvalidRowTally& tally, long records, const std::string& path,
+                     const Messages& messages) {
+  if (tally.skipped() > 0) messages.Warn(tally.Summary(records, path));
 }
 
-core::MeasurementLog LoadNonEmptyLog(const std::string& path, const Messages& messages) {
-  core::MeasurementLog log = LoadLog(path, messages);
-  if (log.measurements.empty()) core::ThrowInputError(path, "no measurements in the file, expected at least one row");
+core::MeasurementLog LoadLog(const std::string& path, const Messages& messages,
+                             const core::InvalidRowOptions& invalid_rows, core::InvalidRowTally* dropped) {
+  std::string note;
+  core::InvalidRowTally local;
+  core::InvalidRowTally& tally = dropped != nullptr ? *dropped : local;
+  core::MeasurementLog log = io::LoadMeasurementLog(path, &note, invalid_rows, &tally);
+  if (!note.empty()) messages.Note("uwbsim: " + note);
+  WarnInvalidRows(tally, static_cast<long>(log.measurements.size()) + tally.skipped(), path, messages);
   return log;
 }
 
 // ---- features -----------------------------------------------------------------------------------
 
-FeaturesReport Features(const FeaturesOptions& options) {
-  const core::MeasurementLog log = LoadNonEmptyLog(options.data, {});
+FeaturesReport Features(const FeaturesOptions& options, const Messages& messages) {
+  std::string why;
+  if (!options.invalid_rows.IsValid(&why)) core::ThrowInputError("features options", why);
+  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows);
   model::RangingErrors(log);  // refuses a log without truth before any other work
   model::FeatureSpec spec;
   spec.std_window_s = options.std_window_s;
@@ -231,15 +247,15 @@ bool TrainJobOptions::IsValid(std::string* why) const {
     *why = "max_rows: expected >= 0 (0 = all rows)";
     return false;
   }
-  return features.IsValid(why) && train.IsValid(why);
+  return features.IsValid(why) && train.IsValid(why) && invalid_rows.IsValid(why);
 }
 
 TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("train options", why);
   model::FeatureSpec spec = options.features;
-  model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows, options.train.seed, messages);
-  if (!options.source_names.empty()) data.sources = options.source_names;
+  model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows, options.train.seed,
+                                            options.invalid_rows, messages);
   TrainReport report;
   report.data_summary = DataSummary(data, spec);
   messages.Note(report.data_summary);
@@ -266,9 +282,12 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
 
 SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
   std::string why;
-  if (!options.features.IsValid(&why) || !options.sweep.IsValid(&why)) core::ThrowInputError("sweep options", why);
+  if (!options.features.IsValid(&why) || !options.sweep.IsValid(&why) || !options.invalid_rows.IsValid(&why)) {
+    core::ThrowInputError("sweep options", why);
+  }
   model::FeatureSpec spec = options.features;
-  const model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows, options.sweep.train.seed, messages);
+  const model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows,
+                                                  options.sweep.train.seed, options.invalid_rows, messages);
   messages.Note(DataSummary(data, spec));
   SweepReport report;
   report.result = model::RunSweep(
@@ -324,8 +343,11 @@ std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& titl
 }
 
 ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages) {
+  std::string why;
+  if (!options.invalid_rows.IsValid(&why)) core::ThrowInputError("classify options", why);
   const model::Classifier clf = model::Classifier::Load(options.model);
-  const core::MeasurementLog log = LoadLog(options.data, messages);
+  core::InvalidRowTally dropped;
+  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows, &dropped);
   clf.CheckCompatible(log);
   const auto t0 = Clock::now();
   ClassifyReport report;
@@ -337,7 +359,7 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
   report.model_description = model::FormatHidden(clf.mlp().hidden()) + " MLP on " + model::JoinNames(clf.feature_names());
   std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
   if (!io::IsLinkTrackFile(options.data)) {
-    core::WriteFileAtomically(options.out, core::CsvWithAppendedColumn(options.data, "p_los", p, 6));
+    core::WriteFileAtomically(options.out, core::CsvWithAppendedColumn(options.data, "p_los", p, 6, dropped.lines()));
   } else {
     core::MeasurementCsvWriter writer(options.out, /*p_los_column=*/true);
     for (size_t i = 0; i < p.size(); ++i) writer.Write(log.measurements[i], log.truth[i], p[i]);

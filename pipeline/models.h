@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
+
 #include "model/features.h"
 #include "model/metrics.h"
 #include "model/sweep.h"
@@ -19,6 +21,7 @@ struct FeaturesOptions {
   std::vector<std::string> features;  // empty: every feature the file can provide
   double std_window_s = 0.5;
   std::string out;                    // optional CSV feature,spearman_rho,n
+  core::InvalidRowOptions invalid_rows;
 };
 
 struct FeaturesReport {
@@ -28,8 +31,9 @@ struct FeaturesReport {
   std::string table;                     // the human table, as `uwbsim features` prints it
 };
 
-// Throws core::InputError for a log without true ranges or a feature it cannot provide.
-FeaturesReport Features(const FeaturesOptions& options);
+// Throws core::InputError for a log without true ranges or a feature it cannot provide. The summary of
+// rows options.invalid_rows dropped goes to messages.warning.
+FeaturesReport Features(const FeaturesOptions& options, const Messages& messages = {});
 
 // ---- train --------------------------------------------------------------------------------------
 
@@ -41,10 +45,8 @@ struct TrainJobOptions {
   // Optional, one per data file (no dataset folders): 1 = every row of that recording is LOS, 0 = every row
   // NLOS (the paper labels its separate LOS / NLOS recordings as a whole), -1 = the rows' own labels.
   std::vector<int> file_labels;
-  // Optional, one per data file: the names the model file records as its training data instead of the
-  // paths (so a model trained on the same data in another folder has the same bytes).
-  std::vector<std::string> source_names;
   std::string out;                // model file
+  core::InvalidRowOptions invalid_rows;  // per CSV file (the share limit applies to each)
 
   bool IsValid(std::string* why) const;
 };
@@ -66,6 +68,7 @@ struct SweepJobOptions {
   long max_rows = 0;
   std::vector<int> file_labels;  // as TrainJobOptions::file_labels
   std::string out;  // optional CSV
+  core::InvalidRowOptions invalid_rows;
 };
 
 struct SweepReport {
@@ -80,7 +83,8 @@ SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_ep
 struct ClassifyOptions {
   std::string model;
   std::string data;
-  std::string out;  // the input rows plus p_los
+  std::string out;  // the input rows plus p_los (a dropped invalid row is left out)
+  core::InvalidRowOptions invalid_rows;
 };
 
 struct ClassifyReport {
@@ -107,10 +111,14 @@ void WarnOutsideTrainingRanges(const std::string& what, const model::Classifier&
 // The classification metrics block as `classify` prints it.
 std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& title);
 
-// Loads one log (io::LoadMeasurementLog); the LinkTrack frame count goes to messages as a note.
-core::MeasurementLog LoadLog(const std::string& path, const Messages& messages);
+// Loads one log (io::LoadMeasurementLog: never empty); the LinkTrack frame count goes to messages as a note,
+// the summary of the rows `invalid_rows` dropped (InvalidRowTally::Summary) as a warning. *dropped
+// (optional) receives those rows.
+core::MeasurementLog LoadLog(const std::string& path, const Messages& messages,
+                             const core::InvalidRowOptions& invalid_rows = {}, core::InvalidRowTally* dropped = nullptr);
 
-// LoadLog, refusing a log with no rows.
-core::MeasurementLog LoadNonEmptyLog(const std::string& path, const Messages& messages);
+// Warns (messages.warning) with tally.Summary when it dropped any row of `records`.
+void WarnInvalidRows(const core::InvalidRowTally& tally, long records, const std::string& path,
+                     const Messages& messages);
 
 }  // namespace uwb::pipeline

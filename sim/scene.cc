@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/config_keys.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "sim/trajectory.h"
@@ -104,16 +105,10 @@ std::string Metres(double v) {
   return buffer;
 }
 
-// Refuses a key of `node` (a map) that is not in `known`, naming the first one.
+// Refuses a key of `node` (a map) that is not in `known`, naming the first one (core/config_keys.h).
 void RefuseUnknownKeys(const Ctx& ctx, const YAML::Node& node, const std::string& field,
                        const std::vector<std::string>& known) {
-  if (!node.IsMap()) return;
-  for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
-    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-    ctx.Fail(item.first, field + (field.empty() ? "" : ".") + key,
-             "unknown key, expected " + core::JoinList(known, " or "));
-  }
+  core::RefuseUnknownKeysIn(ctx.source, node, field, known);
 }
 
 // The scene's material `name`: one of its own, else the built-in library's (appended to the scene's table
@@ -188,6 +183,8 @@ void ParseMaterials(const Ctx& ctx, const YAML::Node& root, const std::vector<Ma
 // A wall given either as a segment {from, to, thickness, height} or as a box {center, size, yaw}.
 Solid ParseWall(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& w,
                 const std::string& f) {
+  RefuseUnknownKeys(ctx, w, f, {"name", "material", "passable", "from", "to", "thickness", "height", "z", "center", "size",
+                                "yaw"});
   Solid s;
   s.shape = Solid::Shape::kBox;
   s.name = w["name"] ? ctx.String(w["name"], f + ".name") : f;
@@ -218,6 +215,7 @@ Solid ParseWall(const Ctx& ctx, Scene* scene, const std::vector<Material>& libra
 
 Solid ParseObstacle(const Ctx& ctx, Scene* scene, const std::vector<Material>& library, const YAML::Node& o,
                     const std::string& f) {
+  RefuseUnknownKeys(ctx, o, f, {"name", "type", "material", "passable", "center", "yaw", "size", "radius", "height"});
   Solid s;
   s.name = o["name"] ? ctx.String(o["name"], f + ".name") : f;
   const std::string type = ctx.String(ctx.Require(o, "type", f), f + ".type");
@@ -427,6 +425,11 @@ Trajectory ParseTrajectory(const Ctx& ctx, const YAML::Node& t, const std::strin
   Trajectory traj;
   traj.name = name;
   if (!t.IsMap()) ctx.Fail(t, f, "expected a map {waypoints, speed, loop?}");
+  if (force_loop) {
+    RefuseUnknownKeys(ctx, t, f, {"name", "radius", "height", "waypoints", "speed"});  // a person: always loops
+  } else {
+    RefuseUnknownKeys(ctx, t, f, {"waypoints", "sweep", "speed", "loop"});
+  }
   if (!force_loop && t["sweep"]) {
     if (t["waypoints"]) ctx.Fail(t["sweep"], f + ".sweep", "expected either waypoints or sweep, not both");
     traj.waypoints_W = ParseSweep(ctx, t["sweep"], f + ".sweep");
@@ -681,13 +684,17 @@ void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   }
 }
 
-// The YAML document of `text`; throws core::InputError "<source>:<line>: not valid YAML: ...".
+// The YAML document of `text`; throws core::InputError "<source>:<line>: not valid YAML: ..." or for a key
+// given twice in any mapping (core::RefuseDuplicateKeysIn).
 YAML::Node LoadYaml(const std::string& text, const std::string& source) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     ThrowInputError(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
   }
+  core::RefuseDuplicateKeysIn(source, root);
+  return root;
 }
 
 }  // namespace
@@ -863,6 +870,9 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
   const YAML::Node root = LoadYaml(yaml_text, source);
   const Ctx ctx{source};
   if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, walls, anchor_layouts, trajectories");
+  RefuseUnknownKeys(ctx, root, "", {"name", "materials", "walls", "obstacles", "racks", "anchor_layouts",
+                                    "default_layout", "robot_radius", "robot_height", "trajectories",
+                                    "default_trajectory", "zones", "people"});
   Scene scene;
   scene.source = source;
   scene.name = ctx.String(ctx.Require(root, "name", ""), "name");

@@ -1,5 +1,6 @@
 #include "io/internal/yaml_fields.h"
 
+#include "core/config_keys.h"
 #include "core/error.h"
 #include "core/text.h"
 
@@ -21,11 +22,14 @@ void YamlContext::Fail(const YAML::Node& node, const std::string& key, const std
 }
 
 YAML::Node LoadYaml(const YamlContext& c, const std::string& text) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     core::ThrowInputError(c.Where(e.mark.line >= 0 ? e.mark.line + 1 : 0), "invalid YAML: " + e.msg);
   }
+  core::RefuseDuplicateKeysIn(c.source, root);
+  return root;
 }
 
 std::string Scalar(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected) {

@@ -24,7 +24,8 @@ struct YamlContext {
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& what) const;
 };
 
-// Parses YAML text; throws "<source>:<line>: invalid YAML: ..." on a syntax error.
+// Parses YAML text; throws "<source>:<line>: invalid YAML: ..." on a syntax error, and
+// "<source>:<line>: duplicate key 'k' (first at line N)" for a key given twice in any mapping.
 YAML::Node LoadYaml(const YamlContext& c, const std::string& text);
 
 // A non-empty scalar, else "expected <expected>".

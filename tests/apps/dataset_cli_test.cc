@@ -83,7 +83,7 @@ TEST_P(DatasetCliRefuses, Exit2OneLineNothingWritten) {
 INSTANTIATE_TEST_SUITE_P(
     Table, DatasetCliRefuses,
     ::testing::Values(
-        BadInput{"UnknownKey", "runs:\n  - scene: office\n    seed: 3\n", "", "RECIPE:3: runs[0].seed: unknown key"},
+        BadInput{"UnknownKey", "runs:\n  - scene: office\n    seed: 3\n", "", "RECIPE:3: unknown key 'seed' in runs[0]"},
         BadInput{"NoSuchScene", "runs:\n  - scene: office\n  - scene: warehouse\n", "",
                  "RECIPE:3: runs[1].scene: 'warehouse': "},
         BadInput{"ReversedSeeds", "runs:\n  - {scene: office, seeds: [5, 1]}\n", "",

@@ -88,7 +88,7 @@ TEST_P(ExperimentCliRefuses, Exit2OneLineNothingWritten) {
 INSTANTIATE_TEST_SUITE_P(
     Table, ExperimentCliRefuses,
     ::testing::Values(
-        BadInput{"UnknownKey", "seeds: 3\n", "", "CONFIG:1: seeds: unknown key"},
+        BadInput{"UnknownKey", "seeds: 3\n", "", "CONFIG:1: unknown key 'seeds' in the top level"},
         BadInput{"UnknownProfile", "", "--profile fast", "no profile 'fast'"},
         BadInput{"NoSuchLayout",
                  "profiles: {tiny: {epochs: 1}}\n"

@@ -167,7 +167,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "DIR/plan.yaml:5: anchor_layouts.plan[2].id: duplicate anchor id 1"},
         BadInput{"MalformedAnchorsFile", "--scene office --anchors-file DIR/plan.yaml",
                  "anchor_layouts:\n  plan:\n    - {id: 0, position: [4.6, 0.6, 2.8]}\n    - {id: 1, posiiton: [11.4, 0.6, 2.8]}\n",
-                 "DIR/plan.yaml:4: anchor_layouts.plan[1].posiiton: unknown key"},
+                 "DIR/plan.yaml:4: unknown key 'posiiton' in anchor_layouts.plan[1]"},
         BadInput{"AnchorsFileForAnotherScene", "--scene lobby --anchors-file DIR/plan.yaml",
                  "scene: office\nanchor_layouts:\n  plan:\n    - {id: 0, position: [4.6, 0.6, 2.8]}\n",
                  "DIR/plan.yaml:1: scene: the layout is planned for scene 'office', expected 'lobby'"}),

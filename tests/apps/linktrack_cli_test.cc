@@ -40,14 +40,14 @@ TEST_F(FramesCommand, CountsFramesAndWritesTheRowsAsCsv) {
   EXPECT_NE(csv.find("\n0.400,1,2.500,-80.5,-89.0,8.5,"), std::string::npos) << csv;
 }
 
-TEST_F(FramesCommand, PureGarbageExitsZeroWithZeroRowsAndASkipCount) {
-  const std::string in = dir_ + "/garbage.bin";
+TEST_F(FramesCommand, PureGarbageExitsTwoWithOneLineCarryingTheSkipCountAndWritesNothing) {
+  const std::string in = dir_ + "/garbage.bin", out = dir_ + "/garbage.csv";
   testing::WriteFile(in, Garbage(9, 5000));
   std::string output;
-  ASSERT_EQ(Run("frames --in " + Quote(in), &output), 0) << output;
-  EXPECT_NE(output.find("0 frames read"), std::string::npos) << output;
-  EXPECT_NE(output.find("5000 of 5000 bytes skipped"), std::string::npos) << output;
-  EXPECT_NE(output.find("0 rows"), std::string::npos) << output;
+  ASSERT_EQ(Run("frames --in " + Quote(in) + " --out " + Quote(out), &output), 2) << output;
+  EXPECT_EQ(output, "uwbsim: error: " + in + ": no intact NodeFrame2 frame with a range (0 frames read, 0 rejected (0 bad "
+                    "length, 0 bad checksum, 0 truncated), 5000 of 5000 bytes skipped), expected at least one\n");
+  EXPECT_FALSE(testing::FileExists(out));
 }
 
 // Table: bad input and a piece of the one-line error it must give, with exit code 2.

@@ -66,7 +66,11 @@ TEST(EstimatesCsv, RefusesMalformedFiles) {
       {header + "0,nwls,1,2,0,fine,3,0.1\n", ":2: column 'status': expected ok, too_few_anchors"},
       {header + "0,nwls,,,,ok,3,\n", ":2: columns 'x,y,z': expected a position on an 'ok' row"},
       {header + "0,nwls,1,2,0,degenerate,3,\n", "expected empty fields on a 'degenerate' row"},
-      {header + "0,nwls,1,2,0,ok,3,-1\n", "column 'error_m': expected >= 0"},
+      {header + "0,nwls,1,2,0,ok,3,-1\n", ":2: column 'error_m': expected a value in [0, 1e6] m, got '-1'"},
+      {header + "0,nwls,1,2,0,ok,3,inf\n", ":2: column 'error_m': expected a finite number, got 'inf'"},
+      {header + "0,nwls,1e308,2,0,ok,3,0.1\n", ":2: column 'x': expected a value in [-1e5, 1e5] m, got '1e308'"},
+      {header + "0,nwls,1,2,0,ok,-1,0.1\n", ":2: column 'n_anchors': expected a count in [0, 1000000], got '-1'"},
+      {header + "-5,nwls,1,2,0,ok,3,0.1\n", ":2: column 't_s': expected a value in [0, 1e10] s, got '-5'"},
       {header + "0,nwls,1,two,0,ok,3,0.1\n", "expected a finite number"},
       {header, "expected at least one result row"},
       {header + "0,NWLS,1,2,0,ok,3,0.1\n", ":2: column 'method': expected one of nwls"},  // names are exact

@@ -177,8 +177,38 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCsv{"short_row", "t_s,range_m\n0\n", "expected 2 fields"},
                       BadCsv{"bad_label", "range_m,los\n1,2\n", "column 'los': expected 0 or 1"},
                       BadCsv{"bad_condition", "range_m,condition\n1,foggy\n", "column 'condition'"},
-                      BadCsv{"partial_xyz", "range_m,anchor_x,anchor_y\n1,2,3\n", "expected all three or none"}),
+                      BadCsv{"partial_xyz", "range_m,anchor_x,anchor_y\n1,2,3\n", "expected all three or none"},
+                      BadCsv{"huge_tag_x", "range_m,tag_x,tag_y,tag_z\n1,0,0,0\n1,1e308,0,0\n",
+                             ":3: column 'tag_x': expected a value in [-1e5, 1e5] m, got '1e308'"},
+                      BadCsv{"huge_anchor_z", "range_m,anchor_x,anchor_y,anchor_z\n1,0,0,-100001\n",
+                             ":2: column 'anchor_z': expected a value in [-1e5, 1e5] m, got '-100001'"},
+                      BadCsv{"huge_refl_y", "range_m,refl_x,refl_y,refl_z\n1,0,2e5,0\n",
+                             ":2: column 'refl_y': expected a value in [-1e5, 1e5] m, got '2e5'"},
+                      BadCsv{"very_negative_range", "range_m\n-1000.5\n",
+                             ":2: column 'range_m': expected a value in [-1e3, 1e5] m, got '-1000.5'"},
+                      BadCsv{"positive_power", "range_m,rx_rssi_dbm\n1,3\n",
+                             ":2: column 'rx_rssi_dbm': expected a value in [-150, 0] dBm, got '3'"},
+                      BadCsv{"tiny_power", "range_m,fp_rssi_dbm\n1,-151\n",
+                             ":2: column 'fp_rssi_dbm': expected a value in [-150, 0] dBm, got '-151'"},
+                      BadCsv{"negative_std", "range_m,range_std_m\n1,-0.1\n",
+                             ":2: column 'range_std_m': expected a value in [0, 1e5] m, got '-0.1'"},
+                      BadCsv{"negative_true_range", "range_m,true_range_m\n1,-2\n",
+                             ":2: column 'true_range_m': expected a value in [0, 1e5] m, got '-2'"},
+                      BadCsv{"negative_time", "t_s,range_m\n-1,1\n",
+                             ":2: column 't_s': expected a value in [0, 1e10] s, got '-1'"}),
     [](const ::testing::TestParamInfo<BadCsv>& info) { return std::string(info.param.name); });
+
+TEST(MeasurementCsv, AcceptsTheEdgesOfEveryRange) {
+  const std::string path = testing::MakeTempDir() + "/edges.csv";
+  testing::WriteFile(path, "t_s,range_m,rx_rssi_dbm,fp_rssi_dbm,range_std_m,anchor_x,anchor_y,anchor_z\n"
+                           "0,-1000,-150,0,0,-1e5,1e5,0\n"
+                           "1e10,1e5,0,-150,1e5,0,0,0\n");
+  const MeasurementLog log = ReadMeasurementCsv(path);
+  ASSERT_EQ(log.measurements.size(), 2u);
+  EXPECT_DOUBLE_EQ(log.measurements[0].range_m, -1000.0);
+  EXPECT_DOUBLE_EQ(log.measurements[0].p_WA.x(), -1e5);
+  EXPECT_DOUBLE_EQ(log.measurements[1].t_s, 1e10);
+}
 
 TEST(MeasurementCsv, ReadsRealEwineFile) {
   UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", "reading the real eWINE file");

@@ -67,8 +67,11 @@ std::string Replace(std::string s, const std::string& from, const std::string& t
 TEST(ExperimentConfig, RefusesBadConfigsNamingLineAndKey) {
   const std::string m = kMinimal;
   const BadConfig cases[] = {
-      {"unknown top key", m + "colour: red\n", "x.yaml:10: colour: unknown key"},
-      {"unknown profile key", Replace(m, "epochs: 1", "epochz: 1"), "profiles.quick.epochz: unknown key"},
+      {"unknown top key", m + "colour: red\n", "x.yaml:10: unknown key 'colour' in the top level; expected one of: version, seed,"},
+      {"unknown profile key", Replace(m, "epochs: 1", "epochz: 1"), "unknown key 'epochz' in profiles.quick; expected one of: "},
+      {"duplicate test", m + "tests: {u: {scene: office, trajectory: test}}\n", "x.yaml:10: duplicate key 'tests' (first at line 4)"},
+      {"duplicate profile", Replace(m, "profiles: {quick: {", "profiles: {quick: {epochs: 2}, quick: {"),
+       "x.yaml:1: duplicate key 'quick' (first at line 1)"},
       {"bad epochs", Replace(m, "epochs: 1", "epochs: many"), "profiles.quick.epochs: expected an integer"},
       {"zero duration", Replace(m, "train_duration_s: 10", "train_duration_s: 0"), "train_duration_s: expected seconds > 0"},
       {"missing nlos", Replace(m, ", nlos: train_nlos", ""), "training.office.nlos: missing required key"},

@@ -154,16 +154,31 @@ TEST(LinkTrackLog, EmptyFileIsAnErrorNamingTheFile) {
   EXPECT_THROW(ReadLinkTrackLog(path + ".missing"), InputError);
 }
 
-TEST(LinkTrackLog, GarbageFileGivesAnEmptyLogAndTheSkipCount) {
+TEST(LinkTrackLog, GarbageFileIsAnInputErrorCarryingTheSkipCount) {
   const std::string path = testing::MakeTempDir() + "/garbage.bin";
   std::mt19937 rng(3);
   testing::WriteFile(path, Garbage(&rng, 4096));
   NodeFrame2StreamStats stats;
-  const MeasurementLog log = ReadLinkTrackLog(path, &stats);
-  EXPECT_TRUE(log.measurements.empty());
-  EXPECT_TRUE(log.truth.empty());
+  try {
+    ReadLinkTrackLog(path, &stats);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(path + ": no intact NodeFrame2 frame with a range (0 frames read, ", 0), 0u) << what;
+    EXPECT_NE(what.find("4096 of 4096 bytes skipped), expected at least one"), std::string::npos) << what;
+  }
   EXPECT_EQ(stats.frames_read, 0);
   EXPECT_EQ(stats.bytes_skipped, 4096);
+}
+
+TEST(LinkTrackLog, DirectoryIsAnInputErrorSayingSo) {
+  const std::string dir = testing::MakeTempDir();
+  try {
+    ReadLinkTrackLog(dir);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), (dir + ": is a directory, expected a file").c_str());
+  }
 }
 
 // Table: a malformed sidecar and a piece of the message it must produce.
@@ -184,6 +199,9 @@ TEST(LinkTrackAnchors, BadSidecarRaisesInputErrorNamingFileAndField) {
       {"anchors:\n  - {id: 300, p_WA: [0, 0, 0]}\n", "0..255"},
       {"anchors:\n  - {id: 1, p_WA: [0, 0, 0]}\n  - {id: 1, p_WA: [1, 0, 0]}\n", "duplicate"},
       {"anchors: [\n", "invalid YAML"},
+      {"format: uwbsim-linktrack-anchors\nformat: other\nanchors: []\n", ":2: duplicate key 'format' (first at line 1)"},
+      {"anchors: []\nformta: x\n", ":2: unknown key 'formta' in the top level; expected one of: format, version, frame, anchors"},
+      {"anchors:\n  - {id: 1, p_WA: [0, 0, 0], pos: 1}\n", ":2: unknown key 'pos' in anchors[0]; expected one of: id, p_WA"},
   };
   const std::string dir = testing::MakeTempDir();
   int i = 0;

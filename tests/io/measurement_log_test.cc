@@ -40,11 +40,25 @@ TEST(LoadMeasurementLog, HeaderBytesMakeAFrameFileWhateverItsName) {
   EXPECT_EQ(LoadMeasurementLog(path).measurements.size(), 3u);
 }
 
-TEST(LoadMeasurementLog, GarbageBinGivesAnEmptyLogNotAnError) {
+TEST(LoadMeasurementLog, GarbageBinIsAnInputErrorLikeAnEmptyCsv) {
   const std::string path = testing::MakeTempDir() + "/garbage.bin";
   testing::WriteFile(path, RandomBytes(1, 2000));
-  const core::MeasurementLog log = LoadMeasurementLog(path);
-  EXPECT_TRUE(log.measurements.empty());
+  try {
+    LoadMeasurementLog(path);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": no intact NodeFrame2 frame with a range (", 0), 0u) << e.what();
+  }
+}
+
+TEST(LoadMeasurementLog, DirectoryIsAnInputErrorSayingSo) {
+  const std::string dir = testing::MakeTempDir();
+  try {
+    LoadMeasurementLog(dir);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_STREQ(e.what(), (dir + ": is a directory, expected a file").c_str());
+  }
 }
 
 TEST(LoadMeasurementLog, EmptyBinIsAnInputErrorNamingTheFile) {

@@ -87,9 +87,11 @@ TEST_P(RecipeRefuses, WithFileLineAndKey) {
 INSTANTIATE_TEST_SUITE_P(
     Table, RecipeRefuses,
     ::testing::Values(
-        BadRecipe{"UnknownTopKey", "runs: [{scene: office}]\nsedes: 3\n", "r.yaml:2: sedes: unknown key"},
-        BadRecipe{"UnknownRunKey", "runs:\n  - scene: office\n    trajectory: test\n", "r.yaml:3: runs[0].trajectory: unknown key"},
-        BadRecipe{"UnknownDefaultsKey", "defaults: {scene: office}\nruns: [{scene: office}]\n", "r.yaml:1: defaults.scene: unknown key"},
+        BadRecipe{"UnknownTopKey", "runs: [{scene: office}]\nsedes: 3\n", "r.yaml:2: unknown key 'sedes' in the top level; expected one of: version, defaults, runs"},
+        BadRecipe{"UnknownRunKey", "runs:\n  - scene: office\n    trajectory: test\n", "r.yaml:3: unknown key 'trajectory' in runs[0]; expected one of: scene, layouts, trajectories, seeds,"},
+        BadRecipe{"DuplicateTopKey", "runs: [{scene: office}]\nruns: [{scene: lobby}]\n", "r.yaml:2: duplicate key 'runs' (first at line 1)"},
+        BadRecipe{"DuplicateRunKey", "runs:\n  - scene: office\n    seeds: 1\n    seeds: 2\n", "r.yaml:4: duplicate key 'seeds' (first at line 3)"},
+        BadRecipe{"UnknownDefaultsKey", "defaults: {scene: office}\nruns: [{scene: office}]\n", "r.yaml:1: unknown key 'scene' in defaults; expected one of: layouts, trajectories,"},
         BadRecipe{"ReversedSeeds", "runs:\n  - scene: office\n    seeds: [5, 1]\n", "r.yaml:3: runs[0].seeds: expected [first, last] with first <= last, got a reversed range [5, 1]"},
         BadRecipe{"EmptySeeds", "runs:\n  - scene: office\n    seeds: []\n", "r.yaml:3: runs[0].seeds: expected a seed or an inclusive range"},
         BadRecipe{"NegativeSeed", "runs:\n  - {scene: office, seeds: -2}\n", "r.yaml:2: runs[0].seeds: expected a non-negative integer"},

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 #include <functional>
 
 #include "core/error.h"
@@ -13,8 +14,9 @@
 namespace uwb::model {
 namespace {
 
-Classifier SmallModel(const std::vector<std::string>& features = {"rx", "fp", "rssd", "std"}) {
-  const core::MeasurementLog log = testing::SeparableLog(600, 1);
+Classifier SmallModel(const std::vector<std::string>& features = {"rx", "fp", "rssd", "std"},
+                      const std::string& source = "separable.csv") {
+  const core::MeasurementLog log = testing::SeparableLog(600, 1, source);
   FeatureSpec spec;
   spec.names = features;
   const LabelledData data = BuildLabelledData({log}, spec);
@@ -25,20 +27,7 @@ Classifier SmallModel(const std::vector<std::string>& features = {"rx", "fp", "r
   return TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
 }
 
-// Recomputes the trailing CRC so that an edited header reaches the semantic checks.
-std::string Reseal(std::string bytes) {
-  bytes.resize(bytes.size() - 15);
-  // Reuse the writer's CRC by round-tripping through a file with a known-good tail is not possible, so
-  // compute CRC-32 here (same polynomial as zlib).
-  uint32_t crc = 0xFFFFFFFFu;
-  for (unsigned char c : bytes) {
-    crc ^= c;
-    for (int k = 0; k < 8; ++k) crc = (crc & 1) ? 0xEDB88320u ^ (crc >> 1) : crc >> 1;
-  }
-  char tail[32];
-  std::snprintf(tail, sizeof(tail), "crc32 %08x\n", crc ^ 0xFFFFFFFFu);
-  return bytes + tail;
-}
+using testing::Reseal;
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
   const size_t at = s.find(from);
@@ -57,7 +46,11 @@ TEST(ModelFile, RoundTripGivesIdenticalBytesAndPredictions) {
   EXPECT_EQ(loaded.feature_names(), model.feature_names());
   EXPECT_EQ(loaded.standardizer().mean, model.standardizer().mean);
   EXPECT_EQ(loaded.mlp().params(), model.mlp().params());
-  EXPECT_EQ(loaded.provenance().training_data, std::vector<std::string>{"separable.csv"});
+  ASSERT_EQ(loaded.provenance().training_data.size(), 1u);
+  EXPECT_EQ(loaded.provenance().training_data[0].rfind(
+                "rows=600 columns=t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,los fnv1a64=", 0),
+            0u)
+      << loaded.provenance().training_data[0];
   EXPECT_EQ(loaded.provenance().training_rows, 480);
   const core::MeasurementLog test = testing::SeparableLog(300, 99);
   EXPECT_EQ(loaded.PredictLos(test), model.PredictLos(test));
@@ -128,11 +121,28 @@ TEST(ModelFile, RangeCompensatedModelCarriesItsLosLawsAndPaperModelsDoNot) {
 TEST(ModelFile, HeaderIsSelfDescribing) {
   const std::string bytes = SmallModel({"rssd", "rx"}).Serialize();
   for (const char* field : {"uwbsim-nlos-model\nversion: 1\n", "architecture: mlp\n", "layers: 2,12,8,1\n",
-                            "features: rssd,rx\n", "norm_mean: ", "norm_std: ", "training_data: separable.csv\n",
+                            "features: rssd,rx\n", "norm_mean: ", "norm_std: ", "training_data: rows=600 columns=",
                             "weights: 149\n", "end_header\n"}) {
     EXPECT_NE(bytes.find(field), std::string::npos) << field;
   }
   EXPECT_EQ(bytes.compare(bytes.size() - 15, 6, "crc32 "), 0);
+}
+
+// The model file names its training data by content: the same rows under another name give the same
+// bytes, and one changed value gives other bytes.
+TEST(ModelFile, TrainingDataIsRecordedByContentNotByName) {
+  const std::string bytes = SmallModel().Serialize();
+  EXPECT_EQ(SmallModel({"rx", "fp", "rssd", "std"}, "/elsewhere/../other name.csv").Serialize(), bytes);
+  EXPECT_EQ(bytes.find("separable.csv"), std::string::npos);
+  core::MeasurementLog changed = testing::SeparableLog(600, 1);
+  changed.measurements[599].range_m += 0.001;
+  FeatureSpec spec;
+  spec.names = {"rx", "fp", "rssd", "std"};
+  const LabelledData data = BuildLabelledData({changed}, spec);
+  ASSERT_EQ(data.fingerprints.size(), 1u);
+  const LabelledData same = BuildLabelledData({testing::SeparableLog(600, 1)}, spec);
+  EXPECT_NE(data.fingerprints[0], same.fingerprints[0]);
+  EXPECT_EQ(data.fingerprints[0].substr(0, 30), same.fingerprints[0].substr(0, 30));
 }
 
 struct BadFile {
@@ -193,6 +203,14 @@ TEST(ModelFile, BadFilesAreRejectedWithClearMessages) {
        "std[0]"},
       {"missing field", [](const std::string& s) { return Reseal(Replace(s, "std_window_s: ", "std_window: ")); },
        "missing header field 'std_window_s'"},
+      {"absurd weight",
+       [&](const std::string& s) {
+         std::string t = s;
+         const float huge = 3e38f;
+         std::memcpy(t.data() + header_end + 4 * 7, &huge, 4);
+         return Reseal(t);
+       },
+       "bad.uwbmodel: weight 7 is 3e+38: expected |w| <= 1e4 (trained networks stay far below)"},
   };
   for (const BadFile& row : table) {
     const std::string bytes = row.mutate(good);
@@ -204,6 +222,21 @@ TEST(ModelFile, BadFilesAreRejectedWithClearMessages) {
       EXPECT_NE(what.find(row.error), std::string::npos) << row.name << ": " << what;
       EXPECT_EQ(what.rfind("bad.uwbmodel", 0), 0u) << row.name << ": " << what;
     }
+  }
+}
+
+// Weights within the file's bound can still overflow on extreme inputs: the output is checked too.
+TEST(ModelFile, OverflowingNetworkIsRefusedNamingTheModelAndTheFirstRow) {
+  const Classifier small = SmallModel();
+  Mlp mlp = small.mlp();
+  for (size_t i = 0; i < mlp.params().size(); ++i) mlp.params()[i] = i % 2 ? 3e38f : -3e38f;
+  const Classifier huge(small.features(), small.standardizer(), mlp, small.provenance());
+  try {
+    huge.PredictLos(testing::SeparableLog(30, 5));
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_STREQ(e.what(), "model: P(LOS) of data row 1 is not finite (the network overflows there), expected a "
+                           "probability in [0, 1]");
   }
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Small in-memory logs for the model tests.
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -31,6 +33,20 @@ inline core::MeasurementLog SeparableLog(int n, uint64_t seed, const std::string
     log.truth.push_back(g);
   }
   return log;
+}
+
+// Recomputes a model file's trailing CRC so that an edited header or payload reaches the semantic checks.
+inline std::string Reseal(std::string bytes) {
+  bytes.resize(bytes.size() - 15);
+  // CRC-32 computed here (same polynomial as zlib): a known-good tail cannot be reused.
+  uint32_t crc = 0xFFFFFFFFu;
+  for (unsigned char c : bytes) {
+    crc ^= c;
+    for (int k = 0; k < 8; ++k) crc = (crc & 1) ? 0xEDB88320u ^ (crc >> 1) : crc >> 1;
+  }
+  char tail[32];
+  std::snprintf(tail, sizeof(tail), "crc32 %08x\n", crc ^ 0xFFFFFFFFu);
+  return bytes + tail;
 }
 
 }  // namespace uwb::model::testing

@@ -8,6 +8,7 @@
 #include "core/text.h"
 #include "model/sweep.h"
 #include "pipeline/generate.h"
+#include "tests/pipeline/tiny_model.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::pipeline {
@@ -106,6 +107,29 @@ namespace {
 // Train streams CSV rows into the feature matrix (no MeasurementLog kept): the model must be the one the
 // whole-log path gives, also for a range_std_m column with an empty field (std recomputed on a second
 // read of the file) and with --max-rows.
+// The model records its data by content (issue 13, item 15): the same files spelt relative or absolute,
+// or copied to another folder under another name, give the same model bytes.
+TEST(Train, ModelBytesDoNotDependOnHowTheDataPathIsSpelt) {
+  const std::string dir = testing::MakeTempDir();
+  testing_util::GenerateOfficeTrainingRuns(dir, 2.0, 1);
+  testing::WriteFile(dir + "/copy of nlos.csv", testing::ReadFile(dir + "/nlos.csv"));
+  auto train = [&](const std::vector<std::string>& data, const std::string& out) {
+    TrainJobOptions t;
+    t.data = data;
+    t.features.names = {"rx", "fp", "rssd"};
+    t.train.hidden = {4};
+    t.train.epochs = 1;
+    t.out = out;
+    Train(t, nullptr);
+    return testing::ReadFile(out);
+  };
+  const std::string a = train({dir + "/los.csv", dir + "/nlos.csv"}, dir + "/a.uwbmodel");
+  const std::string b = train({dir + "/./../" + dir.substr(dir.rfind('/') + 1) + "/los.csv", dir + "/copy of nlos.csv"},
+                              dir + "/b.uwbmodel");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a.find(dir), std::string::npos) << "no path in the model file";
+}
+
 TEST(Train, StreamedCsvGivesTheWholeLogModel) {
   const std::string dir = testing::MakeTempDir();
   GenerateOptions g;

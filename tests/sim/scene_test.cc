@@ -171,7 +171,28 @@ TEST_P(SceneLoaderBad, RejectsWithFileFieldAndExpectation) {
 INSTANTIATE_TEST_SUITE_P(
     Table, SceneLoaderBad,
     ::testing::Values(
-        BadScene{"missing_name", "name: box_room", "title: box_room", "name: missing required field"},
+        BadScene{"missing_name", "name: box_room\n", "", "name: missing required field"},
+        // Issue 13, item 11: a misspelt or unknown key, and a key given twice, are errors naming the line.
+        BadScene{"misspelt_top_level_key", "name: box_room", "name: box_room\ndefault_trajectroy: square",
+                 "bad.yaml:3: unknown key 'default_trajectroy' in the top level; expected one of: name, materials, "
+                 "walls, obstacles, racks, anchor_layouts, default_layout, robot_radius, robot_height, trajectories, "
+                 "default_trajectory, zones, people"},
+        BadScene{"bogus_top_level_key", "name: box_room", "name: box_room\nbogus_key: 1", "bad.yaml:3: unknown key 'bogus_key' in the top level"},
+        BadScene{"misspelt_wall_key", "thickness: 0.2, height: 3.0", "thickness: 0.2, thicknes: 0.3, height: 3.0",
+                 "bad.yaml:7: unknown key 'thicknes' in walls[0]; expected one of: name, material, passable, from, to, "
+                 "thickness, height, z, center, size, yaw"},
+        BadScene{"unknown_obstacle_key", "type: box, center", "type: box, colour: red, center",
+                 "bad.yaml:11: unknown key 'colour' in obstacles[1]"},
+        BadScene{"unknown_trajectory_key", "speed: 0.5, loop: true", "speed: 0.5, loop: true, lopp: false",
+                 "bad.yaml:19: unknown key 'lopp' in trajectories.square; expected one of: waypoints, sweep, speed, loop"},
+        BadScene{"person_loop_is_not_a_choice", "speed: 1.0}", "speed: 1.0, loop: false}",
+                 "bad.yaml:21: unknown key 'loop' in people[0]; expected one of: name, radius, height, waypoints, speed"},
+        BadScene{"duplicate_trajectory", "  square: {waypoints", "  square: {waypoints: [[2, 2], [8, 2]], speed: 1}\n  square: {waypoints",
+                 "bad.yaml:20: duplicate key 'square' (first at line 19)"},
+        BadScene{"duplicate_material", "  human: {", "  concrete: {relative_permittivity: 6}\n  human: {",
+                 "bad.yaml:5: duplicate key 'concrete' (first at line 4)"},
+        BadScene{"duplicate_wall_field", "thickness: 0.2, height", "thickness: 0.2, thickness: 0.4, height",
+                 "bad.yaml:7: duplicate key 'thickness' (first at line 7)"},
         BadScene{"missing_thickness", "thickness: 0.2, ", "", "walls[0].thickness: missing required field"},
         BadScene{"negative_thickness", "thickness: 0.2", "thickness: -0.2", "walls[0].thickness: expected a positive number, got '-0.2'"},
         BadScene{"unknown_material", "radius: 0.3, height: 3.0, material: concrete", "radius: 0.3, height: 3.0, material: cheese",
@@ -181,8 +202,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "bad.yaml:5: materials.cardboard.attenuation_db_per_m: missing required field ('cardboard' is not a built-in "
                  "material"},
         BadScene{"material_unknown_key", "concrete: {relative_permittivity: 5.24,", "concrete: {permittivity: 5.24,",
-                 "materials.concrete.permittivity: unknown key, expected relative_permittivity or attenuation_db_per_m or "
-                 "reflection_loss_db or color"},
+                 "unknown key 'permittivity' in materials.concrete; expected one of: relative_permittivity, "
+                 "attenuation_db_per_m, reflection_loss_db, color"},
         BadScene{"material_override_out_of_range", "concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 97.6, ",
                  "concrete: {relative_permittivity: 0.5, ", "materials.concrete.relative_permittivity: expected a number >= 1"},
         BadScene{"materials_not_a_map", "materials:\n", "materials: [concrete]\nmaterials_were:\n", "materials: expected a map of name: {...}"},
@@ -244,7 +265,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"zone_neither_shape", "people:", "zones:\n  - {name: a}\npeople:",
                  "zones[0]: zone 'a': expected exactly one of rect"},
         BadScene{"zone_unknown_key", "people:", "zones:\n  - {name: a, rectangle: [[0, 0], [1, 1]]}\npeople:",
-                 "zones[0].rectangle: unknown key, expected name or rect or polygon"},
+                 "unknown key 'rectangle' in zones[0]; expected one of: name, rect, polygon"},
         BadScene{"zone_without_name", "people:", "zones:\n  - {rect: [[0, 0], [1, 1]]}\npeople:",
                  "zones[0].name: missing required field"},
         BadScene{"zone_bad_vertex", "people:", "zones:\n  - {name: a, polygon: [[0, 0], [1, 0], [1]]}\npeople:",
@@ -270,7 +291,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"rack_same_ends", "trajectories:", "racks:\n  - {from: [6, 5], to: [6, 5], depth: 1.0, height: 2.0}\ntrajectories:",
                  "racks[0].to: expected 'from' and 'to' to differ"},
         BadScene{"rack_unknown_key", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, colour: red}\ntrajectories:",
-                 "racks[0].colour: unknown key, expected name or from or to"},
+                 "unknown key 'colour' in racks[0]; expected one of: name, from, to"},
         BadScene{"rack_unknown_goods_material", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, fill: 0.5, goods_material: cheese}\ntrajectories:",
                  "racks[0].goods_material: unknown material 'cheese'"},
         BadScene{"rack_unknown_material", "trajectories:", "racks:\n  - {from: [6, 5], to: [9, 5], depth: 1.0, height: 2.0, material: tin}\ntrajectories:",
@@ -298,7 +319,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"sweep_aisles_with_spacing", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {aisles: [[[2, 2], [8, 2]]], lane_spacing: 1}, speed: 0.5}",
                  "trajectories.square.sweep: lane_spacing and along belong to a rect sweep"},
         BadScene{"sweep_unknown_key", "square: {waypoints: [[2, 2], [8, 2], [8, 2.5]], speed: 0.5, loop: true}", "square: {sweep: {area: [[2, 2], [8, 2]]}, speed: 0.5}",
-                 "trajectories.square.sweep.area: unknown key"},
+                 "unknown key 'area' in trajectories.square.sweep"},
         BadScene{"zones_not_a_list", "people:", "zones:\n  a: [[0, 0], [1, 1]]\npeople:",
                  "zones: expected a list"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
@@ -743,16 +764,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadLayout{"position_two_numbers", "[8, 7, 2.8]", "[8, 7]", "anchor_layouts.plan[2].position: expected a list of 3"},
         BadLayout{"missing_position", "{id: 9, position: [8, 7, 2.8]}", "{id: 9}",
                   "anchor_layouts.plan[2].position: missing required field"},
-        BadLayout{"unknown_anchor_key", "{id: 9,", "{id: 9, height: 2,", "plan.yaml:6: anchor_layouts.plan[2].height: unknown key"},
+        BadLayout{"unknown_anchor_key", "{id: 9,", "{id: 9, height: 2,", "plan.yaml:6: unknown key 'height' in anchor_layouts.plan[2]"},
         BadLayout{"unknown_top_level_key", "scene: box_room", "scene: box_room\nfloor: 2",
-                  "plan.yaml:2: floor: unknown key, expected anchor_layouts or scene"},
+                  "plan.yaml:2: unknown key 'floor' in the top level; expected one of: anchor_layouts, scene"},
         BadLayout{"other_scene", "scene: box_room", "scene: office",
                   "plan.yaml:1: scene: the layout is planned for scene 'office', expected 'box_room'"},
         BadLayout{"name_of_a_scene_layout", "  plan:", "  four:", "anchor_layouts.four: scene box_room has a layout 'four'"},
         BadLayout{"two_layouts", "    - {id: 9, position: [8, 7, 2.8]}\n",
                   "    - {id: 9, position: [8, 7, 2.8]}\n  other:\n    - {id: 1, position: [2, 3, 2]}\n",
                   "anchor_layouts: expected a map with exactly one layout"},
-        BadLayout{"no_layouts", "anchor_layouts:", "layouts:", "layouts: unknown key"},
+        BadLayout{"no_layouts", "anchor_layouts:", "layouts:", "unknown key 'layouts' in the top level"},
         BadLayout{"invalid_yaml", "anchor_layouts:", "anchor_layouts: [", "not valid YAML"}),
     [](const ::testing::TestParamInfo<BadLayout>& info) { return std::string(info.param.name); });
 
