@@ -210,6 +210,74 @@ TEST(MeasurementCsv, AcceptsTheEdgesOfEveryRange) {
   EXPECT_DOUBLE_EQ(log.measurements[1].t_s, 1e10);
 }
 
+// A 400-row log with a -inf, a nan and an empty field (and one short row), as a real DWM1001 log has.
+std::string LogWithBadRows() {
+  std::string text = "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm\n";
+  for (int i = 0; i < 400; ++i) {
+    const std::string rx = i == 116 ? "-inf" : i == 200 ? "nan" : "-80.5";
+    const std::string range = i == 300 ? "" : "3.25";
+    text += i == 350 ? "1.0,2\n" : std::to_string(i) + ".0,1," + range + "," + rx + ",-85.0\n";
+  }
+  return text;
+}
+
+TEST(MeasurementCsv, InvalidRowsRefuseTheFileByDefault) {
+  const std::string path = testing::MakeTempDir() + "/run.csv";
+  testing::WriteFile(path, LogWithBadRows());
+  try {
+    ReadMeasurementCsv(path);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":118: column 'rx_rssi_dbm': expected a finite number, got '-inf'");
+  }
+}
+
+TEST(MeasurementCsv, SkippingInvalidRowsCountsThemByReasonAndKeepsTheRest) {
+  const std::string path = testing::MakeTempDir() + "/run.csv";
+  testing::WriteFile(path, LogWithBadRows());
+  InvalidRowOptions skip;
+  skip.skip = true;
+  InvalidRowTally tally;
+  const MeasurementLog log = ReadMeasurementCsv(path, skip, &tally);
+  EXPECT_EQ(log.measurements.size(), 396u);
+  EXPECT_EQ(tally.lines(), (std::vector<int>{118, 202, 302, 352}));
+  EXPECT_EQ(tally.Summary(400, "run.csv"),
+            "skipped 4 invalid rows of 400 in run.csv: 2 \u00d7 rx_rssi_dbm not finite (first at line 118), 1 \u00d7 "
+            "empty field range_m (first at line 302), 1 \u00d7 wrong field count (first at line 352)");
+  EXPECT_DOUBLE_EQ(log.measurements[116].t_s, 117.0);  // row 116 was dropped
+
+  // classify's output leaves the same rows out.
+  const std::string out = CsvWithAppendedColumn(path, "p_los", std::vector<double>(396, 0.5), 1, tally.lines());
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 397);
+  EXPECT_EQ(out.find("-inf"), std::string::npos);
+  EXPECT_NE(out.find("\n115.0,1,3.25,-80.5,-85.0,0.5\n117.0,"), std::string::npos);
+
+  // More than the limit still refuses the file, naming the share and the first bad row.
+  skip.max_fraction = 0.005;
+  try {
+    ReadMeasurementCsv(path, skip);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": 4 of 400 rows are invalid (1.0 %), more than max_invalid_fraction 0.005 "
+                                            "allows; first: " + path +
+                                            ":118: column 'rx_rssi_dbm': expected a finite number, got '-inf'");
+  }
+  std::string why;
+  skip.max_fraction = 1.5;
+  EXPECT_FALSE(skip.IsValid(&why));
+  EXPECT_EQ(why, "max_invalid_fraction: expected a share in [0, 1]");
+}
+
+TEST(MeasurementCsv, DirectoryIsRefusedSayingSo) {
+  const std::string dir = testing::MakeTempDir();
+  try {
+    ReadMeasurementCsv(dir);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory, expected a file");
+  }
+}
+
 TEST(MeasurementCsv, ReadsRealEwineFile) {
   UWB_REQUIRE_SHARED_DATA(path, "ewine_features.csv", "reading the real eWINE file");
   const MeasurementLog log = ReadMeasurementCsv(path);
