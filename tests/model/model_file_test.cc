@@ -231,12 +231,28 @@ TEST(ModelFile, OverflowingNetworkIsRefusedNamingTheModelAndTheFirstRow) {
   Mlp mlp = small.mlp();
   for (size_t i = 0; i < mlp.params().size(); ++i) mlp.params()[i] = i % 2 ? 3e38f : -3e38f;
   const Classifier huge(small.features(), small.standardizer(), mlp, small.provenance());
+  const core::MeasurementLog log = testing::SeparableLog(30, 5);
+  const std::string prefix = "model: P(LOS) of data row ";
+  const std::string suffix = " is not finite (the network overflows there), expected a probability in [0, 1]";
+  std::string what;
   try {
-    huge.PredictLos(testing::SeparableLog(30, 5));
+    huge.PredictLos(log);
     FAIL() << "no error";
   } catch (const core::InputError& e) {
-    EXPECT_STREQ(e.what(), "model: P(LOS) of data row 1 is not finite (the network overflows there), expected a "
-                           "probability in [0, 1]");
+    what = e.what();
+  }
+  ASSERT_EQ(what.rfind(prefix, 0), 0u) << what;
+  ASSERT_GT(what.size(), prefix.size() + suffix.size()) << what;
+  EXPECT_EQ(what.substr(what.size() - suffix.size()), suffix) << what;
+  const int row = std::stoi(what.substr(prefix.size()));
+  ASSERT_GE(row, 1);
+  // The row named is the first: the rows before it (features are causal) predict without an error.
+  core::MeasurementLog before = log;
+  before.measurements.resize(row - 1);
+  before.truth.resize(row - 1);
+  if (row > 1) {
+    const std::vector<double> p = huge.PredictLos(before);
+    EXPECT_EQ(p.size(), static_cast<size_t>(row - 1));
   }
 }
 
