@@ -206,7 +206,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "attenuation_db_per_m, reflection_loss_db, color"},
         BadScene{"material_override_out_of_range", "concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 97.6, ",
                  "concrete: {relative_permittivity: 0.5, ", "materials.concrete.relative_permittivity: expected a number >= 1"},
-        BadScene{"materials_not_a_map", "materials:\n", "materials: [concrete]\nmaterials_were:\n", "materials: expected a map of name: {...}"},
+        BadScene{"materials_not_a_map", "materials:\n", "materials: [concrete]\nzones:\n", "materials: expected a map of name: {...}"},
         BadScene{"anchor_in_wall", "{id: 1, position: [1, 1, 2.5]}", "{id: 1, position: [5, 5, 1.0]}",
                  "anchor_layouts.four[0].position: anchor 1 is inside walls[1]"},
         BadScene{"two_anchors", "    - {id: 3, position: [9, 9, 2.5]}\n    - {id: 4, position: [1, 9, 2.5]}\n", "",
