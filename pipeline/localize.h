@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "core/estimate.h"
 #include "localization/error_statistics.h"
 #include "localization/localizer.h"

@@ -74,7 +74,7 @@ std::vector<std::string> Lines(const std::string& text) {
 // Item 14: garbage frames are no data for any command, as an empty CSV is.
 TEST_F(DataInputCli, GarbageLinkTrackFileIsRefusedByEveryCommandThatReadsData) {
   const std::string bin = dir_ + "/garbage.bin", out = dir_ + "/out.csv";
-  testing::WriteFile(bin, testing::RandomBytes(5, 3000));
+  testing::WriteFile(bin, std::string(3000, '\x7f'));  // no 0x55 0x04 header anywhere
   const std::string message = bin + ": no intact NodeFrame2 frame with a range (0 frames read, 0 rejected (0 bad length, "
                                     "0 bad checksum, 0 truncated), 3000 of 3000 bytes skipped), expected at least one";
   const std::string model = TinyModel();
@@ -157,8 +157,10 @@ TEST_F(DataInputCli, SkipInvalidRowsDropsThemWithOneSummaryLineWithinTheLimit) {
   ASSERT_EQ(classified.size(), in.size() - 3);
   EXPECT_EQ(classified[11].rfind(in[12] + ",", 0), 0u) << classified[11];  // line 12 dropped
 
-  ExpectRefused("localize --data " + bad + " --methods nwls --skip-invalid-rows --max-invalid-fraction 0.001 --out " + out,
-                out,
+  const std::string refused = dir_ + "/refused.csv";
+  ExpectRefused("localize --data " + bad + " --methods nwls --skip-invalid-rows --max-invalid-fraction 0.001 --out " +
+                    refused,
+                refused,
                 bad + ": 3 of " + std::to_string(records) + " rows are invalid (" +
                     [&] {
                       char share[32];
