@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "core/estimate.h"
 #include "localization/error_statistics.h"
 #include "localization/localizer.h"
@@ -23,6 +24,7 @@ struct LocalizeJobOptions {
   std::string out;            // results CSV
   bool condition_column = false;
   std::string summary_json;   // optional: the table's statistics as JSON
+  core::InvalidRowOptions invalid_rows;
 
   bool IsValid(std::string* why) const;
 };
