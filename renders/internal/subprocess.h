@@ -22,6 +22,8 @@ class Subprocess {
   // Closes stdin and waits. Returns the exit code, or 128 + signal, or -1 when nothing was started.
   int Wait();
   // Kills the child (SIGKILL) and reaps it.
+  // The child dies with the thread that started it, even when that is SIGKILLed (PR_SET_PDEATHSIG), and is
+  // in core's registry of children that SIGTERM/SIGINT/SIGHUP end (core/atomic_file.h) while it runs.
   void Kill();
 
  private:
@@ -32,6 +34,9 @@ class Subprocess {
 // Runs argv to completion with output to `log_path`; returns its exit code (see Subprocess::Wait),
 // or -1 with *why set when it cannot be started.
 int RunToCompletion(const std::vector<std::string>& argv, const std::string& log_path, std::string* why);
+
+// The last `max_chars` characters of `text` on one line (line breaks as spaces, no trailing space).
+std::string OneLine(std::string text, size_t max_chars);
 
 // Last `max_chars` characters of a text file ("" when unreadable), on one line, for error messages.
 std::string TailOfFile(const std::string& path, size_t max_chars);

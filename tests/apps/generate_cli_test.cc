@@ -10,6 +10,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "io/linktrack_log.h"
 #include "core/measurement_csv.h"
 #include "tests/testing/testing.h"
@@ -174,9 +175,9 @@ TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
             "--out", target.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // AtomicFile writes "<dir>/.<name>.tmp.<pid>.<n>": wait until the child's temporary has bytes in it
+  // AtomicFile writes "<dir>/.<name>.tmp.<host>.<pid>.<n>": wait until the child's temporary has bytes in it
   // (generate is mid-write), with the child still running.
-  const std::string temp_prefix = ".long.csv.tmp." + std::to_string(pid) + ".";
+  const std::string temp_prefix = ".long.csv.tmp." + core::TemporaryHostName() + "." + std::to_string(pid) + ".";
   std::string temp;
   bool exited_early = false;
   int status = 0;
@@ -206,7 +207,8 @@ TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
   EXPECT_FALSE(testing::FileExists(target)) << "a killed run left a file under the final name";
   EXPECT_FALSE(testing::FileExists(target + ".meta.json")) << "a killed run left its sidecar under the final name";
   // Only abandoned temporaries: the data's and the run metadata sidecar's.
-  const std::string meta_prefix = ".long.csv.meta.json.tmp." + std::to_string(pid) + ".";
+  const std::string meta_prefix =
+      ".long.csv.meta.json.tmp." + core::TemporaryHostName() + "." + std::to_string(pid) + ".";
   for (const std::string& name : testing::ListDir(dir_)) {
     EXPECT_TRUE(name.rfind(temp_prefix, 0) == 0 || name.rfind(meta_prefix, 0) == 0) << "unexpected file " << name;
   }

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/recipe.h"
 #include "io/run_metadata.h"
@@ -237,7 +238,8 @@ TEST(Dataset, ResumeFinishesAKilledRunWithTheSameBytes) {
   std::remove((killed.out + "/run-0003-office-default-train_nlos-s2.csv").c_str());
   std::remove((killed.out + "/run-0003-office-default-train_nlos-s2.csv.meta.json").c_str());
   testing::WriteFile(killed.out + "/run-0001-office-default-train_los-s2.csv", "t_s,range_m\n1,");  // not its bytes
-  testing::WriteFile(killed.out + "/.run-0003-office-default-train_nlos-s2.csv.tmp.999999999.0", "half");
+  testing::WriteFile(killed.out + "/.run-0003-office-default-train_nlos-s2.csv.tmp." + core::TemporaryHostName() +
+                         ".999999999.0", "half");
   // Without resume the folder is refused.
   EXPECT_THROW(Dataset(killed), core::InputError);
   killed.resume = true;

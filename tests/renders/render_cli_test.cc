@@ -1,14 +1,24 @@
-// `uwbsim render` and `uwbsim plot` end to end, through the built binary (UWBSIM_BIN, set by CTest).
+// `uwbsim render` and `uwbsim plot` end to end, through the built binary (UWBSIM_BIN, set by CTest); and
+// render when things go wrong around ffmpeg: a full disk that ffmpeg reports only on stderr, an output
+// folder that cannot be written, and runs ended by SIGTERM, SIGINT or SIGKILL (no temporaries left, no
+// ffmpeg left running, the next run removes a killed run's leftovers).
 #include <dirent.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/find_executable.h"
 #include "core/text.h"
 #include "tests/testing/testing.h"
@@ -261,6 +271,151 @@ TEST_F(RenderCli, PlotComparesRunsOnOneCdfAndOneTable) {
     EXPECT_NE(out.find(r.expect), std::string::npos) << r.args << "\n" << out;
     EXPECT_FALSE(uwb::testing::FileExists(none)) << r.args;
   }
+}
+
+// `render` of `data` as a 640x480 top-view video into `out`.
+std::string VideoArgs(const std::string& data, const std::string& out) {
+  return "render --scene office --data " + data + " --view top --size 640x480 --preset ultrafast --out " + out;
+}
+
+TEST_F(RenderCli, FullDiskFailsWithFfmpegsErrorKeepsItsLogAndLeavesNoVideo) {
+  std::string ffmpeg;
+  if (!core::FindExecutable("ffmpeg", &ffmpeg)) UWB_SKIP_OR_FAIL_UNDER_CI("ffmpeg not on PATH (Debian package ffmpeg)");
+  // A file-size limit stands in for a full disk: with SIGXFSZ ignored, ffmpeg's writes fail with EFBIG, and
+  // ffmpeg 5.1 prints "Error writing trailer of ...: File too large" and still exits 0.
+  const std::string mp4 = out_dir_ + "/v.mp4";
+  const std::string script = "trap '' XFSZ; ulimit -f 24; exec " + uwb::testing::ShellQuote(bin_) + " " + VideoArgs(data_, mp4);
+  std::string out;
+  EXPECT_EQ(uwb::testing::RunCommand("bash -c " + uwb::testing::ShellQuote(script), &out), 2) << out;
+  const std::string log = mp4 + ".ffmpeg.log";
+  const std::string prefix = "uwbsim: error: " + mp4 + ": ffmpeg failed (exit 0): ";
+  EXPECT_EQ(out.rfind(prefix, 0), 0u) << out;
+  EXPECT_NE(out.find("File too large"), std::string::npos) << out;
+  const std::string suffix = " (ffmpeg's log: " + log + ")\n";
+  ASSERT_GE(out.size(), suffix.size()) << out;
+  EXPECT_EQ(out.substr(out.size() - suffix.size()), suffix) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << "more than one line:\n" << out;
+  EXPECT_FALSE(uwb::testing::FileExists(mp4)) << "an unplayable video under the final name";
+  EXPECT_EQ(uwb::testing::ListDir(out_dir_), std::vector<std::string>{"v.mp4.ffmpeg.log"});
+  EXPECT_NE(uwb::testing::ReadFile(log).find("File too large"), std::string::npos);
+}
+
+TEST_F(RenderCli, UnwritableOutputFolderIsNamedNotFfmpeg) {
+  std::string out;
+  EXPECT_EQ(Run(VideoArgs(data_, "/sys/v.mp4"), &out), 2) << out;
+  EXPECT_EQ(out, "uwbsim: error: --out: cannot write to /sys: Permission denied\n");
+}
+
+// True when `pid` has ended (gone, or a zombie nobody reaped yet), waiting up to 20 s for it.
+bool ProcessEnds(pid_t pid) {
+  for (int i = 0; i < 2000; ++i) {
+    if (::kill(pid, 0) != 0 && errno == ESRCH) return true;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string text;
+    std::getline(stat, text);
+    const size_t paren = text.rfind(')');
+    if (paren != std::string::npos && paren + 2 < text.size() && text[paren + 2] == 'Z') return true;
+    ::usleep(10 * 1000);
+  }
+  return false;
+}
+
+// A stand-in for ffmpeg, first on PATH, that never reads its input: uwbsim blocks writing the first frame
+// with the video's temporaries in place. It writes its pid to <dir>/ffmpeg.pid, then sleeps.
+class StuckRenderCli : public RenderCli {
+ protected:
+  void SetUp() override {
+    RenderCli::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
+    bin_dir_ = dir_ + "/bin";
+    ASSERT_EQ(::mkdir(bin_dir_.c_str(), 0755), 0);
+    uwb::testing::WriteFile(bin_dir_ + "/ffmpeg", "#!/bin/sh\necho $$ > " + uwb::testing::ShellQuote(dir_ + "/ffmpeg.pid") +
+                                                      "\nexec sleep 600\n");
+    ASSERT_EQ(::chmod((bin_dir_ + "/ffmpeg").c_str(), 0755), 0);
+  }
+  void TearDown() override {
+    if (ffmpeg_pid_ > 0) ::kill(ffmpeg_pid_, SIGKILL);  // whatever the test found, no sleeper stays
+  }
+
+  // Starts the render into out/v.mp4 and waits until the stand-in runs and both temporaries (the video and
+  // ffmpeg's log) exist. Sets render_pid_ and ffmpeg_pid_.
+  void StartStuckRender() {
+    const std::string path = bin_dir_ + ":" + std::getenv("PATH");
+    const std::string mp4 = out_dir_ + "/v.mp4";
+    render_pid_ = ::fork();
+    ASSERT_GE(render_pid_, 0);
+    if (render_pid_ == 0) {
+      for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::signal(sig, SIG_DFL);  // as from a terminal
+      ::setenv("PATH", path.c_str(), 1);
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      ::dup2(devnull, STDOUT_FILENO);
+      ::dup2(devnull, STDERR_FILENO);
+      ::execl(bin_.c_str(), bin_.c_str(), "render", "--scene", "office", "--data", data_.c_str(), "--view", "top",
+              "--size", "320x240", "--out", mp4.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    const std::string pid_file = dir_ + "/ffmpeg.pid";
+    for (int i = 0; i < 6000; ++i) {  // up to 60 s on a loaded machine
+      int status = 0;
+      ASSERT_NE(::waitpid(render_pid_, &status, WNOHANG), render_pid_) << "render ended by itself: " << status;
+      const std::string text = uwb::testing::FileExists(pid_file) ? uwb::testing::ReadFile(pid_file) : "";
+      if (!text.empty() && text.back() == '\n' && uwb::testing::ListDir(out_dir_).size() == 2) {
+        ffmpeg_pid_ = std::atoi(text.c_str());
+        return;
+      }
+      ::usleep(10 * 1000);
+    }
+    ::kill(render_pid_, SIGKILL);
+    FAIL() << "the stand-in ffmpeg never started";
+  }
+
+  // Sends `sig` to the render and returns its wait status.
+  int SignalRender(int sig) {
+    ::kill(render_pid_, sig);
+    int status = 0;
+    ::waitpid(render_pid_, &status, 0);
+    return status;
+  }
+
+  std::string bin_dir_;
+  pid_t render_pid_ = -1, ffmpeg_pid_ = -1;
+};
+
+TEST_F(StuckRenderCli, TerminateAndInterruptRemoveTheTemporariesAndEndFfmpeg) {
+  for (const int sig : {SIGTERM, SIGINT}) {
+    ASSERT_NO_FATAL_FAILURE(StartStuckRender());
+    const int status = SignalRender(sig);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "signal " << sig << ": status " << status;
+    EXPECT_EQ(WTERMSIG(status), sig) << "the exit status must still say: killed by the signal";
+    EXPECT_TRUE(ProcessEnds(ffmpeg_pid_)) << "signal " << sig << ": ffmpeg " << ffmpeg_pid_ << " still runs";
+    const std::vector<std::string> left = uwb::testing::ListDir(out_dir_);
+    EXPECT_TRUE(left.empty()) << "signal " << sig << " left " << left.front();
+    for (const std::string& name : left) std::remove((out_dir_ + "/" + name).c_str());
+    ::kill(ffmpeg_pid_, SIGKILL);
+    std::remove((dir_ + "/ffmpeg.pid").c_str());
+  }
+}
+
+TEST_F(StuckRenderCli, KilledRunsFfmpegDiesWithItAndTheNextRunRemovesOnlyItsOwnHostsLeftovers) {
+  ASSERT_NO_FATAL_FAILURE(StartStuckRender());
+  const int status = SignalRender(SIGKILL);
+  ASSERT_TRUE(WIFSIGNALED(status)) << status;
+  EXPECT_EQ(WTERMSIG(status), SIGKILL);
+  EXPECT_TRUE(ProcessEnds(ffmpeg_pid_)) << "ffmpeg " << ffmpeg_pid_ << " outlived the SIGKILLed uwbsim";
+  // SIGKILL cannot be caught: the video's and the log's temporaries stay, named by host and pid.
+  const std::string prefix = ".v.mp4.tmp." + core::TemporaryHostName() + "." + std::to_string(render_pid_) + ".";
+  const std::vector<std::string> left = uwb::testing::ListDir(out_dir_);
+  ASSERT_EQ(left.size(), 2u);
+  for (const std::string& name : left) EXPECT_EQ(name.rfind(prefix, 0), 0u) << name;
+  // Another host's shard in a shared folder, its process id unknown here: never touched.
+  const std::string other_host = ".w.mp4.tmp.otherhost.999999999.0.mp4";
+  uwb::testing::WriteFile(out_dir_ + "/" + other_host, "still being written elsewhere");
+  std::string out;
+  ASSERT_EQ(Run("render --scene office --data " + data_ + " --size 320x240 --snapshot 1 --out " + out_dir_ + "/s.png",
+                &out), 0) << out;
+  EXPECT_NE(out.find("removed 2 stale temp files of killed runs in " + out_dir_ + "\n"), std::string::npos) << out;
+  const std::vector<std::string> names = uwb::testing::ListDir(out_dir_);
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), (std::set<std::string>{"s.png", other_host}));
 }
 
 }  // namespace
