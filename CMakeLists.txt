@@ -14,11 +14,24 @@ option(UWB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(UWB_BUILD_BENCH "Build the benchmarks in bench/" ON)
 # Off: the same bytes on every x86-64 host (shards built elsewhere merge exactly). On: the MLP kernels use
 # -march=native (model/CMakeLists.txt); bench/README.md says what that gains.
+# The libFuzzer targets of tests/fuzz (clang only): tests/fuzz/run.sh configures build-fuzz with it, and
+# builds just those targets and the libraries they link.
+option(UWB_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 option(UWB_NATIVE "Build the MLP kernels with -march=native (results then depend on the build CPU)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(UWB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(UWB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "UWB_FUZZ=ON needs clang: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer in every library; the targets add the fuzzer's main (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -53,6 +66,10 @@ if(UWB_BUILD_TESTS)
                                     ENVIRONMENT_MODIFICATION "UWBSIM_BIN=set:${CMAKE_BINARY_DIR}/apps/uwbsim")
   endfunction()
   add_subdirectory(tests)
+endif()
+
+if(UWB_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(UWB_BUILD_BENCH)

@@ -177,6 +177,7 @@ class FfmpegSink final : public FrameSink {
       Fail(std::string("cannot rename the finished video onto its final name: ") + std::strerror(errno));
     }
     committed_ = true;
+    RemoveTemporaries();  // the log and the probe's output
   }
 
   const std::string& final_path() const override { return final_path_; }
@@ -194,11 +195,15 @@ class FfmpegSink final : public FrameSink {
     core::ThrowInputError(final_path_, what + " (ffmpeg's log: " + log_path_ + ")");
   }
 
+  // Idempotent: a slot is given back once (another thread may take it next).
   void RemoveTemporaries() {
     if (!committed_) ::unlink(temp_path_.c_str());
     if (!log_kept_) ::unlink(log_path_.c_str());
     ::unlink(probe_log_path_.c_str());
-    for (const int slot : {temp_slot_, log_slot_, probe_slot_}) core::UnregisterTemporary(slot);
+    for (int* slot : {&temp_slot_, &log_slot_, &probe_slot_}) {
+      core::UnregisterTemporary(*slot);
+      *slot = -1;
+    }
   }
 
   std::string final_path_, temp_path_, log_path_, probe_log_path_, ffprobe_;

@@ -273,9 +273,9 @@ TEST_F(RenderCli, PlotComparesRunsOnOneCdfAndOneTable) {
   }
 }
 
-// `render` of `data` as a 640x480 top-view video into `out`.
+// `render` of `data` as a 320x240 top-view video into `out` (about 85 kB for a 2 s run).
 std::string VideoArgs(const std::string& data, const std::string& out) {
-  return "render --scene office --data " + data + " --view top --size 640x480 --preset ultrafast --out " + out;
+  return "render --scene office --data " + data + " --view top --size 320x240 --preset ultrafast --out " + out;
 }
 
 TEST_F(RenderCli, FullDiskFailsWithFfmpegsErrorKeepsItsLogAndLeavesNoVideo) {
