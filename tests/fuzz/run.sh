@@ -3,7 +3,7 @@
 # corpus in tests/fuzz/corpus/<target>/ with the libFuzzer flags given:
 #   tests/fuzz/run.sh -runs=20000           what .ci/run does
 #   tests/fuzz/run.sh -max_total_time=600   a longer campaign (bench/fuzz/run.sh SECONDS)
-# Prints one line per target (runs, cov: edges, ft: features, corpus size) and exits 1 when any target
+# Runs two targets at a time. Prints one line per target (runs, cov: edges, ft: features, corpus size), and exits non-zero when any target
 # found a crash, a sanitizer report or an escaped exception; the input is kept as
 # build-fuzz/findings/<target>-crash-* (reproduce: build-fuzz/tests/fuzz/fuzz_<target> FILE).
 set -euo pipefail
@@ -22,11 +22,12 @@ cmake --build build-fuzz -j2 --target "${targets[@]/#/fuzz_}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 mkdir -p build-fuzz/findings
-status=0
-for t in "${targets[@]}"; do
+
+# One target: prints its line; returns 1 on a finding.
+run_target() {
+  local t=$1 work=build-fuzz/corpus/$1 log=build-fuzz/fuzz_$1.log last runs
+  shift
   # New inputs go to build-fuzz/corpus/<target>/; the seeds in the repository are only read.
-  work=build-fuzz/corpus/$t
-  log=build-fuzz/fuzz_$t.log
   mkdir -p "$work"
   if build-fuzz/tests/fuzz/fuzz_$t "$@" -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$t-" \
       "$work" "tests/fuzz/corpus/$t" > "$log" 2>&1; then
@@ -34,9 +35,10 @@ for t in "${targets[@]}"; do
     runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
     echo "fuzz_$t: $runs runs,$(grep -oE ' cov: [0-9]+ ft: [0-9]+ corp: [0-9]+' <<< "$last")"
   else
-    status=1
-    echo "fuzz_$t: FOUND A PROBLEM (input in build-fuzz/findings/, log $log):"
-    grep -E 'ERROR|finding:|SUMMARY|Test unit written' "$log" | head -20 || tail -30 "$log"
+    echo "fuzz_$t: FOUND A PROBLEM (input in build-fuzz/findings/, log $log): $(grep -m1 -E 'finding:|ERROR:' "$log")"
+    return 1
   fi
-done
-exit $status
+}
+export -f run_target
+# Two targets at a time: one per core.
+printf '%s\n' "${targets[@]}" | xargs -P 2 -I{} bash -c 'run_target "$@"' _ {} "$@"
