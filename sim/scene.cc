@@ -684,6 +684,14 @@ void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   }
 }
 
+// A yaml-cpp exception that escaped a parser (a node of another kind than the code expected, deep in a
+// file the field checks did not reach) as core::InputError "<source>:<line>: unexpected YAML structure:
+// <yaml-cpp's message>", never an uncaught exception.
+[[noreturn]] void ThrowYamlStructure(const std::string& source, const YAML::Exception& e) {
+  const std::string where = e.mark.is_null() ? source : source + ":" + std::to_string(e.mark.line + 1);
+  ThrowInputError(where, "unexpected YAML structure: " + e.msg);
+}
+
 // The YAML document of `text`; throws core::InputError "<source>:<line>: not valid YAML: ..." or for a key
 // given twice in any mapping (core::RefuseDuplicateKeysIn).
 YAML::Node LoadYaml(const std::string& text, const std::string& source) {
@@ -836,18 +844,22 @@ std::string DataDir() {
 std::string MaterialLibraryPath() { return DataDir() + "/scenes/materials.yaml"; }
 
 std::vector<Material> ParseMaterialLibrary(const std::string& yaml_text, const std::string& source) {
-  const YAML::Node root = LoadYaml(yaml_text, source);
-  const Ctx ctx{source};
-  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with materials: {name: {...}}");
-  RefuseUnknownKeys(ctx, root, "", {"materials"});
-  const YAML::Node materials = ctx.Require(root, "materials", "");
-  if (!materials.IsMap() || materials.size() == 0) ctx.Fail(materials, "materials", "expected a non-empty map of name: {...}");
-  std::vector<Material> library;
-  for (const auto& item : materials) {
-    const std::string name = ctx.String(item.first, "materials");
-    library.push_back(ParseMaterial(ctx, name, item.second, "materials." + name, /*library=*/{}));
+  try {
+    const YAML::Node root = LoadYaml(yaml_text, source);
+    const Ctx ctx{source};
+    if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with materials: {name: {...}}");
+    RefuseUnknownKeys(ctx, root, "", {"materials"});
+    const YAML::Node materials = ctx.Require(root, "materials", "");
+    if (!materials.IsMap() || materials.size() == 0) ctx.Fail(materials, "materials", "expected a non-empty map of name: {...}");
+    std::vector<Material> library;
+    for (const auto& item : materials) {
+      const std::string name = ctx.String(item.first, "materials");
+      library.push_back(ParseMaterial(ctx, name, item.second, "materials." + name, /*library=*/{}));
+    }
+    return library;
+  } catch (const YAML::Exception& e) {
+    ThrowYamlStructure(source, e);
   }
-  return library;
 }
 
 std::vector<Material> LoadMaterialLibrary() {
@@ -867,89 +879,93 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source) {
 }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source, const std::vector<Material>& library) {
-  const YAML::Node root = LoadYaml(yaml_text, source);
-  const Ctx ctx{source};
-  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, walls, anchor_layouts, trajectories");
-  RefuseUnknownKeys(ctx, root, "", {"name", "materials", "walls", "obstacles", "racks", "anchor_layouts",
-                                    "default_layout", "robot_radius", "robot_height", "trajectories",
-                                    "default_trajectory", "zones", "people"});
-  Scene scene;
-  scene.source = source;
-  scene.name = ctx.String(ctx.Require(root, "name", ""), "name");
-  ParseMaterials(ctx, root, library, &scene);
-  if (root["walls"]) {
-    const YAML::Node walls = ctx.Sequence(root["walls"], "walls");
-    for (size_t i = 0; i < walls.size(); ++i) {
-      scene.walls.push_back(ParseWall(ctx, &scene, library, walls[i], "walls[" + std::to_string(i) + "]"));
-    }
-  }
-  if (root["obstacles"]) {
-    const YAML::Node obstacles = ctx.Sequence(root["obstacles"], "obstacles");
-    for (size_t i = 0; i < obstacles.size(); ++i) {
-      scene.obstacles.push_back(ParseObstacle(ctx, &scene, library, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
-    }
-  }
-  if (root["racks"]) {
-    const YAML::Node racks = ctx.Sequence(root["racks"], "racks");
-    for (size_t i = 0; i < racks.size(); ++i) {
-      scene.racks.push_back(
-          ParseRack(ctx, &scene, library, racks[i], "racks[" + std::to_string(i) + "]", static_cast<int>(i)));
-    }
-  }
-  ParseLayouts(ctx, root, &scene);
-  scene.default_layout = root["default_layout"] ? ctx.String(root["default_layout"], "default_layout")
-                                                : scene.layouts.front().name;
-  bool layout_found = false;
-  for (const AnchorLayout& l : scene.layouts) layout_found |= l.name == scene.default_layout;
-  if (!layout_found) ctx.Fail(root["default_layout"], "default_layout", "unknown anchor layout '" + scene.default_layout + "'");
-
-  if (root["robot_radius"]) scene.robot_radius_m = ctx.Positive(root["robot_radius"], "robot_radius");
-  if (root["robot_height"]) scene.robot_height_m = ctx.Positive(root["robot_height"], "robot_height");
-
-  const YAML::Node trajectories = ctx.Require(root, "trajectories", "");
-  if (!trajectories.IsMap() || trajectories.size() == 0) ctx.Fail(trajectories, "trajectories", "expected a non-empty map of name: {waypoints, speed, loop}");
-  for (const auto& item : trajectories) {
-    const std::string name = item.first.as<std::string>();
-    const std::string f = "trajectories." + name;
-    scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
-    CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(),
-                          item.second["sweep"] ? item.second["sweep"] : item.second["waypoints"], f,
-                          Mover{"trajectory " + name, "robot_radius", scene.robot_radius_m, scene.robot_height_m});
-  }
-  scene.default_trajectory = root["default_trajectory"] ? ctx.String(root["default_trajectory"], "default_trajectory")
-                                                        : scene.trajectories.front().name;
-  bool trajectory_found = false;
-  for (const Trajectory& t : scene.trajectories) trajectory_found |= t.name == scene.default_trajectory;
-  if (!trajectory_found) {
-    ctx.Fail(root["default_trajectory"], "default_trajectory", "unknown trajectory '" + scene.default_trajectory + "'");
-  }
-
-  ParseZones(ctx, root, &scene);
-
-  if (root["people"]) {
-    const YAML::Node people = ctx.Sequence(root["people"], "people");
-    for (size_t i = 0; i < people.size(); ++i) {
-      const std::string f = "people[" + std::to_string(i) + "]";
-      Person p;
-      p.name = people[i]["name"] ? ctx.String(people[i]["name"], f + ".name") : f;
-      if (people[i]["radius"]) p.radius_m = ctx.Positive(people[i]["radius"], f + ".radius");
-      if (people[i]["height"]) p.height_m = ctx.Positive(people[i]["height"], f + ".height");
-      if (p.height_m < 2.0 * p.radius_m) ctx.Fail(people[i], f + ".height", "expected height >= 2 * radius");
-      p.path = ParseTrajectory(ctx, people[i], p.name, f, /*force_loop=*/true);
-      CheckPathAvoidsSolids(ctx, scene, p.path, people[i]["waypoints"], f,
-                            Mover{"person " + p.name, f + ".radius", p.radius_m, p.height_m});
-      scene.people.push_back(p);
-    }
-    // People are made of the `human` material: the scene's own, else the library's.
-    if (!scene.people.empty() && scene.MaterialIndex("human") < 0) {
-      const auto human = std::find_if(library.begin(), library.end(), [](const Material& m) { return m.name == "human"; });
-      if (human == library.end()) {
-        ctx.Fail(root["people"], "materials.human", "scenes with people need a 'human' material (the library has none)");
+  try {
+    const YAML::Node root = LoadYaml(yaml_text, source);
+    const Ctx ctx{source};
+    if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with name, walls, anchor_layouts, trajectories");
+    RefuseUnknownKeys(ctx, root, "", {"name", "materials", "walls", "obstacles", "racks", "anchor_layouts",
+                                      "default_layout", "robot_radius", "robot_height", "trajectories",
+                                      "default_trajectory", "zones", "people"});
+    Scene scene;
+    scene.source = source;
+    scene.name = ctx.String(ctx.Require(root, "name", ""), "name");
+    ParseMaterials(ctx, root, library, &scene);
+    if (root["walls"]) {
+      const YAML::Node walls = ctx.Sequence(root["walls"], "walls");
+      for (size_t i = 0; i < walls.size(); ++i) {
+        scene.walls.push_back(ParseWall(ctx, &scene, library, walls[i], "walls[" + std::to_string(i) + "]"));
       }
-      scene.materials.push_back(*human);
     }
+    if (root["obstacles"]) {
+      const YAML::Node obstacles = ctx.Sequence(root["obstacles"], "obstacles");
+      for (size_t i = 0; i < obstacles.size(); ++i) {
+        scene.obstacles.push_back(ParseObstacle(ctx, &scene, library, obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+      }
+    }
+    if (root["racks"]) {
+      const YAML::Node racks = ctx.Sequence(root["racks"], "racks");
+      for (size_t i = 0; i < racks.size(); ++i) {
+        scene.racks.push_back(
+            ParseRack(ctx, &scene, library, racks[i], "racks[" + std::to_string(i) + "]", static_cast<int>(i)));
+      }
+    }
+    ParseLayouts(ctx, root, &scene);
+    scene.default_layout = root["default_layout"] ? ctx.String(root["default_layout"], "default_layout")
+                                                  : scene.layouts.front().name;
+    bool layout_found = false;
+    for (const AnchorLayout& l : scene.layouts) layout_found |= l.name == scene.default_layout;
+    if (!layout_found) ctx.Fail(root["default_layout"], "default_layout", "unknown anchor layout '" + scene.default_layout + "'");
+
+    if (root["robot_radius"]) scene.robot_radius_m = ctx.Positive(root["robot_radius"], "robot_radius");
+    if (root["robot_height"]) scene.robot_height_m = ctx.Positive(root["robot_height"], "robot_height");
+
+    const YAML::Node trajectories = ctx.Require(root, "trajectories", "");
+    if (!trajectories.IsMap() || trajectories.size() == 0) ctx.Fail(trajectories, "trajectories", "expected a non-empty map of name: {waypoints, speed, loop}");
+    for (const auto& item : trajectories) {
+      const std::string name = item.first.as<std::string>();
+      const std::string f = "trajectories." + name;
+      scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
+      CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(),
+                            item.second["sweep"] ? item.second["sweep"] : item.second["waypoints"], f,
+                            Mover{"trajectory " + name, "robot_radius", scene.robot_radius_m, scene.robot_height_m});
+    }
+    scene.default_trajectory = root["default_trajectory"] ? ctx.String(root["default_trajectory"], "default_trajectory")
+                                                          : scene.trajectories.front().name;
+    bool trajectory_found = false;
+    for (const Trajectory& t : scene.trajectories) trajectory_found |= t.name == scene.default_trajectory;
+    if (!trajectory_found) {
+      ctx.Fail(root["default_trajectory"], "default_trajectory", "unknown trajectory '" + scene.default_trajectory + "'");
+    }
+
+    ParseZones(ctx, root, &scene);
+
+    if (root["people"]) {
+      const YAML::Node people = ctx.Sequence(root["people"], "people");
+      for (size_t i = 0; i < people.size(); ++i) {
+        const std::string f = "people[" + std::to_string(i) + "]";
+        Person p;
+        p.name = people[i]["name"] ? ctx.String(people[i]["name"], f + ".name") : f;
+        if (people[i]["radius"]) p.radius_m = ctx.Positive(people[i]["radius"], f + ".radius");
+        if (people[i]["height"]) p.height_m = ctx.Positive(people[i]["height"], f + ".height");
+        if (p.height_m < 2.0 * p.radius_m) ctx.Fail(people[i], f + ".height", "expected height >= 2 * radius");
+        p.path = ParseTrajectory(ctx, people[i], p.name, f, /*force_loop=*/true);
+        CheckPathAvoidsSolids(ctx, scene, p.path, people[i]["waypoints"], f,
+                              Mover{"person " + p.name, f + ".radius", p.radius_m, p.height_m});
+        scene.people.push_back(p);
+      }
+      // People are made of the `human` material: the scene's own, else the library's.
+      if (!scene.people.empty() && scene.MaterialIndex("human") < 0) {
+        const auto human = std::find_if(library.begin(), library.end(), [](const Material& m) { return m.name == "human"; });
+        if (human == library.end()) {
+          ctx.Fail(root["people"], "materials.human", "scenes with people need a 'human' material (the library has none)");
+        }
+        scene.materials.push_back(*human);
+      }
+    }
+    return scene;
+  } catch (const YAML::Exception& e) {
+    ThrowYamlStructure(source, e);
   }
-  return scene;
 }
 
 Scene LoadScene(const std::string& name_or_path) {
@@ -969,129 +985,137 @@ Scene LoadScene(const std::string& name_or_path) {
 }
 
 AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& source, const Scene& scene) {
-  const YAML::Node root = LoadYaml(yaml_text, source);
-  const Ctx ctx{source};
-  if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with anchor_layouts: {name: [anchors]} (scenes/README.md)");
-  RefuseUnknownKeys(ctx, root, "", {"anchor_layouts", "scene"});
-  if (root["scene"]) {
-    const std::string planned_for = ctx.String(root["scene"], "scene");
-    if (planned_for != scene.name) {
-      ctx.Fail(root["scene"], "scene", "the layout is planned for scene '" + planned_for + "', expected '" + scene.name +
-                                           "' (the scene it is checked in)");
+  try {
+    const YAML::Node root = LoadYaml(yaml_text, source);
+    const Ctx ctx{source};
+    if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with anchor_layouts: {name: [anchors]} (scenes/README.md)");
+    RefuseUnknownKeys(ctx, root, "", {"anchor_layouts", "scene"});
+    if (root["scene"]) {
+      const std::string planned_for = ctx.String(root["scene"], "scene");
+      if (planned_for != scene.name) {
+        ctx.Fail(root["scene"], "scene", "the layout is planned for scene '" + planned_for + "', expected '" + scene.name +
+                                             "' (the scene it is checked in)");
+      }
     }
-  }
-  const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
-  if (!layouts.IsMap() || layouts.size() != 1) {
-    ctx.Fail(layouts, "anchor_layouts", "expected a map with exactly one layout name: [anchors]");
-  }
-  const auto item = *layouts.begin();
-  const std::string name = ctx.String(item.first, "anchor_layouts");
-  const std::string f = "anchor_layouts." + name;
-  if (item.second.IsSequence()) {
-    for (size_t i = 0; i < item.second.size(); ++i) {
-      RefuseUnknownKeys(ctx, item.second[i], f + "[" + std::to_string(i) + "]", {"id", "position"});
+    const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
+    if (!layouts.IsMap() || layouts.size() != 1) {
+      ctx.Fail(layouts, "anchor_layouts", "expected a map with exactly one layout name: [anchors]");
     }
-  }
-  for (const AnchorLayout& l : scene.layouts) {
-    if (l.name == name) {
-      ctx.Fail(item.first, f, "scene " + scene.name + " has a layout '" + name + "' of its own, expected another name");
+    const auto item = *layouts.begin();
+    const std::string name = ctx.String(item.first, "anchor_layouts");
+    const std::string f = "anchor_layouts." + name;
+    if (item.second.IsSequence()) {
+      for (size_t i = 0; i < item.second.size(); ++i) {
+        RefuseUnknownKeys(ctx, item.second[i], f + "[" + std::to_string(i) + "]", {"id", "position"});
+      }
     }
+    for (const AnchorLayout& l : scene.layouts) {
+      if (l.name == name) {
+        ctx.Fail(item.first, f, "scene " + scene.name + " has a layout '" + name + "' of its own, expected another name");
+      }
+    }
+    AnchorLayout layout = ParseLayout(ctx, name, item.second, scene);
+    // Inside the building: within the scene's walls, obstacles and own anchors (Bounds), in x, y and z.
+    const Eigen::AlignedBox3d bounds = scene.Bounds();
+    for (size_t i = 0; i < layout.anchors.size(); ++i) {
+      const core::Anchor& a = layout.anchors[i];
+      if (bounds.isEmpty() || bounds.contains(a.p_WA)) continue;
+      char box[160];
+      std::snprintf(box, sizeof box, "x %.4g..%.4g, y %.4g..%.4g, z %.4g..%.4g m", bounds.min().x(), bounds.max().x(),
+                    bounds.min().y(), bounds.max().y(), bounds.min().z(), bounds.max().z());
+      ctx.Fail(item.second[i]["position"], f + "[" + std::to_string(i) + "].position",
+               "anchor " + std::to_string(a.id) + " at " + Point(a.p_WA.head<2>()) + ", z " + Metres(a.p_WA.z()) +
+                   ", is outside the building (scene " + scene.name + ": " + box +
+                   "), expected a position inside its walls");
+    }
+    return layout;
+  } catch (const YAML::Exception& e) {
+    ThrowYamlStructure(source, e);
   }
-  AnchorLayout layout = ParseLayout(ctx, name, item.second, scene);
-  // Inside the building: within the scene's walls, obstacles and own anchors (Bounds), in x, y and z.
-  const Eigen::AlignedBox3d bounds = scene.Bounds();
-  for (size_t i = 0; i < layout.anchors.size(); ++i) {
-    const core::Anchor& a = layout.anchors[i];
-    if (bounds.isEmpty() || bounds.contains(a.p_WA)) continue;
-    char box[160];
-    std::snprintf(box, sizeof box, "x %.4g..%.4g, y %.4g..%.4g, z %.4g..%.4g m", bounds.min().x(), bounds.max().x(),
-                  bounds.min().y(), bounds.max().y(), bounds.min().z(), bounds.max().z());
-    ctx.Fail(item.second[i]["position"], f + "[" + std::to_string(i) + "].position",
-             "anchor " + std::to_string(a.id) + " at " + Point(a.p_WA.head<2>()) + ", z " + Metres(a.p_WA.z()) +
-                 ", is outside the building (scene " + scene.name + ": " + box +
-                 "), expected a position inside its walls");
-  }
-  return layout;
 }
 
 std::vector<Mount> ParseMounts(const std::string& yaml_text, const std::string& source, const Scene& scene) {
-  const YAML::Node root = LoadYaml(yaml_text, source);
-  const Ctx ctx{source};
-  if (!root.IsMap() || (!root["mounts"] && !root["segments"])) {
-    ThrowInputError(source, "expected a YAML map with mounts: [{id, position, cost}] and/or segments: [{from, to, "
-                            "spacing, cost}] (scenes/README.md, \"Candidate mounts\")");
-  }
-  RefuseUnknownKeys(ctx, root, "", {"mounts", "segments", "scene"});
-  const Eigen::AlignedBox3d bounds = scene.Bounds();
-  std::vector<Mount> mounts;
-  std::set<int> ids;
-  auto add = [&](Mount m, const YAML::Node& node, const std::string& field) {
-    if (m.id < 0) {
-      m.id = 0;
-      while (ids.count(m.id)) ++m.id;
+  try {
+    const YAML::Node root = LoadYaml(yaml_text, source);
+    const Ctx ctx{source};
+    if (!root.IsMap() || (!root["mounts"] && !root["segments"])) {
+      ThrowInputError(source, "expected a YAML map with mounts: [{id, position, cost}] and/or segments: [{from, to, "
+                              "spacing, cost}] (scenes/README.md, \"Candidate mounts\")");
     }
-    if (m.id > 255) ctx.Fail(node, field, "more than 256 mounts: expected at most 256 (anchor ids are one byte)");
-    if (!ids.insert(m.id).second) ctx.Fail(node, field, "duplicate mount id " + std::to_string(m.id));
-    for (const auto* solids : {&scene.walls, &scene.obstacles}) {
-      for (const Solid& s : *solids) {
-        if (PointInsideSolid(s, m.p_WA)) {
-          ctx.Fail(node, field, m.source + " at " + Point(m.p_WA.head<2>()) + ", z " + Metres(m.p_WA.z()) + " is inside " +
-                                    s.name + ", expected a position in free space (on the wall's face, not in it)");
+    RefuseUnknownKeys(ctx, root, "", {"mounts", "segments", "scene"});
+    const Eigen::AlignedBox3d bounds = scene.Bounds();
+    std::vector<Mount> mounts;
+    std::set<int> ids;
+    auto add = [&](Mount m, const YAML::Node& node, const std::string& field) {
+      if (m.id < 0) {
+        m.id = 0;
+        while (ids.count(m.id)) ++m.id;
+      }
+      if (m.id > 255) ctx.Fail(node, field, "more than 256 mounts: expected at most 256 (anchor ids are one byte)");
+      if (!ids.insert(m.id).second) ctx.Fail(node, field, "duplicate mount id " + std::to_string(m.id));
+      for (const auto* solids : {&scene.walls, &scene.obstacles}) {
+        for (const Solid& s : *solids) {
+          if (PointInsideSolid(s, m.p_WA)) {
+            ctx.Fail(node, field, m.source + " at " + Point(m.p_WA.head<2>()) + ", z " + Metres(m.p_WA.z()) + " is inside " +
+                                      s.name + ", expected a position in free space (on the wall's face, not in it)");
+          }
+        }
+      }
+      if (!bounds.isEmpty() && !bounds.contains(m.p_WA)) {
+        ctx.Fail(node, field, m.source + " at " + Point(m.p_WA.head<2>()) + ", z " + Metres(m.p_WA.z()) +
+                                  " is outside the building (scene " + scene.name + "), expected a position inside its walls");
+      }
+      mounts.push_back(m);
+    };
+    auto cost_of = [&](const YAML::Node& item, const std::string& f) {
+      if (!item["cost"]) return 1.0;
+      const double c = ctx.Number(item["cost"], f + ".cost");
+      if (c < 0.0) ctx.Fail(item["cost"], f + ".cost", "expected a cost >= 0, got '" + item["cost"].Scalar() + "'");
+      return c;
+    };
+    if (root["mounts"]) {
+      const YAML::Node list = ctx.Sequence(root["mounts"], "mounts");
+      for (size_t i = 0; i < list.size(); ++i) {
+        const std::string f = "mounts[" + std::to_string(i) + "]";
+        RefuseUnknownKeys(ctx, list[i], f, {"id", "position", "cost"});
+        Mount m;
+        m.source = f;
+        if (list[i]["id"]) {
+          const double id = ctx.Number(list[i]["id"], f + ".id");
+          if (id < 0 || id > 255 || id != std::floor(id)) ctx.Fail(list[i]["id"], f + ".id", "expected an integer id in [0, 255]");
+          m.id = static_cast<int>(id);
+        }
+        const YAML::Node pos = ctx.Require(list[i], "position", f);
+        m.p_WA = ctx.Vector(pos, f + ".position", 3);
+        m.cost = cost_of(list[i], f);
+        add(m, pos, f + ".position");
+      }
+    }
+    if (root["segments"]) {
+      const YAML::Node list = ctx.Sequence(root["segments"], "segments");
+      for (size_t i = 0; i < list.size(); ++i) {
+        const std::string f = "segments[" + std::to_string(i) + "]";
+        RefuseUnknownKeys(ctx, list[i], f, {"from", "to", "spacing", "cost"});
+        const Eigen::Vector3d a = ctx.Vector(ctx.Require(list[i], "from", f), f + ".from", 3);
+        const Eigen::Vector3d b = ctx.Vector(ctx.Require(list[i], "to", f), f + ".to", 3);
+        const double spacing = ctx.Positive(ctx.Require(list[i], "spacing", f), f + ".spacing");
+        const double cost = cost_of(list[i], f);
+        const int steps = static_cast<int>(std::floor((b - a).norm() / spacing + 1e-9));
+        if (steps > 255) ctx.Fail(list[i]["spacing"], f + ".spacing", "more than 256 points: expected a larger spacing");
+        for (int k = 0; k <= steps; ++k) {
+          Mount m;
+          m.source = f + " point " + std::to_string(k);
+          m.p_WA = steps == 0 ? a : Eigen::Vector3d(a + (b - a).normalized() * (spacing * k));
+          m.cost = cost;
+          add(m, list[i]["from"], f);
         }
       }
     }
-    if (!bounds.isEmpty() && !bounds.contains(m.p_WA)) {
-      ctx.Fail(node, field, m.source + " at " + Point(m.p_WA.head<2>()) + ", z " + Metres(m.p_WA.z()) +
-                                " is outside the building (scene " + scene.name + "), expected a position inside its walls");
-    }
-    mounts.push_back(m);
-  };
-  auto cost_of = [&](const YAML::Node& item, const std::string& f) {
-    if (!item["cost"]) return 1.0;
-    const double c = ctx.Number(item["cost"], f + ".cost");
-    if (c < 0.0) ctx.Fail(item["cost"], f + ".cost", "expected a cost >= 0, got '" + item["cost"].Scalar() + "'");
-    return c;
-  };
-  if (root["mounts"]) {
-    const YAML::Node list = ctx.Sequence(root["mounts"], "mounts");
-    for (size_t i = 0; i < list.size(); ++i) {
-      const std::string f = "mounts[" + std::to_string(i) + "]";
-      RefuseUnknownKeys(ctx, list[i], f, {"id", "position", "cost"});
-      Mount m;
-      m.source = f;
-      if (list[i]["id"]) {
-        const double id = ctx.Number(list[i]["id"], f + ".id");
-        if (id < 0 || id > 255 || id != std::floor(id)) ctx.Fail(list[i]["id"], f + ".id", "expected an integer id in [0, 255]");
-        m.id = static_cast<int>(id);
-      }
-      const YAML::Node pos = ctx.Require(list[i], "position", f);
-      m.p_WA = ctx.Vector(pos, f + ".position", 3);
-      m.cost = cost_of(list[i], f);
-      add(m, pos, f + ".position");
-    }
+    if (mounts.empty()) ThrowInputError(source, "no mounts: expected at least one candidate");
+    return mounts;
+  } catch (const YAML::Exception& e) {
+    ThrowYamlStructure(source, e);
   }
-  if (root["segments"]) {
-    const YAML::Node list = ctx.Sequence(root["segments"], "segments");
-    for (size_t i = 0; i < list.size(); ++i) {
-      const std::string f = "segments[" + std::to_string(i) + "]";
-      RefuseUnknownKeys(ctx, list[i], f, {"from", "to", "spacing", "cost"});
-      const Eigen::Vector3d a = ctx.Vector(ctx.Require(list[i], "from", f), f + ".from", 3);
-      const Eigen::Vector3d b = ctx.Vector(ctx.Require(list[i], "to", f), f + ".to", 3);
-      const double spacing = ctx.Positive(ctx.Require(list[i], "spacing", f), f + ".spacing");
-      const double cost = cost_of(list[i], f);
-      const int steps = static_cast<int>(std::floor((b - a).norm() / spacing + 1e-9));
-      if (steps > 255) ctx.Fail(list[i]["spacing"], f + ".spacing", "more than 256 points: expected a larger spacing");
-      for (int k = 0; k <= steps; ++k) {
-        Mount m;
-        m.source = f + " point " + std::to_string(k);
-        m.p_WA = steps == 0 ? a : Eigen::Vector3d(a + (b - a).normalized() * (spacing * k));
-        m.cost = cost;
-        add(m, list[i]["from"], f);
-      }
-    }
-  }
-  if (mounts.empty()) ThrowInputError(source, "no mounts: expected at least one candidate");
-  return mounts;
 }
 
 std::vector<Mount> LoadMountsFile(const std::string& path, const Scene& scene) {

@@ -221,6 +221,9 @@ INSTANTIATE_TEST_SUITE_P(
                  "walls[0].height: expected a number, got 'tall'"},
         BadScene{"bad_vector", "center: [8, 8, 1.5]", "center: [8, 8]", "obstacles[0].center: expected a list of 3 numbers"},
         BadScene{"invalid_yaml", "walls:", "walls: [", "not valid YAML"},
+        // Found by tests/fuzz/fuzz_scene: a list item of another kind than a map ended in an uncaught
+        // YAML::BadSubscript (terminate, exit 134); now one line naming the file and line.
+        BadScene{"wall_not_a_map", "walls:\n", "walls:\n  - just text\n", "unexpected YAML structure: "},
         // Paths that cross solids (kGoodScene: walls[1] spans x 4.9..5.1, y 3..7; obstacles[0] is a cylinder
         // of radius 0.3 at (8, 8); obstacles[1] a 1 m box at (2, 8)).
         BadScene{"trajectory_through_wall", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 5], [8, 5], [8, 2.5]]",
