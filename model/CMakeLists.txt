@@ -21,7 +21,10 @@ target_compile_options(uwb_model PRIVATE -O3)
 # internal/dense_kernels.cc, so no AVX-512 Eigen symbol can be mixed with the rest of the program.
 # -fno-math-errno lets GCC vectorize sqrt in the Adam update (we never read errno).
 # -Wno-maybe-uninitialized: GCC 12 false positive inside its own avx512fintrin.h (GCC bug 105593).
-set(uwb_kernel_options "-fno-math-errno;-Wno-maybe-uninitialized")
+set(uwb_kernel_options "-fno-math-errno")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND uwb_kernel_options "-Wno-maybe-uninitialized")  # clang (the fuzz build) has no such warning
+endif()
 if(UWB_NATIVE)
   list(PREPEND uwb_kernel_options "-march=native")
 endif()

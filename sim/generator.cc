@@ -46,7 +46,7 @@ std::vector<core::Anchor> SurveyedAnchors(const std::vector<core::Anchor>& ancho
 
 Generator::Generator(const Scene& scene, const RobotModel& robot, const ChannelOptions& channel,
                      const GeneratorOptions& options)
-    : scene_(scene), robot_(robot), options_(options), std_tracker_(options.std_window_s > 0 ? options.std_window_s : 0.5) {
+    : robot_(robot), options_(options), std_tracker_(options.std_window_s > 0 ? options.std_window_s : 0.5) {
   std::string why;
   if (!options_.IsValid(&why)) core::ThrowInputError("generator options", why);
   if (!channel.IsValid(&why)) core::ThrowInputError("channel options", why);

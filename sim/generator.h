@@ -94,7 +94,6 @@ class Generator {
   const GeneratorSummary& summary() const { return summary_; }
 
  private:
-  const Scene& scene_;
   const RobotModel& robot_;
   GeneratorOptions options_;
   const AnchorLayout* layout_ = nullptr;
