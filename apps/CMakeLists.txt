@@ -1,6 +1,7 @@
 find_package(CLI11 REQUIRED)
 add_executable(uwbsim
   main.cc
+  flags.cc
   dataset_command.cc
   experiment_command.cc
   generate_command.cc

@@ -3,8 +3,10 @@
 // options structs of pipeline/ and the libraries (each default has one home: the struct). Callbacks
 // throw core::InputError for bad input; main() turns it into one line on stderr and exit code 2.
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <functional>
+#include <limits>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -41,21 +43,32 @@ struct CommandExit {
 // which flag sets each. Returns `message` with those names replaced by their flags.
 std::string WithFlagNames(const std::string& message);
 
-// Flags read as text and parsed here, so that a bad value is named by its flag: sets *value from `text`
-// when it is not empty; throws core::InputError "<flag>: expected a number (an integer, a non-negative
-// integer), got '<text>'".
-inline void SetNumberFlag(const std::string& text, const char* flag, double* value) {
-  if (text.empty()) return;
-  if (!core::ParseFiniteDouble(text, value)) core::ThrowInputError(flag, "expected a number, got '" + text + "'");
-}
-template <typename Int>
-void SetIntegerFlag(const std::string& text, const char* flag, Int* value) {
-  if (text.empty()) return;
-  long v = 0;
-  if (!core::ParseInteger(text, &v)) core::ThrowInputError(flag, "expected an integer, got '" + text + "'");
-  if (std::is_unsigned_v<Int> && v < 0) core::ThrowInputError(flag, "expected a non-negative integer, got '" + text + "'");
-  *value = static_cast<Int>(v);
-}
+// The flag checks of every command, one family: each takes the flag's text before CLI11 converts it, so
+// that a bad value is refused by its flag with a readable range ("--rate: expected a number in (0, 10000],
+// got '0'"), and each shows its range in --help. NaN and infinities are never a number here ("expected a
+// finite number, got 'nan'"); integers and seeds are decimal only ("0x10" and "-1" are refused).
+enum class Lower { kClosed, kOpen };  // whether the lower bound itself is allowed
+CLI::Validator FiniteNumber();                                                       // any finite number
+CLI::Validator NumberIn(double lo, double hi, Lower lower = Lower::kClosed);         // [lo, hi] or (lo, hi]
+CLI::Validator IntegerIn(long lo, long hi);                                          // [lo, hi]
+CLI::Validator Seed();                                                               // [0, 2^64 - 1]
+
+// The same checks for flags read as text (an empty text leaves *value as it is): throw core::InputError
+// "<flag>: <the message above>". Without a range, any finite number (any int): the options' IsValid holds it.
+void SetNumberFlag(const std::string& text, const char* flag, double* value,
+                   double lo = -std::numeric_limits<double>::max(), double hi = std::numeric_limits<double>::max(),
+                   Lower lower = Lower::kClosed);
+void SetIntegerFlag(const std::string& text, const char* flag, int* value,
+                    long lo = std::numeric_limits<int>::min(), long hi = std::numeric_limits<int>::max());
+void SetSeedFlag(const std::string& text, const char* flag, uint64_t* value);
+
+// The largest duration (s) of one simulated run and the largest tick rate (Hz) of every command.
+constexpr double kMaxDurationS = 86400.0;
+constexpr double kMaxRateHz = 10000.0;
+
+// --duration in [0, kMaxDurationS] and --rate in (0, kMaxRateHz], bound to a struct's fields (defaults shown).
+void AddDurationAndRateFlags(CLI::App* cmd, double* duration_s, double* rate_hz, const std::string& duration_help,
+                             const std::string& rate_help);
 
 // An options struct's IsValid reason ("grid: expected ...") with its leading field replaced by the flag that
 // sets it, from `fields` (field, flag) pairs.
@@ -99,12 +112,31 @@ std::string NameOf(const std::vector<std::pair<std::string, Enum>>& names, Enum 
   return "";
 }
 
+// Runs `work` (a resumable command writing into the folder `out`); when it throws core::InputError after
+// writing into `out`, rethrows it with "; the <steps> completed so far are kept in '<out>' (--resume
+// continues)" appended, so the one error line says what is left behind and why.
+void RunResumable(const std::string& out, const char* steps, const std::function<void()>& work);
+
 // The line a --shard K/N run prints on stdout: the partial written, the jobs run and kept of those planned,
 // the seconds taken, and that `uwbsim merge` finishes it.
 void PrintPartialWritten(const std::string& partial, const std::string& shard, int run, int kept, int planned,
                          double seconds);
 
-// Messages that print notes and warnings to stderr (notes dropped when `quiet`).
+// `text` with every byte that is not printable (control bytes, DEL, malformed UTF-8) written as \xNN, so that
+// a message quoting a file's bytes stays one line of text.
+std::string EscapeNonPrintable(const std::string& text);
+
+// Erases the progress status line, when one is shown on a terminal.
+void ClearStatusLine();
+
+// A note or warning line for stderr. It is held until the command ends (and meanwhile shown on the status
+// line of a terminal): FlushNotes prints the held lines when the command has succeeded; a failed command
+// drops them, so that its stderr holds exactly one line, the error.
+void PrintNote(const std::string& text);
+void FlushNotes();
+
+// Messages that print notes and warnings through PrintNote (notes dropped when `quiet`) and progress on a
+// terminal's status line.
 pipeline::Messages StderrMessages(bool quiet = false);
 
 }  // namespace uwb::apps

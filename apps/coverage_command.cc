@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/coverage.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -28,7 +29,7 @@ void RunCoverage(CoverageArgs& args) {
   SetNumberFlag(args.dwell, "--dwell", &o.dwell_s);
   SetNumberFlag(args.rate, "--rate", &o.rate_hz);
   SetIntegerFlag(args.draws, "--draws", &o.draws);
-  SetIntegerFlag(args.seed, "--seed", &o.seed);
+  SetSeedFlag(args.seed, "--seed", &o.seed);
   SetIntegerFlag(args.people, "--people", &o.people);
   SetIntegerFlag(args.jobs, "--jobs", &o.jobs);
   std::string why;
@@ -39,6 +40,7 @@ void RunCoverage(CoverageArgs& args) {
         {"jobs", "--jobs"}, {"method", "--method"}, {"out", "--out"}, {"scene", "--scene"}};
     core::ThrowInputError("coverage", FieldAsFlag(why, kFlags));
   }
+  pipeline::CheckOutputDir(o.out, "--out");
   const auto t0 = std::chrono::steady_clock::now();
   const pipeline::CoverageReport r = pipeline::RunCoverage(o, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -74,14 +76,14 @@ void AddCoverageCommand(CLI::App& app) {
   cmd->add_option("--model", o.model, "Classifier model file (P(LOS) for wls and wls-paper)");
   cmd->add_option("--method", o.method, "Localization method: nwls, wls-paper, wls or robust (default: wls)")
       ->transform(EnumNames(MethodNames()));
-  cmd->add_option("--grid", args->grid, "Cell size, metres (default: 0.5)")->type_name("M");
-  cmd->add_option("--height", args->height, "Tag height, metres (default: the robot's tag, 0.80)")->type_name("M");
-  cmd->add_option("--dwell", args->dwell, "Seconds the tag stands still per cell and draw (default: 1)")->type_name("S");
-  cmd->add_option("--rate", args->rate, "Tick rate, Hz (default: 50)")->type_name("HZ");
-  cmd->add_option("--draws", args->draws, "Noise draws per cell, each facing another way (default: 3)")->type_name("N");
-  cmd->add_option("--seed", args->seed, "Seed (default: 1)")->type_name("SEED");
+  cmd->add_option("--grid", args->grid, "Cell size, metres, [0.05, 10] (default: 0.5)")->type_name("M");
+  cmd->add_option("--height", args->height, "Tag height, metres, [0.05, 10] (default: the robot's tag, 0.80)")->type_name("M");
+  cmd->add_option("--dwell", args->dwell, "Seconds the tag stands still per cell and draw, [0.5, 60] (default: 1)")->type_name("S");
+  cmd->add_option("--rate", args->rate, "Tick rate, Hz, [1, 1000] (default: 50)")->type_name("HZ");
+  cmd->add_option("--draws", args->draws, "Noise draws per cell, each facing another way, [1, 100] (default: 3)")->type_name("N");
+  cmd->add_option("--seed", args->seed, "Seed, a decimal integer in [0, 2^64-1] (default: 1)")->type_name("SEED");
   cmd->add_option("--people", args->people, "Walking people of the scene kept (default 0; -1 = all)")->type_name("N");
-  cmd->add_option("--jobs", args->jobs, "Threads (default 0: one per core); the outputs do not depend on it")
+  cmd->add_option("--jobs", args->jobs, "Threads, [0, 64] (default 0: one per core); the outputs do not depend on it")
       ->type_name("N");
   cmd->add_option("--out", o.out, "Output folder (created)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress lines");

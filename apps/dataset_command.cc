@@ -1,13 +1,17 @@
 // `uwbsim dataset` and `uwbsim merge`: flags into pipeline::DatasetOptions / MergeOptions, then
 // pipeline/dataset.h.
 #include <cstdio>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "apps/commands.h"
+#include "core/error.h"
 #include "pipeline/dataset.h"
 #include "pipeline/merge.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -20,16 +24,32 @@ struct DatasetArgs {
 
 void RunDataset(DatasetArgs& args) {
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
-  const pipeline::DatasetReport r = pipeline::Dataset(args.options, StderrMessages(args.quiet));
+  pipeline::CheckOutputDir(args.options.out, "--out");
+  pipeline::DatasetReport r;
+  RunResumable(args.options.out, "runs", [&] { r = pipeline::Dataset(args.options, StderrMessages(args.quiet)); });
   std::printf("wrote %s: %d of %d run(s) (%d generated, %d kept), %ld rows\n", r.manifest.c_str(), r.runs_in_shard,
               r.runs_planned, r.runs_generated, r.runs_kept, r.rows);
 }
 
 void RunMerge(const pipeline::MergeOptions& options) {
+  pipeline::CheckOutputDir(options.out, "--out");
   std::printf("%s\n", pipeline::Merge(options, StderrMessages()).c_str());
 }
 
 }  // namespace
+
+void RunResumable(const std::string& out, const char* steps, const std::function<void()>& work) {
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(out, ec);
+  try {
+    work();
+  } catch (const core::InputError& e) {
+    const bool kept = std::filesystem::exists(out, ec) && !std::filesystem::is_empty(out, ec);
+    if (!kept || existed) throw;  // nothing written, or a folder that held runs before: as it was said
+    throw core::InputError(std::string(e.what()) + "; the " + steps + " completed so far are kept in '" + out +
+                           "' (--resume continues)");
+  }
+}
 
 void AddDatasetCommand(CLI::App& app) {
   auto args = std::make_shared<DatasetArgs>();

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/experiment.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -21,15 +22,16 @@ struct ExperimentArgs {
 
 void RunExperiment(ExperimentArgs& args) {
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
+  pipeline::CheckOutputDir(args.options.out, "--out");
   if (!args.seed.empty()) {
-    long seed = 0;
-    if (!core::ParseInteger(args.seed, &seed) || seed < 0) {
-      core::ThrowInputError("--seed", "expected a non-negative integer, got '" + args.seed + "'");
-    }
-    args.options.seed = static_cast<uint64_t>(seed);
+    uint64_t seed = 0;
+    SetSeedFlag(args.seed, "--seed", &seed);
+    args.options.seed = seed;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const pipeline::ExperimentReport r = pipeline::RunExperiment(args.options, StderrMessages(args.quiet));
+  pipeline::ExperimentReport r;
+  RunResumable(args.options.out, "jobs",
+               [&] { r = pipeline::RunExperiment(args.options, StderrMessages(args.quiet)); });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.partial.empty()) {
     PrintPartialWritten(r.partial, args.options.shard.ToString(), r.jobs_run, r.jobs_kept, r.jobs_planned, s);
@@ -62,12 +64,15 @@ void AddExperimentCommand(CLI::App& app) {
       "  parallel uwbsim experiment --out part{} --shard {}/3 ::: 1 2 3 && uwbsim merge part1 part2 part3 --out results/experiment");
   cmd->add_option("--config", args->options.config, "Experiment YAML (default: the built-in scenes/experiments/paper.yaml)");
   cmd->add_option("--profile", args->options.profile, "Profile of the config: quick or paper")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Base seed (default: the config's); training runs use it, test runs seed + 1");
+  cmd->add_option("--seed", args->seed, "Base seed, a decimal integer in [0, 2^64-1] (default: the config's); training runs use it, test runs\n"
+                  "seed + 1")
+      ->type_name("SEED");
   cmd->add_option("--out", args->options.out, "Output folder (created)")->capture_default_str();
   cmd->add_flag("--video", args->options.video, "Also render the corridor 9-anchor test with the WLS estimate (MP4)");
   cmd->add_flag("--resume", args->options.resume, "Keep the jobs a killed run completed in --out and run the rest");
   cmd->add_option("--jobs", args->options.jobs,
                   "Jobs at once, each training on one core (default 0: one per core); the outputs are the same bytes")
+      ->check(IntegerIn(0, 64))
       ->capture_default_str();
   cmd->add_option("--shard", args->shard, "Run only shard K of N (K/N), writing a partial folder for `uwbsim merge`");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");

@@ -6,6 +6,7 @@
 
 #include "apps/commands.h"
 #include "pipeline/generate.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -22,6 +23,7 @@ struct GenerateArgs {
 void RunGenerate(GenerateArgs& args) {
   args.options.sets.clear();
   for (const std::string& kv : args.sets) args.options.sets.push_back(pipeline::ParseSet(kv));
+  pipeline::CheckOutputFile(args.options.out, "--out");
   const pipeline::GenerateReport report = pipeline::Generate(args.options, StderrMessages(args.quiet));
   if (!args.quiet) std::fprintf(stderr, "%s\n", report.summary.c_str());
 }
@@ -45,10 +47,11 @@ void AddGenerateCommand(CLI::App& app) {
   cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
   cmd->add_option("--anchors", o.layout, "Anchor layout name (default: the scene's default_layout)");
   cmd->add_option("--trajectory", o.trajectory, "Trajectory name (default: the scene's default_trajectory)");
-  // Ranges are checked by the options structs, whose messages say what is expected.
-  cmd->add_option("--duration", o.duration_s, "Seconds to simulate; 0 = one lap of the trajectory")->capture_default_str();
-  cmd->add_option("--rate", o.rate_hz, "Tick rate in Hz, (0, 10000] (the paper's LinkTrack: 50)")->capture_default_str();
-  cmd->add_option("--seed", o.seed, "Noise seed: the same seed gives byte-identical output")->capture_default_str();
+  AddDurationAndRateFlags(cmd, &o.duration_s, &o.rate_hz, "Seconds to simulate; 0 = one lap of the trajectory",
+                          "Tick rate in Hz (the paper's LinkTrack: 50)");
+  cmd->add_option("--seed", o.seed, "Noise seed: the same seed gives byte-identical output")
+      ->check(Seed())
+      ->capture_default_str();
   cmd->add_option("--set", args->sets,
                   "Override a parameter, key=value, repeatable: a channel key (e.g. nlos_bias_scale=2, sigma_los_m=0.05,\n"
                   "anchor_offset.3=0.1; see sim/README.md) or material.<name>.<relative_permittivity|\n"
@@ -62,10 +65,12 @@ void AddGenerateCommand(CLI::App& app) {
                 "shadow it for the anchors behind them");
   cmd->add_option("--people", o.people,
                   "Walking people: the first N of the scene's (-1 = all; more than the scene has is an error)")
+      ->check(IntegerIn(-1, 10000))
       ->capture_default_str();
   cmd->add_option("--anchor-error", o.anchor_position_error_m,
                   "Anchor survey error, metres: the written anchor positions are the true ones moved horizontally\n"
                   "by exactly this much, each anchor in its own seeded direction (the rays use the true ones)")
+      ->check(NumberIn(0.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--robot", o.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");
   cmd->add_option("--tag-link", o.tag_link, "URDF link carrying the UWB tag")->capture_default_str();

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/layout_check.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -22,42 +23,18 @@ struct LayoutCheckArgs {
   bool quiet = false;
 };
 
-double NumberFlag(const std::string& text, const char* flag) {
-  double v = 0.0;
-  if (!core::ParseFiniteDouble(text, &v)) core::ThrowInputError(flag, "expected a number, got '" + text + "'");
-  return v;
-}
-
-void SetNumber(const std::string& text, const char* flag, double* value) {
-  if (!text.empty()) *value = NumberFlag(text, flag);
-}
-
-long IntegerFlag(const std::string& text, const char* flag) {
-  long v = 0;
-  if (!core::ParseInteger(text, &v)) core::ThrowInputError(flag, "expected an integer, got '" + text + "'");
-  return v;
-}
-
 void RunLayoutCheck(LayoutCheckArgs& args) {
   pipeline::LayoutCheckOptions& o = args.options;
   if (!args.shard.empty()) o.shard = pipeline::ParseShard(args.shard);
-  if (!args.seeds.empty()) {
-    const long n = IntegerFlag(args.seeds, "--seeds");
-    if (n < 1 || n > 100000) core::ThrowInputError("--seeds", "expected a number of runs >= 1, got '" + args.seeds + "'");
-    o.seeds = static_cast<int>(n);
-  }
-  if (!args.first_seed.empty()) {
-    const long s = IntegerFlag(args.first_seed, "--first-seed");
-    if (s < 0) core::ThrowInputError("--first-seed", "expected a non-negative integer, got '" + args.first_seed + "'");
-    o.first_seed = static_cast<uint64_t>(s);
-  }
-  SetNumber(args.duration, "--duration", &o.duration_s);
-  SetNumber(args.rate, "--rate", &o.rate_hz);
-  SetNumber(args.max_mean, "--max-mean-m", &o.limits.max_mean_m);
-  SetNumber(args.max_p95, "--max-p95-m", &o.limits.max_p95_m);
-  SetNumber(args.min_coverage, "--min-coverage", &o.limits.min_coverage);
-  SetNumber(args.min_availability, "--min-availability", &o.limits.min_availability);
-  SetNumber(args.max_regression, "--max-regression-pct", &o.limits.max_regression_pct);
+  SetIntegerFlag(args.seeds, "--seeds", &o.seeds, 1, 100000);
+  SetSeedFlag(args.first_seed, "--first-seed", &o.first_seed);
+  SetNumberFlag(args.duration, "--duration", &o.duration_s, 0.0, kMaxDurationS);
+  SetNumberFlag(args.rate, "--rate", &o.rate_hz, 0.0, kMaxRateHz, Lower::kOpen);
+  SetNumberFlag(args.max_mean, "--max-mean-m", &o.limits.max_mean_m);
+  SetNumberFlag(args.max_p95, "--max-p95-m", &o.limits.max_p95_m);
+  SetNumberFlag(args.min_coverage, "--min-coverage", &o.limits.min_coverage);
+  SetNumberFlag(args.min_availability, "--min-availability", &o.limits.min_availability);
+  SetNumberFlag(args.max_regression, "--max-regression-pct", &o.limits.max_regression_pct);
   for (const std::string& z : args.zone_limits) o.zone_limits.push_back(pipeline::ParseZoneLimits(z, "--zone-limit"));
   std::string why;
   if (!o.IsValid(&why)) {
@@ -72,8 +49,12 @@ void RunLayoutCheck(LayoutCheckArgs& args) {
     }
     core::ThrowInputError("layout-check", why);
   }
+  pipeline::CheckOutputDir(o.out, "--out");
+  pipeline::CheckOutputFile(o.junit, "--junit");
+  pipeline::CheckOutputFile(o.json, "--json");
   const auto t0 = std::chrono::steady_clock::now();
-  const pipeline::LayoutCheckReport r = pipeline::RunLayoutCheck(o, StderrMessages(args.quiet));
+  pipeline::LayoutCheckReport r;
+  RunResumable(o.out, "seeds", [&] { r = pipeline::RunLayoutCheck(o, StderrMessages(args.quiet)); });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.partial.empty()) {
     std::printf("wrote %s: shard %s, %d seed(s) run, %d kept, of %d planned (%.1f s); merge the shards with "
@@ -125,13 +106,13 @@ void AddLayoutCheckCommand(CLI::App& app) {
                   "error and availability limit applies to each")
       ->delimiter(',')
       ->transform(EnumNames(MethodNames()));
-  cmd->add_option("--seeds", args->seeds, "Number of seeded runs (default: " + std::to_string(o.seeds) + ")")
+  cmd->add_option("--seeds", args->seeds, "Number of seeded runs, [1, 100000] (default: " + std::to_string(o.seeds) + ")")
       ->type_name("N");
-  cmd->add_option("--first-seed", args->first_seed, "Seed of the first run; the others follow (default: 1)")
+  cmd->add_option("--first-seed", args->first_seed, "Seed of the first run, a decimal integer in [0, 2^64-1]; the others follow (default: 1)")
       ->type_name("SEED");
-  cmd->add_option("--duration", args->duration, "Seconds per run (default: one lap of the trajectory)")
+  cmd->add_option("--duration", args->duration, "Seconds per run, [0, 86400] (default: one lap of the trajectory)")
       ->type_name("S");
-  cmd->add_option("--rate", args->rate, "Tick rate, Hz (default: 50)")->type_name("HZ");
+  cmd->add_option("--rate", args->rate, "Tick rate, Hz, (0, 10000] (default: 50)")->type_name("HZ");
   cmd->add_option("--max-mean-m", args->max_mean, "Limit: mean 2-D error, metres")->type_name("M");
   cmd->add_option("--max-p95-m", args->max_p95, "Limit: 95th percentile of the 2-D error, metres")->type_name("M");
   cmd->add_option("--min-coverage", args->min_coverage, "Limit: share of ticks with >= 3 anchors heard, 0..1")

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/layout_optimize.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -22,12 +23,12 @@ struct LayoutOptimizeArgs {
 void RunLayoutOptimize(LayoutOptimizeArgs& args) {
   pipeline::LayoutOptimizeOptions& o = args.options;
   SetIntegerFlag(args.count, "--count", &o.count);
-  SetNumberFlag(args.budget, "--budget", &o.budget_s);
+  SetNumberFlag(args.budget, "--budget", &o.budget_s, 0.0, kMaxDurationS, Lower::kOpen);
   SetNumberFlag(args.grid, "--grid", &o.sampling.grid_m);
   SetNumberFlag(args.height, "--height", &o.sampling.height_m);
   SetNumberFlag(args.dwell, "--dwell", &o.sampling.dwell_s);
   SetIntegerFlag(args.draws, "--draws", &o.sampling.draws);
-  SetIntegerFlag(args.seed, "--seed", &o.sampling.seed);
+  SetSeedFlag(args.seed, "--seed", &o.sampling.seed);
   SetIntegerFlag(args.jobs, "--jobs", &o.sampling.jobs);
   std::string why;
   if (!o.IsValid(&why)) {
@@ -37,6 +38,8 @@ void RunLayoutOptimize(LayoutOptimizeArgs& args) {
         {"jobs", "--jobs"}, {"method", "--method"}, {"out", "--out"}, {"name", "--name"}};
     core::ThrowInputError("layout-optimize", FieldAsFlag(why, kFlags));
   }
+  pipeline::CheckOutputFile(o.out, "--out", pipeline::Parent::kCreated);
+  pipeline::CheckOutputDir(o.report, "--report");
   const auto t0 = std::chrono::steady_clock::now();
   const pipeline::LayoutOptimizeReport r = pipeline::RunLayoutOptimize(o, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -78,12 +81,12 @@ void AddLayoutOptimizeCommand(CLI::App& app) {
   cmd->add_option("--model", o.model, "Classifier model file (P(LOS) for wls and wls-paper)");
   cmd->add_option("--method", o.method, "Localization method: nwls, wls-paper, wls or robust (default: wls)")
       ->transform(EnumNames(MethodNames()));
-  cmd->add_option("--budget", args->budget, "Seconds for the search (default: 300)")->type_name("S");
+  cmd->add_option("--budget", args->budget, "Seconds for the search, (0, 86400] (default: 300)")->type_name("S");
   cmd->add_option("--grid", args->grid, "Cell size, metres (default: 1)")->type_name("M");
   cmd->add_option("--height", args->height, "Tag height, metres (default: the robot's tag, 0.80)")->type_name("M");
   cmd->add_option("--dwell", args->dwell, "Seconds the tag stands still per cell and draw (default: 1)")->type_name("S");
   cmd->add_option("--draws", args->draws, "Noise draws per cell (default: 3)")->type_name("N");
-  cmd->add_option("--seed", args->seed, "Seed (default: 1)")->type_name("SEED");
+  cmd->add_option("--seed", args->seed, "Seed, a decimal integer in [0, 2^64-1] (default: 1)")->type_name("SEED");
   cmd->add_option("--jobs", args->jobs, "Threads (default 0: one per core); the result does not depend on it")
       ->type_name("N");
   cmd->add_option("--name", o.name, "Name of the chosen layout in --out")->capture_default_str();

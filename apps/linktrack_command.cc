@@ -5,6 +5,7 @@
 
 #include "apps/commands.h"
 #include "pipeline/frames.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 
@@ -16,7 +17,10 @@ void AddFramesCommand(CLI::App& app) {
   auto options = std::make_shared<pipeline::FramesOptions>();
   cmd->add_option("--in", options->in, "NodeFrame2 stream (e.g. run.bin)")->required();
   cmd->add_option("--out", options->out, "Write the rows as a measurement CSV (t_s, anchor_id, range_m, ...)");
-  cmd->callback([options] { std::fputs(pipeline::Frames(*options).text.c_str(), stdout); });
+  cmd->callback([options] {
+    pipeline::CheckOutputFile(options->out, "--out");
+    std::fputs(pipeline::Frames(*options).text.c_str(), stdout);
+  });
 }
 
 }  // namespace uwb::apps

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/localize.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -32,19 +33,11 @@ Eigen::Vector3d ParseStart(const std::string& text) {
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
-// A finite number (NaN is the options' "not given", so --tag-z nan must not mean "use the metadata").
-CLI::Validator Finite() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double v = 0.0;
-        return core::ParseFiniteDouble(text, &v) ? "" : "expected a finite number, got '" + text + "'";
-      },
-      "NUMBER");
-}
-
 void RunLocalize(LocalizeArgs& args) {
   pipeline::LocalizeJobOptions& job = args.job;
   if (!args.start.empty()) job.localize.p_WT_start = ParseStart(args.start);
+  pipeline::CheckOutputFile(job.out, "--out");
+  pipeline::CheckOutputFile(job.summary_json, "--summary");
   const pipeline::LocalizeReport r = pipeline::LocalizeAndEvaluate(job, StderrMessages(args.quiet));
   if (args.quiet) return;
   if (r.ticks) {
@@ -64,6 +57,8 @@ void RunLocalize(LocalizeArgs& args) {
 }
 
 void RunEvaluate(const pipeline::EvaluateJobOptions& options) {
+  pipeline::CheckOutputFile(options.cdf_out, "--cdf-out");
+  pipeline::CheckOutputFile(options.summary_json, "--summary");
   std::fputs(localization::FormatSummaryTable(pipeline::EvaluateResults(options).summaries).c_str(), stdout);
 }
 
@@ -97,27 +92,34 @@ void AddLocalizeCommand(CLI::App& app) {
       ->delimiter(',')
       ->transform(EnumNames(MethodNames()));
   cmd->add_option("--dims", solver.dims, "2: (x, y) with the tag height known; 3: (x, y, z)")
-      ->check(CLI::IsMember({2, 3}))->capture_default_str();
+      ->check(IntegerIn(2, 3))->capture_default_str();
   cmd->add_option("--start", args->start,
                   "Known start position x,y (2-D) or x,y,z, metres; default: linearized multilateration of the\n"
                   "first solvable epoch");
   cmd->add_option("--epoch-window", job.localize.epoch_window_s,
                   "0: rows with identical t_s form an epoch; S > 0: an epoch takes the rows within S seconds of\n"
                   "its first row, at most one per anchor (for logs that are not tick-synchronised)")
+      ->check(NumberIn(0.0, 3600.0))
       ->capture_default_str();
   cmd->add_option("--tag-z", job.localize.tag_z_m,
                   "2-D: known tag height in metres (default: tag_z_m of the run metadata <data>.meta.json; a log\n"
                   "without one needs this flag)")
-      ->check(Finite());
-  cmd->add_option("--weight-floor", solver.weight_floor, "wls/oracle: lower bound on each weight, in (0, 1]")
+      ->check(NumberIn(-1000.0, 1000.0));  // NaN is the options' "not given": refused here
+  cmd->add_option("--weight-floor", solver.weight_floor, "wls/oracle: lower bound on each weight")
+      ->check(NumberIn(0.0, 1.0, Lower::kOpen))
       ->capture_default_str();
   cmd->add_option("--robust-loss", solver.robust_loss, "robust: huber or cauchy")
       ->transform(EnumNames(kLosses))
       ->default_str(NameOf(kLosses, solver.robust_loss));
-  cmd->add_option("--robust-scale", solver.robust_scale_m, "robust: loss scale in metres")->capture_default_str();
+  cmd->add_option("--robust-scale", solver.robust_scale_m, "robust: loss scale in metres")
+      ->check(NumberIn(0.0, 1000.0, Lower::kOpen))
+      ->capture_default_str();
   cmd->add_option("--max-cond", solver.max_condition_number,
-                  "Condition number of the range Jacobian above which a fix is 'degenerate'")->capture_default_str();
+                  "Condition number of the range Jacobian above which a fix is 'degenerate'")
+      ->check(FiniteNumber())  // SolverOptions::IsValid: > 1
+      ->capture_default_str();
   cmd->add_option("--max-iterations", solver.max_iterations, "Trust-region iterations per epoch before 'not_converged'")
+      ->check(IntegerIn(1, 100000))
       ->capture_default_str();
   cmd->add_option("--out", job.out, "Results CSV: t_s,method,x,y,z,status,n_anchors,error_m")->required();
   cmd->add_option("--summary", job.summary_json, "Also write the table's statistics as JSON");

@@ -3,9 +3,10 @@
 
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
-#include <iostream>
 #include <new>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -74,39 +75,136 @@ void PrintPartialWritten(const std::string& partial, const std::string& shard, i
               "`uwbsim merge`\n", partial.c_str(), shard.c_str(), run, kept, planned, seconds);
 }
 
+namespace {
+
+// On a terminal, progress redraws one status line in place ("\r", then erase to the end of the line); a
+// note, warning or error first erases it, so lines never mix.
+bool status_shown = false;
+
+// The length of the well-formed UTF-8 sequence at s[i] (2..4), or 0.
+size_t Utf8Length(const std::string& s, size_t i) {
+  const auto byte = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = byte(i);
+  const size_t n = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+  if (n == 0 || i + n > s.size()) return 0;
+  for (size_t k = 1; k < n; ++k) {
+    if ((byte(i + k) & 0xc0) != 0x80) return 0;
+  }
+  return n;
+}
+
+}  // namespace
+
+void ClearStatusLine() {
+  if (status_shown) std::fputs("\r\033[K", stderr);
+  status_shown = false;
+}
+
+namespace {
+
+std::vector<std::string> held_lines;  // notes and warnings of the running command, in order
+
+void ShowStatus(const std::string& text) {
+  if (::isatty(STDERR_FILENO) != 1) return;
+  std::fprintf(stderr, "\r\033[K%s", text.c_str());
+  std::fflush(stderr);
+  status_shown = true;
+}
+
+}  // namespace
+
+void PrintNote(const std::string& text) {
+  const std::string line = EscapeNonPrintable(text);
+  ShowStatus(line);
+  held_lines.push_back(line);
+}
+
+void FlushNotes() {
+  ClearStatusLine();
+  for (const std::string& line : held_lines) std::fprintf(stderr, "%s\n", line.c_str());
+  held_lines.clear();
+}
+
+std::string EscapeNonPrintable(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += text[i++];
+      continue;
+    }
+    const size_t n = c >= 0x80 ? Utf8Length(text, i) : 0;
+    if (n > 0) {
+      out.append(text, i, n);
+      i += n;
+      continue;
+    }
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", c);
+    out += hex;
+    ++i;
+  }
+  return out;
+}
+
 pipeline::Messages StderrMessages(bool quiet) {
   pipeline::Messages m;
-  // On a terminal, progress redraws one status line in place ("\r", then erase to the end of the line);
-  // a note or warning first erases it, so lines never mix.
-  static bool status_shown = false;
-  const bool tty = ::isatty(STDERR_FILENO) == 1;
-  auto clear = [tty] {
-    if (tty && status_shown) std::fputs("\r\033[K", stderr);
-    status_shown = false;
-  };
   if (!quiet) {
-    m.note = [clear](const std::string& text) {
-      clear();
-      std::fprintf(stderr, "%s\n", text.c_str());
-    };
-    if (tty) {
-      m.progress = [](const std::string& text) {
-        std::fprintf(stderr, "\r\033[K%s", text.c_str());
-        std::fflush(stderr);
-        status_shown = true;
-      };
-    }
+    m.note = [](const std::string& text) { PrintNote(text); };
+    m.progress = [](const std::string& text) { ShowStatus(EscapeNonPrintable(text)); };
   }
-  m.warning = [clear](const std::string& text) {
-    clear();
-    std::fprintf(stderr, "%s\n", WithFlagNames(text).c_str());
-  };
+  m.warning = [](const std::string& text) { PrintNote(WithFlagNames(text)); };
   return m;
 }
 
 }  // namespace uwb::apps
 
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 3;
+
+// Every failure ends in exactly one line on stderr (after the status line, if any, is erased).
+int Fail(int code, const std::string& message) {
+  uwb::apps::ClearStatusLine();
+  std::fflush(stdout);
+  std::fprintf(stderr, "uwbsim: %s\n", uwb::apps::EscapeNonPrintable(message).c_str());
+  return code;
+}
+
+int InternalError(const std::string& what) {
+  return Fail(kExitInternal, "internal error: " + what +
+                                 "; please report this with the command line and uwbsim --version");
+}
+
+// The exit code and line for the exception being handled (bad input 2, out of memory and anything else 3).
+int FailForCurrentException() {
+  try {
+    throw;
+  } catch (const uwb::core::InputError& e) {
+    return Fail(kExitBadInput, "error: " + uwb::apps::WithFlagNames(e.what()));
+  } catch (const std::bad_alloc&) {
+    return Fail(kExitInternal, "error: out of memory");
+  } catch (const std::exception& e) {
+    return InternalError(e.what());
+  } catch (...) {
+    return InternalError("an exception of unknown type");
+  }
+}
+
+// An exception that escapes a worker thread (or a noexcept function) ends here instead of in
+// "terminate called ...": the same one line and exit code as on the main thread.
+[[noreturn]] void OnTerminate() {
+  const int code = std::current_exception() ? FailForCurrentException() : InternalError("std::terminate called");
+  std::fflush(stderr);
+  std::_Exit(code);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  std::set_terminate(OnTerminate);
   CLI::App app{
       "uwbsim: a UWB ranging testbench. Simulates LOS/NLOS-labelled ranges and RSSI in a Bullet world,\n"
       "trains the NLOS classifier (MLP) and localizes with weighted least squares.\n"
@@ -137,13 +235,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "uwbsim: error: " << e.what() << " (see `uwbsim --help`)\n";
-    return 2;
+    return Fail(kExitBadInput, std::string("error: ") + e.what() + " (see `uwbsim --help`)");
   } catch (const uwb::apps::CommandExit& e) {
+    uwb::apps::FlushNotes();
     return e.code;
-  } catch (const uwb::core::InputError& e) {
-    std::cerr << "uwbsim: error: " << uwb::apps::WithFlagNames(e.what()) << "\n";
-    return 2;
+  } catch (...) {
+    return FailForCurrentException();
   }
+  uwb::apps::FlushNotes();
   return 0;
 }

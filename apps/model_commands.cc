@@ -11,14 +11,18 @@
 #include "model/mlp.h"
 #include "model/sweep.h"
 #include "pipeline/models.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
 
 void PrintEpoch(const model::EpochStats& s) {
-  std::fprintf(stderr, "epoch %*d/%d  loss %.4f", s.epochs >= 100 ? 3 : 2, s.epoch, s.epochs, s.train_loss);
-  if (s.val_loss >= 0) std::fprintf(stderr, "  val_loss %.4f  val_acc %.4f", s.val_loss, s.val_accuracy);
-  std::fprintf(stderr, "  %.0f samples/s  %.2f s\n", s.samples_per_s, s.seconds);
+  char line[256];
+  int n = std::snprintf(line, sizeof line, "epoch %*d/%d  loss %.4f", s.epochs >= 100 ? 3 : 2, s.epoch, s.epochs,
+                        s.train_loss);
+  if (s.val_loss >= 0) n += std::snprintf(line + n, sizeof line - n, "  val_loss %.4f  val_acc %.4f", s.val_loss, s.val_accuracy);
+  std::snprintf(line + n, sizeof line - n, "  %.0f samples/s  %.2f s", s.samples_per_s, s.seconds);
+  PrintNote(line);
 }
 
 // One feature name of --features (or "all").
@@ -40,6 +44,7 @@ CLI::Validator FeatureName() {
 
 void RunFeatures(pipeline::FeaturesOptions& options) {
   if (!options.features.empty()) options.features = model::ResolveFeatureNames(options.features, "features");
+  pipeline::CheckOutputFile(options.out, "--out");
   std::fputs(pipeline::Features(options).table.c_str(), stdout);
 }
 
@@ -57,6 +62,7 @@ void RunTrain(TrainArgs& args) {
   pipeline::TrainJobOptions& job = args.job;
   job.train.hidden = model::ParseHidden(args.hidden, "hidden");
   job.features.names = model::ResolveFeatureNames(job.features.names, "features");
+  pipeline::CheckOutputFile(job.out, "--out");
   const pipeline::Messages messages = StderrMessages();
   if (args.sweep) {
     pipeline::SweepJobOptions sweep;
@@ -77,6 +83,7 @@ void RunTrain(TrainArgs& args) {
 // ---------------------------------------------------------------- classify
 
 void RunClassify(const pipeline::ClassifyOptions& options) {
+  pipeline::CheckOutputFile(options.out, "--out");
   const pipeline::ClassifyReport r = pipeline::Classify(options, StderrMessages());
   std::fprintf(stderr, "classified %ld rows with %s (%s) in %.3f s (%.0f samples/s)\n", r.rows, options.model.c_str(),
                r.model_description.c_str(), r.seconds, r.rows / std::max(r.seconds, 1e-9));
@@ -102,7 +109,7 @@ void AddFeaturesCommand(CLI::App& app) {
       ->check(FeatureName());
   cmd->add_option("--std-window", options->std_window_s, "STD window in seconds when recomputing std")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(NumberIn(0.0, 3600.0, Lower::kOpen));
   cmd->add_option("--out", options->out, "write the table as CSV (feature,spearman_rho,n), atomically");
   cmd->callback([options] { RunFeatures(*options); });
 }
@@ -134,21 +141,30 @@ void AddTrainCommand(CLI::App& app) {
       ->check(FeatureName())
       ->default_str(model::JoinNames(job.features.names));
   cmd->add_option("--hidden", args->hidden, "hidden layers: LxN (e.g. 10x300) or widths (e.g. 64,32)")->capture_default_str();
-  cmd->add_option("--epochs", job.train.epochs, "training epochs")->capture_default_str();
-  cmd->add_option("--batch", job.train.batch, "mini-batch size")->capture_default_str();
-  cmd->add_option("--lr", job.train.lr, "Adam learning rate")->capture_default_str();
-  cmd->add_option("--seed", job.train.seed, "seed for init, split and shuffling")->capture_default_str();
-  cmd->add_option("--threads", job.train.threads, "training threads (part of the determinism key)")
+  cmd->add_option("--epochs", job.train.epochs, "training epochs")
+      ->check(IntegerIn(1, model::kMaxEpochs))
       ->capture_default_str();
-  cmd->add_option("--val-fraction", job.train.val_fraction, "share of rows held out for validation (0..0.9)")
+  cmd->add_option("--batch", job.train.batch, "mini-batch size (more than the training rows: all of them, with a note)")
+      ->check(IntegerIn(1, model::kMaxBatch))
+      ->capture_default_str();
+  cmd->add_option("--lr", job.train.lr, "Adam learning rate")->check(NumberIn(0.0, 1.0, Lower::kOpen))->capture_default_str();
+  cmd->add_option("--seed", job.train.seed, "seed for init, split and shuffling")->check(Seed())->capture_default_str();
+  cmd->add_option("--threads", job.train.threads, "training threads (part of the determinism key)")
+      ->check(IntegerIn(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--val-fraction", job.train.val_fraction, "share of rows held out for validation")
+      ->check(NumberIn(0.0, 0.9))
       ->capture_default_str();
   cmd->add_option("--patience", job.train.early_stop_patience,
                   "early stopping: stop after N epochs without a better validation loss and keep the best (0 = off)")
+      ->check(IntegerIn(0, model::kMaxEpochs))
       ->capture_default_str();
   cmd->add_option("--std-window", job.features.std_window_s, "STD feature window, seconds (stored in the model)")
+      ->check(NumberIn(0.0, 3600.0, Lower::kOpen))
       ->capture_default_str();
   cmd->add_flag("--recompute-std", job.features.recompute_std, "recompute std even when the file has range_std_m");
-  cmd->add_option("--max-rows", job.max_rows, "use a seeded random subset of at most N rows (0 = all)");
+  cmd->add_option("--max-rows", job.max_rows, "use a seeded random subset of at most N rows (0 = all)")
+      ->check(IntegerIn(0, 1000000000));
   cmd->add_option("--out", job.out, "model file to write (atomically); with --sweep, the table as CSV");
   cmd->add_flag("--sweep", args->sweep,
                 "reproduce the shape of the paper's Table I: train each --sweep-configs row and report accuracy and "
@@ -156,8 +172,11 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--sweep-configs", args->sweep_configs, "LAYERSxNEURONSxEPOCHS rows for --sweep")->capture_default_str();
   cmd->add_option("--sweep-epoch-scale", args->sweep_options.epoch_scale,
                   "multiply the sweep's epochs (1 = the paper's; the default keeps the sweep to a few minutes)")
+      ->check(NumberIn(0.0, 100.0, Lower::kOpen))
       ->capture_default_str();
-  cmd->add_option("--test-fraction", args->sweep_options.test_fraction, "held-out share for --sweep")->capture_default_str();
+  cmd->add_option("--test-fraction", args->sweep_options.test_fraction, "held-out share for --sweep, below 0.9")
+      ->check(NumberIn(0.0, 0.9, Lower::kOpen))
+      ->capture_default_str();
   cmd->callback([args] { RunTrain(*args); });
 }
 

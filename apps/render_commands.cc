@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/render.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::apps {
 namespace {
@@ -28,6 +29,8 @@ struct RenderArgs {
 void RunRender(RenderArgs& args) {
   renders::PlaybackOptions& p = args.job.playback;
   renders::ParseSize(args.size, "--size", &p.frame.width_px, &p.frame.height_px);
+  // FILE.mp4, FILE.png or a folder of frames: whichever it is, its parent must exist or be creatable.
+  pipeline::CheckOutputFile(p.out_path, "--out", pipeline::Parent::kCreated);
   const renders::PlaybackSummary s = pipeline::Render(args.job, StderrMessages(args.quiet));
   if (args.quiet) return;
   if (std::isfinite(p.snapshot_s)) {
@@ -56,6 +59,7 @@ std::string Stem(const std::string& path) {
 
 void RunPlot(PlotArgs& args) {
   renders::ParseSize(args.size, "--size", &args.job.plot.width_px, &args.job.plot.height_px);
+  pipeline::CheckOutputDir(args.job.plot.out_dir, "--out");
   const std::vector<std::string> results = core::SplitList(args.results, ',');
   if (results.size() > 1 || !args.labels.empty()) {
     // A comparison: several runs (or one, labelled) on one CDF and one table.
@@ -107,10 +111,16 @@ void AddRenderCommand(CLI::App& app) {
       ->transform(EnumNames(kViews))
       ->default_str(NameOf(kViews, p.frame.view));
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT, pixels (even)")->capture_default_str();
-  cmd->add_option("--fps", p.video.fps, "Video frames per second")->capture_default_str();
-  cmd->add_option("--speed", p.speed, "Playback speed: seconds of data per second of video")->capture_default_str();
-  cmd->add_option("--snapshot", p.snapshot_s, "Write only the frame at this time (seconds) to --out FILE.png");
+  cmd->add_option("--fps", p.video.fps, "Video frames per second")
+      ->check(NumberIn(1.0, 240.0))
+      ->capture_default_str();
+  cmd->add_option("--speed", p.speed, "Playback speed: seconds of data per second of video")
+      ->check(NumberIn(0.01, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--snapshot", p.snapshot_s, "Write only the frame at this time (seconds) to --out FILE.png")
+      ->check(FiniteNumber());
   cmd->add_option("--trail", p.frame.trail_s, "Seconds of trail behind the robot and each estimate (0 = the whole history)")
+      ->check(NumberIn(0.0, kMaxDurationS))
       ->capture_default_str();
   cmd->add_option("--preset", p.video.preset, "x264 preset (ultrafast .. veryslow)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/generate.h"
+#include "pipeline/preflight.h"
 #include "pipeline/stress.h"
 
 namespace uwb::apps {
@@ -30,8 +31,10 @@ void RunStress(StressArgs& args) {
   for (const std::string& kv : args.sets) args.options.sets.push_back(pipeline::ParseSet(kv));
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
   args.options.plots = !args.no_plots;
+  pipeline::CheckOutputDir(args.options.out, "--out");
   const auto t0 = std::chrono::steady_clock::now();
-  const pipeline::StressReport r = pipeline::RunStress(args.options, StderrMessages(args.quiet));
+  pipeline::StressReport r;
+  RunResumable(args.options.out, "jobs", [&] { r = pipeline::RunStress(args.options, StderrMessages(args.quiet)); });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.partial.empty()) {
     PrintPartialWritten(r.partial, args.options.shard.ToString(), r.jobs_run, r.jobs_kept, r.jobs_planned, s);
@@ -76,10 +79,12 @@ void AddStressCommand(CLI::App& app) {
   cmd->add_option("--model", o.model, "Classifier model file (P(LOS) for wls and wls-paper; not needed with --methods "
                                       "nwls,robust,oracle)");
   cmd->add_option("--vary", args->vary, "KEY=START:STOP:STEPS; once or twice (a grid)")->required();
-  cmd->add_option("--seeds", o.seeds, "Runs per sweep point")->capture_default_str();
-  cmd->add_option("--seed", o.seed, "First seed")->capture_default_str();
-  cmd->add_option("--duration", o.duration_s, "Seconds per run; 0 = one lap of the trajectory")->capture_default_str();
-  cmd->add_option("--rate", o.rate_hz, "Tick rate in Hz")->capture_default_str();
+  cmd->add_option("--seeds", o.seeds, "Runs per sweep point")
+      ->check(IntegerIn(1, pipeline::kMaxStressJobs))
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "First seed")->check(Seed())->capture_default_str();
+  AddDurationAndRateFlags(cmd, &o.duration_s, &o.rate_hz, "Seconds per run; 0 = one lap of the trajectory",
+                          "Tick rate in Hz");
   cmd->add_option("--set", args->sets, "A fixed override for every run, key=value (as generate --set)");
   const std::vector<std::pair<std::string, core::Method>> methods = {{"nwls", core::Method::kNwls},
                                                                      {"wls-paper", core::Method::kWlsPaper},

@@ -35,7 +35,7 @@ double RocAuc(const std::vector<double>& score, const std::vector<float>& y) {
     }
   }
   const long neg = static_cast<long>(y.size()) - pos;
-  if (pos == 0 || neg == 0) return 0.5;
+  if (pos == 0 || neg == 0) return NAN;
   const double u = pos_rank_sum - 0.5 * static_cast<double>(pos) * (pos + 1);
   return u / (static_cast<double>(pos) * neg);
 }
@@ -53,11 +53,20 @@ BinaryMetrics EvaluateBinary(const std::vector<double>& p_los, const std::vector
   }
   const double n = static_cast<double>(y.size());
   m.accuracy = (m.tp + m.tn) / n;
-  m.precision = m.tp + m.fp > 0 ? static_cast<double>(m.tp) / (m.tp + m.fp) : 0.0;
-  m.recall = m.tp + m.fn > 0 ? static_cast<double>(m.tp) / (m.tp + m.fn) : 0.0;
-  m.f1 = m.precision + m.recall > 0 ? 2 * m.precision * m.recall / (m.precision + m.recall) : 0.0;
+  m.precision = m.tp + m.fp > 0 ? static_cast<double>(m.tp) / (m.tp + m.fp) : NAN;
+  m.recall = m.tp + m.fn > 0 ? static_cast<double>(m.tp) / (m.tp + m.fn) : NAN;
+  m.f1 = m.precision + m.recall > 0 ? 2 * m.precision * m.recall / (m.precision + m.recall) : NAN;
   m.roc_auc = RocAuc(p_los, y);
   return m;
+}
+
+std::string Undefined(const BinaryMetrics& m, const std::string& metric) {
+  const bool no_los = m.tp + m.fn == 0, no_nlos = m.fp + m.tn == 0, no_predicted_los = m.tp + m.fp == 0;
+  if (metric == "roc_auc") return no_los ? "no LOS rows" : no_nlos ? "no NLOS rows" : "";
+  if (metric == "recall" || (metric == "f1" && no_los)) return no_los ? "no LOS rows" : "";
+  if (metric == "precision" || (metric == "f1" && no_predicted_los)) return no_predicted_los ? "no predicted LOS" : "";
+  if (metric == "f1" && m.tp == 0) return "precision and recall are 0";
+  return "";
 }
 
 double Spearman(const std::vector<double>& a, const std::vector<double>& b, long* n_used) {

@@ -8,17 +8,23 @@ namespace uwb::model {
 
 struct BinaryMetrics {
   long tp = 0, fp = 0, tn = 0, fn = 0;  // LOS predicted LOS / NLOS predicted LOS / ...
+  // NaN where a metric is undefined (see Undefined below): a number there would be a made-up one.
   double accuracy = 0.0;
-  double precision = 0.0;  // tp / (tp + fp); 0 when nothing is predicted LOS
-  double recall = 0.0;     // tp / (tp + fn)
-  double f1 = 0.0;
-  double roc_auc = 0.0;    // area under ROC of p_los, ties counted half (Mann-Whitney U)
+  double precision = 0.0;  // tp / (tp + fp); NaN when nothing is predicted LOS
+  double recall = 0.0;     // tp / (tp + fn); NaN without LOS rows
+  double f1 = 0.0;         // NaN when precision or recall is, or both are 0
+  double roc_auc = 0.0;    // area under ROC of p_los, ties counted half (Mann-Whitney U); NaN without both classes
 };
+
+// Why a metric of `m` is undefined, for printing in its place: "no LOS rows", "no NLOS rows", "no predicted
+// LOS", "precision and recall are 0", or "" when it is defined. `metric` is one of "precision", "recall",
+// "f1", "roc_auc".
+std::string Undefined(const BinaryMetrics& m, const std::string& metric);
 
 // Metrics of p_los against labels y (1 LOS, 0 NLOS) at `threshold`. Precondition: same sizes, non-empty.
 BinaryMetrics EvaluateBinary(const std::vector<double>& p_los, const std::vector<float>& y, double threshold = 0.5);
 
-// Mann-Whitney ROC AUC; 0.5 when one class is absent.
+// Mann-Whitney ROC AUC; NaN when one class is absent.
 double RocAuc(const std::vector<double>& score, const std::vector<float>& y);
 
 // Average ranks (1-based, ties share their mean rank).

@@ -35,6 +35,11 @@ bool SweepOptions::IsValid(std::string* why) const {
   if (configs.empty()) return fail("sweep_configs: expected at least one LAYERSxNEURONSxEPOCHS row");
   if (!(epoch_scale > 0.0) || !std::isfinite(epoch_scale)) return fail("epoch_scale: expected a factor > 0");
   if (!(test_fraction > 0.0 && test_fraction < 0.9)) return fail("test_fraction: expected 0 < f < 0.9");
+  for (const SweepConfig& c : configs) {  // each row's network within TrainOptions' limits, before any trains
+    TrainOptions row = train;
+    row.hidden.assign(static_cast<size_t>(c.layers), c.neurons);
+    if (!row.IsValid(why)) return false;
+  }
   return train.IsValid(why);
 }
 

@@ -43,11 +43,17 @@ bool TrainOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = m;
     return false;
   };
-  for (int w : hidden) {
-    if (w <= 0) return fail("hidden: widths must be positive");
+  const bool widths_ok = std::all_of(hidden.begin(), hidden.end(), [](int w) { return w >= 1 && w <= kMaxHiddenWidth; });
+  if (hidden.size() > static_cast<size_t>(kMaxHiddenLayers) || !widths_ok) {
+    return fail("hidden: expected at most " + std::to_string(kMaxHiddenLayers) + " layers of 1.." +
+                std::to_string(kMaxHiddenWidth) + " neurons, got " + FormatHidden(hidden));
   }
-  if (epochs < 1) return fail("epochs: expected >= 1, got " + std::to_string(epochs));
-  if (batch < 1) return fail("batch: expected >= 1, got " + std::to_string(batch));
+  if (epochs < 1 || epochs > kMaxEpochs) {
+    return fail("epochs: expected an integer in [1, " + std::to_string(kMaxEpochs) + "], got " + std::to_string(epochs));
+  }
+  if (batch < 1 || batch > kMaxBatch) {
+    return fail("batch: expected an integer in [1, " + std::to_string(kMaxBatch) + "], got " + std::to_string(batch));
+  }
   if (!(lr > 0.0) || !std::isfinite(lr)) return fail("lr: expected a positive number");
   if (!(beta1 >= 0.0 && beta1 < 1.0) || !(beta2 >= 0.0 && beta2 < 1.0)) return fail("beta1/beta2: expected [0, 1)");
   if (!(eps > 0.0)) return fail("eps: expected > 0");
@@ -64,6 +70,37 @@ std::string TrainOptions::Describe() const {
   s << "hidden=" << FormatHidden(hidden) << " epochs=" << epochs << " batch=" << batch << " lr=" << lr
     << " seed=" << seed << " val=" << val_fraction << " patience=" << early_stop_patience << " threads=" << threads;
   return s.str();
+}
+
+long ParameterCount(int inputs, const std::vector<int>& hidden) {
+  long params = 0;
+  long in = inputs;
+  for (int w : hidden) {
+    params += (in + 1) * w;
+    in = w;
+  }
+  return params + in + 1;  // the output unit
+}
+
+double TrainingMemoryBytes(int inputs, const TrainOptions& options, long train_rows, long val_rows) {
+  constexpr double kFloat = sizeof(float);
+  const double params = static_cast<double>(ParameterCount(inputs, options.hidden));
+  double widths = 0.0, widest = 1.0;
+  for (int w : options.hidden) {
+    widths += w;
+    widest = std::max(widest, static_cast<double>(w));
+  }
+  // The network, one gradient buffer per slice, Adam's two moments and the best epoch's copy.
+  const double network = kFloat * params * (4.0 + options.threads);
+  const int workers = options.workers > 0 ? options.workers : options.threads;
+  const double batch = std::min<double>(options.batch, std::max<long>(train_rows, 1));
+  const double slice = std::ceil(batch / options.threads);
+  // Per sample: its features and label, every hidden activation and two gradient rows of the widest layer.
+  const double per_sample = inputs + 1.0 + widths + 2.0 * widest + 1.0;
+  const double batches = kFloat * workers * slice * per_sample;
+  const double validation = kFloat * (val_rows * (inputs + 1.0) + workers * 1024.0 * per_sample);
+  const double order = sizeof(int) * static_cast<double>(train_rows);
+  return network + batches + validation + order;
 }
 
 void CheckLabelledColumns(const std::string& source, const core::MeasurementColumns& columns, const FeatureSpec& spec) {
@@ -336,7 +373,8 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   for (int k = 0; k < chunks; ++k) grad_ptrs[k] = grads[k].data();
   FloatBuffer m(p, 0.0f), v(p, 0.0f);
   std::vector<kernels::Workspace> ws(workers);
-  const int max_chunk = (options.batch + chunks - 1) / chunks;
+  // A batch beyond the training rows is one batch of all of them: room for no more is allocated.
+  const int max_chunk = (std::min(options.batch, static_cast<int>(train.size())) + chunks - 1) / chunks;
   std::vector<FloatBuffer> xb(workers, FloatBuffer(static_cast<size_t>(max_chunk) * d));
   std::vector<FloatBuffer> yb(workers, FloatBuffer(max_chunk));
   std::vector<double> loss_part(chunks);

@@ -19,6 +19,13 @@
 
 namespace uwb::model {
 
+// The limits of TrainOptions (README.md "Limits"): far above the paper's 10x300 network, 300 epochs and
+// batches of 64, and low enough that a typo cannot ask for terabytes.
+inline constexpr int kMaxHiddenLayers = 32;
+inline constexpr int kMaxHiddenWidth = 4096;
+inline constexpr int kMaxEpochs = 100000;
+inline constexpr int kMaxBatch = 1000000;
+
 struct TrainOptions {
   std::vector<int> hidden = {100, 100, 100};  // paper's best: 10 layers of 300
   int epochs = 20;                             // paper's best: 300
@@ -35,6 +42,7 @@ struct TrainOptions {
   // same bytes, so a caller training two models at once can give each one worker (pipeline experiment --jobs).
   int workers = 0;
 
+  // hidden: at most kMaxHiddenLayers layers of 1..kMaxHiddenWidth; epochs 1..kMaxEpochs; batch 1..kMaxBatch; ...
   bool IsValid(std::string* why) const;
   // "hidden=3x100 epochs=20 batch=64 lr=0.001 seed=1 val=0.2 patience=0 threads=2", stored in models.
   std::string Describe() const;
@@ -52,6 +60,16 @@ struct EpochStats {
   double samples_per_s = 0.0;  // training samples / seconds
 };
 using ProgressFn = std::function<void(const EpochStats&)>;
+
+// Weights and biases of an MLP with `inputs` features, these hidden widths and one output unit (counted,
+// not allocated).
+long ParameterCount(int inputs, const std::vector<int>& hidden);
+
+// About the bytes TrainMlp allocates for `inputs` features, options.hidden, `train_rows` training and
+// `val_rows` validation rows (batches of min(batch, train_rows)): parameters, per-slice gradients, Adam's
+// moments, the best epoch's copy, each worker's batch and activations, and the validation pass. The feature
+// matrix itself is not counted (the caller holds it already). Preconditions: options.IsValid.
+double TrainingMemoryBytes(int inputs, const TrainOptions& options, long train_rows, long val_rows);
 
 // Features and labels of one or more logs, concatenated in order.
 struct LabelledData {

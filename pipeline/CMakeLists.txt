@@ -16,6 +16,7 @@ add_library(uwb_pipeline
   merge.cc
   messages.cc
   models.cc
+  preflight.cc
   render.cc
   shard.cc
   stress.cc

@@ -475,10 +475,10 @@ class Runner {
     const model::BinaryMetrics m = model::EvaluateBinary(p, y);
     return {{"rows", static_cast<long>(y.size())},
             {"accuracy", m.accuracy},
-            {"precision", m.precision},
-            {"recall", m.recall},
-            {"f1", m.f1},
-            {"roc_auc", m.roc_auc},
+            {"precision", NumberOrNull(m.precision)},  // null where undefined (model/metrics.h)
+            {"recall", NumberOrNull(m.recall)},
+            {"f1", NumberOrNull(m.f1)},
+            {"roc_auc", NumberOrNull(m.roc_auc)},
             {"confusion", {{"los_as_los", m.tp}, {"nlos_as_los", m.fp}, {"nlos_as_nlos", m.tn}, {"los_as_nlos", m.fn}}}};
   }
 
@@ -521,7 +521,7 @@ class Runner {
     const model::SweepRow& row = r.result.rows.at(0);
     return {{"layers", row.config.layers}, {"neurons", row.config.neurons}, {"epochs", row.epochs_run},
             {"train_rows", r.result.train_rows}, {"test_rows", r.result.test_rows},
-            {"accuracy", row.accuracy}, {"precision", row.precision}};
+            {"accuracy", row.accuracy}, {"precision", NumberOrNull(row.precision)}};
   }
 
   Json VideoJob(const Job& job) {
@@ -842,8 +842,8 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
                              {"metrics", c}});
       const Json& cm = c.at("confusion");
       md += "| " + ModelName(job.training, job.feature_set) + " | " + Fixed(NumberOr(r, "val_accuracy"), 3) + " | " +
-            test + " | " + Fixed(c["accuracy"].get<double>(), 3) + " | " + Fixed(c["precision"].get<double>(), 3) +
-            " | " + Fixed(c["recall"].get<double>(), 3) + " | " + Fixed(c["roc_auc"].get<double>(), 3) + " | " +
+            test + " | " + Fixed(c["accuracy"].get<double>(), 3) + " | " + Fixed(NumberOr(c, "precision"), 3) +
+            " | " + Fixed(NumberOr(c, "recall"), 3) + " | " + Fixed(NumberOr(c, "roc_auc"), 3) + " | " +
             std::to_string(cm["los_as_los"].get<long>()) + " | " + std::to_string(cm["nlos_as_los"].get<long>()) +
             " | " + std::to_string(cm["nlos_as_nlos"].get<long>()) + " | " +
             std::to_string(cm["los_as_nlos"].get<long>()) + " |\n";
@@ -870,7 +870,7 @@ Summary BuildSummary(const Plan& plan, const std::vector<std::string>& result_te
       }
       md += "| " + std::to_string(job.sweep.layers) + " | " + std::to_string(job.sweep.neurons) + " | " +
             std::to_string(r["epochs"].get<int>()) + " | " + Fixed(100.0 * r["accuracy"].get<double>(), 2) + " | " +
-            Fixed(r["precision"].get<double>(), 4) + " | " + (paper ? Fixed(paper->accuracy_pct, 2) : "–") + " | " +
+            Fixed(NumberOr(r, "precision"), 4) + " | " + (paper ? Fixed(paper->accuracy_pct, 2) : "–") + " | " +
             (paper ? Fixed(paper->precision, 4) : "–") + " |\n";
     }
     md += "\n";

@@ -6,13 +6,16 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <random>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "io/linktrack_log.h"
+#include "pipeline/preflight.h"
 #include "sim/channel_model.h"
 #include "sim/generator.h"
 #include "sim/robot.h"
@@ -259,6 +262,34 @@ std::pair<std::string, std::string> ParseSet(const std::string& text) {
   return {text.substr(0, eq), text.substr(eq + 1)};
 }
 
+namespace {
+
+// The widest CSV row uwbsim writes (every column at its longest: ranges and positions of hundreds of
+// metres, negative RSSI, the labels), rounded up; real rows are ~30 % shorter, so the estimate is an upper bound.
+constexpr double kCsvMaxBytesPerRow = 200.0;
+
+// An upper bound on the bytes of a run of `ticks` ticks with `anchors` anchors: every anchor heard at every
+// tick (a CSV row each, or one NodeFrame2 frame per tick with a node per anchor).
+double OutputBytesBound(DataFormat format, long ticks, size_t anchors) {
+  const double per_tick = format == DataFormat::kCsv
+                              ? kCsvMaxBytesPerRow * static_cast<double>(anchors)
+                              : static_cast<double>(core::kNodeFrame2MinBytes + core::kNodeFrame2NodeBytes * anchors);
+  return per_tick * static_cast<double>(ticks);
+}
+
+// Refuses a run whose output cannot fit the file system it goes to, before anything is written. A device
+// or pipe (/dev/null) takes any size.
+void CheckRoomFor(const GenerateOptions& options, const sim::Generator& gen) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(options.out, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) return;
+  const size_t anchors = gen.surveyed_anchors().size();
+  CheckDiskSpace(OutputBytesBound(options.format, gen.num_ticks(), anchors), options.out, "out",
+                 Format("a run of %.0f s at %g Hz with %zu anchors", gen.duration_s(), options.rate_hz, anchors));
+}
+
+}  // namespace
+
 GenerateReport Generate(const GenerateOptions& options, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("generate options", why);
@@ -297,6 +328,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   generator_options.diffraction = diffraction;
   generator_options.anchor_position_error_m = options.anchor_position_error_m;
   sim::Generator gen(scene, robot, channel, generator_options);
+  CheckRoomFor(options, gen);
   WarnIfParked(options, gen, messages);
 
   GenerateReport report;
@@ -348,7 +380,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   while (gen.Next(&tick)) {
     sink->Write(tick);
     if (progress && ++done % progress_every == 0) {
-      messages.Note(Format("generate: %3.0f %% (t = %.1f s)", 100.0 * done / gen.num_ticks(), tick.t_s));
+      messages.Progress(Format("generate: %3.0f %% (t = %.1f s)", 100.0 * done / gen.num_ticks(), tick.t_s));
     }
   }
   sink->Commit(messages);

@@ -17,6 +17,7 @@
 #include "model/classifier.h"
 #include "model/mlp.h"
 #include "pipeline/dataset.h"
+#include "pipeline/preflight.h"
 
 namespace uwb::pipeline {
 namespace {
@@ -240,17 +241,28 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
   model::FeatureSpec spec = options.features;
   model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows, options.train.seed, messages);
   if (!options.source_names.empty()) data.sources = options.source_names;
+  const model::RowSplit split = model::SplitRows(data.x.rows, options.train.val_fraction, options.train.seed);
+  const model::TrainOptions& train = options.train;
+  const long train_rows = static_cast<long>(split.train.size());
+  // Checked before the first note, so that a refused run prints only its error.
+  CheckMemory(model::TrainingMemoryBytes(data.x.cols, train, train_rows, static_cast<long>(split.val.size())),
+              "train: the " + model::FormatHidden(train.hidden) + " network with batches of " +
+                  std::to_string(std::min<long>(train.batch, train_rows)));
   TrainReport report;
   report.data_summary = DataSummary(data, spec);
   messages.Note(report.data_summary);
-  const model::RowSplit split = model::SplitRows(data.x.rows, options.train.val_fraction, options.train.seed);
+  if (train.batch > train_rows) {
+    // TrainMlp allocates for the rows there are: a larger batch is one batch of all of them per epoch.
+    messages.Note("train: batch " + std::to_string(train.batch) + " is more than the " + std::to_string(train_rows) +
+                  " training rows: each epoch is one batch of all of them");
+  }
   char line[1024];
-  std::snprintf(line, sizeof line, "train: %s, %zu training / %zu validation rows, %zu parameters",
-                options.train.Describe().c_str(), split.train.size(), split.val.size(),
-                model::Mlp(data.x.cols, options.train.hidden).params().size());
+  std::snprintf(line, sizeof line, "train: %s, %zu training / %zu validation rows, %ld parameters",
+                train.Describe().c_str(), split.train.size(), split.val.size(),
+                model::ParameterCount(data.x.cols, train.hidden));
   report.plan = line;
   messages.Note(report.plan);
-  const model::Classifier clf = model::TrainClassifier(std::move(data), split.train, split.val, spec, options.train,
+  const model::Classifier clf = model::TrainClassifier(std::move(data), split.train, split.val, spec, train,
                                                        on_epoch, &report.train);
   clf.Save(options.out);
   std::snprintf(line, sizeof line, "wrote %s: %s MLP on %s, epoch %d kept, %.1f s training", options.out.c_str(),
@@ -287,8 +299,10 @@ SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_ep
                 "precision", "seconds");
   report.table += line;
   for (const model::SweepRow& r : report.result.rows) {
-    std::snprintf(line, sizeof line, "  %13d  %7d  %6d  %8.2f  %9.4f  %7.2f\n", r.config.layers, r.config.neurons,
-                  r.epochs_run, 100.0 * r.accuracy, r.precision, r.seconds);
+    char precision[32] = "undefined";  // nothing predicted LOS
+    if (std::isfinite(r.precision)) std::snprintf(precision, sizeof precision, "%.4f", r.precision);
+    std::snprintf(line, sizeof line, "  %13d  %7d  %6d  %8.2f  %9s  %7.2f\n", r.config.layers, r.config.neurons,
+                  r.epochs_run, 100.0 * r.accuracy, precision, r.seconds);
     report.table += line;
   }
   if (!options.out.empty()) {
@@ -311,15 +325,31 @@ void WarnOutsideTrainingRanges(const std::string& what, const model::Classifier&
                 "; P(LOS) there is an extrapolation, so retrain on data like this site's");
 }
 
+namespace {
+
+// "0.9123", or "undefined (no LOS rows)" where the metric has no value.
+std::string MetricText(const model::BinaryMetrics& m, const std::string& metric, double value) {
+  if (std::isfinite(value)) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f", value);
+    return buf;
+  }
+  return "undefined (" + model::Undefined(m, metric) + ")";
+}
+
+}  // namespace
+
 std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& title) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "%s (positive class = LOS, threshold 0.5)\n"
-                "  accuracy  %.4f\n  precision %.4f\n  recall    %.4f\n  F1        %.4f\n  ROC AUC   %.4f\n"
+                "  accuracy  %.4f\n  precision %s\n  recall    %s\n  F1        %s\n  ROC AUC   %s\n"
                 "  confusion matrix      predicted LOS  predicted NLOS\n"
                 "    actual LOS  %14ld  %14ld\n"
                 "    actual NLOS %14ld  %14ld\n",
-                title.c_str(), m.accuracy, m.precision, m.recall, m.f1, m.roc_auc, m.tp, m.fn, m.fp, m.tn);
+                title.c_str(), m.accuracy, MetricText(m, "precision", m.precision).c_str(),
+                MetricText(m, "recall", m.recall).c_str(), MetricText(m, "f1", m.f1).c_str(),
+                MetricText(m, "roc_auc", m.roc_auc).c_str(), m.tp, m.fn, m.fp, m.tn);
   return buf;
 }
 

@@ -14,6 +14,7 @@
 #include "io/run_metadata.h"
 #include "localization/error_statistics.h"
 #include "model/features.h"
+#include "pipeline/preflight.h"
 #include "renders/render_inputs.h"
 #include "sim/robot.h"
 #include "sim/scene.h"
@@ -176,12 +177,6 @@ void AppendCell(std::string* md, std::string* csv, double value, int decimals) {
   core::AppendFixed(csv, value, decimals);
 }
 
-void CreateOutDir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) core::ThrowInputError("out_dir " + dir, "cannot create the directory: " + ec.message());
-}
-
 std::vector<std::string> PlotComparison(const PlotJobOptions& options, const renders::PlotOptions& plot) {
   // Every file is read (and a malformed one reported) before anything is written.
   std::vector<std::vector<core::EpochEstimate>> estimates;
@@ -196,11 +191,13 @@ std::vector<std::string> PlotComparison(const PlotJobOptions& options, const ren
   renders::PlotOptions o = plot;
   if (!options.title_scene.empty()) o.scene_name = options.title_scene;
   if (!options.title_layout.empty()) o.layout_name = options.title_layout;
-  CreateOutDir(o.out_dir);
+  OutputDir out_dir(o.out_dir, "out_dir");  // removed again if a figure or table fails
+  out_dir.Create();
   const std::string png = renders::PlotErrorCdfComparison(runs, o);
   const ComparisonTables tables = FormatComparison(options.compare_labels, estimates);
   core::WriteFileAtomically(o.out_dir + "/summary.md", tables.markdown);
   core::WriteFileAtomically(o.out_dir + "/summary.csv", tables.csv);
+  out_dir.Keep();
   return {png};
 }
 
@@ -275,13 +272,14 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   } else if (options.spearman_from_data && log && log->columns.true_range_m) {
     matrix = SpearmanFor(*log);
   }
-  // Only now that every input is checked is anything created.
-  CreateOutDir(plot.out_dir);
-
+  if (tracks.empty() && !matrix) core::ThrowInputError("plot", "nothing to plot: give results or a log with true ranges");
+  // Only now that every input is checked is anything created, and removed again if a figure fails.
+  OutputDir out_dir(plot.out_dir, "out_dir");
+  out_dir.Create();
   std::vector<std::string> written;
   if (!tracks.empty()) written = renders::PlotLocalization(tracks, truth_t, truth_p, anchors, plot);
   if (matrix) written.push_back(renders::PlotSpearmanHeatmap(*matrix, plot));
-  if (written.empty()) core::ThrowInputError("plot", "nothing to plot: give results or a log with true ranges");
+  out_dir.Keep();
   return written;
 }
 

@@ -1,5 +1,6 @@
 #include "sim/robot.h"
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cstdio>
@@ -65,6 +66,9 @@ RobotModel LoadRobot(const std::string& urdf_path, const std::string& tag_link) 
   if (!in) core::ThrowInputError(urdf_path, "cannot open URDF file");
   std::stringstream text;
   text << in.rdbuf();
+  // urdfdom logs its findings to stderr through console_bridge; a bad file comes back as a null model and
+  // is reported below in one line, so its own lines are silenced.
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
   if (!model) core::ThrowInputError(urdf_path, "not a valid URDF (urdfdom could not parse it)");
   if (!model->getRoot()) core::ThrowInputError(urdf_path, "URDF has no root link");

@@ -55,10 +55,10 @@ TEST_F(CoverageCli, BadInputExits2WithOneLineNamingIt) {
     const char* expected;
   } rows[] = {
       {"--gird 1", "--gird"},
-      {"--grid abc", "--grid: expected a number, got 'abc'"},
+      {"--grid abc", "--grid: expected a finite number, got 'abc'"},
       {"--grid 0", "--grid: expected 0.05..10 m"},
       {"--draws 0", "--draws: expected 1..100"},
-      {"--height nan", "--height: expected a number, got 'nan'"},
+      {"--height nan", "--height: expected a finite number, got 'nan'"},
       {"--anchors nine", "'nine' is neither a layout of scene office (default) nor an anchors file"},
       {"--method oracle", "oracle needs true labels"},
   };

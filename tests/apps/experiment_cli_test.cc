@@ -98,7 +98,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "tables: [{id: A, training: office, feature_sets: [all], tests: [t]}]\n",
                  "--profile tiny", "CONFIG:4: tests.t.layout: "},
         BadInput{"BadShard", "", "--profile tiny --shard 4/3", "--shard: expected K/N with 1 <= K <= N"},
-        BadInput{"BadSeed", "", "--profile tiny --seed -1", "--seed: expected a non-negative integer"},
+        BadInput{"BadSeed", "", "--profile tiny --seed -1", "--seed: expected a decimal integer in [0, 18446744073709551615], got '-1'"},
         BadInput{"MissingConfig", "", "--profile tiny --config /nonexistent/x.yaml", "/nonexistent/x.yaml: cannot open"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 

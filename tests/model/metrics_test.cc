@@ -68,7 +68,26 @@ TEST(Metrics, ConfusionMatrixAndScores) {
 TEST(Metrics, RocAucIsOneWhenSeparatedAndHalfForTies) {
   EXPECT_DOUBLE_EQ(RocAuc({0.1, 0.2, 0.8, 0.9}, {0, 0, 1, 1}), 1.0);
   EXPECT_DOUBLE_EQ(RocAuc({0.5, 0.5, 0.5, 0.5}, {0, 0, 1, 1}), 0.5);
-  EXPECT_DOUBLE_EQ(RocAuc({0.1, 0.2}, {1, 1}), 0.5);
+}
+
+TEST(Metrics, MetricsWithoutTheirDataAreUndefinedNotANumber) {
+  EXPECT_TRUE(std::isnan(RocAuc({0.1, 0.2}, {1, 1})));
+  // Only LOS rows, none predicted LOS: precision, F1 and ROC AUC have no value; recall is 0.
+  const BinaryMetrics los_only = EvaluateBinary({0.1, 0.2}, {1, 1});
+  EXPECT_TRUE(std::isnan(los_only.precision));
+  EXPECT_DOUBLE_EQ(los_only.recall, 0.0);
+  EXPECT_TRUE(std::isnan(los_only.f1));
+  EXPECT_TRUE(std::isnan(los_only.roc_auc));
+  EXPECT_EQ(Undefined(los_only, "precision"), "no predicted LOS");
+  EXPECT_EQ(Undefined(los_only, "roc_auc"), "no NLOS rows");
+  EXPECT_EQ(Undefined(los_only, "recall"), "");
+  // Only NLOS rows: recall and ROC AUC have no LOS rows to count.
+  const BinaryMetrics nlos_only = EvaluateBinary({0.9, 0.2}, {0, 0});
+  EXPECT_TRUE(std::isnan(nlos_only.recall));
+  EXPECT_DOUBLE_EQ(nlos_only.precision, 0.0);
+  EXPECT_EQ(Undefined(nlos_only, "recall"), "no LOS rows");
+  EXPECT_EQ(Undefined(nlos_only, "f1"), "no LOS rows");
+  EXPECT_EQ(Undefined(nlos_only, "roc_auc"), "no LOS rows");
 }
 
 }  // namespace

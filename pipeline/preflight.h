@@ -1,0 +1,61 @@
+#pragma once
+// Checks a command makes before its work starts, so that it fails early and leaves nothing behind: that
+// every output path can be written, that the disk has room for an output whose size is known up front,
+// and that the machine has the memory a job needs. Each throws core::InputError naming `flag` (the CLI
+// flag or options field that gave the path).
+#include <string>
+#include <utility>
+
+namespace uwb::pipeline {
+
+// Whether the writer of an output file creates its missing parent folders.
+enum class Parent { kMustExist, kCreated };
+
+// Unless `path` is empty: throws "<flag>: cannot write '<path>': <why>" when it is an existing directory or
+// its parent is not an existing, writable directory (kCreated: cannot be created, as CheckOutputDir).
+// Devices and pipes (/dev/null) are fine.
+void CheckOutputFile(const std::string& path, const std::string& flag, Parent parent = Parent::kMustExist);
+
+// Unless `path` is empty: throws the same when `path` exists and is not a writable directory, or does not
+// exist and its nearest existing ancestor is not a writable directory (so it cannot be created).
+void CheckOutputDir(const std::string& path, const std::string& flag);
+
+// Bytes an unprivileged user may still write on the file system that holds (or would hold) `path`, from
+// statvfs of its nearest existing ancestor; negative when unknown.
+double FreeDiskBytes(const std::string& path);
+
+// MemAvailable of /proc/meminfo in bytes; negative when unknown (not Linux).
+double AvailableMemoryBytes();
+
+// "1.5 GB", "12 MB", "800 kB": decimal units, for messages.
+std::string FormatBytes(double bytes);
+
+// Throws "<flag>: <what> needs about <bytes>, but only <free> are free on the file system of '<path>'" when
+// `bytes` exceeds FreeDiskBytes(path) (never when that is unknown).
+void CheckDiskSpace(double bytes, const std::string& path, const std::string& flag, const std::string& what);
+
+// Throws "<what> needs about <bytes> of memory, but only <available> are available (MemAvailable)" when
+// `bytes` exceeds AvailableMemoryBytes() (never when that is unknown).
+void CheckMemory(double bytes, const std::string& what);
+
+// An output folder created for a command's outputs: Create() makes it (and missing parents) only when it
+// did not exist; unless Keep() is called, the destructor removes what Create() made, with whatever was
+// written into it, so a failed command leaves no empty or half-filled folder. A folder that existed
+// before is never removed.
+class OutputDir {
+ public:
+  OutputDir(std::string path, std::string flag) : path_(std::move(path)), flag_(std::move(flag)) {}
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+  // Throws "<flag> <path>: cannot create the directory: <why>".
+  void Create();
+  void Keep() { created_.clear(); }
+
+ private:
+  std::string path_;
+  std::string flag_;
+  std::string created_;  // the topmost folder Create() made; empty when none
+};
+
+}  // namespace uwb::pipeline

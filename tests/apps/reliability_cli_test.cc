@@ -1,0 +1,243 @@
+// The CLI's edges (issue 13, "Reliability"), one table: each row runs `uwbsim` with argv, expects its exit
+// code, exactly one line on stderr matching a regex, and that none of its outputs exists afterwards.
+// Items: 1 (network and batch limits, memory), 2 (ranges, disk space), 3 (every failure one line with exit
+// 2 or 3), 8 and 9 (outputs checked before work; none left behind), 12 (nan/inf), 13 (seeds), 16 (readable
+// ranges), 19 (one line: urdfdom, held notes, escaped bytes). Item 10 (undefined metrics) has its own tests.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <regex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/measurement_csv.h"
+#include "tests/model/model_test_util.h"
+#include "tests/testing/testing.h"
+
+namespace uwb {
+namespace {
+
+using testing::ShellQuote;
+
+struct Row {
+  std::string args;     // after `uwbsim`; {dir} stands for the test's folder, {data} for a labelled log
+  int exit_code;        // 2 bad input, 3 internal error or out of memory
+  std::string stderr_re;  // the single stderr line (without its newline) must match it whole
+  std::vector<std::string> not_created;  // paths (with {dir}) that must not exist afterwards
+};
+
+std::string Expand(std::string text, const std::string& dir, const std::string& data) {
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"{dir}", dir}, {"{data}", data}}) {
+    for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size())) {
+      text.replace(at, key.size(), value);
+    }
+  }
+  return text;
+}
+
+class ReliabilityCli : public testing::UwbsimCliTest {
+ protected:
+  void SetUp() override {
+    UwbsimCliTest::SetUp();
+    if (IsSkipped()) return;
+    // A labelled log in uwbsim's own schema, both classes (tests/model/model_test_util.h).
+    data_ = dir_ + "/labelled.csv";
+    const core::MeasurementLog log = model::testing::SeparableLog(600, 3);
+    core::MeasurementCsvWriter writer(data_);
+    for (size_t i = 0; i < log.measurements.size(); ++i) writer.Write(log.measurements[i], log.truth[i]);
+    writer.Commit();
+  }
+
+  // Runs `uwbsim <args>` with stderr alone captured; returns the exit status.
+  int RunSplit(const std::string& args, std::string* err) const {
+    const std::string err_file = dir_ + "/stderr.txt";
+    std::string ignored;
+    const int rc = testing::RunCommand("( " + ShellQuote(bin_) + " " + args + " >/dev/null 2>" + ShellQuote(err_file) +
+                                           " )",
+                                       &ignored);
+    *err = testing::ReadFile(err_file);
+    return rc;
+  }
+
+  void Check(const Row& row) {
+    const std::string args = Expand(row.args, dir_, data_);
+    std::string err;
+    EXPECT_EQ(RunSplit(args, &err), row.exit_code) << args << "\n" << err;
+    ASSERT_FALSE(err.empty()) << args;
+    EXPECT_EQ(err.find('\n'), err.size() - 1) << "expected exactly one stderr line: " << args << "\n" << err;
+    const std::string line = err.substr(0, err.find('\n'));
+    EXPECT_TRUE(std::regex_match(line, std::regex(row.stderr_re))) << args << "\n  got: " << line
+                                                                   << "\n  expected: " << row.stderr_re;
+    for (const std::string& path : row.not_created) {
+      EXPECT_FALSE(testing::FileExists(Expand(path, dir_, data_))) << path << " exists after: " << args;
+    }
+  }
+
+  std::string data_;
+};
+
+const std::string kSeedRange = R"(expected a decimal integer in \[0, 18446744073709551615\], got )";
+
+TEST_F(ReliabilityCli, EveryRefusedCommandPrintsOneLineAndLeavesNoOutput) {
+  const std::string train = "train --data {data} --features rx,fp,rssd ";
+  const std::string gen = "generate --scene corridor --duration 2 ";
+  const std::string render = "render --scene corridor --data {data} --out {dir}/r.png ";
+  const std::vector<Row> rows = {
+      // 1: the network and the batch have limits, and a network the machine cannot hold is refused.
+      {train + "--hidden 2x100000 --out {dir}/m.uwbmodel", 2,
+       R"(uwbsim: error: --hidden: expected at most 32 layers of 1\.\.4096 neurons, got 2x100000)", {"{dir}/m.uwbmodel"}},
+      {train + "--hidden 33x10 --out {dir}/m.uwbmodel", 2, R"(uwbsim: error: --hidden: expected at most 32 layers .*)",
+       {"{dir}/m.uwbmodel"}},
+      {train + "--batch 2000000000 --out {dir}/m.uwbmodel", 2,
+       R"(uwbsim: error: --batch: expected an integer in \[1, 1000000\], got '2000000000'.*)", {"{dir}/m.uwbmodel"}},
+      {train + "--hidden 32x4096 --threads 256 --epochs 1 --out {dir}/m.uwbmodel", 2,
+       R"(uwbsim: error: train: the 32x4096 network with batches of \d+: needs about [\d.]+ [kMGTPE]?B of memory, )"
+       R"(but only [\d.]+ [kMGTPE]?B are available \(MemAvailable in /proc/meminfo\))",
+       {"{dir}/m.uwbmodel"}},
+      // 2: every size, duration, rate, speed, epoch, batch and seed has a range; an output too large for
+      // its file system is refused before it is written.
+      {gen + "--duration 1e12 --out {dir}/g.csv", 2,
+       R"(uwbsim: error: --duration: expected a number in \[0, 86400\], got '1e12'.*)", {"{dir}/g.csv"}},
+      {gen + "--rate 20000 --out {dir}/g.csv", 2, R"(uwbsim: error: --rate: expected a number in \(0, 10000\], got '20000'.*)",
+       {"{dir}/g.csv"}},
+      {"generate --scene corridor --duration 86400 --rate 10000 --out {dir}/g.csv", 2,
+       R"(uwbsim: error: --out: a run of 86400 s at 10000 Hz with \d+ anchors needs about [\d.]+ [kMGTPE]?B, but only )"
+       R"([\d.]+ [kMGTPE]?B are free on the file system of '.*/g\.csv')",
+       {"{dir}/g.csv", "{dir}/g.csv.meta.json"}},
+      {render + "--speed 1e-9", 2, R"(uwbsim: error: --speed: expected a number in \[0\.01, 1000\], got '1e-9'.*)",
+       {"{dir}/r.png"}},
+      {render + "--fps 100000", 2, R"(uwbsim: error: --fps: expected a number in \[1, 240\], got '100000'.*)", {"{dir}/r.png"}},
+      {"stress --scene lobby --vary people=0:3:2 --seeds 0 --out {dir}/s", 2,
+       R"(uwbsim: error: --seeds: expected an integer in \[1, 10000\], got '0'.*)", {"{dir}/s"}},
+      {"layout-check --scene office --anchors default --seeds 0 --out {dir}/lc", 2,
+       R"(uwbsim: error: --seeds: expected an integer in \[1, 100000\], got '0')", {"{dir}/lc"}},
+      // 3: a parse error is one line too.
+      {"generate --scene corridor --no-such-flag --out {dir}/g.csv", 2, R"(uwbsim: error: .*--no-such-flag.*)",
+       {"{dir}/g.csv"}},
+      // 8: a later output that cannot be written is found before the first is written.
+      {"localize --data {data} --tag-z 0.3 --summary /nonexistent/s.json --out {dir}/o.csv", 2,
+       R"(uwbsim: error: --summary: cannot write '/nonexistent/s\.json': the directory '/nonexistent' does not exist)",
+       {"{dir}/o.csv"}},
+      {"plot --results {data} --size 0x0 --out {dir}/p", 2, R"(uwbsim: error: --size: expected 200\.\.8000 x .*)", {"{dir}/p"}},
+      {"plot --data {data} --spearman /nonexistent/log.csv --out {dir}/p2", 2, R"(uwbsim: error: /nonexistent/log\.csv.*)",
+       {"{dir}/p2"}},
+      // 9: an output path is checked before the work.
+      {train + "--out /nonexistent/m.uwbmodel", 2,
+       R"(uwbsim: error: --out: cannot write '/nonexistent/m\.uwbmodel': the directory '/nonexistent' does not exist)", {}},
+      {train + "--out {dir}", 2, R"(uwbsim: error: --out: cannot write '.*': it is a directory)", {}},
+      {"classify --model {dir}/none.uwbmodel --data {data} --out /nonexistent/p.csv", 2,
+       R"(uwbsim: error: --out: cannot write '/nonexistent/p\.csv': .*)", {}},
+      {"dataset --recipe {dir}/none.yaml --out /proc/1/uwbsim-dataset", 2,
+       R"(uwbsim: error: --out: cannot write '/proc/1/uwbsim-dataset': cannot create it in '/proc/1' .*)", {}},
+      // 12: nan and inf are never numbers.
+      {"localize --data {data} --tag-z nan --out {dir}/o.csv", 2,
+       R"(uwbsim: error: --tag-z: expected a finite number, got 'nan'.*)", {"{dir}/o.csv"}},
+      {"features --data {data} --std-window nan --out {dir}/f.csv", 2,
+       R"(uwbsim: error: --std-window: expected a finite number, got 'nan'.*)", {"{dir}/f.csv"}},
+      {render + "--snapshot nan", 2, R"(uwbsim: error: --snapshot: expected a finite number, got 'nan'.*)", {"{dir}/r.png"}},
+      {"coverage --scene office --anchors default --grid inf --out {dir}/c", 2,
+       R"(uwbsim: error: --grid: expected a finite number, got 'inf')", {"{dir}/c"}},
+      {"layout-check --scene office --anchors default --max-p95-m nan --out {dir}/lc", 2,
+       R"(uwbsim: error: --max-p95-m: expected a finite number, got 'nan')", {"{dir}/lc"}},
+      // 13: seeds are decimal integers in [0, 2^64 - 1], on every command that has one.
+      {gen + "--seed -1 --out {dir}/g.csv", 2, "uwbsim: error: --seed: " + kSeedRange + "'-1'.*", {"{dir}/g.csv"}},
+      {gen + "--seed 18446744073709551616 --out {dir}/g.csv", 2,
+       "uwbsim: error: --seed: " + kSeedRange + "'18446744073709551616'.*", {"{dir}/g.csv"}},
+      {gen + "--seed 0x10 --out {dir}/g.csv", 2, "uwbsim: error: --seed: " + kSeedRange + "'0x10'.*", {"{dir}/g.csv"}},
+      {train + "--seed -1 --out {dir}/m.uwbmodel", 2, "uwbsim: error: --seed: " + kSeedRange + "'-1'.*",
+       {"{dir}/m.uwbmodel"}},
+      {"experiment --seed 0x10 --out {dir}/e", 2, "uwbsim: error: --seed: " + kSeedRange + "'0x10'", {"{dir}/e"}},
+      {"coverage --scene office --anchors default --seed -1 --out {dir}/c", 2, "uwbsim: error: --seed: " + kSeedRange + "'-1'",
+       {"{dir}/c"}},
+      {"layout-check --scene office --anchors default --first-seed 1e3 --out {dir}/lc", 2,
+       "uwbsim: error: --first-seed: " + kSeedRange + "'1e3'", {"{dir}/lc"}},
+      // 16: ranges in words, never "Value 0 not in range 0.000000 to 1797693134862315708...".
+      {gen + "--rate 0 --out {dir}/g.csv", 2, R"(uwbsim: error: --rate: expected a number in \(0, 10000\], got '0'.*)",
+       {"{dir}/g.csv"}},
+      {train + "--epochs 0 --out {dir}/m.uwbmodel", 2, R"(uwbsim: error: --epochs: expected an integer in \[1, 100000\], got '0'.*)",
+       {"{dir}/m.uwbmodel"}},
+      {train + "--batch 0 --out {dir}/m.uwbmodel", 2, R"(uwbsim: error: --batch: expected an integer in \[1, 1000000\], got '0'.*)",
+       {"{dir}/m.uwbmodel"}},
+      {"localize --data {data} --dims 4 --out {dir}/o.csv", 2, R"(uwbsim: error: --dims: expected an integer in \[2, 3\], got '4'.*)",
+       {"{dir}/o.csv"}},
+      // 19: one line, whatever the input: a malformed URDF (urdfdom's own log is silenced) and raw bytes
+      // in a path, escaped as \xNN.
+      {gen + "--robot {dir}/bad.urdf --out {dir}/g.csv", 2, R"(uwbsim: error: .*bad\.urdf: not a valid URDF .*)",
+       {"{dir}/g.csv"}},
+      {"localize --data \"$(printf '{dir}/a\\001\\nb.csv')\" --tag-z 0.3 --out {dir}/o.csv", 2,
+       R"(uwbsim: error: .*a\\x01\\x0ab\.csv.*)", {"{dir}/o.csv"}},
+  };
+  testing::WriteFile(dir_ + "/bad.urdf", "<robot name='r'><link name='a'/><joint name='j' type='fixed'><parent link='a'/>");
+  for (const Row& row : rows) Check(row);
+}
+
+TEST_F(ReliabilityCli, ANoteBeforeAFailureIsDroppedAndQuietSilencesLinkTrack) {
+  // A LinkTrack log without run metadata: localize prints the decoder's summary as a note, then fails for
+  // want of the tag height. Only the error reaches stderr.
+  std::string err;
+  ASSERT_EQ(RunSplit("generate --scene corridor --duration 2 --format linktrack --quiet --out " + dir_ + "/run.bin", &err), 0)
+      << err;
+  EXPECT_EQ(err, "") << "--quiet prints nothing, not even the LinkTrack frame count";
+  std::remove((dir_ + "/run.bin.meta.json").c_str());
+  Check({"localize --data {dir}/run.bin --out {dir}/o.csv", 2, R"(uwbsim: error: .*)", {"{dir}/o.csv"}});
+  // On success the held notes are printed.
+  std::string out;
+  ASSERT_EQ(Run("localize --data " + dir_ + "/run.bin --tag-z 0.8 --out " + dir_ + "/o.csv", &out), 0) << out;
+  EXPECT_NE(out.find("LinkTrack NodeFrame2:"), std::string::npos) << out;
+}
+
+TEST_F(ReliabilityCli, OutOfMemoryIsOneLineAndExitCode3) {
+  // An address-space limit (ulimit -v, 1.5 GB) far below the machine's memory: the 8x4096 network (~2.7 GB
+  // with its gradients and Adam's moments) passes the MemAvailable check and its allocation then fails.
+  const std::string err_file = dir_ + "/stderr.txt";
+  std::string ignored;
+  const int rc = testing::RunCommand("( ulimit -v 1500000; exec " + ShellQuote(bin_) + " train --data " + data_ +
+                                         " --features rx,fp,rssd --hidden 8x4096 --threads 1 --epochs 1 --out " + dir_ +
+                                         "/m.uwbmodel >/dev/null 2>" + ShellQuote(err_file) + " )",
+                                     &ignored);
+  EXPECT_EQ(rc, 3);
+  EXPECT_EQ(testing::ReadFile(err_file), "uwbsim: error: out of memory\n");
+  EXPECT_FALSE(testing::FileExists(dir_ + "/m.uwbmodel"));
+}
+
+TEST_F(ReliabilityCli, TheLargestSeedRunsAsItself) {
+  std::string out;
+  ASSERT_EQ(Run("generate --scene corridor --duration 1 --seed 18446744073709551615 --quiet --out " + dir_ + "/g.csv", &out),
+            0)
+      << out;
+  EXPECT_NE(testing::ReadFile(dir_ + "/g.csv.meta.json").find("18446744073709551615"), std::string::npos);
+}
+
+TEST_F(ReliabilityCli, ABatchBeyondTheRowsIsOneBatchOfAllAndSaysSo) {
+  std::string out;
+  ASSERT_EQ(Run("train --data " + data_ + " --features rx,fp,rssd --hidden 1x4 --epochs 1 --batch 100000 --out " + dir_ +
+                    "/m.uwbmodel",
+                &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("train: batch 100000 is more than the 480 training rows: each epoch is one batch of all of them"),
+            std::string::npos)
+      << out;
+}
+
+TEST_F(ReliabilityCli, ClassifyOnOneClassPrintsUndefinedMetrics) {
+  std::string out;
+  ASSERT_EQ(Run("train --data " + data_ + " --features rx,fp,rssd --hidden 1x4 --epochs 1 --out " + dir_ + "/m.uwbmodel", &out),
+            0)
+      << out;
+  // Only the LOS rows of the log.
+  const core::MeasurementLog log = model::testing::SeparableLog(600, 3);
+  core::MeasurementCsvWriter writer(dir_ + "/los.csv");
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    if (log.truth[i].los == 1) writer.Write(log.measurements[i], log.truth[i]);
+  }
+  writer.Commit();
+  ASSERT_EQ(Run("classify --model " + dir_ + "/m.uwbmodel --data " + dir_ + "/los.csv --out " + dir_ + "/p.csv", &out), 0)
+      << out;
+  EXPECT_NE(out.find("ROC AUC   undefined (no NLOS rows)"), std::string::npos) << out;
+  EXPECT_EQ(out.find("ROC AUC   0.5000"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace uwb
