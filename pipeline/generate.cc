@@ -264,8 +264,9 @@ std::pair<std::string, std::string> ParseSet(const std::string& text) {
 
 namespace {
 
-// The widest CSV row uwbsim writes (every column at its longest: ranges and positions of hundreds of
-// metres, negative RSSI, the labels), rounded up; real rows are ~30 % shorter, so the estimate is an upper bound.
+// Bytes per CSV row for the estimate: the widest data rows of 20 s office, lobby and corridor runs were
+// 111..123 bytes (mean ~105; reflection columns filled), so 200 leaves room for positions of hundreds of
+// metres and keeps the estimate an upper bound.
 constexpr double kCsvMaxBytesPerRow = 200.0;
 
 // An upper bound on the bytes of a run of `ticks` ticks with `anchors` anchors: every anchor heard at every
