@@ -30,7 +30,7 @@ TEST_F(StressCli, BadInputIsOneLineNamingTheFlagAndExit2) {
       {base + "--vary people=0:1:0", "--vary people=0:1:0: STEPS: expected an integer in 1..1000"},
       {base + "--vary people=0:x:2", "STOP 'x' is not a finite number"},
       {base + "--vary packet_loss=0:1:100 --vary people=0:1:101", "--vary: 10100 points x 3 seeds"},
-      {base + "--vary people=0:1:2 --seeds 0", "--seeds: expected 1..10000"},
+      {base + "--vary people=0:1:2 --seeds 0", "--seeds: expected an integer in [1, 10000], got '0'"},
       {base + "--vary people=0:1:2 --shard 4/3", "--shard"},
       {"stress --scene atlantis --model m --out " + dir_ + "/out --vary people=0:1:2", "atlantis"},
       {base + "--vary people=0:1:2", "none.uwbmodel"},  // the model does not exist
