@@ -11,5 +11,6 @@ uwb_add_test(NAME pipeline_tests
     localize_test.cc
     models_test.cc
     parallel_for_test.cc
+    preflight_test.cc
     stress_test.cc
   LIBS uwb::pipeline nlohmann_json::nlohmann_json)
