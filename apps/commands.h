@@ -129,10 +129,15 @@ std::string EscapeNonPrintable(const std::string& text);
 // Erases the progress status line, when one is shown on a terminal.
 void ClearStatusLine();
 
-// A note or warning line for stderr. It is held until the command ends (and meanwhile shown on the status
-// line of a terminal): FlushNotes prints the held lines when the command has succeeded; a failed command
-// drops them, so that its stderr holds exactly one line, the error.
+// A note or warning line for stderr. During the command's first NoteHoldSeconds() it is held (and meanwhile
+// shown on the status line of a terminal): FlushNotes prints the held lines when the command has succeeded,
+// and a command that fails within that time drops them, so its stderr holds exactly one line, the error (bad
+// input is found in that time: every option and output path is checked before work starts). A longer run
+// then prints the held notes and streams the rest live, so a log shows its progress; its error, if it fails
+// later, is still the last line.
 void PrintNote(const std::string& text);
+// 10 s, or $UWBSIM_NOTE_HOLD_S (a number of seconds >= 0; tests set 0 to see notes stream).
+double NoteHoldSeconds();
 void FlushNotes();
 
 // Messages that print notes and warnings through PrintNote (notes dropped when `quiet`) and progress on a

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -12,6 +13,7 @@
 
 #include "apps/commands.h"
 #include "core/error.h"
+#include "core/text.h"
 
 namespace uwb::apps {
 
@@ -103,6 +105,7 @@ void ClearStatusLine() {
 namespace {
 
 std::vector<std::string> held_lines;  // notes and warnings of the running command, in order
+const auto kProgramStart = std::chrono::steady_clock::now();
 
 void ShowStatus(const std::string& text) {
   if (::isatty(STDERR_FILENO) != 1) return;
@@ -113,8 +116,23 @@ void ShowStatus(const std::string& text) {
 
 }  // namespace
 
+double NoteHoldSeconds() {
+  static const double seconds = [] {
+    const char* env = std::getenv("UWBSIM_NOTE_HOLD_S");
+    double v = 10.0;
+    if (env != nullptr && (!core::ParseFiniteDouble(env, &v) || v < 0.0)) v = 10.0;
+    return v;
+  }();
+  return seconds;
+}
+
 void PrintNote(const std::string& text) {
   const std::string line = EscapeNonPrintable(text);
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - kProgramStart).count() >= NoteHoldSeconds()) {
+    FlushNotes();
+    std::fprintf(stderr, "%s\n", line.c_str());
+    return;
+  }
   ShowStatus(line);
   held_lines.push_back(line);
 }

@@ -181,6 +181,17 @@ TEST_F(ReliabilityCli, ANoteBeforeAFailureIsDroppedAndQuietSilencesLinkTrack) {
   EXPECT_EQ(err, "") << "--quiet prints nothing, not even the LinkTrack frame count";
   std::remove((dir_ + "/run.bin.meta.json").c_str());
   Check({"localize --data {dir}/run.bin --out {dir}/o.csv", 2, R"(uwbsim: error: .*)", {"{dir}/o.csv"}});
+  // Past the hold time (here 0 s) notes stream live, so a long run's log shows its progress; the error is
+  // still the last line.
+  std::string ignored;
+  EXPECT_EQ(testing::RunCommand("( UWBSIM_NOTE_HOLD_S=0 " + ShellQuote(bin_) + " localize --data " + dir_ + "/run.bin --out " +
+                                    dir_ + "/o.csv >/dev/null 2>" + ShellQuote(dir_ + "/streamed.txt") + " )", &ignored),
+            2);
+  const std::string streamed = testing::ReadFile(dir_ + "/streamed.txt");
+  EXPECT_NE(streamed.find("LinkTrack NodeFrame2:"), std::string::npos) << streamed;
+  EXPECT_EQ(streamed.rfind("uwbsim: error: ", std::string::npos), streamed.find('\n', streamed.find("LinkTrack")) + 1)
+      << "the error is the last line: " << streamed;
+  EXPECT_FALSE(testing::FileExists(dir_ + "/o.csv"));
   // On success the held notes are printed.
   std::string out;
   ASSERT_EQ(Run("localize --data " + dir_ + "/run.bin --tag-z 0.8 --out " + dir_ + "/o.csv", &out), 0) << out;
