@@ -25,7 +25,8 @@ std::string WithFlagNames(const std::string& message) {
       {"weight_floor", "--weight-floor"},   {"robust_scale_m", "--robust-scale"},
       {"max_condition_number", "--max-cond"}, {"max_iterations", "--max-iterations"},
       {"test_fraction", "--test-fraction"}, {"epoch_scale", "--sweep-epoch-scale"},
-      {"learning rate (lr)", "--lr"},       {"snapshot_s", "--snapshot"}};
+      {"learning rate (lr)", "--lr"},       {"snapshot_s", "--snapshot"},
+      {"max_invalid_fraction", "--max-invalid-fraction"}};
   // The struct a message names first goes: the flag says it.
   static const std::vector<std::string> kStructs = {"localize options: ", "generator options: ", "sweep options: ",
                                                     "train options: ",    "generate options: ",  "render options: ",

@@ -167,7 +167,7 @@ TEST_F(DataInputCli, SkipInvalidRowsDropsThemWithOneSummaryLineWithinTheLimit) {
                       std::snprintf(share, sizeof share, "%.1f %%", 300.0 / static_cast<double>(records));
                       return std::string(share);
                     }() +
-                    "), more than max_invalid_fraction 0.001 allows; first: " + bad +
+                    "), more than --max-invalid-fraction 0.001 allows; first: " + bad +
                     ":12: column 'rx_rssi_dbm': expected a finite number, got '-inf'");
 }
 
