@@ -7,6 +7,7 @@
 #include <string>
 
 #include "apps/commands.h"
+#include "apps/data_flags.h"
 #include "core/error.h"
 #include "core/text.h"
 #include "pipeline/render.h"
@@ -76,7 +77,7 @@ void RunPlot(PlotArgs& args) {
   } else {
     args.job.results = args.results;
   }
-  const std::vector<std::string> written = pipeline::Plot(args.job);
+  const std::vector<std::string> written = pipeline::Plot(args.job, StderrMessages());
   if (args.quiet) return;
   for (const auto& w : written) std::fprintf(stderr, "plot: %s (+ .csv, .gp)\n", w.c_str());
   if (!args.job.compare_results.empty()) {
@@ -124,6 +125,7 @@ void AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--preset", p.video.preset, "x264 preset (ultrafast .. veryslow)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
+  AddInvalidRowFlags(cmd, &args->job.invalid_rows);
   cmd->callback([args] { RunRender(*args); });
 }
 
@@ -156,6 +158,7 @@ void AddPlotCommand(CLI::App& app) {
   cmd->add_option("--out", job.plot.out_dir, "Output directory (created if missing)")->required();
   cmd->add_option("--size", args->size, "Figure size WIDTHxHEIGHT, pixels")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No list of written files on stderr");
+  AddInvalidRowFlags(cmd, &args->job.invalid_rows);
   cmd->callback([args] { RunPlot(*args); });
 }
 

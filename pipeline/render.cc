@@ -14,6 +14,7 @@
 #include "io/run_metadata.h"
 #include "localization/error_statistics.h"
 #include "model/features.h"
+#include "pipeline/models.h"
 #include "pipeline/preflight.h"
 #include "renders/render_inputs.h"
 #include "sim/robot.h"
@@ -114,7 +115,7 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
   if (!playback.IsValid(&why)) core::ThrowInputError("render options", why);
   // Everything is read and checked before anything is written.
   const sim::Scene scene = sim::LoadScene(options.scene);
-  const renders::RenderData data = RenderDataOf(io::LoadMeasurementLog(options.data), options.data);
+  const renders::RenderData data = RenderDataOf(LoadLog(options.data, messages, options.invalid_rows), options.data);
   renders::SceneContent content;
   content.scene = SnapshotForData(scene, options.layout, data, options.data);
   const sim::RobotModel robot =
@@ -228,7 +229,7 @@ ComparisonTables FormatComparison(const std::vector<std::string>& labels,
   return t;
 }
 
-std::vector<std::string> Plot(const PlotJobOptions& options) {
+std::vector<std::string> Plot(const PlotJobOptions& options, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("plot options", why);
   renders::PlotOptions plot = options.plot;
@@ -243,7 +244,7 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   std::optional<core::MeasurementLog> log;
   renders::RenderData data;
   if (!options.data.empty()) {
-    log = io::LoadMeasurementLog(options.data);
+    log = LoadLog(options.data, messages, options.invalid_rows);
     data = RenderDataOf(*log, options.data);
   }
   const std::vector<core::Anchor> anchors = renders::AnchorsInData(data);
@@ -268,7 +269,7 @@ std::vector<std::string> Plot(const PlotJobOptions& options) {
   // Fig. 3 from --spearman, else from the data when it has true ranges (a bonus there, not required).
   std::optional<renders::SpearmanMatrix> matrix;
   if (!options.spearman.empty()) {
-    matrix = SpearmanFor(io::LoadMeasurementLog(options.spearman));
+    matrix = SpearmanFor(LoadLog(options.spearman, messages, options.invalid_rows));
   } else if (options.spearman_from_data && log && log->columns.true_range_m) {
     matrix = SpearmanFor(*log);
   }

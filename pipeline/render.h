@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.h"
 #include "core/estimate.h"
 #include "pipeline/messages.h"
 #include "renders/frame_renderer.h"
@@ -20,6 +21,7 @@ struct RenderJobOptions {
   std::string tag_link = sim::kDefaultTagLink;
   std::string data;                  // measurement CSV of the run (optionally with p_los)
   std::string results;               // optional results CSV
+  core::InvalidRowOptions invalid_rows;  // for `data` (a CSV): refuse (default) or skip rows with bad fields
   // frame, video, speed, snapshot, out_path. The video's size is the frame's; with scale_font, the text
   // height follows the frame: 16 px at 720p, clamped to 10..40 px (readable at 360p, not crowding at 4K).
   renders::PlaybackOptions playback;
@@ -44,6 +46,7 @@ struct PlotJobOptions {
   std::string data;         // measurement log of the same run: truth track, anchors, and the Spearman heatmap
   std::string spearman;     // measurement log for the Spearman heatmap (default: data, when it has truth)
   bool spearman_from_data = true;  // false: no heatmap unless `spearman` is given
+  core::InvalidRowOptions invalid_rows;  // for `data` and `spearman` (CSVs): refuse (default) or skip bad rows
   std::string scene;        // optional: check against it and draw its floor plan
   std::string layout;       // layout of `scene`
   std::string title_scene;  // overrides the scene name in titles
@@ -57,7 +60,8 @@ struct PlotJobOptions {
 // core::InputError for invalid options or inputs (a malformed results CSV: file, line and column), before
 // anything is written. When --anchors (layout) is absent, the scene is drawn with the data's own anchors
 // (see Render).
-std::vector<std::string> Plot(const PlotJobOptions& options);
+// The count of rows invalid_rows dropped goes to messages.warning.
+std::vector<std::string> Plot(const PlotJobOptions& options, const Messages& messages = {});
 
 // The comparison table of several runs: one row per run and method, in the given order. Markdown
 // ("| run | method | epochs | ok | availability | mean [m] | median [m] | p95 [m] |", "-" for no value) and

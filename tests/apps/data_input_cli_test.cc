@@ -157,6 +157,22 @@ TEST_F(DataInputCli, SkipInvalidRowsDropsThemWithOneSummaryLineWithinTheLimit) {
   ASSERT_EQ(classified.size(), in.size() - 3);
   EXPECT_EQ(classified[11].rfind(in[12] + ",", 0), 0u) << classified[11];  // line 12 dropped
 
+  // render and plot read the same log with the same rule.
+  const std::string png = dir_ + "/t5.png";
+  ExpectRefused("render --scene office --data " + bad + " --snapshot 5 --out " + png, png,
+                bad + ":12: column 'rx_rssi_dbm': expected a finite number, got '-inf'");
+  ASSERT_EQ(Run("render --scene office --data " + bad + " --snapshot 5 --skip-invalid-rows --out " + png, &output), 0)
+      << output;
+  EXPECT_NE(output.find(summary + "\n"), std::string::npos) << output;
+  EXPECT_TRUE(testing::FileExists(png));
+  const std::string results = dir_ + "/r_nwls.csv", plots = dir_ + "/plots";
+  ASSERT_EQ(Run("localize --data " + run + " --methods nwls --quiet --out " + results, &output), 0) << output;
+  ExpectRefused("plot --results " + results + " --data " + bad + " --out " + plots, plots,
+                bad + ":12: column 'rx_rssi_dbm': expected a finite number, got '-inf'");
+  ASSERT_EQ(Run("plot --results " + results + " --data " + bad + " --skip-invalid-rows --out " + plots, &output), 0)
+      << output;
+  EXPECT_NE(output.find(summary + "\n"), std::string::npos) << output;
+
   const std::string refused = dir_ + "/refused.csv";
   ExpectRefused("localize --data " + bad + " --methods nwls --skip-invalid-rows --max-invalid-fraction 0.001 --out " +
                     refused,
