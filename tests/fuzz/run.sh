@@ -40,5 +40,5 @@ run_target() {
   fi
 }
 export -f run_target
-# Two targets at a time: one per core.
-printf '%s\n' "${targets[@]}" | xargs -P 2 -I{} bash -c 'run_target "$@"' _ {} "$@"
+# Two targets at a time (one per core), or $UWB_FUZZ_JOBS.
+printf '%s\n' "${targets[@]}" | xargs -P "${UWB_FUZZ_JOBS:-2}" -I{} bash -c 'run_target "$@"' _ {} "$@"
