@@ -42,7 +42,7 @@ std::string WithFlagNames(const std::string& message) {
       {"max_rows", "--max-rows"}, {"size", "--size"},       {"fps", "--fps"},             {"speed", "--speed"},
       {"shard", "--shard"},       {"recipe", "--recipe"},   {"people", "--people"},
       {"anchor_position_error_m", "--anchor-error"},
-      {"vary", "--vary"},         {"seeds", "--seeds"},     {"model", "--model"}};
+      {"vary", "--vary"},         {"cells", "--cells"},         {"seeds", "--seeds"},     {"model", "--model"}};
   auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
   std::string s = message;
   for (const std::string& prefix : kStructs) {
