@@ -201,6 +201,11 @@ TEST_F(ReliabilityCli, ANoteBeforeAFailureIsDroppedAndQuietSilencesLinkTrack) {
 TEST_F(ReliabilityCli, OutOfMemoryIsOneLineAndExitCode3) {
   // An address-space limit (ulimit -v, 1.5 GB) far below the machine's memory: the 8x4096 network (~2.7 GB
   // with its gradients and Adam's moments) passes the MemAvailable check and its allocation then fails.
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer reserves terabytes of shadow address space at start-up, which no ulimit -v allows:
+  // the uninstrumented build (scripts/test.sh, the first half of .ci/run) runs this test.
+  GTEST_SKIP() << "ulimit -v cannot be combined with AddressSanitizer";
+#endif
   const std::string err_file = dir_ + "/stderr.txt";
   std::string ignored;
   const int rc = testing::RunCommand("( ulimit -v 1500000; exec " + ShellQuote(bin_) + " train --data " + data_ +
