@@ -968,11 +968,15 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
   }
 }
 
-Scene LoadScene(const std::string& name_or_path) {
-  std::string path = name_or_path;
+std::string ScenePath(const std::string& name_or_path) {
   for (const std::string& builtin : BuiltInSceneNames()) {
-    if (name_or_path == builtin) path = DataDir() + "/scenes/" + builtin + ".yaml";
+    if (name_or_path == builtin) return DataDir() + "/scenes/" + builtin + ".yaml";
   }
+  return name_or_path;
+}
+
+Scene LoadScene(const std::string& name_or_path) {
+  const std::string path = ScenePath(name_or_path);
   std::ifstream in(path);
   if (!in) {
     std::string names;

@@ -134,6 +134,9 @@ std::string DataDir();
 // the mover's height), and so on.
 Scene LoadScene(const std::string& name_or_path);
 
+// The file LoadScene reads for `name_or_path`: a built-in scene's YAML under DataDir(), else the path as given.
+std::string ScenePath(const std::string& name_or_path);
+
 // Parses a scene from YAML text (for tests); `source` names it in messages. Materials the scene names
 // without defining come from LoadMaterialLibrary().
 Scene ParseScene(const std::string& yaml_text, const std::string& source);

@@ -108,13 +108,9 @@ std::string FirstDifference(const std::string& expected, const std::string& got)
 }  // namespace
 
 std::string CellFingerprint(const CoverageOptions& s, const std::string& mounts_path) {
-  std::string scene_path = s.scene;
-  for (const std::string& builtin : sim::BuiltInSceneNames()) {
-    if (s.scene == builtin) scene_path = sim::DataDir() + "/scenes/" + builtin + ".yaml";
-  }
   std::string f;
   f += "uwbsim=" + std::string(Version()) + "\n";
-  f += "scene=" + FileHash(scene_path) + "\n";
+  f += "scene=" + FileHash(sim::ScenePath(s.scene)) + "\n";
   f += "materials=" + FileHash(sim::MaterialLibraryPath()) + "\n";
   f += "robot=" + FileHash(sim::DefaultRobotPath()) + "\n";
   f += "mounts=" + FileHash(mounts_path) + "\n";
