@@ -7,6 +7,8 @@ packages=(
   cmake g++ make pkg-config
   libbullet-dev libeigen3-dev liburdfdom-dev libceres-dev libosmesa6-dev
   libgtest-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libstb-dev
+  libzstd-dev liblz4-dev  # MCAP chunk compression (io/)
+  libssl-dev  # OpenSSL's libcrypto: SHA-256 content hashes of training data (model/)
   ffmpeg gnuplot-nox fonts-dejavu-core
   parallel  # GNU parallel: the sharded-dataset test runs its shards through it
   # Slurm and munge: tests/sharding/slurm_shards_test.sh runs a private single-node cluster of its own
