@@ -13,6 +13,8 @@ namespace {
 
 const std::vector<std::pair<std::string, pipeline::DataFormat>> kFormats = {
     {"csv", pipeline::DataFormat::kCsv}, {"linktrack", pipeline::DataFormat::kLinkTrack}};
+const std::vector<std::pair<std::string, pipeline::TagPositionMode>> kTagPositionModes = {
+    {"nwls", pipeline::TagPositionMode::kNwls}, {"zero", pipeline::TagPositionMode::kZero}};
 
 struct GenerateArgs {
   pipeline::GenerateOptions options;
@@ -78,6 +80,11 @@ void AddGenerateCommand(CLI::App& app) {
                   "(NodeFrame2 frames, one per tick; anchor positions go to <out>.anchors.yaml)")
       ->transform(EnumNames(kFormats))
       ->default_str(NameOf(kFormats, o.format));
+  cmd->add_option("--linktrack-pos", o.linktrack_pos,
+                  "pos_3d of the NodeFrame2 frames: nwls (the tag's own least-squares fix from the tick's ranges, held\n"
+                  "when a tick has none, as a real tag reports) or zero; never the truth, which only the CSV carries")
+      ->transform(EnumNames(kTagPositionModes))
+      ->default_str(NameOf(kTagPositionModes, o.linktrack_pos));
   cmd->add_option("--out", o.out, "Output file; written to a temporary name and renamed when complete")->required();
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
   cmd->callback([args] { RunGenerate(*args); });

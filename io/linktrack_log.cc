@@ -195,7 +195,7 @@ void LinkTrackWriter::SetAnchors(const std::vector<Anchor>& anchors) {
   }
 }
 
-void LinkTrackWriter::WriteTick(double t_s, const Eigen::Vector3d& p_WT, const std::vector<Measurement>& measurements) {
+void LinkTrackWriter::WriteTick(double t_s, const Eigen::Vector3d& p_WT_reported, const std::vector<Measurement>& measurements) {
   if (!std::isfinite(t_s) || t_s < 0.0) {
     ThrowInputError(file_.final_path(), "t_s: expected a finite time >= 0 s, got " + std::to_string(t_s));
   }
@@ -211,7 +211,7 @@ void LinkTrackWriter::WriteTick(double t_s, const Eigen::Vector3d& p_WT, const s
   f.system_time_ms = time_ms;
   f.local_time_ms = time_ms;
   f.voltage_v = options_.voltage_v;
-  f.pos_3d_m = p_WT.unaryExpr([](double v) { return std::isnan(v) ? 0.0 : v; });
+  f.pos_3d_m = p_WT_reported.unaryExpr([](double v) { return std::isnan(v) ? 0.0 : v; });
   f.quaternion = {1.0f, 0.0f, 0.0f, 0.0f};
   for (const Measurement& m : measurements) {
     if (m.anchor_id < 0 || m.anchor_id > 255) {

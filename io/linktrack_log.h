@@ -77,13 +77,14 @@ class LinkTrackWriter {
   void SetAnchors(const std::vector<Anchor>& anchors);
 
   // Appends one frame for one tick at `t_s` (seconds >= 0; quantised to 1 ms into system_time and
-  // local_time), tag position p_WT (metres, W; goes to pos_3d, 1 mm; NaN -> 0) and the anchors heard
+  // local_time), the position the tag reports, p_WT_reported (metres, W; goes to pos_3d, 1 mm; NaN -> 0;
+  // the tag's own estimate, never the truth) and the anchors heard
   // (one node per measurement with a finite range_m, in the given order; range quantised to 1 mm, powers
   // to 0.5 dB and saturated to -127.5..0 dBm; a NaN power is written as -127.5 dBm). Measurements'
   // own t_s are ignored. A tick with no measurement gives a frame with no nodes.
   // Throws InputError for a negative or non-finite t_s, an anchor_id outside 0..255, or more than 255
   // measurements.
-  void WriteTick(double t_s, const Eigen::Vector3d& p_WT, const std::vector<Measurement>& measurements);
+  void WriteTick(double t_s, const Eigen::Vector3d& p_WT_reported, const std::vector<Measurement>& measurements);
 
   // Completes the frames file and writes the sidecar (both atomically).
   void Commit();

@@ -11,6 +11,7 @@ add_library(uwb_pipeline
   coverage.cc
   internal/cell_samples_file.cc
   internal/coverage_cells.cc
+  internal/tag_report.cc
   layout_check.cc
   layout_optimize.cc
   localize.cc

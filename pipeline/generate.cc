@@ -1,5 +1,7 @@
 #include "pipeline/generate.h"
 
+#include "pipeline/internal/tag_report.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "io/linktrack_log.h"
+#include "pipeline/internal/tag_report.h"
 #include "pipeline/preflight.h"
 #include "sim/channel_model.h"
 #include "sim/generator.h"
@@ -139,15 +142,18 @@ class CsvSink : public TickSink {
 
 // One frame per tick with the anchors heard as nodes. Frames carry no ground truth: the labels stay
 // in the simulator, as with a real tag.
+// pos_3d is the tag's own report (internal::TagPositionReport), never the truth.
 class LinkTrackSink : public TickSink {
  public:
-  LinkTrackSink(const std::string& path, const std::vector<core::Anchor>& anchors) : writer_(path) {
+  LinkTrackSink(const std::string& path, const std::vector<core::Anchor>& anchors, TagPositionMode pos_mode,
+                double tag_z_m)
+      : writer_(path), reported_(pos_mode, tag_z_m) {
     writer_.SetAnchors(anchors);
   }
   void Write(const sim::Tick& tick) override {
     measurements_.clear();
     for (const sim::GeneratedRow& row : tick.rows) measurements_.push_back(row.measurement);
-    writer_.WriteTick(tick.t_s, tick.p_WT, measurements_);
+    writer_.WriteTick(tick.t_s, reported_.Next(measurements_), measurements_);
   }
   void Commit(const Messages& messages) override {
     writer_.Commit();
@@ -157,6 +163,7 @@ class LinkTrackSink : public TickSink {
 
  private:
   io::LinkTrackWriter writer_;
+  internal::TagPositionReport reported_;
   std::vector<core::Measurement> measurements_;
 };
 
@@ -372,7 +379,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   if (options.format == DataFormat::kCsv) {
     sink = std::make_unique<CsvSink>(options.out);
   } else {
-    sink = std::make_unique<LinkTrackSink>(options.out, gen.surveyed_anchors());
+    sink = std::make_unique<LinkTrackSink>(options.out, gen.surveyed_anchors(), options.linktrack_pos, meta.tag_z_m);
   }
   sim::Tick tick;
   long done = 0;

@@ -15,7 +15,15 @@
 
 namespace uwb::pipeline {
 
-enum class DataFormat { kCsv, kLinkTrack };
+enum class DataFormat { kCsv, kLinkTrack, kMcap };
+
+// What a LinkTrack NodeFrame2 frame (a stream's or a bag's) carries as the tag's own position, pos_3d.
+// Never the truth: a real tag reports its own on-board estimate. The truth goes only to the CSV and to a
+// bag's ground-truth topic.
+enum class TagPositionMode {
+  kNwls,  // the tag's own unweighted least-squares fix from the tick's ranges (pipeline/internal/tag_report.h)
+  kZero,  // (0, 0, 0), as a tag whose positioning is off (LinkTrack's ranging-only use)
+};
 
 struct GenerateOptions {
   std::string scene;                 // built-in name (office, lobby, corridor) or a scene YAML path
@@ -48,6 +56,7 @@ struct GenerateOptions {
   // `seed`. Recorded in the run metadata. Random packet loss is the channel key packet_loss_probability.
   double anchor_position_error_m = 0.0;
   DataFormat format = DataFormat::kCsv;
+  TagPositionMode linktrack_pos = TagPositionMode::kNwls;  // pos_3d of linktrack frames and mcap NodeFrame2 messages
   std::string out;                   // output file; written to a temporary name and renamed when complete
 
   // False with the reason for an empty scene or out, people < -1, or a negative or non-finite survey error.

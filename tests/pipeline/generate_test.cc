@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 
 #include "core/error.h"
+#include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "io/run_metadata.h"
 #include "sim/channel_model.h"
@@ -193,6 +195,45 @@ TEST(Generate, LinkTrackRunGetsMetadataToo) {
   Generate(o);
   EXPECT_EQ(io::ReadRunMetadata(dir + "/run.bin.meta.json").data_format, "linktrack");
   EXPECT_TRUE(testing::FileExists(dir + "/run.bin.anchors.yaml"));
+}
+
+// pos_3d is what the tag reports: its own NWLS fix, near the truth but not it; or zeros. The same seed as
+// a CSV run gives the truth to compare with, tick by tick.
+TEST(Generate, LinkTrackPos3dIsTheTagsOwnFixNeverTheTruth) {
+  const std::string dir = testing::MakeTempDir();
+  GenerateOptions o = Short(dir + "/run.csv");
+  o.duration_s = 4.0;
+  Generate(o);
+  std::map<long, Eigen::Vector3d> truth_by_ms;
+  const core::MeasurementLog csv = core::ReadMeasurementCsv(dir + "/run.csv");
+  for (size_t i = 0; i < csv.measurements.size(); ++i) {
+    truth_by_ms[std::lround(csv.measurements[i].t_s * 1000.0)] = csv.truth[i].p_WT;
+  }
+  o.format = DataFormat::kLinkTrack;
+  o.out = dir + "/run.bin";
+  Generate(o);
+  const std::vector<core::NodeFrame2> frames = core::DecodeNodeFrame2Stream(testing::ReadFile(dir + "/run.bin"));
+  ASSERT_FALSE(frames.empty());
+  long compared = 0, exact = 0;
+  std::vector<double> errors_m;
+  for (const core::NodeFrame2& f : frames) {
+    const auto it = truth_by_ms.find(static_cast<long>(f.system_time_ms));
+    if (it == truth_by_ms.end() || f.nodes.size() < 3) continue;
+    const double error_m = (f.pos_3d_m - it->second).head<2>().norm();
+    errors_m.push_back(error_m);
+    exact += error_m < 1e-3;
+    ++compared;
+  }
+  ASSERT_GT(compared, 100);
+  EXPECT_LT(exact, compared / 10) << "pos_3d equals the truth on most ticks: it must be the tag's own estimate";
+  std::nth_element(errors_m.begin(), errors_m.begin() + errors_m.size() / 2, errors_m.end());
+  EXPECT_LT(errors_m[errors_m.size() / 2], 1.0) << "the tag's fix is far from the truth (median error, metres)";
+  o.linktrack_pos = TagPositionMode::kZero;
+  o.out = dir + "/zero.bin";
+  Generate(o);
+  for (const core::NodeFrame2& f : core::DecodeNodeFrame2Stream(testing::ReadFile(dir + "/zero.bin"))) {
+    ASSERT_EQ(f.pos_3d_m, Eigen::Vector3d::Zero());
+  }
 }
 
 TEST(Generate, PeopleCountKeepsTheFirstNWalkersAndChangesTheRows) {
