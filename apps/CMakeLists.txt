@@ -8,6 +8,7 @@ add_executable(uwbsim
   coverage_command.cc
   layout_check_command.cc
   layout_optimize_command.cc
+  bag_info_command.cc
   linktrack_command.cc
   localize_commands.cc
   model_commands.cc

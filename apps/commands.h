@@ -19,6 +19,7 @@ namespace uwb::apps {
 
 void AddGenerateCommand(CLI::App& app);  // generate_command.cc
 void AddFramesCommand(CLI::App& app);    // linktrack_command.cc
+void AddBagInfoCommand(CLI::App& app);   // bag_info_command.cc
 void AddLocalizeCommand(CLI::App& app);  // localize_commands.cc
 void AddEvaluateCommand(CLI::App& app);  // localize_commands.cc
 void AddRenderCommand(CLI::App& app);    // render_commands.cc

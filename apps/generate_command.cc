@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/data_flags.h"
 #include "pipeline/generate.h"
 #include "pipeline/preflight.h"
 
@@ -12,7 +13,8 @@ namespace uwb::apps {
 namespace {
 
 const std::vector<std::pair<std::string, pipeline::DataFormat>> kFormats = {
-    {"csv", pipeline::DataFormat::kCsv}, {"linktrack", pipeline::DataFormat::kLinkTrack}};
+    {"csv", pipeline::DataFormat::kCsv}, {"linktrack", pipeline::DataFormat::kLinkTrack},
+    {"mcap", pipeline::DataFormat::kMcap}};
 const std::vector<std::pair<std::string, pipeline::TagPositionMode>> kTagPositionModes = {
     {"nwls", pipeline::TagPositionMode::kNwls}, {"zero", pipeline::TagPositionMode::kZero}};
 
@@ -76,10 +78,13 @@ void AddGenerateCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--robot", o.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");
   cmd->add_option("--tag-link", o.tag_link, "URDF link carrying the UWB tag")->capture_default_str();
-  cmd->add_option("--format", o.format, "Output format: csv (measurements with ground truth) or linktrack\n"
-                  "(NodeFrame2 frames, one per tick; anchor positions go to <out>.anchors.yaml)")
+  cmd->add_option("--format", o.format, "Output format: csv (measurements with ground truth), linktrack\n"
+                  "(NodeFrame2 frames, one per tick; anchor positions go to <out>.anchors.yaml) or mcap (a ROS 2\n"
+                  "bag: NodeFrame2 messages as a LinkTrack driver publishes them, the true pose, the LOS labels and\n"
+                  "the anchors on /tf_static; README \"Use a synthetic run in ROS 2\")")
       ->transform(EnumNames(kFormats))
       ->default_str(NameOf(kFormats, o.format));
+  AddBagWriterFlags(cmd, &o.mcap);
   cmd->add_option("--linktrack-pos", o.linktrack_pos,
                   "pos_3d of the NodeFrame2 frames: nwls (the tag's own least-squares fix from the tick's ranges, held\n"
                   "when a tick has none, as a real tag reports) or zero; never the truth, which only the CSV carries")

@@ -84,7 +84,7 @@ void AddLocalizeCommand(CLI::App& app) {
       "P(LOS) for wls-paper and wls comes from --model, or else from the log's p_los column (`uwbsim classify`).\n"
       "2-D needs the tag height: --tag-z, or the run metadata <data>.meta.json that `generate` writes.\n"
       "See localization/README.md.");
-  cmd->add_option("--data", job.data, "Measurement log (measurement CSV: uwbsim's, Hanyang's; LinkTrack)")->required();
+  cmd->add_option("--data", job.data, "Measurement log (measurement CSV: uwbsim's, Hanyang's; LinkTrack .bin; ROS 2 bag .mcap)")->required();
   cmd->add_option("--model", job.model, "Classifier model file giving P(LOS) for wls-paper and wls (wins over a p_los column)");
   cmd->add_option("--methods", job.methods,
                   "Comma-separated: nwls, wls-paper (the paper's sum (b*d - |x - X|)^2), wls (sum b (d - |x - X|)^2),\n"
@@ -128,6 +128,7 @@ void AddLocalizeCommand(CLI::App& app) {
                 "Append a condition_number column (of the range Jacobian at each fix) to the results CSV");
   cmd->add_flag("--quiet", args->quiet, "Print nothing on success");
   AddInvalidRowFlags(cmd, &job.invalid_rows);
+  AddBagReadFlags(cmd, &job.source);
   cmd->callback([args] { RunLocalize(*args); });
 }
 

@@ -232,6 +232,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("uwbsim ") + uwb::pipeline::Version());
   uwb::apps::AddGenerateCommand(app);
   uwb::apps::AddFramesCommand(app);
+  uwb::apps::AddBagInfoCommand(app);
   uwb::apps::AddLocalizeCommand(app);
   uwb::apps::AddEvaluateCommand(app);
   uwb::apps::AddRenderCommand(app);

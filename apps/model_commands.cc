@@ -194,9 +194,10 @@ void AddClassifyCommand(CLI::App& app) {
       "matrix. `uwbsim localize` uses the p_los column when no --model is given.\n"
       "Example: uwbsim classify --model ewine.uwbmodel --data ../shared/data/ewine_features.csv --out ewine_p.csv");
   cmd->add_option("--model", options->model, "model file from `uwbsim train`")->required();
-  cmd->add_option("--data", options->data, "measurement CSV (or LinkTrack .bin)")->required();
+  cmd->add_option("--data", options->data, "measurement CSV, LinkTrack .bin or ROS 2 bag (.mcap)")->required();
   cmd->add_option("--out", options->out, "output CSV: the input rows plus p_los (written atomically)")->required();
   AddInvalidRowFlags(cmd, &options->invalid_rows);
+  AddBagReadFlags(cmd, &options->source);
   cmd->callback([options] { RunClassify(*options); });
 }
 

@@ -126,6 +126,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--preset", p.video.preset, "x264 preset (ultrafast .. veryslow)")->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No summary on stderr");
   AddInvalidRowFlags(cmd, &args->job.invalid_rows);
+  AddBagReadFlags(cmd, &args->job.source, /*anchors_flag=*/false);  // --anchors is the layout here
   cmd->callback([args] { RunRender(*args); });
 }
 

@@ -9,6 +9,7 @@ add_library(uwb_io
   experiment_config.cc
   internal/yaml_fields.cc
   recipe.cc
+  ros2_bag.cc
   run_metadata.cc
 )
 add_library(uwb::io ALIAS uwb_io)

@@ -1,10 +1,12 @@
 #pragma once
-// Loading any measurement log by its kind: the measurement CSV (uwbsim's, eWINE's, Hanyang's) or a
-// LinkTrack NodeFrame2 stream (a real tag's or `uwbsim generate --format linktrack`'s).
+// Loading any measurement log by its kind: the measurement CSV (uwbsim's, eWINE's, Hanyang's), a
+// LinkTrack NodeFrame2 stream (a real tag's or `uwbsim generate --format linktrack`'s), or a ROS 2 bag
+// (MCAP; a real robot's with a LinkTrack driver, or `uwbsim generate --format mcap`'s).
 #include <string>
 
 #include "core/csv.h"
 #include "core/measurement.h"
+#include "io/ros2_bag.h"
 
 namespace uwb::io {
 
@@ -12,9 +14,17 @@ namespace uwb::io {
 // bytes are the NodeFrame2 header 0x55 0x04.
 bool IsLinkTrackFile(const std::string& path);
 
+// Replaces every row's p_WA by the position of its anchor in `anchors` (NaN for an anchor not listed), and
+// sets columns.anchor_position when every row got one.
+void SetAnchorPositions(const std::vector<core::Anchor>& anchors, core::MeasurementLog* log);
+
 // Reads `path` into a log.
+// - An MCAP file (io::IsMcapFile) is read as a ROS 2 bag (io::ReadRos2BagLog with `source`: its
+//   NodeFrame2 topic, anchor positions from source.anchors_path or the bag's /tf_static); *note gets the
+//   messages read and skipped.
 // - A LinkTrack file (IsLinkTrackFile) is decoded as a NodeFrame2 stream, with anchor positions from
-//   its sidecar `<path>.anchors.yaml` when present (io/linktrack_log.h). *note (optional) receives a
+//   its sidecar `<path>.anchors.yaml` when present (io/linktrack_log.h), or from source.anchors_path
+//   when given. *note (optional) receives a
 //   one-line count of the frames read and skipped. A stream with no intact frame is an error, as is an
 //   empty file.
 // - Anything else is read as a measurement CSV (core::ReadMeasurementCsv).
@@ -23,6 +33,6 @@ bool IsLinkTrackFile(const std::string& path);
 // Throws core::InputError naming the file on bad input.
 core::MeasurementLog LoadMeasurementLog(const std::string& path, std::string* note = nullptr,
                                         const core::InvalidRowOptions& invalid_rows = {},
-                                        core::InvalidRowTally* tally = nullptr);
+                                        core::InvalidRowTally* tally = nullptr, const BagReadOptions& source = {});
 
 }  // namespace uwb::io

@@ -7,16 +7,31 @@
 
 #include "core/measurement_csv.h"
 #include "io/linktrack_log.h"
+#include "io/measurement_log.h"
 #include "io/run_metadata.h"
 
 namespace uwb::pipeline {
 
 FramesReport Frames(const FramesOptions& options) {
-  core::NodeFrame2StreamStats stats;
-  const core::MeasurementLog log = io::ReadLinkTrackLog(options.in, &stats);
+  core::MeasurementLog log;
   FramesReport report;
+  std::string anchors_from;
+  if (io::IsMcapFile(options.in)) {
+    std::string note;
+    log = io::ReadRos2BagLog(options.in, options.source, &note);
+    report.text = note + "\n";
+    anchors_from = options.source.anchors_path.empty() ? "the bag's /tf_static" : options.source.anchors_path;
+  } else {
+    core::NodeFrame2StreamStats stats;
+    log = io::ReadLinkTrackLog(options.in, &stats);
+    anchors_from = io::LinkTrackAnchorsPath(options.in);
+    if (!options.source.anchors_path.empty()) {
+      io::SetAnchorPositions(io::ReadLinkTrackAnchors(options.source.anchors_path), &log);
+      anchors_from = options.source.anchors_path;
+    }
+    report.text = options.in + ": " + stats.Summary() + "\n";
+  }
   report.rows = static_cast<long>(log.measurements.size());
-  report.text = options.in + ": " + stats.Summary() + "\n";
   std::set<int> anchors;
   double t_min = INFINITY, t_max = -INFINITY;
   for (const core::Measurement& m : log.measurements) {
@@ -29,8 +44,7 @@ FramesReport Frames(const FramesOptions& options) {
   char line[512];
   std::snprintf(line, sizeof line, "%zu rows, anchors heard: %s; t_s %.3f .. %.3f; anchor positions: %s\n",
                 log.measurements.size(), ids.c_str(), t_min, t_max,
-                log.columns.anchor_position ? io::LinkTrackAnchorsPath(options.in).c_str()
-                                            : "none (no complete sidecar)");
+                log.columns.anchor_position ? anchors_from.c_str() : "none (no complete sidecar or anchors file)");
   report.text += line;
   if (!options.out.empty()) {
     core::MeasurementCsvWriter writer(options.out);

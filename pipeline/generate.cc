@@ -17,6 +17,7 @@
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "io/linktrack_log.h"
+#include "io/ros2_bag.h"
 #include "pipeline/internal/tag_report.h"
 #include "pipeline/preflight.h"
 #include "sim/channel_model.h"
@@ -167,6 +168,55 @@ class LinkTrackSink : public TickSink {
   std::vector<core::Measurement> measurements_;
 };
 
+// A ROS 2 bag (io::Ros2BagWriter): a NodeFrame2 per tick (pos_3d the tag's own report), the true pose and
+// the labels on their own topics, the anchors on /tf_static.
+class McapSink : public TickSink {
+ public:
+  McapSink(const std::string& path, const io::Ros2BagWriterOptions& options, const std::vector<core::Anchor>& anchors,
+           TagPositionMode pos_mode, double tag_z_m)
+      : writer_(path, options), reported_(pos_mode, tag_z_m) {
+    writer_.SetAnchors(anchors);
+  }
+  void Write(const sim::Tick& tick) override {
+    measurements_.clear();
+    truth_.clear();
+    for (const sim::GeneratedRow& row : tick.rows) {
+      measurements_.push_back(row.measurement);
+      truth_.push_back(row.truth);
+    }
+    const Eigen::Matrix3d R_WR = tick.X_WR.rotation();
+    const double yaw_rad = std::atan2(R_WR(1, 0), R_WR(0, 0));
+    writer_.WriteTick(tick.t_s, reported_.Next(measurements_), measurements_, truth_, tick.p_WT, yaw_rad);
+  }
+  void Commit(const Messages& messages) override {
+    writer_.Commit();
+    messages.Note("generate: " + std::to_string(writer_.ticks_written()) + " ticks, " +
+                  std::to_string(writer_.messages_written()) + " messages in the ROS 2 bag");
+  }
+
+ private:
+  io::Ros2BagWriter writer_;
+  internal::TagPositionReport reported_;
+  std::vector<core::Measurement> measurements_;
+  std::vector<core::GroundTruth> truth_;
+};
+
+// The bag's "uwbsim" metadata record: the run as its sidecar describes it (seed, scene, layout, every
+// channel parameter set or drawn), and the version.
+std::map<std::string, std::string> BagMetadata(const io::RunMetadata& meta) {
+  std::string channel;
+  for (const auto& [key, value] : meta.randomization) channel += key + "=" + FormatValue(value) + "\n";
+  for (const auto& [key, value] : meta.sets) channel += key + "=" + value + "\n";
+  return {{"uwbsim_version", meta.uwbsim_version},
+          {"scene", meta.scene},
+          {"layout", meta.layout},
+          {"trajectory", meta.trajectory},
+          {"seed", std::to_string(meta.seed)},
+          {"rate_hz", FormatValue(meta.rate_hz)},
+          {"channel_parameters", channel},
+          {"run_metadata_json", io::FormatRunMetadata(meta)}};
+}
+
 std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string Format(const char* fmt, ...) {
   char buffer[1024];
@@ -237,6 +287,15 @@ void LimitPeople(int people, sim::Scene* scene) {
   scene->people.resize(static_cast<size_t>(people));
 }
 
+const char* DataFormatName(DataFormat format) {
+  switch (format) {
+    case DataFormat::kCsv: return "csv";
+    case DataFormat::kLinkTrack: return "linktrack";
+    case DataFormat::kMcap: return "mcap";
+  }
+  return "csv";
+}
+
 bool GenerateOptions::IsValid(std::string* why) const {
   if (scene.empty()) {
     *why = "scene: expected a built-in scene name or a scene YAML file";
@@ -252,6 +311,10 @@ bool GenerateOptions::IsValid(std::string* why) const {
   }
   if (!(anchor_position_error_m >= 0.0 && anchor_position_error_m <= 1000.0)) {
     *why = "anchor_position_error_m: expected a survey error in [0, 1000] m";
+    return false;
+  }
+  if (format == DataFormat::kMcap && !mcap.IsValid(why)) {
+    *why = "mcap." + *why;
     return false;
   }
   return true;
@@ -278,10 +341,23 @@ constexpr double kCsvMaxBytesPerRow = 200.0;
 
 // An upper bound on the bytes of a run of `ticks` ticks with `anchors` anchors: every anchor heard at every
 // tick (a CSV row each, or one NodeFrame2 frame per tick with a node per anchor).
+// A bag's tick is three messages (NodeFrame2, pose, labels), each a 31-byte Message record header plus a
+// 16-byte MessageIndex entry, and CDR bodies of at most 120 bytes (NodeFrame2 fixed part), 112 (pose with
+// "map") and 20 + 16 bytes per node (NodeFrame2) and 32 per label: 512 + 64 per anchor bounds that
+// uncompressed, and compression only shrinks it.
+constexpr double kMcapMaxBytesPerTick = 512.0;
+constexpr double kMcapMaxBytesPerAnchor = 64.0;
+
 double OutputBytesBound(DataFormat format, long ticks, size_t anchors) {
-  const double per_tick = format == DataFormat::kCsv
-                              ? kCsvMaxBytesPerRow * static_cast<double>(anchors)
-                              : static_cast<double>(core::kNodeFrame2MinBytes + core::kNodeFrame2NodeBytes * anchors);
+  const auto n = static_cast<double>(anchors);
+  double per_tick = 0.0;
+  switch (format) {
+    case DataFormat::kCsv: per_tick = kCsvMaxBytesPerRow * n; break;
+    case DataFormat::kLinkTrack:
+      per_tick = static_cast<double>(core::kNodeFrame2MinBytes) + static_cast<double>(core::kNodeFrame2NodeBytes) * n;
+      break;
+    case DataFormat::kMcap: per_tick = kMcapMaxBytesPerTick + kMcapMaxBytesPerAnchor * n; break;
+  }
   return per_tick * static_cast<double>(ticks);
 }
 
@@ -365,7 +441,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   // The base frame sits on the floor (sim::BasePose), so the tag link's height in the base frame is its
   // height in W all run long.
   meta.tag_z_m = robot.X_RT.translation().z();
-  meta.data_format = options.format == DataFormat::kCsv ? "csv" : "linktrack";
+  meta.data_format = DataFormatName(options.format);
 
   const auto start = std::chrono::steady_clock::now();
   // The sidecar's temporary is opened first, so a place where it cannot go (a directory in the way,
@@ -378,6 +454,11 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   std::unique_ptr<TickSink> sink;
   if (options.format == DataFormat::kCsv) {
     sink = std::make_unique<CsvSink>(options.out);
+  } else if (options.format == DataFormat::kMcap) {
+    io::Ros2BagWriterOptions bag = options.mcap;
+    bag.library = std::string("uwbsim ") + Version();
+    bag.metadata = BagMetadata(meta);
+    sink = std::make_unique<McapSink>(options.out, bag, gen.surveyed_anchors(), options.linktrack_pos, meta.tag_z_m);
   } else {
     sink = std::make_unique<LinkTrackSink>(options.out, gen.surveyed_anchors(), options.linktrack_pos, meta.tag_z_m);
   }

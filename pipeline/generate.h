@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/ros2_bag.h"
 #include "io/run_metadata.h"
 #include "pipeline/messages.h"
 #include "sim/robot.h"
@@ -16,6 +17,8 @@
 namespace uwb::pipeline {
 
 enum class DataFormat { kCsv, kLinkTrack, kMcap };
+// "csv", "linktrack", "mcap" (the run metadata's data_format).
+const char* DataFormatName(DataFormat format);
 
 // What a LinkTrack NodeFrame2 frame (a stream's or a bag's) carries as the tag's own position, pos_3d.
 // Never the truth: a real tag reports its own on-board estimate. The truth goes only to the CSV and to a
@@ -57,6 +60,9 @@ struct GenerateOptions {
   double anchor_position_error_m = 0.0;
   DataFormat format = DataFormat::kCsv;
   TagPositionMode linktrack_pos = TagPositionMode::kNwls;  // pos_3d of linktrack frames and mcap NodeFrame2 messages
+  // format mcap: compression, NodeFrame2 package, topics and the epoch of t = 0 (io/ros2_bag.h). Its
+  // library and metadata are Generate's own.
+  io::Ros2BagWriterOptions mcap;
   std::string out;                   // output file; written to a temporary name and renamed when complete
 
   // False with the reason for an empty scene or out, people < -1, or a negative or non-finite survey error.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
@@ -62,11 +63,31 @@ bool LocalizeJobOptions::IsValid(std::string* why) const {
   return check.IsValid(why) && invalid_rows.IsValid(why);
 }
 
+namespace {
+
+// A fix needs every anchor's position. A real bag or stream carries none: the message says where they go.
+void RequireAnchorPositions(const core::MeasurementLog& log, const std::string& data) {
+  if (log.columns.anchor_position) return;
+  std::set<int> missing;
+  for (const core::Measurement& m : log.measurements) {
+    if (!m.p_WA.allFinite()) missing.insert(m.anchor_id);
+  }
+  if (missing.empty()) return;
+  std::string ids;
+  for (int id : missing) ids += (ids.empty() ? "" : " ") + std::to_string(id);
+  core::ThrowInputError(data, "no position for anchor" + std::string(missing.size() == 1 ? " " : "s ") + ids +
+                                  ": a real bag or LinkTrack stream carries none; give them with --anchors FILE.yaml "
+                                  "(the LinkTrack sidecar form: format: uwbsim-linktrack-anchors, anchors: [{id, p_WA}])");
+}
+
+}  // namespace
+
 LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("localize options", why);
   const bool have_model = !options.model.empty();
-  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows);
+  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows, nullptr, options.source);
+  RequireAnchorPositions(log, options.data);
   const bool column = log.columns.p_los;
   localization::LocalizeOptions localize = options.localize;
   localize.methods = options.methods.empty() ? DefaultMethods(have_model || column) : options.methods;

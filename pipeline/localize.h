@@ -8,6 +8,7 @@
 
 #include "core/csv.h"
 #include "core/estimate.h"
+#include "io/ros2_bag.h"
 #include "localization/error_statistics.h"
 #include "localization/localizer.h"
 #include "pipeline/messages.h"
@@ -25,6 +26,7 @@ struct LocalizeJobOptions {
   bool condition_column = false;
   std::string summary_json;   // optional: the table's statistics as JSON
   core::InvalidRowOptions invalid_rows;
+  io::BagReadOptions source;         // a ROS 2 bag's topic and anchors (io/ros2_bag.h); --anchors also a stream's
 
   bool IsValid(std::string* why) const;
 };

@@ -179,11 +179,12 @@ void WarnInvalidRows(const core::InvalidRowTally& tally, long records, const std
 }
 
 core::MeasurementLog LoadLog(const std::string& path, const Messages& messages,
-                             const core::InvalidRowOptions& invalid_rows, core::InvalidRowTally* dropped) {
+                             const core::InvalidRowOptions& invalid_rows, core::InvalidRowTally* dropped,
+                             const io::BagReadOptions& source) {
   std::string note;
   core::InvalidRowTally local;
   core::InvalidRowTally& tally = dropped != nullptr ? *dropped : local;
-  core::MeasurementLog log = io::LoadMeasurementLog(path, &note, invalid_rows, &tally);
+  core::MeasurementLog log = io::LoadMeasurementLog(path, &note, invalid_rows, &tally, source);
   if (!note.empty()) messages.Note("uwbsim: " + note);
   WarnInvalidRows(tally, static_cast<long>(log.measurements.size()) + tally.skipped(), path, messages);
   return log;
@@ -377,7 +378,7 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
   if (!options.invalid_rows.IsValid(&why)) core::ThrowInputError("classify options", why);
   const model::Classifier clf = model::Classifier::Load(options.model);
   core::InvalidRowTally dropped;
-  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows, &dropped);
+  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows, &dropped, options.source);
   clf.CheckCompatible(log);
   const auto t0 = Clock::now();
   ClassifyReport report;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/csv.h"
+#include "io/ros2_bag.h"
 
 #include "model/features.h"
 #include "model/metrics.h"
@@ -85,6 +86,7 @@ struct ClassifyOptions {
   std::string data;
   std::string out;  // the input rows plus p_los (a dropped invalid row is left out)
   core::InvalidRowOptions invalid_rows;
+  io::BagReadOptions source;         // a ROS 2 bag's topic and anchors (io/ros2_bag.h); --anchors also a stream's
 };
 
 struct ClassifyReport {
@@ -115,7 +117,8 @@ std::string FormatMetrics(const model::BinaryMetrics& m, const std::string& titl
 // the summary of the rows `invalid_rows` dropped (InvalidRowTally::Summary) as a warning. *dropped
 // (optional) receives those rows.
 core::MeasurementLog LoadLog(const std::string& path, const Messages& messages,
-                             const core::InvalidRowOptions& invalid_rows = {}, core::InvalidRowTally* dropped = nullptr);
+                             const core::InvalidRowOptions& invalid_rows = {}, core::InvalidRowTally* dropped = nullptr,
+                             const io::BagReadOptions& source = {});
 
 // Warns (messages.warning) with tally.Summary when it dropped any row of `records`.
 void WarnInvalidRows(const core::InvalidRowTally& tally, long records, const std::string& path,

@@ -115,7 +115,7 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
   if (!playback.IsValid(&why)) core::ThrowInputError("render options", why);
   // Everything is read and checked before anything is written.
   const sim::Scene scene = sim::LoadScene(options.scene);
-  const renders::RenderData data = RenderDataOf(LoadLog(options.data, messages, options.invalid_rows), options.data);
+  const renders::RenderData data = RenderDataOf(LoadLog(options.data, messages, options.invalid_rows, nullptr, options.source), options.data);
   renders::SceneContent content;
   content.scene = SnapshotForData(scene, options.layout, data, options.data);
   const sim::RobotModel robot =

@@ -6,6 +6,7 @@
 
 #include "core/csv.h"
 #include "core/estimate.h"
+#include "io/ros2_bag.h"
 #include "pipeline/messages.h"
 #include "renders/frame_renderer.h"
 #include "renders/playback.h"
@@ -22,6 +23,7 @@ struct RenderJobOptions {
   std::string data;                  // measurement CSV of the run (optionally with p_los)
   std::string results;               // optional results CSV
   core::InvalidRowOptions invalid_rows;  // for `data` (a CSV): refuse (default) or skip rows with bad fields
+  io::BagReadOptions source;         // a ROS 2 bag's topic and anchors (io/ros2_bag.h); --anchors also a stream's
   // frame, video, speed, snapshot, out_path. The video's size is the frame's; with scale_font, the text
   // height follows the frame: 16 px at 720p, clamped to 10..40 px (readable at 360p, not crowding at 4K).
   renders::PlaybackOptions playback;
