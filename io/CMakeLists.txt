@@ -1,13 +1,20 @@
 # uwb::io: file formats that need a library (the LinkTrack anchor sidecar YAML, the run metadata JSON,
-# loading any log by its kind). Depends on uwb::core; yaml-cpp and nlohmann_json stay PRIVATE.
+# MCAP bags, loading any log by its kind). Depends on uwb::core; yaml-cpp, nlohmann_json, libzstd and liblz4
+# stay PRIVATE.
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
 add_library(uwb_io
   linktrack_log.cc
   measurement_log.cc
   experiment_config.cc
   internal/yaml_fields.cc
+  internal/mcap_compression.cc
+  internal/mcap_crc32.cc
+  internal/mcap_reader.cc
+  mcap.cc
   recipe.cc
   run_metadata.cc
 )
@@ -15,4 +22,4 @@ add_library(uwb::io ALIAS uwb_io)
 target_include_directories(uwb_io PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(uwb_io
   PUBLIC uwb::core
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::ZSTD PkgConfig::LZ4)

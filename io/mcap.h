@@ -97,9 +97,10 @@ struct McapReadStats {
   long chunks_undecodable = 0;      // chunks skipped whole: bad compression, bad size, bad records inside
   long messages_in_bad_chunks = 0;  // messages lost in skipped chunks (from their MessageIndex/ChunkIndex)
   long truncated_tail_bytes = 0;    // bytes after the last whole record that do not form one
+  long bad_records = 0;             // Schema/Channel/Message/Metadata records outside chunks that did not parse
   long unknown_records = 0;         // records with an opcode this reader does not know (ignored, as the spec says)
   bool summary_used = false;        // read through footer -> summary -> ChunkIndex; false: a linear scan
-  bool summary_missing = false;     // no usable footer/summary (missing, truncated, bad CRC): linear scan
+  std::string summary_problem;      // why the summary was not used ("no footer", "summary CRC mismatch", ...)
   // One line, only the parts that apply, e.g. "read 3000 messages in 4 chunks; skipped: 1 chunk with a bad
   // CRC (750 messages), a truncated tail of 1234 bytes; no summary section (read by a linear scan)".
   std::string Summary() const;
@@ -119,9 +120,13 @@ struct McapFile {
 constexpr uint64_t kMcapMaxChunkUncompressedBytes = uint64_t{1} << 30;  // 1 GiB
 constexpr uint64_t kMcapMaxCompressionRatio = 100;
 
-// Parses a whole MCAP file held in memory; `source` names it in errors. Throws core::InputError
-// "<source>: not an MCAP file: bad magic" or "<source>: byte <offset>: <what was expected>" when the damage
-// comes before any intact message; damage after intact messages is counted in stats, never thrown.
+// Parses a whole MCAP file held in memory; `source` names it in errors. With an intact footer and summary
+// the chunks are found through the ChunkIndex records; otherwise by a linear scan of the records from byte 8.
+// Either way the messages are the same. Throws core::InputError "<source>: not an MCAP file: bad magic ...",
+// "<source>: byte <offset>: <what was expected>" (a bad or truncated Header record, a record running past the
+// end of the file) when the damage comes before any intact message, and "<source>: no intact MCAP message
+// (<stats>)" when damage left none. Damage after intact messages is counted in stats, never thrown: a chunk
+// with a bad CRC or one that does not decode is skipped whole; a truncated tail ends the scan.
 McapFile ParseMcap(const uint8_t* data, size_t size, const std::string& source);
 
 // Reads a whole file (ParseMcap on its bytes). Throws core::InputError naming the file when it cannot be

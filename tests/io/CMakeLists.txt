@@ -6,3 +6,5 @@ uwb_add_test(NAME io_tests
     recipe_test.cc
     run_metadata_test.cc
   LIBS uwb::io)
+
+uwb_add_test(NAME mcap_tests SOURCES mcap_test.cc LIBS uwb::io)
