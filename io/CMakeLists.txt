@@ -10,6 +10,7 @@ add_library(uwb_io
   internal/yaml_fields.cc
   recipe.cc
   run_metadata.cc
+  ros2_messages.cc
 )
 add_library(uwb::io ALIAS uwb_io)
 target_include_directories(uwb_io PUBLIC "${PROJECT_SOURCE_DIR}")

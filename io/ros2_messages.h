@@ -20,9 +20,9 @@ struct Time {
 };
 
 // Nanoseconds since the epoch to a Time. Precondition: ns < 2^31 * 1e9 (the year 2038 limit of int32 sec).
-Time TimeFromNs(std::uint64_t ns);
+Time TimeFromNs(std::uint64_t ns);  // aborts when the precondition fails
 // A Time to nanoseconds since the epoch. Precondition: t.sec >= 0.
-std::uint64_t TimeToNs(const Time& t);
+std::uint64_t TimeToNs(const Time& t);  // aborts when the precondition fails
 
 // std_msgs/msg/Header.
 struct Header {

@@ -5,4 +5,5 @@ uwb_add_test(NAME io_tests
     experiment_config_test.cc
     recipe_test.cc
     run_metadata_test.cc
+    ros2_messages_test.cc
   LIBS uwb::io)
