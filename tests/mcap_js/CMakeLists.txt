@@ -1,0 +1,6 @@
+# The real-client harness (README.md here) checked on itself: bags written by write_bag.mjs from a uwbsim run
+# and read back by check_bag.mjs under Node.js, with the npm packages that setup.sh installs into the build
+# tree. Without Node.js, npm or the npm registry the test fails, saying which: it is never skipped.
+add_test(NAME mcap_js_self_test
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/self_test.sh" "${CMAKE_BINARY_DIR}/apps/uwbsim"
+                 "${CMAKE_CURRENT_BINARY_DIR}/node" "${CMAKE_CURRENT_BINARY_DIR}/self_test")
