@@ -1,6 +1,8 @@
 #include "io/ros2_bag.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -77,6 +79,17 @@ float WirePower(double dbm) {
 
 std::array<double, 4> YawQuaternion(double yaw_rad) { return {0.0, 0.0, std::sin(yaw_rad / 2.0), std::cos(yaw_rad / 2.0)}; }
 
+// A float32 field as the decimal it was written from: the shortest decimal that reads back as the same
+// float (std::to_chars), then parsed as a double. 1.234f becomes 1.234, not 1.2339999675750732, so a bag's
+// 1 mm ranges give the same fixes as the CSV of the same run.
+double DecimalOf(float value) {
+  if (!std::isfinite(value)) return static_cast<double>(value);
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  *end = '\0';
+  return std::strtod(text, nullptr);
+}
+
 double YawOf(const std::array<double, 4>& q) {
   return std::atan2(2.0 * (q[3] * q[2] + q[0] * q[1]), 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]));
 }
@@ -113,6 +126,9 @@ bool Ros2BagWriterOptions::IsValid(std::string* why) const {
     *why = "epoch_ns: expected a time before 2038-01-19 (ROS time holds int32 seconds)";
     return false;
   }
+  McapWriterOptions container;
+  container.chunk_size_bytes = chunk_size_bytes;
+  if (!container.IsValid(why)) return false;
   if (!(voltage_v >= 0.0 && voltage_v <= 65.535)) {
     *why = "voltage_v: expected 0..65.535 V";
     return false;
@@ -131,6 +147,7 @@ struct Ros2BagWriter::State {
     m.profile = "ros2";
     m.library = o.library;
     m.compression = o.compression;
+    m.chunk_size_bytes = o.chunk_size_bytes;
     return m;
   }
 
@@ -217,13 +234,15 @@ void Ros2BagWriter::WriteTick(double t_s, const Eigen::Vector3d& p_WT_reported,
   if (!std::isfinite(t_s) || t_s < 0.0) {
     ThrowInputError(s.path, "t_s: expected a finite time >= 0 s, got " + std::to_string(t_s));
   }
-  const double time_ns_d = static_cast<double>(s.options.epoch_ns) + std::round(t_s * 1e9);
-  if (time_ns_d >= kMaxRosTimeNs) ThrowInputError(s.path, "t_s: past the int32 seconds of ROS time (2038-01-19)");
+  // In integers: a double holds ns since 1970 only to 256 ns.
+  if (s.options.epoch_ns + t_s * 1e9 >= kMaxRosTimeNs) {
+    ThrowInputError(s.path, "t_s: past the int32 seconds of ROS time (2038-01-19)");
+  }
+  const uint64_t time_ns = s.options.epoch_ns + static_cast<uint64_t>(std::llround(t_s * 1e9));
   if (measurements.size() > core::kNodeFrame2MaxNodes) {
     ThrowInputError(s.path, "a NodeFrame2 holds at most 255 anchors, got " + std::to_string(measurements.size()));
   }
   UWB_CHECK(truth.size() == measurements.size());
-  const auto time_ns = static_cast<uint64_t>(time_ns_d);
   if (!s.tf_written) {
     std::vector<core::Anchor> list = s.anchors;
     if (!s.anchors_set) {
@@ -481,9 +500,9 @@ core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOption
       core::Measurement r;
       r.t_s = seconds(m.log_time_ns);
       r.anchor_id = n.id;
-      r.range_m = n.dis;
-      r.fp_rssi_dbm = n.fp_rssi;
-      r.rx_rssi_dbm = n.rx_rssi;
+      r.range_m = DecimalOf(n.dis);
+      r.fp_rssi_dbm = DecimalOf(n.fp_rssi);
+      r.rx_rssi_dbm = DecimalOf(n.rx_rssi);
       if (const auto it = anchors.find(n.id); it != anchors.end()) r.p_WA = it->second;
       core::GroundTruth g;
       if (pose != nullptr) {
@@ -567,9 +586,17 @@ std::string FormatBagInfo(const std::string& path) {
     text += line;
   }
   for (const McapMetadata& m : bag.metadata) {
-    text += "metadata " + m.name + ":";
-    for (const auto& [key, value] : m.entries) text += " " + key + "=" + value;
-    text += "\n";
+    text += "metadata " + m.name + ":\n";
+    for (const auto& [key, value] : m.entries) {
+      // A long or multi-line value (the run's JSON) is summarised: the listing stays one line per key.
+      const long lines = static_cast<long>(std::count(value.begin(), value.end(), '\n'));
+      const std::string shown = value.empty() ? "(empty)"
+                                : lines > 0 || value.size() > 80
+                                    ? "(" + std::to_string(value.size()) + " bytes, " + std::to_string(lines + 1) + " lines)"
+                                    : value;
+      std::snprintf(line, sizeof line, "  %-22s %s\n", key.c_str(), shown.c_str());
+      text += line;
+    }
   }
   text += "read:      " + bag.stats.Summary();
   return text;

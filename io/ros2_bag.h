@@ -38,6 +38,7 @@ std::string AnchorFrameName(int anchor_id);
 
 struct Ros2BagWriterOptions {
   McapCompression compression = McapCompression::kZstd;
+  uint64_t chunk_size_bytes = 1 << 20;  // uncompressed bytes per chunk (McapWriterOptions)
   // The interface package of LinktrackNodeframe2: the community ROS 2 port's by default; another port's
   // name when it calls it something else. A ROS 2 package name: [a-z][a-z0-9_]*, no "__", no trailing '_'.
   std::string ros_msg_package = "nlink_parser_ros2_interfaces";

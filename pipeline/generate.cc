@@ -201,12 +201,11 @@ class McapSink : public TickSink {
   std::vector<core::GroundTruth> truth_;
 };
 
-// The bag's "uwbsim" metadata record: the run as its sidecar describes it (seed, scene, layout, every
-// channel parameter set or drawn), and the version.
-std::map<std::string, std::string> BagMetadata(const io::RunMetadata& meta) {
+// The bag's "uwbsim" metadata record: the run as its sidecar describes it (seed, scene, layout, the sets
+// and draws), every channel parameter the run used (key=value lines), and the version.
+std::map<std::string, std::string> BagMetadata(const io::RunMetadata& meta, const sim::ChannelOptions& options) {
   std::string channel;
-  for (const auto& [key, value] : meta.randomization) channel += key + "=" + FormatValue(value) + "\n";
-  for (const auto& [key, value] : meta.sets) channel += key + "=" + value + "\n";
+  for (const auto& [key, value] : options.Values()) channel += key + "=" + FormatValue(value) + "\n";
   return {{"uwbsim_version", meta.uwbsim_version},
           {"scene", meta.scene},
           {"layout", meta.layout},
@@ -457,7 +456,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   } else if (options.format == DataFormat::kMcap) {
     io::Ros2BagWriterOptions bag = options.mcap;
     bag.library = std::string("uwbsim ") + Version();
-    bag.metadata = BagMetadata(meta);
+    bag.metadata = BagMetadata(meta, channel);
     sink = std::make_unique<McapSink>(options.out, bag, gen.surveyed_anchors(), options.linktrack_pos, meta.tag_z_m);
   } else {
     sink = std::make_unique<LinkTrackSink>(options.out, gen.surveyed_anchors(), options.linktrack_pos, meta.tag_z_m);

@@ -222,6 +222,14 @@ std::vector<std::string> ChannelOptions::Keys() {
   return keys;
 }
 
+std::vector<std::pair<std::string, double>> ChannelOptions::Values() const {
+  std::vector<std::pair<std::string, double>> values;
+  for (const Field& field : kFields) values.emplace_back(field.key, this->*field.member);
+  for (const auto& [id, offset_m] : anchor_offset_m) values.emplace_back(kAnchorOffsetPrefix + std::to_string(id), offset_m);
+  for (const auto& [id, gain_db] : anchor_gain_db) values.emplace_back(kAnchorGainPrefix + std::to_string(id), gain_db);
+  return values;
+}
+
 ChannelModel::ChannelModel(ChannelOptions options, std::vector<Material> materials, uint64_t seed)
     : options_(std::move(options)), rng_(seed), slot_of_small_id_(kSmallIds, -1) {
   // Options come from the user (--set, scene YAML): bad ones are input errors, not broken invariants.

@@ -138,6 +138,9 @@ struct ChannelOptions {
   bool Set(const std::string& key, const std::string& value, std::string* why);
   // All keys Set accepts, for --help and error messages ("anchor_offset.<id>" as a pattern).
   static std::vector<std::string> Keys();
+  // Every parameter's value by its Set key, in Keys() order, then each anchor_offset.<id> and
+  // anchor_gain_db.<id> set: what a run used, for its records (a bag's metadata).
+  std::vector<std::pair<std::string, double>> Values() const;
 };
 
 // What the channel produces for one anchor at one tick.

@@ -97,7 +97,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadArgs{"unknown_material", "--scene office --set material.cheese.relative_permittivity=2", "unknown material 'cheese'"},
                       BadArgs{"missing_tag_link", "--scene office --tag-link antenna", "no link named 'antenna'"},
                       BadArgs{"unknown_flag", "--scene office --frobnicate", "frobnicate"},
-                      BadArgs{"bad_format", "--scene office --format xml", "expected csv or linktrack"},
+                      BadArgs{"bad_format", "--scene office --format xml", "expected csv, linktrack or mcap"},
                       BadArgs{"negative_duration", "--scene office --duration -3", "duration"}),
     [](const ::testing::TestParamInfo<BadArgs>& info) { return std::string(info.param.name); });
 

@@ -5,6 +5,7 @@ uwb_add_test(NAME io_tests
     experiment_config_test.cc
     recipe_test.cc
     run_metadata_test.cc
+    ros2_bag_test.cc
     ros2_messages_test.cc
   LIBS uwb::io)
 
