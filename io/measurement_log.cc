@@ -7,6 +7,8 @@
 #include "io/linktrack_log.h"
 
 namespace uwb::io {
+bool IsMeasurementCsv(const std::string& path) { return !IsMcapFile(path) && !IsLinkTrackFile(path); }
+
 void SetAnchorPositions(const std::vector<core::Anchor>& anchors, core::MeasurementLog* log) {
   std::map<int, Eigen::Vector3d> by_id;
   for (const core::Anchor& a : anchors) by_id[a.id] = a.p_WA;

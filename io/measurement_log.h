@@ -14,6 +14,10 @@ namespace uwb::io {
 // bytes are the NodeFrame2 header 0x55 0x04.
 bool IsLinkTrackFile(const std::string& path);
 
+// True when LoadMeasurementLog reads `path` as a measurement CSV: neither an MCAP file nor a LinkTrack
+// stream. A CSV's own columns can be kept through a command (classify); the others become rows.
+bool IsMeasurementCsv(const std::string& path);
+
 // Replaces every row's p_WA by the position of its anchor in `anchors` (NaN for an anchor not listed), and
 // sets columns.anchor_position when every row got one.
 void SetAnchorPositions(const std::vector<core::Anchor>& anchors, core::MeasurementLog* log);

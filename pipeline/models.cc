@@ -84,13 +84,13 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
   // The columns are checked before any row is read; the laws (fitted next, from these rows) count as there.
   model::FeatureSpec column_check = spec;
   column_check.fp_law.fitted = column_check.rx_law.fitted = true;
-  std::vector<core::MeasurementLog> linktrack(paths.size());
+  std::vector<core::MeasurementLog> decoded(paths.size());  // the logs that are not CSVs (streams, bags), read whole
   long estimate = 0;
   for (size_t i = 0; i < paths.size(); ++i) {
-    if (io::IsLinkTrackFile(paths[i])) {
-      linktrack[i] = LoadLog(paths[i], messages, invalid_rows);
-      model::CheckLabelledColumns(paths[i], linktrack[i].columns, column_check);
-      estimate += static_cast<long>(linktrack[i].measurements.size());
+    if (!io::IsMeasurementCsv(paths[i])) {
+      decoded[i] = LoadLog(paths[i], messages, invalid_rows);
+      model::CheckLabelledColumns(paths[i], decoded[i].columns, column_check);
+      estimate += static_cast<long>(decoded[i].measurements.size());
     } else {
       model::CheckLabelledColumns(paths[i], core::ReadMeasurementCsvColumns(paths[i], scope), column_check);
       estimate += EstimateCsvRows(paths[i]);
@@ -99,9 +99,9 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
   if (spec.NeedsPowerLaws()) {
     model::PowerLawFitter fitter;
     for (size_t i = 0; i < paths.size(); ++i) {
-      if (io::IsLinkTrackFile(paths[i])) {
-        for (size_t r = 0; r < linktrack[i].measurements.size(); ++r) {
-          fitter.Add(linktrack[i].measurements[r], labelled(i, linktrack[i].truth[r]));
+      if (!io::IsMeasurementCsv(paths[i])) {
+        for (size_t r = 0; r < decoded[i].measurements.size(); ++r) {
+          fitter.Add(decoded[i].measurements[r], labelled(i, decoded[i].truth[r]));
         }
       } else {
         core::MeasurementCsvCallbacks callbacks;
@@ -120,7 +120,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
     // that grows with n, 4 bytes a row, freed before the rows are read).
     long n = 0;
     for (size_t i = 0; i < paths.size(); ++i) {
-      n += io::IsLinkTrackFile(paths[i]) ? static_cast<long>(linktrack[i].measurements.size())
+      n += !io::IsMeasurementCsv(paths[i]) ? static_cast<long>(decoded[i].measurements.size())
                                          : CountValidRows(paths[i], scope, invalid_rows);
     }
     if (n > max_rows && n <= std::numeric_limits<int>::max()) {
@@ -132,15 +132,15 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
   }
   if (max_rows <= 0) builder.Reserve(estimate);
   for (size_t i = 0; i < paths.size(); ++i) {
-    if (io::IsLinkTrackFile(paths[i])) {
-      const core::MeasurementLog& log = linktrack[i];
+    if (!io::IsMeasurementCsv(paths[i])) {
+      const core::MeasurementLog& log = decoded[i];
       builder.BeginLog(log.source, log.columns);
       for (size_t r = 0; r < log.measurements.size(); ++r) builder.Add(log.measurements[r], labelled(i, log.truth[r]));
       if (!builder.EndLog()) {
         for (const core::Measurement& m : log.measurements) builder.ReplayStd(m);
         builder.EndLog();
       }
-      linktrack[i] = core::MeasurementLog();
+      decoded[i] = core::MeasurementLog();
     } else {
       core::MeasurementCsvCallbacks callbacks;
       callbacks.columns = [&](const core::MeasurementColumns& columns) { builder.BeginLog(paths[i], columns); };
@@ -389,7 +389,7 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
   report.source = log.source;
   report.model_description = model::FormatHidden(clf.mlp().hidden()) + " MLP on " + model::JoinNames(clf.feature_names());
   std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
-  if (!io::IsLinkTrackFile(options.data)) {
+  if (io::IsMeasurementCsv(options.data)) {
     core::WriteFileAtomically(options.out, core::CsvWithAppendedColumn(options.data, "p_los", p, 6, dropped.lines()));
   } else {
     core::MeasurementCsvWriter writer(options.out, /*p_los_column=*/true);

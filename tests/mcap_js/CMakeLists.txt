@@ -4,3 +4,9 @@
 add_test(NAME mcap_js_self_test
          COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/self_test.sh" "${CMAKE_BINARY_DIR}/apps/uwbsim"
                  "${CMAKE_CURRENT_BINARY_DIR}/node" "${CMAKE_CURRENT_BINARY_DIR}/self_test")
+# uwbsim's own bags through the same clients, both ways (uwbsim_bags_test.sh says what it checks).
+add_test(NAME mcap_js_uwbsim_bags
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/uwbsim_bags_test.sh" "${CMAKE_BINARY_DIR}/apps/uwbsim"
+                 "${CMAKE_CURRENT_BINARY_DIR}/node" "${CMAKE_CURRENT_BINARY_DIR}/uwbsim_bags")
+# Both install into the same node folder: one at a time.
+set_tests_properties(mcap_js_self_test mcap_js_uwbsim_bags PROPERTIES RESOURCE_LOCK mcap_js_node)

@@ -10,7 +10,7 @@
 //   - /uwb/ground_truth (geometry_msgs/msg/PoseStamped, frame map): tag_x/y/z within 1 mm, tag_yaw;
 //   - /uwb/labels (uwbsim_msgs/msg/RangeLabels, frame map): per anchor los, condition, range_m and
 //     true_range_m (1 mm);
-//   - /tf_static (tf2_msgs/msg/TFMessage): one frame per anchor, map -> anchor_<id>, at the anchor's CSV
+//   - /tf_static (tf2_msgs/msg/TFMessage): one frame per anchor, map -> uwb_anchor_<id>, at the anchor's CSV
 //     position within 1 mm;
 //   - every message's log_time == publish_time == its header stamp, and a tick's time is
 //     epoch + round(t_s * 1e9) ns within 1 us (the CSV prints t_s with few decimals).
@@ -178,8 +178,8 @@ function checkTfStatic(messages, ticks) {
   const frames = new Map();
   for (const t of messages.flatMap((m) => m.message.transforms)) {
     const what = `${TOPICS.tfStatic} frame ${t.child_frame_id}`;
-    const match = /^anchor_(\d+)$/.exec(t.child_frame_id);
-    expect(match !== null, `${what}: expected child_frame_id anchor_<id>`);
+    const match = /^uwb_anchor_(\d+)$/.exec(t.child_frame_id);
+    expect(match !== null, `${what}: expected child_frame_id uwb_anchor_<id>`);
     expect(t.header.frame_id === WORLD_FRAME, `${what}: parent "${t.header.frame_id}", expected "${WORLD_FRAME}"`);
     expect(!frames.has(Number(match[1])), `${what}: listed twice`);
     frames.set(Number(match[1]), t.transform.translation);

@@ -1,4 +1,5 @@
-// write_bag.mjs CSV ANCHORS_YAML OUT [--compression zstd|lz4|none] [--package NAME] [--epoch-ns N]
+// write_bag.mjs CSV ANCHORS_YAML OUT [--compression zstd|lz4|none] [--package NAME] [--epoch-ns N] [--topics all|driver]
+// --topics driver: only the NodeFrame2 topic, as a robot recording its LinkTrack driver (no truth, no /tf_static).
 //
 // Writes, with @mcap/core's McapWriter and @foxglove/rosmsg2-serialization's MessageWriter, the ROS 2 bag
 // that a recorder of the same run would: the topics and types of `uwbsim generate --format mcap`, from
@@ -14,7 +15,7 @@ import {
   parseEpochNs, readTicks, tickTimeNs,
 } from "./common.mjs";
 
-const USAGE = "write_bag.mjs CSV ANCHORS_YAML OUT [--compression zstd|lz4|none] [--package NAME] [--epoch-ns N]";
+const USAGE = "write_bag.mjs CSV ANCHORS_YAML OUT [--compression zstd|lz4|none] [--package NAME] [--epoch-ns N] [--topics all|driver]";
 const DELIMITER = "=".repeat(80);
 // A complete ros2msg definition: the top type's fields, then each dependency after the delimiter lines.
 const complete = (top, dependencies) =>
@@ -103,7 +104,7 @@ function labels(tick, ns) {
 function tfStatic(anchors, ns) {
   return {
     transforms: anchors.map((a) => ({
-      header: header(ns), child_frame_id: `anchor_${a.id}`,
+      header: header(ns), child_frame_id: `uwb_anchor_${a.id}`,
       transform: { translation: { x: a.p_WA[0], y: a.p_WA[1], z: a.p_WA[2] }, rotation: { x: 0, y: 0, z: 0, w: 1 } },
     })),
   };
@@ -122,7 +123,7 @@ function fileWritable(fd) {
 }
 
 // The whole bag: /tf_static at the first tick, then each tick's NodeFrame2, ground truth and labels.
-async function writeBag(writable, compressChunk, pkg, ticks, anchors, epochNs) {
+async function writeBag(writable, compressChunk, pkg, ticks, anchors, epochNs, driverOnly) {
   const writer = new McapWriter({
     writable, useStatistics: true, useSummaryOffsets: true, useChunks: true, useChunkIndex: true,
     useMessageIndex: true, repeatSchemas: true, repeatChannels: true, chunkSize: 64 * 1024,
@@ -132,6 +133,7 @@ async function writeBag(writable, compressChunk, pkg, ticks, anchors, epochNs) {
 
   const channels = {};
   for (const [topic, [name, text]] of Object.entries(topicSchemas(pkg))) {
+    if (driverOnly && topic !== TOPICS.nodeFrame2) continue;
     const schemaId = await writer.registerSchema({ name, encoding: "ros2msg", data: new TextEncoder().encode(text) });
     const id = await writer.registerChannel({ topic, schemaId, messageEncoding: "cdr", metadata: new Map() });
     channels[topic] = { id, writer: new MessageWriter(parse(text, { ros2: true })), sequence: 0 };
@@ -143,10 +145,11 @@ async function writeBag(writable, compressChunk, pkg, ticks, anchors, epochNs) {
   };
 
   const firstNs = tickTimeNs(epochNs, ticks[0].t_s);
-  await add(TOPICS.tfStatic, firstNs, tfStatic(anchors, firstNs));
+  if (!driverOnly) await add(TOPICS.tfStatic, firstNs, tfStatic(anchors, firstNs));
   for (const tick of ticks) {
     const ns = tickTimeNs(epochNs, tick.t_s);
     await add(TOPICS.nodeFrame2, ns, nodeFrame2(tick));
+    if (driverOnly) continue;
     await add(TOPICS.groundTruth, ns, groundTruth(tick, ns));
     await add(TOPICS.labels, ns, labels(tick, ns));
   }
@@ -155,7 +158,8 @@ async function writeBag(writable, compressChunk, pkg, ticks, anchors, epochNs) {
 
 await main("write_bag", async () => {
   const args = parseArgs(process.argv.slice(2), USAGE, ["csv", "anchors", "out"],
-                         { compression: "zstd", package: DEFAULT_PACKAGE, "epoch-ns": "0" });
+                         { compression: "zstd", package: DEFAULT_PACKAGE, "epoch-ns": "0", topics: "all" });
+  if (args.topics !== "all" && args.topics !== "driver") throw new Failure(`--topics ${args.topics}: expected all or driver`);
   const epochNs = parseEpochNs(args["epoch-ns"]);
   const ticks = readTicks(args.csv);
   const anchors = readAnchors(args.anchors);
@@ -165,7 +169,7 @@ await main("write_bag", async () => {
   const fd = openSync(temp, "w");
   let complete = false;
   try {
-    await writeBag(fileWritable(fd), compressChunk, args.package, ticks, anchors, epochNs);
+    await writeBag(fileWritable(fd), compressChunk, args.package, ticks, anchors, epochNs, args.topics === "driver");
     complete = true;
   } finally {
     closeSync(fd);
