@@ -8,8 +8,10 @@
 namespace uwb::io::mcap {
 
 namespace {
-// zstd level 1: the fastest of the standard levels, so a bag writes at CSV speed; readers do not care.
-constexpr int kZstdLevel = 1;
+// zstd level -3, one of its negative "fast" levels: measured on the corridor 9 bench (bench/README.md,
+// "ROS 2 bags"), the bag writer runs at 0.91x the CSV writer's rows/s with it and 0.74-0.79x with level 1,
+// the fastest standard level, for a file 9 % larger (7.42 vs 6.80 MB for 600 s). Readers do not care.
+constexpr int kZstdLevel = -3;
 }  // namespace
 
 struct ChunkCompressor::Context {
