@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 [ $# -gt 0 ] || { echo "usage: $0 LIBFUZZER_FLAGS... (e.g. -runs=20000)" >&2; exit 2; }
-targets=(scene layout_files measurement_csv model linktrack_stream linktrack_sidecar experiment_config recipe)
+targets=(scene layout_files measurement_csv model linktrack_stream linktrack_sidecar experiment_config recipe mcap)
 launcher=()
 if command -v ccache > /dev/null; then launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # -O1 without debug info: enough for the sanitizers, and the build is what CI waits for.

@@ -299,6 +299,21 @@ TEST(McapReader, IsMcapFileByNameOrMagic) {
   }
 }
 
+TEST(McapFuzzSeeds, EachSeedIsASmallBagThatReads) {
+  // tests/fuzz/corpus/mcap: this writer's bags (none, zstd, lz4), one cut without its footer, and one written by
+  // the official TypeScript writer (@mcap/core 2.2.2, lz4 chunks).
+  const std::string dir = testing::RepoPath("tests/fuzz/corpus/mcap");
+  const std::vector<std::string> names = testing::ListDir(dir);
+  ASSERT_GE(names.size(), 5u);
+  for (const std::string& name : names) {
+    const std::string bytes = testing::ReadFile(dir + "/" + name);
+    EXPECT_LT(bytes.size(), 4096u) << name;
+    const McapFile file = Parse(bytes, name);
+    EXPECT_GT(file.stats.messages, 0) << name;
+    EXPECT_EQ(file.stats.summary_used, name.find("truncated") == std::string::npos) << name << ": " << file.stats.Summary();
+  }
+}
+
 // ---- Damage --------------------------------------------------------------------------------------------
 
 using Mutation = std::function<void(std::string* bytes, const Layout& layout)>;
