@@ -49,7 +49,17 @@ const std::string& ChunkCompressor::Compress(const std::string& data) {
 
 namespace {
 
+// The frame header's content size, when it has one, must match before the output is allocated.
 bool DecompressZstd(const uint8_t* in, size_t in_size, size_t out_size, std::string* out, std::string* why) {
+  const unsigned long long content_size = ZSTD_getFrameContentSize(in, in_size);
+  if (content_size == ZSTD_CONTENTSIZE_ERROR) {
+    *why = "zstd: not a zstd frame";
+    return false;
+  }
+  if (content_size != ZSTD_CONTENTSIZE_UNKNOWN && content_size != out_size) {
+    *why = "zstd: the frame holds " + std::to_string(content_size) + " bytes, the chunk says " + std::to_string(out_size);
+    return false;
+  }
   out->resize(out_size);
   const size_t n = ZSTD_decompress(out->data(), out->size(), in, in_size);
   if (ZSTD_isError(n)) {
@@ -69,8 +79,21 @@ bool DecompressLz4(const uint8_t* in, size_t in_size, size_t out_size, std::stri
     *why = "lz4: cannot create a decoder";
     return false;
   }
+  // The frame header's content size, when it has one, must match before the output is allocated.
+  LZ4F_frameInfo_t info = LZ4F_INIT_FRAMEINFO;
+  size_t in_done = in_size;
+  size_t hint = LZ4F_getFrameInfo(dctx, &info, in, &in_done);
+  if (LZ4F_isError(hint)) {
+    *why = std::string("lz4: ") + LZ4F_getErrorName(hint);
+  } else if (info.contentSize != 0 && info.contentSize != out_size) {
+    *why = "lz4: the frame holds " + std::to_string(info.contentSize) + " bytes, the chunk says " + std::to_string(out_size);
+  }
+  if (!why->empty()) {
+    LZ4F_freeDecompressionContext(dctx);
+    return false;
+  }
   out->resize(out_size);
-  size_t in_done = 0, out_done = 0, hint = 1;
+  size_t out_done = 0;
   // Feed the frame until the decoder reports it complete (hint 0), the input ends, or the output is full.
   while (hint != 0 && in_done < in_size) {
     size_t in_n = in_size - in_done, out_n = out_size - out_done;
@@ -104,12 +127,12 @@ bool DecompressChunk(ChunkCompression compression, const uint8_t* compressed, si
   why->clear();
   if (compression == ChunkCompression::kZstd) return DecompressZstd(compressed, compressed_size, uncompressed_size, out, why);
   if (compression == ChunkCompression::kLz4) return DecompressLz4(compressed, compressed_size, uncompressed_size, out, why);
-  out->assign(reinterpret_cast<const char*>(compressed), compressed_size);
   if (compressed_size != uncompressed_size) {
     *why = "uncompressed chunk of " + std::to_string(compressed_size) + " bytes, the chunk says " +
            std::to_string(uncompressed_size);
     return false;
   }
+  out->assign(reinterpret_cast<const char*>(compressed), compressed_size);
   return true;
 }
 

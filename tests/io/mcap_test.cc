@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/internal/mcap_compression.h"
 #include "io/internal/mcap_format.h"
 #include "tests/testing/testing.h"
 
@@ -121,6 +122,28 @@ TEST(McapCrc32, MatchesZlibCheckValueAndIsIncremental) {
   EXPECT_EQ(mcap::Crc32Update(0, text, 9), 0xCBF43926u);
   EXPECT_EQ(mcap::Crc32Update(mcap::Crc32Update(0, text, 4), text + 4, 5), 0xCBF43926u);
   EXPECT_EQ(mcap::Crc32Update(0, text, 0), 0u);
+}
+
+// A chunk that claims another size than its frame header is refused before the claimed size is allocated.
+TEST(McapChunkDecompression, AFrameWhoseHeaderSizeDiffersFromTheChunksIsRefusedUnread) {
+  const std::string records(5000, 'r');
+  for (auto kind : {mcap::ChunkCompression::kZstd, mcap::ChunkCompression::kLz4}) {
+    mcap::ChunkCompressor compressor(kind);
+    const std::string frame = compressor.Compress(records);
+    const auto* data = reinterpret_cast<const uint8_t*>(frame.data());
+    std::string out, why;
+    ASSERT_TRUE(mcap::DecompressChunk(kind, data, frame.size(), records.size(), &out, &why)) << why;
+    EXPECT_EQ(out, records);
+    out.clear();
+    EXPECT_FALSE(mcap::DecompressChunk(kind, data, frame.size(), 900000, &out, &why));
+    const std::string name = kind == mcap::ChunkCompression::kZstd ? "zstd" : "lz4";
+    EXPECT_EQ(why, name + ": the frame holds 5000 bytes, the chunk says 900000");
+    EXPECT_TRUE(out.empty()) << name << ": allocated " << out.size() << " bytes for a size the frame contradicts";
+  }
+  std::string out, why;
+  EXPECT_FALSE(mcap::DecompressChunk(mcap::ChunkCompression::kZstd, reinterpret_cast<const uint8_t*>("garbage!"), 8, 8,
+                                     &out, &why));
+  EXPECT_EQ(why, "zstd: not a zstd frame");
 }
 
 TEST(McapCompressionNames, ParseWhatTheyPrint) {
