@@ -115,6 +115,12 @@ struct McapWriter::State {
     crc = mcap::Crc32Update(crc, bytes.data(), bytes.size());
     offset += bytes.size();
   }
+  // Emit() of bytes whose CRC is already known (an uncompressed chunk's records): no second pass over them.
+  void EmitWithCrc(std::string_view bytes, uint32_t bytes_crc) {
+    file.Write(bytes);
+    crc = mcap::Crc32Combine(crc, bytes_crc, bytes.size());
+    offset += bytes.size();
+  }
   void CloseChunk();
   void WriteMessageIndexes(ChunkRecordInfo* info);
   void WriteSummaryAndFooter();
@@ -145,7 +151,11 @@ void McapWriter::State::CloseChunk() {
   info.compressed_size = records.size();
   info.uncompressed_size = chunk.size();
   Emit(scratch);
-  Emit(records);
+  if (options.compression == McapCompression::kNone) {
+    EmitWithCrc(records, chunk_crc);
+  } else {
+    Emit(records);
+  }
   WriteMessageIndexes(&info);
   chunks.push_back(std::move(info));
   chunk.clear();

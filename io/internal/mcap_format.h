@@ -37,6 +37,9 @@ enum Opcode : uint8_t {
 // CRC-32 as zlib's crc32() (IEEE 802.3, reflected, polynomial 0xEDB88320): Crc32Update(0, p, n) is the CRC of
 // p[0..n), and Crc32Update(Crc32Update(0, a, n), b, m) the CRC of a followed by b.
 uint32_t Crc32Update(uint32_t crc, const void* data, size_t size);
+// The CRC of a followed by b from their CRCs and b's size, as zlib's crc32_combine(): lets the writer extend
+// the data section's CRC over an uncompressed chunk without a second pass over its bytes.
+uint32_t Crc32Combine(uint32_t crc_a, uint32_t crc_b, uint64_t size_b);
 
 // ---- Encoding: appends to a byte string --------------------------------------------------------------
 

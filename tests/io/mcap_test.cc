@@ -124,6 +124,17 @@ TEST(McapCrc32, MatchesZlibCheckValueAndIsIncremental) {
   EXPECT_EQ(mcap::Crc32Update(0, text, 0), 0u);
 }
 
+TEST(McapCrc32, CombineEqualsTheCrcOfTheConcatenation) {
+  std::string bytes(70001, '\0');
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>((i * 2654435761u) >> 13);
+  const uint32_t whole = mcap::Crc32Update(0, bytes.data(), bytes.size());
+  for (size_t split : {size_t{0}, size_t{1}, size_t{17}, size_t{4096}, size_t{70000}, bytes.size()}) {
+    const uint32_t a = mcap::Crc32Update(0, bytes.data(), split);
+    const uint32_t b = mcap::Crc32Update(0, bytes.data() + split, bytes.size() - split);
+    EXPECT_EQ(mcap::Crc32Combine(a, b, bytes.size() - split), whole) << split;
+  }
+}
+
 // A chunk that claims another size than its frame header is refused before the claimed size is allocated.
 TEST(McapChunkDecompression, AFrameWhoseHeaderSizeDiffersFromTheChunksIsRefusedUnread) {
   const std::string records(5000, 'r');
