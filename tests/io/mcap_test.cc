@@ -187,6 +187,19 @@ TEST(McapWriterOptions, ChunkSizeMustBeBetween1KiBAnd256MiB) {
   EXPECT_FALSE(testing::FileExists(path));
 }
 
+TEST(McapWriter, RefusesAnUnwritableDirectoryWithAnInputError) {
+  const std::string path = testing::MakeTempDir() + "/no/such/dir/run.mcap";
+  try {
+    McapWriter writer(path);
+    FAIL() << "opened " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/no/such/dir"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+  EXPECT_FALSE(testing::FileExists(path));
+}
+
 TEST(McapWriter, RefusesUnknownSchemaAndChannelIds) {
   const std::string path = testing::MakeTempDir() + "/ids.mcap";
   McapWriter writer(path);
