@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/internal/mcap_compression.h"
 #include "io/internal/mcap_format.h"
 #include "tests/testing/testing.h"
 
@@ -123,6 +124,39 @@ TEST(McapCrc32, MatchesZlibCheckValueAndIsIncremental) {
   EXPECT_EQ(mcap::Crc32Update(0, text, 0), 0u);
 }
 
+TEST(McapCrc32, CombineEqualsTheCrcOfTheConcatenation) {
+  std::string bytes(70001, '\0');
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>((i * 2654435761u) >> 13);
+  const uint32_t whole = mcap::Crc32Update(0, bytes.data(), bytes.size());
+  for (size_t split : {size_t{0}, size_t{1}, size_t{17}, size_t{4096}, size_t{70000}, bytes.size()}) {
+    const uint32_t a = mcap::Crc32Update(0, bytes.data(), split);
+    const uint32_t b = mcap::Crc32Update(0, bytes.data() + split, bytes.size() - split);
+    EXPECT_EQ(mcap::Crc32Combine(a, b, bytes.size() - split), whole) << split;
+  }
+}
+
+// A chunk that claims another size than its frame header is refused before the claimed size is allocated.
+TEST(McapChunkDecompression, AFrameWhoseHeaderSizeDiffersFromTheChunksIsRefusedUnread) {
+  const std::string records(5000, 'r');
+  for (auto kind : {mcap::ChunkCompression::kZstd, mcap::ChunkCompression::kLz4}) {
+    mcap::ChunkCompressor compressor(kind);
+    const std::string frame = compressor.Compress(records);
+    const auto* data = reinterpret_cast<const uint8_t*>(frame.data());
+    std::string out, why;
+    ASSERT_TRUE(mcap::DecompressChunk(kind, data, frame.size(), records.size(), &out, &why)) << why;
+    EXPECT_EQ(out, records);
+    out.clear();
+    EXPECT_FALSE(mcap::DecompressChunk(kind, data, frame.size(), 900000, &out, &why));
+    const std::string name = kind == mcap::ChunkCompression::kZstd ? "zstd" : "lz4";
+    EXPECT_EQ(why, name + ": the frame holds 5000 bytes, the chunk says 900000");
+    EXPECT_TRUE(out.empty()) << name << ": allocated " << out.size() << " bytes for a size the frame contradicts";
+  }
+  std::string out, why;
+  EXPECT_FALSE(mcap::DecompressChunk(mcap::ChunkCompression::kZstd, reinterpret_cast<const uint8_t*>("garbage!"), 8, 8,
+                                     &out, &why));
+  EXPECT_EQ(why, "zstd: not a zstd frame");
+}
+
 TEST(McapCompressionNames, ParseWhatTheyPrint) {
   for (McapCompression c : {McapCompression::kNone, McapCompression::kZstd, McapCompression::kLz4}) {
     McapCompression parsed = c == McapCompression::kNone ? McapCompression::kZstd : McapCompression::kNone;
@@ -149,6 +183,19 @@ TEST(McapWriterOptions, ChunkSizeMustBeBetween1KiBAnd256MiB) {
     FAIL() << "accepted a 256 MiB + 1 chunk";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), path + ": MCAP chunk size: expected 1 KiB .. 256 MiB (1024 .. 268435456 bytes), got 268435457");
+  }
+  EXPECT_FALSE(testing::FileExists(path));
+}
+
+TEST(McapWriter, RefusesAnUnwritableDirectoryWithAnInputError) {
+  const std::string path = testing::MakeTempDir() + "/no/such/dir/run.mcap";
+  try {
+    McapWriter writer(path);
+    FAIL() << "opened " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/no/such/dir"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
   EXPECT_FALSE(testing::FileExists(path));
 }
@@ -296,6 +343,21 @@ TEST(McapReader, IsMcapFileByNameOrMagic) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(dir + "/missing.mcap: ", 0), 0u) << e.what();
+  }
+}
+
+TEST(McapFuzzSeeds, EachSeedIsASmallBagThatReads) {
+  // tests/fuzz/corpus/mcap: this writer's bags (none, zstd, lz4), one cut without its footer, and one written by
+  // the official TypeScript writer (@mcap/core 2.2.2, lz4 chunks).
+  const std::string dir = testing::RepoPath("tests/fuzz/corpus/mcap");
+  const std::vector<std::string> names = testing::ListDir(dir);
+  ASSERT_GE(names.size(), 5u);
+  for (const std::string& name : names) {
+    const std::string bytes = testing::ReadFile(dir + "/" + name);
+    EXPECT_LT(bytes.size(), 4096u) << name;
+    const McapFile file = Parse(bytes, name);
+    EXPECT_GT(file.stats.messages, 0) << name;
+    EXPECT_EQ(file.stats.summary_used, name.find("truncated") == std::string::npos) << name << ": " << file.stats.Summary();
   }
 }
 
