@@ -92,8 +92,8 @@ class CdrWriter {
  public:
   explicit CdrWriter(std::vector<std::uint8_t>* out) : out_(*out) {
     out_.clear();
-    const std::uint8_t cdr_le[4] = {0x00, 0x01, 0x00, 0x00};
-    out_.insert(out_.end(), cdr_le, cdr_le + 4);
+    out_.resize(4, 0x00);  // the encapsulation header 00 01 00 00: CDR, little-endian, no options
+    out_[1] = 0x01;
   }
 
   void Field(std::uint8_t v) { out_.push_back(v); }
