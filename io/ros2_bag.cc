@@ -212,6 +212,14 @@ Ros2BagWriter::Ros2BagWriter(const std::string& path, const Ros2BagWriterOptions
   s.frame.quaternion = {1.0f, 0.0f, 0.0f, 0.0f};  // as the LinkTrack stream: w, x, y, z, identity
   s.pose.header.frame_id = kMapFrame;
   s.range_labels.header.frame_id = kMapFrame;
+  // The metadata record goes first, before any chunk, so a bag cut short (a killed recorder's) keeps it.
+  std::map<std::string, std::string> entries = options.metadata;
+  entries["epoch_ns"] = std::to_string(options.epoch_ns);
+  // The topics by role, so a reader finds the truth of a bag whose topics were renamed.
+  entries["topic.nodeframe"] = options.topics.nodeframe;
+  entries["topic.ground_truth"] = options.topics.ground_truth;
+  entries["topic.labels"] = options.topics.labels;
+  w.WriteMetadata(kMetadataName, entries);
 }
 
 Ros2BagWriter::~Ros2BagWriter() = default;
@@ -303,13 +311,6 @@ void Ros2BagWriter::WriteTick(double t_s, const Eigen::Vector3d& p_WT_reported,
 void Ros2BagWriter::Commit() {
   State& s = *state_;
   if (!s.tf_written) s.WriteTfStatic(s.anchors);
-  std::map<std::string, std::string> entries = s.options.metadata;
-  entries["epoch_ns"] = std::to_string(s.options.epoch_ns);
-  // The topics by role, so a reader finds the truth of a bag whose topics were renamed.
-  entries["topic.nodeframe"] = s.options.topics.nodeframe;
-  entries["topic.ground_truth"] = s.options.topics.ground_truth;
-  entries["topic.labels"] = s.options.topics.labels;
-  s.mcap.WriteMetadata(kMetadataName, entries);
   s.mcap.Commit();
 }
 
@@ -542,6 +543,13 @@ core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOption
     if (empty_nodes > 0) *note += "; skipped " + std::to_string(empty_nodes) + " nodes without a finite range";
   }
   return log;
+}
+
+std::optional<std::string> BagRunMetadataJson(const std::string& path) {
+  const McapFile bag = ReadMcap(path);
+  const std::string json = OurMetadata(bag, "run_metadata_json", "");
+  if (json.empty()) return std::nullopt;
+  return json;
 }
 
 // ---- bag-info ---------------------------------------------------------------------------------------

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,10 @@ struct BagReadOptions {
   // and a consumer that needs them (localize) refuses, naming --anchors.
   std::string anchors_path;
 };
+
+// The run metadata our bags carry (the "uwbsim" record's run_metadata_json, io/run_metadata.h's format),
+// as text; nullopt for a bag without it (a real one). Throws as io::ReadMcap.
+std::optional<std::string> BagRunMetadataJson(const std::string& path);
 
 // Reads a bag into a log: one row per node of each intact NodeFrame2 message on the topic, t_s = its log
 // time less the run's epoch_ns (our bags; a real bag's times stay since the Unix epoch), in seconds;

@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/ros2_bag.h"
 
 namespace uwb::io {
 namespace {
@@ -87,9 +88,13 @@ RunMetadata ReadRunMetadata(const std::string& path) {
   if (!in) core::ThrowInputError(path, "cannot open the run metadata sidecar");
   std::stringstream text;
   text << in.rdbuf();
+  return ParseRunMetadata(text.str(), path);
+}
+
+RunMetadata ParseRunMetadata(const std::string& text, const std::string& path) {
   Json j;
   try {
-    j = Json::parse(text.str());
+    j = Json::parse(text);
   } catch (const Json::parse_error& e) {
     core::ThrowInputError(path, std::string("expected JSON run metadata: ") + e.what());
   }
@@ -176,8 +181,12 @@ void SetRunMetadataFor(const std::string& data_path, const std::optional<RunMeta
 std::optional<RunMetadata> ReadRunMetadataFor(const std::string& data_path) {
   const std::string path = RunMetadataPath(data_path);
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) return std::nullopt;
-  return ReadRunMetadata(path);
+  if (::stat(path.c_str(), &st) == 0) return ReadRunMetadata(path);
+  if (!IsMcapFile(data_path)) return std::nullopt;
+  // A bag of ours carries its metadata inside, so it still describes itself when moved without the sidecar.
+  const std::optional<std::string> json = BagRunMetadataJson(data_path);
+  if (!json) return std::nullopt;
+  return ParseRunMetadata(*json, data_path + ": metadata uwbsim.run_metadata_json");
 }
 
 }  // namespace uwb::io

@@ -56,6 +56,8 @@ void WriteRunMetadata(const std::string& path, const RunMetadata& meta);
 // may be absent (sidecars written before it existed): not randomized. `tick_count` may be absent too
 // (no tick schedule); when present it must be an integer >= 0, with a finite `t0_s` beside it.
 RunMetadata ReadRunMetadata(const std::string& path);
+// The same for sidecar text held in memory; `path` names it in errors.
+RunMetadata ParseRunMetadata(const std::string& text, const std::string& path);
 
 // Keeps a data file's sidecar true to it after `data_path` was (re)written by a command: writes `meta`
 // as its sidecar, or, when there is none (the data came from a real log), removes a sidecar left there
@@ -67,8 +69,9 @@ void SetRunMetadataFor(const std::string& data_path, const std::optional<RunMeta
 // pipe or directory).
 bool CanHaveRunMetadata(const std::string& path);
 
-// The metadata of a data file: ReadRunMetadata(RunMetadataPath(data_path)) when that file exists, else
-// nothing (real logs have no sidecar). Throws as ReadRunMetadata for a sidecar that exists but is bad.
+// The metadata of a data file: ReadRunMetadata(RunMetadataPath(data_path)) when that file exists; else,
+// for a bag of ours (io::BagRunMetadataJson), the copy it carries inside; else nothing (real logs have
+// none). Throws as ReadRunMetadata for a sidecar (or embedded copy) that exists but is bad.
 std::optional<RunMetadata> ReadRunMetadataFor(const std::string& data_path);
 
 }  // namespace uwb::io

@@ -2,6 +2,7 @@ find_package(nlohmann_json REQUIRED)
 
 uwb_add_test(NAME linktrack_cli_test SOURCES linktrack_cli_test.cc LIBS uwb::io)
 uwb_add_test(NAME generate_cli_test SOURCES generate_cli_test.cc LIBS uwb::io)
+uwb_add_test(NAME bag_cli_test SOURCES bag_cli_test.cc LIBS uwb::io)
 uwb_add_test(NAME localize_cli_test SOURCES localize_cli_test.cc LIBS uwb::io)
 uwb_add_test(NAME data_input_cli_test SOURCES data_input_cli_test.cc LIBS uwb::io)
 uwb_add_test(NAME coverage_cli_test SOURCES coverage_cli_test.cc LIBS uwb::io)

@@ -159,8 +159,14 @@ TEST_F(GenerateCli, BadZoneRackOrSweepIsOneLineAndExitTwo) {
   }
 }
 
-TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
-  const std::string target = dir_ + "/long.csv";
+// A SIGKILLed `generate` of each format (`name` is the output's file name, its extension the format's)
+// leaves nothing under the final names, only its abandoned temporaries.
+class GenerateKilledCli : public testing::UwbsimCliTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(GenerateKilledCli, KilledRunLeavesNoFileUnderTheFinalName) {
+  const std::string name = GetParam();
+  const std::string format = name.substr(name.rfind('.') + 1) == "mcap" ? "mcap" : "csv";
+  const std::string target = dir_ + "/" + name;
   // 10 simulated hours take far longer than this test waits; it is killed while writing.
   const std::string duration = "36000";
   const pid_t pid = ::fork();
@@ -172,12 +178,12 @@ TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
       ::dup2(devnull, STDERR_FILENO);
     }
     ::execl(bin_.c_str(), bin_.c_str(), "generate", "--scene", "corridor", "--duration", duration.c_str(), "--quiet",
-            "--out", target.c_str(), static_cast<char*>(nullptr));
+            "--format", format.c_str(), "--out", target.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   // AtomicFile writes "<dir>/.<name>.tmp.<host>.<pid>.<n>": wait until the child's temporary has bytes in it
   // (generate is mid-write), with the child still running.
-  const std::string temp_prefix = ".long.csv.tmp." + core::TemporaryHostName() + "." + std::to_string(pid) + ".";
+  const std::string temp_prefix = "." + name + ".tmp." + core::TemporaryHostName() + "." + std::to_string(pid) + ".";
   std::string temp;
   bool exited_early = false;
   int status = 0;
@@ -208,11 +214,16 @@ TEST_F(GenerateCli, KilledRunLeavesNoFileUnderTheFinalName) {
   EXPECT_FALSE(testing::FileExists(target + ".meta.json")) << "a killed run left its sidecar under the final name";
   // Only abandoned temporaries: the data's and the run metadata sidecar's.
   const std::string meta_prefix =
-      ".long.csv.meta.json.tmp." + core::TemporaryHostName() + "." + std::to_string(pid) + ".";
-  for (const std::string& name : testing::ListDir(dir_)) {
-    EXPECT_TRUE(name.rfind(temp_prefix, 0) == 0 || name.rfind(meta_prefix, 0) == 0) << "unexpected file " << name;
+      "." + name + ".meta.json.tmp." + core::TemporaryHostName() + "." + std::to_string(pid) + ".";
+  for (const std::string& file : testing::ListDir(dir_)) {
+    EXPECT_TRUE(file.rfind(temp_prefix, 0) == 0 || file.rfind(meta_prefix, 0) == 0) << "unexpected file " << file;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Formats, GenerateKilledCli, ::testing::Values("long.csv", "long.mcap"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param).substr(5);
+                         });
 
 TEST_F(GenerateCli, HelpDescribesTheCommand) {
   std::string out;
