@@ -23,6 +23,13 @@ if [[ "${1:-}" == "--with-bench" ]]; then
   packages+=(python3-torch python3-scipy python3-sklearn)
 fi
 
+# Node.js and npm run the real-client bag tests (tests/mcap_js: the official MCAP reader). A machine that
+# already has a node (this image's Node.js 20 ships its own npm, which conflicts with Debian's npm
+# package) keeps it; Debian's nodejs and npm are installed only where node is missing.
+if ! command -v node > /dev/null; then
+  packages+=(nodejs npm)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
