@@ -14,6 +14,7 @@ add_library(uwb_io
   internal/mcap_compression.cc
   internal/mcap_crc32.cc
   internal/mcap_reader.cc
+  internal/nodeframe_schema.cc
   mcap.cc
   recipe.cc
   ros2_bag.cc

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/linktrack.h"
+#include "io/internal/nodeframe_schema.h"
 #include "io/linktrack_log.h"
 #include "io/ros2_messages.h"
 
@@ -372,14 +373,30 @@ BagTopics TopicsOf(const McapFile& bag) {
   return t;
 }
 
-// The NodeFrame2 channel: the requested topic, else the default, else the only NodeFrame2 channel.
-const McapChannel& NodeFrameChannel(const McapFile& bag, const std::string& path, const std::string& requested) {
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A channel's schema as a NodeFrame2, compiled; false with *why when it is not one.
+bool NodeFrameSchemaOf(const McapSchema& schema, internal::NodeFrameSchema* compiled, std::string* why) {
+  if (!EndsWith(schema.name, "/LinktrackNodeframe2")) {
+    *why = "expected a <package>/msg/LinktrackNodeframe2";
+    return false;
+  }
+  return compiled->Compile(schema.data, why);
+}
+
+// The NodeFrame2 channel: the requested topic, else the default, else the only NodeFrame2 channel; and its
+// schema compiled (*compiled), whatever the driver port's layout.
+const McapChannel& NodeFrameChannel(const McapFile& bag, const std::string& path, const std::string& requested,
+                                    internal::NodeFrameSchema* compiled) {
   const std::string wanted = requested.empty() ? TopicsOf(bag).nodeframe : requested;
   const McapChannel* channel = FindTopic(bag, wanted);
   if (channel == nullptr && requested.empty()) {
     for (const auto& [id, c] : bag.channels) {
       const McapSchema* schema = SchemaOf(bag, c);
-      if (schema != nullptr && ros2::IsNodeFrame2Schema(schema->name, schema->data, nullptr)) {
+      std::string ignored;
+      if (schema != nullptr && NodeFrameSchemaOf(*schema, compiled, &ignored)) {
         if (channel != nullptr) {
           ThrowInputError(path, "more than one LinktrackNodeframe2 topic (" + channel->topic + ", " + c.topic +
                                     "); expected --topic to name one");
@@ -399,9 +416,9 @@ const McapChannel& NodeFrameChannel(const McapFile& bag, const std::string& path
     ThrowInputError(path, "topic " + channel->topic + ": schema encoding '" + schema->encoding + "', message encoding '" +
                               channel->message_encoding + "'; expected ros2msg and cdr (a ROS 2 bag)");
   }
-  if (!ros2::IsNodeFrame2Schema(schema->name, schema->data, &why)) {
+  if (!NodeFrameSchemaOf(*schema, compiled, &why)) {
     ThrowInputError(path, "topic " + channel->topic + ": schema " + schema->name +
-                              " is not a LinktrackNodeframe2 as nlink_parser's ROS 2 ports define it: " + why);
+                              " is not a LinktrackNodeframe2 as nlink_parser's ports define it: " + why);
   }
   return *channel;
 }
@@ -441,7 +458,8 @@ std::map<int, Eigen::Vector3d> AnchorsFromTf(const McapFile& bag, long* undecoda
 
 core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOptions& options, std::string* note) {
   const McapFile bag = ReadMcap(path);
-  const McapChannel& frames = NodeFrameChannel(bag, path, options.topic);
+  internal::NodeFrameSchema schema;
+  const McapChannel& frames = NodeFrameChannel(bag, path, options.topic, &schema);
   long undecodable = 0;
   std::map<int, Eigen::Vector3d> anchors;
   if (!options.anchors_path.empty()) {
@@ -481,10 +499,10 @@ core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOption
   core::MeasurementLog log;
   log.source = path;
   long messages = 0, empty_nodes = 0;
-  ros2::LinktrackNodeframe2 frame;
+  internal::NodeFrameFields frame;
   for (const McapMessage& m : bag.messages) {
     if (m.channel_id != frames.id) continue;
-    if (!ros2::Decode(m.data.data(), m.data.size(), &frame, nullptr)) {
+    if (!schema.Decode(m.data.data(), m.data.size(), &frame, nullptr)) {
       ++undecodable;
       continue;
     }
@@ -493,7 +511,7 @@ core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOption
     const ros2::RangeLabels* tick_labels = nullptr;
     if (const auto it = poses.find(m.log_time_ns); it != poses.end()) pose = &it->second;
     if (const auto it = labels.find(m.log_time_ns); it != labels.end()) tick_labels = &it->second;
-    for (const ros2::LinktrackNode2& n : frame.nodes) {
+    for (const internal::NodeFrameNode& n : frame.nodes) {
       if (!std::isfinite(n.dis)) {
         ++empty_nodes;
         continue;
