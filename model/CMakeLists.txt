@@ -1,8 +1,9 @@
-# uwb::model: features, the MLP, training, metrics and model files. Depends on uwb::core only.
+# uwb::model: features, the MLP, training, metrics and model files. Depends on uwb::core (+ libcrypto PRIVATE).
 add_library(uwb_model
   classifier.cc
   features.cc
   internal/dense_kernels.cc
+  internal/sha256.cc
   internal/thread_pool.cc
   metrics.cc
   mlp.cc
@@ -12,7 +13,9 @@ add_library(uwb_model
 )
 add_library(uwb::model ALIAS uwb_model)
 target_include_directories(uwb_model PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads)
+# libcrypto: SHA-256 of the training data in the model header (internal/sha256.cc).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads OpenSSL::Crypto)
 target_compile_options(uwb_model PRIVATE -O3)
 # The GEMM kernels, and only they, can be built for the build machine with -DUWB_NATIVE=ON (-march=native).
 # Off by default: shards run on other hosts must merge to the same bytes, and a -march=native binary gives

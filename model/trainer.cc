@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <ctime>
 #include <cmath>
@@ -11,7 +12,6 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/hash.h"
 #include "model/internal/dense_kernels.h"
 #include "model/internal/thread_pool.h"
 #include "model/standardizer.h"
@@ -143,27 +143,24 @@ TrainingDataFingerprint::TrainingDataFingerprint(const core::MeasurementColumns&
   for (const auto& [present, name] : columns) {
     if (present) columns_ += (columns_.empty() ? "" : ",") + std::string(name);
   }
-  hash_ = core::Fnv1a64(columns_);
-}
-
-void TrainingDataFingerprint::AddValue(double v) {
-  if (std::isnan(v)) v = std::numeric_limits<double>::quiet_NaN();
-  char bytes[sizeof v];
-  std::memcpy(bytes, &v, sizeof v);  // x86-64 and aarch64 are little-endian
-  hash_ = core::Fnv1a64(std::string_view(bytes, sizeof bytes), hash_);
+  hash_.Update(columns_);
 }
 
 void TrainingDataFingerprint::Add(const core::Measurement& m, const core::GroundTruth& truth) {
   // Absent columns hold the defaults on every row, so hashing all seven keeps this simple and exact.
-  for (double v : {m.t_s, static_cast<double>(m.anchor_id), m.range_m, m.rx_rssi_dbm, m.fp_rssi_dbm, m.range_std_m,
-                   static_cast<double>(truth.los)}) {
-    AddValue(v);
+  const double values[] = {m.t_s,          static_cast<double>(m.anchor_id), m.range_m, m.rx_rssi_dbm,
+                           m.fp_rssi_dbm, m.range_std_m, static_cast<double>(truth.los)};
+  char row[sizeof values];
+  for (size_t i = 0; i < std::size(values); ++i) {
+    const double v = std::isnan(values[i]) ? std::numeric_limits<double>::quiet_NaN() : values[i];
+    std::memcpy(row + i * sizeof v, &v, sizeof v);  // x86-64 and aarch64 are little-endian
   }
+  hash_.Update(std::string_view(row, sizeof row));  // one call per row: a digest update is not free
   ++rows_;
 }
 
 std::string TrainingDataFingerprint::Text() const {
-  return "rows=" + std::to_string(rows_) + " columns=" + columns_ + " fnv1a64=" + core::Hex64(hash_);
+  return "rows=" + std::to_string(rows_) + " columns=" + columns_ + " sha256=" + hash_.HexDigest();
 }
 
 void LabelledDataBuilder::KeepOnly(const std::vector<int>& keep) {

@@ -16,6 +16,7 @@
 #include "core/range_std.h"
 #include "model/classifier.h"
 #include "model/features.h"
+#include "model/internal/sha256.h"
 #include "model/mlp.h"
 
 namespace uwb::model {
@@ -82,10 +83,12 @@ struct LabelledData {
   std::vector<std::string> fingerprints;
 };
 
-// "rows=N columns=t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,range_std_m,los fnv1a64=<16 hex>": the
-// training columns a log has, its row count, and core::Fnv1a64 over those columns' values row by row
-// (float64 little-endian, every NaN as one pattern; the label as training saw it). A CSV and the same
-// table in memory give the same text.
+// "rows=N columns=t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,range_std_m,los sha256=<64 hex>": the
+// training columns a log has, its row count, and SHA-256 of the column list followed by every row's seven
+// values t_s, anchor_id, range_m, rx_rssi_dbm, fp_rssi_dbm, range_std_m, los (float64 little-endian, every
+// NaN as one pattern; absent columns hold their defaults; the label as training saw it). A CSV and the same
+// table in memory give the same text. (Models written before SHA-256 have "fnv1a64=<16 hex>" there;
+// readers keep the text as it is.)
 class TrainingDataFingerprint {
  public:
   explicit TrainingDataFingerprint(const core::MeasurementColumns& columns);
@@ -93,10 +96,9 @@ class TrainingDataFingerprint {
   std::string Text() const;
 
  private:
-  void AddValue(double v);
   std::string columns_;
   long rows_ = 0;
-  uint64_t hash_ = 0;
+  Sha256 hash_;
 };
 
 // Computes features (per log, so std windows never span two files) and labels. Throws core::InputError

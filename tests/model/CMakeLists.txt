@@ -8,5 +8,6 @@ uwb_add_test(NAME model_tests
     mlp_test.cc
     model_file_test.cc
     python_loader_test.cc
+    training_data_hash_test.cc
   LIBS uwb::model)
 target_compile_definitions(model_tests PRIVATE UWB_MODEL_TEST_SOURCE_DIR="${UWB_SOURCE_DIR}")

@@ -47,10 +47,9 @@ TEST(ModelFile, RoundTripGivesIdenticalBytesAndPredictions) {
   EXPECT_EQ(loaded.standardizer().mean, model.standardizer().mean);
   EXPECT_EQ(loaded.mlp().params(), model.mlp().params());
   ASSERT_EQ(loaded.provenance().training_data.size(), 1u);
-  EXPECT_EQ(loaded.provenance().training_data[0].rfind(
-                "rows=600 columns=t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,los fnv1a64=", 0),
-            0u)
-      << loaded.provenance().training_data[0];
+  const std::string prefix = "rows=600 columns=t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,los sha256=";
+  EXPECT_EQ(loaded.provenance().training_data[0].rfind(prefix, 0), 0u) << loaded.provenance().training_data[0];
+  EXPECT_EQ(loaded.provenance().training_data[0].size(), prefix.size() + 64) << loaded.provenance().training_data[0];
   EXPECT_EQ(loaded.provenance().training_rows, 480);
   const core::MeasurementLog test = testing::SeparableLog(300, 99);
   EXPECT_EQ(loaded.PredictLos(test), model.PredictLos(test));
@@ -116,6 +115,20 @@ TEST(ModelFile, RangeCompensatedModelCarriesItsLosLawsAndPaperModelsDoNot) {
     EXPECT_NE(std::string(e.what()).find("fp_law"), std::string::npos) << e.what();
   }
   EXPECT_EQ(SmallModel().Serialize().find("_law:"), std::string::npos) << "paper-feature models keep their bytes";
+}
+
+// Models written before the SHA-256 header (issue 13, item 15) name their data by FNV-1a 64; they still
+// load, and keep the text as it was.
+TEST(ModelFile, OlderFnvTrainingDataHeaderStillLoads) {
+  const std::string bytes = SmallModel().Serialize();
+  const size_t at = bytes.find(" sha256=");
+  ASSERT_NE(at, std::string::npos);
+  const std::string old_text = " fnv1a64=0123456789abcdef";
+  const std::string old = Reseal(bytes.substr(0, at) + old_text + bytes.substr(at + 8 + 64));
+  const Classifier loaded = Classifier::Deserialize(old, "old.uwbmodel");
+  ASSERT_EQ(loaded.provenance().training_data.size(), 1u);
+  EXPECT_NE(loaded.provenance().training_data[0].find(old_text), std::string::npos);
+  EXPECT_EQ(loaded.Serialize(), old);
 }
 
 TEST(ModelFile, HeaderIsSelfDescribing) {
