@@ -271,6 +271,19 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
   file.Commit();
 }
 
+void CopyFileAtomically(const std::string& from, const std::string& to) {
+  std::FILE* in = std::fopen(from.c_str(), "rb");
+  if (in == nullptr) ThrowInputError(from, "cannot open the file to copy");
+  AtomicFile out(to);
+  std::vector<char> buffer(1 << 20);
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), in)) > 0) out.Write(std::string_view(buffer.data(), n));
+  const bool failed = std::ferror(in) != 0;
+  std::fclose(in);
+  if (failed) ThrowInputError(from, "read error while copying");
+  out.Commit();
+}
+
 std::string ReadWholeFile(const std::string& path, const std::string& missing) {
   ThrowIfDirectory(path);
   std::ifstream in(path, std::ios::binary);

@@ -86,4 +86,8 @@ std::string ReadWholeFile(const std::string& path, const std::string& missing = 
 // Writes `contents` to `path` atomically (AtomicFile + Commit).
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
+// Copies the file `from` onto `to` atomically, through AtomicFile (so its temporary has the swept name).
+// Throws InputError naming `from` when it cannot be read, or as AtomicFile does for `to`.
+void CopyFileAtomically(const std::string& from, const std::string& to);
+
 }  // namespace uwb::core

@@ -226,19 +226,6 @@ bool MatchesPlan(const DatasetRun& run, const io::RunMetadata& meta) {
          meta.sets == g.sets && meta.data_format == "csv";
 }
 
-void CopyAtomically(const std::string& from, const std::string& to) {
-  std::FILE* in = std::fopen(from.c_str(), "rb");
-  if (in == nullptr) core::ThrowInputError(from, "cannot open the file to copy");
-  core::AtomicFile out(to);
-  std::vector<char> buffer(1 << 20);
-  size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), in)) > 0) out.Write(std::string_view(buffer.data(), n));
-  const bool failed = std::ferror(in) != 0;
-  std::fclose(in);
-  if (failed) core::ThrowInputError(from, "read error while copying");
-  out.Commit();
-}
-
 bool SameFile(const std::string& a, const std::string& b) {
   std::error_code ec;
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
@@ -523,7 +510,7 @@ DatasetReport MergeDatasets(const MergeOptions& options, const Messages& message
     for (const std::string& name : {file, meta}) {
       const std::string src = Join(runs[i].second, name);
       const std::string dst = Join(options.out, name);
-      if (!SameFile(src, dst)) CopyAtomically(src, dst);
+      if (!SameFile(src, dst)) core::CopyFileAtomically(src, dst);
     }
     report.rows += GetLong(r, "rows");
     entries.push_back(r);

@@ -1,7 +1,5 @@
 #include "pipeline/jobs.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -51,19 +49,6 @@ bool SameBytes(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   if (fs::file_size(a, ec) != fs::file_size(b, ec)) return false;
   return core::ReadWholeFile(a.string()) == core::ReadWholeFile(b.string());
-}
-
-// Copies `from` onto `to` through a temporary in to's folder, so `to` appears only complete.
-void CopyAtomically(const fs::path& from, const fs::path& to) {
-  fs::create_directories(to.parent_path());
-  const fs::path temp = to.parent_path() / ("." + to.filename().string() + ".tmp." + std::to_string(::getpid()));
-  std::error_code ec;
-  fs::copy_file(from, temp, fs::copy_options::overwrite_existing, ec);
-  if (!ec) fs::rename(temp, to, ec);
-  if (ec) {
-    fs::remove(temp);
-    core::ThrowInputError(to.string(), "cannot write (" + ec.message() + ")");
-  }
 }
 
 }  // namespace
@@ -313,7 +298,8 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
         }
         continue;
       }
-      CopyAtomically(e.path(), to);
+      fs::create_directories(to.parent_path(), ec);  // AtomicFile names the folder when it is missing
+      core::CopyFileAtomically(e.path().string(), to.string());
       ++copied;
     }
   }

@@ -1,8 +1,13 @@
 // pipeline::RunJobs with jobs at once: the same results and job files as one at a time, each job run once,
-// the first error rethrown with no job started after it, and bad options refused.
+// the first error rethrown with no job started after it, and bad options refused. pipeline::MergeJobs's
+// copies leave temporaries that the next run sweeps.
 #include "pipeline/jobs.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -11,6 +16,7 @@
 #include <string>
 #include <thread>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "tests/testing/testing.h"
 
@@ -95,6 +101,63 @@ TEST(RunJobs, RefusesBadOptions) {
   EXPECT_THROW(RunJobs(Plan(1), o, [](size_t, const std::string&) { return std::string("{}"); }), core::InputError);
   o.parallel = 1;
   EXPECT_TRUE(o.IsValid(&why)) << why;
+}
+
+// Forks a child that merges `dirs` into `out` under a 64 kB file-size limit (as a full disk would stop it)
+// and returns its wait status: a larger file ends it with SIGXFSZ in the middle of its copy.
+int StatusOfMergeKilledMidCopy(const std::vector<std::string>& dirs, const std::string& out) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const struct rlimit no_core {0, 0};
+    const struct rlimit small_files {64 << 10, 64 << 10};
+    ::setrlimit(RLIMIT_CORE, &no_core);
+    ::setrlimit(RLIMIT_FSIZE, &small_files);
+    ::signal(SIGXFSZ, SIG_DFL);
+    MergeJobs(dirs, out);
+    ::_exit(0);  // not reached: the copy of big.bin exceeds the limit
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+// Issue 13, item 5: a merge killed while copying leaves its temporary under core::TemporaryPathFor's name
+// (this host, a gone PID), so the next run into the folder removes it and says so in one line; another
+// host's temporary in the same folder (a shard still being written on a shared disk) is kept.
+TEST(MergeJobs, AKilledCopysTemporaryIsRemovedByTheNextRunAndAnotherHostsIsKept) {
+  const std::string dir = testing::MakeTempDir();
+  const JobsPlan plan = Plan(2);
+  for (int k = 1; k <= 2; ++k) {
+    JobsOptions o;
+    o.out = dir + "/part" + std::to_string(k);
+    o.shard = {k, 2};
+    RunJobs(plan, o, [](size_t i, const std::string&) { return Square(i); });
+  }
+  const std::string big(1 << 20, 'x');
+  testing::WriteFile(dir + "/part1/big.bin", big);
+  const std::string out = dir + "/merged";
+  std::filesystem::create_directories(out);
+  const std::string other_host = ".big.bin.tmp.otherhost.999999999.0";
+  testing::WriteFile(out + "/" + other_host, "another machine's copy, still being written");
+  const std::vector<std::string> parts = {dir + "/part1", dir + "/part2"};
+
+  const int status = StatusOfMergeKilledMidCopy(parts, out);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGXFSZ) << "wait status " << status;
+  std::vector<std::string> left;
+  for (const std::string& name : testing::ListDir(out)) {
+    if (name != other_host && name[0] == '.') left.push_back(name);
+  }
+  ASSERT_EQ(left.size(), 1u) << "the killed copy's temporary";
+  EXPECT_TRUE(core::IsStaleTemporaryName(left[0])) << left[0];
+
+  std::vector<std::string> lines;
+  core::SetStaleTemporaryReporter([&lines](const std::string& line) { lines.push_back(line); });
+  MergeJobs(parts, out);
+  core::SetStaleTemporaryReporter(nullptr);
+  EXPECT_EQ(lines, std::vector<std::string>{"removed 1 stale temp file of killed runs in " + out});
+  EXPECT_FALSE(testing::FileExists(out + "/" + left[0]));
+  EXPECT_TRUE(testing::FileExists(out + "/" + other_host));
+  EXPECT_EQ(testing::ReadFile(out + "/big.bin"), big);
 }
 
 }  // namespace
