@@ -98,7 +98,9 @@ void AddRenderCommand(CLI::App& app) {
       "The data must come from the scene and layout given: by name from its run metadata (<data>.meta.json),\n"
       "or, for logs without one, by anchor positions within 1 cm of the layout's. Without --anchors, the layout\n"
       "is the data's (its run metadata's, or the positions in the CSV). The view frames the scene; an estimate\n"
-      "outside it is an arrow at the frame's edge pointing toward it.");
+      "outside it is an arrow at the frame's edge pointing toward it. A video whose upper bound (1.5 bytes per\n"
+      "pixel per H.264 frame, the raw RGBA rows per PNG frame) exceeds the free space of --out's file system\n"
+      "is refused before the first frame.");
   cmd->add_option("--scene", job.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
   cmd->add_option("--anchors", job.layout,
                   "Anchor layout name (default: the data's, from its run metadata or its anchor positions)");

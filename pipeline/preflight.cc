@@ -1,8 +1,10 @@
 #include "pipeline/preflight.h"
 
+#include <sys/resource.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -39,6 +41,27 @@ bool WritableDir(const fs::path& dir) {
 
 std::string DirName(const fs::path& p) { return p.empty() ? std::string(".") : p.string(); }
 
+// The first "<key>: N kB" line of a /proc file matching `format`, in bytes; negative when there is none.
+double KibField(const char* file, const char* format) {
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    double kib = 0.0;
+    if (std::sscanf(line.c_str(), format, &kib) == 1) return kib * 1024.0;
+  }
+  return -1.0;
+}
+
+// Address space this process may still map under a finite RLIMIT_AS soft limit (`ulimit -v`): the limit
+// minus what is mapped already (VmSize), at least 0; negative when there is no such limit or it is unknown.
+double AddressSpaceLeftBytes() {
+  struct rlimit limit {};
+  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return -1.0;
+  const double mapped = KibField("/proc/self/status", "VmSize: %lf kB");
+  if (mapped < 0.0) return -1.0;
+  return std::max(0.0, static_cast<double>(limit.rlim_cur) - mapped);
+}
+
 }  // namespace
 
 void CheckOutputDir(const std::string& path, const std::string& flag) {
@@ -74,18 +97,19 @@ void CheckOutputFile(const std::string& path, const std::string& flag, Parent pa
 
 double FreeDiskBytes(const std::string& path) {
   struct statvfs st {};
-  if (::statvfs(NearestExisting(path).c_str(), &st) != 0) return -1.0;
+  // A file system without blocks (sysfs, procfs) has no free space to count: unknown, and the writer's own
+  // error names the real problem.
+  if (::statvfs(NearestExisting(path).c_str(), &st) != 0 || st.f_blocks == 0) return -1.0;
   return static_cast<double>(st.f_bavail) * static_cast<double>(st.f_frsize);
 }
 
-double AvailableMemoryBytes() {
-  std::ifstream in("/proc/meminfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    double kib = 0.0;
-    if (std::sscanf(line.c_str(), "MemAvailable: %lf kB", &kib) == 1) return kib * 1024.0;
+AvailableMemory MemoryLeft() {
+  AvailableMemory available{KibField("/proc/meminfo", "MemAvailable: %lf kB"), "MemAvailable in /proc/meminfo"};
+  const double address_space = AddressSpaceLeftBytes();
+  if (address_space >= 0.0 && (available.bytes < 0.0 || address_space < available.bytes)) {
+    available = {address_space, "ulimit -v"};
   }
-  return -1.0;
+  return available;
 }
 
 std::string FormatBytes(double bytes) {
@@ -108,10 +132,10 @@ void CheckDiskSpace(double bytes, const std::string& path, const std::string& fl
 }
 
 void CheckMemory(double bytes, const std::string& what) {
-  const double available = AvailableMemoryBytes();
-  if (available < 0.0 || bytes <= available) return;
-  core::ThrowInputError(what, "needs about " + FormatBytes(bytes) + " of memory, but only " + FormatBytes(available) +
-                                  " are available (MemAvailable in /proc/meminfo)");
+  const AvailableMemory available = MemoryLeft();
+  if (available.bytes < 0.0 || bytes <= available.bytes) return;
+  core::ThrowInputError(what, "needs about " + FormatBytes(bytes) + " of memory, but only " +
+                                  FormatBytes(available.bytes) + " are available (" + available.limit + ")");
 }
 
 OutputDir::~OutputDir() {

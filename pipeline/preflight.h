@@ -21,11 +21,19 @@ void CheckOutputFile(const std::string& path, const std::string& flag, Parent pa
 void CheckOutputDir(const std::string& path, const std::string& flag);
 
 // Bytes an unprivileged user may still write on the file system that holds (or would hold) `path`, from
-// statvfs of its nearest existing ancestor; negative when unknown.
+// statvfs of its nearest existing ancestor; negative when unknown (also for a file system without blocks,
+// such as /sys or /proc).
 double FreeDiskBytes(const std::string& path);
 
-// MemAvailable of /proc/meminfo in bytes; negative when unknown (not Linux).
-double AvailableMemoryBytes();
+// The memory a job may still allocate, in bytes, and which limit gave it.
+struct AvailableMemory {
+  double bytes = -1.0;  // negative when unknown (not Linux)
+  std::string limit;    // "MemAvailable in /proc/meminfo" or "ulimit -v"
+};
+
+// min(MemAvailable of /proc/meminfo, the address space left under a finite RLIMIT_AS soft limit
+// (`ulimit -v`): the limit minus this process's VmSize in /proc/self/status), naming the one that applied.
+AvailableMemory MemoryLeft();
 
 // "1.5 GB", "12 MB", "800 kB": decimal units, for messages.
 std::string FormatBytes(double bytes);
@@ -34,8 +42,8 @@ std::string FormatBytes(double bytes);
 // `bytes` exceeds FreeDiskBytes(path) (never when that is unknown).
 void CheckDiskSpace(double bytes, const std::string& path, const std::string& flag, const std::string& what);
 
-// Throws "<what> needs about <bytes> of memory, but only <available> are available (MemAvailable)" when
-// `bytes` exceeds AvailableMemoryBytes() (never when that is unknown).
+// Throws "<what>: needs about <bytes> of memory, but only <available> are available (<limit>)" when
+// `bytes` exceeds MemoryLeft().bytes (never when that is unknown).
 void CheckMemory(double bytes, const std::string& what);
 
 // An output folder created for a command's outputs: Create() makes it (and missing parents) only when it

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <system_error>
 
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/estimate_csv.h"
+#include "core/find_executable.h"
 #include "core/measurement_csv.h"
 #include "io/measurement_log.h"
 #include "io/run_metadata.h"
@@ -16,7 +19,9 @@
 #include "model/features.h"
 #include "pipeline/models.h"
 #include "pipeline/preflight.h"
+#include "renders/playback.h"
 #include "renders/render_inputs.h"
+#include "renders/video_output.h"
 #include "sim/robot.h"
 #include "sim/scene.h"
 #include "sim/scene_snapshot.h"
@@ -104,6 +109,41 @@ core::StaticSceneSnapshot SnapshotForData(const sim::Scene& scene, const std::st
   return snap;
 }
 
+// Upper bound of the bytes of one frame of a w x h video, by the sink that writes it (renders/video_output.h).
+// H.264 MP4 (ffmpeg, libx264 at CRF 23): 1.5 bytes per pixel, the size of the raw yuv420p frame x264 is given,
+// plus 256 bytes of slice headers and MP4 index entries. Our own renders stay far below it: the most we
+// measured was 0.26 bytes per pixel (64x64 top view of the lobby with three methods' markers, fps 1 so that
+// every frame is nearly a key frame, preset ultrafast); 720p and 1440p key frames took 0.12 and 0.03, moving
+// 360p video 0.025. 1.5 is over 5x the worst of those. PNG frames (stb_image_write, RGBA): the filtered rows
+// (1 + 4w bytes each) stored uncompressed in 5-byte-headed blocks of 32767 bytes, which stb falls back to when
+// compression would be larger, plus the zlib and PNG framing: an exact worst case.
+double FrameBytesBound(bool h264, int width_px, int height_px) {
+  const double pixels = static_cast<double>(width_px) * height_px;
+  if (h264) return 1.5 * pixels + 256.0;
+  const double rows = static_cast<double>(height_px) * (1.0 + 4.0 * width_px);
+  return rows + 5.0 * std::ceil(rows / 32767.0) + 128.0;
+}
+
+// Refuses a render whose output cannot fit the file system it goes to, before the first frame is drawn.
+// A device or pipe (/dev/null) takes any size.
+void CheckRoomForVideo(const renders::PlaybackOptions& playback, const renders::RayTimeline& timeline) {
+  const std::string& out = playback.out_path;
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(out, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) && !std::filesystem::is_directory(st)) return;
+  const bool snapshot = std::isfinite(playback.snapshot_s);
+  std::string ffmpeg;
+  const bool h264 = !snapshot && renders::EndsWithIgnoreCase(out, ".mp4") && core::FindExecutable(playback.video.ffmpeg, &ffmpeg);
+  const long frames = snapshot ? 1
+                               : renders::PlaybackFrameCount(timeline.t_begin_s(), timeline.t_end_s(), playback.video.fps,
+                                                             playback.speed);
+  const int w = playback.frame.width_px, h = playback.frame.height_px;
+  const double bytes = static_cast<double>(frames) * FrameBytesBound(h264, w, h) + 65536.0;  // + MP4 header
+  CheckDiskSpace(bytes, out, "out",
+                 std::to_string(frames) + (frames == 1 ? " frame" : " frames") + " of " + std::to_string(w) + "x" +
+                     std::to_string(h) + (h264 ? " (H.264)" : " (PNG)"));
+}
+
 }  // namespace
 
 renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages& messages) {
@@ -125,6 +165,7 @@ renders::PlaybackSummary Render(const RenderJobOptions& options, const Messages&
   if (!options.results.empty()) tracks = renders::GroupByMethod(core::ReadEstimatesCsv(options.results));
   renders::CheckInputsMatchScene(content.scene, data, tracks, options.data, options.results);
   const renders::RayTimeline timeline(data, content.scene.anchors);
+  CheckRoomForVideo(playback, timeline);
   const auto fill_bodies = [&](double t_s, const Eigen::Vector3d& p_WT, double yaw, core::FrameSnapshot* frame) {
     frame->X_WR = sim::RobotBasePoseFromTag(robot, p_WT, yaw);
     frame->people = sim::PeopleSnapshotAt(scene, t_s);

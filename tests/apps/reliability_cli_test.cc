@@ -1,6 +1,6 @@
 // The CLI's edges (issue 13, "Reliability"), one table: each row runs `uwbsim` with argv, expects its exit
 // code, exactly one line on stderr matching a regex, and that none of its outputs exists afterwards.
-// Items: 1 (network and batch limits, memory), 2 (ranges, disk space), 3 (every failure one line with exit
+// Items: 1 (network and batch limits, memory, ulimit -v), 2 (ranges, disk space of generate and render), 3 (every failure one line with exit
 // 2 or 3), 8 and 9 (outputs checked before work; none left behind), 12 (nan/inf), 13 (seeds), 16 (readable
 // ranges), 19 (one line: urdfdom, held notes, escaped bytes). Item 10 (undefined metrics) has its own tests.
 #include <gtest/gtest.h>
@@ -198,9 +198,10 @@ TEST_F(ReliabilityCli, ANoteBeforeAFailureIsDroppedAndQuietSilencesLinkTrack) {
   EXPECT_NE(out.find("LinkTrack NodeFrame2:"), std::string::npos) << out;
 }
 
-TEST_F(ReliabilityCli, OutOfMemoryIsOneLineAndExitCode3) {
+TEST_F(ReliabilityCli, ANetworkBeyondUlimitVIsRefusedBeforeTraining) {
   // An address-space limit (ulimit -v, 1.5 GB) far below the machine's memory: the 8x4096 network (~2.7 GB
-  // with its gradients and Adam's moments) passes the MemAvailable check and its allocation then fails.
+  // with its gradients and Adam's moments) fits MemAvailable but not the address space left under the
+  // limit, so it is refused up front (exit 2), not by a failed allocation (exit 3, "out of memory").
 #if defined(__SANITIZE_ADDRESS__)
   // AddressSanitizer reserves terabytes of shadow address space at start-up, which no ulimit -v allows:
   // the uninstrumented build (scripts/test.sh, the first half of .ci/run) runs this test.
@@ -212,9 +213,28 @@ TEST_F(ReliabilityCli, OutOfMemoryIsOneLineAndExitCode3) {
                                          " --features rx,fp,rssd --hidden 8x4096 --threads 1 --epochs 1 --out " + dir_ +
                                          "/m.uwbmodel >/dev/null 2>" + ShellQuote(err_file) + " )",
                                      &ignored);
-  EXPECT_EQ(rc, 3);
-  EXPECT_EQ(testing::ReadFile(err_file), "uwbsim: error: out of memory\n");
+  EXPECT_EQ(rc, 2);
+  const std::string err = testing::ReadFile(err_file);
+  EXPECT_TRUE(std::regex_match(
+      err, std::regex(R"(uwbsim: error: train: the 8x4096 network with batches of \d+: needs about [\d.]+ GB of memory, )"
+                      R"(but only [\d.]+ [kMG]?B are available \(ulimit -v\)\n)")))
+      << err;
   EXPECT_FALSE(testing::FileExists(dir_ + "/m.uwbmodel"));
+}
+
+// Item 2: a render whose upper bound exceeds the output's free space is refused before the first frame.
+// The largest the flags allow (10 minutes of data at --fps 240 and --speed 0.01: about 1.4e7 frames of
+// 8192x8192) needs petabytes, more than any disk the test runs on; a PNG folder is checked as a video is.
+TEST_F(ReliabilityCli, AVideoLargerThanTheDiskIsRefusedBeforeTheFirstFrame) {
+  std::string out;
+  ASSERT_EQ(Run("generate --scene corridor --duration 600 --rate 1 --quiet --out " + dir_ + "/run.csv", &out), 0) << out;
+  const std::string render = "render --scene corridor --data {dir}/run.csv --size 8192x8192 --fps 240 --speed 0.01 ";
+  for (const std::string& target : {std::string("v.mp4"), std::string("frames")}) {
+    Check({render + "--out {dir}/" + target, 2,
+           R"(uwbsim: error: --out: 14\d{6} frames of 8192x8192 \((H\.264|PNG)\) needs about [\d.]+ [PE]B, but only )"
+           R"([\d.]+ [kMGTPE]?B are free on the file system of '.*/)" + target + "'",
+           {"{dir}/" + target, "{dir}/v_frames"}});
+  }
 }
 
 TEST_F(ReliabilityCli, TheLargestSeedRunsAsItself) {

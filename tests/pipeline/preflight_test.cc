@@ -75,7 +75,7 @@ TEST(Preflight, AFailedCommandLeavesNoFolderItCreatedAndKeepsOneThatExisted) {
 
 TEST(Preflight, SizesAreCheckedAgainstWhatTheMachineHas) {
   EXPECT_GT(FreeDiskBytes(testing::MakeTempDir()), 0.0);
-  EXPECT_GT(AvailableMemoryBytes(), 0.0);
+  EXPECT_GT(MemoryLeft().bytes, 0.0);
   EXPECT_EQ(FormatBytes(1.5e9), "1.5 GB");
   EXPECT_EQ(FormatBytes(999), "999 bytes");
   EXPECT_NO_THROW(CheckMemory(1.0, "job"));
