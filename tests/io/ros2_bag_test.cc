@@ -283,3 +283,97 @@ TEST(Ros2Bag, BagInfoListsTopicsTypesAndCounts) {
 
 }  // namespace
 }  // namespace uwb::io
+
+namespace uwb::io {
+namespace {
+
+// Other driver ports' layouts: a header first and a unix timestamp (nooploop's newer master, Porofly's
+// ROS 2 port), or the ROS 1 names fpRssi/rxRssi. The bag embeds its own definition; the reader follows it.
+const char* kHeaderFirstDefinition =
+    "std_msgs/Header header\nint64 unix_timestamp\nuint8 role\nuint8 id\nuint32 local_time\nuint32 system_time\n"
+    "float32 voltage\nfloat32[3] pos_3d\nfloat32[3] eop_3d\nfloat32[3] vel_3d\nfloat32[3] angle_3d\n"
+    "float32[4] quaternion\nfloat32[3] imu_gyro_3d\nfloat32[3] imu_acc_3d\nLinktrackNode2[] nodes\n"
+    "================================================================================\n"
+    "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n"
+    "================================================================================\n"
+    "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n"
+    "================================================================================\n"
+    "MSG: nlink_parser/LinktrackNode2\nuint8 role\nuint8 id\nfloat32 dis\nfloat32 fpRssi\nfloat32 rxRssi\n";
+
+// CDR little-endian of one such message with `nodes` nodes (node k: id k, dis 2 + k, fp -90, rx -85.5).
+std::vector<uint8_t> HeaderFirstMessage(int nodes) {
+  std::vector<uint8_t> b = {0, 1, 0, 0};
+  auto align = [&](size_t n) {
+    while ((b.size() - 4) % n != 0) b.push_back(0);
+  };
+  auto put = [&](const void* p, size_t n) {
+    align(n);
+    const auto* bytes = static_cast<const uint8_t*>(p);
+    b.insert(b.end(), bytes, bytes + n);
+  };
+  const int32_t sec = 1700000000;
+  const uint32_t nanosec = 5, frame_id_length = 4;
+  put(&sec, 4);
+  put(&nanosec, 4);
+  put(&frame_id_length, 4);
+  b.insert(b.end(), {'u', 'w', 'b', 0});
+  const int64_t unix_ms = 1700000000000;
+  put(&unix_ms, 8);
+  const uint8_t role = 2, id = 7;
+  put(&role, 1);
+  put(&id, 1);
+  const uint32_t times[2] = {10, 20};
+  put(&times[0], 4);
+  put(&times[1], 4);
+  const float zero = 0.0f;
+  for (int k = 0; k < 1 + 3 * 4 + 4 + 3 + 3; ++k) put(&zero, 4);  // voltage .. imu_acc_3d
+  const uint32_t count = static_cast<uint32_t>(nodes);
+  put(&count, 4);
+  for (int k = 0; k < nodes; ++k) {
+    const uint8_t node_role = 1, node_id = static_cast<uint8_t>(k);
+    const float values[3] = {2.0f + k, -90.0f, -85.5f};
+    put(&node_role, 1);
+    put(&node_id, 1);
+    for (const float& v : values) put(&v, 4);
+  }
+  return b;
+}
+
+TEST(Ros2Bag, AnotherPortsLayoutIsReadByItsOwnSchema) {
+  const std::string dir = testing::MakeTempDir();
+  {
+    McapWriter w(dir + "/port.mcap");
+    const uint16_t schema = w.AddSchema("nlink_parser/msg/LinktrackNodeframe2", "ros2msg", kHeaderFirstDefinition);
+    const uint16_t channel = w.AddChannel(schema, "/nlink_linktrack_nodeframe2", "cdr");
+    for (int k = 0; k < 2; ++k) {
+      const std::vector<uint8_t> bytes = HeaderFirstMessage(3);
+      w.WriteMessage(channel, k, 1700000000000000000ull + k * 20000000ull, 0, bytes.data(), bytes.size());
+    }
+    w.Commit();
+  }
+  std::string note;
+  const core::MeasurementLog log = ReadRos2BagLog(dir + "/port.mcap", {}, &note);
+  ASSERT_EQ(log.measurements.size(), 6u) << note;
+  EXPECT_EQ(log.measurements[4].anchor_id, 1);
+  EXPECT_EQ(log.measurements[4].range_m, 3.0);
+  EXPECT_EQ(log.measurements[4].fp_rssi_dbm, -90.0);
+  EXPECT_EQ(log.measurements[4].rx_rssi_dbm, -85.5);
+}
+
+TEST(Ros2Bag, ASchemaWithoutNodesIsRefusedSayingWhatIsMissing) {
+  const std::string dir = testing::MakeTempDir();
+  {
+    McapWriter w(dir + "/odd.mcap");
+    const uint16_t schema =
+        w.AddSchema("vendor/msg/LinktrackNodeframe2", "ros2msg", "uint8 id\nRange[] ranges\n====\nMSG: vendor/Range\nfloat32 d\n");
+    const uint16_t channel = w.AddChannel(schema, "/nlink_linktrack_nodeframe2", "cdr");
+    const std::vector<uint8_t> bytes = {0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+    w.WriteMessage(channel, 0, 1, 1, bytes.data(), bytes.size());
+    w.Commit();
+  }
+  const std::string error = ErrorOf([&] { ReadRos2BagLog(dir + "/odd.mcap"); });
+  EXPECT_NE(error.find("no array of nodes with fields id, dis, fp_rssi and rx_rssi"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace uwb::io
