@@ -481,14 +481,15 @@ core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOption
   for (const McapMessage& m : bag.messages) {
     if (truth_channel != nullptr && m.channel_id == truth_channel->id) {
       ros2::PoseStamped pose;
-      if (ros2::Decode(m.data.data(), m.data.size(), &pose, nullptr)) {
+      // A stamp before 1970 matches no message time (log times are unsigned): such a pose is undecodable.
+      if (ros2::Decode(m.data.data(), m.data.size(), &pose, nullptr) && pose.header.stamp.sec >= 0) {
         poses[ros2::TimeToNs(pose.header.stamp)] = pose;
       } else {
         ++undecodable;
       }
     } else if (labels_channel != nullptr && m.channel_id == labels_channel->id) {
       ros2::RangeLabels l;
-      if (ros2::Decode(m.data.data(), m.data.size(), &l, nullptr)) {
+      if (ros2::Decode(m.data.data(), m.data.size(), &l, nullptr) && l.header.stamp.sec >= 0) {
         labels[ros2::TimeToNs(l.header.stamp)] = std::move(l);
       } else {
         ++undecodable;

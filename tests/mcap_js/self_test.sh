@@ -6,18 +6,8 @@
 # naming the first mismatch, on bags that do not match the CSV or are corrupt. Exits 1 on the first
 # surprise, saying what it was.
 set -eu
-uwbsim=$1
-node_dir=$2
-work=$3
-here=$(cd "$(dirname "$0")" && pwd)
-
-"$here/setup.sh" "$node_dir"
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
-
-fail() {
-  echo "self_test: $*" >&2
-  exit 1
-}
+test_name=self_test
+. "$(cd "$(dirname "$0")" && pwd)/prologue.sh"
 
 # expect_ok CMD...: runs CMD, which must exit 0 and print one line starting with its program's name.
 expect_ok() {

@@ -10,18 +10,8 @@
 #    naming --anchors, and takes them from --anchors.
 # Exits 1 on the first surprise, saying what it was.
 set -eu
-uwbsim=$1
-node_dir=$2
-work=$3
-here=$(cd "$(dirname "$0")" && pwd)
-
-"$here/setup.sh" "$node_dir"
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
-
-fail() {
-  echo "uwbsim_bags_test: $*" >&2
-  exit 1
-}
+test_name=uwbsim_bags_test
+. "$(cd "$(dirname "$0")" && pwd)/prologue.sh"
 run() {
   "$@" > run.log 2>&1 || fail "expected success, got exit $? from: $* -> $(cat run.log)"
 }
