@@ -58,16 +58,25 @@ std::string RunGnuplot(const std::string& stem, const std::string& csv, const st
   core::WriteFileAtomically(base + ".csv", csv);
   core::WriteFileAtomically(base + ".gp", script);
   // The PNG goes to a temporary name first and is renamed only when gnuplot succeeded, so a failed or
-  // killed run never leaves a half-drawn figure under the final name.
-  const std::string suffix = std::to_string(::getpid());
-  const std::string tmp_png = o.out_dir + "/." + stem + ".png.tmp." + suffix + ".png";
-  const std::string log = o.out_dir + "/." + stem + ".gnuplot.tmp." + suffix + ".log";
+  // killed run never leaves a half-drawn figure under the final name. The names are AtomicFile's
+  // (".<name>.tmp.<host>.<pid>.<n>"), registered for removal on SIGTERM/SIGINT, so the next run into the
+  // folder sweeps what a SIGKILLed one left.
+  core::SweepStaleTemporariesOnce(o.out_dir);
+  const std::string tmp_png = core::TemporaryPathFor(base + ".png") + ".png";
+  const std::string log = core::TemporaryPathFor(base + ".gnuplot") + ".log";
+  const int png_slot = core::RegisterTemporary(tmp_png, /*is_directory=*/false);
+  const int log_slot = core::RegisterTemporary(log, /*is_directory=*/false);
   std::string why;
   const int rc = RunToCompletion(
       {gnuplot, "-e", "datafile=" + GnuplotQuote(base + ".csv") + "; outfile=" + GnuplotQuote(tmp_png), base + ".gp"},
       log, &why);
   const std::string tail = TailOfFile(log, 400);
   ::unlink(log.c_str());
+  core::UnregisterTemporary(log_slot);
+  struct Unregister {
+    int slot;
+    ~Unregister() { core::UnregisterTemporary(slot); }
+  } png_registration{png_slot};
   struct stat st {};
   if (rc != 0 || ::stat(tmp_png.c_str(), &st) != 0 || st.st_size == 0) {
     ::unlink(tmp_png.c_str());

@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/find_executable.h"
 #include "renders/sweep_plots.h"
@@ -90,6 +92,35 @@ TEST(Plots, WritesEachFigureBesideItsDataAndScript) {
   const std::string traj = uwb::testing::ReadFile(dir + "/trajectory.csv");
   EXPECT_NE(traj.find("anchor,,6.000,0.500,A1"), std::string::npos);
   EXPECT_NE(traj.find("truth,0.000,1.000,2.000,"), std::string::npos);
+}
+
+// A SIGKILLed plot leaves its gnuplot temporaries under AtomicFile's names, which the next run into the
+// folder removes when their process is gone on this host; another host's are kept.
+TEST(Plots, ANextRunSweepsTheTemporariesOfAKilledOne) {
+  ASSERT_TRUE(HaveGnuplot()) << kNoGnuplot;
+  const std::string dir = uwb::testing::MakeTempDir();
+  const std::string host = core::TemporaryHostName();
+  const std::string stale_png = dir + "/.error_cdf.png.tmp." + host + ".2147483646.0.png";
+  const std::string stale_log = dir + "/.error_cdf.gnuplot.tmp." + host + ".2147483646.1.log";
+  const std::string other_host = dir + "/.error_cdf.png.tmp.another-host.2147483646.0.png";
+  for (const std::string& path : {stale_png, stale_log, other_host}) uwb::testing::WriteFile(path, "half");
+  EXPECT_EQ(PlotErrorCdf(TwoMethods(), Options(dir)), dir + "/error_cdf.png");
+  EXPECT_FALSE(uwb::testing::FileExists(stale_png));
+  EXPECT_FALSE(uwb::testing::FileExists(stale_log));
+  EXPECT_TRUE(uwb::testing::FileExists(other_host));
+  for (const std::string& name : uwb::testing::ListDir(dir)) {
+    EXPECT_TRUE(name[0] != '.' || name == ".error_cdf.png.tmp.another-host.2147483646.0.png") << "left " << name;
+  }
+  // What gnuplot is asked to write is such a temporary: a stand-in gnuplot records its arguments.
+  const std::string fake = dir + "/fake-gnuplot";
+  uwb::testing::WriteFile(fake, "#!/bin/sh\necho \"$2\" > \"" + dir + "/args\"\nexit 1\n");
+  ::chmod(fake.c_str(), 0755);
+  PlotOptions o = Options(dir);
+  o.gnuplot = fake;
+  EXPECT_THROW(PlotErrorCdf(TwoMethods(), o), core::InputError);
+  const std::string args = uwb::testing::ReadFile(dir + "/args");
+  const std::string prefix = "outfile='" + dir + "/.error_cdf.png.tmp." + host + "." + std::to_string(::getpid()) + ".";
+  EXPECT_NE(args.find(prefix), std::string::npos) << args;
 }
 
 TEST(Plots, TrajectoryDrawsTheFloorPlan) {
