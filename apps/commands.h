@@ -15,6 +15,10 @@
 #include "core/text.h"
 #include "pipeline/messages.h"
 
+namespace uwb::pipeline {
+enum class DataFormat;  // pipeline/generate.h
+}  // namespace uwb::pipeline
+
 namespace uwb::apps {
 
 void AddGenerateCommand(CLI::App& app);  // generate_command.cc
@@ -79,6 +83,9 @@ inline std::string FieldAsFlag(std::string why, const std::vector<std::pair<std:
   }
   return why;
 }
+
+// The run file formats of dataset and experiment by their flag names: csv, mcap (dataset_command.cc).
+const std::vector<std::pair<std::string, pipeline::DataFormat>>& RunFormatNames();
 
 // The localization methods by their flag names: nwls, wls-paper, wls, robust, oracle (localize_commands.cc).
 const std::vector<std::pair<std::string, core::Method>>& MethodNames();

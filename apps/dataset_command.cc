@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/data_flags.h"
 #include "core/error.h"
 #include "pipeline/dataset.h"
 #include "pipeline/merge.h"
@@ -19,11 +20,14 @@ namespace {
 struct DatasetArgs {
   pipeline::DatasetOptions options;
   std::string shard;
+  pipeline::DataFormat format = pipeline::DataFormat::kCsv;
+  CLI::Option* format_flag = nullptr;  // given: overrides the recipe's format
   bool quiet = false;
 };
 
 void RunDataset(DatasetArgs& args) {
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
+  if (args.format_flag->count() > 0) args.options.format = args.format;
   pipeline::CheckOutputDir(args.options.out, "--out");
   pipeline::DatasetReport r;
   RunResumable(args.options.out, "runs", [&] { r = pipeline::Dataset(args.options, StderrMessages(args.quiet)); });
@@ -37,6 +41,12 @@ void RunMerge(const pipeline::MergeOptions& options) {
 }
 
 }  // namespace
+
+const std::vector<std::pair<std::string, pipeline::DataFormat>>& RunFormatNames() {
+  static const std::vector<std::pair<std::string, pipeline::DataFormat>> names = {
+      {"csv", pipeline::DataFormat::kCsv}, {"mcap", pipeline::DataFormat::kMcap}};
+  return names;
+}
 
 void RunResumable(const std::string& out, const char* steps, const std::function<void()>& work) {
   std::error_code ec;
@@ -60,6 +70,9 @@ void AddDatasetCommand(CLI::App& app) {
       "ranges, durations, rates and --set overrides, each a value or a [min, max] range drawn per run) and writes\n"
       "into --out one CSV and its .meta.json per run, named run-NNNN-<scene>-<layout>-<trajectory>-s<seed>.csv,\n"
       "then manifest.json (rows per class and condition per run, totals, parameters, the uwbsim version).\n"
+      "With the recipe's `format: mcap` or --format mcap each run is a ROS 2 bag (.mcap, as generate --format\n"
+      "mcap writes, with the --mcap-* / --*-topic / --ros-msg-package / --epoch-ns options); the manifest counts\n"
+      "its rows from the bag's labels, and the format and bag options are part of the recipe's fingerprint.\n"
       "The same recipe gives the same bytes. The recipe is checked whole before anything is written.\n"
       "--shard K/N writes only runs K, K+N, K+2N, ... (1-based) and partial-K-of-N.json instead of manifest.json;\n"
       "`uwbsim merge` combines the N folders into exactly what one unsharded run writes. Every file is written\n"
@@ -72,8 +85,12 @@ void AddDatasetCommand(CLI::App& app) {
   cmd->add_option("--recipe", args->options.recipe, "Recipe YAML file (e.g. scenes/recipes/training.yaml)")->required();
   cmd->add_option("--out", args->options.out, "Output folder (created; must be empty unless --resume)")->required();
   cmd->add_option("--shard", args->shard, "Run only shard K of N (K/N, 1 <= K <= N), writing a partial output");
+  args->format_flag =
+      cmd->add_option("--format", args->format, "Run file format, csv or mcap (default: the recipe's format:, else csv)")
+          ->transform(EnumNames(RunFormatNames()));
+  AddBagWriterFlags(cmd, &args->options.mcap);
   cmd->add_flag("--resume", args->options.resume,
-                "Finish a killed run in --out: keep runs whose CSV and sidecar are complete and match the recipe");
+                "Finish a killed run in --out: keep runs whose file and sidecar are complete and match the recipe");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { RunDataset(*args); });
 

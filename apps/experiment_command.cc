@@ -17,12 +17,15 @@ struct ExperimentArgs {
   pipeline::ExperimentOptions options;
   std::string shard;
   std::string seed;
+  pipeline::DataFormat runs_format = pipeline::DataFormat::kCsv;
+  CLI::Option* format_flag = nullptr;  // given: overrides the config's runs_format
   bool quiet = false;
 };
 
 void RunExperiment(ExperimentArgs& args) {
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
   pipeline::CheckOutputDir(args.options.out, "--out");
+  if (args.format_flag->count() > 0) args.options.runs_format = args.runs_format;
   if (!args.seed.empty()) {
     uint64_t seed = 0;
     SetSeedFlag(args.seed, "--seed", &seed);
@@ -55,7 +58,9 @@ void AddExperimentCommand(CLI::App& app) {
       "scenes/experiments/README.md), with the per-epoch result CSVs and the models.\n"
       "The built-in configuration is scenes/experiments/paper.yaml: copy it and pass --config to change it.\n"
       "--profile quick (default) is fast; --profile paper uses the paper's 10x300 network for 300 epochs and adds\n"
-      "Table I. The same seed gives the same summary.json bytes. The work is split into jobs: --shard K/N runs\n"
+      "Table I. --format mcap (or the config's runs_format: mcap) writes the test runs as ROS 2 bags\n"
+      "(runs/<test>.mcap) and localizes, classifies and draws from them; the training recordings stay CSV.\n"
+      "The same seed gives the same summary.json bytes. The work is split into jobs: --shard K/N runs\n"
       "every N-th job into a partial folder and `uwbsim merge` combines them into what one run writes; after a\n"
       "kill, --resume keeps the jobs that are complete; --jobs runs jobs at once on the cores.\n"
       "Examples:\n"
@@ -68,6 +73,9 @@ void AddExperimentCommand(CLI::App& app) {
                   "seed + 1")
       ->type_name("SEED");
   cmd->add_option("--out", args->options.out, "Output folder (created)")->capture_default_str();
+  args->format_flag = cmd->add_option("--format", args->runs_format,
+                                      "Test run file format under runs/, csv or mcap (default: the config's runs_format, else csv)")
+                          ->transform(EnumNames(RunFormatNames()));
   cmd->add_flag("--video", args->options.video, "Also render the corridor 9-anchor test with the WLS estimate (MP4)");
   cmd->add_flag("--resume", args->options.resume, "Keep the jobs a killed run completed in --out and run the rest");
   cmd->add_option("--jobs", args->options.jobs,

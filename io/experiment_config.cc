@@ -112,7 +112,7 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
   if (!root.IsMap()) core::ThrowInputError(source, "expected an experiment mapping (profiles, training, tests, tables)");
   YAML::Node hyper;
   ForEachKey(c, root, "",
-             {"version", "seed", "rate_hz", "profiles", "training", "feature_sets", "tests", "tables", "hyperparameters"},
+             {"version", "seed", "rate_hz", "runs_format", "profiles", "training", "feature_sets", "tests", "tables", "hyperparameters"},
              [&](const std::string& k, const YAML::Node& v, const std::string& key) {
                if (k == "version") {
                  if (!v.IsScalar() || v.Scalar() != "1") c.Fail(v, key, "expected 1, got " + Describe(v));
@@ -122,6 +122,11 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  config.rate_hz = Number(c, v, key);
                  if (!(config.rate_hz > 0.0 && config.rate_hz <= 1000.0)) {
                    c.Fail(v, key, "expected a rate in (0, 1000] Hz, got " + Describe(v));
+                 }
+               } else if (k == "runs_format") {
+                 config.runs_format = Scalar(c, v, key, "csv or mcap");
+                 if (config.runs_format != "csv" && config.runs_format != "mcap") {
+                   c.Fail(v, key, "expected csv or mcap, got " + Describe(v));
                  }
                } else if (k == "profiles") {
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of profiles, got " + Describe(v));

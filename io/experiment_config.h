@@ -78,6 +78,7 @@ struct ExperimentConfig {
   std::string source;  // the path as given, for messages
   uint64_t seed = 1;
   double rate_hz = 50.0;
+  std::string runs_format = "csv";  // the test runs' file format under runs/: csv or mcap
   std::vector<ExperimentProfile> profiles;
   std::vector<ExperimentTraining> trainings;
   std::vector<ExperimentFeatureSet> feature_sets;
@@ -94,7 +95,7 @@ struct ExperimentConfig {
 };
 
 // Reads and parses a config file. Throws core::InputError "<file>:<line>: <key>: expected ..., got ..."
-// for invalid YAML, an unknown or missing key, a value of the wrong type, and a table or the grid naming a
+// for invalid YAML, an unknown or missing key, a runs_format other than csv or mcap, a value of the wrong type, and a table or the grid naming a
 // training, feature set or test the file does not define. Scene, layout and trajectory names are checked
 // by pipeline::PlanExperiment.
 ExperimentConfig ReadExperimentConfig(const std::string& path);

@@ -136,11 +136,15 @@ Recipe ParseRecipe(const std::string& yaml_text, const std::string& source, cons
       if (!kv.second.IsScalar() || kv.second.Scalar() != "1") c.Fail(kv.second, name, "expected 1, got " + Describe(kv.second));
     } else if (name == "defaults") {
       ParseEntryKeys(c, kv.second, name, /*is_defaults=*/true, &defaults);
+    } else if (name == "format") {
+      recipe.format = Scalar(c, kv.second, name, "csv or mcap");
+      recipe.format_line = LineOf(kv.second);
+      if (recipe.format != "csv" && recipe.format != "mcap") c.Fail(kv.second, name, "expected csv or mcap, got " + Describe(kv.second));
     } else if (name == "runs") {
       runs = kv.second;
       have_runs = true;
     } else {
-      core::RefuseUnknownKey(c.source, core::KeyOf(kv.first), "", {"version", "defaults", "runs"});
+      core::RefuseUnknownKey(c.source, core::KeyOf(kv.first), "", {"version", "format", "defaults", "runs"});
     }
   }
   if (!have_runs) core::ThrowInputError(source, "runs: expected a list of runs (missing required key)");

@@ -44,13 +44,15 @@ struct Recipe {
   std::string source;  // the path as given, for messages ("<source>:<line>")
   std::string dir;     // the folder relative scene paths are resolved against ("." for a bare name)
   std::vector<RecipeEntry> entries;
+  std::string format = "csv";  // the runs' file format, `format:` (csv or mcap; `dataset --format` overrides it)
+  int format_line = 0;         // 1-based line of `format:`, 0 when absent
 };
 
 // "<source>:<line>" (just the source for line 0).
 std::string RecipeWhere(const Recipe& recipe, int line);
 
 // Reads and parses a recipe file. Throws core::InputError "<file>:<line>: <key>: expected ..., got ..."
-// for invalid YAML, an unknown key, a missing `runs` or `scene`, a value of the wrong type, an empty list,
+// for invalid YAML, an unknown key, a `format` other than csv or mcap, a missing `runs` or `scene`, a value of the wrong type, an empty list,
 // a reversed or empty seeds range ([5, 1], []), or a reversed, empty or non-finite value range. Scene,
 // layout and trajectory names are not checked here (pipeline::PlanDataset does, with the same file:line).
 Recipe ReadRecipe(const std::string& path);

@@ -23,6 +23,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "io/measurement_log.h"
 #include "io/run_metadata.h"
 #include "sim/channel_model.h"
 #include "sim/scene.h"
@@ -223,7 +224,7 @@ bool MatchesPlan(const DatasetRun& run, const io::RunMetadata& meta) {
   return meta.uwbsim_version == Version() && meta.scene == run.scene && meta.scene_source == g.scene &&
          (g.layout.empty() || meta.layout == g.layout) && (g.trajectory.empty() || meta.trajectory == g.trajectory) &&
          meta.seed == g.seed && meta.rate_hz == g.rate_hz && (g.duration_s == 0.0 || meta.duration_s == g.duration_s) &&
-         meta.sets == g.sets && meta.data_format == "csv";
+         meta.sets == g.sets && meta.data_format == DataFormatName(g.format);
 }
 
 void CopyAtomically(const std::string& from, const std::string& to) {
@@ -239,6 +240,28 @@ void CopyAtomically(const std::string& from, const std::string& to) {
   out.Commit();
 }
 
+// Every bag option that changes a bag's bytes, one line, for the plan's fingerprint.
+std::string BagOptionsIdentity(const io::Ros2BagWriterOptions& o) {
+  return std::string("mcap|") + io::McapCompressionName(o.compression) + "|" + std::to_string(o.chunk_size_bytes) + "|" +
+         o.ros_msg_package + "|" + o.topics.nodeframe + "|" + o.topics.ground_truth + "|" + o.topics.labels + "|" +
+         std::to_string(o.epoch_ns) + "\n";
+}
+
+// A non-CSV run (a bag) read whole: its rows, counted by their ground truth.
+RowCounts CountLogRows(const std::string& path) {
+  const core::MeasurementLog log = io::LoadMeasurementLog(path);
+  RowCounts c;
+  c.rows = static_cast<long>(log.measurements.size());
+  for (const core::GroundTruth& t : log.truth) {
+    c.los += t.los == 1;
+    c.nlos += t.los == 0;
+    c.cond_los += t.condition == core::Condition::kLos;
+    c.nlos_soft += t.condition == core::Condition::kNlosSoft;
+    c.nlos_hard += t.condition == core::Condition::kNlosHard;
+  }
+  return c;
+}
+
 bool SameFile(const std::string& a, const std::string& b) {
   std::error_code ec;
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
@@ -248,9 +271,14 @@ bool SameFile(const std::string& a, const std::string& b) {
 
 // ---- plan ---------------------------------------------------------------------------------------
 
-DatasetPlan PlanDataset(const io::Recipe& recipe) {
+DataFormat RecipeDataFormat(const io::Recipe& recipe) {
+  return recipe.format == "mcap" ? DataFormat::kMcap : DataFormat::kCsv;
+}
+
+DatasetPlan PlanDataset(const io::Recipe& recipe, DataFormat format, const io::Ros2BagWriterOptions& mcap) {
   DatasetPlan plan;
   std::string canonical = std::string("uwbsim ") + Version() + "\n";
+  if (format == DataFormat::kMcap) canonical += BagOptionsIdentity(mcap);
   for (size_t i = 0; i < recipe.entries.size(); ++i) {
     const io::RecipeEntry& e = recipe.entries[i];
     const std::string where = "runs[" + std::to_string(i) + "]";
@@ -301,7 +329,9 @@ DatasetPlan PlanDataset(const io::Recipe& recipe) {
           char prefix[32];
           std::snprintf(prefix, sizeof prefix, "run-%04d-", run.index);
           run.file = prefix + SafeName(scene.name) + "-" + SafeName(layout) + "-" + SafeName(trajectory) + "-s" +
-                     std::to_string(seed) + ".csv";
+                     std::to_string(seed) + "." + DataFormatName(format);
+          g.format = format;
+          g.mcap = mcap;
           g.out = run.file;
           canonical += run.file + "|" + g.scene + "|" + run.scene + "|" + layout + "|" + trajectory + "|" +
                        std::to_string(seed) + "|" + Fixed3(g.duration_s) + "|" + Fixed3(g.rate_hz) + "|" +
@@ -331,11 +361,12 @@ bool DatasetOptions::IsValid(std::string* why) const {
   return true;
 }
 
-RowCounts CountRows(const std::string& csv_path) {
-  core::CsvReader csv(csv_path);
+RowCounts CountRows(const std::string& path) {
+  if (!io::IsMeasurementCsv(path)) return CountLogRows(path);
+  core::CsvReader csv(path);
   const int c_los = csv.ColumnIndex("los");
   const int c_cond = csv.ColumnIndex("condition");
-  if (c_los < 0 || c_cond < 0) core::ThrowInputError(csv_path + ":1", "expected columns 'los' and 'condition'");
+  if (c_los < 0 || c_cond < 0) core::ThrowInputError(path + ":1", "expected columns 'los' and 'condition'");
   csv.SetLastUsedColumn(std::max(c_los, c_cond));
   RowCounts c;
   while (csv.Next()) {
@@ -355,7 +386,9 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("dataset options", why);
   const io::Recipe recipe = io::ReadRecipe(options.recipe);
-  const DatasetPlan plan = PlanDataset(recipe);
+  const DataFormat format = options.format.value_or(RecipeDataFormat(recipe));
+  if (format == DataFormat::kMcap && !options.mcap.IsValid(&why)) core::ThrowInputError("dataset options", "mcap." + why);
+  const DatasetPlan plan = PlanDataset(recipe, format, options.mcap);
   for (const DatasetRun& run : plan.runs) {
     GenerateOptions check = run.generate;
     if (!check.IsValid(&why)) {

@@ -5,7 +5,8 @@
 // what an unsharded run writes, and resumable after a kill.
 //
 // Output folder of a whole run:
-//   run-0000-office-default-train_los-s1.csv            measurement CSV (generate's schema)
+//   run-0000-office-default-train_los-s1.csv            measurement CSV (generate's schema), or with format
+//                                                       mcap a ROS 2 bag run-0000-...-s1.mcap (io/ros2_bag.h)
 //   run-0000-office-default-train_los-s1.csv.meta.json  its run metadata (io/run_metadata.h)
 //   ...
 //   manifest.json                                       written last
@@ -30,6 +31,7 @@
 // duration_s is the simulated duration (one lap when the recipe says 0); the drawn domain-randomization
 // parameters, once they exist, are in each run's sidecar.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,14 +62,24 @@ struct DatasetPlan {
 // and trajectory exists, and every set key and value is accepted (ranges at both ends). Range values are
 // drawn here: uniform in [min, max], from a hash of (entry index, layout, trajectory, seed, key), rounded
 // to 3 decimals, so a run's parameters do not depend on the shard or on the other runs. Throws
-// core::InputError "<recipe>:<line>: runs[i].<key>: ..." otherwise.
-DatasetPlan PlanDataset(const io::Recipe& recipe);
+// core::InputError "<recipe>:<line>: runs[i].<key>: ..." otherwise. `format` is the runs' file format (csv or
+// mcap: the file names end in it) and `mcap` the bag options of format mcap; both are in the fingerprint
+// (the bag options only for mcap), so a resume or merge across formats or bag options is refused.
+DatasetPlan PlanDataset(const io::Recipe& recipe, DataFormat format = DataFormat::kCsv,
+                        const io::Ros2BagWriterOptions& mcap = {});
+
+// The recipe's `format:` ("csv" or "mcap") as a DataFormat.
+DataFormat RecipeDataFormat(const io::Recipe& recipe);
 
 struct DatasetOptions {
   std::string recipe;  // recipe YAML file
   std::string out;     // output folder (created); must be empty unless resume
   ShardSpec shard;     // 1/1 = everything
-  bool resume = false; // finish a killed run: keep runs whose CSV and sidecar are complete and match the plan
+  bool resume = false; // finish a killed run: keep runs whose file and sidecar are complete and match the plan
+  // The runs' file format (csv or mcap); unset = the recipe's `format:` (default csv).
+  std::optional<DataFormat> format;
+  // Format mcap: compression, NodeFrame2 package, topics, epoch (io/ros2_bag.h), the same for every run.
+  io::Ros2BagWriterOptions mcap;
 
   // False with the reason for an empty recipe or out.
   bool IsValid(std::string* why) const;
@@ -85,6 +97,7 @@ struct DatasetReport {
 // Generates the runs of options.shard into options.out and writes the manifest (last, atomically). Every
 // file is written atomically, so a killed run leaves complete files only (and hidden temporaries, which
 // --resume removes). Throws core::InputError for a bad recipe (as ReadRecipe / PlanDataset, before
+// anything is written), invalid bag options with format mcap ("dataset options: mcap.<why>", likewise before
 // anything is written), a non-empty out without resume, or a folder holding another recipe's manifest.
 // One progress note per run.
 DatasetReport Dataset(const DatasetOptions& options, const Messages& messages = {});
@@ -101,17 +114,19 @@ struct MergeOptions {
 DatasetReport MergeDatasets(const MergeOptions& options, const Messages& messages = {});
 
 // Training inputs: every path that is a dataset folder (with manifest.json) or a manifest.json is replaced
-// by the dataset's run CSVs, in manifest order; other paths are kept. Throws core::InputError for a folder
+// by the dataset's run files (CSVs or bags), in manifest order; other paths are kept. Throws core::InputError for a folder
 // without manifest.json (naming a partial manifest when there is one: merge first) or a bad manifest.
 std::vector<std::string> ExpandDatasetPaths(const std::vector<std::string>& paths);
 
-// The row counts of a measurement CSV by class (los column) and condition.
+// The row counts of a run by class (los label) and condition: a measurement CSV's los and condition columns,
+// or any other run (a bag) read whole through io::LoadMeasurementLog, counted from its ground truth.
 struct RowCounts {
   long rows = 0;
   long los = 0, nlos = 0;                          // by the los label
   long cond_los = 0, nlos_soft = 0, nlos_hard = 0;  // by the condition column
 };
-// Throws core::InputError as core::CsvReader does, or for a file without los / condition columns.
-RowCounts CountRows(const std::string& csv_path);
+// Throws core::InputError as core::CsvReader / io::LoadMeasurementLog do, or for a CSV without los /
+// condition columns.
+RowCounts CountRows(const std::string& path);
 
 }  // namespace uwb::pipeline

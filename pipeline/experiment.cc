@@ -81,6 +81,7 @@ struct Plan {
   std::string config_dir;  // relative scene paths resolve against it
   uint64_t seed = 1;
   bool video = false;
+  DataFormat runs_format = DataFormat::kCsv;  // the test runs' (training recordings are always CSV)
   std::string video_test, video_training, video_feature_set;
   std::vector<Job> jobs;
   JobsPlan jobs_plan;
@@ -93,6 +94,11 @@ std::string SceneSource(const Plan& plan, const std::string& scene) {
   }
   if (!scene.empty() && scene[0] == '/') return scene;
   return (fs::path(plan.config_dir) / scene).lexically_normal().string();
+}
+
+// A test run's file, relative to the output folder: runs/<test>.csv or runs/<test>.mcap.
+std::string TestRunRel(const Plan& plan, const std::string& test) {
+  return "runs/" + test + "." + DataFormatName(plan.runs_format);
 }
 
 std::string ModelName(const std::string& training, const std::string& feature_set) {
@@ -143,6 +149,7 @@ Plan MakePlan(const io::ExperimentConfig& config, const std::string& yaml_text, 
   model::ParseHidden(plan.profile.hidden, source + ": profiles." + plan.profile.name + ".hidden");
   plan.seed = options.seed.value_or(config.seed);
   plan.video = options.video;
+  plan.runs_format = options.runs_format.value_or(config.runs_format == "mcap" ? DataFormat::kMcap : DataFormat::kCsv);
 
   for (const io::ExperimentTraining& t : config.trainings) {
     CheckSceneRefs(plan, "training." + t.name, t.line, t.scene, t.layout, {t.los_trajectory, t.nlos_trajectory});
@@ -213,6 +220,8 @@ Plan MakePlan(const io::ExperimentConfig& config, const std::string& yaml_text, 
   // The identity of the run: the config text, the profile, the seed and the options that change outputs.
   Json identity = {{"config_yaml", yaml_text}, {"config_dir", plan.config_dir}, {"profile", plan.profile.name},
                    {"seed", plan.seed}, {"video", plan.video}};
+  // Only when not CSV, so the identity (and fingerprint) of a CSV experiment is what it always was.
+  if (plan.runs_format != DataFormat::kCsv) identity["runs_format"] = DataFormatName(plan.runs_format);
   plan.jobs_plan.kind = kKind;
   plan.jobs_plan.config_json = identity.dump();
   for (const Job& j : plan.jobs) plan.jobs_plan.job_ids.push_back(j.id);
@@ -227,6 +236,7 @@ Plan PlanFromIdentity(const std::string& identity_json, const std::string& sourc
   options.profile = id.at("profile").get<std::string>();
   options.seed = id.at("seed").get<uint64_t>();
   options.video = id.at("video").get<bool>();
+  options.runs_format = id.value("runs_format", "csv") == "mcap" ? DataFormat::kMcap : DataFormat::kCsv;
   const std::string yaml = id.at("config_yaml").get<std::string>();
   const std::string dir = id.at("config_dir").get<std::string>();
   io::ExperimentConfig config = io::ParseExperimentConfig(yaml, (fs::path(dir) / source_for_messages).string());
@@ -299,7 +309,7 @@ class Runner {
     return "{}";
   }
 
-  std::string TestRunPath(const std::string& test) const { return Path("runs/" + test + ".csv"); }
+  std::string TestRunPath(const std::string& test) const { return Path(TestRunRel(plan_, test)); }
   std::string ResultsPath(const std::string& test, const std::string& what) const {
     return Path("results/" + test + "--" + what + ".csv");
   }
@@ -331,7 +341,7 @@ class Runner {
   }
 
   void EnsureRun(const std::string& path, const std::string& scene, const std::string& layout,
-                 const std::string& trajectory, double duration_s, uint64_t seed) {
+                 const std::string& trajectory, double duration_s, uint64_t seed, DataFormat format) {
     std::lock_guard<std::mutex> file_lock(FileLock(path));
     if (Reusable(path, true)) return;
     fs::create_directories(fs::path(path).parent_path());
@@ -342,6 +352,7 @@ class Runner {
     g.duration_s = duration_s;
     g.rate_hz = plan_.config.rate_hz;
     g.seed = seed;
+    g.format = format;
     g.out = path;
     messages_.Note("  generate " + fs::path(path).filename().string());
     Generate(g, Messages{});
@@ -352,15 +363,16 @@ class Runner {
     const io::ExperimentTraining& t = *plan_.config.Training(training);
     const std::string los = Path("data/" + training + "-los.csv");
     const std::string nlos = Path("data/" + training + "-nlos.csv");
-    EnsureRun(los, t.scene, t.layout, t.los_trajectory, plan_.profile.train_duration_s, plan_.seed);
-    EnsureRun(nlos, t.scene, t.layout, t.nlos_trajectory, plan_.profile.train_duration_s, plan_.seed);
+    EnsureRun(los, t.scene, t.layout, t.los_trajectory, plan_.profile.train_duration_s, plan_.seed, DataFormat::kCsv);
+    EnsureRun(nlos, t.scene, t.layout, t.nlos_trajectory, plan_.profile.train_duration_s, plan_.seed, DataFormat::kCsv);
     return {los, nlos};
   }
 
   std::string EnsureTestRun(const std::string& test) {
     const io::ExperimentTest& t = *plan_.config.Test(test);
     const std::string path = TestRunPath(test);
-    EnsureRun(path, t.scene, t.layout, t.trajectory, plan_.profile.test_duration_s, plan_.seed + 1);
+    EnsureRun(path, t.scene, t.layout, t.trajectory, plan_.profile.test_duration_s, plan_.seed + 1,
+              plan_.runs_format);
     return path;
   }
 
@@ -612,7 +624,7 @@ std::vector<std::string> WritePlots(const Plan& plan, const std::string& out, co
   const io::ExperimentTest& te = *plan.config.Test(test);
   PlotJobOptions p;
   p.results = combined;
-  p.data = (fs::path(out) / "runs" / (test + ".csv")).string();
+  p.data = (fs::path(out) / TestRunRel(plan, test)).string();
   p.scene = SceneSource(plan, te.scene);
   p.layout = te.layout;
   p.spearman_from_data = false;

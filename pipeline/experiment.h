@@ -11,7 +11,8 @@
 //   video                       (--video) the corridor 9-anchor test with the WLS estimate drawn
 // Output folder (default results/experiment/):
 //   data/<training>-los.csv, data/<training>-nlos.csv (+ .meta.json)   training recordings
-//   runs/<test>.csv (+ .meta.json)                                       test runs
+//   runs/<test>.csv (+ .meta.json)                                       test runs (runs/<test>.mcap, a ROS 2
+//                                                                        bag, with runs_format mcap)
 //   models/<training>-<set>.uwbmodel
 //   results/<test>--baseline.csv, results/<test>--<training>-<set>.csv   per-epoch results
 //   jobs/<id>.json                                                       each job's result
@@ -22,6 +23,7 @@
 #include <string>
 
 #include "io/experiment_config.h"
+#include "pipeline/generate.h"
 #include "pipeline/jobs.h"
 #include "pipeline/messages.h"
 #include "pipeline/shard.h"
@@ -32,6 +34,9 @@ struct ExperimentOptions {
   std::string config;               // YAML file; empty = the built-in scenes/experiments/paper.yaml
   std::string profile = "quick";    // a profile of the config
   std::optional<uint64_t> seed;     // overrides the config's seed
+  // The test runs' file format under runs/ (csv or mcap); unset = the config's runs_format (default csv).
+  // The training recordings under data/ stay CSV.
+  std::optional<DataFormat> runs_format;
   std::string out = "results/experiment";
   bool video = false;               // add the corridor 9-anchor video job (renders/)
   bool resume = false;              // keep the jobs that are complete (jobs/<id>.json with this plan)

@@ -91,6 +91,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"ReversedRange", "defaults:\n  duration_s: [30, 10]\nruns: [{scene: office}]\n", "",
                  "RECIPE:2: defaults.duration_s: expected a range [min, max] with min <= max"},
         BadInput{"EmptyRange", "runs:\n  - {scene: office, rate_hz: []}\n", "", "RECIPE:2: runs[0].rate_hz: expected"},
+        BadInput{"UnknownFormat", "format: xml\nruns: [{scene: office}]\n", "",
+                 "RECIPE:1: format: expected csv or mcap, got 'xml'"},
+        BadInput{"UnknownFormatFlag", "runs: [{scene: office}]\n", "--format xml", "--format: expected csv or mcap, got 'xml'"},
+        BadInput{"BadBagTopic", "runs: [{scene: office}]\n", "--format mcap --truth-topic /tf_static", "mcap."},
         BadInput{"BadShard", "runs: [{scene: office}]\n", "--shard 4/3", "--shard: expected K/N with 1 <= K <= N"},
         BadInput{"ShardNotANumber", "runs: [{scene: office}]\n", "--shard one/3", "--shard: expected K/N"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
@@ -143,10 +147,27 @@ TEST_F(DatasetCli, TrainReadsADatasetFolderOrItsManifest) {
   EXPECT_NE(out.find("without manifest.json"), std::string::npos) << out;
 }
 
+TEST_F(DatasetCli, FormatMcapWritesBagsThatTrainReads) {
+  const std::string recipe = Recipe("defaults: {duration_s: 4}\nruns:\n  - {scene: office, trajectories: [train_los, train_nlos]}\n");
+  std::string out;
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/ds --format mcap --nodeframe-topic /robot/uwb", &out), 0)
+      << out;
+  EXPECT_NE(out.find(dir_ + "/ds/manifest.json: 2 of 2 run(s)"), std::string::npos) << out;
+  EXPECT_EQ(out.find(", 0 rows"), std::string::npos) << "rows counted from the bags on their own topic: " << out;
+  ASSERT_TRUE(testing::FileExists(dir_ + "/ds/run-0001-office-default-train_nlos-s1.mcap"));
+  EXPECT_FALSE(testing::FileExists(dir_ + "/ds/run-0001-office-default-train_nlos-s1.csv"));
+  ASSERT_EQ(Run("bag-info " + dir_ + "/ds/run-0001-office-default-train_nlos-s1.mcap", &out), 0) << out;
+  EXPECT_NE(out.find("/robot/uwb "), std::string::npos) << "the bag options reach every run: " << out;
+  const std::string common = " --features rx,fp,rssd,std --hidden 8 --epochs 1 --seed 3";
+  ASSERT_EQ(Run("train --data " + dir_ + "/ds" + common + " --out " + dir_ + "/a.uwbmodel", &out), 0) << out;
+  EXPECT_NE(out.find("from 2 file(s)"), std::string::npos) << out;
+}
+
 TEST_F(DatasetCli, HelpDescribesShardsMergeAndResume) {
   std::string out;
   ASSERT_EQ(Run("dataset --help", &out), 0);
-  for (const char* s : {"--recipe", "--shard", "--resume", "manifest.json", "uwbsim merge"}) {
+  for (const char* s : {"--recipe", "--shard", "--resume", "manifest.json", "uwbsim merge", "--format", "format: mcap",
+                        "--mcap-compression", "--epoch-ns"}) {
     EXPECT_NE(out.find(s), std::string::npos) << s;
   }
   ASSERT_EQ(Run("merge --help", &out), 0);

@@ -97,6 +97,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "tests: {t: {scene: corridor, layout: '7'}}\n"
                  "tables: [{id: A, training: office, feature_sets: [all], tests: [t]}]\n",
                  "--profile tiny", "CONFIG:4: tests.t.layout: "},
+        BadInput{"UnknownRunsFormat", "runs_format: xml\n", "", "CONFIG:1: runs_format: expected csv or mcap, got 'xml'"},
+        BadInput{"UnknownFormatFlag", "", "--profile tiny --format xml", "--format: expected csv or mcap, got 'xml'"},
         BadInput{"BadShard", "", "--profile tiny --shard 4/3", "--shard: expected K/N with 1 <= K <= N"},
         BadInput{"BadSeed", "", "--profile tiny --seed -1", "--seed: expected a decimal integer in [0, 18446744073709551615], got '-1'"},
         BadInput{"MissingConfig", "", "--profile tiny --config /nonexistent/x.yaml", "/nonexistent/x.yaml: cannot open"}),

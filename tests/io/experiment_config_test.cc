@@ -50,6 +50,8 @@ TEST(ExperimentConfig, MinimalConfigGetsDefaults) {
   EXPECT_EQ(c.FeatureSet("all")->label, "all");
   EXPECT_EQ(c.Test("t")->label, "t");
   EXPECT_FALSE(c.has_hyperparameters);
+  EXPECT_EQ(c.runs_format, "csv");
+  EXPECT_EQ(ParseExperimentConfig(std::string("runs_format: mcap\n") + kMinimal, "x.yaml").runs_format, "mcap");
 }
 
 struct BadConfig {
@@ -82,6 +84,7 @@ TEST(ExperimentConfig, RefusesBadConfigsNamingLineAndKey) {
       {"bad paper row", m + "    paper: [[NWLS, 1, 2]]\n", "tables[0].paper[0]: expected [row, mean_m"},
       {"invalid yaml", m + "  - id: [\n", "invalid YAML"},
       {"bad version", "version: 2\n" + m, "version: expected 1"},
+      {"bad runs_format", "runs_format: xml\n" + m, "x.yaml:1: runs_format: expected csv or mcap, got 'xml'"},
   };
   for (const BadConfig& c : cases) {
     try {

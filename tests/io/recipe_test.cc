@@ -55,6 +55,13 @@ TEST(Recipe, ParsesEntriesWithDefaultsRangesAndSets) {
   EXPECT_EQ(r.dir, "/data");
 }
 
+TEST(Recipe, FormatIsCsvUnlessTheRecipeSaysMcap) {
+  EXPECT_EQ(ParseRecipe("runs: [{scene: office}]\n", "r.yaml").format, "csv");
+  const Recipe r = ParseRecipe("version: 1\nformat: mcap\nruns: [{scene: office}]\n", "r.yaml");
+  EXPECT_EQ(r.format, "mcap");
+  EXPECT_EQ(r.format_line, 2);
+}
+
 TEST(Recipe, ShippedTrainingRecipeParses) {
   const Recipe r = ReadRecipe(testing::RepoPath("scenes/recipes/training.yaml"));
   ASSERT_EQ(r.entries.size(), 3u);
@@ -87,7 +94,7 @@ TEST_P(RecipeRefuses, WithFileLineAndKey) {
 INSTANTIATE_TEST_SUITE_P(
     Table, RecipeRefuses,
     ::testing::Values(
-        BadRecipe{"UnknownTopKey", "runs: [{scene: office}]\nsedes: 3\n", "r.yaml:2: unknown key 'sedes' in the top level; expected one of: version, defaults, runs"},
+        BadRecipe{"UnknownTopKey", "runs: [{scene: office}]\nsedes: 3\n", "r.yaml:2: unknown key 'sedes' in the top level; expected one of: version, format, defaults, runs"},
         BadRecipe{"UnknownRunKey", "runs:\n  - scene: office\n    trajectory: test\n", "r.yaml:3: unknown key 'trajectory' in runs[0]; expected one of: scene, layouts, trajectories, seeds,"},
         BadRecipe{"DuplicateTopKey", "runs: [{scene: office}]\nruns: [{scene: lobby}]\n", "r.yaml:2: duplicate key 'runs' (first at line 1)"},
         BadRecipe{"DuplicateRunKey", "runs:\n  - scene: office\n    seeds: 1\n    seeds: 2\n", "r.yaml:4: duplicate key 'seeds' (first at line 3)"},
@@ -105,6 +112,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadRecipe{"EmptyRuns", "runs: []\n", "r.yaml:1: runs: expected a non-empty list"},
         BadRecipe{"EmptyTrajectories", "runs:\n  - {scene: office, trajectories: []}\n", "r.yaml:2: runs[0].trajectories: expected a name or a non-empty list"},
         BadRecipe{"BadRandomize", "runs:\n  - {scene: office, randomize: maybe}\n", "r.yaml:2: runs[0].randomize: expected true or false"},
+        BadRecipe{"UnknownFormat", "format: xml\nruns: [{scene: office}]\n", "r.yaml:1: format: expected csv or mcap, got 'xml'"},
+        BadRecipe{"FormatList", "format: [mcap]\nruns: [{scene: office}]\n", "r.yaml:1: format: expected csv or mcap, got a list"},
         BadRecipe{"BadVersion", "version: 2\nruns: [{scene: office}]\n", "r.yaml:1: version: expected 1"},
         BadRecipe{"InvalidYaml", "runs: [{scene: office\n", "r.yaml:"},
         BadRecipe{"NotAMapping", "- scene: office\n", "r.yaml: expected a recipe mapping"}),

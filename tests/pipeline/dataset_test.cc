@@ -32,6 +32,20 @@ std::string WriteRecipe(const std::string& dir, const std::string& text) {
   return path;
 }
 
+// Options writing `recipe_text`'s dataset into dir/out.
+DatasetOptions OptionsFor(const std::string& dir, const std::string& out, const std::string& recipe_text) {
+  DatasetOptions o;
+  o.recipe = WriteRecipe(dir, recipe_text);
+  o.out = dir + "/" + out;
+  return o;
+}
+
+// A table row's name for the test's name.
+template <typename Row>
+std::string RowName(const ::testing::TestParamInfo<Row>& info) {
+  return info.param.name;
+}
+
 // Every file of a folder, name -> bytes.
 std::map<std::string, std::string> Files(const std::string& dir) {
   std::map<std::string, std::string> files;
@@ -115,7 +129,7 @@ INSTANTIATE_TEST_SUITE_P(
                               "r.yaml:3: runs[0].set.nlos_bias_scael:"},
                       BadPlan{"SetRangeEndRefused", "runs:\n  - scene: office\n    set: {nlos_bias_scale: [1, -4]}\n",
                               "r.yaml:3: runs[0].set.nlos_bias_scale: expected a range"}),
-    [](const ::testing::TestParamInfo<BadPlan>& info) { return info.param.name; });
+    RowName<BadPlan>);
 
 TEST(Dataset, WritesRunsSidecarsAndAManifestWithCounts) {
   const std::string dir = testing::MakeTempDir();
@@ -155,11 +169,18 @@ TEST(Dataset, WritesRunsSidecarsAndAManifestWithCounts) {
   EXPECT_EQ(Files(again.out), files);
 }
 
-TEST(Dataset, ShardsMergeToTheUnshardedBytes) {
+// The tests every run format passes: a bag dataset shards, merges and resumes as a CSV one does.
+struct FormatCase {
+  const char* name;
+  std::string recipe_head;  // the recipe's format line, if any
+  std::string ext;          // the run files' extension
+};
+
+class DatasetFormats : public ::testing::TestWithParam<FormatCase> {};
+
+TEST_P(DatasetFormats, ShardsMergeToTheUnshardedBytes) {
   const std::string dir = testing::MakeTempDir();
-  DatasetOptions whole;
-  whole.recipe = WriteRecipe(dir, kRecipe);
-  whole.out = dir + "/whole";
+  const DatasetOptions whole = OptionsFor(dir, "whole", GetParam().recipe_head + kRecipe);
   Dataset(whole);
   MergeOptions merge;
   for (int k = 1; k <= 3; ++k) {
@@ -183,6 +204,91 @@ TEST(Dataset, ShardsMergeToTheUnshardedBytes) {
   MergeOptions onto = merge;
   onto.out = whole.out;
   EXPECT_THROW(MergeDatasets(onto), core::InputError);
+}
+
+TEST_P(DatasetFormats, ResumeFinishesAKilledRunWithTheSameBytes) {
+  const std::string dir = testing::MakeTempDir();
+  const DatasetOptions o = OptionsFor(dir, "whole", GetParam().recipe_head + kRecipe);
+  const std::string ext = GetParam().ext;
+  Dataset(o);
+  const auto expected = Files(o.out);
+  // What a kill leaves: no manifest, a run file whose sidecar was not written yet, a missing run, and a hidden
+  // temporary of the run being written.
+  DatasetOptions killed = o;
+  killed.out = dir + "/killed";
+  Dataset(killed);
+  std::remove((killed.out + "/manifest.json").c_str());
+  std::remove((killed.out + "/run-0001-office-default-train_los-s2." + ext + ".meta.json").c_str());
+  std::remove((killed.out + "/run-0003-office-default-train_nlos-s2." + ext).c_str());
+  std::remove((killed.out + "/run-0003-office-default-train_nlos-s2." + ext + ".meta.json").c_str());
+  testing::WriteFile(killed.out + "/run-0001-office-default-train_los-s2." + ext, "t_s,range_m\n1,");  // not its bytes
+  testing::WriteFile(killed.out + "/.run-0003-office-default-train_nlos-s2." + ext + ".tmp." + core::TemporaryHostName() +
+                         ".999999999.0", "half");
+  // Without resume the folder is refused.
+  EXPECT_THROW(Dataset(killed), core::InputError);
+  killed.resume = true;
+  const DatasetReport r = Dataset(killed);
+  EXPECT_EQ(r.runs_kept, 2);
+  EXPECT_EQ(r.runs_generated, 2);
+  EXPECT_EQ(Files(killed.out), expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, DatasetFormats,
+                         ::testing::Values(FormatCase{"Csv", "", "csv"}, FormatCase{"Mcap", "format: mcap\n", "mcap"}),
+                         RowName<FormatCase>);
+
+TEST(Dataset, McapRunsAreTheCsvRunsAsBagsWithTheSameRowCounts) {
+  const std::string dir = testing::MakeTempDir();
+  const DatasetOptions csv = OptionsFor(dir, "csv", kRecipe);
+  Dataset(csv);
+  DatasetOptions mcap = csv;
+  mcap.out = dir + "/mcap";
+  mcap.format = DataFormat::kMcap;  // as dataset --format mcap, over the recipe's default csv
+  const DatasetReport r = Dataset(mcap);
+  const nlohmann::json a = nlohmann::json::parse(ReadFile(csv.out + "/manifest.json"));
+  const nlohmann::json b = nlohmann::json::parse(ReadFile(mcap.out + "/manifest.json"));
+  ASSERT_EQ(b["runs"].size(), 4u);
+  EXPECT_EQ(b["runs"][0]["file"], "run-0000-office-default-train_los-s1.mcap");
+  EXPECT_EQ(b["runs"][0]["meta"], "run-0000-office-default-train_los-s1.mcap.meta.json");
+  for (size_t i = 0; i < 4; ++i) {
+    const nlohmann::json& ra = a["runs"][i];
+    const nlohmann::json& rb = b["runs"][i];
+    EXPECT_GT(rb["rows"].get<long>(), 0);
+    EXPECT_EQ(rb["rows"], ra["rows"]) << i;
+    EXPECT_EQ(rb["rows_by_class"], ra["rows_by_class"]) << i;
+    EXPECT_EQ(rb["rows_by_condition"], ra["rows_by_condition"]) << i;
+    EXPECT_EQ(rb["bytes"], ReadFile(mcap.out + "/" + rb["file"].get<std::string>()).size());
+    EXPECT_EQ(io::ReadRunMetadata(mcap.out + "/" + rb["meta"].get<std::string>()).data_format, "mcap");
+  }
+  EXPECT_EQ(b["totals"]["rows_by_condition"], a["totals"]["rows_by_condition"]);
+  EXPECT_EQ(r.rows, a["totals"]["rows"].get<long>());
+  EXPECT_NE(b["fingerprint"], a["fingerprint"]);
+  EXPECT_EQ(ExpandDatasetPaths({mcap.out})[3], mcap.out + "/run-0003-office-default-train_nlos-s2.mcap");
+}
+
+TEST(Dataset, ResumeRefusesAFolderOfAnotherFormatOrOtherBagOptions) {
+  const std::string dir = testing::MakeTempDir();
+  DatasetOptions o = OptionsFor(dir, "part", kRecipe);
+  o.shard = ParseShard("1/2");
+  o.format = DataFormat::kMcap;
+  Dataset(o);
+  const auto written = Files(o.out);
+  o.resume = true;
+  for (const bool other_format : {true, false}) {
+    DatasetOptions again = o;
+    if (other_format) {
+      again.format = DataFormat::kCsv;
+    } else {
+      again.mcap.compression = io::McapCompression::kLz4;
+    }
+    try {
+      Dataset(again);
+      ADD_FAILURE() << "resumed across " << (other_format ? "formats" : "bag options");
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is another recipe's"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(Files(o.out), written);
+  }
 }
 
 TEST(Dataset, MergeRefusesMissingShardsAndOtherRecipes) {
@@ -219,34 +325,6 @@ TEST(Dataset, MergeRefusesMissingShardsAndOtherRecipes) {
     EXPECT_NE(std::string(e.what()).find("fingerprint"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(testing::FileExists(m.out + "/manifest.json"));
-}
-
-TEST(Dataset, ResumeFinishesAKilledRunWithTheSameBytes) {
-  const std::string dir = testing::MakeTempDir();
-  DatasetOptions o;
-  o.recipe = WriteRecipe(dir, kRecipe);
-  o.out = dir + "/whole";
-  Dataset(o);
-  const auto expected = Files(o.out);
-  // What a kill leaves: no manifest, a CSV whose sidecar was not written yet, a missing run, and a hidden
-  // temporary of the run being written.
-  DatasetOptions killed = o;
-  killed.out = dir + "/killed";
-  Dataset(killed);
-  std::remove((killed.out + "/manifest.json").c_str());
-  std::remove((killed.out + "/run-0001-office-default-train_los-s2.csv.meta.json").c_str());
-  std::remove((killed.out + "/run-0003-office-default-train_nlos-s2.csv").c_str());
-  std::remove((killed.out + "/run-0003-office-default-train_nlos-s2.csv.meta.json").c_str());
-  testing::WriteFile(killed.out + "/run-0001-office-default-train_los-s2.csv", "t_s,range_m\n1,");  // not its bytes
-  testing::WriteFile(killed.out + "/.run-0003-office-default-train_nlos-s2.csv.tmp." + core::TemporaryHostName() +
-                         ".999999999.0", "half");
-  // Without resume the folder is refused.
-  EXPECT_THROW(Dataset(killed), core::InputError);
-  killed.resume = true;
-  const DatasetReport r = Dataset(killed);
-  EXPECT_EQ(r.runs_kept, 2);
-  EXPECT_EQ(r.runs_generated, 2);
-  EXPECT_EQ(Files(killed.out), expected);
 }
 
 TEST(Dataset, RefusedRecipesWriteNothing) {

@@ -145,6 +145,33 @@ TEST_F(ExperimentTest, ShardsMergeAndResumeGiveTheUnshardedSummaryBytes) {
   EXPECT_EQ(ReadFile(resumed.summary_json), whole);
 }
 
+TEST_F(ExperimentTest, McapTestRunsGiveTheCsvExperimentsTablesAndResults) {
+  const ExperimentReport csv = RunExperiment(Options("csv"));
+  const std::string bag_config = dir_ + "/bag.yaml";
+  testing::WriteFile(bag_config, std::string("runs_format: mcap\n") + kConfig);
+  ExperimentOptions o = Options("mcap");
+  o.config = bag_config;
+  const ExperimentReport bag = RunExperiment(o);
+  EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/runs/t.mcap"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/runs/t.mcap.meta.json"));
+  EXPECT_FALSE(std::filesystem::exists(o.out + "/runs/t.csv"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/data/office-nlos.csv")) << "training recordings stay CSV";
+  const nlohmann::json a = nlohmann::json::parse(ReadFile(csv.summary_json));
+  const nlohmann::json b = nlohmann::json::parse(ReadFile(bag.summary_json));
+  for (const char* key : {"tables", "classifiers", "hyperparameters", "training_labels"}) {
+    EXPECT_EQ(b[key], a[key]) << key;
+  }
+  for (const char* file : {"results/t--baseline.csv", "results/t--office-all.csv", "results/t--office-no_std.csv"}) {
+    EXPECT_EQ(ReadFile(o.out + "/" + file), ReadFile(dir_ + "/csv/" + file)) << file;
+  }
+  // The format is part of the plan's identity: resuming the CSV folder with bag runs keeps no job.
+  ExperimentOptions other = Options("csv");
+  other.runs_format = DataFormat::kMcap;
+  other.resume = true;
+  EXPECT_EQ(RunExperiment(other).jobs_kept, 0);
+  EXPECT_TRUE(std::filesystem::is_regular_file(other.out + "/runs/t.mcap"));
+}
+
 TEST_F(ExperimentTest, RefusesUnknownProfilesScenesAndMixedPartials) {
   ExperimentOptions o = Options("x");
   o.profile = "fast";
