@@ -94,7 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"UnknownFormat", "format: xml\nruns: [{scene: office}]\n", "",
                  "RECIPE:1: format: expected csv or mcap, got 'xml'"},
         BadInput{"UnknownFormatFlag", "runs: [{scene: office}]\n", "--format xml", "--format: expected csv or mcap, got 'xml'"},
-        BadInput{"BadBagTopic", "runs: [{scene: office}]\n", "--format mcap --truth-topic /tf_static", "mcap."},
+        BadInput{"BadBagTopic", "runs: [{scene: office}]\n", "--format mcap --truth-topic /tf_static",
+                 "mcap.ground-truth topic: '/tf_static' is already another topic of the bag"},
         BadInput{"BadShard", "runs: [{scene: office}]\n", "--shard 4/3", "--shard: expected K/N with 1 <= K <= N"},
         BadInput{"ShardNotANumber", "runs: [{scene: office}]\n", "--shard one/3", "--shard: expected K/N"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });

@@ -6,6 +6,9 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <cstdlib>
+#include <iterator>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
@@ -35,6 +38,43 @@ constexpr const char* kConfig =
     "    tests: [t]\n"
     "    paper: [[NWLS, 2.79, 2.65, 1.43, null], [WLS All inputs, 2.32, 2.01, 2.03, 16.93]]\n"
     "hyperparameters: {training: office, feature_set: all, grid: [1x4x1]}\n";
+
+// Every number of `actual` within `tolerance` of `expected`'s, everything else equal.
+void ExpectNear(const nlohmann::json& actual, const nlohmann::json& expected, double tolerance, const std::string& where) {
+  if (actual.is_number() && expected.is_number()) {
+    EXPECT_NEAR(actual.get<double>(), expected.get<double>(), tolerance) << where;
+  } else if (actual.is_structured() && expected.is_structured() && actual.type() == expected.type()) {
+    ASSERT_EQ(actual.size(), expected.size()) << where;
+    for (auto it = expected.begin(); it != expected.end(); ++it) {
+      const std::string key = expected.is_object() ? it.key() : std::to_string(std::distance(expected.begin(), it));
+      ExpectNear(expected.is_object() ? actual.at(it.key()) : actual.at(std::distance(expected.begin(), it)), *it,
+                 tolerance, where + "." + key);
+    }
+  } else {
+    EXPECT_EQ(actual, expected) << where;
+  }
+}
+
+// A CSV's fields as JSON (numbers where they parse as numbers), one array per line.
+nlohmann::json CsvFields(const std::string& text) {
+  nlohmann::json lines = nlohmann::json::array();
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json fields = nlohmann::json::array();
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (!cell.empty() && *end == '\0') {
+        fields.push_back(v);
+      } else {
+        fields.push_back(cell);
+      }
+    }
+    lines.push_back(fields);
+  }
+  return lines;
+}
 
 class ExperimentTest : public ::testing::Test {
  protected:
@@ -156,13 +196,15 @@ TEST_F(ExperimentTest, McapTestRunsGiveTheCsvExperimentsTablesAndResults) {
   EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/runs/t.mcap.meta.json"));
   EXPECT_FALSE(std::filesystem::exists(o.out + "/runs/t.csv"));
   EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/data/office-nlos.csv")) << "training recordings stay CSV";
+  // The bag stores ranges and powers as float32 (io/ros2_bag.h), so the numbers agree to well under a
+  // millimetre and a thousandth, not to the last digit; every count, label and status is the same.
   const nlohmann::json a = nlohmann::json::parse(ReadFile(csv.summary_json));
   const nlohmann::json b = nlohmann::json::parse(ReadFile(bag.summary_json));
   for (const char* key : {"tables", "classifiers", "hyperparameters", "training_labels"}) {
-    EXPECT_EQ(b[key], a[key]) << key;
+    ExpectNear(b[key], a[key], 1e-4, key);
   }
   for (const char* file : {"results/t--baseline.csv", "results/t--office-all.csv", "results/t--office-no_std.csv"}) {
-    EXPECT_EQ(ReadFile(o.out + "/" + file), ReadFile(dir_ + "/csv/" + file)) << file;
+    ExpectNear(CsvFields(ReadFile(o.out + "/" + file)), CsvFields(ReadFile(dir_ + "/csv/" + file)), 1e-3, file);
   }
   // The format is part of the plan's identity: resuming the CSV folder with bag runs keeps no job.
   ExperimentOptions other = Options("csv");
