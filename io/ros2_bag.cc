@@ -457,7 +457,11 @@ std::map<int, Eigen::Vector3d> AnchorsFromTf(const McapFile& bag, long* undecoda
 }  // namespace
 
 core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOptions& options, std::string* note) {
-  const McapFile bag = ReadMcap(path);
+  return Ros2BagLogOf(ReadMcap(path), path, options, note);
+}
+
+core::MeasurementLog Ros2BagLogOf(const McapFile& bag, const std::string& path, const BagReadOptions& options,
+                                  std::string* note) {
   internal::NodeFrameSchema schema;
   const McapChannel& frames = NodeFrameChannel(bag, path, options.topic, &schema);
   long undecodable = 0;
@@ -468,8 +472,15 @@ core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOption
     anchors = AnchorsFromTf(bag, &undecodable);
   }
   const uint64_t epoch_ns = EpochNs(bag);
+  // Seconds as the nearest double to the exact decimal "S.NNNNNNNNN", as a CSV reader parses "15.020": a
+  // product (ns * 1e-9) can be an ulp off, which moves samples across the 0.5 s STD window's edge.
   auto seconds = [&](uint64_t ns) {
-    return ns >= epoch_ns ? static_cast<double>(ns - epoch_ns) * 1e-9 : -static_cast<double>(epoch_ns - ns) * 1e-9;
+    const bool before = ns < epoch_ns;
+    const uint64_t d = before ? epoch_ns - ns : ns - epoch_ns;
+    char text[48];
+    std::snprintf(text, sizeof text, "%s%llu.%09llu", before ? "-" : "", static_cast<unsigned long long>(d / 1000000000),
+                  static_cast<unsigned long long>(d % 1000000000));
+    return std::strtod(text, nullptr);
   };
 
   // Ground truth, when the bag has it: the pose and the labels of each stamp.

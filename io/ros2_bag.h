@@ -110,6 +110,10 @@ std::optional<std::string> BagRunMetadataJson(const std::string& path);
 core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOptions& options = {},
                                     std::string* note = nullptr);
 
+// ReadRos2BagLog on a bag already read (io::ParseMcap); `path` names it in messages.
+core::MeasurementLog Ros2BagLogOf(const McapFile& bag, const std::string& path, const BagReadOptions& options = {},
+                                  std::string* note = nullptr);
+
 // What `uwbsim bag-info` prints: the file's size, profile, library, compression, message count and time
 // range, then one line per topic (type, message count, first and last time), then the metadata records'
 // names and keys, then what reading skipped. Throws as io::ReadMcap.

@@ -4,8 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <cstdlib>
+#include <iterator>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
@@ -35,6 +41,45 @@ constexpr const char* kConfig =
     "    tests: [t]\n"
     "    paper: [[NWLS, 2.79, 2.65, 1.43, null], [WLS All inputs, 2.32, 2.01, 2.03, 16.93]]\n"
     "hyperparameters: {training: office, feature_set: all, grid: [1x4x1]}\n";
+
+// Every number of `actual` within `tolerance` of `expected`'s (relative to |expected| when that is over 1),
+// everything else equal.
+void ExpectNear(const nlohmann::json& actual, const nlohmann::json& expected, double tolerance, const std::string& where) {
+  if (actual.is_number() && expected.is_number()) {
+    EXPECT_NEAR(actual.get<double>(), expected.get<double>(), tolerance * std::max(1.0, std::fabs(expected.get<double>())))
+        << where;
+  } else if (actual.is_structured() && expected.is_structured() && actual.type() == expected.type()) {
+    ASSERT_EQ(actual.size(), expected.size()) << where;
+    for (auto it = expected.begin(); it != expected.end(); ++it) {
+      const std::string key = expected.is_object() ? it.key() : std::to_string(std::distance(expected.begin(), it));
+      ExpectNear(expected.is_object() ? actual.at(it.key()) : actual.at(std::distance(expected.begin(), it)), *it,
+                 tolerance, where + "." + key);
+    }
+  } else {
+    EXPECT_EQ(actual, expected) << where;
+  }
+}
+
+// A CSV's fields as JSON (numbers where they parse as numbers), one array per line.
+nlohmann::json CsvFields(const std::string& text) {
+  nlohmann::json lines = nlohmann::json::array();
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json fields = nlohmann::json::array();
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (!cell.empty() && *end == '\0') {
+        fields.push_back(v);
+      } else {
+        fields.push_back(cell);
+      }
+    }
+    lines.push_back(fields);
+  }
+  return lines;
+}
 
 class ExperimentTest : public ::testing::Test {
  protected:
@@ -143,6 +188,36 @@ TEST_F(ExperimentTest, ShardsMergeAndResumeGiveTheUnshardedSummaryBytes) {
   EXPECT_EQ(resumed.jobs_kept, 3);
   EXPECT_EQ(resumed.jobs_run, 1);
   EXPECT_EQ(ReadFile(resumed.summary_json), whole);
+}
+
+TEST_F(ExperimentTest, McapTestRunsGiveTheCsvExperimentsTablesAndResults) {
+  const ExperimentReport csv = RunExperiment(Options("csv"));
+  const std::string bag_config = dir_ + "/bag.yaml";
+  testing::WriteFile(bag_config, std::string("runs_format: mcap\n") + kConfig);
+  ExperimentOptions o = Options("mcap");
+  o.config = bag_config;
+  const ExperimentReport bag = RunExperiment(o);
+  EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/runs/t.mcap"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/runs/t.mcap.meta.json"));
+  EXPECT_FALSE(std::filesystem::exists(o.out + "/runs/t.csv"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(o.out + "/data/office-nlos.csv")) << "training recordings stay CSV";
+  // The CSV carries the generator's range_std_m rounded to 0.1 mm; a bag carries no STD, so the classifier
+  // recomputes it at full precision from the same ranges. P(LOS), and what depends on it, then agree to
+  // about 1e-5 relative, not to the last digit; every count, label and status is the same.
+  const nlohmann::json a = nlohmann::json::parse(ReadFile(csv.summary_json));
+  const nlohmann::json b = nlohmann::json::parse(ReadFile(bag.summary_json));
+  for (const char* key : {"tables", "classifiers", "hyperparameters", "training_labels"}) {
+    ExpectNear(b[key], a[key], 1e-4, key);
+  }
+  for (const char* file : {"results/t--baseline.csv", "results/t--office-all.csv", "results/t--office-no_std.csv"}) {
+    ExpectNear(CsvFields(ReadFile(o.out + "/" + file)), CsvFields(ReadFile(dir_ + "/csv/" + file)), 1e-3, file);
+  }
+  // The format is part of the plan's identity: resuming the CSV folder with bag runs keeps no job.
+  ExperimentOptions other = Options("csv");
+  other.runs_format = DataFormat::kMcap;
+  other.resume = true;
+  EXPECT_EQ(RunExperiment(other).jobs_kept, 0);
+  EXPECT_TRUE(std::filesystem::is_regular_file(other.out + "/runs/t.mcap"));
 }
 
 TEST_F(ExperimentTest, RefusesUnknownProfilesScenesAndMixedPartials) {
