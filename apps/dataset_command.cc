@@ -44,7 +44,8 @@ void RunMerge(const pipeline::MergeOptions& options) {
 
 const std::vector<std::pair<std::string, pipeline::DataFormat>>& RunFormatNames() {
   static const std::vector<std::pair<std::string, pipeline::DataFormat>> names = {
-      {"csv", pipeline::DataFormat::kCsv}, {"mcap", pipeline::DataFormat::kMcap}};
+      {pipeline::DataFormatName(pipeline::DataFormat::kCsv), pipeline::DataFormat::kCsv},
+      {pipeline::DataFormatName(pipeline::DataFormat::kMcap), pipeline::DataFormat::kMcap}};
   return names;
 }
 

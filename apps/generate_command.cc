@@ -12,9 +12,11 @@
 namespace uwb::apps {
 namespace {
 
+// Named as the run metadata's data_format names them (pipeline::DataFormatName).
 const std::vector<std::pair<std::string, pipeline::DataFormat>> kFormats = {
-    {"csv", pipeline::DataFormat::kCsv}, {"linktrack", pipeline::DataFormat::kLinkTrack},
-    {"mcap", pipeline::DataFormat::kMcap}};
+    {pipeline::DataFormatName(pipeline::DataFormat::kCsv), pipeline::DataFormat::kCsv},
+    {pipeline::DataFormatName(pipeline::DataFormat::kLinkTrack), pipeline::DataFormat::kLinkTrack},
+    {pipeline::DataFormatName(pipeline::DataFormat::kMcap), pipeline::DataFormat::kMcap}};
 const std::vector<std::pair<std::string, pipeline::TagPositionMode>> kTagPositionModes = {
     {"nwls", pipeline::TagPositionMode::kNwls}, {"zero", pipeline::TagPositionMode::kZero}};
 
