@@ -162,6 +162,14 @@ void AddTrainCommand(CLI::App& app) {
                   "early stopping: stop after N epochs without a better validation loss and keep the best (0 = off)")
       ->check(IntegerIn(0, model::kMaxEpochs))
       ->capture_default_str();
+  static const std::vector<std::pair<std::string, model::ClassBalance>> kBalanceNames = {
+      {model::ClassBalanceName(model::ClassBalance::kNone), model::ClassBalance::kNone},
+      {model::ClassBalanceName(model::ClassBalance::kClasses), model::ClassBalance::kClasses}};
+  cmd->add_option("--balance", job.train.balance,
+                  "class weights of the loss: none (the data's LOS/NLOS share is the model's prior) or classes\n"
+                  "(LOS and NLOS weigh alike; recommended for synthetic data, whose share is the layout's)")
+      ->transform(EnumNames(kBalanceNames))
+      ->default_str(model::ClassBalanceName(job.train.balance));
   cmd->add_option("--std-window", job.features.std_window_s, "STD feature window, seconds (stored in the model)")
       ->check(NumberIn(0.0, 3600.0, Lower::kOpen))
       ->capture_default_str();

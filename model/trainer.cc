@@ -72,7 +72,18 @@ std::string TrainOptions::Describe() const {
   std::ostringstream s;
   s << "hidden=" << FormatHidden(hidden) << " epochs=" << epochs << " batch=" << batch << " lr=" << lr
     << " seed=" << seed << " val=" << val_fraction << " patience=" << early_stop_patience << " threads=" << threads;
+  if (balance != ClassBalance::kNone) s << " balance=" << ClassBalanceName(balance);
   return s.str();
+}
+
+const char* ClassBalanceName(ClassBalance b) {
+  switch (b) {
+    case ClassBalance::kNone:
+      return "none";
+    case ClassBalance::kClasses:
+      return "classes";
+  }
+  return "none";
 }
 
 long ParameterCount(int inputs, const std::vector<int>& hidden) {
@@ -415,6 +426,19 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   const int max_chunk = (std::min(options.batch, static_cast<int>(train.size())) + chunks - 1) / chunks;
   std::vector<FloatBuffer> xb(workers, FloatBuffer(static_cast<size_t>(max_chunk) * d));
   std::vector<FloatBuffer> yb(workers, FloatBuffer(max_chunk));
+  // Class weights of the loss (ClassBalance), from the training split's class counts; 1 and 1 unbalanced.
+  float weight_los = 1.0f, weight_nlos = 1.0f;
+  const bool weighted = options.balance == ClassBalance::kClasses;
+  if (weighted) {
+    long los = 0;
+    for (int i : train) los += y[i] > 0.5f;
+    const double n_train = static_cast<double>(train.size());
+    if (los > 0) weight_los = static_cast<float>(n_train / (2.0 * static_cast<double>(los)));
+    if (los < static_cast<long>(train.size())) {
+      weight_nlos = static_cast<float>(n_train / (2.0 * static_cast<double>(static_cast<long>(train.size()) - los)));
+    }
+  }
+  std::vector<FloatBuffer> wb(weighted ? workers : 0, FloatBuffer(max_chunk));
   std::vector<double> loss_part(chunks);
   // Adam is element-wise, so its slices may go to any thread.
   constexpr int kAdamSlices = 16;
@@ -462,9 +486,10 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
             std::copy_n(x.data.data() + static_cast<size_t>(order[i]) * d, d,
                         xb[t].data() + static_cast<size_t>(i - lo) * d);
             yb[t][i - lo] = y[order[i]];
+            if (weighted) wb[t][i - lo] = y[order[i]] > 0.5f ? weight_los : weight_nlos;
           }
           loss_part[k] = kernels::ForwardBackward(sizes, offsets, params, xb[t].data(), yb[t].data(), hi - lo, scale,
-                                                  grads[k].data(), &ws[t]);
+                                                  grads[k].data(), &ws[t], weighted ? wb[t].data() : nullptr);
         }
       });
       // Phase 2: sum the buffers in order 0..chunks-1 and apply Adam, by parameter slice (boundaries on
@@ -499,7 +524,7 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
       for (size_t k = 0; k < val.size(); ++k) {
         const double q = std::clamp(static_cast<double>(pv[k]), 1e-7, 1.0 - 1e-7);
         const float label = y[val[k]];
-        vl -= label > 0.5f ? std::log(q) : std::log(1.0 - q);
+        vl -= label > 0.5f ? weight_los * std::log(q) : weight_nlos * std::log(1.0 - q);
         correct += (pv[k] >= 0.5f) == (label > 0.5f);
       }
       s.val_loss = vl / val.size();

@@ -28,6 +28,15 @@ inline constexpr int kMaxHiddenWidth = 4096;
 inline constexpr int kMaxEpochs = 100000;
 inline constexpr int kMaxBatch = 1000000;
 
+// How the training loss weighs the two classes.
+enum class ClassBalance {
+  kNone,     // every row weighs 1: the model learns the training data's LOS/NLOS share as its prior
+  kClasses,  // LOS and NLOS rows each weigh n / (2 n_class) on the training split: both classes count alike,
+             // so the prior a model learns is 1/2 and not the share a scene's anchor layout happens to give
+};
+// "none" | "classes".
+const char* ClassBalanceName(ClassBalance b);
+
 struct TrainOptions {
   std::vector<int> hidden = {100, 100, 100};  // paper's best: 10 layers of 300
   int epochs = 20;                             // paper's best: 300
@@ -43,10 +52,12 @@ struct TrainOptions {
   // Threads that run those slices (0 = `threads`). Not part of the determinism key: any count gives the
   // same bytes, so a caller training two models at once can give each one worker (pipeline experiment --jobs).
   int workers = 0;
+  ClassBalance balance = ClassBalance::kNone;  // class weights of the loss (training and validation)
 
   // hidden: at most kMaxHiddenLayers layers of 1..kMaxHiddenWidth; epochs 1..kMaxEpochs; batch 1..kMaxBatch; ...
   bool IsValid(std::string* why) const;
-  // "hidden=3x100 epochs=20 batch=64 lr=0.001 seed=1 val=0.2 patience=0 threads=2", stored in models.
+  // "hidden=3x100 epochs=20 batch=64 lr=0.001 seed=1 val=0.2 patience=0 threads=2", stored in models;
+  // " balance=classes" follows when balance is not kNone (so unbalanced models keep their bytes).
   std::string Describe() const;
 };
 

@@ -88,7 +88,8 @@ void ForwardLogits(const std::vector<int>& sizes, const std::vector<size_t>& off
 }
 
 double ForwardBackward(const std::vector<int>& sizes, const std::vector<size_t>& offsets, const float* params,
-                       const float* x, const float* y, int n, float loss_scale, float* grads, Workspace* ws_outer) {
+                       const float* x, const float* y, int n, float loss_scale, float* grads, Workspace* ws_outer,
+                       const float* weights) {
   const int layers = static_cast<int>(sizes.size()) - 1;
   const size_t total = offsets[layers - 1] + static_cast<size_t>(sizes[layers]) * sizes[layers - 1] + sizes[layers];
   if (n == 0) {
@@ -104,9 +105,15 @@ double ForwardBackward(const std::vector<int>& sizes, const std::vector<size_t>&
   ws->dz.resize(1, n);
   for (int i = 0; i < n; ++i) {
     const float z = ws->z_out(0, i);
-    loss += std::max(z, 0.0f) - z * y[i] + std::log1p(std::exp(-std::fabs(z)));
+    const float bce = std::max(z, 0.0f) - z * y[i] + std::log1p(std::exp(-std::fabs(z)));
     const float p = 1.0f / (1.0f + std::exp(-z));
-    ws->dz(0, i) = (p - y[i]) * loss_scale;
+    if (weights == nullptr) {
+      loss += bce;
+      ws->dz(0, i) = (p - y[i]) * loss_scale;
+    } else {
+      loss += weights[i] * bce;
+      ws->dz(0, i) = (p - y[i]) * (weights[i] * loss_scale);
+    }
   }
   for (int l = layers - 1; l >= 0; --l) {
     MapRowMat dw(grads + offsets[l], sizes[l + 1], sizes[l]);

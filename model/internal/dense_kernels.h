@@ -30,10 +30,13 @@ void ForwardLogits(const std::vector<int>& sizes, const std::vector<size_t>& off
                    const float* x, int n, float* logits, Workspace* ws);
 
 // Forward and backward pass with binary cross-entropy on the output logit for n samples with labels y
-// (1 LOS, 0 NLOS). Writes d(loss_scale * sum_i bce_i)/d(params) into grads (size of params; overwritten,
-// zero when n == 0) and returns sum_i bce_i (unscaled), computed in a numerically stable form.
+// (1 LOS, 0 NLOS). Writes d(loss_scale * sum_i w_i bce_i)/d(params) into grads (size of params; overwritten,
+// zero when n == 0) and returns sum_i w_i bce_i (unscaled), computed in a numerically stable form. The
+// per-sample weights w_i come from `weights` (n floats), or are all 1 when it is null (the same arithmetic
+// as before weights existed, so unweighted models keep their bytes).
 double ForwardBackward(const std::vector<int>& sizes, const std::vector<size_t>& offsets, const float* params,
-                       const float* x, const float* y, int n, float loss_scale, float* grads, Workspace* ws);
+                       const float* x, const float* y, int n, float loss_scale, float* grads, Workspace* ws,
+                       const float* weights = nullptr);
 
 // One Adam step on params[begin, end): g = sum of the `num_grads` gradient buffers in order 0..k-1
 // (a fixed order, so results depend only on the number of buffers), then the usual moment updates with

@@ -45,6 +45,22 @@ TEST_F(ModelCli, TrainTwiceGivesTheSameBytesAndClassifyAddsPLos) {
   EXPECT_EQ(std::count(p.begin(), p.end(), '\n'), 901);
 }
 
+// --balance classes is recorded in the model's train_options and changes the model; --balance none is the
+// default's bytes.
+TEST_F(ModelCli, BalanceClassesIsRecordedAndNoneIsTheDefault) {
+  std::string out;
+  const std::string train = "train --data " + dir_ + "/train.csv --features rx,fp,rssd --hidden 1x8 --epochs 2 --out ";
+  ASSERT_EQ(Run(train + dir_ + "/plain.uwbmodel", &out), 0) << out;
+  ASSERT_EQ(Run(train + dir_ + "/none.uwbmodel --balance none", &out), 0) << out;
+  ASSERT_EQ(Run(train + dir_ + "/classes.uwbmodel --balance classes", &out), 0) << out;
+  const std::string plain = uwb::testing::ReadFile(dir_ + "/plain.uwbmodel");
+  const std::string classes = uwb::testing::ReadFile(dir_ + "/classes.uwbmodel");
+  EXPECT_EQ(uwb::testing::ReadFile(dir_ + "/none.uwbmodel"), plain);
+  EXPECT_EQ(plain.find("balance="), std::string::npos);
+  EXPECT_NE(classes.find(" threads=2 balance=classes\n"), std::string::npos) << classes.substr(0, 600);
+  EXPECT_NE(classes, plain);
+}
+
 TEST_F(ModelCli, FeaturesPrintsSpearmanTableAndWritesCsv) {
   std::string out;
   ASSERT_EQ(Run("features --data " + dir_ + "/train.csv --out " + dir_ + "/s.csv", &out), 0) << out;
@@ -64,6 +80,8 @@ TEST_F(ModelCli, BadInputExitsTwoWithOneLineNamingTheProblem) {
        "feature 'std' needs column 'range_std_m'"},
       {"train --data " + dir_ + "/train.csv --features rx,snr --out " + dir_ + "/x.uwbmodel", "unknown feature 'snr'"},
       {"train --data " + dir_ + "/train.csv --hidden 10x --out " + dir_ + "/x.uwbmodel", "--hidden"},
+      {"train --data " + dir_ + "/train.csv --balance even --out " + dir_ + "/x.uwbmodel",
+       "--balance: expected none or classes, got 'even'"},
       {"features --data " + dir_ + "/ewine_like.csv", "needs column 'true_range_m'"},
       {"classify --model " + dir_ + "/missing.uwbmodel --data " + dir_ + "/train.csv --out " + dir_ + "/p.csv",
        "cannot open model file"},

@@ -97,6 +97,33 @@ TEST(Mlp, LossScaleScalesGradientsAndEmptyChunkGivesZero) {
   for (float g : g2) EXPECT_EQ(g, 0.0f);
 }
 
+// Per-sample weights: weight w on a sample scales its loss and its gradient by w; all-ones weights give
+// exactly the unweighted bytes (the path unbalanced training keeps).
+TEST(Mlp, SampleWeightsScaleEachSamplesLossAndGradient) {
+  Mlp mlp(2, {3});
+  mlp.InitHe(4);
+  const std::vector<float> x = {0.5f, -1.0f, 2.0f, 0.1f}, y = {1, 0};
+  kernels::Workspace ws;
+  const size_t p = mlp.params().size();
+  std::vector<float> plain(p), ones(p), first(p), second(p), weighted(p);
+  const double loss = kernels::ForwardBackward(mlp.sizes(), Offsets(mlp), mlp.params().data(), x.data(), y.data(),
+                                               2, 1.0f, plain.data(), &ws);
+  const std::vector<float> w1 = {1.0f, 1.0f}, w = {3.0f, 0.25f};
+  EXPECT_EQ(kernels::ForwardBackward(mlp.sizes(), Offsets(mlp), mlp.params().data(), x.data(), y.data(), 2, 1.0f,
+                                     ones.data(), &ws, w1.data()),
+            loss);
+  EXPECT_EQ(ones, plain);
+  // Each sample alone, then the weighted pair: the gradient is 3 * g(first) + 0.25 * g(second).
+  const double l1 = kernels::ForwardBackward(mlp.sizes(), Offsets(mlp), mlp.params().data(), x.data(), y.data(), 1,
+                                             1.0f, first.data(), &ws);
+  const double l2 = kernels::ForwardBackward(mlp.sizes(), Offsets(mlp), mlp.params().data(), x.data() + 2,
+                                             y.data() + 1, 1, 1.0f, second.data(), &ws);
+  const double lw = kernels::ForwardBackward(mlp.sizes(), Offsets(mlp), mlp.params().data(), x.data(), y.data(), 2,
+                                             1.0f, weighted.data(), &ws, w.data());
+  EXPECT_NEAR(lw, 3.0 * l1 + 0.25 * l2, 1e-5);
+  for (size_t i = 0; i < p; ++i) EXPECT_NEAR(weighted[i], 3.0f * first[i] + 0.25f * second[i], 1e-5f) << i;
+}
+
 // Two Gaussian blobs either side of x0 + x1 = 0.
 void Blobs(int n, uint64_t seed, FeatureMatrix* x, std::vector<float>* y) {
   std::mt19937_64 rng(seed);
@@ -135,6 +162,54 @@ TEST(Trainer, TinyMlpLearnsASeparableProblem) {
   int correct = 0;
   for (int i = 0; i < x.rows; ++i) correct += (p[i] >= 0.5f) == (y[i] > 0.5f);
   EXPECT_GT(correct, 0.97 * x.rows);
+}
+
+// ClassBalance::kClasses: on a 9:1 training set of overlapping classes an unweighted model learns the 9:1
+// prior and calls most minority rows the majority class; weighted, it recalls the minority class far
+// better on a balanced test set (its prior is 1/2). Describe records the choice, only when it is made.
+TEST(Trainer, BalancedClassesLearnAnEvenPriorFromAnImbalancedSet) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  auto make = [&](int n, int minority_every, FeatureMatrix* x, std::vector<float>* y) {
+    x->rows = n;
+    x->cols = 1;
+    x->data.resize(n);
+    y->resize(n);
+    for (int i = 0; i < n; ++i) {
+      const bool minority = i % minority_every == 0;  // label 0 (NLOS) is the minority
+      (*y)[i] = minority ? 0.0f : 1.0f;
+      x->data[i] = (minority ? -1.0f : 1.0f) + normal(rng);  // classes overlap: the prior matters
+    }
+  };
+  FeatureMatrix x, test;
+  std::vector<float> y, test_y;
+  make(4000, 10, &x, &y);
+  make(4000, 2, &test, &test_y);
+  const RowSplit split = SplitRows(x.rows, 0.2, 1);
+  TrainOptions options;
+  options.hidden = {8};
+  options.epochs = 6;
+  options.batch = 32;
+  options.lr = 3e-3;
+  auto minority_recall = [&](const Mlp& mlp) {
+    std::vector<float> p(test.rows);
+    mlp.Predict(test.data.data(), test.rows, p.data());
+    int hit = 0, n = 0;
+    for (int i = 0; i < test.rows; ++i) {
+      if (test_y[i] > 0.5f) continue;
+      ++n;
+      hit += p[i] < 0.5f;
+    }
+    return static_cast<double>(hit) / n;
+  };
+  const double plain = minority_recall(TrainMlp(x, y, split.train, split.val, options, nullptr, nullptr));
+  EXPECT_EQ(options.Describe().find("balance"), std::string::npos) << options.Describe();
+  options.balance = ClassBalance::kClasses;
+  const double balanced = minority_recall(TrainMlp(x, y, split.train, split.val, options, nullptr, nullptr));
+  // Bayes: with a 9:1 prior the boundary sits at x = -1.10 (minority recall 0.46); with 1:1 at x = 0 (0.84).
+  EXPECT_LT(plain, 0.65);
+  EXPECT_GT(balanced, 0.75);
+  EXPECT_NE(options.Describe().find(" balance=classes"), std::string::npos) << options.Describe();
 }
 
 TEST(Trainer, SameSeedAndThreadsGiveIdenticalBytesOtherSeedDiffers) {
