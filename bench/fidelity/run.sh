@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Fidelity bench (issue 10, item 5): does synthetic training data transfer to a real site?
 # Builds the recommended dataset (scenes/recipes/training.yaml: no real rows, no real distances), trains
-# uwbsim's own MLP on it (rx, fp, rssd; 3x100, 10 epochs) and scores it on every eWINE row. The same for
-# variants of the recipe: with --randomize, and with each physics change switched off (the ablation).
+# uwbsim's own MLP on it (3x100, 10 epochs) and scores it on every eWINE row, three ways: the paper's power
+# features (rx, fp, rssd) unweighted, the same with `--balance classes`, and the range-compensated ones
+# (fp_rel, rx_rel, rssd) with `--balance classes` (the recommended training). The same for variants of the
+# recipe: with --randomize, and with each physics change switched off (the ablation). A reference row
+# trains on the channel model alone sampled at eWINE's own distances and classes (channel_dump): the most
+# a scene mix could give with this channel model.
 # Then the per-bin side-by-side table and the Hanyang LOS error span (bench/calibration/scene_fidelity.py)
 # and the Spearman signs of paper Fig. 3 on the generated data (`uwbsim features`).
 # Usage: bench/fidelity/run.sh [BUILD_DIR] [OUT_DIR]        (defaults: build, /tmp/uwbsim_fidelity)
@@ -23,8 +27,18 @@ variants=(
   "no diffraction|false|{diffraction: 0}"
 )
 
-echo "| training data | rows | accuracy on all eWINE rows | ROC AUC |"
-echo "|---|---|---|---|"
+# Trains a model on $1 (data) with features $2 and balance $3 into $4, classifies eWINE: "accuracy auc".
+score() {
+  "$B" train --data "$1" --features "$2" --balance "$3" --hidden 3x100 --epochs 10 --out "$4" > "$4.train.log" 2>&1
+  local out
+  out=$("$B" classify --model "$4" --data "$DATA/ewine_features.csv" --out "$O/ewine_p.csv" 2>/dev/null)
+  echo "$(awk '/accuracy/ {print $2}' <<< "$out") $(awk '/ROC AUC/ {print $3}' <<< "$out")"
+}
+
+echo "Accuracy (ROC AUC) on all 37,573 eWINE rows:"
+echo
+echo "| training data | rows | rx,fp,rssd | rx,fp,rssd, --balance classes | fp_rel,rx_rel,rssd, --balance classes |"
+echo "|---|---|---|---|---|"
 for v in "${variants[@]}"; do
   IFS='|' read -r name randomize sets <<< "$v"
   slug=$(echo "$name" | tr -c 'a-z0-9' '_')
@@ -38,12 +52,22 @@ for v in "${variants[@]}"; do
     echo "| $name | (refused: $(tail -1 "$O/$slug.log")) | | |"
     continue
   fi
-  "$B" train --data "$O/$slug" --features rx,fp,rssd --hidden 3x100 --epochs 10 --out "$O/$slug.uwbmodel" \
-    > "$O/$slug.train.log" 2>&1
-  rows=$(grep -o "data: [0-9]* rows" "$O/$slug.train.log" | grep -o "[0-9]*" | head -1)
-  out=$("$B" classify --model "$O/$slug.uwbmodel" --data "$DATA/ewine_features.csv" --out "$O/ewine_p.csv" 2>/dev/null)
-  echo "| $name | $rows | $(awk '/accuracy/ {print $2}' <<< "$out") | $(awk '/ROC AUC/ {print $3}' <<< "$out") |"
+  read -r a1 u1 <<< "$(score "$O/$slug" rx,fp,rssd none "$O/$slug.uwbmodel")"
+  read -r a2 u2 <<< "$(score "$O/$slug" rx,fp,rssd classes "$O/$slug.balanced.uwbmodel")"
+  read -r a3 u3 <<< "$(score "$O/$slug" fp_rel,rx_rel,rssd classes "$O/$slug.compensated.uwbmodel")"
+  rows=$(grep -o "data: [0-9]* rows" "$O/$slug.uwbmodel.train.log" | grep -o "[0-9]*" | head -1)
+  echo "| $name | $rows | $a1 ($u1) | $a2 ($u2) | $a3 ($u3) |"
 done
+DUMP="$(dirname "$B")/../bench/calibration/channel_dump"
+if [[ -x "$DUMP" ]]; then
+  "$DUMP" --ewine "$DATA/ewine_features.csv" --out "$O/channel_at_ewine.csv" --reps 2 --seed 1 > /dev/null 2>&1
+  read -r a1 u1 <<< "$(score "$O/channel_at_ewine.csv" rx,fp,rssd none "$O/channel.uwbmodel")"
+  read -r a2 u2 <<< "$(score "$O/channel_at_ewine.csv" rx,fp,rssd classes "$O/channel.balanced.uwbmodel")"
+  read -r a3 u3 <<< "$(score "$O/channel_at_ewine.csv" fp_rel,rx_rel,rssd classes "$O/channel.compensated.uwbmodel")"
+  echo "| reference: the channel model alone at eWINE's distances and classes | $(($(wc -l < "$O/channel_at_ewine.csv") - 1)) | $a1 ($u1) | $a2 ($u2) | $a3 ($u3) |"
+else
+  echo "| reference: the channel model alone at eWINE's distances (build the channel_dump target) | | | | |"
+fi
 
 echo
 echo "Per range bin, the recommended dataset against eWINE and Hanyang:"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Cross-site transfer of the NLOS classifier (issue 10, item 6): train on one scene's LOS and NLOS
 # recordings, classify every other scene's `test` run, for the paper's features and the range-compensated
-# ones. Prints a Markdown table: accuracy, LOS recall, ROC AUC and the majority-class share per test run.
+# ones, each trained unweighted and with `--balance classes`. Prints a Markdown table: accuracy, LOS recall,
+# ROC AUC and the majority-class share per test run.
 # Usage: bench/transfer/run.sh [BUILD_DIR] [OUT_DIR]     (defaults: build, /tmp/uwbsim_transfer)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -23,15 +24,16 @@ for tl in "${tests[@]}"; do
   "$B" generate --scene "$scene" --anchors "$layout" --trajectory test --seed 2 --quiet --out "$O/test_${scene}_$layout.csv"
 done
 
-echo "| train | features | test | accuracy | LOS recall | ROC AUC | majority class |"
-echo "|---|---|---|---|---|---|---|"
+echo "| train | features | balance | test | accuracy | LOS recall | ROC AUC | majority class |"
+echo "|---|---|---|---|---|---|---|---|"
 for scene in office lobby; do
   for set in paper compensated; do
+   for balance in none classes; do
     features=$PAPER
     [[ $set == compensated ]] && features=$COMPENSATED
-    model="$O/${scene}_$set.uwbmodel"
+    model="$O/${scene}_${set}_$balance.uwbmodel"
     "$B" train --data "$O/${scene}_train_los.csv,$O/${scene}_train_nlos.csv" --features "$features" --hidden 3x100 \
-      --epochs 10 --out "$model" > /dev/null 2>&1
+      --epochs 10 --balance "$balance" --out "$model" > /dev/null 2>&1
     for tl in "${tests[@]}"; do
       read -r tscene layout <<< "$tl"
       data="$O/test_${tscene}_$layout.csv"
@@ -41,7 +43,8 @@ for scene in office lobby; do
       auc=$(awk '/ROC AUC/ {print $3}' <<< "$out")
       # Share of the more frequent label (column 8 of the measurement CSV is los).
       major=$(awk -F, 'NR > 1 {n++; los += $8} END {p = los / n; printf "%.3f", (p > 0.5 ? p : 1 - p)}' "$data")
-      echo "| $scene | $set ($features) | $tscene $layout | $acc | $recall | $auc | $major |"
+      echo "| $scene | $set ($features) | $balance | $tscene $layout | $acc | $recall | $auc | $major |"
     done
+   done
   done
 done

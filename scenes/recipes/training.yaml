@@ -1,5 +1,6 @@
 # The training set we recommend for the NLOS classifier (`uwbsim dataset --recipe scenes/recipes/training.yaml
-# --out data/training`, then `uwbsim train --data data/training`). Format: scenes/recipes/README.md.
+# --out data/training`, then `uwbsim train --data data/training --features fp_rel,rx_rel,rssd,std_dt
+# --balance classes`: the recipe's 68 % LOS share is its layouts', not a site's). Format: scenes/recipes/README.md.
 #
 # Why this mix: a classifier trained on one site learns that site's ranges and powers (issue 10: an
 # office-only model calls the corridor's long LOS ranges NLOS). So every built-in scene is in, each with
