@@ -18,6 +18,7 @@ packages=(
   # /etc/slurm/slurm.conf exists (the packages install none).
   slurm-wlm munge
   python3 python3-numpy
+  python3-rosidl  # ROS 2's IDL parser (Debian 12 has it, not ROS 2): tests/mcap_js/rosidl_test.sh reads bags' definitions
 )
 if [[ "${1:-}" == "--with-bench" ]]; then
   packages+=(python3-torch python3-scipy python3-sklearn)

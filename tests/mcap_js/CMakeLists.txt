@@ -10,3 +10,8 @@ add_test(NAME mcap_js_uwbsim_bags
                  "${CMAKE_CURRENT_BINARY_DIR}/node" "${CMAKE_CURRENT_BINARY_DIR}/uwbsim_bags")
 # Both install into the same node folder: one at a time.
 set_tests_properties(mcap_js_self_test mcap_js_uwbsim_bags PROPERTIES RESOURCE_LOCK mcap_js_node)
+# The bag's message definitions through ROS 2's own IDL parser (rosidl_test.sh says what it checks).
+add_test(NAME mcap_js_rosidl_definitions
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/rosidl_test.sh" "${CMAKE_BINARY_DIR}/apps/uwbsim"
+                 "${CMAKE_CURRENT_BINARY_DIR}/node" "${CMAKE_CURRENT_BINARY_DIR}/rosidl")
+set_tests_properties(mcap_js_rosidl_definitions PROPERTIES RESOURCE_LOCK mcap_js_node)

@@ -15,12 +15,11 @@
 //   - every message's log_time == publish_time == its header stamp, and a tick's time is
 //     epoch + round(t_s * 1e9) ns within 1 us (the CSV prints t_s with few decimals).
 // Prints one summary line; exits 1 naming the first mismatch.
-import { open } from "node:fs/promises";
 import { parse } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 import { McapIndexedReader } from "@mcap/core";
 import {
-  CONDITION_CODES, DEFAULT_PACKAGE, Failure, TOPICS, WORLD_FRAME, decompressHandlers, main, parseArgs,
+  CONDITION_CODES, DEFAULT_PACKAGE, Failure, TOPICS, WORLD_FRAME, decompressHandlers, fileReadable, main, parseArgs,
   parseEpochNs, readTicks, tickTimeNs,
 } from "./common.mjs";
 
@@ -29,21 +28,6 @@ const RANGE_TOLERANCE_M = 0.001;
 const RSSI_TOLERANCE_DB = 0.5;
 const YAW_TOLERANCE_RAD = 0.001;
 const TIME_TOLERANCE_NS = 1000n;
-
-// An IReadable over a file handle.
-async function fileReadable(path) {
-  const handle = await open(path, "r");
-  const { size } = await handle.stat();
-  return {
-    handle,
-    size: async () => BigInt(size),
-    read: async (offset, length) => {
-      const buffer = new Uint8Array(Number(length));
-      await handle.read(buffer, 0, buffer.length, Number(offset));
-      return buffer;
-    },
-  };
-}
 
 function expect(condition, message) {
   if (!condition) throw new Failure(message);

@@ -1,6 +1,7 @@
 // What check_bag.mjs and write_bag.mjs share: flags, uwbsim's measurement CSV grouped into ticks, the
 // tick-time rule, the bag's topics, and the decompressors/compressors of MCAP chunks.
 import { readFileSync } from "node:fs";
+import { open } from "node:fs/promises";
 import zstd from "@foxglove/wasm-zstd";
 import lz4 from "lz4js";
 
@@ -110,4 +111,19 @@ export async function main(program, body) {
     console.error(`${program}: ${String(error.message ?? error).replace(/\s*\n\s*/g, " ")}`);
     process.exit(1);
   }
+}
+
+// An IReadable over a file handle.
+export async function fileReadable(path) {
+  const handle = await open(path, "r");
+  const { size } = await handle.stat();
+  return {
+    handle,
+    size: async () => BigInt(size),
+    read: async (offset, length) => {
+      const buffer = new Uint8Array(Number(length));
+      await handle.read(buffer, 0, buffer.length, Number(offset));
+      return buffer;
+    },
+  };
 }
