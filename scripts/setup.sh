@@ -18,7 +18,13 @@ packages=(
   # /etc/slurm/slurm.conf exists (the packages install none).
   slurm-wlm munge
   python3 python3-numpy
-  python3-rosidl  # ROS 2's IDL parser (Debian 12 has it, not ROS 2): tests/mcap_js/rosidl_test.sh reads bags' definitions
+  # ROS 2's build tools and IDL generators, which Debian 12 packages without ROS 2 itself: tests/mcap_js/
+  # rosidl_test.sh parses bags' definitions with python3-rosidl; tests/ros2/colcon_build_test.sh builds
+  # io/ros2/uwbsim_msgs with colcon, ament_cmake and the C/C++ generators of rosidl-core.
+  python3-rosidl rosidl-core ament-cmake python3-ament-package
+  colcon python3-colcon-cmake python3-colcon-ros python3-colcon-recursive-crawl python3-colcon-package-selection
+  python3-colcon-library-path python3-colcon-bash python3-colcon-output python3-colcon-parallel-executor
+  python3-colcon-package-information
 )
 if [[ "${1:-}" == "--with-bench" ]]; then
   packages+=(python3-torch python3-scipy python3-sklearn)

@@ -15,6 +15,7 @@ add_subdirectory(pipeline)
 add_subdirectory(apps)
 add_subdirectory(sharding)
 add_subdirectory(mcap_js)
+add_subdirectory(ros2)
 
 # The include arrows between modules (STYLE.md's layering), checked on this tree, and the checker itself
 # checked on fixture trees that break each rule (so a checker that always passes would fail here).

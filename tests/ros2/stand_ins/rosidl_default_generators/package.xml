@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>rosidl_default_generators</name><version>0.0.0</version><description>stand-in, tests/ros2/stand_ins/README.md</description>
+  <maintainer email="x@example.com">x</maintainer><license>none</license>
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <export><build_type>ament_cmake</build_type></export>
+</package>

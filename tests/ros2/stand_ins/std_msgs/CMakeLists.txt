@@ -1,0 +1,8 @@
+# A stand-in for ROS 2's std_msgs (README.md here): only what uwbsim_msgs uses.
+cmake_minimum_required(VERSION 3.8)
+project(std_msgs)
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(builtin_interfaces REQUIRED)
+rosidl_generate_interfaces(${PROJECT_NAME} "msg/Header.msg" DEPENDENCIES builtin_interfaces)
+ament_package()
