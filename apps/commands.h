@@ -71,6 +71,10 @@ void SetSeedFlag(const std::string& text, const char* flag, uint64_t* value);
 constexpr double kMaxDurationS = 86400.0;
 constexpr double kMaxRateHz = 10000.0;
 
+// The help of a --scene flag: "Built-in scene (office, lobby, corridor, apartment) or a scene YAML file",
+// the names from sim::BuiltInSceneNames.
+std::string SceneFlagHelp();
+
 // --duration in [0, kMaxDurationS] and --rate in (0, kMaxRateHz], bound to a struct's fields (defaults shown).
 void AddDurationAndRateFlags(CLI::App* cmd, double* duration_s, double* rate_hz, const std::string& duration_help,
                              const std::string& rate_help);

@@ -69,7 +69,7 @@ void AddCoverageCommand(CLI::App& app) {
       "  uwbsim coverage --scene office --anchors default --model m.uwbmodel --out results/coverage\n"
       "  uwbsim coverage --scene corridor --anchors 5,9 --model m.uwbmodel --grid 0.25\n"
       "  uwbsim coverage --scene office --anchors default,scenes/layouts/office_ceiling_6.yaml --model m.uwbmodel");
-  cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--scene", o.scene, SceneFlagHelp())->required();
   cmd->add_option("--anchors", args->anchors,
                   "Layout(s), comma-separated: layouts of the scene or anchors files (scenes/README.md), drawn side by side")
       ->required();

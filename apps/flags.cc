@@ -8,6 +8,7 @@
 #include "apps/commands.h"
 #include "core/error.h"
 #include "core/text.h"
+#include "sim/scene.h"
 
 namespace uwb::apps {
 namespace {
@@ -67,6 +68,12 @@ CLI::Validator Checked(Check check, const std::string& range) {
 }
 
 }  // namespace
+
+std::string SceneFlagHelp() {
+  std::string names;
+  for (const std::string& n : sim::BuiltInSceneNames()) names += (names.empty() ? "" : ", ") + n;
+  return "Built-in scene (" + names + ") or a scene YAML file";
+}
 
 CLI::Validator FiniteNumber() {
   return Checked(

@@ -50,7 +50,7 @@ void AddGenerateCommand(CLI::App& app) {
       "  uwbsim generate --scene office --trajectory train_los --duration 300 --out office_los.csv\n"
       "  uwbsim generate --scene corridor --anchors 9 --seed 3 --set nlos_bias_scale=2 --out corridor_9.csv\n"
       "  uwbsim generate --scene lobby --format linktrack --out lobby.bin");
-  cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--scene", o.scene, SceneFlagHelp())->required();
   cmd->add_option("--anchors", o.layout, "Anchor layout name (default: the scene's default_layout)");
   cmd->add_option("--trajectory", o.trajectory, "Trajectory name (default: the scene's default_trajectory)");
   AddDurationAndRateFlags(cmd, &o.duration_s, &o.rate_hz, "Seconds to simulate; 0 = one lap of the trajectory",

@@ -95,7 +95,7 @@ void AddLayoutCheckCommand(CLI::App& app) {
       "      --baseline baseline.json --max-regression-pct 10\n"
       "  parallel uwbsim layout-check --scene office --anchors default --model m.uwbmodel --seeds 6 --out part{} \\\n"
       "      --shard {}/3 ::: 1 2 3 && uwbsim merge part1 part2 part3 --out results/layout-check");
-  cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--scene", o.scene, SceneFlagHelp())->required();
   cmd->add_option("--anchors", o.layout, "A layout of the scene (e.g. default; the corridor's 5, 8, 9)");
   cmd->add_option("--anchors-file", o.anchors_file,
                   "A planned layout: YAML with anchor_layouts: {name: [{id, position}, ...]} (scenes/README.md)");

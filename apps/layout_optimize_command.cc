@@ -85,7 +85,7 @@ void AddLayoutOptimizeCommand(CLI::App& app) {
       "      --model m.uwbmodel --out corridor_5.yaml && uwbsim layout-check --scene corridor --anchors-file corridor_5.yaml ...\n"
       "  parallel uwbsim layout-optimize --scene corridor --mounts M.yaml --count 5 --model m.uwbmodel --shard {}/2 \\\n"
       "      --out part{}.uwbcells ::: 1 2 && uwbsim layout-optimize ... --cells part1.uwbcells,part2.uwbcells --out c5.yaml");
-  cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--scene", o.scene, SceneFlagHelp())->required();
   cmd->add_option("--mounts", o.mounts, "Candidate mounts YAML (mounts: and/or segments:)")->required();
   cmd->add_option("--count", args->count, "Anchors to place (>= 3)")->required()->type_name("N");
   cmd->add_option("--objective", o.objective, "p95, mean or availability (default: p95)")

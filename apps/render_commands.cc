@@ -101,7 +101,7 @@ void AddRenderCommand(CLI::App& app) {
       "outside it is an arrow at the frame's edge pointing toward it. A video whose upper bound (1.5 bytes per\n"
       "pixel per H.264 frame, the raw RGBA rows per PNG frame) exceeds the free space of --out's file system\n"
       "is refused before the first frame.");
-  cmd->add_option("--scene", job.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--scene", job.scene, SceneFlagHelp())->required();
   cmd->add_option("--anchors", job.layout,
                   "Anchor layout name (default: the data's, from its run metadata or its anchor positions)");
   cmd->add_option("--robot", job.robot_urdf, "Robot URDF (default: robots/diff_drive.urdf)");

@@ -73,7 +73,7 @@ void AddStressCommand(CLI::App& app) {
       "  uwbsim stress --scene office --model m.uwbmodel --vary nlos_bias_scale=0.5:2:4 --set sigma_los_m=0.05 --out s\n"
       "  parallel uwbsim stress --scene lobby --model m.uwbmodel --vary people=0:3:4 --out part{} --shard {}/3 \\\n"
       "      ::: 1 2 3 && uwbsim merge part1 part2 part3 --out stress/people");
-  cmd->add_option("--scene", o.scene, "Built-in scene (office, lobby, corridor) or a scene YAML file")->required();
+  cmd->add_option("--scene", o.scene, SceneFlagHelp())->required();
   cmd->add_option("--anchors", o.layout, "Anchor layout name (default: the scene's default_layout)");
   cmd->add_option("--trajectory", o.trajectory, "Trajectory name (default: the scene's default_trajectory)");
   cmd->add_option("--model", o.model, "Classifier model file (P(LOS) for wls and wls-paper; not needed with --methods "

@@ -29,7 +29,7 @@ enum class TagPositionMode {
 };
 
 struct GenerateOptions {
-  std::string scene;                 // built-in name (office, lobby, corridor) or a scene YAML path
+  std::string scene;                 // built-in name (sim::BuiltInSceneNames) or a scene YAML path
   std::string layout;                // anchor layout; empty = the scene's default_layout
   // A planned layout added to the scene's own before the run (sim::LoadAnchorLayoutFile reads and checks
   // one); `layout` selects it by name. Its name must not be one of the scene's layouts.

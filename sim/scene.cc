@@ -834,7 +834,7 @@ Eigen::AlignedBox3d Scene::Bounds() const {
   return box;
 }
 
-std::vector<std::string> BuiltInSceneNames() { return {"office", "lobby", "corridor"}; }
+std::vector<std::string> BuiltInSceneNames() { return {"office", "lobby", "corridor", "apartment"}; }
 
 std::string DataDir() {
   if (const char* env = std::getenv("UWBSIM_DATA_DIR"); env != nullptr && *env != '\0') return env;

@@ -120,7 +120,7 @@ struct Scene {
 // plan view: a box's rotated rectangle, a cylinder's disc), metres; 0 when the segment enters the footprint.
 double FootprintDistance(const Solid& s, const Eigen::Vector2d& a_W, const Eigen::Vector2d& b_W);
 
-// Names of the built-in scenes ("office", "lobby", "corridor").
+// Names of the built-in scenes ("office", "lobby", "corridor", "apartment").
 std::vector<std::string> BuiltInSceneNames();
 
 // Directory holding scenes/ and robots/: $UWBSIM_DATA_DIR if set, else the source tree.

@@ -13,12 +13,12 @@ TRAIN_S=${TRAIN_S:-300}
 PAPER=rx,fp,rssd,std
 COMPENSATED=fp_rel,rx_rel,rssd,std_dt
 
-for scene in office lobby; do
+for scene in office lobby apartment; do
   for t in train_los train_nlos; do
     "$B" generate --scene "$scene" --trajectory "$t" --duration "$TRAIN_S" --seed 1 --quiet --out "$O/${scene}_$t.csv"
   done
 done
-tests=("office default" "lobby default" "corridor 5" "corridor 8" "corridor 9")
+tests=("office default" "lobby default" "corridor 5" "corridor 8" "corridor 9" "apartment default")
 for tl in "${tests[@]}"; do
   read -r scene layout <<< "$tl"
   "$B" generate --scene "$scene" --anchors "$layout" --trajectory test --seed 2 --quiet --out "$O/test_${scene}_$layout.csv"
@@ -26,7 +26,7 @@ done
 
 echo "| train | features | balance | test | accuracy | LOS recall | ROC AUC | majority class |"
 echo "|---|---|---|---|---|---|---|---|"
-for scene in office lobby; do
+for scene in office lobby apartment; do
   for set in paper compensated; do
    for balance in none classes; do
     features=$PAPER

@@ -1,18 +1,20 @@
 # The training set we recommend for the NLOS classifier (`uwbsim dataset --recipe scenes/recipes/training.yaml
 # --out data/training`, then `uwbsim train --data data/training --features fp_rel,rx_rel,rssd,std_dt
-# --balance classes`: the recipe's 68 % LOS share is its layouts', not a site's). Format: scenes/recipes/README.md.
+# --balance classes`: the recipe's 64 % LOS share is its layouts', not a site's). Format: scenes/recipes/README.md.
 #
 # Why this mix: a classifier trained on one site learns that site's ranges and powers (issue 10: an
 # office-only model calls the corridor's long LOS ranges NLOS). So every built-in scene is in, each with
-# its training and test trajectories: three sites with different materials (concrete, glass, plasterboard,
-# metal), sizes (12 m office, 20 m lobby, 40 m corridor) and anchor counts (5, 8, 9), which spreads the
-# ranges (LOS 1.6-25 m, NLOS 2.1-40 m in this recipe's 719,156 rows). Three seeds per run vary the noise,
-# the people and the channel draws.
+# its training and test trajectories: four sites with different materials (concrete, brick, glass,
+# plasterboard, wood, metal), sizes (9 m apartment, 12 m office, 20 m lobby, 40 m corridor) and anchor
+# counts (5, 8, 9), which spreads the ranges (LOS 0.2-21 m, NLOS 0.6-39 m in this recipe's 1,026,479
+# rows). The apartment adds the short ranges of a home, with light partitions and furniture as the NLOS
+# (the halls' anchors are 1.9-3.3 m up and the nearest LOS range is rarely under 1.5 m). Three seeds per
+# run vary the noise, the people and the channel draws.
 #
 # randomize: false, measured (bench/fidelity/run.sh, 2026-12-15): with this recipe, domain randomization
-# (generate --randomize) lowered the MLP's accuracy on all of eWINE from 0.778 to 0.752, though on the
-# issue's smaller mix it raised it (0.777 -> 0.794). Until randomized runs transfer better on the full
-# recipe, the recommendation leaves it off; switch it on per run to stress-test a model.
+# (generate --randomize) lowered the eWINE accuracy of the recommended training from 0.841 to 0.828 (and of
+# the paper's unweighted model from 0.801 to 0.780). The recommendation leaves it off; switch it on per run
+# to stress-test a model.
 version: 1
 defaults:
   seeds: [1, 3]       # inclusive
@@ -27,3 +29,5 @@ runs:
   - scene: corridor
     layouts: ["5", "8", "9"]
     trajectories: [test]
+  - scene: apartment
+    trajectories: [train_los, train_nlos, test]

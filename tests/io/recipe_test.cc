@@ -64,7 +64,10 @@ TEST(Recipe, FormatIsCsvUnlessTheRecipeSaysMcap) {
 
 TEST(Recipe, ShippedTrainingRecipeParses) {
   const Recipe r = ReadRecipe(testing::RepoPath("scenes/recipes/training.yaml"));
-  ASSERT_EQ(r.entries.size(), 3u);
+  // Every built-in scene, once (sim::BuiltInSceneNames; io's tests do not link sim).
+  std::vector<std::string> scenes;
+  for (const RecipeEntry& e : r.entries) scenes.push_back(e.scene);
+  EXPECT_EQ(scenes, (std::vector<std::string>{"office", "lobby", "corridor", "apartment"}));
   for (const RecipeEntry& e : r.entries) {
     EXPECT_LT(e.seed_first, e.seed_last) << e.scene << ": several seeds";
     EXPECT_FALSE(e.randomize) << e.scene << ": randomization lowered the eWINE transfer on this recipe (bench/README.md)";

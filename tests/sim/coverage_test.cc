@@ -32,7 +32,7 @@ constexpr double kLightLossDb = 6.0;
 struct BuiltInLayout {
   const char* scene;
   const char* layout;
-  // The corridor's layouts exist to cover their scene. The office and lobby hide anchors behind walls on
+  // The corridor's layouts exist to cover their scene. The office, lobby and apartment hide anchors behind walls on
   // purpose (their trajectories record NLOS), so they are held to the heard measure only.
   bool in_sight_required;
 };
@@ -97,7 +97,8 @@ INSTANTIATE_TEST_SUITE_P(Layouts, BuiltInCoverageTest,
                          ::testing::Values(BuiltInLayout{"office", "default", false},
                                            BuiltInLayout{"lobby", "default", false},
                                            BuiltInLayout{"corridor", "5", true}, BuiltInLayout{"corridor", "8", true},
-                                           BuiltInLayout{"corridor", "9", true}),
+                                           BuiltInLayout{"corridor", "9", true},
+                                           BuiltInLayout{"apartment", "default", false}),
                          [](const ::testing::TestParamInfo<BuiltInLayout>& info) {
                            return std::string(info.param.scene) + "_" + info.param.layout;
                          });

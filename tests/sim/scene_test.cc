@@ -120,6 +120,9 @@ TEST(SceneLoader, LoadsBuiltInScenes) {
   EXPECT_EQ(corridor.Layout("8").anchors.size(), 8u);
   EXPECT_EQ(corridor.Layout("9").anchors.size(), 9u);
   EXPECT_NO_THROW(corridor.FindTrajectory("test"));
+  const Scene apartment = LoadScene("apartment");
+  EXPECT_EQ(apartment.Layout(apartment.default_layout).anchors.size(), 5u);
+  for (const char* t : {"train_los", "train_nlos", "test"}) EXPECT_NO_THROW(apartment.FindTrajectory(t));
 }
 
 TEST(SceneLoader, UnknownTrajectoryAndLayoutNameTheAlternatives) {
@@ -688,7 +691,7 @@ TEST(SceneLoader, MissingFileNamesBuiltIns) {
     LoadScene("no_such_scene");
     FAIL();
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("office, lobby, corridor"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("office, lobby, corridor, apartment"), std::string::npos) << e.what();
   }
 }
 
