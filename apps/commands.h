@@ -98,10 +98,9 @@ const std::vector<std::pair<std::string, core::Method>>& MethodNames();
 // "expected a, b or c, got 'x'" (CheckedTransformer's own message lists the enum's integers).
 template <typename Enum>
 CLI::Validator EnumNames(const std::vector<std::pair<std::string, Enum>>& names) {
-  std::string list;
-  for (size_t i = 0; i < names.size(); ++i) {
-    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i].first;
-  }
+  std::vector<std::string> choices;
+  for (const auto& name : names) choices.push_back(name.first);
+  const std::string list = core::JoinAlternatives(choices);
   return CLI::Validator(
       [names, list](std::string& value) -> std::string {
         for (const auto& [name, e] : names) {

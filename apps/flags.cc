@@ -70,9 +70,7 @@ CLI::Validator Checked(Check check, const std::string& range) {
 }  // namespace
 
 std::string SceneFlagHelp() {
-  std::string names;
-  for (const std::string& n : sim::BuiltInSceneNames()) names += (names.empty() ? "" : ", ") + n;
-  return "Built-in scene (" + names + ") or a scene YAML file";
+  return "Built-in scene (" + core::JoinList(sim::BuiltInSceneNames(), ", ") + ") or a scene YAML file";
 }
 
 CLI::Validator FiniteNumber() {

@@ -44,4 +44,10 @@ std::string JoinList(const std::vector<std::string>& items, std::string_view sep
   return s;
 }
 
+std::string JoinAlternatives(const std::vector<std::string>& items) {
+  std::string s;
+  for (size_t i = 0; i < items.size(); ++i) s += (i == 0 ? "" : i + 1 == items.size() ? " or " : ", ") + items[i];
+  return s;
+}
+
 }  // namespace uwb::core

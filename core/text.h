@@ -20,4 +20,7 @@ bool ParseInteger(std::string_view text, long* value);
 // "a,b,c" from {"a", "b", "c"}.
 std::string JoinList(const std::vector<std::string>& items, std::string_view separator = ",");
 
+// "a, b or c" from {"a", "b", "c"} ("a or b", "a"): the choices an error message says it expected.
+std::string JoinAlternatives(const std::vector<std::string>& items);
+
 }  // namespace uwb::core

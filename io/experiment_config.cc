@@ -124,10 +124,7 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                    c.Fail(v, key, "expected a rate in (0, 1000] Hz, got " + Describe(v));
                  }
                } else if (k == "runs_format") {
-                 config.runs_format = Scalar(c, v, key, "csv or mcap");
-                 if (config.runs_format != "csv" && config.runs_format != "mcap") {
-                   c.Fail(v, key, "expected csv or mcap, got " + Describe(v));
-                 }
+                 config.runs_format = internal::RunFormat(c, v, key);
                } else if (k == "profiles") {
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of profiles, got " + Describe(v));
                  for (const auto& p : v) config.profiles.push_back(ParseProfile(c, p.first.Scalar(), p.second, key + "." + p.first.Scalar()));

@@ -137,9 +137,8 @@ Recipe ParseRecipe(const std::string& yaml_text, const std::string& source, cons
     } else if (name == "defaults") {
       ParseEntryKeys(c, kv.second, name, /*is_defaults=*/true, &defaults);
     } else if (name == "format") {
-      recipe.format = Scalar(c, kv.second, name, "csv or mcap");
+      recipe.format = internal::RunFormat(c, kv.second, name);
       recipe.format_line = LineOf(kv.second);
-      if (recipe.format != "csv" && recipe.format != "mcap") c.Fail(kv.second, name, "expected csv or mcap, got " + Describe(kv.second));
     } else if (name == "runs") {
       runs = kv.second;
       have_runs = true;

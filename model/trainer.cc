@@ -35,6 +35,13 @@ double CpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// The LOS rows (label 1) among `rows`.
+long LosCount(const std::vector<float>& y, const std::vector<int>& rows) {
+  long los = 0;
+  for (int i : rows) los += y[i] > 0.5f;
+  return los;
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -430,13 +437,10 @@ Mlp TrainMlp(const FeatureMatrix& x, const std::vector<float>& y, const std::vec
   float weight_los = 1.0f, weight_nlos = 1.0f;
   const bool weighted = options.balance == ClassBalance::kClasses;
   if (weighted) {
-    long los = 0;
-    for (int i : train) los += y[i] > 0.5f;
     const double n_train = static_cast<double>(train.size());
-    if (los > 0) weight_los = static_cast<float>(n_train / (2.0 * static_cast<double>(los)));
-    if (los < static_cast<long>(train.size())) {
-      weight_nlos = static_cast<float>(n_train / (2.0 * static_cast<double>(static_cast<long>(train.size()) - los)));
-    }
+    const double los = static_cast<double>(LosCount(y, train));
+    if (los > 0.0) weight_los = static_cast<float>(n_train / (2.0 * los));
+    if (los < n_train) weight_nlos = static_cast<float>(n_train / (2.0 * (n_train - los)));
   }
   std::vector<FloatBuffer> wb(weighted ? workers : 0, FloatBuffer(max_chunk));
   std::vector<double> loss_part(chunks);
@@ -588,8 +592,7 @@ Classifier TrainClassifier(LabelledData&& data, const std::vector<int>& train, c
   if (!spec.IsValid(&why)) core::ThrowInputError("features", why);
   UWB_CHECK(data.x.cols == static_cast<int>(spec.names.size()));
   if (train.empty()) core::ThrowInputError("training data", "no training rows after the validation split");
-  long los = 0;
-  for (int i : train) los += data.y[i] > 0.5f;
+  const long los = LosCount(data.y, train);
   if (los == 0 || los == static_cast<long>(train.size())) {
     core::ThrowInputError("training data", std::string("the training split has no ") + (los == 0 ? "LOS" : "NLOS") +
                                                " rows: expected both classes");

@@ -259,7 +259,7 @@ bool SameFile(const std::string& a, const std::string& b) {
 // ---- plan ---------------------------------------------------------------------------------------
 
 DataFormat RecipeDataFormat(const io::Recipe& recipe) {
-  return recipe.format == "mcap" ? DataFormat::kMcap : DataFormat::kCsv;
+  return RunFileFormat(recipe.format);
 }
 
 DatasetPlan PlanDataset(const io::Recipe& recipe, DataFormat format, const io::Ros2BagWriterOptions& mcap) {

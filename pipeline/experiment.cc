@@ -149,7 +149,7 @@ Plan MakePlan(const io::ExperimentConfig& config, const std::string& yaml_text, 
   model::ParseHidden(plan.profile.hidden, source + ": profiles." + plan.profile.name + ".hidden");
   plan.seed = options.seed.value_or(config.seed);
   plan.video = options.video;
-  plan.runs_format = options.runs_format.value_or(config.runs_format == "mcap" ? DataFormat::kMcap : DataFormat::kCsv);
+  plan.runs_format = options.runs_format.value_or(RunFileFormat(config.runs_format));
 
   for (const io::ExperimentTraining& t : config.trainings) {
     CheckSceneRefs(plan, "training." + t.name, t.line, t.scene, t.layout, {t.los_trajectory, t.nlos_trajectory});
@@ -236,7 +236,7 @@ Plan PlanFromIdentity(const std::string& identity_json, const std::string& sourc
   options.profile = id.at("profile").get<std::string>();
   options.seed = id.at("seed").get<uint64_t>();
   options.video = id.at("video").get<bool>();
-  options.runs_format = id.value("runs_format", "csv") == "mcap" ? DataFormat::kMcap : DataFormat::kCsv;
+  options.runs_format = RunFileFormat(id.value("runs_format", "csv"));
   const std::string yaml = id.at("config_yaml").get<std::string>();
   const std::string dir = id.at("config_dir").get<std::string>();
   io::ExperimentConfig config = io::ParseExperimentConfig(yaml, (fs::path(dir) / source_for_messages).string());

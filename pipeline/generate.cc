@@ -295,6 +295,10 @@ const char* DataFormatName(DataFormat format) {
   return "csv";
 }
 
+DataFormat RunFileFormat(const std::string& name) {
+  return name == DataFormatName(DataFormat::kMcap) ? DataFormat::kMcap : DataFormat::kCsv;
+}
+
 bool GenerateOptions::IsValid(std::string* why) const {
   if (scene.empty()) {
     *why = "scene: expected a built-in scene name or a scene YAML file";

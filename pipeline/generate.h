@@ -19,6 +19,9 @@ namespace uwb::pipeline {
 enum class DataFormat { kCsv, kLinkTrack, kMcap };
 // "csv", "linktrack", "mcap" (the run metadata's data_format).
 const char* DataFormatName(DataFormat format);
+// The format of a run file named as a recipe's `format:` or an experiment's `runs_format:` (io checks the
+// name is csv or mcap): kMcap for "mcap", kCsv otherwise.
+DataFormat RunFileFormat(const std::string& name);
 
 // What a LinkTrack NodeFrame2 frame (a stream's or a bag's) carries as the tag's own position, pos_3d.
 // Never the truth: a real tag reports its own on-board estimate. The truth goes only to the CSV and to a

@@ -979,9 +979,8 @@ Scene LoadScene(const std::string& name_or_path) {
   const std::string path = ScenePath(name_or_path);
   std::ifstream in(path);
   if (!in) {
-    std::string names;
-    for (const std::string& n : BuiltInSceneNames()) names += (names.empty() ? "" : ", ") + n;
-    ThrowInputError(name_or_path, "no such scene file, expected a YAML path or a built-in scene (" + names + ")");
+    ThrowInputError(name_or_path, "no such scene file, expected a YAML path or a built-in scene (" +
+                                      core::JoinList(BuiltInSceneNames(), ", ") + ")");
   }
   std::stringstream text;
   text << in.rdbuf();

@@ -35,6 +35,15 @@ score() {
   echo "$(awk '/accuracy/ {print $2}' <<< "$out") $(awk '/ROC AUC/ {print $3}' <<< "$out")"
 }
 
+# The three trainings of a row on data $1, models $2.*.uwbmodel: "acc (auc) | acc (auc) | acc (auc)".
+three_ways() {
+  local a1 u1 a2 u2 a3 u3
+  read -r a1 u1 <<< "$(score "$1" rx,fp,rssd none "$2.uwbmodel")"
+  read -r a2 u2 <<< "$(score "$1" rx,fp,rssd classes "$2.balanced.uwbmodel")"
+  read -r a3 u3 <<< "$(score "$1" fp_rel,rx_rel,rssd classes "$2.compensated.uwbmodel")"
+  echo "$a1 ($u1) | $a2 ($u2) | $a3 ($u3)"
+}
+
 echo "Accuracy (ROC AUC) on all 37,573 eWINE rows:"
 echo
 echo "| training data | rows | rx,fp,rssd | rx,fp,rssd, --balance classes | fp_rel,rx_rel,rssd, --balance classes |"
@@ -49,22 +58,18 @@ for v in "${variants[@]}"; do
   # Recipe paths are relative to the recipe's folder: the built-in scenes are names, so none apply here.
   rm -rf "$O/$slug"
   if ! "$B" dataset --recipe "$recipe" --out "$O/$slug" > "$O/$slug.log" 2>&1; then
-    echo "| $name | (refused: $(tail -1 "$O/$slug.log")) | | |"
+    echo "| $name | (refused: $(tail -1 "$O/$slug.log")) | | | |"
     continue
   fi
-  read -r a1 u1 <<< "$(score "$O/$slug" rx,fp,rssd none "$O/$slug.uwbmodel")"
-  read -r a2 u2 <<< "$(score "$O/$slug" rx,fp,rssd classes "$O/$slug.balanced.uwbmodel")"
-  read -r a3 u3 <<< "$(score "$O/$slug" fp_rel,rx_rel,rssd classes "$O/$slug.compensated.uwbmodel")"
+  cells=$(three_ways "$O/$slug" "$O/$slug")
   rows=$(grep -o "data: [0-9]* rows" "$O/$slug.uwbmodel.train.log" | grep -o "[0-9]*" | head -1)
-  echo "| $name | $rows | $a1 ($u1) | $a2 ($u2) | $a3 ($u3) |"
+  echo "| $name | $rows | $cells |"
 done
 DUMP="$(dirname "$B")/../bench/calibration/channel_dump"
 if [[ -x "$DUMP" ]]; then
   "$DUMP" --ewine "$DATA/ewine_features.csv" --out "$O/channel_at_ewine.csv" --reps 2 --seed 1 > /dev/null 2>&1
-  read -r a1 u1 <<< "$(score "$O/channel_at_ewine.csv" rx,fp,rssd none "$O/channel.uwbmodel")"
-  read -r a2 u2 <<< "$(score "$O/channel_at_ewine.csv" rx,fp,rssd classes "$O/channel.balanced.uwbmodel")"
-  read -r a3 u3 <<< "$(score "$O/channel_at_ewine.csv" fp_rel,rx_rel,rssd classes "$O/channel.compensated.uwbmodel")"
-  echo "| reference: the channel model alone at eWINE's distances and classes | $(($(wc -l < "$O/channel_at_ewine.csv") - 1)) | $a1 ($u1) | $a2 ($u2) | $a3 ($u3) |"
+  cells=$(three_ways "$O/channel_at_ewine.csv" "$O/channel")
+  echo "| reference: the channel model alone at eWINE's distances and classes | $(($(wc -l < "$O/channel_at_ewine.csv") - 1)) | $cells |"
 else
   echo "| reference: the channel model alone at eWINE's distances (build the channel_dump target) | | | | |"
 fi

@@ -1,5 +1,7 @@
 #include "io/internal/yaml_fields.h"
 
+#include <algorithm>
+
 #include "core/config_keys.h"
 #include "core/error.h"
 #include "core/text.h"
@@ -35,6 +37,18 @@ YAML::Node LoadYaml(const YamlContext& c, const std::string& text) {
 std::string Scalar(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected) {
   if (!node.IsScalar() || node.Scalar().empty()) c.Fail(node, key, "expected " + expected + ", got " + Describe(node));
   return node.Scalar();
+}
+
+std::string OneOf(const YamlContext& c, const YAML::Node& node, const std::string& key,
+                  const std::vector<std::string>& names) {
+  if (!node.IsScalar() || std::find(names.begin(), names.end(), node.Scalar()) == names.end()) {
+    c.Fail(node, key, "expected " + core::JoinAlternatives(names) + ", got " + Describe(node));
+  }
+  return node.Scalar();
+}
+
+std::string RunFormat(const YamlContext& c, const YAML::Node& node, const std::string& key) {
+  return OneOf(c, node, key, {"csv", "mcap"});
 }
 
 double Number(const YamlContext& c, const YAML::Node& node, const std::string& key) {

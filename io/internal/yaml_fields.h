@@ -30,6 +30,11 @@ YAML::Node LoadYaml(const YamlContext& c, const std::string& text);
 
 // A non-empty scalar, else "expected <expected>".
 std::string Scalar(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected);
+// A scalar equal to one of `names`, else "expected a, b or c, got ...".
+std::string OneOf(const YamlContext& c, const YAML::Node& node, const std::string& key,
+                  const std::vector<std::string>& names);
+// The file format of generated runs, for a recipe's `format:` and an experiment's `runs_format:`: csv or mcap.
+std::string RunFormat(const YamlContext& c, const YAML::Node& node, const std::string& key);
 // A finite number.
 double Number(const YamlContext& c, const YAML::Node& node, const std::string& key);
 // An integer in [min, max].

@@ -18,6 +18,13 @@ TEST(SplitList, KeepsEmptyItemsSoCallersCanRefuseThem) {
   EXPECT_EQ(SplitList("a,", ','), (std::vector<std::string>{"a", ""}));
 }
 
+TEST(JoinAlternatives, ListsTheChoicesWithOrBeforeTheLast) {
+  EXPECT_EQ(JoinAlternatives({"csv", "linktrack", "mcap"}), "csv, linktrack or mcap");
+  EXPECT_EQ(JoinAlternatives({"none", "classes"}), "none or classes");
+  EXPECT_EQ(JoinAlternatives({"top"}), "top");
+  EXPECT_EQ(JoinAlternatives({}), "");
+}
+
 TEST(ParseFiniteDouble, AcceptsOnlyAWholeFiniteNumber) {
   double v = -1.0;
   EXPECT_TRUE(ParseFiniteDouble("+2.5", &v));
