@@ -12,6 +12,9 @@ endif()
 option(UWB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UWB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(UWB_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# The Python module (python/, pybind11). Off in the sanitizer and fuzz builds: an instrumented module would
+# need the sanitizer runtime preloaded into the interpreter.
+option(UWB_BUILD_PYTHON "Build the Python module in python/ (needs pybind11-dev and python3-dev)" ON)
 # Off: the same bytes on every x86-64 host (shards built elsewhere merge exactly). On: the MLP kernels use
 # -march=native (model/CMakeLists.txt); bench/README.md says what that gains.
 # The libFuzzer targets of tests/fuzz (clang only): tests/fuzz/run.sh configures build-fuzz with it, and
@@ -20,6 +23,8 @@ option(UWB_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 option(UWB_NATIVE "Build the MLP kernels with -march=native (results then depend on the build CPU)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# Position-independent code everywhere: the Python module (a shared object) links the static libraries.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(UWB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -50,6 +55,9 @@ add_subdirectory(localization)
 add_subdirectory(renders)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
+if(UWB_BUILD_PYTHON AND NOT UWB_SANITIZE AND NOT UWB_FUZZ)
+  add_subdirectory(python)
+endif()
 
 if(UWB_BUILD_TESTS)
   enable_testing()

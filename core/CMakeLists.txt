@@ -10,6 +10,7 @@ add_library(uwb_core
   linktrack.cc
   measurement.cc
   measurement_csv.cc
+  measurement_table.cc
   range_std.cc
   text.cc
   text_table.cc

@@ -317,10 +317,33 @@ std::string CsvWithAppendedColumn(const std::string& path, const std::string& na
   return out;
 }
 
+namespace {
+
+constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+
+// value * 10^decimals, or HUGE_VAL where AppendFixed's fast path does not apply.
+double ScaledForFixed(double value, int decimals) {
+  return decimals >= 0 && decimals <= 9 ? value * kPow10[decimals] : HUGE_VAL;
+}
+
+}  // namespace
+
+double RoundFixed(double value, int decimals) {
+  if (std::isnan(value)) return value;
+  const double scaled = ScaledForFixed(value, decimals);
+  if (std::abs(scaled) < 1e15) {
+    // q and 10^d are exact doubles, and IEEE division rounds correctly: the double nearest q / 10^d, which
+    // is what strtod gives for the digits AppendFixed prints.
+    return static_cast<double>(std::llround(scaled)) / kPow10[decimals];
+  }
+  std::string text;
+  AppendFixed(&text, value, decimals);
+  return std::strtod(text.c_str(), nullptr);
+}
+
 void AppendFixed(std::string* out, double value, int decimals) {
   if (std::isnan(value)) return;
-  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
-  const double scaled = decimals >= 0 && decimals <= 9 ? value * kPow10[decimals] : HUGE_VAL;
+  const double scaled = ScaledForFixed(value, decimals);
   if (!(std::abs(scaled) < 1e15)) {
     // Outside the fast path's range: exact shortest-round-trip formatting.
     char buffer[512];

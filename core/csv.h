@@ -151,6 +151,9 @@ std::string CsvWithAppendedColumn(const std::string& path, const std::string& na
 // Appends `value` rounded to exactly `decimals` digits after the point (half away from zero; "-0.000"
 // is written as "0.000"). Locale-independent. NaN is written as an empty field.
 void AppendFixed(std::string* out, double value, int decimals);
+// The value AppendFixed(value, decimals) prints, as a reader parses it back: the double nearest the printed
+// decimal (NaN stays NaN, a value rounded to zero is +0). Lets a table built in memory equal its CSV.
+double RoundFixed(double value, int decimals);
 // Appends an integer.
 void AppendInt(std::string* out, long value);
 

@@ -194,41 +194,71 @@ MeasurementLog ReadMeasurementCsv(const std::string& path, const InvalidRowOptio
   return log;
 }
 
+namespace {
+
+// The decimals each value is written with (and RoundAsMeasurementCsv rounds to).
+constexpr int kTimeDecimals = 3;
+constexpr int kRangeDecimals = 3;  // 1 mm, as LinkTrack reports
+constexpr int kPowerDecimals = 1;  // 0.5 dB steps
+constexpr int kStdDecimals = 4;
+constexpr int kTrueRangeDecimals = 4;
+constexpr int kAnchorDecimals = 3;
+constexpr int kTagDecimals = 4;
+constexpr int kYawDecimals = 4;
+constexpr int kReflectionDecimals = 3;
+
+}  // namespace
+
 void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTruth& g) {
   const Eigen::Vector3d& refl = g.p_WReflection;
   std::string& s = *out;
-  AppendFixed(&s, m.t_s, 3);
+  AppendFixed(&s, m.t_s, kTimeDecimals);
   s += ',';
   AppendInt(&s, m.anchor_id);
   s += ',';
-  AppendFixed(&s, m.range_m, 3);  // 1 mm, as LinkTrack reports
+  AppendFixed(&s, m.range_m, kRangeDecimals);
   s += ',';
-  AppendFixed(&s, m.rx_rssi_dbm, 1);  // 0.5 dB steps
+  AppendFixed(&s, m.rx_rssi_dbm, kPowerDecimals);
   s += ',';
-  AppendFixed(&s, m.fp_rssi_dbm, 1);
+  AppendFixed(&s, m.fp_rssi_dbm, kPowerDecimals);
   s += ',';
-  AppendFixed(&s, m.rssd_db(), 1);
+  AppendFixed(&s, m.rssd_db(), kPowerDecimals);
   s += ',';
-  AppendFixed(&s, m.range_std_m, 4);
+  AppendFixed(&s, m.range_std_m, kStdDecimals);
   s += ',';
   if (g.los >= 0) AppendInt(&s, g.los);
   s += ',';
   s += ConditionName(g.condition);
   s += ',';
-  AppendFixed(&s, g.true_range_m, 4);
+  AppendFixed(&s, g.true_range_m, kTrueRangeDecimals);
   for (int k = 0; k < 3; ++k) {
     s += ',';
-    AppendFixed(&s, m.p_WA[k], 3);
+    AppendFixed(&s, m.p_WA[k], kAnchorDecimals);
   }
   for (int k = 0; k < 3; ++k) {
     s += ',';
-    AppendFixed(&s, g.p_WT[k], 4);
+    AppendFixed(&s, g.p_WT[k], kTagDecimals);
   }
   s += ',';
-  AppendFixed(&s, g.tag_yaw_rad, 4);
+  AppendFixed(&s, g.tag_yaw_rad, kYawDecimals);
   for (int k = 0; k < 3; ++k) {
     s += ',';
-    AppendFixed(&s, refl[k], 3);
+    AppendFixed(&s, refl[k], kReflectionDecimals);
+  }
+}
+
+void RoundAsMeasurementCsv(Measurement* m, GroundTruth* g) {
+  m->t_s = RoundFixed(m->t_s, kTimeDecimals);
+  m->range_m = RoundFixed(m->range_m, kRangeDecimals);
+  m->rx_rssi_dbm = RoundFixed(m->rx_rssi_dbm, kPowerDecimals);
+  m->fp_rssi_dbm = RoundFixed(m->fp_rssi_dbm, kPowerDecimals);
+  m->range_std_m = RoundFixed(m->range_std_m, kStdDecimals);
+  g->true_range_m = RoundFixed(g->true_range_m, kTrueRangeDecimals);
+  g->tag_yaw_rad = RoundFixed(g->tag_yaw_rad, kYawDecimals);
+  for (int k = 0; k < 3; ++k) {
+    m->p_WA[k] = RoundFixed(m->p_WA[k], kAnchorDecimals);
+    g->p_WT[k] = RoundFixed(g->p_WT[k], kTagDecimals);
+    g->p_WReflection[k] = RoundFixed(g->p_WReflection[k], kReflectionDecimals);
   }
 }
 

@@ -67,6 +67,10 @@ long ReadMeasurementCsvRows(const std::string& path, const MeasurementCsvCallbac
                             MeasurementCsvScope scope = MeasurementCsvScope::kAll,
                             const InvalidRowOptions& invalid_rows = {}, InvalidRowTally* tally = nullptr);
 
+// Rounds every value to the decimals the writer below prints it with, as a reader parses it back
+// (core::RoundFixed): a row kept in memory then equals the same row written and read again.
+void RoundAsMeasurementCsv(Measurement* m, GroundTruth* g);
+
 // Writes rows in the schema above to a temporary file and renames it onto `path` on Commit().
 // Memory use is constant: rows are formatted into a buffer and streamed.
 class MeasurementCsvWriter {

@@ -93,6 +93,13 @@ const char* ClassBalanceName(ClassBalance b) {
   return "none";
 }
 
+ClassBalance ParseClassBalance(const std::string& name, const std::string& where) {
+  for (ClassBalance b : {ClassBalance::kNone, ClassBalance::kClasses}) {
+    if (name == ClassBalanceName(b)) return b;
+  }
+  core::ThrowInputError(where, "expected none or classes, got '" + name + "'");
+}
+
 long ParameterCount(int inputs, const std::vector<int>& hidden) {
   long params = 0;
   long in = inputs;

@@ -36,6 +36,8 @@ enum class ClassBalance {
 };
 // "none" | "classes".
 const char* ClassBalanceName(ClassBalance b);
+// Inverse of ClassBalanceName. Throws core::InputError "<where>: expected none or classes, got '<name>'".
+ClassBalance ParseClassBalance(const std::string& name, const std::string& where);
 
 struct TrainOptions {
   std::vector<int> hidden = {100, 100, 100};  // paper's best: 10 layers of 300

@@ -141,6 +141,23 @@ class CsvSink : public TickSink {
   core::MeasurementCsvWriter writer_;
 };
 
+// The rows as the measurement CSV holds them, kept in memory (GenerateLog).
+class LogSink : public TickSink {
+ public:
+  explicit LogSink(core::MeasurementLog* log) : log_(*log) {}
+  void Write(const sim::Tick& tick) override {
+    for (const sim::GeneratedRow& row : tick.rows) {
+      log_.measurements.push_back(row.measurement);
+      log_.truth.push_back(row.truth);
+      core::RoundAsMeasurementCsv(&log_.measurements.back(), &log_.truth.back());
+    }
+  }
+  void Commit(const Messages&) override {}
+
+ private:
+  core::MeasurementLog& log_;
+};
+
 // One frame per tick with the anchors heard as nodes. Frames carry no ground truth: the labels stay
 // in the simulator, as with a real tag.
 // pos_3d is the tag's own report (internal::TagPositionReport), never the truth.
@@ -377,9 +394,14 @@ void CheckRoomFor(const GenerateOptions& options, const sim::Generator& gen) {
 
 }  // namespace
 
-GenerateReport Generate(const GenerateOptions& options, const Messages& messages) {
+namespace {
+
+// Generate, or with `log` GenerateLog: the rows go there, and nothing is written.
+GenerateReport GenerateInto(const GenerateOptions& options, const Messages& messages, core::MeasurementLog* log) {
   std::string why;
-  if (!options.IsValid(&why)) core::ThrowInputError("generate options", why);
+  GenerateOptions check = options;
+  if (log != nullptr) check.out = "-";  // no file is written
+  if (!check.IsValid(&why)) core::ThrowInputError("generate options", why);
   sim::Scene scene = sim::LoadScene(options.scene);
   if (options.extra_layout) {
     for (const sim::AnchorLayout& l : scene.layouts) {
@@ -415,7 +437,7 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   generator_options.diffraction = diffraction;
   generator_options.anchor_position_error_m = options.anchor_position_error_m;
   sim::Generator gen(scene, robot, channel, generator_options);
-  CheckRoomFor(options, gen);
+  if (log == nullptr) CheckRoomFor(options, gen);
   WarnIfParked(options, gen, messages);
 
   GenerateReport report;
@@ -444,18 +466,28 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   // The base frame sits on the floor (sim::BasePose), so the tag link's height in the base frame is its
   // height in W all run long.
   meta.tag_z_m = robot.X_RT.translation().z();
-  meta.data_format = DataFormatName(options.format);
+  meta.data_format = DataFormatName(log != nullptr ? DataFormat::kCsv : options.format);
 
   const auto start = std::chrono::steady_clock::now();
   // The sidecar's temporary is opened first, so a place where it cannot go (a directory in the way,
   // no write access) fails before any data is written; it is committed right after the data.
   std::unique_ptr<core::AtomicFile> meta_file;
-  if (io::CanHaveRunMetadata(options.out)) {
+  if (log == nullptr && io::CanHaveRunMetadata(options.out)) {
     report.metadata_path = io::RunMetadataPath(options.out);
     meta_file = std::make_unique<core::AtomicFile>(report.metadata_path);
   }
   std::unique_ptr<TickSink> sink;
-  if (options.format == DataFormat::kCsv) {
+  if (log != nullptr) {
+    log->source = "generated " + scene.name + " " + gen.trajectory().name + " seed " + std::to_string(options.seed);
+    core::MeasurementColumns& has = log->columns;
+    // Every column of the CSV's schema, as a read of the CSV finds them.
+    has.t_s = has.anchor_id = has.range_m = has.rx_rssi_dbm = has.fp_rssi_dbm = has.range_std_m = true;
+    has.anchor_position = has.los = has.condition = has.true_range_m = has.tag_position = has.tag_yaw = true;
+    has.reflection = true;
+    log->measurements.reserve(static_cast<size_t>(gen.num_ticks()) * gen.surveyed_anchors().size());
+    log->truth.reserve(log->measurements.capacity());
+    sink = std::make_unique<LogSink>(log);
+  } else if (options.format == DataFormat::kCsv) {
     sink = std::make_unique<CsvSink>(options.out);
   } else if (options.format == DataFormat::kMcap) {
     io::Ros2BagWriterOptions bag = options.mcap;
@@ -487,6 +519,18 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   report.ticks_3_los = gen.summary().ticks_3_los;
   report.summary = Summary(options, scene, gen, report.wall_s);
   return report;
+}
+
+}  // namespace
+
+GenerateReport Generate(const GenerateOptions& options, const Messages& messages) {
+  return GenerateInto(options, messages, nullptr);
+}
+
+GeneratedLog GenerateLog(const GenerateOptions& options, const Messages& messages) {
+  GeneratedLog out;
+  out.report = GenerateInto(options, messages, &out.log);
+  return out;
 }
 
 }  // namespace uwb::pipeline

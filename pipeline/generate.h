@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/measurement.h"
 #include "io/ros2_bag.h"
 #include "io/run_metadata.h"
 #include "pipeline/messages.h"
@@ -90,6 +91,16 @@ struct GenerateReport {
 // not loop (naming how long the robot stands parked at its last waypoint). Throws core::InputError for a bad scene, robot, key or value (naming the field; a
 // --set key is named "set <key>").
 GenerateReport Generate(const GenerateOptions& options, const Messages& messages = {});
+
+struct GeneratedLog {
+  GenerateReport report;   // metadata as the sidecar would hold it (data_format "csv"); metadata_path empty
+  core::MeasurementLog log;
+};
+
+// Runs the generation as Generate does, into memory: the rows a CSV of the run holds, rounded as its
+// writer prints them (core::RoundAsMeasurementCsv), so they equal that CSV read back; every column of the
+// CSV's schema. Nothing is written: options.out and options.format are not used. Throws as Generate.
+GeneratedLog GenerateLog(const GenerateOptions& options, const Messages& messages = {});
 
 // Checks one override as Generate applies it (a scene material key, the generator's "diffraction" 0/1, or
 // a channel key with a valid value), without running anything. Throws core::InputError naming the key.

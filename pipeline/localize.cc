@@ -82,12 +82,19 @@ void RequireAnchorPositions(const core::MeasurementLog& log, const std::string& 
 
 }  // namespace
 
-LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Messages& messages) {
-  std::string why;
-  if (!options.IsValid(&why)) core::ThrowInputError("localize options", why);
-  const bool have_model = !options.model.empty();
-  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows, nullptr, options.source);
-  RequireAnchorPositions(log, options.data);
+namespace {
+
+// Where a log and its metadata came from, for messages: a file and its sidecar, or a table in memory.
+struct LogNames {
+  std::string data;      // the file, or the log's source
+  std::string metadata;  // the sidecar's path, or "its run metadata"
+};
+
+// LocalizeAndEvaluate once the log, its metadata and the model are at hand; writes nothing.
+LocalizeReport LocalizeLoaded(const core::MeasurementLog& log, const std::optional<io::RunMetadata>& meta,
+                              const model::Classifier* classifier, const LocalizeJobOptions& options,
+                              const LogNames& names, const Messages& messages) {
+  const bool have_model = classifier != nullptr;
   const bool column = log.columns.p_los;
   localization::LocalizeOptions localize = options.localize;
   localize.methods = options.methods.empty() ? DefaultMethods(have_model || column) : options.methods;
@@ -95,7 +102,6 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
   LocalizeReport report;
   report.source = log.source;
   report.ranges = static_cast<long>(log.measurements.size());
-  const std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
   // Every tick of a simulated run is an epoch, heard or not; a schedule given by the caller wins. A window
   // regroups the rows by time instead, so the schedule does not apply then.
   if (!localize.ticks && meta && meta->tick_count && localize.epoch_window_s == 0.0) {
@@ -109,22 +115,21 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
       localize.tag_z_m = meta->tag_z_m;
       report.tag_z_source = TagZSource::kRunMetadata;
     } else {
-      core::ThrowInputError("tag_z_m", "2-D localization needs the known tag height: " + options.data +
-                                           " has no run metadata (" + io::RunMetadataPath(options.data) +
-                                           ") to take it from");
+      core::ThrowInputError("tag_z_m", "2-D localization needs the known tag height: " + names.data +
+                                           " has no run metadata (" + names.metadata + ") to take it from");
     }
     report.tag_z_m = localize.tag_z_m;
   }
 
   localization::RangeWeights weights;
   if (have_model) {
-    const model::Classifier classifier = model::Classifier::Load(options.model);
-    classifier.CheckCompatible(log);
-    if (column) messages.Warn("localize: the data's p_los column is ignored: P(LOS) comes from " + options.model);
+    classifier->CheckCompatible(log);
+    const std::string& model = classifier->source();
+    if (column) messages.Warn("localize: the data's p_los column is ignored: P(LOS) comes from " + model);
     if (needs_p_los) {
       model::RangeCheck range;
-      weights.p_los = classifier.PredictLos(log, &range);
-      WarnOutsideTrainingRanges("localize", classifier, options.model, range, options.data, messages);
+      weights.p_los = classifier->PredictLos(log, &range);
+      WarnOutsideTrainingRanges("localize", *classifier, model, range, names.data, messages);
     }
   } else if (column && needs_p_los) {
     weights.p_los = log.p_los;
@@ -138,8 +143,8 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
   report.epochs = static_cast<int>(run.epochs.size());
   if (!report.ticks) {
     const std::string why = meta && meta->tick_count ? "the epoch window regroups the rows, so the tick schedule in " +
-                                                           io::RunMetadataPath(options.data) + " is not used"
-                                                     : "no tick schedule in " + options.data;
+                                                           names.metadata + " is not used"
+                                                     : "no tick schedule in " + names.data;
     messages.Note("localize: " + why + ": availability counts the " + std::to_string(report.epochs) +
                   " epochs present, not ticks with no anchor heard");
   }
@@ -157,14 +162,31 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
 
   report.evaluated = log.columns.tag_position;
   report.estimates = report.evaluated ? localization::Evaluate(run, log.truth) : run.estimates;
-  core::WriteEstimatesCsv(options.out, report.estimates, options.condition_column);
   report.summaries = localization::Summarize(report.estimates);
+  report.dims = localize.solver.dims;
+  report.epoch_window_s = localize.epoch_window_s;
+  return report;
+}
+
+}  // namespace
+
+LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Messages& messages) {
+  std::string why;
+  if (!options.IsValid(&why)) core::ThrowInputError("localize options", why);
+  const core::MeasurementLog log = LoadLog(options.data, messages, options.invalid_rows, nullptr, options.source);
+  RequireAnchorPositions(log, options.data);
+  const std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
+  std::optional<model::Classifier> classifier;
+  if (!options.model.empty()) classifier = model::Classifier::Load(options.model);
+  LocalizeReport report = LocalizeLoaded(log, meta, classifier ? &*classifier : nullptr, options,
+                                         {options.data, io::RunMetadataPath(options.data)}, messages);
+  core::WriteEstimatesCsv(options.out, report.estimates, options.condition_column);
   if (!options.summary_json.empty()) {
     nlohmann::json j = {{"data", options.data},
                         {"model", options.model},
-                        {"dims", localize.solver.dims},
-                        {"epoch_window_s", localize.epoch_window_s},
-                        {"tag_z_m", localize.solver.dims == 2 ? NumberOrNull(report.tag_z_m) : nlohmann::json()},
+                        {"dims", report.dims},
+                        {"epoch_window_s", report.epoch_window_s},
+                        {"tag_z_m", report.dims == 2 ? NumberOrNull(report.tag_z_m) : nlohmann::json()},
                         {"epochs", report.epochs},
                         {"tick_schedule", report.ticks ? nlohmann::json{{"t0_s", report.ticks->t0_s},
                                                                         {"rate_hz", report.ticks->rate_hz},
@@ -174,6 +196,17 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
     core::WriteFileAtomically(options.summary_json, j.dump(2) + "\n");
   }
   return report;
+}
+
+LocalizeReport LocalizeLog(const core::MeasurementLog& log, const std::optional<io::RunMetadata>& meta,
+                           const model::Classifier* classifier, const LocalizeJobOptions& options,
+                           const Messages& messages) {
+  std::string why;
+  LocalizeJobOptions check = options;
+  check.data = check.out = "-";  // neither is used
+  if (!check.IsValid(&why)) core::ThrowInputError("localize options", why);
+  RequireAnchorPositions(log, log.source);
+  return LocalizeLoaded(log, meta, classifier, options, {log.source, "its run metadata"}, messages);
 }
 
 EvaluateReport EvaluateResults(const EvaluateJobOptions& options) {

@@ -8,9 +8,12 @@
 
 #include "core/csv.h"
 #include "core/estimate.h"
+#include "core/measurement.h"
 #include "io/ros2_bag.h"
+#include "io/run_metadata.h"
 #include "localization/error_statistics.h"
 #include "localization/localizer.h"
+#include "model/classifier.h"
 #include "pipeline/messages.h"
 
 namespace uwb::pipeline {
@@ -48,6 +51,8 @@ struct LocalizeReport {
   bool evaluated = false;          // the log had ground-truth positions
   std::vector<core::EpochEstimate> estimates;  // as written (with error_m when evaluated)
   std::vector<localization::MethodSummary> summaries;
+  int dims = 2;                // the solve's dimensions
+  double epoch_window_s = 0.0;  // the epoch window used
 };
 
 // Runs the whole job and writes the results (and the JSON summary, with each method's availability, the
@@ -57,6 +62,13 @@ struct LocalizeReport {
 // Throws core::InputError naming the field: "methods" for a weighted method without P(LOS), "tag_z_m"
 // for 2-D without a tag height, and whatever the readers and the localizer refuse.
 LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Messages& messages = {});
+
+// LocalizeAndEvaluate on a log in memory (the Python module's table): `meta` stands for its run metadata
+// (the tag height and tick schedule), `classifier` (may be null) for options.model. Writes nothing:
+// options.data, model, out and summary_json are not used. Throws as LocalizeAndEvaluate.
+LocalizeReport LocalizeLog(const core::MeasurementLog& log, const std::optional<io::RunMetadata>& meta,
+                           const model::Classifier* classifier, const LocalizeJobOptions& options,
+                           const Messages& messages = {});
 
 struct EvaluateJobOptions {
   std::string results;       // results CSV

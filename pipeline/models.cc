@@ -62,12 +62,21 @@ long CountValidRows(const std::string& path, core::MeasurementCsvScope scope, co
 //
 // Range-compensated features (fp_rel, rx_rel) are relative to the training data's own LOS law: when *spec
 // needs one, a first streamed pass over the same files fits it into *spec (and so into the model file).
+// With `in_memory`, its logs are the data instead of `given`'s files (TrainOnLogs), and are consumed.
 model::LabelledData LoadLabelled(const std::vector<std::string>& given, const std::vector<int>& file_labels,
                                  model::FeatureSpec* spec_in_out, long max_rows, uint64_t seed,
-                                 const core::InvalidRowOptions& invalid_rows, const Messages& messages) {
-  if (given.empty()) core::ThrowInputError("data", "expected at least one file");
-  const std::vector<std::string> paths = ExpandDatasetPaths(given);
-  if (!file_labels.empty() && (file_labels.size() != given.size() || paths.size() != given.size())) {
+                                 const core::InvalidRowOptions& invalid_rows, const Messages& messages,
+                                 std::vector<core::MeasurementLog>* in_memory = nullptr) {
+  std::vector<std::string> paths;
+  if (in_memory != nullptr) {
+    for (const core::MeasurementLog& log : *in_memory) paths.push_back(log.source);
+  } else {
+    paths = ExpandDatasetPaths(given);
+  }
+  if (paths.empty()) core::ThrowInputError("data", "expected at least one file");
+  const size_t given_count = in_memory != nullptr ? paths.size() : given.size();
+  auto is_csv = [&](size_t i) { return in_memory == nullptr && io::IsMeasurementCsv(paths[i]); };
+  if (!file_labels.empty() && (file_labels.size() != given_count || paths.size() != given_count)) {
     core::ThrowInputError("file_labels", "expected one label per data file (and no dataset folders), got " +
                                              std::to_string(file_labels.size()) + " for " +
                                              std::to_string(paths.size()) + " file(s)");
@@ -84,10 +93,15 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
   // The columns are checked before any row is read; the laws (fitted next, from these rows) count as there.
   model::FeatureSpec column_check = spec;
   column_check.fp_law.fitted = column_check.rx_law.fitted = true;
-  std::vector<core::MeasurementLog> decoded(paths.size());  // the logs that are not CSVs (streams, bags), read whole
+  // The logs that are not CSVs (streams, bags), read whole, or those given in memory.
+  std::vector<core::MeasurementLog> decoded = in_memory != nullptr ? std::move(*in_memory)
+                                                                   : std::vector<core::MeasurementLog>(paths.size());
   long estimate = 0;
   for (size_t i = 0; i < paths.size(); ++i) {
-    if (!io::IsMeasurementCsv(paths[i])) {
+    if (in_memory != nullptr) {
+      model::CheckLabelledColumns(paths[i], decoded[i].columns, column_check);
+      estimate += static_cast<long>(decoded[i].measurements.size());
+    } else if (!is_csv(i)) {
       decoded[i] = LoadLog(paths[i], messages, invalid_rows);
       model::CheckLabelledColumns(paths[i], decoded[i].columns, column_check);
       estimate += static_cast<long>(decoded[i].measurements.size());
@@ -99,7 +113,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
   if (spec.NeedsPowerLaws()) {
     model::PowerLawFitter fitter;
     for (size_t i = 0; i < paths.size(); ++i) {
-      if (!io::IsMeasurementCsv(paths[i])) {
+      if (!is_csv(i)) {
         for (size_t r = 0; r < decoded[i].measurements.size(); ++r) {
           fitter.Add(decoded[i].measurements[r], labelled(i, decoded[i].truth[r]));
         }
@@ -120,7 +134,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
     // that grows with n, 4 bytes a row, freed before the rows are read).
     long n = 0;
     for (size_t i = 0; i < paths.size(); ++i) {
-      n += !io::IsMeasurementCsv(paths[i]) ? static_cast<long>(decoded[i].measurements.size())
+      n += !is_csv(i) ? static_cast<long>(decoded[i].measurements.size())
                                          : CountValidRows(paths[i], scope, invalid_rows);
     }
     if (n > max_rows && n <= std::numeric_limits<int>::max()) {
@@ -132,7 +146,7 @@ model::LabelledData LoadLabelled(const std::vector<std::string>& given, const st
   }
   if (max_rows <= 0) builder.Reserve(estimate);
   for (size_t i = 0; i < paths.size(); ++i) {
-    if (!io::IsMeasurementCsv(paths[i])) {
+    if (!is_csv(i)) {
       const core::MeasurementLog& log = decoded[i];
       builder.BeginLog(log.source, log.columns);
       for (size_t r = 0; r < log.measurements.size(); ++r) builder.Add(log.measurements[r], labelled(i, log.truth[r]));
@@ -252,12 +266,18 @@ bool TrainJobOptions::IsValid(std::string* why) const {
   return features.IsValid(why) && train.IsValid(why) && invalid_rows.IsValid(why);
 }
 
-TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
+namespace {
+
+// Train, or with `in_memory` TrainOnLogs (then options.out may be empty: no file is written).
+TrainReport TrainInto(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages,
+                      std::vector<core::MeasurementLog>* in_memory) {
   std::string why;
-  if (!options.IsValid(&why)) core::ThrowInputError("train options", why);
+  TrainJobOptions check = options;
+  if (in_memory != nullptr && check.out.empty()) check.out = "-";  // the model is returned, not written
+  if (!check.IsValid(&why)) core::ThrowInputError("train options", why);
   model::FeatureSpec spec = options.features;
   model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows, options.train.seed,
-                                            options.invalid_rows, messages);
+                                            options.invalid_rows, messages, in_memory);
   const model::RowSplit split = model::SplitRows(data.x.rows, options.train.val_fraction, options.train.seed);
   const model::TrainOptions& train = options.train;
   const long train_rows = static_cast<long>(split.train.size());
@@ -279,10 +299,10 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
                 model::ParameterCount(data.x.cols, train.hidden));
   report.plan = line;
   messages.Note(report.plan);
-  const model::Classifier clf = model::TrainClassifier(std::move(data), split.train, split.val, spec, train,
-                                                       on_epoch, &report.train);
-  clf.Save(options.out);
-  std::snprintf(line, sizeof line, "wrote %s: %s MLP on %s, epoch %d kept, %.1f s training", options.out.c_str(),
+  report.model = model::TrainClassifier(std::move(data), split.train, split.val, spec, train, on_epoch, &report.train);
+  if (!options.out.empty()) report.model.Save(options.out);
+  std::snprintf(line, sizeof line, "%s %s: %s MLP on %s, epoch %d kept, %.1f s training",
+                options.out.empty() ? "trained" : "wrote", options.out.empty() ? "a model" : options.out.c_str(),
                 model::FormatHidden(options.train.hidden).c_str(), model::JoinNames(options.features.names).c_str(),
                 report.train.kept_epoch, report.train.train_seconds);
   report.result = line;
@@ -291,6 +311,19 @@ TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_ep
     report.result += line;
   }
   return report;
+}
+
+}  // namespace
+
+TrainReport Train(const TrainJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {
+  return TrainInto(options, on_epoch, messages, nullptr);
+}
+
+TrainReport TrainOnLogs(std::vector<core::MeasurementLog> logs, const TrainJobOptions& options,
+                        const model::ProgressFn& on_epoch, const Messages& messages) {
+  if (!options.data.empty()) core::ThrowInputError("data", "expected no files when training on logs in memory");
+  if (logs.empty()) core::ThrowInputError("data", "expected at least one table");
+  return TrainInto(options, on_epoch, messages, &logs);
 }
 
 SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages) {

@@ -5,8 +5,10 @@
 #include <vector>
 
 #include "core/csv.h"
+#include "core/measurement.h"
 #include "io/ros2_bag.h"
 
+#include "model/classifier.h"
 #include "model/features.h"
 #include "model/metrics.h"
 #include "model/sweep.h"
@@ -57,6 +59,7 @@ struct TrainReport {
   std::string plan;          // "train: <options>, T training / V validation rows, P parameters"
   std::string result;        // "wrote MODEL: ... validation accuracy ..."
   model::TrainResult train;
+  model::Classifier model;   // the model written (its file's bytes: model.Serialize())
 };
 
 // Loads the logs, trains and writes the model file atomically. One note per epoch.
@@ -78,6 +81,12 @@ struct SweepReport {
 };
 
 SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_epoch, const Messages& messages = {});
+
+// Trains on logs already in memory (the Python module's tables) as Train trains on files with the same rows:
+// the same model bytes, for the training data fingerprint covers the rows and never the path. Writes the
+// model file only when options.out is set; options.data must be empty (file_labels, one per log, apply).
+TrainReport TrainOnLogs(std::vector<core::MeasurementLog> logs, const TrainJobOptions& options,
+                        const model::ProgressFn& on_epoch, const Messages& messages = {});
 
 // ---- classify -----------------------------------------------------------------------------------
 

@@ -1,0 +1,50 @@
+#pragma once
+// A measurement log as named columns, the measurement CSV's (core/measurement_csv.h) kept in memory: what
+// the Python module hands out as numpy arrays and takes back, without a file in between.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/measurement.h"
+
+namespace uwb::core {
+
+// One column: float64 values (NaN for an empty field), int64 values, or a Condition code per row.
+struct TableColumn {
+  enum class Type { kReal, kInteger, kCondition };
+  std::string name;
+  Type type = Type::kReal;
+  std::vector<double> real;        // kReal
+  std::vector<int64_t> integer;    // kInteger
+  std::vector<uint8_t> condition;  // kCondition: static_cast<uint8_t>(Condition), 0 (kUnknown) = empty field
+
+  long size() const;
+  // Row `row` as a number (a condition code for kCondition). Precondition: 0 <= row < size().
+  double At(long row) const;
+};
+
+struct MeasurementTable {
+  std::string source;  // where the rows came from, for messages
+  long rows = 0;
+  std::vector<TableColumn> columns;
+
+  // The column named `name`, or nullptr.
+  const TableColumn* Find(const std::string& name) const;
+};
+
+// The columns of `log` that the measurement CSV's schema has (kMeasurementCsvHeader), in its order and
+// under its names, then p_los when the log has one: the columns a CSV of the log would hold. anchor_id is
+// int64; los is int64 when every row is labelled and float64 (NaN unknown) otherwise, as pandas reads a CSV
+// with empty fields; condition holds codes; rssd_db is rx_rssi_dbm - fp_rssi_dbm. A column the log does
+// not have (MeasurementColumns) is left out.
+MeasurementTable ToMeasurementTable(const MeasurementLog& log);
+
+// The log a table gives, read as ReadMeasurementCsv reads a file: the same column names and aliases (nlos
+// for los, gt_range_m, gt_x/y/z), unknown columns ignored, an x/y/z set all or none, and the same checks:
+// a value outside its range (core/measurement_csv.h), a NaN where a value is required, a label other than
+// 0/1, a fractional anchor_id or a p_los outside [0, 1]. Throws InputError "<source>: row N: column 'c':
+// expected ..., got ..." (rows 1-based), or naming the column when the columns differ in length, range_m
+// is missing or the table has no rows.
+MeasurementLog FromMeasurementTable(const MeasurementTable& table);
+
+}  // namespace uwb::core

@@ -1,0 +1,497 @@
+// uwbsim._uwbsim: the Python bindings, a thin shell over pipeline/ and the libraries (python/README.md).
+// Tables go out as numpy arrays that own the C++ column buffers (no copy, no Python loop), and come back
+// in as any mapping of column name to array-like (a dict, a uwbsim.Table, a pandas DataFrame). Bad input
+// raises ValueError with the library's one-line message; long calls release the GIL.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "core/estimate.h"
+#include "core/measurement.h"
+#include "core/measurement_csv.h"
+#include "core/measurement_table.h"
+#include "io/measurement_log.h"
+#include "io/ros2_bag.h"
+#include "io/run_metadata.h"
+#include "localization/error_statistics.h"
+#include "model/classifier.h"
+#include "model/features.h"
+#include "pipeline/generate.h"
+#include "pipeline/localize.h"
+#include "pipeline/models.h"
+#include "sim/scene.h"
+
+namespace py = pybind11;
+
+namespace uwb::python {
+namespace {
+
+// A numpy array owning `values` (moved to the heap; freed when the array is).
+template <typename T>
+py::array Own(std::vector<T>&& values) {
+  auto* heap = new std::vector<T>(std::move(values));
+  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>({static_cast<py::ssize_t>(heap->size())}, {static_cast<py::ssize_t>(sizeof(T))},
+                        heap->data(), owner);
+}
+
+// Condition codes as the CSV's words (a numpy object array, as pandas reads the column; NaN for unknown).
+py::array ConditionWords(const std::vector<uint8_t>& codes) {
+  py::object words[4] = {py::float_(core::kNaN), py::str(core::ConditionName(core::Condition::kLos)),
+                         py::str(core::ConditionName(core::Condition::kNlosSoft)),
+                         py::str(core::ConditionName(core::Condition::kNlosHard))};
+  py::array out(py::dtype("O"), std::vector<py::ssize_t>{static_cast<py::ssize_t>(codes.size())});
+  auto* cells = static_cast<PyObject**>(out.mutable_data());
+  for (size_t i = 0; i < codes.size(); ++i) {
+    PyObject* w = words[codes[i] < 4 ? codes[i] : 0].ptr();
+    Py_INCREF(w);
+    Py_XDECREF(cells[i]);
+    cells[i] = w;
+  }
+  return out;
+}
+
+// (columns dict, source, run metadata JSON or None): what uwbsim.Table wraps.
+py::tuple TableTuple(core::MeasurementTable&& table, const std::optional<io::RunMetadata>& meta) {
+  py::dict columns;
+  for (core::TableColumn& c : table.columns) {
+    switch (c.type) {
+      case core::TableColumn::Type::kReal: columns[py::str(c.name)] = Own(std::move(c.real)); break;
+      case core::TableColumn::Type::kInteger: columns[py::str(c.name)] = Own(std::move(c.integer)); break;
+      case core::TableColumn::Type::kCondition: columns[py::str(c.name)] = ConditionWords(c.condition); break;
+    }
+  }
+  py::object meta_json = meta ? py::object(py::str(io::FormatRunMetadata(*meta))) : py::none();
+  return py::make_tuple(columns, table.source, meta_json);
+}
+
+py::tuple LogTuple(const core::MeasurementLog& log, const std::optional<io::RunMetadata>& meta) {
+  return TableTuple(core::ToMeasurementTable(log), meta);
+}
+
+// A mapping of column name -> array-like as a MeasurementTable: numeric columns as float64 (a column that
+// does not convert is not one uwbsim reads, and is left out as the CSV reader ignores unknown columns),
+// `condition` from its words.
+core::MeasurementTable TableFrom(const py::handle& mapping, const std::string& source) {
+  core::MeasurementTable table;
+  table.source = source;
+  table.rows = -1;
+  py::object items = mapping.attr("items")();
+  for (const py::handle& item : items) {
+    const auto pair = item.cast<py::tuple>();
+    core::TableColumn c;
+    c.name = py::str(pair[0]);
+    py::object values = py::module_::import("numpy").attr("asarray")(pair[1]);
+    if (c.name == "condition") {
+      c.type = core::TableColumn::Type::kCondition;
+      long row = 0;
+      for (const py::handle& v : values) {
+        core::Condition condition = core::Condition::kUnknown;
+        if (py::isinstance<py::str>(v)) {
+          const std::string word = py::str(v);
+          if (!word.empty() && !core::ParseCondition(word, &condition)) {
+            core::ThrowInputError(source + ": row " + std::to_string(row + 1),
+                                  "column 'condition': expected los, nlos_soft or nlos_hard, got '" + word + "'");
+          }
+        }
+        c.condition.push_back(static_cast<uint8_t>(condition));
+        ++row;
+      }
+    } else {
+      py::array_t<double, py::array::c_style | py::array::forcecast> real;
+      try {
+        real = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+      } catch (const py::error_already_set&) {
+      }
+      if (!real || real.ndim() != 1) {
+        PyErr_Clear();
+        continue;
+      }
+      c.real.assign(real.data(), real.data() + real.size());
+    }
+    if (table.rows < 0) table.rows = c.size();
+    table.columns.push_back(std::move(c));
+  }
+  if (table.rows < 0) table.rows = 0;
+  return table;
+}
+
+core::MeasurementLog LogFrom(const py::handle& table, const std::string& source) {
+  return core::FromMeasurementTable(TableFrom(table, source));
+}
+
+std::optional<io::RunMetadata> MetadataFrom(const py::object& json, const std::string& source) {
+  if (json.is_none()) return std::nullopt;
+  return io::ParseRunMetadata(json.cast<std::string>(), source + " metadata");
+}
+
+// ---- scenes -------------------------------------------------------------------------------------
+
+py::dict AnchorDict(const core::Anchor& a) {
+  return py::dict(py::arg("id") = a.id, py::arg("x") = a.p_WA.x(), py::arg("y") = a.p_WA.y(),
+                  py::arg("z") = a.p_WA.z());
+}
+
+py::dict TrajectoryDict(const sim::Trajectory& t) {
+  std::vector<double> xy;
+  for (const Eigen::Vector2d& w : t.waypoints_W) xy.insert(xy.end(), {w.x(), w.y()});
+  py::array waypoints = Own(std::move(xy)).attr("reshape")(-1, 2);
+  return py::dict(py::arg("waypoints") = waypoints, py::arg("speed_mps") = t.speed_mps, py::arg("loop") = t.loop);
+}
+
+py::dict MaterialDict(const sim::Material& m) {
+  return py::dict(py::arg("relative_permittivity") = m.relative_permittivity,
+                  py::arg("attenuation_db_per_m") = m.attenuation_db_per_m,
+                  py::arg("reflection_loss_db") = m.reflection_loss_db);
+}
+
+struct PyScene {
+  std::string given;  // the name or path, as GenerateOptions::scene takes it
+  sim::Scene scene;
+};
+
+PyScene LoadScene(const std::string& name_or_path) { return {name_or_path, sim::LoadScene(name_or_path)}; }
+
+py::tuple Generate(const PyScene& s, const std::optional<std::string>& trajectory, double duration_s, uint64_t seed,
+                   const std::vector<std::pair<std::string, std::string>>& sets, bool randomize,
+                   const std::optional<std::string>& layout, double rate_hz, int people, bool escort,
+                   double anchor_error_m) {
+  pipeline::GenerateOptions options;
+  options.scene = s.given;
+  options.trajectory = trajectory.value_or("");
+  options.layout = layout.value_or("");
+  options.duration_s = duration_s;
+  options.seed = seed;
+  options.sets = sets;
+  options.randomize = randomize;
+  options.rate_hz = rate_hz;
+  options.people = people;
+  options.escort = escort;
+  options.anchor_position_error_m = anchor_error_m;
+  std::optional<pipeline::GeneratedLog> run;
+  core::MeasurementTable table;
+  {
+    py::gil_scoped_release release;
+    run = pipeline::GenerateLog(options);
+    table = core::ToMeasurementTable(run->log);
+    run->log = core::MeasurementLog();
+  }
+  return TableTuple(std::move(table), run->report.metadata);
+}
+
+// ---- data in --------------------------------------------------------------------------------------
+
+py::tuple ReadCsv(const std::string& path) {
+  return LogTuple(core::ReadMeasurementCsv(path), io::ReadRunMetadataFor(path));
+}
+
+py::tuple ReadLinkTrack(const std::string& path, const std::optional<std::string>& anchors) {
+  if (!io::IsLinkTrackFile(path)) {
+    core::ThrowInputError(path, "expected a LinkTrack NodeFrame2 stream (a .bin file, or one starting 0x55 0x04)");
+  }
+  io::BagReadOptions source;
+  source.anchors_path = anchors.value_or("");
+  return LogTuple(io::LoadMeasurementLog(path, nullptr, {}, nullptr, source), io::ReadRunMetadataFor(path));
+}
+
+py::tuple ReadMcap(const std::string& path, const std::optional<std::string>& topic,
+                   const std::optional<std::string>& anchors) {
+  io::BagReadOptions source;
+  source.topic = topic.value_or("");
+  source.anchors_path = anchors.value_or("");
+  std::optional<io::RunMetadata> meta;
+  if (const std::optional<std::string> json = io::BagRunMetadataJson(path)) meta = io::ParseRunMetadata(*json, path);
+  return LogTuple(io::ReadRos2BagLog(path, source), meta);
+}
+
+// ---- classifier -----------------------------------------------------------------------------------
+
+py::array_t<double> ProbaColumns(const std::vector<double>& p_los) {
+  py::array_t<double> out({static_cast<py::ssize_t>(p_los.size()), static_cast<py::ssize_t>(2)});
+  auto o = out.mutable_unchecked<2>();
+  for (size_t i = 0; i < p_los.size(); ++i) {
+    o(i, 0) = 1.0 - p_los[i];
+    o(i, 1) = p_los[i];
+  }
+  return out;
+}
+
+// [P(NLOS), P(LOS)] per row, as scikit-learn's predict_proba with classes_ [0, 1] (1 = LOS): from a table,
+// features computed as `classify` computes them; from an (N, F) array, the model's raw features in order.
+py::array_t<double> PredictProba(const model::Classifier& clf, const py::object& data) {
+  std::vector<double> p_los;
+  if (py::isinstance<py::array>(data) && data.cast<py::array>().ndim() == 2) {
+    auto x = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(data);
+    const auto cols = static_cast<size_t>(x.shape(1));
+    if (cols != clf.feature_names().size()) {
+      core::ThrowInputError("features", "expected " + std::to_string(clf.feature_names().size()) +
+                                            " columns (" + model::JoinNames(clf.feature_names()) + "), got " +
+                                            std::to_string(cols));
+    }
+    model::FeatureMatrix m;
+    m.rows = static_cast<int>(x.shape(0));
+    m.cols = static_cast<int>(cols);
+    m.data.assign(x.data(), x.data() + x.size());
+    std::vector<float> p;
+    {
+      py::gil_scoped_release release;
+      p = clf.PredictFeatures(m);
+    }
+    p_los.assign(p.begin(), p.end());
+  } else {
+    const core::MeasurementLog log = LogFrom(data, "table");
+    py::gil_scoped_release release;
+    p_los = clf.PredictLos(log);
+  }
+  return ProbaColumns(p_los);
+}
+
+py::dict ProvenanceDict(const model::Classifier& clf) {
+  const model::ModelProvenance& p = clf.provenance();
+  return py::dict(py::arg("training_data") = p.training_data, py::arg("training_rows") = p.training_rows,
+                  py::arg("train_options") = p.train_options, py::arg("val_accuracy") = p.val_accuracy,
+                  py::arg("feature_lo") = p.feature_lo, py::arg("feature_hi") = p.feature_hi);
+}
+
+model::Classifier Train(const py::list& tables, const std::vector<std::string>& features,
+                        const std::optional<std::string>& hidden, std::optional<int> epochs, std::optional<int> batch,
+                        std::optional<double> lr, std::optional<uint64_t> seed, std::optional<int> threads,
+                        std::optional<double> val_fraction, std::optional<int> patience,
+                        const std::optional<std::string>& balance, std::optional<double> std_window_s,
+                        bool recompute_std, long max_rows, const std::vector<int>& labels,
+                        const std::optional<std::string>& out) {
+  pipeline::TrainJobOptions job;
+  job.features.names = model::ResolveFeatureNames(features, "features");
+  if (hidden) job.train.hidden = model::ParseHidden(*hidden, "hidden");
+  if (epochs) job.train.epochs = *epochs;
+  if (batch) job.train.batch = *batch;
+  if (lr) job.train.lr = *lr;
+  if (seed) job.train.seed = *seed;
+  if (threads) job.train.threads = *threads;
+  if (val_fraction) job.train.val_fraction = *val_fraction;
+  if (patience) job.train.early_stop_patience = *patience;
+  if (balance) job.train.balance = model::ParseClassBalance(*balance, "balance");
+  if (std_window_s) job.features.std_window_s = *std_window_s;
+  job.features.recompute_std = recompute_std;
+  job.max_rows = max_rows;
+  job.file_labels = labels;
+  job.out = out.value_or("");
+  std::vector<core::MeasurementLog> logs;
+  for (size_t i = 0; i < tables.size(); ++i) {
+    const py::handle t = tables[i];
+    const std::string source = py::hasattr(t, "source") && !t.attr("source").is_none()
+                                   ? t.attr("source").cast<std::string>()
+                                   : "tables[" + std::to_string(i) + "]";
+    logs.push_back(LogFrom(t, source));
+  }
+  py::gil_scoped_release release;
+  return pipeline::TrainOnLogs(std::move(logs), job, nullptr).model;
+}
+
+// ---- localization ---------------------------------------------------------------------------------
+
+// The results CSV's columns (core/estimate_csv.h), one row per epoch and method.
+py::dict EstimatesDict(const std::vector<core::EpochEstimate>& estimates) {
+  const size_t n = estimates.size();
+  std::vector<double> t(n), x(n), y(n), z(n), err(n), cond(n);
+  std::vector<int64_t> anchors(n);
+  constexpr int kMethods = static_cast<int>(core::Method::kOracle) + 1;
+  py::str method_names[kMethods], status_names[core::kNumSolveStatuses];
+  for (int k = 0; k < kMethods; ++k) method_names[k] = core::MethodName(static_cast<core::Method>(k));
+  for (int k = 0; k < core::kNumSolveStatuses; ++k) {
+    status_names[k] = core::SolveStatusName(static_cast<core::SolveStatus>(k));
+  }
+  py::array methods(py::dtype("O"), std::vector<py::ssize_t>{static_cast<py::ssize_t>(n)});
+  py::array statuses(py::dtype("O"), std::vector<py::ssize_t>{static_cast<py::ssize_t>(n)});
+  auto* mc = static_cast<PyObject**>(methods.mutable_data());
+  auto* sc = static_cast<PyObject**>(statuses.mutable_data());
+  for (size_t i = 0; i < n; ++i) {
+    const core::EpochEstimate& e = estimates[i];
+    t[i] = e.t_s;
+    x[i] = e.p_WT.x();
+    y[i] = e.p_WT.y();
+    z[i] = e.p_WT.z();
+    anchors[i] = e.n_anchors;
+    err[i] = e.error_m;
+    cond[i] = e.condition_number;
+    for (auto [cells, word] : {std::pair{mc, method_names[static_cast<int>(e.method)].ptr()},
+                               std::pair{sc, status_names[static_cast<int>(e.status)].ptr()}}) {
+      Py_INCREF(word);
+      Py_XDECREF(cells[i]);
+      cells[i] = word;
+    }
+  }
+  py::dict d;
+  d["t_s"] = Own(std::move(t));
+  d["method"] = methods;
+  d["status"] = statuses;
+  d["x"] = Own(std::move(x));
+  d["y"] = Own(std::move(y));
+  d["z"] = Own(std::move(z));
+  d["n_anchors"] = Own(std::move(anchors));
+  d["error_m"] = Own(std::move(err));
+  d["condition_number"] = Own(std::move(cond));
+  return d;
+}
+
+std::vector<core::EpochEstimate> EstimatesFrom(const py::handle& results) {
+  const auto get = [&](const char* name) { return py::module_::import("numpy").attr("asarray")(results[name]); };
+  auto t = py::array_t<double, py::array::forcecast>::ensure(get("t_s"));
+  auto x = py::array_t<double, py::array::forcecast>::ensure(get("x"));
+  auto y = py::array_t<double, py::array::forcecast>::ensure(get("y"));
+  auto z = py::array_t<double, py::array::forcecast>::ensure(get("z"));
+  auto na = py::array_t<int64_t, py::array::forcecast>::ensure(get("n_anchors"));
+  auto err = py::array_t<double, py::array::forcecast>::ensure(get("error_m"));
+  auto cond = py::array_t<double, py::array::forcecast>::ensure(get("condition_number"));
+  py::object methods = get("method"), statuses = get("status");
+  const auto n = static_cast<size_t>(t.size());
+  std::vector<core::EpochEstimate> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    core::EpochEstimate& e = out[i];
+    e.t_s = t.at(i);
+    const std::string m = py::str(methods[py::int_(i)]), s = py::str(statuses[py::int_(i)]);
+    if (!core::ParseMethodName(m, &e.method)) {
+      core::ThrowInputError("results: row " + std::to_string(i + 1),
+                            "column 'method': expected one of " + std::string(core::AllMethodNames()) + ", got '" + m + "'");
+    }
+    if (!core::ParseSolveStatus(s, &e.status)) {
+      core::ThrowInputError("results: row " + std::to_string(i + 1), "column 'status': unknown status '" + s + "'");
+    }
+    e.p_WT = {x.at(i), y.at(i), z.at(i)};
+    e.n_anchors = static_cast<int>(na.at(i));
+    e.error_m = err.at(i);
+    e.condition_number = cond.at(i);
+  }
+  return out;
+}
+
+py::dict SummaryDict(const std::vector<localization::MethodSummary>& summaries) {
+  py::dict out;
+  for (const localization::MethodSummary& s : summaries) {
+    py::dict counts;
+    for (int k = 0; k < core::kNumSolveStatuses; ++k) {
+      counts[core::SolveStatusName(static_cast<core::SolveStatus>(k))] = s.status_counts[k];
+    }
+    out[core::MethodName(s.method)] = py::dict(
+        py::arg("epochs") = s.n_epochs, py::arg("status_counts") = counts, py::arg("availability") = s.availability,
+        py::arg("errors") = s.error.n, py::arg("mean_m") = s.error.mean_m, py::arg("median_m") = s.error.median_m,
+        py::arg("sd_m") = s.error.sd_m, py::arg("rmse_m") = s.error.rmse_m, py::arg("p90_m") = s.error.p90_m,
+        py::arg("p95_m") = s.error.p95_m, py::arg("improvement_vs_nwls_pct") = s.improvement_pct,
+        py::arg("condition_number_median") = s.condition_median,
+        py::arg("condition_number_p95") = s.condition_p95);
+  }
+  return out;
+}
+
+py::dict Localize(const py::object& table, const py::object& metadata_json, const std::vector<std::string>& methods,
+                  const model::Classifier* classifier, std::optional<double> tag_z, int dims, double epoch_window_s) {
+  pipeline::LocalizeJobOptions options;
+  for (const std::string& name : methods) {
+    core::Method m;
+    if (!core::ParseMethodName(name, &m)) {
+      core::ThrowInputError("methods", "expected " + std::string(core::AllMethodNames()) + ", got '" + name + "'");
+    }
+    options.methods.push_back(m);
+  }
+  options.localize.solver.dims = dims;
+  options.localize.epoch_window_s = epoch_window_s;
+  if (tag_z) options.localize.tag_z_m = *tag_z;
+  const std::string source = py::hasattr(table, "source") && !table.attr("source").is_none()
+                                 ? table.attr("source").cast<std::string>()
+                                 : "table";
+  const core::MeasurementLog log = LogFrom(table, source);
+  const std::optional<io::RunMetadata> meta = MetadataFrom(metadata_json, source);
+  pipeline::LocalizeReport report;
+  {
+    py::gil_scoped_release release;
+    report = pipeline::LocalizeLog(log, meta, classifier, options);
+  }
+  py::dict out = EstimatesDict(report.estimates);
+  return py::dict(py::arg("columns") = out, py::arg("summary") = SummaryDict(report.summaries),
+                  py::arg("table") = localization::FormatSummaryTable(report.summaries));
+}
+
+py::dict Evaluate(const py::object& results) {
+  const std::vector<localization::MethodSummary> summaries = localization::Summarize(EstimatesFrom(results));
+  return py::dict(py::arg("summary") = SummaryDict(summaries),
+                  py::arg("table") = localization::FormatSummaryTable(summaries));
+}
+
+}  // namespace
+}  // namespace uwb::python
+
+PYBIND11_MODULE(_uwbsim, m) {
+  using namespace uwb::python;
+  namespace model = uwb::model;
+  m.doc() = "uwbsim's C++ library: scenes, generation, the NLOS classifier and localization";
+  py::register_exception<uwb::core::InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<PyScene>(m, "SceneData")
+      .def_property_readonly("name", [](const PyScene& s) { return s.scene.name; })
+      .def_property_readonly("source", [](const PyScene& s) { return s.scene.source; })
+      .def_property_readonly("default_layout", [](const PyScene& s) { return s.scene.default_layout; })
+      .def_property_readonly("default_trajectory", [](const PyScene& s) { return s.scene.default_trajectory; })
+      .def_property_readonly("layouts",
+                             [](const PyScene& s) {
+                               py::dict d;
+                               for (const uwb::sim::AnchorLayout& l : s.scene.layouts) {
+                                 py::list anchors;
+                                 for (const uwb::core::Anchor& a : l.anchors) anchors.append(AnchorDict(a));
+                                 d[py::str(l.name)] = anchors;
+                               }
+                               return d;
+                             })
+      .def_property_readonly("trajectories",
+                             [](const PyScene& s) {
+                               py::dict d;
+                               for (const uwb::sim::Trajectory& t : s.scene.trajectories) d[py::str(t.name)] = TrajectoryDict(t);
+                               return d;
+                             })
+      .def_property_readonly("materials",
+                             [](const PyScene& s) {
+                               py::dict d;
+                               for (const uwb::sim::Material& mat : s.scene.materials) d[py::str(mat.name)] = MaterialDict(mat);
+                               return d;
+                             })
+      .def_property_readonly("people", [](const PyScene& s) {
+        py::list names;
+        for (const uwb::sim::Person& p : s.scene.people) names.append(p.name);
+        return names;
+      });
+  m.def("load_scene", &LoadScene, py::arg("name_or_path"), py::call_guard<py::gil_scoped_release>());
+  m.def("builtin_scenes", &uwb::sim::BuiltInSceneNames);
+  m.def("generate", &Generate, py::arg("scene"), py::arg("trajectory"), py::arg("duration_s"), py::arg("seed"),
+        py::arg("sets"), py::arg("randomize"), py::arg("layout"), py::arg("rate_hz"), py::arg("people"),
+        py::arg("escort"), py::arg("anchor_error_m"));
+  m.def("read_csv", &ReadCsv, py::arg("path"));
+  m.def("read_linktrack", &ReadLinkTrack, py::arg("path"), py::arg("anchors") = py::none());
+  m.def("read_mcap", &ReadMcap, py::arg("path"), py::arg("topic") = py::none(), py::arg("anchors") = py::none());
+
+  py::class_<model::Classifier>(m, "ClassifierData")
+      .def_property_readonly("feature_names", &model::Classifier::feature_names)
+      .def_property_readonly("hidden", [](const model::Classifier& c) { return model::FormatHidden(c.mlp().hidden()); })
+      .def_property_readonly("source", &model::Classifier::source)
+      .def_property_readonly("provenance", &ProvenanceDict)
+      .def("to_bytes", [](const model::Classifier& c) { return py::bytes(c.Serialize()); })
+      .def("save", &model::Classifier::Save, py::arg("path"))
+      .def("predict_proba", &PredictProba, py::arg("data"));
+  m.def("load_model", &model::Classifier::Load, py::arg("path"));
+  m.def("model_from_bytes",
+        [](const py::bytes& b, const std::string& where) { return model::Classifier::Deserialize(b, where); },
+        py::arg("data"), py::arg("where") = "bytes");
+  m.def("train", &Train, py::arg("tables"), py::arg("features"), py::arg("hidden"), py::arg("epochs"),
+        py::arg("batch"), py::arg("lr"), py::arg("seed"), py::arg("threads"), py::arg("val_fraction"),
+        py::arg("patience"), py::arg("balance"), py::arg("std_window_s"), py::arg("recompute_std"),
+        py::arg("max_rows"), py::arg("labels"), py::arg("out"));
+  m.def("localize", &Localize, py::arg("table"), py::arg("metadata"), py::arg("methods"), py::arg("model"),
+        py::arg("tag_z"), py::arg("dims"), py::arg("epoch_window_s"));
+  m.def("evaluate", &Evaluate, py::arg("results"));
+}
