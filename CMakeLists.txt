@@ -41,6 +41,8 @@ find_package(Threads REQUIRED)
 
 # Repository root, so tools can find scenes/, robots/ and ../shared/data at run time.
 set(UWB_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+# uwb_setup_library() for each library, uwb_install_package() below: `cmake --install` gives a CMake package.
+include(cmake/uwb_install.cmake)
 
 add_subdirectory(core)
 add_subdirectory(io)
@@ -50,6 +52,7 @@ add_subdirectory(localization)
 add_subdirectory(renders)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
+uwb_install_package()
 
 if(UWB_BUILD_TESTS)
   enable_testing()

@@ -17,3 +17,4 @@ add_executable(uwbsim
 )
 target_include_directories(uwbsim PRIVATE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(uwbsim PRIVATE uwb::pipeline CLI11::CLI11)
+install(TARGETS uwbsim RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

@@ -15,5 +15,5 @@ add_library(uwb_core
   text_table.cc
 )
 add_library(uwb::core ALIAS uwb_core)
-target_include_directories(uwb_core PUBLIC "${PROJECT_SOURCE_DIR}")
+uwb_setup_library(uwb_core)  # includes, PIC, export as uwb::core, install (cmake/uwb_install.cmake)
 target_link_libraries(uwb_core PUBLIC Eigen3::Eigen)

@@ -22,7 +22,7 @@ add_library(uwb_io
   ros2_messages.cc
 )
 add_library(uwb::io ALIAS uwb_io)
-target_include_directories(uwb_io PUBLIC "${PROJECT_SOURCE_DIR}")
+uwb_setup_library(uwb_io)  # includes, PIC, export as uwb::io, install (cmake/uwb_install.cmake)
 target_link_libraries(uwb_io
   PUBLIC uwb::core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::ZSTD PkgConfig::LZ4)

@@ -9,5 +9,5 @@ add_library(uwb_localization
   method.cc
 )
 add_library(uwb::localization ALIAS uwb_localization)
-target_include_directories(uwb_localization PUBLIC "${PROJECT_SOURCE_DIR}")
+uwb_setup_library(uwb_localization)  # includes, PIC, export as uwb::localization, install (cmake/uwb_install.cmake)
 target_link_libraries(uwb_localization PUBLIC uwb::core PRIVATE Ceres::ceres)

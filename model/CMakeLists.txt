@@ -12,7 +12,7 @@ add_library(uwb_model
   trainer.cc
 )
 add_library(uwb::model ALIAS uwb_model)
-target_include_directories(uwb_model PUBLIC "${PROJECT_SOURCE_DIR}")
+uwb_setup_library(uwb_model)  # includes, PIC, export as uwb::model, install (cmake/uwb_install.cmake)
 # libcrypto: SHA-256 of the training data in the model header (internal/sha256.cc).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads OpenSSL::Crypto)

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "model/internal/dense_kernels.h"
+#include "model/internal/sha256.h"
 #include "model/internal/thread_pool.h"
 #include "model/standardizer.h"
 
@@ -150,7 +151,8 @@ void LabelledDataBuilder::Reserve(long rows) {
   data_.y.reserve(static_cast<size_t>(rows));
 }
 
-TrainingDataFingerprint::TrainingDataFingerprint(const core::MeasurementColumns& c) {
+TrainingDataFingerprint::TrainingDataFingerprint(const core::MeasurementColumns& c)
+    : hash_(std::make_unique<Sha256>()) {
   const std::pair<bool, const char*> columns[] = {{c.t_s, "t_s"},
                                                   {c.anchor_id, "anchor_id"},
                                                   {c.range_m, "range_m"},
@@ -161,7 +163,7 @@ TrainingDataFingerprint::TrainingDataFingerprint(const core::MeasurementColumns&
   for (const auto& [present, name] : columns) {
     if (present) columns_ += (columns_.empty() ? "" : ",") + std::string(name);
   }
-  hash_.Update(columns_);
+  hash_->Update(columns_);
 }
 
 void TrainingDataFingerprint::Add(const core::Measurement& m, const core::GroundTruth& truth) {
@@ -173,13 +175,17 @@ void TrainingDataFingerprint::Add(const core::Measurement& m, const core::Ground
     const double v = std::isnan(values[i]) ? std::numeric_limits<double>::quiet_NaN() : values[i];
     std::memcpy(row + i * sizeof v, &v, sizeof v);  // x86-64 and aarch64 are little-endian
   }
-  hash_.Update(std::string_view(row, sizeof row));  // one call per row: a digest update is not free
+  hash_->Update(std::string_view(row, sizeof row));  // one call per row: a digest update is not free
   ++rows_;
 }
 
 std::string TrainingDataFingerprint::Text() const {
-  return "rows=" + std::to_string(rows_) + " columns=" + columns_ + " sha256=" + hash_.HexDigest();
+  return "rows=" + std::to_string(rows_) + " columns=" + columns_ + " sha256=" + hash_->HexDigest();
 }
+
+TrainingDataFingerprint::~TrainingDataFingerprint() = default;
+TrainingDataFingerprint::TrainingDataFingerprint(TrainingDataFingerprint&&) noexcept = default;
+TrainingDataFingerprint& TrainingDataFingerprint::operator=(TrainingDataFingerprint&&) noexcept = default;
 
 void LabelledDataBuilder::KeepOnly(const std::vector<int>& keep) {
   UWB_CHECK(data_.sources.empty() && !keep_mode_);

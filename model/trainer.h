@@ -16,10 +16,11 @@
 #include "core/range_std.h"
 #include "model/classifier.h"
 #include "model/features.h"
-#include "model/internal/sha256.h"
 #include "model/mlp.h"
 
 namespace uwb::model {
+
+class Sha256;  // internal/sha256.h: kept out of this installed header (libcrypto stays PRIVATE)
 
 // The limits of TrainOptions (README.md "Limits"): far above the paper's 10x300 network, 300 epochs and
 // batches of 64, and low enough that a typo cannot ask for terabytes.
@@ -103,13 +104,16 @@ struct LabelledData {
 class TrainingDataFingerprint {
  public:
   explicit TrainingDataFingerprint(const core::MeasurementColumns& columns);
+  ~TrainingDataFingerprint();
+  TrainingDataFingerprint(TrainingDataFingerprint&&) noexcept;
+  TrainingDataFingerprint& operator=(TrainingDataFingerprint&&) noexcept;
   void Add(const core::Measurement& m, const core::GroundTruth& truth);
   std::string Text() const;
 
  private:
   std::string columns_;
   long rows_ = 0;
-  Sha256 hash_;
+  std::unique_ptr<Sha256> hash_;
 };
 
 // Computes features (per log, so std windows never span two files) and labels. Throws core::InputError

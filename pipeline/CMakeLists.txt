@@ -24,7 +24,7 @@ add_library(uwb_pipeline
   stress.cc
 )
 add_library(uwb::pipeline ALIAS uwb_pipeline)
-target_include_directories(uwb_pipeline PUBLIC "${PROJECT_SOURCE_DIR}")
+uwb_setup_library(uwb_pipeline)  # includes, PIC, export as uwb::pipeline, install (cmake/uwb_install.cmake)
 target_link_libraries(uwb_pipeline
   PUBLIC uwb::core uwb::io uwb::sim uwb::model uwb::localization uwb::renders
   PRIVATE nlohmann_json::nlohmann_json)

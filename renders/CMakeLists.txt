@@ -17,7 +17,7 @@ add_library(uwb_renders
   video_output.cc
 )
 add_library(uwb::renders ALIAS uwb_renders)
-target_include_directories(uwb_renders PUBLIC "${PROJECT_SOURCE_DIR}")
+uwb_setup_library(uwb_renders)  # includes, PIC, export as uwb::renders, install (cmake/uwb_install.cmake)
 target_link_libraries(uwb_renders
   PUBLIC uwb::core
   PRIVATE PkgConfig::OSMESA PkgConfig::STB)

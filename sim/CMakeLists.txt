@@ -12,10 +12,13 @@ add_library(uwb_sim
   world.cc
 )
 add_library(uwb::sim ALIAS uwb_sim)
-target_include_directories(uwb_sim PUBLIC "${PROJECT_SOURCE_DIR}")
+uwb_setup_library(uwb_sim)  # includes, PIC, export as uwb::sim, install (cmake/uwb_install.cmake)
 target_link_libraries(uwb_sim
   PUBLIC uwb::core
-  PRIVATE PkgConfig::BULLET yaml-cpp ${urdfdom_LIBRARIES})
-target_include_directories(uwb_sim PRIVATE ${urdfdom_INCLUDE_DIRS})
-# Built-in scenes and robots are found relative to the source tree unless UWBSIM_DATA_DIR is set.
-target_compile_definitions(uwb_sim PRIVATE UWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  PRIVATE PkgConfig::BULLET yaml-cpp ${urdfdom_TARGETS})
+# urdfdom's imported targets (not ${urdfdom_LIBRARIES}, absolute paths): the exported uwb::sim names them,
+# and the installed uwbsimConfig.cmake finds them again with find_dependency(urdfdom).
+# Built-in scenes and robots (sim::DataDir): $UWBSIM_DATA_DIR, else the installed share/uwbsim beside the
+# running executable, else the source tree.
+target_compile_definitions(uwb_sim PRIVATE UWB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                           UWB_DATADIR_FROM_BINDIR="${UWB_DATADIR_FROM_BINDIR}")

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -836,8 +837,27 @@ Eigen::AlignedBox3d Scene::Bounds() const {
 
 std::vector<std::string> BuiltInSceneNames() { return {"office", "lobby", "corridor", "apartment"}; }
 
+namespace {
+
+// <prefix>/share/uwbsim for an installed executable <prefix>/bin/<exe> (the path between them is
+// UWB_DATADIR_FROM_BINDIR, cmake/uwb_install.cmake), when it holds the material library; empty otherwise:
+// a binary of the build tree, or a consumer's program that links uwb::sim and lives elsewhere.
+std::string InstalledDataDir() {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return "";
+  const std::filesystem::path dir = (exe.parent_path() / UWB_DATADIR_FROM_BINDIR).lexically_normal();
+  if (!std::filesystem::is_regular_file(dir / "scenes" / "materials.yaml", error)) return "";
+  return dir.string();
+}
+
+}  // namespace
+
 std::string DataDir() {
   if (const char* env = std::getenv("UWBSIM_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  // The executable does not move while it runs: look once.
+  static const std::string installed = InstalledDataDir();
+  if (!installed.empty()) return installed;
   return UWB_SOURCE_DIR;
 }
 

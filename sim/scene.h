@@ -123,7 +123,8 @@ double FootprintDistance(const Solid& s, const Eigen::Vector2d& a_W, const Eigen
 // Names of the built-in scenes ("office", "lobby", "corridor", "apartment").
 std::vector<std::string> BuiltInSceneNames();
 
-// Directory holding scenes/ and robots/: $UWBSIM_DATA_DIR if set, else the source tree.
+// Directory holding scenes/ and robots/: $UWBSIM_DATA_DIR if set; else, for an installed executable
+// <prefix>/bin/uwbsim, <prefix>/share/uwbsim when it holds scenes/materials.yaml; else the source tree.
 std::string DataDir();
 
 // Loads a scene from a built-in name or a YAML path. Validates everything; throws core::InputError

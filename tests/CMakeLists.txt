@@ -16,6 +16,10 @@ add_subdirectory(apps)
 add_subdirectory(sharding)
 add_subdirectory(mcap_js)
 add_subdirectory(ros2)
+# Not under the sanitizers: the installed static libraries would need the consumer linked with them too.
+if(NOT UWB_SANITIZE)
+  add_subdirectory(install)
+endif()
 
 # The include arrows between modules (STYLE.md's layering), checked on this tree, and the checker itself
 # checked on fixture trees that break each rule (so a checker that always passes would fail here).
