@@ -17,7 +17,8 @@ Rules:
     M/.../internal/...), whatever ALLOWED_DEPS says.
   * tests/M/ may include M, the modules in TEST_EXTRA_DEPS, its own tests/M/ helpers and tests/testing/;
     tests/apps/ and tests/pipeline/ may include anything (they drive the whole stack), and so may
-    tests/fuzz/ (one libFuzzer target per reader, each linking only its reader's module).
+    tests/fuzz/ (one libFuzzer target per reader, each linking only its reader's module) and
+    tests/install/ (a consumer of the installed package, which may use any public header).
   * tests/testing/ (the helper library every test binary links) may include only core.
 
 Exit status: 0 when every include is allowed, 1 when any is not, 2 on a usage error.
@@ -48,7 +49,7 @@ MODULES = tuple(ALLOWED_DEPS)
 TEST_EXTRA_DEPS = {"core"}
 
 # tests/<module>/ folders that test the whole stack and may include any module.
-TESTS_INCLUDING_ANYTHING = {"apps", "pipeline", "fuzz"}
+TESTS_INCLUDING_ANYTHING = {"apps", "pipeline", "fuzz", "install"}
 
 # tests/testing/ is linked into every test binary, so it may depend on core only.
 TESTING_LIB_DEPS = {"core"}
