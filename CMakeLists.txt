@@ -23,8 +23,6 @@ option(UWB_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 option(UWB_NATIVE "Build the MLP kernels with -march=native (results then depend on the build CPU)" OFF)
 
 add_compile_options(-Wall -Wextra)
-# Position-independent code everywhere: the Python module (a shared object) links the static libraries.
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(UWB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,6 +44,8 @@ find_package(Threads REQUIRED)
 
 # Repository root, so tools can find scenes/, robots/ and ../shared/data at run time.
 set(UWB_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+# uwb_setup_library() for each library, uwb_install_package() below: `cmake --install` gives a CMake package.
+include(cmake/uwb_install.cmake)
 
 add_subdirectory(core)
 add_subdirectory(io)
@@ -55,6 +55,7 @@ add_subdirectory(localization)
 add_subdirectory(renders)
 add_subdirectory(pipeline)
 add_subdirectory(apps)
+uwb_install_package()
 if(UWB_BUILD_PYTHON AND NOT UWB_SANITIZE AND NOT UWB_FUZZ)
   add_subdirectory(python)
 endif()
