@@ -48,4 +48,7 @@ setup(
     ext_modules=[CMakeExtension("uwbsim._uwbsim")],
     cmdclass={"build_ext": CMakeBuild},
     zip_safe=False,
+    # setuptools' own scratch folders, inside the CMake build folder rather than beside the sources.
+    options={"build": {"build_base": os.path.join("build", "setuptools")},
+             "egg_info": {"egg_base": os.path.join("build", "setuptools")}},
 )

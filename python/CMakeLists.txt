@@ -14,3 +14,5 @@ pybind11_add_module(uwbsim_python module.cc)
 set_target_properties(uwbsim_python PROPERTIES OUTPUT_NAME _uwbsim LIBRARY_OUTPUT_DIRECTORY "${uwb_python_dir}")
 target_link_libraries(uwbsim_python PRIVATE uwb::pipeline)
 configure_file(uwbsim/__init__.py "${uwb_python_dir}/__init__.py" COPYONLY)
+# The interpreter the module is built for, for tests/python.
+set(UWB_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE INTERNAL "Python the module is built for")

@@ -18,6 +18,9 @@ packages=(
   # /etc/slurm/slurm.conf exists (the packages install none).
   slurm-wlm munge
   python3 python3-numpy
+  # The Python module (python/): pybind11 against Debian's Python; pytest runs its tests, pandas its
+  # DataFrame side of them; venv + setuptools the `pip install --no-build-isolation .` test.
+  pybind11-dev python3-dev python3-pytest python3-pandas python3-venv python3-setuptools
   # ROS 2's build tools and IDL generators, which Debian 12 packages without ROS 2 itself: tests/mcap_js/
   # rosidl_test.sh parses bags' definitions with python3-rosidl; tests/ros2/colcon_build_test.sh builds
   # io/ros2/uwbsim_msgs with colcon, ament_cmake and the C/C++ generators of rosidl-core.

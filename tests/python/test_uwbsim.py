@@ -1,0 +1,216 @@
+"""The Python module against the CLI on the same inputs: the same rows, the same model bytes, the same
+localization results, and bad input raising ValueError with the library's message."""
+import json
+import math
+import threading
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import uwbsim
+
+SCENE, SECONDS, SEED = "office", 20, 7
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory, cli):
+    """One CLI run and the module's run of the same scene, duration and seed."""
+    folder = tmp_path_factory.mktemp("run")
+    csv = folder / "run.csv"
+    cli("generate", "--scene", SCENE, "--duration", SECONDS, "--seed", SEED, "--set", "sigma_los_m=0.05", "--out", csv)
+    table = uwbsim.Scene.load(SCENE).generate(duration_s=SECONDS, seed=SEED, set={"sigma_los_m": 0.05})
+    return csv, table
+
+
+def test_scene_is_plain_python_objects():
+    scene = uwbsim.Scene.load("corridor")
+    assert scene.name == "corridor"
+    assert set(uwbsim.builtin_scenes()) >= {"office", "lobby", "corridor", "apartment"}
+    anchors = scene.anchors
+    assert len(anchors) >= 3 and {"id", "x", "y", "z"} <= set(anchors[0])
+    assert scene.default_trajectory in scene.trajectories
+    waypoints = scene.trajectories[scene.default_trajectory]["waypoints"]
+    assert waypoints.ndim == 2 and waypoints.shape[1] == 2 and len(waypoints) >= 2
+    assert all(m["relative_permittivity"] >= 1.0 for m in scene.materials.values())
+
+
+def test_generate_equals_the_cli_csv_read_by_pandas(run):
+    csv, table = run
+    expected = pd.read_csv(csv)
+    got = table.to_pandas()
+    assert list(got.columns) == list(expected.columns)
+    pd.testing.assert_frame_equal(got, expected, check_exact=True)
+
+
+def test_generate_equals_read_csv_of_the_cli_file(run):
+    csv, table = run
+    read = uwbsim.read_csv(csv)
+    assert list(read) == list(table)
+    for name in table:
+        assert read[name].dtype == table[name].dtype, name
+        if table[name].dtype == object:
+            assert list(read[name]) == list(table[name]), name
+        else:
+            np.testing.assert_array_equal(read[name], table[name], err_msg=name)
+    assert read.metadata["seed"] == SEED == table.metadata["seed"]
+    assert read.metadata["tag_z_m"] == table.metadata["tag_z_m"]
+
+
+def test_generate_same_seed_same_rows_other_seed_other_rows():
+    scene = uwbsim.Scene.load(SCENE)
+    a, b, c = (scene.generate(duration_s=5, seed=s) for s in (3, 3, 4))
+    np.testing.assert_array_equal(a["range_m"], b["range_m"])
+    assert not np.array_equal(a["range_m"], c["range_m"])
+
+
+def test_arrays_are_the_library_buffers_not_copies(run):
+    _, table = run
+    for name, values in table.items():
+        if values.dtype != object:
+            # Owned by the C++ vector moved into the array, not by a numpy copy.
+            assert values.base is not None and values.flags["C_CONTIGUOUS"], name
+            assert not values.flags["OWNDATA"], name
+
+
+def test_train_gives_the_cli_model_bytes(run, cli, tmp_path):
+    csv, table = run
+    model = tmp_path / "cli.uwbmodel"
+    cli("train", "--data", csv, "--features", "fp_rel,rx_rel,rssd,std_dt", "--hidden", "2x8", "--epochs", 3,
+        "--seed", 5, "--balance", "classes", "--out", model)
+    ours = uwbsim.train([table], features=["fp_rel", "rx_rel", "rssd", "std_dt"], hidden="2x8", epochs=3, seed=5,
+                        balance="classes")
+    assert ours.to_bytes() == model.read_bytes()
+    from_file = uwbsim.train([uwbsim.read_csv(csv)], features=["fp_rel", "rx_rel", "rssd", "std_dt"], hidden="2x8",
+                             epochs=3, seed=5, balance="classes")
+    assert from_file.to_bytes() == model.read_bytes()
+    other_seed = uwbsim.train([table], features=["fp_rel", "rx_rel", "rssd", "std_dt"], hidden="2x8", epochs=3,
+                              seed=6, balance="classes")
+    assert other_seed.to_bytes() != model.read_bytes()
+
+
+def test_model_file_round_trip(run, tmp_path):
+    _, table = run
+    clf = uwbsim.train([table], hidden="8", epochs=2, seed=1, out=tmp_path / "m.uwbmodel")
+    on_disk = (tmp_path / "m.uwbmodel").read_bytes()
+    assert clf.to_bytes() == on_disk
+    assert uwbsim.Classifier.from_bytes(on_disk).to_bytes() == on_disk
+    clf.save(tmp_path / "again.uwbmodel")
+    loaded = uwbsim.Classifier.load(tmp_path / "again.uwbmodel")
+    assert loaded.to_bytes() == on_disk
+    assert loaded.feature_names == ["rx", "fp", "rssd", "std"]
+    assert loaded.provenance["training_rows"] > 0
+
+
+def test_predict_proba_matches_cli_classify(run, cli, tmp_path):
+    csv, table = run
+    model = tmp_path / "m.uwbmodel"
+    cli("train", "--data", csv, "--hidden", "2x8", "--epochs", 3, "--out", model)
+    out = tmp_path / "p.csv"
+    cli("classify", "--model", model, "--data", csv, "--out", out)
+    expected = pd.read_csv(out)["p_los"].to_numpy()
+    clf = uwbsim.Classifier.load(model)
+    proba = clf.predict_proba(table)
+    assert proba.shape == (len(expected), 2)
+    np.testing.assert_allclose(proba[:, 1], expected, atol=5e-7)  # classify writes 6 decimals
+    np.testing.assert_allclose(proba.sum(axis=1), 1.0)
+    # The raw-feature path: rx, fp, rssd, std columns in the model's order.
+    x = np.column_stack([table["rx_rssi_dbm"], table["fp_rssi_dbm"], table["rssd_db"], table["range_std_m"]])
+    np.testing.assert_allclose(clf.predict_proba(x)[:, 1], proba[:, 1], atol=1e-6)
+    np.testing.assert_allclose(clf.predict_proba(table.to_pandas())[:, 1], proba[:, 1], atol=0)
+
+
+def test_localize_and_evaluate_match_the_cli(run, cli, tmp_path):
+    csv, table = run
+    model = tmp_path / "m.uwbmodel"
+    cli("train", "--data", csv, "--hidden", "2x8", "--epochs", 3, "--out", model)
+    summary = tmp_path / "s.json"
+    cli("localize", "--data", csv, "--model", model, "--out", tmp_path / "r.csv", "--summary", summary)
+    expected = {m["method"]: m for m in json.loads(summary.read_text())["methods"]}
+    results = uwbsim.localize(table, model=model)
+    assert set(results.summary) == set(expected)
+    for method, stats in uwbsim.evaluate(results).items():
+        for key in ("epochs", "availability", "mean_m", "median_m", "rmse_m", "p95_m"):
+            assert stats[key] == pytest.approx(expected[method][key], rel=1e-9, abs=1e-12), (method, key)
+    cli_rows = pd.read_csv(tmp_path / "r.csv")
+    assert len(cli_rows) == len(results["t_s"])
+    assert list(cli_rows["method"]) == list(results["method"])
+
+
+def test_bad_input_raises_value_error_with_the_cli_message(cli, tmp_path):
+    bad = tmp_path / "bad.uwbmodel"
+    bad.write_bytes(b"UWBMODEL" + b"\0" * 10)
+    r = cli("classify", "--model", bad, "--data", "x.csv", "--out", tmp_path / "o.csv", check=False)
+    assert r.returncode == 2
+    with pytest.raises(ValueError) as e:
+        uwbsim.Classifier.load(bad)
+    assert str(e.value) in r.stderr.strip()
+    assert str(bad) in str(e.value)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: uwbsim.Scene.load("no_such_scene"), "no_such_scene"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1, set={"no_such_key": 1}), "no_such_key"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1, trajectory="nowhere"), "nowhere"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1, people=99), "people"),
+    (lambda: uwbsim.read_csv("/no/such/file.csv"), "/no/such/file.csv"),
+    (lambda: uwbsim.read_linktrack(__file__), "LinkTrack"),
+    (lambda: uwbsim.train([{"range_m": [1.0, 2.0]}], epochs=1), r"tables\[0\]: feature .rx. needs column"),
+    (lambda: uwbsim.train([], epochs=1), "expected at least one table"),
+    (lambda: uwbsim.train([{"range_m": [1.0]}], hidden="three"), "hidden"),
+    (lambda: uwbsim.train([{"range_m": [1.0]}], balance="maybe"), "balance"),
+    (lambda: uwbsim.localize({"range_m": [1.0]}, methods=["teleport"]), "teleport"),
+])
+def test_bad_calls_raise_value_error_naming_the_field(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_bad_table_values_name_the_row_and_column(run):
+    _, table = run
+    clf = uwbsim.train([table], hidden="4", epochs=1)
+    broken = dict(table)
+    broken["rx_rssi_dbm"] = table["rx_rssi_dbm"].copy()
+    broken["rx_rssi_dbm"][4] = math.nan
+    with pytest.raises(ValueError, match=r"row 5: column 'rx_rssi_dbm': expected a finite number, got nan"):
+        clf.predict_proba(broken)
+    broken["rx_rssi_dbm"][4] = 20.0
+    with pytest.raises(ValueError, match=r"row 5: column 'rx_rssi_dbm': expected a value in \[-150, 0\] dBm"):
+        clf.predict_proba(broken)
+    short = dict(table)
+    short["fp_rssi_dbm"] = table["fp_rssi_dbm"][:-1]
+    with pytest.raises(ValueError, match="column 'fp_rssi_dbm' has"):
+        clf.predict_proba(short)
+    words = dict(table)
+    words["condition"] = np.array(["los"] * (len(table["t_s"]) - 1) + ["sideways"], dtype=object)
+    with pytest.raises(ValueError, match="expected los, nlos_soft or nlos_hard, got 'sideways'"):
+        clf.predict_proba(words)
+    with pytest.raises(ValueError, match="expected 4 columns"):
+        clf.predict_proba(np.zeros((3, 2)))
+
+
+def test_long_calls_release_the_gil():
+    scene = uwbsim.Scene.load("corridor")
+    stamps = []
+    done = threading.Event()
+
+    def spin():
+        while not done.is_set():
+            stamps.append(time.monotonic())
+            time.sleep(0.001)
+
+    spinner = threading.Thread(target=spin)
+    spinner.start()
+    try:
+        start = time.monotonic()
+        scene.generate(duration_s=300, seed=1)
+        end = time.monotonic()
+    finally:
+        done.set()
+        spinner.join()
+    # Holding the GIL, the call would keep the spinner out from the moment it starts until it returns: no
+    # stamp could fall in its middle. Released, the spinner stamps all through it.
+    assert end - start > 0.1, "the run is too short to tell"
+    middle = [t for t in stamps if start + 0.03 < t < end - 0.03]
+    assert len(middle) >= 10, f"{len(middle)} stamps while generate ran {end - start:.2f} s"
