@@ -1,8 +1,8 @@
 #include "core/measurement_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <initializer_list>
 
 #include "core/csv.h"
@@ -36,79 +36,102 @@ const TableColumn* MeasurementTable::Find(const std::string& name) const {
   return nullptr;
 }
 
-namespace {
+enum class MeasurementTableBuilder::Field {
+  kT, kAnchorId, kRange, kRx, kFp, kRssd, kStd, kLos, kCondition, kTrueRange,
+  kAnchorX, kAnchorY, kAnchorZ, kTagX, kTagY, kTagZ, kYaw, kReflX, kReflY, kReflZ, kPLos
+};
 
-using RealOf = std::function<double(size_t)>;
-
-void AddReal(MeasurementTable* t, const std::string& name, size_t rows, const RealOf& value) {
-  TableColumn c;
-  c.name = name;
-  c.real.resize(rows);
-  for (size_t i = 0; i < rows; ++i) c.real[i] = value(i);
-  t->columns.push_back(std::move(c));
-}
-
-void AddXyz(MeasurementTable* t, const std::string& prefix, size_t rows,
-            const std::function<const Eigen::Vector3d&(size_t)>& p) {
-  const char* axes[3] = {"x", "y", "z"};
-  for (int k = 0; k < 3; ++k) AddReal(t, prefix + axes[k], rows, [&](size_t i) { return p(i)[k]; });
-}
-
-}  // namespace
-
-MeasurementTable ToMeasurementTable(const MeasurementLog& log) {
-  const MeasurementColumns& has = log.columns;
-  const std::vector<Measurement>& m = log.measurements;
-  const std::vector<GroundTruth>& g = log.truth;
-  const size_t n = m.size();
-  MeasurementTable t;
-  t.source = log.source;
-  t.rows = static_cast<long>(n);
-  if (has.t_s) AddReal(&t, "t_s", n, [&](size_t i) { return m[i].t_s; });
-  if (has.anchor_id) {
+MeasurementTableBuilder::MeasurementTableBuilder(const MeasurementColumns& has, std::string source, size_t rows) {
+  table_.source = std::move(source);
+  const auto add = [&](bool present, const char* name, Field field, TableColumn::Type type) {
+    if (!present) return;
     TableColumn c;
-    c.name = "anchor_id";
-    c.type = TableColumn::Type::kInteger;
-    c.integer.resize(n);
-    for (size_t i = 0; i < n; ++i) c.integer[i] = m[i].anchor_id;
-    t.columns.push_back(std::move(c));
-  }
-  AddReal(&t, "range_m", n, [&](size_t i) { return m[i].range_m; });
-  if (has.rx_rssi_dbm) AddReal(&t, "rx_rssi_dbm", n, [&](size_t i) { return m[i].rx_rssi_dbm; });
-  if (has.fp_rssi_dbm) AddReal(&t, "fp_rssi_dbm", n, [&](size_t i) { return m[i].fp_rssi_dbm; });
-  if (has.rx_rssi_dbm && has.fp_rssi_dbm) AddReal(&t, "rssd_db", n, [&](size_t i) { return m[i].rssd_db(); });
-  if (has.range_std_m) AddReal(&t, "range_std_m", n, [&](size_t i) { return m[i].range_std_m; });
-  if (has.los) {
-    bool all = true;
-    for (const GroundTruth& truth : g) all = all && truth.los >= 0;
-    if (all) {
-      TableColumn c;
-      c.name = "los";
-      c.type = TableColumn::Type::kInteger;
-      c.integer.resize(n);
-      for (size_t i = 0; i < n; ++i) c.integer[i] = g[i].los;
-      t.columns.push_back(std::move(c));
-    } else {
-      AddReal(&t, "los", n, [&](size_t i) { return g[i].los >= 0 ? static_cast<double>(g[i].los) : kNaN; });
+    c.name = name;
+    c.type = type;
+    c.real.reserve(type == TableColumn::Type::kReal ? rows : 0);
+    c.integer.reserve(type == TableColumn::Type::kInteger ? rows : 0);
+    c.condition.reserve(type == TableColumn::Type::kCondition ? rows : 0);
+    table_.columns.push_back(std::move(c));
+    fields_.push_back(field);
+  };
+  using T = TableColumn::Type;
+  add(has.t_s, "t_s", Field::kT, T::kReal);
+  add(has.anchor_id, "anchor_id", Field::kAnchorId, T::kInteger);
+  add(true, "range_m", Field::kRange, T::kReal);
+  add(has.rx_rssi_dbm, "rx_rssi_dbm", Field::kRx, T::kReal);
+  add(has.fp_rssi_dbm, "fp_rssi_dbm", Field::kFp, T::kReal);
+  add(has.rx_rssi_dbm && has.fp_rssi_dbm, "rssd_db", Field::kRssd, T::kReal);
+  add(has.range_std_m, "range_std_m", Field::kStd, T::kReal);
+  add(has.los, "los", Field::kLos, T::kInteger);  // -1 for unknown until Finish
+  add(has.condition, "condition", Field::kCondition, T::kCondition);
+  add(has.true_range_m, "true_range_m", Field::kTrueRange, T::kReal);
+  add(has.anchor_position, "anchor_x", Field::kAnchorX, T::kReal);
+  add(has.anchor_position, "anchor_y", Field::kAnchorY, T::kReal);
+  add(has.anchor_position, "anchor_z", Field::kAnchorZ, T::kReal);
+  add(has.tag_position, "tag_x", Field::kTagX, T::kReal);
+  add(has.tag_position, "tag_y", Field::kTagY, T::kReal);
+  add(has.tag_position, "tag_z", Field::kTagZ, T::kReal);
+  add(has.tag_yaw, "tag_yaw", Field::kYaw, T::kReal);
+  add(has.reflection, "refl_x", Field::kReflX, T::kReal);
+  add(has.reflection, "refl_y", Field::kReflY, T::kReal);
+  add(has.reflection, "refl_z", Field::kReflZ, T::kReal);
+  add(has.p_los, "p_los", Field::kPLos, T::kReal);
+}
+
+void MeasurementTableBuilder::Add(const Measurement& m, const GroundTruth& g, double p_los) {
+  for (size_t k = 0; k < fields_.size(); ++k) {
+    TableColumn& c = table_.columns[k];
+    switch (fields_[k]) {
+      case Field::kT: c.real.push_back(m.t_s); break;
+      case Field::kAnchorId: c.integer.push_back(m.anchor_id); break;
+      case Field::kRange: c.real.push_back(m.range_m); break;
+      case Field::kRx: c.real.push_back(m.rx_rssi_dbm); break;
+      case Field::kFp: c.real.push_back(m.fp_rssi_dbm); break;
+      case Field::kRssd: c.real.push_back(m.rssd_db()); break;
+      case Field::kStd: c.real.push_back(m.range_std_m); break;
+      case Field::kLos: c.integer.push_back(g.los); break;
+      case Field::kCondition: c.condition.push_back(static_cast<uint8_t>(g.condition)); break;
+      case Field::kTrueRange: c.real.push_back(g.true_range_m); break;
+      case Field::kAnchorX: c.real.push_back(m.p_WA.x()); break;
+      case Field::kAnchorY: c.real.push_back(m.p_WA.y()); break;
+      case Field::kAnchorZ: c.real.push_back(m.p_WA.z()); break;
+      case Field::kTagX: c.real.push_back(g.p_WT.x()); break;
+      case Field::kTagY: c.real.push_back(g.p_WT.y()); break;
+      case Field::kTagZ: c.real.push_back(g.p_WT.z()); break;
+      case Field::kYaw: c.real.push_back(g.tag_yaw_rad); break;
+      case Field::kReflX: c.real.push_back(g.p_WReflection.x()); break;
+      case Field::kReflY: c.real.push_back(g.p_WReflection.y()); break;
+      case Field::kReflZ: c.real.push_back(g.p_WReflection.z()); break;
+      case Field::kPLos: c.real.push_back(p_los); break;
     }
   }
-  if (has.condition) {
-    TableColumn c;
-    c.name = "condition";
-    c.type = TableColumn::Type::kCondition;
-    c.condition.resize(n);
-    for (size_t i = 0; i < n; ++i) c.condition[i] = static_cast<uint8_t>(g[i].condition);
-    t.columns.push_back(std::move(c));
+  ++table_.rows;
+}
+
+MeasurementTable MeasurementTableBuilder::Finish() {
+  for (size_t k = 0; k < fields_.size(); ++k) {
+    TableColumn& c = table_.columns[k];
+    if (fields_[k] != Field::kLos) continue;
+    // As pandas reads a CSV label column with empty fields: float64, NaN for unknown.
+    if (std::any_of(c.integer.begin(), c.integer.end(), [](int64_t v) { return v < 0; })) {
+      c.type = TableColumn::Type::kReal;
+      c.real.reserve(c.integer.size());
+      for (int64_t v : c.integer) c.real.push_back(v >= 0 ? static_cast<double>(v) : kNaN);
+      c.integer = {};
+    }
   }
-  if (has.true_range_m) AddReal(&t, "true_range_m", n, [&](size_t i) { return g[i].true_range_m; });
-  if (has.anchor_position) AddXyz(&t, "anchor_", n, [&](size_t i) -> const Eigen::Vector3d& { return m[i].p_WA; });
-  if (has.tag_position) AddXyz(&t, "tag_", n, [&](size_t i) -> const Eigen::Vector3d& { return g[i].p_WT; });
-  if (has.tag_yaw) AddReal(&t, "tag_yaw", n, [&](size_t i) { return g[i].tag_yaw_rad; });
-  if (has.reflection) {
-    AddXyz(&t, "refl_", n, [&](size_t i) -> const Eigen::Vector3d& { return g[i].p_WReflection; });
+  MeasurementTable out = std::move(table_);
+  table_ = MeasurementTable();
+  fields_.clear();
+  return out;
+}
+
+MeasurementTable ToMeasurementTable(const MeasurementLog& log) {
+  MeasurementTableBuilder builder(log.columns, log.source, log.measurements.size());
+  for (size_t i = 0; i < log.measurements.size(); ++i) {
+    builder.Add(log.measurements[i], log.truth[i], log.columns.p_los ? log.p_los[i] : kNaN);
   }
-  if (has.p_los) AddReal(&t, "p_los", n, [&](size_t i) { return log.p_los[i]; });
-  return t;
+  return builder.Finish();
 }
 
 namespace {

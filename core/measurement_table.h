@@ -39,6 +39,23 @@ struct MeasurementTable {
 // not have (MeasurementColumns) is left out.
 MeasurementTable ToMeasurementTable(const MeasurementLog& log);
 
+// Builds ToMeasurementTable's columns row by row, without a MeasurementLog in between (a generated run
+// goes straight into columns).
+class MeasurementTableBuilder {
+ public:
+  // The columns ToMeasurementTable gives for a log with `columns`; `rows` is a size hint.
+  MeasurementTableBuilder(const MeasurementColumns& columns, std::string source, size_t rows = 0);
+  // Appends one row. `p_los` is used only when columns.p_los.
+  void Add(const Measurement& m, const GroundTruth& g, double p_los = kNaN);
+  // The table; the builder is left empty.
+  MeasurementTable Finish();
+
+ private:
+  enum class Field;
+  MeasurementTable table_;
+  std::vector<Field> fields_;  // per column of table_
+};
+
 // The log a table gives, read as ReadMeasurementCsv reads a file: the same column names and aliases (nlos
 // for los, gt_range_m, gt_x/y/z), unknown columns ignored, an x/y/z set all or none, and the same checks:
 // a value outside its range (core/measurement_csv.h), a NaN where a value is required, a label other than

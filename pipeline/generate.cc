@@ -10,12 +10,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
+#include "core/measurement_table.h"
 #include "io/linktrack_log.h"
 #include "io/ros2_bag.h"
 #include "pipeline/internal/tag_report.h"
@@ -141,21 +143,22 @@ class CsvSink : public TickSink {
   core::MeasurementCsvWriter writer_;
 };
 
-// The rows as the measurement CSV holds them, kept in memory (GenerateLog).
-class LogSink : public TickSink {
+// The rows as the measurement CSV holds them, kept in memory as its columns (GenerateTable).
+class TableSink : public TickSink {
  public:
-  explicit LogSink(core::MeasurementLog* log) : log_(*log) {}
+  explicit TableSink(core::MeasurementTableBuilder* builder) : builder_(*builder) {}
   void Write(const sim::Tick& tick) override {
     for (const sim::GeneratedRow& row : tick.rows) {
-      log_.measurements.push_back(row.measurement);
-      log_.truth.push_back(row.truth);
-      core::RoundAsMeasurementCsv(&log_.measurements.back(), &log_.truth.back());
+      core::Measurement m = row.measurement;
+      core::GroundTruth g = row.truth;
+      core::RoundAsMeasurementCsv(&m, &g);
+      builder_.Add(m, g);
     }
   }
   void Commit(const Messages&) override {}
 
  private:
-  core::MeasurementLog& log_;
+  core::MeasurementTableBuilder& builder_;
 };
 
 // One frame per tick with the anchors heard as nodes. Frames carry no ground truth: the labels stay
@@ -396,11 +399,12 @@ void CheckRoomFor(const GenerateOptions& options, const sim::Generator& gen) {
 
 namespace {
 
-// Generate, or with `log` GenerateLog: the rows go there, and nothing is written.
-GenerateReport GenerateInto(const GenerateOptions& options, const Messages& messages, core::MeasurementLog* log) {
+// Generate, or with `table` GenerateTable: the rows go there, and nothing is written.
+GenerateReport GenerateInto(const GenerateOptions& options, const Messages& messages, core::MeasurementTable* table) {
+  const bool in_memory = table != nullptr;
   std::string why;
   GenerateOptions check = options;
-  if (log != nullptr) check.out = "-";  // no file is written
+  if (in_memory) check.out = "-";  // no file is written
   if (!check.IsValid(&why)) core::ThrowInputError("generate options", why);
   sim::Scene scene = sim::LoadScene(options.scene);
   if (options.extra_layout) {
@@ -437,7 +441,7 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   generator_options.diffraction = diffraction;
   generator_options.anchor_position_error_m = options.anchor_position_error_m;
   sim::Generator gen(scene, robot, channel, generator_options);
-  if (log == nullptr) CheckRoomFor(options, gen);
+  if (!in_memory) CheckRoomFor(options, gen);
   WarnIfParked(options, gen, messages);
 
   GenerateReport report;
@@ -466,27 +470,27 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   // The base frame sits on the floor (sim::BasePose), so the tag link's height in the base frame is its
   // height in W all run long.
   meta.tag_z_m = robot.X_RT.translation().z();
-  meta.data_format = DataFormatName(log != nullptr ? DataFormat::kCsv : options.format);
+  meta.data_format = DataFormatName(in_memory ? DataFormat::kCsv : options.format);
 
   const auto start = std::chrono::steady_clock::now();
   // The sidecar's temporary is opened first, so a place where it cannot go (a directory in the way,
   // no write access) fails before any data is written; it is committed right after the data.
   std::unique_ptr<core::AtomicFile> meta_file;
-  if (log == nullptr && io::CanHaveRunMetadata(options.out)) {
+  if (!in_memory && io::CanHaveRunMetadata(options.out)) {
     report.metadata_path = io::RunMetadataPath(options.out);
     meta_file = std::make_unique<core::AtomicFile>(report.metadata_path);
   }
   std::unique_ptr<TickSink> sink;
-  if (log != nullptr) {
-    log->source = "generated " + scene.name + " " + gen.trajectory().name + " seed " + std::to_string(options.seed);
-    core::MeasurementColumns& has = log->columns;
+  std::optional<core::MeasurementTableBuilder> builder;
+  if (in_memory) {
     // Every column of the CSV's schema, as a read of the CSV finds them.
+    core::MeasurementColumns has;
     has.t_s = has.anchor_id = has.range_m = has.rx_rssi_dbm = has.fp_rssi_dbm = has.range_std_m = true;
     has.anchor_position = has.los = has.condition = has.true_range_m = has.tag_position = has.tag_yaw = true;
     has.reflection = true;
-    log->measurements.reserve(static_cast<size_t>(gen.num_ticks()) * gen.surveyed_anchors().size());
-    log->truth.reserve(log->measurements.capacity());
-    sink = std::make_unique<LogSink>(log);
+    builder.emplace(has, "generated " + scene.name + " " + gen.trajectory().name + " seed " + std::to_string(options.seed),
+                    static_cast<size_t>(gen.num_ticks()) * gen.surveyed_anchors().size());
+    sink = std::make_unique<TableSink>(&*builder);
   } else if (options.format == DataFormat::kCsv) {
     sink = std::make_unique<CsvSink>(options.out);
   } else if (options.format == DataFormat::kMcap) {
@@ -508,6 +512,7 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
     }
   }
   sink->Commit(messages);
+  if (in_memory) *table = builder->Finish();
   if (meta_file) {  // none beside a device or pipe (/dev/null, a FIFO)
     meta_file->Write(io::FormatRunMetadata(meta));
     meta_file->Commit();
@@ -527,9 +532,9 @@ GenerateReport Generate(const GenerateOptions& options, const Messages& messages
   return GenerateInto(options, messages, nullptr);
 }
 
-GeneratedLog GenerateLog(const GenerateOptions& options, const Messages& messages) {
-  GeneratedLog out;
-  out.report = GenerateInto(options, messages, &out.log);
+GeneratedTable GenerateTable(const GenerateOptions& options, const Messages& messages) {
+  GeneratedTable out;
+  out.report = GenerateInto(options, messages, &out.table);
   return out;
 }
 

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/measurement.h"
+#include "core/measurement_table.h"
 #include "io/ros2_bag.h"
 #include "io/run_metadata.h"
 #include "pipeline/messages.h"
@@ -92,15 +92,16 @@ struct GenerateReport {
 // --set key is named "set <key>").
 GenerateReport Generate(const GenerateOptions& options, const Messages& messages = {});
 
-struct GeneratedLog {
-  GenerateReport report;   // metadata as the sidecar would hold it (data_format "csv"); metadata_path empty
-  core::MeasurementLog log;
+struct GeneratedTable {
+  GenerateReport report;       // metadata as the sidecar would hold it (data_format "csv"); metadata_path empty
+  core::MeasurementTable table;  // every column of the CSV's schema
 };
 
-// Runs the generation as Generate does, into memory: the rows a CSV of the run holds, rounded as its
-// writer prints them (core::RoundAsMeasurementCsv), so they equal that CSV read back; every column of the
-// CSV's schema. Nothing is written: options.out and options.format are not used. Throws as Generate.
-GeneratedLog GenerateLog(const GenerateOptions& options, const Messages& messages = {});
+// Runs the generation as Generate does, into memory: the columns a CSV of the run holds
+// (core::ToMeasurementTable's), its values rounded as the CSV's writer prints them
+// (core::RoundAsMeasurementCsv), so they equal that CSV read back. Nothing is written: options.out and
+// options.format are not used. Throws as Generate.
+GeneratedTable GenerateTable(const GenerateOptions& options, const Messages& messages = {});
 
 // Checks one override as Generate applies it (a scene material key, the generator's "diffraction" 0/1, or
 // a channel key with a valid value), without running anything. Throws core::InputError naming the key.

@@ -176,15 +176,12 @@ py::tuple Generate(const PyScene& s, const std::optional<std::string>& trajector
   options.people = people;
   options.escort = escort;
   options.anchor_position_error_m = anchor_error_m;
-  std::optional<pipeline::GeneratedLog> run;
-  core::MeasurementTable table;
+  pipeline::GeneratedTable run;
   {
     py::gil_scoped_release release;
-    run = pipeline::GenerateLog(options);
-    table = core::ToMeasurementTable(run->log);
-    run->log = core::MeasurementLog();
+    run = pipeline::GenerateTable(options);
   }
-  return TableTuple(std::move(table), run->report.metadata);
+  return TableTuple(std::move(run.table), run.report.metadata);
 }
 
 // ---- data in --------------------------------------------------------------------------------------
