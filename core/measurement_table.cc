@@ -1,8 +1,11 @@
 #include "core/measurement_table.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <new>
 #include <initializer_list>
 
 #include "core/csv.h"
@@ -10,6 +13,20 @@
 #include "core/measurement_csv.h"
 
 namespace uwb::core {
+
+void* AllocateColumn(size_t bytes) {
+  constexpr size_t kHuge = size_t{2} << 20;
+  void* p = nullptr;
+  if (bytes >= kHuge) {
+    const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+    p = std::aligned_alloc(kHuge, rounded);
+    if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // a hint: the kernel may decline it
+  } else {
+    p = std::malloc(bytes > 0 ? bytes : 1);
+  }
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
 
 long TableColumn::size() const {
   switch (type) {

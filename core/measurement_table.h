@@ -2,6 +2,7 @@
 // A measurement log as named columns, the measurement CSV's (core/measurement_csv.h) kept in memory: what
 // the Python module hands out as numpy arrays and takes back, without a file in between.
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -9,14 +10,38 @@
 
 namespace uwb::core {
 
+// The allocator of a table's columns: a buffer of 2 MiB or more is 2 MiB-aligned, rounded up to whole
+// 2 MiB and marked for transparent huge pages (madvise MADV_HUGEPAGE), as numpy does for its own large
+// arrays. A long run's table is tens of MB of fresh memory, and filling it a 4 KiB page fault at a time is
+// a fifth of generating it in memory under a hypervisor (bench/README.md, "Python module"). Smaller
+// buffers come from malloc as usual.
+// ColumnAllocator's allocation; std::free releases it. Throws std::bad_alloc when memory is short.
+void* AllocateColumn(size_t bytes);
+
+template <typename T>
+struct ColumnAllocator {
+  using value_type = T;
+  ColumnAllocator() = default;
+  template <typename U>
+  ColumnAllocator(const ColumnAllocator<U>&) {}  // NOLINT: allocators convert implicitly
+  T* allocate(size_t n) { return static_cast<T*>(AllocateColumn(n * sizeof(T))); }
+  void deallocate(T* p, size_t) { std::free(p); }
+  template <typename U>
+  bool operator==(const ColumnAllocator<U>&) const { return true; }
+  template <typename U>
+  bool operator!=(const ColumnAllocator<U>&) const { return false; }
+};
+template <typename T>
+using ColumnVector = std::vector<T, ColumnAllocator<T>>;
+
 // One column: float64 values (NaN for an empty field), int64 values, or a Condition code per row.
 struct TableColumn {
   enum class Type { kReal, kInteger, kCondition };
   std::string name;
   Type type = Type::kReal;
-  std::vector<double> real;        // kReal
-  std::vector<int64_t> integer;    // kInteger
-  std::vector<uint8_t> condition;  // kCondition: static_cast<uint8_t>(Condition), 0 (kUnknown) = empty field
+  ColumnVector<double> real;        // kReal
+  ColumnVector<int64_t> integer;    // kInteger
+  ColumnVector<uint8_t> condition;  // kCondition: static_cast<uint8_t>(Condition), 0 (kUnknown) = empty field
 
   long size() const;
   // Row `row` as a number (a condition code for kCondition). Precondition: 0 <= row < size().

@@ -35,16 +35,17 @@ namespace uwb::python {
 namespace {
 
 // A numpy array owning `values` (moved to the heap; freed when the array is).
-template <typename T>
-py::array Own(std::vector<T>&& values) {
-  auto* heap = new std::vector<T>(std::move(values));
-  py::capsule owner(heap, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+template <typename Vector>
+py::array Own(Vector&& values) {
+  using T = typename Vector::value_type;
+  auto* heap = new Vector(std::move(values));
+  py::capsule owner(heap, [](void* p) { delete static_cast<Vector*>(p); });
   return py::array_t<T>({static_cast<py::ssize_t>(heap->size())}, {static_cast<py::ssize_t>(sizeof(T))},
                         heap->data(), owner);
 }
 
 // Condition codes as the CSV's words (a numpy object array, as pandas reads the column; NaN for unknown).
-py::array ConditionWords(const std::vector<uint8_t>& codes) {
+py::array ConditionWords(const core::ColumnVector<uint8_t>& codes) {
   py::object words[4] = {py::float_(core::kNaN), py::str(core::ConditionName(core::Condition::kLos)),
                          py::str(core::ConditionName(core::Condition::kNlosSoft)),
                          py::str(core::ConditionName(core::Condition::kNlosHard))};
