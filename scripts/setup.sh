@@ -21,6 +21,8 @@ packages=(
   # The Python module (python/): pybind11 against Debian's Python; pytest runs its tests, pandas its
   # DataFrame side of them; venv + setuptools the `pip install --no-build-isolation .` test.
   pybind11-dev python3-dev python3-pytest python3-pandas python3-venv python3-setuptools
+  # examples/train_on_synthetic.py (and its test): scikit-learn and matplotlib
+  python3-sklearn python3-matplotlib
   # ROS 2's build tools and IDL generators, which Debian 12 packages without ROS 2 itself: tests/mcap_js/
   # rosidl_test.sh parses bags' definitions with python3-rosidl; tests/ros2/colcon_build_test.sh builds
   # io/ros2/uwbsim_msgs with colcon, ament_cmake and the C/C++ generators of rosidl-core.
@@ -30,7 +32,7 @@ packages=(
   python3-colcon-package-information
 )
 if [[ "${1:-}" == "--with-bench" ]]; then
-  packages+=(python3-torch python3-scipy python3-sklearn)
+  packages+=(python3-torch python3-scipy)
 fi
 
 # Node.js and npm run the real-client bag tests (tests/mcap_js: the official MCAP reader). A machine that

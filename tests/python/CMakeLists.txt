@@ -8,3 +8,7 @@ set_tests_properties(python_module_pytest PROPERTIES
 add_test(NAME python_pip_install
          COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh" "${UWB_PYTHON_EXECUTABLE}" "${UWB_SOURCE_DIR}"
                  "${CMAKE_BINARY_DIR}")
+# The example script, short: it must train both models, score them on eWINE and write its plot.
+add_test(NAME python_example_train_on_synthetic
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/example_test.sh" "${UWB_PYTHON_EXECUTABLE}" "${UWB_SOURCE_DIR}"
+                 "${CMAKE_BINARY_DIR}")

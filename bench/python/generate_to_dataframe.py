@@ -1,0 +1,59 @@
+"""Python module vs CLI + pandas: 600 s of corridor 9 (its `test` trajectory, 50 Hz) to a pandas DataFrame.
+
+  module: uwbsim.Scene.load("corridor").generate(duration_s=600, layout="9", seed=1).to_pandas()
+  CLI:    `uwbsim generate --scene corridor --anchors 9 --duration 600 --seed 1 --out run.csv`, then
+          pandas.read_csv(run.csv)
+
+Both give the same DataFrame (checked). Interpreter start-up and imports are not counted: the module and
+pandas are imported before the clock starts. Each side runs --repeats times, alternating, and the medians
+and their ratio are printed (the machine is shared: read the ratio). Usage:
+  PYTHONPATH=build/python /usr/bin/python3 bench/python/generate_to_dataframe.py --uwbsim build/apps/uwbsim
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import tempfile
+import time
+
+import pandas
+
+import uwbsim
+
+
+def module_run(seconds):
+    return uwbsim.Scene.load("corridor").generate(duration_s=seconds, layout="9", seed=1).to_pandas()
+
+
+def cli_run(binary, seconds, folder):
+    out = os.path.join(folder, "run.csv")
+    subprocess.run([binary, "generate", "--scene", "corridor", "--anchors", "9", "--duration", str(seconds), "--seed",
+                    "1", "--out", out], check=True, capture_output=True)
+    return pandas.read_csv(out)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--uwbsim", required=True, help="the uwbsim executable of the same build")
+    p.add_argument("--duration", type=float, default=600.0, help="simulated seconds (default 600)")
+    p.add_argument("--repeats", type=int, default=5)
+    a = p.parse_args()
+    times = {"module": [], "cli+pandas": []}
+    with tempfile.TemporaryDirectory() as folder:
+        for _ in range(a.repeats):
+            t = time.perf_counter()
+            df_module = module_run(a.duration)
+            times["module"].append(time.perf_counter() - t)
+            t = time.perf_counter()
+            df_cli = cli_run(a.uwbsim, a.duration, folder)
+            times["cli+pandas"].append(time.perf_counter() - t)
+    pandas.testing.assert_frame_equal(df_module, df_cli, check_exact=True)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    print(f"{len(df_module)} rows, {a.repeats} runs each (median, min-max wall s):")
+    for k, v in times.items():
+        print(f"  {k:11s} {med[k]:.3f} s ({min(v):.3f}-{max(v):.3f})")
+    print(f"  module is {med['cli+pandas'] / med['module']:.2f}x faster")
+
+
+if __name__ == "__main__":
+    main()
