@@ -4,6 +4,7 @@ add_executable(uwbsim
   flags.cc
   dataset_command.cc
   experiment_command.cc
+  export_command.cc
   generate_command.cc
   coverage_command.cc
   layout_check_command.cc

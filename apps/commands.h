@@ -31,6 +31,7 @@ void AddPlotCommand(CLI::App& app);      // render_commands.cc
 void AddFeaturesCommand(CLI::App& app);  // model_commands.cc
 void AddTrainCommand(CLI::App& app);     // model_commands.cc
 void AddClassifyCommand(CLI::App& app);  // model_commands.cc
+void AddExportCommand(CLI::App& app);    // export_command.cc
 void AddDatasetCommand(CLI::App& app);   // dataset_command.cc (dataset and merge)
 void AddExperimentCommand(CLI::App& app);  // experiment_command.cc
 void AddLayoutCheckCommand(CLI::App& app);  // layout_check_command.cc

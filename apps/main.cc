@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddFeaturesCommand(app);
   uwb::apps::AddTrainCommand(app);
   uwb::apps::AddClassifyCommand(app);
+  uwb::apps::AddExportCommand(app);
   uwb::apps::AddDatasetCommand(app);
   uwb::apps::AddExperimentCommand(app);
   uwb::apps::AddLayoutCheckCommand(app);

@@ -89,7 +89,8 @@ void RunClassify(const pipeline::ClassifyOptions& options) {
   const pipeline::ClassifyReport r = pipeline::Classify(options, StderrMessages());
   std::fprintf(stderr, "classified %ld rows with %s (%s) in %.3f s (%.0f samples/s)\n", r.rows, options.model.c_str(),
                r.model_description.c_str(), r.seconds, r.rows / std::max(r.seconds, 1e-9));
-  std::printf("wrote %s (%ld rows, p_los column added)\n", options.out.c_str(), r.rows);
+  std::printf("wrote %s (%ld rows, p_los column added%s)\n", options.out.c_str(), r.rows,
+              options.with_features ? " with the model's feature columns" : "");
   if (r.labelled) std::fputs(pipeline::FormatMetrics(r.metrics, "labelled data: " + r.source).c_str(), stdout);
 }
 
@@ -199,11 +200,15 @@ void AddClassifyCommand(CLI::App& app) {
       "Add a p_los column (P(LOS) from a trained model) to a measurement file; every input column is kept.\n"
       "Features are recomputed as the model needs; a file lacking a column the model uses is refused before\n"
       "any work. When the file has labels, prints accuracy, precision, recall, F1, ROC AUC and the confusion\n"
-      "matrix. `uwbsim localize` uses the p_los column when no --model is given.\n"
+      "matrix. `uwbsim localize` uses the p_los column when no --model is given. With --with-features the rows\n"
+      "also get the features the network was fed (feature_rx, feature_fp_rel, ..., in the model's order).\n"
       "Example: uwbsim classify --model ewine.uwbmodel --data ../shared/data/ewine_features.csv --out ewine_p.csv");
   cmd->add_option("--model", options->model, "model file from `uwbsim train`")->required();
   cmd->add_option("--data", options->data, "measurement CSV, LinkTrack .bin or ROS 2 bag (.mcap)")->required();
   cmd->add_option("--out", options->out, "output CSV: the input rows plus p_los (written atomically)")->required();
+  cmd->add_flag("--with-features", options->with_features,
+                "also write each row's features, the model's input (raw units, model order), as columns\n"
+                "feature_<name> after p_los; shortest exact float32 text (what `uwbsim export`'s graph is fed)");
   AddInvalidRowFlags(cmd, &options->invalid_rows);
   AddBagReadFlags(cmd, &options->source);
   cmd->callback([options] { RunClassify(*options); });

@@ -286,13 +286,20 @@ void InvalidRowTally::CheckWithin(const InvalidRowOptions& options, long records
                             "), more than max_invalid_fraction " + limit + " allows; first: " + first_error_);
 }
 
-std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
-                                  int decimals, const std::vector<int>& dropped_lines) {
+std::string CsvWithAppendedColumns(const std::string& path, const std::vector<std::string>& names, size_t rows,
+                                   const std::function<void(size_t row, std::string* out)>& append_fields,
+                                   const std::vector<int>& dropped_lines) {
+  UWB_CHECK(!names.empty());
   CsvReader csv(path);
-  if (csv.ColumnIndex(name) >= 0) {
-    ThrowInputError(path + ":1", "already has a '" + name + "' column; use the file it was added to instead");
+  std::string header = csv.header_text();
+  for (const std::string& name : names) {
+    if (csv.ColumnIndex(name) >= 0) {
+      ThrowInputError(path + ":1", "already has a '" + name + "' column; use the file it was added to instead");
+    }
+    header += "," + name;
   }
-  std::string out = csv.header_text() + "," + name + "\n";
+  const std::string columns = names.size() == 1 ? "column '" + names[0] + "'" : "columns " + JoinList(names, ", ");
+  std::string out = header + "\n";
   size_t row = 0;
   auto next_dropped = dropped_lines.begin();
   auto dropped = [&] {
@@ -307,14 +314,21 @@ std::string CsvWithAppendedColumn(const std::string& path, const std::string& na
       throw;
     }
     if (dropped()) continue;
-    if (row >= values.size()) ThrowInputError(csv.Where(), "more rows than values for column '" + name + "'");
+    if (row >= rows) ThrowInputError(csv.Where(), "more rows than values for " + columns);
     out += csv.record();
     out += ',';
-    AppendFixed(&out, values[row++], decimals);
+    append_fields(row++, &out);
     out += '\n';
   }
-  if (row != values.size()) ThrowInputError(path, "fewer rows than values for column '" + name + "'");
+  if (row != rows) ThrowInputError(path, "fewer rows than values for " + columns);
   return out;
+}
+
+std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
+                                  int decimals, const std::vector<int>& dropped_lines) {
+  return CsvWithAppendedColumns(
+      path, {name}, values.size(), [&](size_t row, std::string* out) { AppendFixed(out, values[row], decimals); },
+      dropped_lines);
 }
 
 void AppendFixed(std::string* out, double value, int decimals) {
@@ -350,6 +364,14 @@ void AppendFixed(std::string* out, double value, int decimals) {
 void AppendInt(std::string* out, long value) {
   char buffer[32];
   auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  out->append(buffer, result.ptr - buffer);
+}
+
+void AppendShortestFloat(std::string* out, float value) {
+  if (std::isnan(value)) return;
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);  // shortest exact round trip
+  UWB_CHECK(result.ec == std::errc());
   out->append(buffer, result.ptr - buffer);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // A small strict reader for numeric CSV files with a header line, and number formatting for writers.
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -148,10 +149,20 @@ class CsvReader {
 std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
                                   int decimals, const std::vector<int>& dropped_lines = {});
 
+// The same with several columns `names` appended, the fields of the k-th kept record (0-based) from
+// append_fields(k, out), which appends them comma-separated (no leading comma). `rows` is the number of
+// records expected. Throws InputError as CsvWithAppendedColumn does, naming every column.
+std::string CsvWithAppendedColumns(const std::string& path, const std::vector<std::string>& names, size_t rows,
+                                   const std::function<void(size_t row, std::string* out)>& append_fields,
+                                   const std::vector<int>& dropped_lines = {});
+
 // Appends `value` rounded to exactly `decimals` digits after the point (half away from zero; "-0.000"
 // is written as "0.000"). Locale-independent. NaN is written as an empty field.
 void AppendFixed(std::string* out, double value, int decimals);
 // Appends an integer.
 void AppendInt(std::string* out, long value);
+// Appends the shortest text that reads back as exactly `value` (a float32: "0.1", "-81.25", "1e-05").
+// Locale-independent. NaN is written as an empty field.
+void AppendShortestFloat(std::string* out, float value);
 
 }  // namespace uwb::core

@@ -1,4 +1,5 @@
-# uwb::model: features, the MLP, training, metrics and model files. Depends on uwb::core (+ libcrypto PRIVATE).
+# uwb::model: features, the MLP, training, metrics, model files and the ONNX export. Depends on uwb::core
+# (+ libcrypto, libonnx_proto and libprotobuf PRIVATE).
 add_library(uwb_model
   classifier.cc
   features.cc
@@ -7,6 +8,7 @@ add_library(uwb_model
   internal/thread_pool.cc
   metrics.cc
   mlp.cc
+  onnx_export.cc
   standardizer.cc
   sweep.cc
   trainer.cc
@@ -15,7 +17,11 @@ add_library(uwb::model ALIAS uwb_model)
 target_include_directories(uwb_model PUBLIC "${PROJECT_SOURCE_DIR}")
 # libcrypto: SHA-256 of the training data in the model header (internal/sha256.cc).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads OpenSSL::Crypto)
+# ONNX's own protobuf messages (Debian's libonnx-dev: onnx/onnx-ml.pb.h and libonnx_proto) for onnx_export.cc;
+# its CMake package links protobuf::libprotobuf, which FindProtobuf defines (libprotobuf-dev).
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED)
+target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads OpenSSL::Crypto onnx_proto)
 target_compile_options(uwb_model PRIVATE -O3)
 # The GEMM kernels, and only they, can be built for the build machine with -DUWB_NATIVE=ON (-march=native).
 # Off by default: shards run on other hosts must merge to the same bytes, and a -march=native binary gives

@@ -10,8 +10,10 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/text.h"
@@ -40,9 +42,9 @@ uint32_t Crc32(const char* data, size_t size) {
 }
 
 std::string FloatText(float v) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);  // shortest exact round trip
-  return std::string(buffer, r.ptr);
+  std::string text;
+  core::AppendShortestFloat(&text, v);
+  return text;
 }
 
 // Shortest exact text of a double.
@@ -149,40 +151,45 @@ Classifier::Classifier(FeatureSpec features, Standardizer standardizer, Mlp mlp,
   UWB_CHECK(standardizer_.mean.size() == features_.names.size());
 }
 
-std::string Classifier::Serialize() const {
+std::vector<std::pair<std::string, std::string>> Classifier::HeaderFields() const {
   std::string layers;
   for (size_t i = 0; i < mlp_.sizes().size(); ++i) layers += (i ? "," : "") + std::to_string(mlp_.sizes()[i]);
-  std::ostringstream h;
-  h << kMagic << "\n"
-    << "version: " << kVersion << "\n"
-    << "architecture: mlp\n"
-    << "hidden_activation: relu\n"
-    << "output_activation: sigmoid\n"
-    << "output: p_los\n"
-    << "layers: " << layers << "\n"
-    << "features: " << JoinNames(features_.names) << "\n"
-    << "std_window_s: " << FloatText(static_cast<float>(features_.std_window_s)) << "\n"
-    << "recompute_std: " << (features_.recompute_std ? 1 : 0) << "\n";
+  std::vector<std::pair<std::string, std::string>> f = {
+      {"version", std::to_string(kVersion)},
+      {"architecture", "mlp"},
+      {"hidden_activation", "relu"},
+      {"output_activation", "sigmoid"},
+      {"output", "p_los"},
+      {"layers", layers},
+      {"features", JoinNames(features_.names)},
+      {"std_window_s", FloatText(static_cast<float>(features_.std_window_s))},
+      {"recompute_std", features_.recompute_std ? "1" : "0"}};
   // Only models with range-compensated features carry their LOS laws, so paper-feature models keep
   // exactly the bytes they always had.
   if (features_.NeedsPowerLaws()) {
-    h << "fp_law: " << DoubleText(features_.fp_law.ref_dbm) << "," << DoubleText(features_.fp_law.slope) << "\n"
-      << "rx_law: " << DoubleText(features_.rx_law.ref_dbm) << "," << DoubleText(features_.rx_law.slope) << "\n";
+    f.emplace_back("fp_law", DoubleText(features_.fp_law.ref_dbm) + "," + DoubleText(features_.fp_law.slope));
+    f.emplace_back("rx_law", DoubleText(features_.rx_law.ref_dbm) + "," + DoubleText(features_.rx_law.slope));
   }
-  h << "norm_mean: " << FloatList(standardizer_.mean) << "\n"
-    << "norm_std: " << FloatList(standardizer_.stddev) << "\n";
-  for (const std::string& s : provenance_.training_data) h << "training_data: " << OneLine(s) << "\n";
-  h << "training_rows: " << provenance_.training_rows << "\n"
-    << "train_options: " << OneLine(provenance_.train_options) << "\n"
-    << "val_accuracy: " << FloatText(static_cast<float>(provenance_.val_accuracy)) << "\n";
+  f.emplace_back("norm_mean", FloatList(standardizer_.mean));
+  f.emplace_back("norm_std", FloatList(standardizer_.stddev));
+  for (const std::string& s : provenance_.training_data) f.emplace_back("training_data", OneLine(s));
+  f.emplace_back("training_rows", std::to_string(provenance_.training_rows));
+  f.emplace_back("train_options", OneLine(provenance_.train_options));
+  f.emplace_back("val_accuracy", FloatText(static_cast<float>(provenance_.val_accuracy)));
   if (!provenance_.feature_lo.empty()) {
-    h << "feature_p0.5: " << FloatList(provenance_.feature_lo) << "\n"
-      << "feature_p99.5: " << FloatList(provenance_.feature_hi) << "\n";
+    f.emplace_back("feature_p0.5", FloatList(provenance_.feature_lo));
+    f.emplace_back("feature_p99.5", FloatList(provenance_.feature_hi));
   }
-  h
-    << "weights: " << mlp_.params().size() << "\n"
-    << "weights_layout: float32 little-endian; per layer l: W_l row-major (layers[l+1] x layers[l]), then b_l\n"
-    << "end_header\n";
+  f.emplace_back("weights", std::to_string(mlp_.params().size()));
+  f.emplace_back("weights_layout", "float32 little-endian; per layer l: W_l row-major (layers[l+1] x layers[l]), then b_l");
+  return f;
+}
+
+std::string Classifier::Serialize() const {
+  std::ostringstream h;
+  h << kMagic << "\n";
+  for (const auto& [key, value] : HeaderFields()) h << key << ": " << value << "\n";
+  h << "end_header\n";
   std::string bytes = h.str();
   static_assert(sizeof(float) == 4, "float32 payload");
   const size_t header_size = bytes.size();
@@ -380,11 +387,13 @@ std::vector<float> Classifier::PredictFeatures(const FeatureMatrix& x) const {
   return p;
 }
 
-std::vector<double> Classifier::PredictLos(const core::MeasurementLog& log, RangeCheck* range_check) const {
+std::vector<double> Classifier::PredictLos(const core::MeasurementLog& log, RangeCheck* range_check,
+                                           FeatureMatrix* features) const {
   CheckCompatible(log);
-  const FeatureMatrix x = ComputeFeatures(log, features_);
+  FeatureMatrix x = ComputeFeatures(log, features_);
   const std::vector<float> p = PredictFeatures(x);
   if (range_check != nullptr) *range_check = CheckRanges(x);
+  if (features != nullptr) *features = std::move(x);
   return std::vector<double>(p.begin(), p.end());
 }
 

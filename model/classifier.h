@@ -3,6 +3,7 @@
 // get P(LOS) for every measurement. No Eigen type appears here (model/'s kernels, optionally built
 // with -march=native, are kept private; see model/README.md).
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/measurement.h"
@@ -52,6 +53,10 @@ class Classifier {
   void Save(const std::string& path) const;
   // The file's bytes, as Save writes them. Same model => same bytes.
   std::string Serialize() const;
+  // The header fields of the model file (model/README.md), after the magic line and before end_header, in
+  // file order: {"version", "1"}, {"architecture", "mlp"}, ..., {"weights_layout", "..."}; "training_data"
+  // once per training file. Serialize writes each as "key: value"; the ONNX export copies them.
+  std::vector<std::pair<std::string, std::string>> HeaderFields() const;
   // Parses bytes as Load does; `where` names the source in error messages.
   static Classifier Deserialize(const std::string& bytes, const std::string& where);
 
@@ -63,8 +68,10 @@ class Classifier {
   // P(LOS) in [0, 1] per measurement, in the order of log.measurements. Features are recomputed as
   // needed (rssd from rx and fp; std over the model's window when the log has no range_std_m).
   // Throws core::InputError as CheckCompatible does, or naming the row when a feature is NaN or inf.
-  // With `range_check`, also counts the rows outside the training ranges (from the same features).
-  std::vector<double> PredictLos(const core::MeasurementLog& log, RangeCheck* range_check = nullptr) const;
+  // With `range_check`, also counts the rows outside the training ranges (from the same features); with
+  // `features`, also returns the raw feature rows the network was fed (the model's input, in its order).
+  std::vector<double> PredictLos(const core::MeasurementLog& log, RangeCheck* range_check = nullptr,
+                                 FeatureMatrix* features = nullptr) const;
   // Counts the raw feature rows of x outside the training ranges.
   RangeCheck CheckRanges(const FeatureMatrix& x) const;
 

@@ -16,6 +16,7 @@
 #include "io/run_metadata.h"
 #include "model/classifier.h"
 #include "model/mlp.h"
+#include "model/onnx_export.h"
 #include "pipeline/dataset.h"
 #include "pipeline/preflight.h"
 
@@ -25,6 +26,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// "3x100 MLP on rx,fp,rssd,std".
+std::string ModelDescription(const model::Classifier& clf) {
+  return model::FormatHidden(clf.mlp().hidden()) + " MLP on " + model::JoinNames(clf.feature_names());
+}
 
 std::string Fixed(double v, int decimals) {
   std::string s;
@@ -382,19 +388,38 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
   clf.CheckCompatible(log);
   const auto t0 = Clock::now();
   ClassifyReport report;
-  const std::vector<double> p = clf.PredictLos(log, &report.range);
+  model::FeatureMatrix x;
+  const std::vector<double> p = clf.PredictLos(log, &report.range, options.with_features ? &x : nullptr);
   WarnOutsideTrainingRanges("classify", clf, options.model, report.range, options.data, messages);
   report.seconds = SecondsSince(t0);
   report.rows = static_cast<long>(p.size());
   report.source = log.source;
-  report.model_description = model::FormatHidden(clf.mlp().hidden()) + " MLP on " + model::JoinNames(clf.feature_names());
+  report.model_description = ModelDescription(clf);
   std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
+  std::vector<std::string> added = {"p_los"};
+  if (options.with_features) {
+    for (const std::string& name : clf.feature_names()) added.push_back(FeatureColumnName(name));
+  }
+  auto append_fields = [&](size_t i, std::string* out) {
+    core::AppendFixed(out, p[i], 6);
+    for (int j = 0; j < x.cols; ++j) {
+      *out += ',';
+      core::AppendShortestFloat(out, x.at(static_cast<int>(i), j));
+    }
+  };
   if (io::IsMeasurementCsv(options.data)) {
-    core::WriteFileAtomically(options.out, core::CsvWithAppendedColumn(options.data, "p_los", p, 6, dropped.lines()));
+    core::WriteFileAtomically(options.out,
+                              core::CsvWithAppendedColumns(options.data, added, p.size(), append_fields, dropped.lines()));
   } else {
-    core::MeasurementCsvWriter writer(options.out, /*p_los_column=*/true);
-    for (size_t i = 0; i < p.size(); ++i) writer.Write(log.measurements[i], log.truth[i], p[i]);
-    writer.Commit();
+    // The measurement CSV schema (as MeasurementCsvWriter writes it) plus the added columns.
+    std::string csv = core::kMeasurementCsvHeader + ("," + core::JoinList(added)) + "\n";
+    for (size_t i = 0; i < p.size(); ++i) {
+      core::AppendMeasurementRow(&csv, log.measurements[i], log.truth[i]);
+      csv += ',';
+      append_fields(i, &csv);
+      csv += '\n';
+    }
+    core::WriteFileAtomically(options.out, csv);
     if (meta) meta->data_format = "csv";
   }
   // The classified rows are the same run: its metadata (tag height, scene, layout) goes with them.
@@ -407,6 +432,26 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
   }
   report.labelled = labelled;
   if (labelled) report.metrics = model::EvaluateBinary(p, y);
+  return report;
+}
+
+std::string FeatureColumnName(const std::string& name) { return "feature_" + name; }
+
+ExportReport Export(const ExportOptions& options) {
+  const model::Classifier clf = model::Classifier::Load(options.model);
+  ExportReport report;
+  report.model_description = ModelDescription(clf);
+  std::string bytes;
+  switch (options.format) {
+    case ExportFormat::kOnnx: {
+      model::OnnxExportOptions onnx;
+      onnx.producer_version = Version();
+      bytes = model::ExportOnnx(clf, onnx);
+      break;
+    }
+  }
+  core::WriteFileAtomically(options.out, bytes);
+  report.bytes = static_cast<long>(bytes.size());
   return report;
 }
 

@@ -87,6 +87,10 @@ struct ClassifyOptions {
   std::string out;  // the input rows plus p_los (a dropped invalid row is left out)
   core::InvalidRowOptions invalid_rows;
   io::BagReadOptions source;         // a ROS 2 bag's topic and anchors (io/ros2_bag.h); --anchors also a stream's
+  // Also write each row's features, the model's input (raw units, in the model's order), as columns
+  // feature_<name> after p_los, each the shortest text of its float32 value (exact: another runtime fed
+  // them gets the network's input bit for bit).
+  bool with_features = false;
 };
 
 struct ClassifyReport {
@@ -102,6 +106,30 @@ struct ClassifyReport {
 // Classifies every row and writes `out`: a CSV input keeps every one of its columns (known to uwbsim or
 // not) with p_los appended; a LinkTrack input is written in the measurement CSV schema plus p_los.
 ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages = {});
+
+// The column `classify --with-features` writes for feature `name`: "feature_<name>".
+std::string FeatureColumnName(const std::string& name);
+
+// ---- export -------------------------------------------------------------------------------------
+
+// The formats a model can be exported to.
+enum class ExportFormat { kOnnx };
+
+struct ExportOptions {
+  std::string model;  // model file from `train`
+  ExportFormat format = ExportFormat::kOnnx;
+  std::string out;    // written atomically
+};
+
+struct ExportReport {
+  std::string model_description;  // "3x100 MLP on rx,fp,rssd,std"
+  long bytes = 0;                 // size of the file written
+};
+
+// Writes options.model in options.format (ONNX: model/onnx_export.h, producer uwbsim Version()). Throws
+// core::InputError when the model file cannot be read, is truncated or fails its checksum, or `out` cannot be
+// written; nothing is left under `out` then.
+ExportReport Export(const ExportOptions& options);
 
 // Warns (messages.warning) when more than model::kOutOfRangeWarnShare of `range`'s rows lie outside the
 // model's training ranges, naming the features: "<what>: 34.0 % of the rows of <data> are outside the

@@ -1,8 +1,12 @@
-// `uwbsim features / train / classify` end to end (skipped when the uwbsim binary is not built).
+// `uwbsim features / train / classify / export` end to end (skipped when the uwbsim binary is not built).
 #include <gtest/gtest.h>
+#include <onnx/onnx_pb.h>
 
 #include <sys/stat.h>
 
+#include <algorithm>
+
+#include "core/csv.h"
 #include "core/measurement_csv.h"
 #include "tests/model/model_test_util.h"
 #include "tests/testing/testing.h"
@@ -94,6 +98,108 @@ TEST_F(ModelCli, BadInputExitsTwoWithOneLineNamingTheProblem) {
   }
   struct stat st {};
   EXPECT_NE(::stat((dir_ + "/x.uwbmodel").c_str(), &st), 0);  // no half-written model left behind
+}
+
+// classify --with-features: the model's input beside p_los, in the model's order, exact float32 text.
+TEST_F(ModelCli, ClassifyWithFeaturesWritesTheModelInputAfterPLos) {
+  std::string out;
+  ASSERT_EQ(Run("train --data " + dir_ + "/train.csv --features rx,fp_rel,rssd --hidden 1x8 --epochs 1 --out " + dir_ +
+                    "/m.uwbmodel",
+                &out),
+            0)
+      << out;
+  const std::string classify = "classify --model " + dir_ + "/m.uwbmodel --data " + dir_ + "/train.csv --out ";
+  ASSERT_EQ(Run(classify + dir_ + "/plain.csv", &out), 0) << out;
+  ASSERT_EQ(Run(classify + dir_ + "/with.csv --with-features", &out), 0) << out;
+  core::CsvReader with(dir_ + "/with.csv");
+  const std::vector<std::string>& h = with.header();
+  ASSERT_GE(h.size(), 4u);
+  EXPECT_EQ(std::vector<std::string>(h.end() - 4, h.end()),
+            (std::vector<std::string>{"p_los", "feature_rx", "feature_fp_rel", "feature_rssd"}));
+  core::CsvReader plain(dir_ + "/plain.csv");
+  int rows = 0;
+  while (with.Next()) {
+    ASSERT_TRUE(plain.Next());
+    const double rx = with.Number(with.ColumnIndex("rx_rssi_dbm"));
+    const double fp = with.Number(with.ColumnIndex("fp_rssi_dbm"));
+    EXPECT_EQ(with.Number(with.ColumnIndex("p_los")), plain.Number(plain.ColumnIndex("p_los")));
+    // The shortest text of a float32 reads back as that float32.
+    auto feature = [&](const char* name) { return static_cast<float>(with.Number(with.ColumnIndex(name))); };
+    EXPECT_EQ(feature("feature_rx"), static_cast<float>(rx));
+    EXPECT_EQ(feature("feature_rssd"), static_cast<float>(rx - fp));
+    // fp_rel = fp - law(range): a derived value, not any input column.
+    EXPECT_NE(feature("feature_fp_rel"), static_cast<float>(fp));
+    ++rows;
+  }
+  EXPECT_EQ(rows, 900);
+}
+
+// export --format onnx: a graph ONNX's own messages parse, named by the model's features; twice the same bytes.
+TEST_F(ModelCli, ExportWritesOnnxAndTheSameModelGivesTheSameBytes) {
+  std::string out;
+  ASSERT_EQ(Run("train --data " + dir_ + "/train.csv --features rx,fp_rel,rssd,std --hidden 2x8 --epochs 1 --out " +
+                    dir_ + "/m.uwbmodel",
+                &out),
+            0)
+      << out;
+  const std::string export_to = "export --model " + dir_ + "/m.uwbmodel --format onnx --out ";
+  ASSERT_EQ(Run(export_to + dir_ + "/a.onnx", &out), 0) << out;
+  EXPECT_NE(out.find("wrote " + dir_ + "/a.onnx (2x8 MLP on rx,fp_rel,rssd,std, "), std::string::npos) << out;
+  ASSERT_EQ(Run("export --model " + dir_ + "/m.uwbmodel --out " + dir_ + "/b.onnx", &out), 0) << out;  // onnx: the default
+  const std::string bytes = uwb::testing::ReadFile(dir_ + "/a.onnx");
+  EXPECT_EQ(uwb::testing::ReadFile(dir_ + "/b.onnx"), bytes);
+  onnx::ModelProto model;
+  ASSERT_TRUE(model.ParseFromString(bytes));
+  EXPECT_EQ(model.graph().node_size(), 2 + 2 * 3);
+  std::string names, version;
+  for (const auto& entry : model.metadata_props()) {
+    if (entry.key() == "feature_names") names = entry.value();
+    if (entry.key() == "uwbsim_version") version = entry.value();
+  }
+  EXPECT_EQ(names, "rx,fp_rel,rssd,std");
+  EXPECT_FALSE(version.empty());
+  std::vector<std::string> files = uwb::testing::ListDir(dir_);
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"a.onnx", "b.onnx", "m.uwbmodel", "train.csv"}));  // no temporaries
+}
+
+TEST_F(ModelCli, ExportOfBadInputExitsTwoWithOneLineAndWritesNothing) {
+  std::string out;
+  ASSERT_EQ(Run("train --data " + dir_ + "/train.csv --features rx,fp,rssd --hidden 1x4 --epochs 1 --out " + dir_ +
+                    "/m.uwbmodel",
+                &out),
+            0)
+      << out;
+  const std::string model = uwb::testing::ReadFile(dir_ + "/m.uwbmodel");
+  uwb::testing::WriteFile(dir_ + "/truncated.uwbmodel", model.substr(0, model.size() - 20));  // in the payload
+  uwb::testing::WriteFile(dir_ + "/header_only.uwbmodel", model.substr(0, model.size() / 2));
+  std::string flipped = model;
+  flipped[flipped.size() - 40] ^= 0x01;  // a payload byte: the CRC trailer no longer matches
+  uwb::testing::WriteFile(dir_ + "/bad_crc.uwbmodel", flipped);
+  const std::string onnx = dir_ + "/x.onnx";
+  struct Row {
+    std::string args, error;
+  };
+  const std::vector<Row> rows = {
+      {"export --model " + dir_ + "/truncated.uwbmodel --format onnx --out " + onnx, "truncated: expected "},
+      {"export --model " + dir_ + "/header_only.uwbmodel --format onnx --out " + onnx,
+       "truncated: the header has no 'end_header' line"},
+      {"export --model " + dir_ + "/bad_crc.uwbmodel --format onnx --out " + onnx, "corrupted: checksum mismatch"},
+      {"export --model " + dir_ + "/m.uwbmodel --format tflite --out " + onnx, "--format: expected onnx, got 'tflite'"},
+      {"export --format onnx --out " + onnx, "--model is required"},
+      {"export --model " + dir_ + "/missing.uwbmodel --out " + onnx, "cannot open model file"},
+      {"export --model " + dir_ + "/m.uwbmodel --out " + dir_ + "/no/such/dir/x.onnx", "--out: cannot write"},
+  };
+  for (const Row& r : rows) {
+    EXPECT_EQ(Run(r.args, &out), 2) << r.args << "\n" << out;
+    EXPECT_NE(out.find(r.error), std::string::npos) << r.args << "\n" << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+    std::vector<std::string> files = uwb::testing::ListDir(dir_);
+    std::sort(files.begin(), files.end());
+    EXPECT_EQ(files, (std::vector<std::string>{"bad_crc.uwbmodel", "header_only.uwbmodel", "m.uwbmodel", "train.csv",
+                                                  "truncated.uwbmodel"}))
+        << r.args;  // no x.onnx, no temporary
+  }
 }
 
 }  // namespace
