@@ -15,6 +15,10 @@ add_subdirectory(pipeline)
 add_subdirectory(apps)
 add_subdirectory(sharding)
 add_subdirectory(mcap_js)
+# The folder of the onnx_model fixture (tests/onnx), which tests/onnx_js reads too.
+set(UWB_ONNX_FIXTURE_DIR "${CMAKE_CURRENT_BINARY_DIR}/onnx/fixture")
+add_subdirectory(onnx)
+add_subdirectory(onnx_js)
 add_subdirectory(ros2)
 
 # The include arrows between modules (STYLE.md's layering), checked on this tree, and the checker itself

@@ -26,6 +26,11 @@ def fail(message):
     sys.exit(1)
 
 
+def one_line(error):
+    """An exception's text on one line (the checker's messages span several)."""
+    return " ".join(str(error).split())[:300]
+
+
 def evaluate(graph, x):
     """P(LOS) of rows x (float32 [N, F]) by the graph's own nodes and initializers."""
     values = {t.name: numpy_helper.to_array(t) for t in graph.initializer}
@@ -67,7 +72,7 @@ def main():
     try:
         checker.check_model(model, full_check=True)
     except Exception as e:  # onnx.checker.ValidationError, or shape inference's own error
-        fail(f"onnx.checker.check_model: {str(e).splitlines()[0]}")
+        fail(f"onnx.checker.check_model: {one_line(e)}")
     print(f"check_onnx: onnx {onnx.__version__} check_model(full_check=True) passed: ir_version {model.ir_version}, "
           f"opset {model.opset_import[0].version}, ops {','.join(n.op_type for n in model.graph.node)}")
 
@@ -80,7 +85,7 @@ def main():
         checker.check_model(broken, full_check=True)
         fail("check_model accepted a Gemm reading an undefined tensor")
     except checker.ValidationError as e:
-        print(f"check_onnx: a Gemm reading an undefined tensor is refused: {str(e).splitlines()[0]}")
+        print(f"check_onnx: a Gemm reading an undefined tensor is refused: {one_line(e)}")
 
     meta = {p.key: p.value for p in model.metadata_props}
     for key in ("feature_names", "feature_spec", "uwbsim_version", "train_options", "source_model_sha256",
