@@ -17,20 +17,20 @@ void AddExportCommand(CLI::App& app) {
   auto options = std::make_shared<pipeline::ExportOptions>();
   CLI::App* cmd = app.add_subcommand("export", "Write a trained model as an ONNX graph for other runtimes");
   cmd->footer(
-      std::string("Write the classifier of a model file from `uwbsim train` as a standard ONNX graph (opset ") +
+      "Write the classifier of a model file from `uwbsim train` as a standard ONNX graph (opset " +
       std::to_string(model::kOnnxOpsetVersion) + ", IR version " + std::to_string(model::kOnnxIrVersion) +
-      "), to run it\n"
-      "without uwbsim: ONNX Runtime (C++, Python, Node.js), on a robot, in a ROS 2 node.\n"
-      "The graph: input '" + model::kOnnxInputName + "' float32 [N, F], the raw features in the model's order; "
-      "Sub norm_mean,\n"
-      "Div norm_std, one Gemm per layer with Relu between, Sigmoid; output '" + model::kOnnxOutputName +
-      "' float32 [N, 1] = P(LOS).\n"
-      "Its metadata_props hold feature_names (the input's column order, e.g. rx,fp_rel,rssd,std_dt), feature_spec\n"
-      "(names plus std_window_s and the LOS laws of fp_rel/rx_rel the features need), std_window_s,\n"
-      "uwbsim_version, train_options, source_model_sha256 and every header field of the model file as\n"
-      "uwbsim_model.<key>. The features are those of `uwbsim classify --with-features`. Same model, same bytes.\n"
-      "Written atomically; a model file that is truncated or fails its checksum is refused (exit 2), and then\n"
-      "nothing is written. model/README.md (\"ONNX export\") has the layout.\n"
+      "), to run\n"
+      "it without uwbsim: ONNX Runtime (C++, Python, Node.js) on a robot, in a ROS 2 node.\n"
+      "The graph: input '" + model::kOnnxInputName + "' float32 [N, F], the raw features in the model's order;\n"
+      "Sub norm_mean, Div norm_std, one Gemm per layer with Relu between, Sigmoid; output '" +
+      model::kOnnxOutputName + "' float32 [N, 1] = P(LOS).\n"
+      "Its metadata_props hold " + model::kOnnxFeatureNamesKey +
+      " (the input's column order, e.g. rx,fp_rel,rssd,std_dt), feature_spec (the\n"
+      "names plus the std_window_s and LOS laws of fp_rel/rx_rel they need), std_window_s, uwbsim_version,\n"
+      "train_options, source_model_sha256 and every header field of the model file as uwbsim_model.<key>.\n"
+      "`uwbsim classify --with-features` writes the rows a runtime must be fed. Same model, same bytes.\n"
+      "Written atomically; a model file that is truncated or fails its checksum is refused (exit 2) and nothing\n"
+      "is written. model/README.md (\"ONNX export\") has the layout.\n"
       "Example: uwbsim export --model office.uwbmodel --format onnx --out office.onnx");
   cmd->add_option("--model", options->model, "model file from `uwbsim train`")->required();
   static const std::vector<std::pair<std::string, pipeline::ExportFormat>> kFormats = {

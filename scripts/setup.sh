@@ -9,6 +9,9 @@ packages=(
   libgtest-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libstb-dev
   libzstd-dev liblz4-dev  # MCAP chunk compression (io/)
   libssl-dev  # OpenSSL's libcrypto: SHA-256 content hashes of training data (model/)
+  libonnx-dev  # ONNX's own protobuf messages (onnx-ml.pb.h, libonnx_proto): `uwbsim export --format onnx` (model/)
+  libprotobuf-dev  # protobuf's headers and library, which libonnx_proto's messages are built on (model/)
+  python3-onnx  # onnx.checker and numpy_helper: tests/onnx/check_onnx.py checks the exported graph
   ffmpeg gnuplot-nox fonts-dejavu-core
   parallel  # GNU parallel: the sharded-dataset test runs its shards through it
   # Slurm and munge: tests/sharding/slurm_shards_test.sh runs a private single-node cluster of its own
