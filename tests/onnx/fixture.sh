@@ -11,10 +11,7 @@
 #   classified.csv  `classify --with-features`: test.csv's rows + p_los + feature_rx, feature_fp_rel, ...
 # Exits 1 with one line naming the step that failed.
 set -eu
-if [ $# -ne 2 ]; then
-  echo "usage: fixture.sh UWBSIM DIR" >&2
-  exit 2
-fi
+[ $# -eq 2 ] || { echo "usage: fixture.sh UWBSIM DIR" >&2; exit 2; }
 uwbsim=$1
 dir=$2
 rm -rf "$dir" && mkdir -p "$dir" && cd "$dir"

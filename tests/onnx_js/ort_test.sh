@@ -5,14 +5,10 @@
 # FIXTURE_DIR/classified.csv must give uwbsim classify's p_los within 1e-5 (max abs difference), and the
 # features in reverse order must not. Exits 1 with one line on the first failure.
 set -eu
-if [ $# -ne 2 ]; then
-  echo "usage: ort_test.sh NODE_DIR FIXTURE_DIR" >&2
-  exit 2
-fi
-here=$(cd "$(dirname "$0")" && pwd)
+[ $# -eq 2 ] || { echo "usage: ort_test.sh NODE_DIR FIXTURE_DIR" >&2; exit 2; }
 node_dir=$1
 fixture=$2
-"$here/setup.sh" "$node_dir"
+sh "$(cd "$(dirname "$0")" && pwd)/setup.sh" "$node_dir"
 names=$(/usr/bin/python3 -c '
 import sys, onnx
 meta = {p.key: p.value for p in onnx.load(sys.argv[1]).metadata_props}
