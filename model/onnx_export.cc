@@ -146,14 +146,14 @@ std::string ExportOnnx(const Classifier& classifier, const OnnxExportOptions& op
   // Every header field of the source model file, under "uwbsim_model.<key>"; the payload's own fields
   // (weights, weights_layout) describe bytes that are not here. A repeated key (training_data, one per
   // training file) becomes one entry, its values one per line: ONNX metadata keys are unique.
-  std::vector<std::pair<std::string, std::string>> copied;
-  for (const auto& [key, value] : fields) {
-    if (key == "weights" || key == "weights_layout") continue;
-    auto same = std::find_if(copied.begin(), copied.end(), [&](const auto& kv) { return kv.first == key; });
+  HeaderFieldList copied;
+  for (const auto& field : fields) {
+    if (field.first == "weights" || field.first == "weights_layout") continue;
+    auto same = std::find_if(copied.begin(), copied.end(), [&](const auto& kv) { return kv.first == field.first; });
     if (same == copied.end()) {
-      copied.emplace_back(key, value);
+      copied.push_back(field);
     } else {
-      same->second += "\n" + value;
+      same->second += "\n" + field.second;
     }
   }
   for (const auto& [key, value] : copied) AddMetadata(&model, "uwbsim_model." + key, value);

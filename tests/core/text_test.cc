@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -62,6 +64,41 @@ TEST(CsvWithAppendedColumn, RefusesAColumnAlreadyThereAndAWrongCount) {
   testing::WriteFile(dir + "/q.csv", "range_m\n1\n2\n");
   EXPECT_THROW(CsvWithAppendedColumn(dir + "/q.csv", "p_los", {0.5}, 6), InputError);
   EXPECT_THROW(CsvWithAppendedColumn(dir + "/q.csv", "p_los", {0.5, 0.5, 0.5}, 6), InputError);
+}
+
+TEST(CsvWithAppendedColumns, AppendsEachRowsFieldsAndRefusesAnyColumnAlreadyThere) {
+  const std::string dir = testing::MakeTempDir();
+  testing::WriteFile(dir + "/in.csv", "range_m\n1.5\n2\n");
+  auto fields = [](size_t row, std::string* out) {
+    AppendFixed(out, 0.25 * static_cast<double>(row), 2);
+    *out += ',';
+    AppendShortestFloat(out, 0.1f * static_cast<float>(row + 1));
+  };
+  EXPECT_EQ(CsvWithAppendedColumns(dir + "/in.csv", {"p_los", "feature_rx"}, 2, fields),
+            "range_m,p_los,feature_rx\n1.5,0.00,0.1\n2,0.25,0.2\n");
+  testing::WriteFile(dir + "/has.csv", "range_m,feature_rx\n1,2\n");
+  EXPECT_THROW(CsvWithAppendedColumns(dir + "/has.csv", {"p_los", "feature_rx"}, 1, fields), InputError);
+  try {
+    CsvWithAppendedColumns(dir + "/in.csv", {"p_los", "feature_rx"}, 3, fields);
+    ADD_FAILURE() << "3 values for 2 rows accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fewer rows than values for columns p_los, feature_rx"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(AppendShortestFloat, ReadsBackAsTheSameFloat32) {
+  for (float v : {0.1f, -81.25f, 1e-5f, 3.4028235e38f, -0.0f, 16777217.0f}) {
+    std::string text;
+    AppendShortestFloat(&text, v);
+    EXPECT_EQ(std::strtof(text.c_str(), nullptr), v) << text;
+  }
+  std::string text;
+  AppendShortestFloat(&text, 0.1f);
+  EXPECT_EQ(text, "0.1");
+  text.clear();
+  AppendShortestFloat(&text, std::nanf(""));
+  EXPECT_EQ(text, "");
 }
 
 }  // namespace
