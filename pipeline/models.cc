@@ -470,19 +470,22 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
 
 std::string FeatureColumnName(const std::string& name) { return "feature_" + name; }
 
+std::string ExportBytes(const model::Classifier& classifier, ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kOnnx: {
+      model::OnnxExportOptions onnx;
+      onnx.producer_version = Version();
+      return model::ExportOnnx(classifier, onnx);
+    }
+  }
+  return {};
+}
+
 ExportReport Export(const ExportOptions& options) {
   const model::Classifier clf = model::Classifier::Load(options.model);
   ExportReport report;
   report.model_description = ModelDescription(clf);
-  std::string bytes;
-  switch (options.format) {
-    case ExportFormat::kOnnx: {
-      model::OnnxExportOptions onnx;
-      onnx.producer_version = Version();
-      bytes = model::ExportOnnx(clf, onnx);
-      break;
-    }
-  }
+  const std::string bytes = ExportBytes(clf, options.format);
   core::WriteFileAtomically(options.out, bytes);
   report.bytes = static_cast<long>(bytes.size());
   return report;

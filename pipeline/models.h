@@ -139,6 +139,8 @@ struct ExportReport {
 // core::InputError when the model file cannot be read, is truncated or fails its checksum, or `out` cannot be
 // written; nothing is left under `out` then.
 ExportReport Export(const ExportOptions& options);
+// The bytes Export writes for `classifier`.
+std::string ExportBytes(const model::Classifier& classifier, ExportFormat format);
 
 // Warns (messages.warning) when more than model::kOutOfRangeWarnShare of `range`'s rows lie outside the
 // model's training ranges, naming the features: "<what>: 34.0 % of the rows of <data> are outside the

@@ -429,6 +429,7 @@ py::dict Evaluate(const py::object& results) {
 PYBIND11_MODULE(_uwbsim, m) {
   using namespace uwb::python;
   namespace model = uwb::model;
+  namespace pipeline = uwb::pipeline;
   m.doc() = "uwbsim's C++ library: scenes, generation, the NLOS classifier and localization";
   py::register_exception<uwb::core::InputError>(m, "InputError", PyExc_ValueError);
 
@@ -480,6 +481,8 @@ PYBIND11_MODULE(_uwbsim, m) {
       .def_property_readonly("provenance", &ProvenanceDict)
       .def("to_bytes", [](const model::Classifier& c) { return py::bytes(c.Serialize()); })
       .def("save", &model::Classifier::Save, py::arg("path"))
+      .def("to_onnx",
+           [](const model::Classifier& c) { return py::bytes(pipeline::ExportBytes(c, pipeline::ExportFormat::kOnnx)); })
       .def("predict_proba", &PredictProba, py::arg("data"));
   m.def("load_model", &model::Classifier::Load, py::arg("path"));
   m.def("model_from_bytes",

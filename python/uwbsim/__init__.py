@@ -141,6 +141,11 @@ class Classifier:
     def save(self, path):
         self._data.save(_os.fspath(path))
 
+    def to_onnx(self):
+        """The model as an ONNX graph's bytes, as `uwbsim export --format onnx` writes it (README, "Running an
+        exported model in C++"): input `features` [N, F] in feature_names order, output `p_los` [N, 1]."""
+        return self._data.to_onnx()
+
     def predict_proba(self, data):
         """(N, 2) array of [P(NLOS), P(LOS)] per row.
 

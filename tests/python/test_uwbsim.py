@@ -103,6 +103,16 @@ def test_model_file_round_trip(run, tmp_path):
     assert loaded.provenance["training_rows"] > 0
 
 
+def test_to_onnx_gives_the_cli_export_bytes(run, cli, tmp_path):
+    csv, _ = run
+    model = tmp_path / "m.uwbmodel"
+    cli("train", "--data", csv, "--hidden", "2x8", "--epochs", 2, "--out", model)
+    cli("export", "--model", model, "--format", "onnx", "--out", tmp_path / "m.onnx")
+    onnx = uwbsim.Classifier.load(model).to_onnx()
+    assert onnx == (tmp_path / "m.onnx").read_bytes()
+    assert b"feature_names" in onnx and b"p_los" in onnx
+
+
 def test_predict_proba_matches_cli_classify(run, cli, tmp_path):
     csv, table = run
     model = tmp_path / "m.uwbmodel"
