@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <new>
 #include <initializer_list>
 
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/measurement_csv.h"
+#include "core/text.h"
 
 namespace uwb::core {
 
@@ -153,12 +153,6 @@ MeasurementTable ToMeasurementTable(const MeasurementLog& log) {
 
 namespace {
 
-std::string FormatValue(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
-}
-
 // The checks ReadMeasurementCsv makes on a field, on a table's values.
 class TableReader {
  public:
@@ -183,7 +177,7 @@ class TableReader {
 
   [[noreturn]] void Fail(long row, const TableColumn& c, const std::string& expected, double got) const {
     ThrowInputError(table_.source + ": row " + std::to_string(row + 1),
-                    "column '" + c.name + "': expected " + expected + ", got " + FormatValue(got));
+                    "column '" + c.name + "': expected " + expected + ", got " + FormatG(got, 10));
   }
   // A required value: finite and within `range`.
   double In(long row, const TableColumn& c, const ValueRange& range) const {

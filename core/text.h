@@ -23,4 +23,7 @@ std::string JoinList(const std::vector<std::string>& items, std::string_view sep
 // "a, b or c" from {"a", "b", "c"} ("a or b", "a"): the choices an error message says it expected.
 std::string JoinAlternatives(const std::vector<std::string>& items);
 
+// `value` as printf's "%.<digits>g" prints it ("nan", "inf", "1e+06"): numbers in messages and key=value text.
+std::string FormatG(double value, int digits);
+
 }  // namespace uwb::core

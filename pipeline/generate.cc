@@ -18,6 +18,7 @@
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "core/measurement_table.h"
+#include "core/text.h"
 #include "io/linktrack_log.h"
 #include "io/ros2_bag.h"
 #include "pipeline/internal/tag_report.h"
@@ -115,12 +116,6 @@ std::vector<std::pair<std::string, double>> DrawRandomization(uint64_t seed, con
     draws.emplace_back("anchor_gain_db." + std::to_string(a.id), Round(r.Uniform(-3.0, 3.0), 0.01));
   }
   return draws;
-}
-
-std::string FormatValue(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
 }
 
 // Where ticks go: the measurement CSV, or a LinkTrack NodeFrame2 stream with its anchor sidecar.
@@ -225,13 +220,13 @@ class McapSink : public TickSink {
 // and draws), every channel parameter the run used (key=value lines), and the version.
 std::map<std::string, std::string> BagMetadata(const io::RunMetadata& meta, const sim::ChannelOptions& options) {
   std::string channel;
-  for (const auto& [key, value] : options.Values()) channel += key + "=" + FormatValue(value) + "\n";
+  for (const auto& [key, value] : options.Values()) channel += key + "=" + core::FormatG(value, 17) + "\n";
   return {{"uwbsim_version", meta.uwbsim_version},
           {"scene", meta.scene},
           {"layout", meta.layout},
           {"trajectory", meta.trajectory},
           {"seed", std::to_string(meta.seed)},
-          {"rate_hz", FormatValue(meta.rate_hz)},
+          {"rate_hz", core::FormatG(meta.rate_hz, 17)},
           {"channel_parameters", channel},
           {"run_metadata_json", io::FormatRunMetadata(meta)}};
 }
@@ -423,7 +418,7 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
     // Drawn before the run's own sets, which then win over a drawn value of the same key.
     draws = DrawRandomization(options.seed, scene, scene.Layout(options.layout.empty() ? scene.default_layout : options.layout));
     std::vector<std::pair<std::string, std::string>> as_sets;
-    for (const auto& [key, value] : draws) as_sets.emplace_back(key, FormatValue(value));
+    for (const auto& [key, value] : draws) as_sets.emplace_back(key, core::FormatG(value, 17));
     ApplySets(as_sets, &scene, &channel);
   }
   bool diffraction = sim::GeneratorOptions{}.diffraction;

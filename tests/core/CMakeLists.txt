@@ -6,6 +6,7 @@ uwb_add_test(NAME core_tests
     find_executable_test.cc
     linktrack_test.cc
     measurement_csv_test.cc
+    measurement_table_test.cc
     range_std_test.cc
     text_test.cc
     text_table_test.cc

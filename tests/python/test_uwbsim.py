@@ -224,3 +224,28 @@ def test_long_calls_release_the_gil():
     assert end - start > 0.1, "the run is too short to tell"
     middle = [t for t in stamps if start + 0.03 < t < end - 0.03]
     assert len(middle) >= 10, f"{len(middle)} stamps while generate ran {end - start:.2f} s"
+
+
+@pytest.mark.parametrize("fmt, suffix", [("linktrack", ".bin"), ("mcap", ".mcap")])
+def test_read_linktrack_and_mcap_give_the_runs_rows(run, cli, tmp_path, fmt, suffix):
+    csv, table = run
+    path = tmp_path / f"run{suffix}"
+    cli("generate", "--scene", SCENE, "--duration", SECONDS, "--seed", SEED, "--set", "sigma_los_m=0.05",
+        "--format", fmt, "--out", path)
+    read = uwbsim.read_linktrack(path) if fmt == "linktrack" else uwbsim.read_mcap(path)
+    assert len(read["range_m"]) == table.rows
+    np.testing.assert_array_equal(read["anchor_id"], table["anchor_id"])
+    np.testing.assert_allclose(read["range_m"], table["range_m"], atol=5e-4)  # NodeFrame2 ranges: 1 mm
+    np.testing.assert_allclose(read["rx_rssi_dbm"], table["rx_rssi_dbm"], atol=0.5)  # 0.5 dB steps
+    assert {"anchor_x", "anchor_y", "anchor_z"} <= set(read)  # the sidecar's / the bag's /tf_static anchors
+    if fmt == "mcap":
+        assert read.metadata["seed"] == SEED
+    # The localizer takes what the reader gave, as `uwbsim localize` does.
+    assert uwbsim.localize(read, tag_z=table.metadata["tag_z_m"]).summary["nwls"]["epochs"] > 0
+
+
+def test_read_mcap_of_a_file_that_is_not_a_bag_raises(tmp_path):
+    bad = tmp_path / "x.mcap"
+    bad.write_bytes(b"\x89MCAP0\r\n" + b"\0" * 20)
+    with pytest.raises(ValueError, match="x.mcap"):
+        uwbsim.read_mcap(bad)
