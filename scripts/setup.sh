@@ -22,8 +22,9 @@ packages=(
   slurm-wlm munge
   python3 python3-numpy
   # The Python module (python/): pybind11 against Debian's Python; pytest runs its tests, pandas its
-  # DataFrame side of them; venv + setuptools the `pip install --no-build-isolation .` test.
-  pybind11-dev python3-dev python3-pytest python3-pandas python3-venv python3-setuptools
+  # DataFrame side of them; venv, setuptools and wheel (setuptools 66 builds wheels with it) the
+  # `pip install --no-build-isolation .` test.
+  pybind11-dev python3-dev python3-pytest python3-pandas python3-venv python3-setuptools python3-wheel
   # examples/train_on_synthetic.py (and its test): scikit-learn and matplotlib
   python3-sklearn python3-matplotlib
   # ROS 2's build tools and IDL generators, which Debian 12 packages without ROS 2 itself: tests/mcap_js/
