@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/estimate.h"
 #include "core/text.h"
+#include "sim/generator.h"
 #include "pipeline/messages.h"
 
 namespace uwb::pipeline {
@@ -69,8 +70,8 @@ void SetIntegerFlag(const std::string& text, const char* flag, int* value,
 void SetSeedFlag(const std::string& text, const char* flag, uint64_t* value);
 
 // The largest duration (s) of one simulated run and the largest tick rate (Hz) of every command.
-constexpr double kMaxDurationS = 86400.0;
-constexpr double kMaxRateHz = 10000.0;
+constexpr double kMaxDurationS = sim::kMaxDurationS;
+constexpr double kMaxRateHz = sim::kMaxRateHz;
 
 // The help of a --scene flag: "Built-in scene (office, lobby, corridor, apartment) or a scene YAML file",
 // the names from sim::BuiltInSceneNames.

@@ -247,7 +247,8 @@ void AppendMeasurementRow(std::string* out, const Measurement& m, const GroundTr
   }
 }
 
-void RoundAsMeasurementCsv(Measurement* m, GroundTruth* g) {
+void RoundAsMeasurementCsv(Measurement* m, GroundTruth* g, double* rssd_db) {
+  if (rssd_db != nullptr) *rssd_db = RoundFixed(m->rssd_db(), kPowerDecimals);
   m->t_s = RoundFixed(m->t_s, kTimeDecimals);
   m->range_m = RoundFixed(m->range_m, kRangeDecimals);
   m->rx_rssi_dbm = RoundFixed(m->rx_rssi_dbm, kPowerDecimals);

@@ -69,7 +69,9 @@ long ReadMeasurementCsvRows(const std::string& path, const MeasurementCsvCallbac
 
 // Rounds every value to the decimals the writer below prints it with, as a reader parses it back
 // (core::RoundFixed): a row kept in memory then equals the same row written and read again.
-void RoundAsMeasurementCsv(Measurement* m, GroundTruth* g);
+// With `rssd_db`, also the rssd_db field the writer prints for the row as given (rx - fp before rounding,
+// then rounded), which the rounded rx and fp need not give.
+void RoundAsMeasurementCsv(Measurement* m, GroundTruth* g, double* rssd_db = nullptr);
 
 // Writes rows in the schema above to a temporary file and renames it onto `path` on Commit().
 // Memory use is constant: rows are formatted into a buffer and streamed.

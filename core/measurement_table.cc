@@ -95,7 +95,7 @@ MeasurementTableBuilder::MeasurementTableBuilder(const MeasurementColumns& has, 
   add(has.p_los, "p_los", Field::kPLos, T::kReal);
 }
 
-void MeasurementTableBuilder::Add(const Measurement& m, const GroundTruth& g, double p_los) {
+void MeasurementTableBuilder::Add(const Measurement& m, const GroundTruth& g, double p_los, double rssd_db) {
   for (size_t k = 0; k < fields_.size(); ++k) {
     TableColumn& c = table_.columns[k];
     switch (fields_[k]) {
@@ -104,7 +104,7 @@ void MeasurementTableBuilder::Add(const Measurement& m, const GroundTruth& g, do
       case Field::kRange: c.real.push_back(m.range_m); break;
       case Field::kRx: c.real.push_back(m.rx_rssi_dbm); break;
       case Field::kFp: c.real.push_back(m.fp_rssi_dbm); break;
-      case Field::kRssd: c.real.push_back(m.rssd_db()); break;
+      case Field::kRssd: c.real.push_back(std::isnan(rssd_db) ? m.rssd_db() : rssd_db); break;
       case Field::kStd: c.real.push_back(m.range_std_m); break;
       case Field::kLos: c.integer.push_back(g.los); break;
       case Field::kCondition: c.condition.push_back(static_cast<uint8_t>(g.condition)); break;
@@ -205,6 +205,18 @@ class TableReader {
 };
 
 }  // namespace
+
+bool IsMeasurementTableColumn(const std::string& name) {
+  // The names FromMeasurementTable looks up below.
+  static const char* const kNames[] = {
+      "range_m", "t_s", "anchor_id", "rx_rssi_dbm", "fp_rssi_dbm", "range_std_m", "los", "nlos", "condition",
+      "true_range_m", "gt_range_m", "tag_yaw", "p_los", "anchor_x", "anchor_y", "anchor_z", "tag_x", "tag_y",
+      "tag_z", "gt_x", "gt_y", "gt_z", "refl_x", "refl_y", "refl_z"};
+  for (const char* known : kNames) {
+    if (name == known) return true;
+  }
+  return false;
+}
 
 MeasurementLog FromMeasurementTable(const MeasurementTable& table) {
   const TableReader r(table);

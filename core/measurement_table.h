@@ -70,8 +70,9 @@ class MeasurementTableBuilder {
  public:
   // The columns ToMeasurementTable gives for a log with `columns`; `rows` is a size hint.
   MeasurementTableBuilder(const MeasurementColumns& columns, std::string source, size_t rows = 0);
-  // Appends one row. `p_los` is used only when columns.p_los.
-  void Add(const Measurement& m, const GroundTruth& g, double p_los = kNaN);
+  // Appends one row. `p_los` is used only when columns.p_los; `rssd_db` replaces m.rssd_db() when given
+  // (not NaN): the CSV's rounded rssd of the unrounded row (RoundAsMeasurementCsv).
+  void Add(const Measurement& m, const GroundTruth& g, double p_los = kNaN, double rssd_db = kNaN);
   // The table; the builder is left empty.
   MeasurementTable Finish();
 
@@ -88,5 +89,8 @@ class MeasurementTableBuilder {
 // expected ..., got ..." (rows 1-based), or naming the column when the columns differ in length, range_m
 // is missing or the table has no rows.
 MeasurementLog FromMeasurementTable(const MeasurementTable& table);
+
+// True for a column name FromMeasurementTable reads (any other is ignored).
+bool IsMeasurementTableColumn(const std::string& name);
 
 }  // namespace uwb::core

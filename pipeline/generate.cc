@@ -146,8 +146,9 @@ class TableSink : public TickSink {
     for (const sim::GeneratedRow& row : tick.rows) {
       core::Measurement m = row.measurement;
       core::GroundTruth g = row.truth;
-      core::RoundAsMeasurementCsv(&m, &g);
-      builder_.Add(m, g);
+      double rssd_db = core::kNaN;
+      core::RoundAsMeasurementCsv(&m, &g, &rssd_db);
+      builder_.Add(m, g, core::kNaN, rssd_db);
     }
   }
   void Commit(const Messages&) override {}
@@ -379,6 +380,9 @@ double OutputBytesBound(DataFormat format, long ticks, size_t anchors) {
   return per_tick * static_cast<double>(ticks);
 }
 
+// Bytes a row of GenerateTable's table takes: 17 float64 and 2 int64 columns and the condition code.
+constexpr double kTableBytesPerRow = 19 * 8 + 1;
+
 // Refuses a run whose output cannot fit the file system it goes to, before anything is written. A device
 // or pipe (/dev/null) takes any size.
 void CheckRoomFor(const GenerateOptions& options, const sim::Generator& gen) {
@@ -436,7 +440,14 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   generator_options.diffraction = diffraction;
   generator_options.anchor_position_error_m = options.anchor_position_error_m;
   sim::Generator gen(scene, robot, channel, generator_options);
-  if (!in_memory) CheckRoomFor(options, gen);
+  if (in_memory) {
+    // The columns of every row the run may give (an anchor heard on every tick), before any is made.
+    const double rows = static_cast<double>(gen.num_ticks()) * static_cast<double>(gen.surveyed_anchors().size());
+    CheckMemory(rows * kTableBytesPerRow, Format("generate: a table of up to %.0f rows (%.0f s at %g Hz with %zu anchors)",
+                                                 rows, gen.duration_s(), options.rate_hz, gen.surveyed_anchors().size()));
+  } else {
+    CheckRoomFor(options, gen);
+  }
   WarnIfParked(options, gen, messages);
 
   GenerateReport report;

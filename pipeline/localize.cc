@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -86,15 +87,15 @@ namespace {
 
 // Where a log and its metadata came from, for messages: a file and its sidecar, or a table in memory.
 struct LogNames {
-  std::string data;      // the file, or the log's source
-  std::string metadata;  // the sidecar's path, or "its run metadata"
+  std::string data;           // the file, or the log's source
+  std::string metadata_path;  // the sidecar's path; empty for a table's metadata record
 };
 
-// LocalizeAndEvaluate once the log, its metadata and the model are at hand; writes nothing.
+// LocalizeAndEvaluate once the log and its metadata are at hand; writes nothing. `classifier` gives the
+// model (nullptr: none), called once the tag height is settled, where the CLI has always loaded it.
 LocalizeReport LocalizeLoaded(const core::MeasurementLog& log, const std::optional<io::RunMetadata>& meta,
-                              const model::Classifier* classifier, const LocalizeJobOptions& options,
-                              const LogNames& names, const Messages& messages) {
-  const bool have_model = classifier != nullptr;
+                              bool have_model, const std::function<const model::Classifier*()>& load_classifier,
+                              const LocalizeJobOptions& options, const LogNames& names, const Messages& messages) {
   const bool column = log.columns.p_los;
   localization::LocalizeOptions localize = options.localize;
   localize.methods = options.methods.empty() ? DefaultMethods(have_model || column) : options.methods;
@@ -115,14 +116,16 @@ LocalizeReport LocalizeLoaded(const core::MeasurementLog& log, const std::option
       localize.tag_z_m = meta->tag_z_m;
       report.tag_z_source = TagZSource::kRunMetadata;
     } else {
+      const std::string where = names.metadata_path.empty() ? "" : " (" + names.metadata_path + ")";
       core::ThrowInputError("tag_z_m", "2-D localization needs the known tag height: " + names.data +
-                                           " has no run metadata (" + names.metadata + ") to take it from");
+                                           " has no run metadata" + where + " to take it from");
     }
     report.tag_z_m = localize.tag_z_m;
   }
 
   localization::RangeWeights weights;
   if (have_model) {
+    const model::Classifier* classifier = load_classifier();
     classifier->CheckCompatible(log);
     const std::string& model = classifier->source();
     if (column) messages.Warn("localize: the data's p_los column is ignored: P(LOS) comes from " + model);
@@ -143,7 +146,9 @@ LocalizeReport LocalizeLoaded(const core::MeasurementLog& log, const std::option
   report.epochs = static_cast<int>(run.epochs.size());
   if (!report.ticks) {
     const std::string why = meta && meta->tick_count ? "the epoch window regroups the rows, so the tick schedule in " +
-                                                           names.metadata + " is not used"
+                                                           (names.metadata_path.empty() ? std::string("the run metadata")
+                                                                                        : names.metadata_path) +
+                                                           " is not used"
                                                      : "no tick schedule in " + names.data;
     messages.Note("localize: " + why + ": availability counts the " + std::to_string(report.epochs) +
                   " epochs present, not ticks with no anchor heard");
@@ -177,8 +182,8 @@ LocalizeReport LocalizeAndEvaluate(const LocalizeJobOptions& options, const Mess
   RequireAnchorPositions(log, options.data);
   const std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(options.data);
   std::optional<model::Classifier> classifier;
-  if (!options.model.empty()) classifier = model::Classifier::Load(options.model);
-  LocalizeReport report = LocalizeLoaded(log, meta, classifier ? &*classifier : nullptr, options,
+  const auto load = [&]() -> const model::Classifier* { return &classifier.emplace(model::Classifier::Load(options.model)); };
+  LocalizeReport report = LocalizeLoaded(log, meta, !options.model.empty(), load, options,
                                          {options.data, io::RunMetadataPath(options.data)}, messages);
   core::WriteEstimatesCsv(options.out, report.estimates, options.condition_column);
   if (!options.summary_json.empty()) {
@@ -206,7 +211,8 @@ LocalizeReport LocalizeLog(const core::MeasurementLog& log, const std::optional<
   check.data = check.out = "-";  // neither is used
   if (!check.IsValid(&why)) core::ThrowInputError("localize options", why);
   RequireAnchorPositions(log, log.source);
-  return LocalizeLoaded(log, meta, classifier, options, {log.source, "its run metadata"}, messages);
+  return LocalizeLoaded(log, meta, classifier != nullptr, [classifier] { return classifier; }, options,
+                        {log.source, ""}, messages);
 }
 
 EvaluateReport EvaluateResults(const EvaluateJobOptions& options) {

@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -78,44 +79,48 @@ py::tuple LogTuple(const core::MeasurementLog& log, const std::optional<io::RunM
   return TableTuple(core::ToMeasurementTable(log), meta);
 }
 
-// A mapping of column name -> array-like as a MeasurementTable: numeric columns as float64 (a column that
-// does not convert is not one uwbsim reads, and is left out as the CSV reader ignores unknown columns),
-// `condition` from its words.
+// A mapping of column name -> array-like (a dict, a uwbsim.Table, a pandas DataFrame) as a MeasurementTable:
+// the columns FromMeasurementTable reads as float64, `condition` from its words; any other column is left
+// out, as the CSV reader ignores unknown columns.
 core::MeasurementTable TableFrom(const py::handle& mapping, const std::string& source) {
+  if (!py::hasattr(mapping, "items")) {
+    core::ThrowInputError(source, "expected a table: a mapping of column name to values (a dict, a uwbsim.Table or a "
+                                  "pandas DataFrame)");
+  }
   core::MeasurementTable table;
   table.source = source;
   table.rows = -1;
-  py::object items = mapping.attr("items")();
-  for (const py::handle& item : items) {
+  py::object numpy = py::module_::import("numpy");
+  for (const py::handle& item : mapping.attr("items")()) {
     const auto pair = item.cast<py::tuple>();
     core::TableColumn c;
     c.name = py::str(pair[0]);
-    py::object values = py::module_::import("numpy").attr("asarray")(pair[1]);
+    if (!core::IsMeasurementTableColumn(c.name)) continue;
+    const std::string where = source + ": column '" + c.name + "'";
+    py::object values;
+    try {
+      values = numpy.attr("asarray")(pair[1], py::arg("dtype") = c.name == "condition" ? "O" : "f8");
+    } catch (const py::error_already_set& e) {
+      core::ThrowInputError(where, std::string("expected numbers: ") + e.what());
+    }
+    if (py::cast<int>(values.attr("ndim")) != 1) core::ThrowInputError(where, "expected a 1-D column of values");
     if (c.name == "condition") {
       c.type = core::TableColumn::Type::kCondition;
       long row = 0;
       for (const py::handle& v : values) {
         core::Condition condition = core::Condition::kUnknown;
-        if (py::isinstance<py::str>(v)) {
-          const std::string word = py::str(v);
-          if (!word.empty() && !core::ParseCondition(word, &condition)) {
-            core::ThrowInputError(source + ": row " + std::to_string(row + 1),
-                                  "column 'condition': expected los, nlos_soft or nlos_hard, got '" + word + "'");
-          }
+        const bool empty = v.is_none() || (py::isinstance<py::float_>(v) && std::isnan(v.cast<double>()));
+        const std::string word = empty ? "" : std::string(py::str(v));
+        if (!empty && (!py::isinstance<py::str>(v) || !core::ParseCondition(word, &condition))) {
+          core::ThrowInputError(source + ": row " + std::to_string(row + 1),
+                                "column 'condition': expected los, nlos_soft or nlos_hard, got '" + word + "'");
         }
         c.condition.push_back(static_cast<uint8_t>(condition));
         ++row;
       }
     } else {
-      py::array_t<double, py::array::c_style | py::array::forcecast> real;
-      try {
-        real = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
-      } catch (const py::error_already_set&) {
-      }
-      if (!real || real.ndim() != 1) {
-        PyErr_Clear();
-        continue;
-      }
+      auto real = py::array_t<double, py::array::c_style>::ensure(values);
+      if (!real) core::ThrowInputError(where, "expected numbers");
       c.real.assign(real.data(), real.data() + real.size());
     }
     if (table.rows < 0) table.rows = c.size();
@@ -132,6 +137,17 @@ core::MeasurementLog LogFrom(const py::handle& table, const std::string& source)
 std::optional<io::RunMetadata> MetadataFrom(const py::object& json, const std::string& source) {
   if (json.is_none()) return std::nullopt;
   return io::ParseRunMetadata(json.cast<std::string>(), source + " metadata");
+}
+
+// The library's warnings as Python warnings (UserWarning; a filter that turns them into errors is not honoured
+// there: the call goes on). Notes and progress are dropped. Safe to call with the GIL released.
+pipeline::Messages PythonWarnings() {
+  pipeline::Messages messages;
+  messages.warning = [](const std::string& text) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) PyErr_Clear();
+  };
+  return messages;
 }
 
 // ---- scenes -------------------------------------------------------------------------------------
@@ -180,16 +196,20 @@ py::tuple Generate(const PyScene& s, const std::optional<std::string>& trajector
   pipeline::GeneratedTable run;
   {
     py::gil_scoped_release release;
-    run = pipeline::GenerateTable(options);
+    run = pipeline::GenerateTable(options, PythonWarnings());
   }
   return TableTuple(std::move(run.table), run.report.metadata);
 }
 
 // ---- data in --------------------------------------------------------------------------------------
 
-py::tuple ReadCsv(const std::string& path) {
-  return LogTuple(core::ReadMeasurementCsv(path), io::ReadRunMetadataFor(path));
+// The log, then its run metadata (in that order, so a bad log is reported first, as the CLI does).
+py::tuple WithMetadata(core::MeasurementLog&& log, const std::string& path) {
+  const std::optional<io::RunMetadata> meta = io::ReadRunMetadataFor(path);
+  return LogTuple(log, meta);
 }
+
+py::tuple ReadCsv(const std::string& path) { return WithMetadata(core::ReadMeasurementCsv(path), path); }
 
 py::tuple ReadLinkTrack(const std::string& path, const std::optional<std::string>& anchors) {
   if (!io::IsLinkTrackFile(path)) {
@@ -197,7 +217,7 @@ py::tuple ReadLinkTrack(const std::string& path, const std::optional<std::string
   }
   io::BagReadOptions source;
   source.anchors_path = anchors.value_or("");
-  return LogTuple(io::LoadMeasurementLog(path, nullptr, {}, nullptr, source), io::ReadRunMetadataFor(path));
+  return WithMetadata(io::LoadMeasurementLog(path, nullptr, {}, nullptr, source), path);
 }
 
 py::tuple ReadMcap(const std::string& path, const std::optional<std::string>& topic,
@@ -205,9 +225,7 @@ py::tuple ReadMcap(const std::string& path, const std::optional<std::string>& to
   io::BagReadOptions source;
   source.topic = topic.value_or("");
   source.anchors_path = anchors.value_or("");
-  std::optional<io::RunMetadata> meta;
-  if (const std::optional<std::string> json = io::BagRunMetadataJson(path)) meta = io::ParseRunMetadata(*json, path);
-  return LogTuple(io::ReadRos2BagLog(path, source), meta);
+  return WithMetadata(io::ReadRos2BagLog(path, source), path);
 }
 
 // ---- classifier -----------------------------------------------------------------------------------
@@ -228,6 +246,8 @@ py::array_t<double> PredictProba(const model::Classifier& clf, const py::object&
   std::vector<double> p_los;
   if (py::isinstance<py::array>(data) && data.cast<py::array>().ndim() == 2) {
     auto x = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(data);
+    if (!x) core::ThrowInputError("features", "expected an (N, F) array of numbers");
+    if (x.shape(0) > std::numeric_limits<int>::max()) core::ThrowInputError("features", "expected at most 2^31 - 1 rows");
     const auto cols = static_cast<size_t>(x.shape(1));
     if (cols != clf.feature_names().size()) {
       core::ThrowInputError("features", "expected " + std::to_string(clf.feature_names().size()) +
@@ -291,7 +311,7 @@ model::Classifier Train(const py::list& tables, const std::vector<std::string>& 
     logs.push_back(LogFrom(t, source));
   }
   py::gil_scoped_release release;
-  return pipeline::TrainOnLogs(std::move(logs), job, nullptr).model;
+  return pipeline::TrainOnLogs(std::move(logs), job, nullptr, PythonWarnings()).model;
 }
 
 // ---- localization ---------------------------------------------------------------------------------
@@ -340,36 +360,10 @@ py::dict EstimatesDict(const std::vector<core::EpochEstimate>& estimates) {
   return d;
 }
 
-std::vector<core::EpochEstimate> EstimatesFrom(const py::handle& results) {
-  const auto get = [&](const char* name) { return py::module_::import("numpy").attr("asarray")(results[name]); };
-  auto t = py::array_t<double, py::array::forcecast>::ensure(get("t_s"));
-  auto x = py::array_t<double, py::array::forcecast>::ensure(get("x"));
-  auto y = py::array_t<double, py::array::forcecast>::ensure(get("y"));
-  auto z = py::array_t<double, py::array::forcecast>::ensure(get("z"));
-  auto na = py::array_t<int64_t, py::array::forcecast>::ensure(get("n_anchors"));
-  auto err = py::array_t<double, py::array::forcecast>::ensure(get("error_m"));
-  auto cond = py::array_t<double, py::array::forcecast>::ensure(get("condition_number"));
-  py::object methods = get("method"), statuses = get("status");
-  const auto n = static_cast<size_t>(t.size());
-  std::vector<core::EpochEstimate> out(n);
-  for (size_t i = 0; i < n; ++i) {
-    core::EpochEstimate& e = out[i];
-    e.t_s = t.at(i);
-    const std::string m = py::str(methods[py::int_(i)]), s = py::str(statuses[py::int_(i)]);
-    if (!core::ParseMethodName(m, &e.method)) {
-      core::ThrowInputError("results: row " + std::to_string(i + 1),
-                            "column 'method': expected one of " + std::string(core::AllMethodNames()) + ", got '" + m + "'");
-    }
-    if (!core::ParseSolveStatus(s, &e.status)) {
-      core::ThrowInputError("results: row " + std::to_string(i + 1), "column 'status': unknown status '" + s + "'");
-    }
-    e.p_WT = {x.at(i), y.at(i), z.at(i)};
-    e.n_anchors = static_cast<int>(na.at(i));
-    e.error_m = err.at(i);
-    e.condition_number = cond.at(i);
-  }
-  return out;
-}
+// A localize() result's estimates, kept as the library made them for evaluate().
+struct Estimates {
+  std::vector<core::EpochEstimate> rows;
+};
 
 py::dict SummaryDict(const std::vector<localization::MethodSummary>& summaries) {
   py::dict out;
@@ -410,15 +404,27 @@ py::dict Localize(const py::object& table, const py::object& metadata_json, cons
   pipeline::LocalizeReport report;
   {
     py::gil_scoped_release release;
-    report = pipeline::LocalizeLog(log, meta, classifier, options);
+    report = pipeline::LocalizeLog(log, meta, classifier, options, PythonWarnings());
   }
   py::dict out = EstimatesDict(report.estimates);
   return py::dict(py::arg("columns") = out, py::arg("summary") = SummaryDict(report.summaries),
-                  py::arg("table") = localization::FormatSummaryTable(report.summaries));
+                  py::arg("table") = localization::FormatSummaryTable(report.summaries),
+                  py::arg("estimates") = Estimates{std::move(report.estimates)});
 }
 
+// The paper's table of a localize() result, or of a results CSV (`uwbsim localize --out`) as `uwbsim
+// evaluate` reads it.
 py::dict Evaluate(const py::object& results) {
-  const std::vector<localization::MethodSummary> summaries = localization::Summarize(EstimatesFrom(results));
+  std::vector<localization::MethodSummary> summaries;
+  if (py::isinstance<Estimates>(results)) {
+    summaries = localization::Summarize(results.cast<const Estimates&>().rows);
+  } else if (py::isinstance<py::str>(results)) {
+    pipeline::EvaluateJobOptions options;
+    options.results = results.cast<std::string>();
+    summaries = pipeline::EvaluateResults(options).summaries;
+  } else {
+    core::ThrowInputError("results", "expected what uwbsim.localize returned, or a results CSV file");
+  }
   return py::dict(py::arg("summary") = SummaryDict(summaries),
                   py::arg("table") = localization::FormatSummaryTable(summaries));
 }
@@ -494,5 +500,6 @@ PYBIND11_MODULE(_uwbsim, m) {
         py::arg("max_rows"), py::arg("labels"), py::arg("out"));
   m.def("localize", &Localize, py::arg("table"), py::arg("metadata"), py::arg("methods"), py::arg("model"),
         py::arg("tag_z"), py::arg("dims"), py::arg("epoch_window_s"));
+  py::class_<Estimates>(m, "Estimates");
   m.def("evaluate", &Evaluate, py::arg("results"));
 }

@@ -9,12 +9,12 @@
 namespace uwb::sim {
 
 bool GeneratorOptions::IsValid(std::string* why) const {
-  if (!(rate_hz > 0.0 && rate_hz <= 10000.0)) {
+  if (!(rate_hz > 0.0 && rate_hz <= kMaxRateHz)) {
     *why = "rate_hz: expected a tick rate in (0, 10000] Hz";
     return false;
   }
-  if (!(duration_s >= 0.0) || !std::isfinite(duration_s)) {
-    *why = "duration_s: expected a duration >= 0 s (0 = one lap)";
+  if (!(duration_s >= 0.0 && duration_s <= kMaxDurationS)) {
+    *why = "duration_s: expected a duration in [0, 86400] s (0 = one lap)";
     return false;
   }
   if (!escort_offset_R.allFinite()) {

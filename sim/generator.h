@@ -18,6 +18,12 @@
 
 namespace uwb::sim {
 
+// The longest run and the fastest tick rate a generator takes (every caller's limit: the CLI's flags, the
+// Python module): a day of ticks at 50 Hz is 4.3M ticks, far beyond any recording, and a rate above 10 kHz
+// is no UWB module's.
+inline constexpr double kMaxDurationS = 86400.0;
+inline constexpr double kMaxRateHz = 10000.0;
+
 struct GeneratorOptions {
   std::string layout;        // anchor layout; empty = the scene's default_layout
   std::string trajectory;    // empty = the scene's default_trajectory

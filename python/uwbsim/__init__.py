@@ -168,11 +168,16 @@ def train(tables, features=("rx", "fp", "rssd", "std"), hidden=None, epochs=None
     defaults; `labels` gives one label per table (1 all LOS, 0 all NLOS, -1 its own labels); `out` also
     writes the model file.
     """
-    if isinstance(tables, dict):
+    if hasattr(tables, "items"):  # one table (a dict, a Table, a DataFrame), not a list of them
         tables = [tables]
-    return Classifier(_uwbsim.train(list(tables), list(features), hidden, epochs, batch, lr, seed, threads,
+    return Classifier(_uwbsim.train(list(tables), _names(features), hidden, epochs, batch, lr, seed, threads,
                                     val_fraction, patience, balance, std_window_s, bool(recompute_std),
                                     int(max_rows), list(labels or []), None if out is None else _os.fspath(out)))
+
+
+def _names(value):
+    """A list of names from a list or one comma-separated string ("wls" is one method, not three)."""
+    return [n for n in value.split(",") if n] if isinstance(value, str) else list(value)
 
 
 def localize(table, methods=(), model=None, tag_z=None, dims=2, epoch_window_s=0.0):
@@ -185,16 +190,19 @@ def localize(table, methods=(), model=None, tag_z=None, dims=2, epoch_window_s=0
     if model is not None and not isinstance(model, Classifier):
         model = Classifier.load(model)
     meta = getattr(table, "_metadata_json", None)
-    out = _uwbsim.localize(table, meta, list(methods), None if model is None else model._data, tag_z, int(dims),
+    out = _uwbsim.localize(table, meta, _names(methods), None if model is None else model._data, tag_z, int(dims),
                            float(epoch_window_s))
     results = Table(out["columns"], getattr(table, "source", None))
     results.summary = out["summary"]
     results.summary_table = out["table"]
+    results._estimates = out["estimates"]
     return results
 
 
 def evaluate(results):
-    """The paper's table for localization results (a localize() Table or any mapping with the results CSV's
-    columns): method -> {availability, mean_m, median_m, sd_m, rmse_m, p90_m, p95_m, improvement_vs_nwls_pct...}.
-    """
-    return _uwbsim.evaluate(results)["summary"]
+    """The paper's table, method -> {availability, mean_m, median_m, sd_m, rmse_m, p90_m, p95_m,
+    improvement_vs_nwls_pct, ...}, for a localize() result or a results CSV (`uwbsim localize --out`)."""
+    estimates = getattr(results, "_estimates", None)
+    target = estimates if estimates is not None else (_os.fspath(results) if isinstance(results, (str, _os.PathLike))
+                                                      else results)
+    return _uwbsim.evaluate(target)["summary"]

@@ -44,6 +44,14 @@ def test_generate_equals_the_cli_csv_read_by_pandas(run):
     pd.testing.assert_frame_equal(got, expected, check_exact=True)
 
 
+def test_generate_equals_the_cli_csv_without_power_quantization(cli, tmp_path):
+    # rssd_db is the CSV's rounding of rx - fp, which the rounded rx and fp give only on 0.5 dB steps.
+    csv = tmp_path / "fine.csv"
+    cli("generate", "--scene", "lobby", "--duration", 10, "--seed", 2, "--set", "power_quantum_db=0", "--out", csv)
+    table = uwbsim.Scene.load("lobby").generate(duration_s=10, seed=2, set={"power_quantum_db": 0})
+    pd.testing.assert_frame_equal(table.to_pandas(), pd.read_csv(csv), check_exact=True)
+
+
 def test_generate_equals_read_csv_of_the_cli_file(run):
     csv, table = run
     read = uwbsim.read_csv(csv)
@@ -140,6 +148,7 @@ def test_localize_and_evaluate_match_the_cli(run, cli, tmp_path):
     expected = {m["method"]: m for m in json.loads(summary.read_text())["methods"]}
     results = uwbsim.localize(table, model=model)
     assert set(results.summary) == set(expected)
+    assert uwbsim.evaluate(tmp_path / "r.csv").keys() == expected.keys()  # a results CSV, as `uwbsim evaluate`
     for method, stats in uwbsim.evaluate(results).items():
         for key in ("epochs", "availability", "mean_m", "median_m", "rmse_m", "p95_m"):
             assert stats[key] == pytest.approx(expected[method][key], rel=1e-9, abs=1e-12), (method, key)
@@ -171,6 +180,14 @@ def test_bad_input_raises_value_error_with_the_cli_message(cli, tmp_path):
     (lambda: uwbsim.train([{"range_m": [1.0]}], hidden="three"), "hidden"),
     (lambda: uwbsim.train([{"range_m": [1.0]}], balance="maybe"), "balance"),
     (lambda: uwbsim.localize({"range_m": [1.0]}, methods=["teleport"]), "teleport"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1e7), r"duration_s: expected a duration in \[0, 86400\]"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=float("nan")), "duration_s"),
+    (lambda: uwbsim.evaluate({"t_s": [0.0]}), "expected what uwbsim.localize returned, or a results CSV"),
+    (lambda: uwbsim.evaluate("/no/such/results.csv"), "/no/such/results.csv"),
+    (lambda: uwbsim.localize([1.0, 2.0]), "expected a table: a mapping of column name"),
+    (lambda: uwbsim.localize({"range_m": [[1.0], [2.0]]}), "column 'range_m': expected a 1-D column"),
+    (lambda: uwbsim.localize({"range_m": ["near", "far"]}), "column 'range_m': expected numbers"),
+    (lambda: uwbsim.localize({"range_m": [1.0], "condition": [3]}), "column 'condition': expected los, nlos_soft"),
 ])
 def test_bad_calls_raise_value_error_naming_the_field(call, message):
     with pytest.raises(ValueError, match=message):
@@ -198,6 +215,25 @@ def test_bad_table_values_name_the_row_and_column(run):
         clf.predict_proba(words)
     with pytest.raises(ValueError, match="expected 4 columns"):
         clf.predict_proba(np.zeros((3, 2)))
+    with pytest.raises(ValueError, match=r"expected an \(N, F\) array of numbers"):
+        clf.predict_proba(np.array([["a", "b", "c", "d"]]))
+    assert clf.predict_proba(np.zeros((0, 4))).shape == (0, 2)
+
+
+def test_one_dataframe_and_comma_separated_names_are_taken(run):
+    _, table = run
+    clf = uwbsim.train(table.to_pandas(), features="rx,fp,rssd", hidden="4", epochs=1)
+    assert clf.feature_names == ["rx", "fp", "rssd"]
+    results = uwbsim.localize(table, methods="nwls", tag_z=0.8)
+    assert set(results["method"]) == {"nwls"}
+
+
+def test_library_warnings_reach_python_warnings(run):
+    _, table = run
+    clf = uwbsim.train([table], hidden="4", epochs=1)
+    with_p_los = dict(table, p_los=np.full(table.rows, 0.5))
+    with pytest.warns(UserWarning, match="p_los column is ignored"):
+        uwbsim.localize(with_p_los, model=clf, tag_z=0.8)
 
 
 def test_long_calls_release_the_gil():
