@@ -6,7 +6,8 @@
 
 Both give the same DataFrame (checked). Interpreter start-up and imports are not counted: the module and
 pandas are imported before the clock starts. Each side runs --repeats times, alternating, and the medians
-and their ratio are printed (the machine is shared: read the ratio). Usage:
+and their ratio are printed (the machine is shared: read the ratio); --order blocks runs the CLI runs first,
+then the module runs. Usage:
   PYTHONPATH=build/python /usr/bin/python3 bench/python/generate_to_dataframe.py --uwbsim build/apps/uwbsim
 """
 import argparse
@@ -37,16 +38,25 @@ def main():
     p.add_argument("--uwbsim", required=True, help="the uwbsim executable of the same build")
     p.add_argument("--duration", type=float, default=600.0, help="simulated seconds (default 600)")
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--order", choices=("alternate", "blocks"), default="alternate",
+                   help="alternate the two sides, or run every CLI run first and then every module run (on this "
+                        "VM a module run right after a uwbsim process is up to 0.2 s slower; bench/README.md)")
     a = p.parse_args()
     times = {"module": [], "cli+pandas": []}
     with tempfile.TemporaryDirectory() as folder:
         for _ in range(a.repeats):
-            t = time.perf_counter()
-            df_module = module_run(a.duration)
-            times["module"].append(time.perf_counter() - t)
+            if a.order == "alternate":
+                t = time.perf_counter()
+                df_module = module_run(a.duration)
+                times["module"].append(time.perf_counter() - t)
             t = time.perf_counter()
             df_cli = cli_run(a.uwbsim, a.duration, folder)
             times["cli+pandas"].append(time.perf_counter() - t)
+        if a.order == "blocks":
+            for _ in range(a.repeats):
+                t = time.perf_counter()
+                df_module = module_run(a.duration)
+                times["module"].append(time.perf_counter() - t)
     pandas.testing.assert_frame_equal(df_module, df_cli, check_exact=True)
     med = {k: statistics.median(v) for k, v in times.items()}
     print(f"{len(df_module)} rows, {a.repeats} runs each (median, min-max wall s):")
