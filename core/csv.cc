@@ -324,13 +324,6 @@ std::string CsvWithAppendedColumns(const std::string& path, const std::vector<st
   return out;
 }
 
-std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
-                                  int decimals, const std::vector<int>& dropped_lines) {
-  return CsvWithAppendedColumns(
-      path, {name}, values.size(), [&](size_t row, std::string* out) { AppendFixed(out, values[row], decimals); },
-      dropped_lines);
-}
-
 namespace {
 
 constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};

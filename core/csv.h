@@ -141,17 +141,12 @@ class CsvReader {
   int last_used_ = -1;
 };
 
-// The CSV at `path` with one numeric column `name` appended: the header as CsvReader reads it (BOM
-// stripped), then each non-blank record's text unchanged plus ",<value>" (AppendFixed with
-// `decimals`). Every column the file has is kept, known to uwbsim or not. The records on `dropped_lines`
-// (1-based, ascending: InvalidRowTally::lines) are left out and take no value. Throws InputError when the
-// file already has a column `name`, cannot be read, or its record count differs from values.size().
-std::string CsvWithAppendedColumn(const std::string& path, const std::string& name, const std::vector<double>& values,
-                                  int decimals, const std::vector<int>& dropped_lines = {});
-
-// The same with several columns `names` appended, the fields of the k-th kept record (0-based) from
-// append_fields(k, out), which appends them comma-separated (no leading comma). `rows` is the number of
-// records expected. Throws InputError as CsvWithAppendedColumn does, naming every column.
+// The CSV at `path` with the columns `names` appended: the header as CsvReader reads it (BOM stripped),
+// then each non-blank record's text unchanged plus "," and the fields of the k-th kept record (0-based)
+// from append_fields(k, out), which appends them comma-separated (no leading comma). Every column the file
+// has is kept, known to uwbsim or not. The records on `dropped_lines` (1-based, ascending:
+// InvalidRowTally::lines) are left out and take no fields. Throws InputError naming the column(s) when the
+// file already has one of `names`, cannot be read, or its record count differs from `rows`.
 std::string CsvWithAppendedColumns(const std::string& path, const std::vector<std::string>& names, size_t rows,
                                    const std::function<void(size_t row, std::string* out)>& append_fields,
                                    const std::vector<int>& dropped_lines = {});

@@ -269,20 +269,22 @@ std::string FormatMeasurementRow(const Measurement& m, const GroundTruth& g) {
   return s;
 }
 
-MeasurementCsvWriter::MeasurementCsvWriter(const std::string& path, bool p_los_column)
-    : file_(path), p_los_column_(p_los_column) {
+MeasurementCsvWriter::MeasurementCsvWriter(const std::string& path, const std::vector<std::string>& extra_columns)
+    : file_(path), extra_columns_(!extra_columns.empty()) {
   buffer_.reserve(1 << 16);
   buffer_ += kMeasurementCsvHeader;
-  if (p_los_column_) buffer_ += ",p_los";
+  for (const std::string& name : extra_columns) buffer_ += "," + name;
   buffer_ += '\n';
 }
 
-void MeasurementCsvWriter::Write(const Measurement& m, const GroundTruth& truth, double p_los) {
-  UWB_CHECK_MSG(p_los_column_ || std::isnan(p_los), "p_los given to a writer without a p_los column");
+void MeasurementCsvWriter::Write(const Measurement& m, const GroundTruth& truth,
+                                 const std::function<void(std::string* out)>& append_extra) {
+  UWB_CHECK_MSG(extra_columns_ == static_cast<bool>(append_extra), "extra fields given to a writer without extra "
+                                                                   "columns, or none to one with them");
   AppendMeasurementRow(&buffer_, m, truth);
-  if (p_los_column_) {
+  if (extra_columns_) {
     buffer_ += ',';
-    AppendFixed(&buffer_, p_los, 6);
+    append_extra(&buffer_);
   }
   buffer_ += '\n';
   ++rows_;

@@ -3,6 +3,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/csv.h"
@@ -77,10 +78,12 @@ void RoundAsMeasurementCsv(Measurement* m, GroundTruth* g, double* rssd_db = nul
 // Memory use is constant: rows are formatted into a buffer and streamed.
 class MeasurementCsvWriter {
  public:
-  // With `p_los_column`, a 21st column p_los (6 decimals) follows the schema's columns.
-  explicit MeasurementCsvWriter(const std::string& path, bool p_los_column = false);
-  // Appends one row (refl_* from truth.p_WReflection). `p_los` only with a p_los column (NaN = empty).
-  void Write(const Measurement& m, const GroundTruth& truth, double p_los = kNaN);
+  // With `extra_columns` (e.g. classify's p_los), those names follow the schema's columns.
+  explicit MeasurementCsvWriter(const std::string& path, const std::vector<std::string>& extra_columns = {});
+  // Appends one row (refl_* from truth.p_WReflection); with extra columns, `append_extra` appends their
+  // fields, comma-separated without a leading comma. Precondition: append_extra given iff extra columns are.
+  void Write(const Measurement& m, const GroundTruth& truth,
+             const std::function<void(std::string* out)>& append_extra = {});
   // Completes the file under its final name.
   void Commit();
   long rows_written() const { return rows_; }
@@ -88,7 +91,7 @@ class MeasurementCsvWriter {
  private:
   void Flush();
   AtomicFile file_;
-  bool p_los_column_ = false;
+  bool extra_columns_ = false;
   std::string buffer_;
   long rows_ = 0;
 };

@@ -444,15 +444,11 @@ ClassifyReport Classify(const ClassifyOptions& options, const Messages& messages
     core::WriteFileAtomically(options.out,
                               core::CsvWithAppendedColumns(options.data, added, p.size(), append_fields, dropped.lines()));
   } else {
-    // The measurement CSV schema (as MeasurementCsvWriter writes it) plus the added columns.
-    std::string csv = core::kMeasurementCsvHeader + ("," + core::JoinList(added)) + "\n";
+    core::MeasurementCsvWriter writer(options.out, added);
     for (size_t i = 0; i < p.size(); ++i) {
-      core::AppendMeasurementRow(&csv, log.measurements[i], log.truth[i]);
-      csv += ',';
-      append_fields(i, &csv);
-      csv += '\n';
+      writer.Write(log.measurements[i], log.truth[i], [&](std::string* out) { append_fields(i, out); });
     }
-    core::WriteFileAtomically(options.out, csv);
+    writer.Commit();
     if (meta) meta->data_format = "csv";
   }
   // The classified rows are the same run: its metadata (tag height, scene, layout) goes with them.

@@ -80,9 +80,9 @@ TEST(MeasurementCsv, RoundTripPreservesEveryColumn) {
 
 TEST(MeasurementCsv, PLosColumnRoundTripsAndIsRangeChecked) {
   const std::string dir = testing::MakeTempDir();
-  MeasurementCsvWriter writer(dir + "/p.csv", /*p_los_column=*/true);
-  writer.Write(SampleMeasurement(), SampleTruth(), 0.25);
-  writer.Write(SampleMeasurement(), SampleTruth(), 1.0);
+  MeasurementCsvWriter writer(dir + "/p.csv", {"p_los"});
+  writer.Write(SampleMeasurement(), SampleTruth(), [](std::string* out) { AppendFixed(out, 0.25, 6); });
+  writer.Write(SampleMeasurement(), SampleTruth(), [](std::string* out) { AppendFixed(out, 1.0, 6); });
   writer.Commit();
   const std::string text = testing::ReadFile(dir + "/p.csv");
   EXPECT_NE(text.find(",refl_z,p_los\n"), std::string::npos);
@@ -247,7 +247,8 @@ TEST(MeasurementCsv, SkippingInvalidRowsCountsThemByReasonAndKeepsTheRest) {
   EXPECT_DOUBLE_EQ(log.measurements[116].t_s, 117.0);  // row 116 was dropped
 
   // classify's output leaves the same rows out.
-  const std::string out = CsvWithAppendedColumn(path, "p_los", std::vector<double>(396, 0.5), 1, tally.lines());
+  const std::string out = CsvWithAppendedColumns(
+      path, {"p_los"}, 396, [](size_t, std::string* o) { AppendFixed(o, 0.5, 1); }, tally.lines());
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 397);
   EXPECT_EQ(out.find("-inf"), std::string::npos);
   EXPECT_NE(out.find("\n115.0,1,3.25,-80.5,-85.0,0.5\n117.0,"), std::string::npos);

@@ -49,21 +49,27 @@ TEST(ParseInteger, RefusesFractionsAndOverflow) {
   EXPECT_FALSE(ParseInteger("", &v));
 }
 
-TEST(CsvWithAppendedColumn, KeepsEveryColumnAndRecordVerbatim) {
+// A p_los column of `values`, 6 decimals, as classify appends it.
+std::string AppendedPLos(const std::string& path, const std::vector<double>& values) {
+  return CsvWithAppendedColumns(path, {"p_los"}, values.size(),
+                                [&](size_t row, std::string* out) { AppendFixed(out, values[row], 6); });
+}
+
+TEST(CsvWithAppendedColumns, KeepsEveryColumnAndRecordVerbatim) {
   const std::string dir = testing::MakeTempDir();
   // A BOM, CRLF line ends, an unknown column with odd spacing and a blank line, as real exports have.
   testing::WriteFile(dir + "/in.csv", "\xEF\xBB\xBFstamp_ns,range_m\r\n123, 1.50\r\n\r\n456,2\r\n");
-  const std::string out = CsvWithAppendedColumn(dir + "/in.csv", "p_los", {0.25, 1.0 / 3.0}, 6);
+  const std::string out = AppendedPLos(dir + "/in.csv", {0.25, 1.0 / 3.0});
   EXPECT_EQ(out, "stamp_ns,range_m,p_los\n123, 1.50,0.250000\n456,2,0.333333\n");
 }
 
-TEST(CsvWithAppendedColumn, RefusesAColumnAlreadyThereAndAWrongCount) {
+TEST(CsvWithAppendedColumns, RefusesAColumnAlreadyThereAndAWrongCount) {
   const std::string dir = testing::MakeTempDir();
   testing::WriteFile(dir + "/p.csv", "range_m,p_los\n1,0.5\n");
-  EXPECT_THROW(CsvWithAppendedColumn(dir + "/p.csv", "p_los", {0.5}, 6), InputError);
+  EXPECT_THROW(AppendedPLos(dir + "/p.csv", {0.5}), InputError);
   testing::WriteFile(dir + "/q.csv", "range_m\n1\n2\n");
-  EXPECT_THROW(CsvWithAppendedColumn(dir + "/q.csv", "p_los", {0.5}, 6), InputError);
-  EXPECT_THROW(CsvWithAppendedColumn(dir + "/q.csv", "p_los", {0.5, 0.5, 0.5}, 6), InputError);
+  EXPECT_THROW(AppendedPLos(dir + "/q.csv", {0.5}), InputError);
+  EXPECT_THROW(AppendedPLos(dir + "/q.csv", {0.5, 0.5, 0.5}), InputError);
 }
 
 TEST(CsvWithAppendedColumns, AppendsEachRowsFieldsAndRefusesAnyColumnAlreadyThere) {
