@@ -13,6 +13,14 @@ const char* const kMeasurementCsvHeader =
     "t_s,anchor_id,range_m,rx_rssi_dbm,fp_rssi_dbm,rssd_db,range_std_m,los,condition,true_range_m,"
     "anchor_x,anchor_y,anchor_z,tag_x,tag_y,tag_z,tag_yaw,refl_x,refl_y,refl_z";
 
+MeasurementColumns MeasurementCsvSchemaColumns() {
+  MeasurementColumns has;
+  has.t_s = has.anchor_id = has.range_m = has.rx_rssi_dbm = has.fp_rssi_dbm = has.range_std_m = true;
+  has.anchor_position = has.los = has.condition = has.true_range_m = has.tag_position = has.tag_yaw = true;
+  has.reflection = true;
+  return has;
+}
+
 namespace {
 
 // First present column among the names, or -1.

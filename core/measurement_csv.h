@@ -16,6 +16,8 @@ namespace uwb::core {
 // anchor_x, anchor_y, anchor_z, tag_x, tag_y, tag_z, tag_yaw, refl_x, refl_y, refl_z
 // (refl_* is the reflection point of an nlos_hard path, empty otherwise).
 extern const char* const kMeasurementCsvHeader;
+// The columns a read of a file with exactly that header finds (every one but p_los).
+MeasurementColumns MeasurementCsvSchemaColumns();
 
 // The values a reader accepts (core/README.md, "Value ranges"). Wider than any real module reports, narrow
 // enough that no sum or square of them overflows: a row outside is refused like a non-finite one.

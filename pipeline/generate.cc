@@ -440,11 +440,13 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   generator_options.diffraction = diffraction;
   generator_options.anchor_position_error_m = options.anchor_position_error_m;
   sim::Generator gen(scene, robot, channel, generator_options);
+  // The rows the run may give: an anchor heard on every tick.
+  const size_t max_rows = static_cast<size_t>(gen.num_ticks()) * gen.surveyed_anchors().size();
   if (in_memory) {
-    // The columns of every row the run may give (an anchor heard on every tick), before any is made.
-    const double rows = static_cast<double>(gen.num_ticks()) * static_cast<double>(gen.surveyed_anchors().size());
-    CheckMemory(rows * kTableBytesPerRow, Format("generate: a table of up to %.0f rows (%.0f s at %g Hz with %zu anchors)",
-                                                 rows, gen.duration_s(), options.rate_hz, gen.surveyed_anchors().size()));
+    // The table's columns for all of them, before any is made.
+    CheckMemory(static_cast<double>(max_rows) * kTableBytesPerRow,
+                Format("generate: a table of up to %zu rows (%.0f s at %g Hz with %zu anchors)", max_rows,
+                       gen.duration_s(), options.rate_hz, gen.surveyed_anchors().size()));
   } else {
     CheckRoomFor(options, gen);
   }
@@ -489,13 +491,9 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   std::unique_ptr<TickSink> sink;
   std::optional<core::MeasurementTableBuilder> builder;
   if (in_memory) {
-    // Every column of the CSV's schema, as a read of the CSV finds them.
-    core::MeasurementColumns has;
-    has.t_s = has.anchor_id = has.range_m = has.rx_rssi_dbm = has.fp_rssi_dbm = has.range_std_m = true;
-    has.anchor_position = has.los = has.condition = has.true_range_m = has.tag_position = has.tag_yaw = true;
-    has.reflection = true;
-    builder.emplace(has, "generated " + scene.name + " " + gen.trajectory().name + " seed " + std::to_string(options.seed),
-                    static_cast<size_t>(gen.num_ticks()) * gen.surveyed_anchors().size());
+    builder.emplace(core::MeasurementCsvSchemaColumns(),
+                    "generated " + scene.name + " " + gen.trajectory().name + " seed " + std::to_string(options.seed),
+                    max_rows);
     sink = std::make_unique<TableSink>(&*builder);
   } else if (options.format == DataFormat::kCsv) {
     sink = std::make_unique<CsvSink>(options.out);

@@ -130,6 +130,12 @@ core::MeasurementTable TableFrom(const py::handle& mapping, const std::string& s
   return table;
 }
 
+// A table's `source` attribute (a uwbsim.Table's), else `fallback`.
+std::string SourceOf(const py::handle& table, const std::string& fallback) {
+  return py::hasattr(table, "source") && !table.attr("source").is_none() ? table.attr("source").cast<std::string>()
+                                                                          : fallback;
+}
+
 core::MeasurementLog LogFrom(const py::handle& table, const std::string& source) {
   return core::FromMeasurementTable(TableFrom(table, source));
 }
@@ -305,10 +311,7 @@ model::Classifier Train(const py::list& tables, const std::vector<std::string>& 
   std::vector<core::MeasurementLog> logs;
   for (size_t i = 0; i < tables.size(); ++i) {
     const py::handle t = tables[i];
-    const std::string source = py::hasattr(t, "source") && !t.attr("source").is_none()
-                                   ? t.attr("source").cast<std::string>()
-                                   : "tables[" + std::to_string(i) + "]";
-    logs.push_back(LogFrom(t, source));
+    logs.push_back(LogFrom(t, SourceOf(t, "tables[" + std::to_string(i) + "]")));
   }
   py::gil_scoped_release release;
   return pipeline::TrainOnLogs(std::move(logs), job, nullptr, PythonWarnings()).model;
@@ -396,9 +399,7 @@ py::dict Localize(const py::object& table, const py::object& metadata_json, cons
   options.localize.solver.dims = dims;
   options.localize.epoch_window_s = epoch_window_s;
   if (tag_z) options.localize.tag_z_m = *tag_z;
-  const std::string source = py::hasattr(table, "source") && !table.attr("source").is_none()
-                                 ? table.attr("source").cast<std::string>()
-                                 : "table";
+  const std::string source = SourceOf(table, "table");
   const core::MeasurementLog log = LogFrom(table, source);
   const std::optional<io::RunMetadata> meta = MetadataFrom(metadata_json, source);
   pipeline::LocalizeReport report;

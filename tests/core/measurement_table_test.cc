@@ -20,9 +20,7 @@ namespace {
 MeasurementLog GeneratedLikeLog() {
   MeasurementLog log;
   log.source = "rows";
-  MeasurementColumns& c = log.columns;
-  c.t_s = c.anchor_id = c.range_m = c.rx_rssi_dbm = c.fp_rssi_dbm = c.range_std_m = true;
-  c.anchor_position = c.los = c.condition = c.true_range_m = c.tag_position = c.tag_yaw = c.reflection = true;
+  log.columns = MeasurementCsvSchemaColumns();
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < 30; ++i) {
