@@ -54,6 +54,13 @@ std::string DoubleText(double v) {
   return std::string(buffer, r.ptr);
 }
 
+// "ref_dbm,slope", with ",ceiling_dbm,knee_db" when the law bends to a ceiling.
+std::string LawText(const PowerLaw& law) {
+  std::string text = DoubleText(law.ref_dbm) + "," + DoubleText(law.slope);
+  if (law.Saturates()) text += "," + DoubleText(law.ceiling_dbm) + "," + DoubleText(law.knee_db);
+  return text;
+}
+
 std::string FloatList(const std::vector<float>& values) {
   std::string s;
   for (size_t i = 0; i < values.size(); ++i) s += (i ? "," : "") + FloatText(values[i]);
@@ -167,8 +174,8 @@ std::vector<std::pair<std::string, std::string>> Classifier::HeaderFields() cons
   // Only models with range-compensated features carry their LOS laws, so paper-feature models keep
   // exactly the bytes they always had.
   if (features_.NeedsPowerLaws()) {
-    f.emplace_back("fp_law", DoubleText(features_.fp_law.ref_dbm) + "," + DoubleText(features_.fp_law.slope));
-    f.emplace_back("rx_law", DoubleText(features_.rx_law.ref_dbm) + "," + DoubleText(features_.rx_law.slope));
+    f.emplace_back("fp_law", LawText(features_.fp_law));
+    f.emplace_back("rx_law", LawText(features_.rx_law));
   }
   f.emplace_back("norm_mean", FloatList(standardizer_.mean));
   f.emplace_back("norm_std", FloatList(standardizer_.stddev));
@@ -282,10 +289,16 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
     for (const char* key : {"fp_law", "rx_law"}) {
       const std::vector<std::string> parts = core::SplitList(header.Text(key));
       PowerLaw law;
-      if (parts.size() != 2 || !core::ParseFiniteDouble(parts[0], &law.ref_dbm) ||
-          !core::ParseFiniteDouble(parts[1], &law.slope)) {
-        core::ThrowInputError(header.Where(key), std::string(key) + ": expected ref_dbm,slope, got '" +
-                                                     header.Text(key) + "'");
+      const bool line = parts.size() == 2 && core::ParseFiniteDouble(parts[0], &law.ref_dbm) &&
+                        core::ParseFiniteDouble(parts[1], &law.slope);
+      const bool bent = parts.size() == 4 && core::ParseFiniteDouble(parts[0], &law.ref_dbm) &&
+                        core::ParseFiniteDouble(parts[1], &law.slope) &&
+                        core::ParseFiniteDouble(parts[2], &law.ceiling_dbm) &&
+                        core::ParseFiniteDouble(parts[3], &law.knee_db) && law.knee_db > 0.0;
+      if (!line && !bent) {
+        core::ThrowInputError(header.Where(key), std::string(key) +
+                                                     ": expected ref_dbm,slope or ref_dbm,slope,ceiling_dbm,knee_db "
+                                                     "(knee > 0), got '" + header.Text(key) + "'");
       }
       law.fitted = true;
       (std::string(key) == "fp_law" ? spec.fp_law : spec.rx_law) = law;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "core/error.h"
 #include "core/range_std.h"
 #include "core/text.h"
@@ -19,7 +21,20 @@ const std::vector<std::string>& RangeCompensatedFeatureNames() {
   return names;
 }
 
-double PowerLaw::At(double distance_m) const { return ref_dbm - slope * 10.0 * std::log10(std::max(distance_m, 0.1)); }
+namespace {
+
+// log(1 + e^u), without overflow.
+double Softplus(double u) { return u > 0.0 ? u + std::log1p(std::exp(-u)) : std::log1p(std::exp(u)); }
+
+double Logistic(double u) { return 1.0 / (1.0 + std::exp(-u)); }
+
+}  // namespace
+
+double PowerLaw::At(double distance_m) const {
+  const double line = ref_dbm - slope * 10.0 * std::log10(std::max(distance_m, 0.1));
+  if (!Saturates()) return line;
+  return ceiling_dbm - knee_db * Softplus((ceiling_dbm - line) / knee_db);
+}
 
 bool FeatureSpec::NeedsPowerLaws() const {
   return std::find(names.begin(), names.end(), "fp_rel") != names.end() ||
@@ -44,9 +59,94 @@ int FeatureKind(const std::string& name) {
   return -1;
 }
 
+namespace {
+
+// The bounds of a fitted knee, dB: under 0.05 dB the bend is a kink (and the fit's derivatives vanish),
+// over 20 dB it is no ceiling within any module's reported range.
+constexpr double kMinKneeDb = 0.05;
+constexpr double kMaxKneeDb = 20.0;
+
+// Weighted sum of squares of a law against the bins' mean powers (`power`: the fp or rx sums).
+double BinnedSse(const PowerLaw& law, const std::array<PowerLawFitter::Bin, PowerLawFitter::kBins>& bins,
+                 double PowerLawFitter::Bin::*power) {
+  double sse = 0.0;
+  for (const PowerLawFitter::Bin& b : bins) {
+    if (b.n == 0) continue;
+    const double x = b.sx / b.n;
+    const double r = law.At(std::pow(10.0, x / 10.0)) - b.*power / b.n;
+    sse += b.n * r * r;
+  }
+  return sse;
+}
+
+// Levenberg-Marquardt on (ref, slope, ceiling, log knee) from the line, over the bins' means weighted by
+// their rows (the rows' own least squares up to the spread inside a bin, 0.25 dB of x wide). Returns the
+// line itself when the bent law fits no better (no curvature in the data) or the fit leaves its bounds.
+PowerLaw FitCeiling(const PowerLaw& line, const std::array<PowerLawFitter::Bin, PowerLawFitter::kBins>& bins,
+                    double PowerLawFitter::Bin::*power) {
+  // Start with the knee at the shortest range the rows reach: the line's value there is the ceiling.
+  int first = 0;
+  while (first < PowerLawFitter::kBins && bins[first].n == 0) ++first;
+  if (first == PowerLawFitter::kBins) return line;
+  Eigen::Vector4d theta(line.ref_dbm, line.slope, line.ref_dbm - line.slope * bins[first].sx / bins[first].n,
+                        std::log(2.0));
+  auto law_of = [&](const Eigen::Vector4d& t) {
+    PowerLaw law = line;
+    law.ref_dbm = t[0];
+    law.slope = t[1];
+    law.ceiling_dbm = t[2];
+    law.knee_db = std::exp(t[3]);
+    return law;
+  };
+  double sse = BinnedSse(law_of(theta), bins, power);
+  double lambda = 1e-3;
+  for (int iteration = 0; iteration < 200 && lambda < 1e12; ++iteration) {
+    Eigen::Matrix4d jtj = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d jtr = Eigen::Vector4d::Zero();
+    const double knee = std::exp(theta[3]);
+    for (const PowerLawFitter::Bin& b : bins) {
+      if (b.n == 0) continue;
+      const double x = b.sx / b.n;
+      const double u = (theta[2] - (theta[0] - theta[1] * x)) / knee;
+      const double s = Logistic(u);
+      const double f = theta[2] - knee * Softplus(u);
+      // d f / d(ref, slope, ceiling, log knee).
+      const Eigen::Vector4d j(s, -s * x, 1.0 - s, knee * (s * u - Softplus(u)));
+      const double r = f - b.*power / b.n;
+      jtj += b.n * j * j.transpose();
+      jtr += b.n * r * j;
+    }
+    Eigen::Matrix4d damped = jtj;
+    damped.diagonal() += lambda * jtj.diagonal().cwiseMax(1e-12);
+    const Eigen::Vector4d step = damped.ldlt().solve(-jtr);
+    Eigen::Vector4d next = theta + step;
+    next[3] = std::clamp(next[3], std::log(kMinKneeDb), std::log(kMaxKneeDb));
+    const double next_sse = BinnedSse(law_of(next), bins, power);
+    if (std::isfinite(next_sse) && next_sse < sse) {
+      const bool converged = sse - next_sse <= 1e-12 * sse;
+      theta = next;
+      sse = next_sse;
+      lambda = std::max(lambda / 10.0, 1e-12);
+      if (converged) break;
+    } else {
+      lambda *= 10.0;
+    }
+  }
+  const PowerLaw bent = law_of(theta);
+  if (!theta.allFinite() || !(sse < BinnedSse(line, bins, power))) return line;
+  return bent;
+}
+
+}  // namespace
+
 void PowerLawFitter::Add(const core::Measurement& m, const core::GroundTruth& truth) {
   if (truth.los != 1 || !(m.range_m > 0.1) || !std::isfinite(m.fp_rssi_dbm) || !std::isfinite(m.rx_rssi_dbm)) return;
   const double x = 10.0 * std::log10(m.range_m);
+  Bin& bin = bins_[std::clamp(static_cast<int>((x + 10.0) / kBinWidth), 0, kBins - 1)];
+  ++bin.n;
+  bin.sx += x;
+  bin.sfp += m.fp_rssi_dbm;
+  bin.srx += m.rx_rssi_dbm;
   ++n_;
   sx_ += x;
   sxx_ += x * x;
@@ -74,8 +174,8 @@ void PowerLawFitter::Fit(const std::string& sources, FeatureSpec* spec) const {
     l.fitted = true;
     return l;
   };
-  spec->fp_law = law(sfp_, sxfp_);
-  spec->rx_law = law(srx_, sxrx_);
+  spec->fp_law = FitCeiling(law(sfp_, sxfp_), bins_, &Bin::sfp);
+  spec->rx_law = FitCeiling(law(srx_, sxrx_), bins_, &Bin::srx);
 }
 
 void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec) {

@@ -2,6 +2,9 @@
 // The classifier's inputs (paper, Section III-B): RxRssi, FpRssi, RSSD = RxRssi - FpRssi, the STD of an
 // anchor's ranges over a causal window, and optionally the range itself. Computed from the raw columns
 // of a core::MeasurementLog, as a real module reports them.
+#include <array>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,12 +33,20 @@ const std::vector<std::string>& AllFeatureNames();
 // real site uses the model's own law.
 const std::vector<std::string>& RangeCompensatedFeatureNames();
 
-// A log-distance law of a reported power: p(d) = ref_dbm - slope * 10 log10(max(d, 0.1 m)), dBm.
+// The LOS law of a reported power: the log-distance line l(d) = ref_dbm - slope * 10 log10(max(d, 0.1 m)),
+// bent under the module's ceiling: p(d) = ceiling - knee * softplus((ceiling - l(d)) / knee), dBm. A
+// DW1000's power estimate compresses strong signals (the ceiling; sim/README.md "Powers", step 4, and
+// ../shared/data/README.md: eWINE's LOS powers fall far more slowly than free space), so at short range
+// the line alone would call every LOS row weaker than expected. An infinite ceiling is the line alone
+// (what model files written before the ceiling hold, and what a fit without curvature gives).
 struct PowerLaw {
-  double ref_dbm = 0.0;  // at 1 m
+  double ref_dbm = 0.0;  // the line at 1 m
   double slope = 0.0;    // per decade of distance, in units of 10 dB
   bool fitted = false;
+  double ceiling_dbm = std::numeric_limits<double>::infinity();
+  double knee_db = 0.0;  // > 0 when the ceiling is finite: how sharply the line bends to it
   double At(double distance_m) const;
+  bool Saturates() const { return std::isfinite(ceiling_dbm); }
 };
 
 // Which features, in which order, and how to compute them.
@@ -69,12 +80,22 @@ class PowerLawFitter {
   // Sets spec->fp_law and spec->rx_law. Throws core::InputError naming `sources` with fewer than 10 rows.
   void Fit(const std::string& sources, FeatureSpec* spec) const;
 
+  // The rows binned by x = 10 log10(range) in steps of kBinWidth from x = -10 (0.1 m): the fit of the
+  // ceiling runs on the bins' means, so the fitter keeps a few kB whatever the rows.
+  struct Bin {
+    long n = 0;
+    double sx = 0, sfp = 0, srx = 0;
+  };
+  static constexpr double kBinWidth = 0.25;
+  static constexpr int kBins = 160;  // to x = 30 (1 km); farther rows fall in the last bin
+
  private:
   long n_ = 0;
   double sx_ = 0, sxx_ = 0, sfp_ = 0, sxfp_ = 0, srx_ = 0, sxrx_ = 0;  // x = 10 log10(range)
+  std::array<Bin, kBins> bins_{};
 };
 
-// Fits spec->fp_law and spec->rx_law by least squares on the LOS rows (label 1, finite range > 0.1 m and
+// Fits spec->fp_law and spec->rx_law (PowerLaw: the line, then its ceiling) by least squares on the LOS rows (label 1, finite range > 0.1 m and
 // powers) of `logs`. Throws core::InputError naming the sources when they have fewer than 10 such rows.
 void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec);
 

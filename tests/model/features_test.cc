@@ -216,6 +216,44 @@ TEST(RangeCompensatedFeatures, LawIsFittedOnLosRowsAndFpRelIsTheDistanceToIt) {
   EXPECT_NEAR(x.at(0, 1), 0.0, 1e-4);
 }
 
+// A module's reported power bends to its ceiling at short range (the DW1000 estimator's compression): LOS
+// rows from 0.3 m to 20 m on such a law, with a deterministic +-1 dB wobble.
+TEST(RangeCompensatedFeatures, LawBendsToTheCeilingTheLosRowsShow) {
+  PowerLaw truth;
+  truth.ref_dbm = -79.0;
+  truth.slope = 1.1;
+  truth.ceiling_dbm = -81.0;
+  truth.knee_db = 2.5;
+  core::MeasurementLog log;
+  log.source = "bent.csv";
+  log.columns.range_m = log.columns.rx_rssi_dbm = log.columns.fp_rssi_dbm = log.columns.los = true;
+  for (int i = 0; i < 2000; ++i) {
+    core::Measurement m;
+    m.range_m = 0.3 * std::pow(20.0 / 0.3, i / 1999.0);
+    const double wobble = (i % 3 - 1) * 1.0;
+    m.fp_rssi_dbm = truth.At(m.range_m) + wobble;
+    m.rx_rssi_dbm = -78.0 - 0.7 * 10.0 * std::log10(m.range_m) + wobble;  // a straight rx law
+    log.measurements.push_back(m);
+    log.truth.push_back(core::GroundTruth{});
+    log.truth.back().los = 1;
+  }
+  FeatureSpec spec;
+  spec.names = {"fp_rel", "rx_rel"};
+  FitPowerLaws({log}, &spec);
+  ASSERT_TRUE(spec.fp_law.Saturates());
+  EXPECT_NEAR(spec.fp_law.ceiling_dbm, -81.0, 0.3);
+  EXPECT_NEAR(spec.fp_law.knee_db, 2.5, 0.5);
+  EXPECT_NEAR(spec.fp_law.slope, 1.1, 0.05);
+  for (double d : {0.3, 1.0, 3.0, 15.0}) EXPECT_NEAR(spec.fp_law.At(d), truth.At(d), 0.15) << d << " m";
+  // The line alone would put a 0.3 m LOS row far below its expectation, as if it were NLOS.
+  PowerLaw line = spec.fp_law;
+  line.ceiling_dbm = std::numeric_limits<double>::infinity();
+  EXPECT_LT(truth.At(0.3) - line.At(0.3), -3.0);
+  // The straight rx law gains nothing from a ceiling: it stays a line, or one that bends above the rows.
+  EXPECT_NEAR(spec.rx_law.At(0.3), -78.0 - 7.0 * std::log10(0.3), 0.15);
+  EXPECT_NEAR(spec.rx_law.slope, 0.7, 0.02);
+}
+
 TEST(RangeCompensatedFeatures, TooFewLosRowsAreRefused) {
   core::MeasurementLog log = LawLog(-80.0, 1.1, -78.0, 0.7);
   for (auto& g : log.truth) g.los = 0;

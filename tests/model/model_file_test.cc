@@ -117,6 +117,44 @@ TEST(ModelFile, RangeCompensatedModelCarriesItsLosLawsAndPaperModelsDoNot) {
   EXPECT_EQ(SmallModel().Serialize().find("_law:"), std::string::npos) << "paper-feature models keep their bytes";
 }
 
+// A law bent to a ceiling is written as four numbers and read back exactly; a line (two numbers, what
+// model files written before the ceiling hold) still loads; a knee that is not positive is refused.
+TEST(ModelFile, BentLosLawRoundTripsAndALineStillLoads) {
+  const core::MeasurementLog log = testing::SeparableLog(600, 1);
+  FeatureSpec spec;
+  spec.names = {"fp_rel", "rssd"};
+  FitPowerLaws({log}, &spec);
+  spec.fp_law.ceiling_dbm = -81.25;
+  spec.fp_law.knee_db = 2.5;
+  const LabelledData data = BuildLabelledData({log}, spec);
+  const RowSplit split = SplitRows(data.x.rows, 0.2, 1);
+  TrainOptions options;
+  options.hidden = {8};
+  options.epochs = 1;
+  const Classifier model = TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
+  const std::string bytes = model.Serialize();
+  // The field's line up to the ceiling: "\nfp_law: <ref>,<slope>".
+  const size_t at = bytes.find(",-81.25,2.5\n");
+  ASSERT_NE(at, std::string::npos) << bytes.substr(0, 400);
+  const std::string line = bytes.substr(bytes.rfind("\nfp_law: ", at), at - bytes.rfind("\nfp_law: ", at));
+  const Classifier back = Classifier::Deserialize(bytes, "m.uwbmodel");
+  EXPECT_EQ(back.features().fp_law.ceiling_dbm, -81.25);
+  EXPECT_EQ(back.features().fp_law.knee_db, 2.5);
+  EXPECT_EQ(back.Serialize(), bytes);
+  const Classifier as_line = Classifier::Deserialize(Reseal(Replace(bytes, line + ",-81.25,2.5\n", line + "\n")),
+                                                     "m.uwbmodel");
+  EXPECT_FALSE(as_line.features().fp_law.Saturates());
+  EXPECT_EQ(as_line.features().fp_law.slope, spec.fp_law.slope);
+  try {
+    Classifier::Deserialize(Reseal(Replace(bytes, ",-81.25,2.5\n", ",-81.25,0\n")), "m.uwbmodel");
+    ADD_FAILURE() << "a law with a zero knee loaded";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fp_law: expected ref_dbm,slope or ref_dbm,slope,ceiling_dbm,knee_db"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Models written before the SHA-256 header (issue 13, item 15) name their data by FNV-1a 64; they still
 // load, and keep the text as it was.
 TEST(ModelFile, OlderFnvTrainingDataHeaderStillLoads) {
