@@ -73,7 +73,7 @@ void SetSeedFlag(const std::string& text, const char* flag, uint64_t* value);
 constexpr double kMaxDurationS = sim::kMaxDurationS;
 constexpr double kMaxRateHz = sim::kMaxRateHz;
 
-// The help of a --scene flag: "Built-in scene (office, lobby, corridor, apartment, workshop, boiler_room) or a
+// The help of a --scene flag: "Built-in scene (office, lobby, corridor, apartment, bedroom, kitchen, workshop, boiler_room) or a
 // scene YAML file", the names from sim::BuiltInSceneNames.
 std::string SceneFlagHelp();
 

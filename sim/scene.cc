@@ -835,7 +835,7 @@ Eigen::AlignedBox3d Scene::Bounds() const {
   return box;
 }
 
-std::vector<std::string> BuiltInSceneNames() { return {"office", "lobby", "corridor", "apartment", "workshop", "boiler_room"}; }
+std::vector<std::string> BuiltInSceneNames() { return {"office", "lobby", "corridor", "apartment", "bedroom", "kitchen", "workshop", "boiler_room"}; }
 
 namespace {
 

@@ -120,7 +120,7 @@ struct Scene {
 // plan view: a box's rotated rectangle, a cylinder's disc), metres; 0 when the segment enters the footprint.
 double FootprintDistance(const Solid& s, const Eigen::Vector2d& a_W, const Eigen::Vector2d& b_W);
 
-// Names of the built-in scenes ("office", "lobby", "corridor", "apartment", "workshop", "boiler_room"),
+// Names of the built-in scenes ("office", "lobby", "corridor", "apartment", "bedroom", "kitchen", "workshop", "boiler_room"),
 // in the order listed in scenes/README.md.
 std::vector<std::string> BuiltInSceneNames();
 

@@ -54,7 +54,7 @@ def _table(result):
 
 
 def builtin_scenes():
-    """The names of the built-in scenes (office, lobby, corridor, apartment, workshop, boiler_room)."""
+    """The names of the built-in scenes (office, lobby, corridor, apartment, bedroom, kitchen, workshop, boiler_room)."""
     return _uwbsim.builtin_scenes()
 
 

@@ -1,16 +1,18 @@
 # The training set we recommend for the NLOS classifier (`uwbsim dataset --recipe scenes/recipes/training.yaml
 # --out data/training`, then `uwbsim train --data data/training --features fp_rel,rx_rel,rssd,std_dt
-# --balance classes`: the recipe's 64 % LOS share is its layouts', not a site's). Format: scenes/recipes/README.md.
+# --balance classes`: the recipe's 58 % LOS share is its layouts', not a site's). Format: scenes/recipes/README.md.
 #
 # Why this mix: a classifier trained on one site learns that site's ranges and powers (issue 10: an
-# office-only model calls the corridor's long LOS ranges NLOS). So four built-in scenes are in, each with
-# its training and test trajectories: four sites with different materials (concrete, brick, glass,
-# plasterboard, wood, metal), sizes (9 m apartment, 12 m office, 20 m lobby, 40 m corridor) and anchor
-# counts (5, 8, 9), which spreads the measured ranges (LOS 0.2-21 m, NLOS 0.6-39 m in this recipe's
-# 1,026,479 rows; the true ranges start at 1.63 m, shorter measured ones being gross errors). The
-# apartment adds the short ranges of a home, with light partitions and furniture as the NLOS (the halls'
-# anchors are 1.9-3.3 m up and the nearest LOS range is rarely under 1.5 m). Three seeds per run vary the
-# noise, the people and the channel draws.
+# office-only model calls the corridor's long LOS ranges NLOS). So six built-in scenes are in, each with
+# its training and test trajectories: sites with different materials (concrete, brick, glass,
+# plasterboard, wood, metal), sizes (a 4 m bedroom and 7 m kitchen, a 9 m apartment, a 12 m office, a 20 m
+# lobby, a 40 m corridor) and anchor counts (5, 8, 9), which spreads the measured ranges. The three homes
+# (apartment, bedroom, kitchen: eWINE's home site types) add the short ranges: anchors on furniture and
+# walls at 0.6-2.3 m, with light partitions, furniture and people as the NLOS (the halls' anchors are
+# 1.9-3.3 m up and their nearest LOS range is rarely under 1.5 m). Measured (bench/README.md, "Fidelity",
+# 2026-12-23): the bedroom and the kitchen, with the LOS law's ceiling, raised the recommended training's
+# eWINE accuracy from 0.840 to 0.856 (mean of training seeds 1-3). Three seeds per run vary the noise, the
+# people and the channel draws.
 #
 # Not in: the built-in workshop and boiler_room (eWINE's industrial site types, metal machinery and plant at
 # 1-8 m). Measured (bench/fidelity/run.sh's recommended row, 2026-12-23): added with [train_los, train_nlos,
@@ -35,4 +37,8 @@ runs:
     layouts: ["5", "8", "9"]
     trajectories: [test]
   - scene: apartment
+    trajectories: [train_los, train_nlos, test]
+  - scene: bedroom
+    trajectories: [train_los, train_nlos, test]
+  - scene: kitchen
     trajectories: [train_los, train_nlos, test]

@@ -64,11 +64,12 @@ TEST(Recipe, FormatIsCsvUnlessTheRecipeSaysMcap) {
 
 TEST(Recipe, ShippedTrainingRecipeParses) {
   const Recipe r = ReadRecipe(testing::RepoPath("scenes/recipes/training.yaml"));
-  // The halls and the apartment, once each. The workshop and the boiler room are built-ins too, left out: adding
-  // them lowered the recommended training's eWINE accuracy (bench/README.md, "Fidelity").
+  // The halls and the three homes (apartment, bedroom, kitchen), once each. The workshop and the boiler room are
+  // built-ins too, left out: adding them lowered the recommended training's eWINE accuracy (bench/README.md,
+  // "Fidelity").
   std::vector<std::string> scenes;
   for (const RecipeEntry& e : r.entries) scenes.push_back(e.scene);
-  EXPECT_EQ(scenes, (std::vector<std::string>{"office", "lobby", "corridor", "apartment"}));
+  EXPECT_EQ(scenes, (std::vector<std::string>{"office", "lobby", "corridor", "apartment", "bedroom", "kitchen"}));
   for (const RecipeEntry& e : r.entries) {
     EXPECT_LT(e.seed_first, e.seed_last) << e.scene << ": several seeds";
     EXPECT_FALSE(e.randomize) << e.scene << ": randomization lowered the eWINE transfer on this recipe (bench/README.md)";

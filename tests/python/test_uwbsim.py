@@ -27,7 +27,7 @@ def run(tmp_path_factory, cli):
 def test_scene_is_plain_python_objects():
     scene = uwbsim.Scene.load("corridor")
     assert scene.name == "corridor"
-    assert set(uwbsim.builtin_scenes()) >= {"office", "lobby", "corridor", "apartment", "workshop", "boiler_room"}
+    assert set(uwbsim.builtin_scenes()) >= {"office", "lobby", "corridor", "apartment", "bedroom", "kitchen", "workshop", "boiler_room"}
     anchors = scene.anchors
     assert len(anchors) >= 3 and {"id", "x", "y", "z"} <= set(anchors[0])
     assert scene.default_trajectory in scene.trajectories

@@ -100,6 +100,8 @@ INSTANTIATE_TEST_SUITE_P(Layouts, BuiltInCoverageTest,
                                            BuiltInLayout{"corridor", "5", true}, BuiltInLayout{"corridor", "8", true},
                                            BuiltInLayout{"corridor", "9", true},
                                            BuiltInLayout{"apartment", "default", false},
+                                           BuiltInLayout{"bedroom", "default", false},
+                                           BuiltInLayout{"kitchen", "default", false},
                                            BuiltInLayout{"workshop", "default", false},
                                            BuiltInLayout{"boiler_room", "default", false}),
                          [](const ::testing::TestParamInfo<BuiltInLayout>& info) {

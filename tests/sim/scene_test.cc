@@ -123,7 +123,7 @@ TEST(SceneLoader, LoadsBuiltInScenes) {
   const Scene apartment = LoadScene("apartment");
   EXPECT_EQ(apartment.Layout(apartment.default_layout).anchors.size(), 5u);
   for (const char* t : {"train_los", "train_nlos", "test"}) EXPECT_NO_THROW(apartment.FindTrajectory(t));
-  for (const char* name : {"workshop", "boiler_room"}) {
+  for (const char* name : {"bedroom", "kitchen", "workshop", "boiler_room"}) {
     const Scene scene = LoadScene(name);
     EXPECT_EQ(scene.Layout(scene.default_layout).anchors.size(), 5u) << name;
     for (const char* t : {"train_los", "train_nlos", "test"}) EXPECT_NO_THROW(scene.FindTrajectory(t)) << name;
@@ -696,7 +696,7 @@ TEST(SceneLoader, MissingFileNamesBuiltIns) {
     LoadScene("no_such_scene");
     FAIL();
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("office, lobby, corridor, apartment, workshop, boiler_room"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("office, lobby, corridor, apartment, bedroom, kitchen, workshop, boiler_room"), std::string::npos) << e.what();
   }
 }
 
