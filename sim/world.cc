@@ -3,6 +3,7 @@
 #include <btBulletCollisionCommon.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <tuple>
 
@@ -13,6 +14,8 @@ namespace uwb::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// A box whose top is within this of the ceiling (the tallest wall's top) reaches it: no path over it.
+constexpr double kCeilingGapM = 0.01;
 
 // Shapes the exact interval test knows, all centred on the body frame origin, axis along z.
 enum class Kind { kBox, kCylinder, kSphere, kCapsule };
@@ -44,14 +47,20 @@ struct EdgeBox {
   Eigen::Vector2d center;       // of the corners, world frame
   double radius = 0.0;          // of the circle through the corners about `center`, metres
   double width[4][4] = {};      // |corner[a] - corner[b]|, metres
+  Eigen::Vector2d axis[2];      // unit, horizontal: the box's own x and y, world frame
+  double half[2] = {};          // half extents along axis[0] and axis[1], metres
+  bool top_diffracts = false;   // its top is under the scene's ceiling, so paths go over it
 };
 
-// A path round one or two vertical edges, found by FindDiffraction: its lengths, the ends of its two legs
-// (just outside the solid, so the solid itself is not counted as a blocker) and the first edge point.
-// `code` orders candidates of equal length: box * 16 + first corner * 4 + last corner, then the pillars.
+// A path round one or two vertical edges or over the top of a box, found by FindDiffraction: its lengths,
+// the ends of its two legs (just outside the solid, so the solid itself is not counted as a blocker) and
+// the first edge point. `code` orders candidates of equal length: box * 16 + first corner * 4 + last
+// corner, then the pillars, then the box tops. A path over a top also checks the stretch between its two
+// edges (`check_middle`: something may stand on the top); round a face, that stretch is the face itself.
 struct DiffractionCandidate {
   double length_m = 0.0, d1_m = 0.0, d2_m = 0.0;
   size_t code = 0;
+  bool check_middle = false;
   Eigen::Vector3d leg1_end, leg2_start, p_edge;
   bool operator<(const DiffractionCandidate& o) const {
     return length_m < o.length_m || (length_m == o.length_m && code < o.code);
@@ -270,13 +279,18 @@ struct World::Impl {
       faces.push_back({s.center_W + sign * h.x() * ex, sign * ex, ey, ez, h.y(), h.z(), s.material_index});
       faces.push_back({s.center_W + sign * h.y() * ey, sign * ey, ex, ez, h.x(), h.z(), s.material_index});
     }
-    // The four vertical edges diffract (box corners, door jambs); top edges are not modelled.
+    // The four vertical edges diffract (box corners, door jambs), and so does the top when it is under the
+    // ceiling (FindDiffraction; World's constructor sets top_diffracts).
     EdgeBox box;
     const double sx[4] = {1.0, -1.0, -1.0, 1.0}, sy[4] = {1.0, 1.0, -1.0, -1.0};
     for (int k = 0; k < 4; ++k) {
       box.corner[k] = (s.center_W + sx[k] * h.x() * ex + sy[k] * h.y() * ey).head<2>();
       box.outward[k] = (sx[k] * ex + sy[k] * ey).head<2>().normalized();
     }
+    box.axis[0] = ex.head<2>().normalized();
+    box.axis[1] = ey.head<2>().normalized();
+    box.half[0] = h.x();
+    box.half[1] = h.y();
     box.z_lo = s.center_W.z() - h.z();
     box.z_hi = s.center_W.z() + h.z();
     box.center = s.center_W.head<2>();
@@ -378,7 +392,15 @@ World::World(const Scene& scene, const RobotModel* robot, int robot_material_ind
   impl_->bodies.reserve(scene.walls.size() + scene.obstacles.size() + scene.people.size() +
                         (robot != nullptr ? robot->collision.size() : 0));
   for (const Solid& s : scene.walls) impl_->AddSolid(s);
+  // The ceiling is the top of the tallest wall (none: open above). A box whose top is under it has a
+  // path over that top; a wall up to the ceiling has none (the slab above is not a solid of the scene).
+  double ceiling_m = std::numeric_limits<double>::infinity();
+  if (!impl_->edge_boxes.empty()) {
+    ceiling_m = -ceiling_m;
+    for (const EdgeBox& box : impl_->edge_boxes) ceiling_m = std::max(ceiling_m, box.z_hi);
+  }
   for (const Solid& s : scene.obstacles) impl_->AddSolid(s);
+  for (EdgeBox& box : impl_->edge_boxes) box.top_diffracts = box.z_hi < ceiling_m - kCeilingGapM;
   const int human = scene.MaterialIndex("human");
   for (const Person& p : scene.people) {
     UWB_CHECK(human >= 0);  // the loader requires it
@@ -594,13 +616,65 @@ bool World::FindDiffraction(const Eigen::Vector3d& p_WT, const Eigen::Vector3d& 
       }
     }
   }
+  // Over the top of a box: in the vertical plane through T and A the box is the rectangle [s1, s2] x
+  // [z_lo, z_hi] (s: horizontal distance from T), and the shortest path over it is the upper convex hull
+  // of T, (s1, z_hi), (s2, z_hi) and A: one edge (a thin box, or T or A above the top) or two. It is only
+  // a candidate where the straight line meets that rectangle.
+  const Eigen::Vector2d t2 = p_WT.head<2>(), a2 = p_WA.head<2>();
+  const double horizontal_m = (a2 - t2).norm();
+  const size_t top_code = cylinder_code + 2 * cylinders.size();
+  for (size_t i = 0; i < boxes.size() && horizontal_m > 0.0; ++i) {
+    const EdgeBox& box = boxes[i];
+    if (!box.top_diffracts) continue;
+    double lo = 0.0, hi = 1.0;  // of the horizontal segment t2 -> a2 inside the footprint
+    const Eigen::Vector2d o = t2 - box.center, d = a2 - t2;
+    if (!ClipSlab(o.dot(box.axis[0]), d.dot(box.axis[0]), box.half[0], &lo, &hi) ||
+        !ClipSlab(o.dot(box.axis[1]), d.dot(box.axis[1]), box.half[1], &lo, &hi)) {
+      continue;
+    }
+    const double z_at_lo = p_WT.z() + lo * (p_WA.z() - p_WT.z());
+    const double z_at_hi = p_WT.z() + hi * (p_WA.z() - p_WT.z());
+    if (std::min(z_at_lo, z_at_hi) > box.z_hi || std::max(z_at_lo, z_at_hi) < box.z_lo) continue;
+    const Eigen::Vector2d hull_in[4] = {{0.0, p_WT.z()}, {lo * horizontal_m, box.z_hi},
+                                        {hi * horizontal_m, box.z_hi}, {horizontal_m, p_WA.z()}};
+    Eigen::Vector2d hull[4];
+    int n = 0;
+    for (const Eigen::Vector2d& q : hull_in) {
+      // Upper hull, left to right: drop the last point while it is not above the line to q.
+      while (n >= 2) {
+        const Eigen::Vector2d u = hull[n - 1] - hull[n - 2], v = q - hull[n - 2];
+        if (u.x() * v.y() - u.y() * v.x() < 0.0) break;
+        --n;
+      }
+      hull[n++] = q;
+    }
+    if (n < 3) continue;  // the line passes over the top: this box does not block it
+    DiffractionCandidate g;
+    g.length_m = 0.0;
+    for (int k = 1; k < n; ++k) g.length_m += (hull[k] - hull[k - 1]).norm();
+    if (g.length_m > max_length_m) continue;
+    g.d1_m = (hull[1] - hull[0]).norm();
+    g.d2_m = (hull[n - 1] - hull[n - 2]).norm();
+    // The edge points, 1 mm above the top so the box itself is not counted as a blocker.
+    auto at = [&](const Eigen::Vector2d& q) {
+      const Eigen::Vector2d xy = t2 + (q.x() / horizontal_m) * (a2 - t2);
+      return Eigen::Vector3d(xy.x(), xy.y(), q.y() + 1e-3);
+    };
+    g.leg1_end = at(hull[1]);
+    g.leg2_start = at(hull[n - 2]);
+    g.p_edge = g.leg1_end - Eigen::Vector3d(0.0, 0.0, 1e-3);
+    g.check_middle = n == 4;
+    g.code = top_code + i;
+    cands.push_back(g);
+  }
   std::sort(cands.begin(), cands.end());
   // Bounded work per blocked anchor: the shortest few candidates are tried; a longer detour is left to
   // the reflection (or to nothing).
   constexpr size_t kMaxTries = 24;
   for (size_t k = 0; k < cands.size() && k < kMaxTries; ++k) {
     const DiffractionCandidate& g = cands[k];
-    if (SegmentClear(p_WT, g.leg1_end) && SegmentClear(g.leg2_start, p_WA)) {
+    if (SegmentClear(p_WT, g.leg1_end) && SegmentClear(g.leg2_start, p_WA) &&
+        (!g.check_middle || SegmentClear(g.leg1_end, g.leg2_start))) {
       path->length_m = g.length_m;
       path->d1_m = g.d1_m;
       path->d2_m = g.d2_m;

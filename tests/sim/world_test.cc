@@ -186,6 +186,43 @@ TEST(WorldDiffraction, PillarDiffractsRoundItsSilhouette) {
   EXPECT_LT(d.excess_m, 0.05);
 }
 
+// A counter-height box (z 0..1, x 4.5..5.5) between a tag at 0.8 m and an anchor at 0.9 m, under a 3 m
+// ceiling (a wall far away): the shortest path goes over its top, across its two top edges.
+TEST(WorldDiffraction, LowBoxDiffractsOverItsTop) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 30, 1.5}, {20, 0.2, 3}));  // the ceiling: 3 m
+  scene.obstacles.push_back(Box({5, 0, 0.5}, {1, 6, 1}));  // 6 m wide: round its ends is far longer
+  World world(scene, nullptr, -1);
+  DiffractedPath d;
+  ASSERT_TRUE(world.FindDiffraction({2, 0, 0.8}, {8, 0, 0.9}, &d));
+  // T -> (4.5, 1.0) -> (5.5, 1.0) -> A in the vertical plane y = 0.
+  const double expected_m = std::hypot(2.5, 0.2) + 1.0 + std::hypot(2.5, 0.1);
+  EXPECT_NEAR(d.length_m, expected_m, 1e-9);
+  EXPECT_NEAR(d.excess_m, expected_m - std::hypot(6.0, 0.1), 1e-9);
+  EXPECT_NEAR(d.d1_m, std::hypot(2.5, 0.2), 1e-9);
+  EXPECT_NEAR(d.d2_m, std::hypot(2.5, 0.1), 1e-9);
+  EXPECT_TRUE(d.p_WEdge.isApprox(Eigen::Vector3d(4.5, 0, 1.0), 1e-9)) << d.p_WEdge.transpose();
+  // An anchor sitting on the box (a module on a worktop) is heard over the near edge alone.
+  ASSERT_TRUE(world.FindDiffraction({2, 0, 0.8}, {5.3, 0, 1.05}, &d));
+  EXPECT_NEAR(d.length_m, std::hypot(2.5, 0.2) + std::hypot(0.8, 0.05), 1e-9);
+}
+
+// Something standing on the top blocks the path across it; a box up to the ceiling has no path over it.
+TEST(WorldDiffraction, NoPathOverABlockedTopOrAFullHeightWall) {
+  Scene scene = BaseScene();
+  scene.walls.push_back(Box({5, 30, 1.5}, {20, 0.2, 3}));
+  scene.obstacles.push_back(Box({5, 0, 0.5}, {1, 60, 1}));
+  Scene stacked = scene;
+  stacked.obstacles.push_back(Box({5, 0, 2.0}, {0.3, 60, 2}));  // a screen on the top, up to the ceiling
+  DiffractedPath d;
+  constexpr double kMaxExcessM = 1.0;  // the box's ends, 30 m away, are out of the search
+  EXPECT_TRUE(World(scene, nullptr, -1).FindDiffraction({2, 0, 0.8}, {8, 0, 0.9}, &d, kMaxExcessM));
+  EXPECT_FALSE(World(stacked, nullptr, -1).FindDiffraction({2, 0, 0.8}, {8, 0, 0.9}, &d, kMaxExcessM));
+  Scene full = BaseScene();
+  full.walls.push_back(Box({5, 0, 1.5}, {1, 60, 3}));  // the tallest wall is the ceiling
+  EXPECT_FALSE(World(full, nullptr, -1).FindDiffraction({2, 0, 0.8}, {8, 0, 0.9}, &d, kMaxExcessM));
+}
+
 TEST(WorldDiffraction, EnclosedTagHasNoClearDiffraction) {
   Scene scene = BaseScene();
   scene.walls.push_back(Box({0, 2.1, 1.5}, {4.4, 0.2, 3}));
