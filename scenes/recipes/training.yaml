@@ -11,7 +11,7 @@
 # walls at 0.6-2.3 m, with light partitions, furniture and people as the NLOS (the halls' anchors are
 # 1.9-3.3 m up and their nearest LOS range is rarely under 1.5 m). Measured (bench/README.md, "Fidelity",
 # 2026-12-23): the bedroom and the kitchen, with the LOS law's ceiling, raised the recommended training's
-# eWINE accuracy from 0.840 to 0.856 (mean of training seeds 1-3). Three seeds per run vary the noise, the
+# eWINE accuracy from 0.840 to 0.854 (mean of training seeds 1-3). Three seeds per run vary the noise, the
 # people and the channel draws.
 #
 # Not in: the built-in workshop and boiler_room (eWINE's industrial site types, metal machinery and plant at
