@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/Dense>
 
@@ -34,6 +35,17 @@ double PowerLaw::At(double distance_m) const {
   const double line = ref_dbm - slope * 10.0 * std::log10(std::max(distance_m, 0.1));
   if (!Saturates()) return line;
   return ceiling_dbm - knee_db * Softplus((ceiling_dbm - line) / knee_db);
+}
+
+std::string DescribePowerLaw(const PowerLaw& law) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%.2f - %.3f*10log10(d) dBm", law.ref_dbm, law.slope);
+  std::string out = text;
+  if (law.Saturates()) {
+    std::snprintf(text, sizeof text, " under a ceiling of %.2f dBm (knee %.2f dB)", law.ceiling_dbm, law.knee_db);
+    out += text;
+  }
+  return out;
 }
 
 bool FeatureSpec::NeedsPowerLaws() const {

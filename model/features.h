@@ -49,6 +49,9 @@ struct PowerLaw {
   bool Saturates() const { return std::isfinite(ceiling_dbm); }
 };
 
+// "-81.09 - 1.106*10log10(d) dBm under a ceiling of -81.82 dBm (knee 3.14 dB)", or the line alone.
+std::string DescribePowerLaw(const PowerLaw& law);
+
 // Which features, in which order, and how to compute them.
 struct FeatureSpec {
   std::vector<std::string> names = {"rx", "fp", "rssd", "std"};

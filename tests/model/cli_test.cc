@@ -108,6 +108,9 @@ TEST_F(ModelCli, ClassifyWithFeaturesWritesTheModelInputAfterPLos) {
                 &out),
             0)
       << out;
+  // train names the LOS law it fitted (a line, or bent to a ceiling when the rows show one).
+  EXPECT_NE(out.find("LOS laws (fitted on the training LOS rows): fp "), std::string::npos) << out;
+  EXPECT_NE(out.find("*10log10(d) dBm"), std::string::npos) << out;
   const std::string classify = "classify --model " + dir_ + "/m.uwbmodel --data " + dir_ + "/train.csv --out ";
   ASSERT_EQ(Run(classify + dir_ + "/plain.csv", &out), 0) << out;
   ASSERT_EQ(Run(classify + dir_ + "/with.csv --with-features", &out), 0) << out;
