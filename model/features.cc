@@ -29,50 +29,6 @@ double Softplus(double u) { return u > 0.0 ? u + std::log1p(std::exp(-u)) : std:
 
 double Logistic(double u) { return 1.0 / (1.0 + std::exp(-u)); }
 
-}  // namespace
-
-double PowerLaw::At(double distance_m) const {
-  const double line = ref_dbm - slope * 10.0 * std::log10(std::max(distance_m, 0.1));
-  if (!Saturates()) return line;
-  return ceiling_dbm - knee_db * Softplus((ceiling_dbm - line) / knee_db);
-}
-
-std::string DescribePowerLaw(const PowerLaw& law) {
-  char text[160];
-  std::snprintf(text, sizeof text, "%.2f - %.3f*10log10(d) dBm", law.ref_dbm, law.slope);
-  std::string out = text;
-  if (law.Saturates()) {
-    std::snprintf(text, sizeof text, " under a ceiling of %.2f dBm (knee %.2f dB)", law.ceiling_dbm, law.knee_db);
-    out += text;
-  }
-  return out;
-}
-
-bool FeatureSpec::NeedsPowerLaws() const {
-  return std::find(names.begin(), names.end(), "fp_rel") != names.end() ||
-         std::find(names.begin(), names.end(), "rx_rel") != names.end();
-}
-
-namespace {
-
-bool IsKnownFeature(const std::string& name) { return FeatureKind(name) >= 0; }
-
-}  // namespace
-
-int FeatureKind(const std::string& name) {
-  const auto& paper = AllFeatureNames();
-  const auto& rel = RangeCompensatedFeatureNames();
-  if (const auto it = std::find(paper.begin(), paper.end(), name); it != paper.end()) {
-    return static_cast<int>(it - paper.begin());
-  }
-  if (const auto it = std::find(rel.begin(), rel.end(), name); it != rel.end()) {
-    return static_cast<int>(paper.size() + (it - rel.begin()));
-  }
-  return -1;
-}
-
-namespace {
-
 // The bounds of a fitted knee, dB: under 0.05 dB the bend is a kink (and the fit's derivatives vanish),
 // over 20 dB it is no ceiling within any module's reported range.
 constexpr double kMinKneeDb = 0.05;
@@ -149,7 +105,48 @@ PowerLaw FitCeiling(const PowerLaw& line, const std::array<PowerLawFitter::Bin, 
   return bent;
 }
 
+
 }  // namespace
+
+double PowerLaw::At(double distance_m) const {
+  const double line = ref_dbm - slope * 10.0 * std::log10(std::max(distance_m, 0.1));
+  if (!Saturates()) return line;
+  return ceiling_dbm - knee_db * Softplus((ceiling_dbm - line) / knee_db);
+}
+
+std::string DescribePowerLaw(const PowerLaw& law) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%.2f - %.3f*10log10(d) dBm", law.ref_dbm, law.slope);
+  std::string out = text;
+  if (law.Saturates()) {
+    std::snprintf(text, sizeof text, " under a ceiling of %.2f dBm (knee %.2f dB)", law.ceiling_dbm, law.knee_db);
+    out += text;
+  }
+  return out;
+}
+
+bool FeatureSpec::NeedsPowerLaws() const {
+  return std::find(names.begin(), names.end(), "fp_rel") != names.end() ||
+         std::find(names.begin(), names.end(), "rx_rel") != names.end();
+}
+
+namespace {
+
+bool IsKnownFeature(const std::string& name) { return FeatureKind(name) >= 0; }
+
+}  // namespace
+
+int FeatureKind(const std::string& name) {
+  const auto& paper = AllFeatureNames();
+  const auto& rel = RangeCompensatedFeatureNames();
+  if (const auto it = std::find(paper.begin(), paper.end(), name); it != paper.end()) {
+    return static_cast<int>(it - paper.begin());
+  }
+  if (const auto it = std::find(rel.begin(), rel.end(), name); it != rel.end()) {
+    return static_cast<int>(paper.size() + (it - rel.begin()));
+  }
+  return -1;
+}
 
 void PowerLawFitter::Add(const core::Measurement& m, const core::GroundTruth& truth) {
   if (truth.los != 1 || !(m.range_m > 0.1) || !std::isfinite(m.fp_rssi_dbm) || !std::isfinite(m.rx_rssi_dbm)) return;

@@ -3,8 +3,8 @@
 #include <btBulletCollisionCommon.h>
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <tuple>
 
 #include "core/error.h"
