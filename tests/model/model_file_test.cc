@@ -27,6 +27,16 @@ Classifier SmallModel(const std::vector<std::string>& features = {"rx", "fp", "r
   return TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
 }
 
+// One epoch of an 8-unit MLP on `log` with `spec` as it is (its laws already fitted or set).
+Classifier OneEpochModel(const core::MeasurementLog& log, const FeatureSpec& spec) {
+  const LabelledData data = BuildLabelledData({log}, spec);
+  const RowSplit split = SplitRows(data.x.rows, 0.2, 1);
+  TrainOptions options;
+  options.hidden = {8};
+  options.epochs = 1;
+  return TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
+}
+
 using testing::Reseal;
 
 std::string Replace(std::string s, const std::string& from, const std::string& to) {
@@ -92,12 +102,7 @@ TEST(ModelFile, RangeCompensatedModelCarriesItsLosLawsAndPaperModelsDoNot) {
   FeatureSpec spec;
   spec.names = {"fp_rel", "rx_rel", "std_dt"};
   FitPowerLaws({log}, &spec);
-  const LabelledData data = BuildLabelledData({log}, spec);
-  const RowSplit split = SplitRows(data.x.rows, 0.2, 1);
-  TrainOptions options;
-  options.hidden = {8};
-  options.epochs = 1;
-  const Classifier model = TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
+  const Classifier model = OneEpochModel(log, spec);
   const std::string bytes = model.Serialize();
   EXPECT_NE(bytes.find("\nfp_law: "), std::string::npos);
   EXPECT_NE(bytes.find("\nrx_law: "), std::string::npos);
@@ -126,12 +131,7 @@ TEST(ModelFile, BentLosLawRoundTripsAndALineStillLoads) {
   FitPowerLaws({log}, &spec);
   spec.fp_law.ceiling_dbm = -81.25;
   spec.fp_law.knee_db = 2.5;
-  const LabelledData data = BuildLabelledData({log}, spec);
-  const RowSplit split = SplitRows(data.x.rows, 0.2, 1);
-  TrainOptions options;
-  options.hidden = {8};
-  options.epochs = 1;
-  const Classifier model = TrainClassifier(data, split.train, split.val, spec, options, nullptr, nullptr);
+  const Classifier model = OneEpochModel(log, spec);
   const std::string bytes = model.Serialize();
   // The field's line up to the ceiling: "\nfp_law: <ref>,<slope>".
   const size_t at = bytes.find(",-81.25,2.5\n");
