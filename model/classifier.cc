@@ -289,13 +289,12 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
     for (const char* key : {"fp_law", "rx_law"}) {
       const std::vector<std::string> parts = core::SplitList(header.Text(key));
       PowerLaw law;
-      const bool line = parts.size() == 2 && core::ParseFiniteDouble(parts[0], &law.ref_dbm) &&
-                        core::ParseFiniteDouble(parts[1], &law.slope);
-      const bool bent = parts.size() == 4 && core::ParseFiniteDouble(parts[0], &law.ref_dbm) &&
-                        core::ParseFiniteDouble(parts[1], &law.slope) &&
-                        core::ParseFiniteDouble(parts[2], &law.ceiling_dbm) &&
-                        core::ParseFiniteDouble(parts[3], &law.knee_db) && law.knee_db > 0.0;
-      if (!line && !bent) {
+      // A line (ref_dbm,slope), or a line bent to a ceiling (and its knee, > 0).
+      const bool ok = (parts.size() == 2 || parts.size() == 4) && core::ParseFiniteDouble(parts[0], &law.ref_dbm) &&
+                      core::ParseFiniteDouble(parts[1], &law.slope) &&
+                      (parts.size() == 2 || (core::ParseFiniteDouble(parts[2], &law.ceiling_dbm) &&
+                                             core::ParseFiniteDouble(parts[3], &law.knee_db) && law.knee_db > 0.0));
+      if (!ok) {
         core::ThrowInputError(header.Where(key), std::string(key) +
                                                      ": expected ref_dbm,slope or ref_dbm,slope,ceiling_dbm,knee_db "
                                                      "(knee > 0), got '" + header.Text(key) + "'");

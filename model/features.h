@@ -98,8 +98,9 @@ class PowerLawFitter {
   std::array<Bin, kBins> bins_{};
 };
 
-// Fits spec->fp_law and spec->rx_law (PowerLaw: the line, then its ceiling) by least squares on the LOS rows (label 1, finite range > 0.1 m and
-// powers) of `logs`. Throws core::InputError naming the sources when they have fewer than 10 such rows.
+// Fits spec->fp_law and spec->rx_law (PowerLaw: the line, then its ceiling) by least squares on the LOS
+// rows (label 1, finite range > 0.1 m and powers) of `logs`. Throws core::InputError naming the sources
+// when they have fewer than 10 such rows.
 void FitPowerLaws(const std::vector<core::MeasurementLog>& logs, FeatureSpec* spec);
 
 // Parses "rx,fp,rssd,std" (also "all" = rx,fp,rssd,std). Throws core::InputError naming `where`

@@ -191,17 +191,12 @@ std::string DataSummary(const model::LabelledData& data, const model::FeatureSpe
   return line;
 }
 
-// The LOS laws behind fp_rel / rx_rel, so a user sees where the ceiling came out (it is only as good as the
-// training rows near it: model/README.md). Empty without range-compensated features.
-std::string LawsSummary(const model::FeatureSpec& spec) {
-  if (!spec.NeedsPowerLaws()) return "";
-  return "LOS laws (fitted on the training LOS rows): fp " + model::DescribePowerLaw(spec.fp_law) + "; rx " +
-         model::DescribePowerLaw(spec.rx_law);
-}
-
-void NoteData(const model::LabelledData& data, const model::FeatureSpec& spec, const Messages& messages) {
-  messages.Note(DataSummary(data, spec));
-  if (spec.NeedsPowerLaws()) messages.Note(LawsSummary(spec));
+// Notes the LOS laws behind fp_rel / rx_rel, so a user sees where the ceiling came out (it is only as good
+// as the training rows near it: model/README.md). Nothing without range-compensated features.
+void NoteLaws(const model::FeatureSpec& spec, const Messages& messages) {
+  if (!spec.NeedsPowerLaws()) return;
+  messages.Note("LOS laws (fitted on the training LOS rows): fp " + model::DescribePowerLaw(spec.fp_law) + "; rx " +
+                model::DescribePowerLaw(spec.rx_law));
 }
 
 }  // namespace
@@ -306,7 +301,8 @@ TrainReport TrainInto(const TrainJobOptions& options, const model::ProgressFn& o
                   std::to_string(std::min<long>(train.batch, train_rows)));
   TrainReport report;
   report.data_summary = DataSummary(data, spec);
-  NoteData(data, spec, messages);
+  messages.Note(report.data_summary);
+  NoteLaws(spec, messages);
   if (train.batch > train_rows) {
     // TrainMlp allocates for the rows there are: a larger batch is one batch of all of them per epoch.
     messages.Note("train: batch " + std::to_string(train.batch) + " is more than the " + std::to_string(train_rows) +
@@ -353,7 +349,8 @@ SweepReport Sweep(const SweepJobOptions& options, const model::ProgressFn& on_ep
   model::FeatureSpec spec = options.features;
   const model::LabelledData data = LoadLabelled(options.data, options.file_labels, &spec, options.max_rows,
                                                   options.sweep.train.seed, options.invalid_rows, messages);
-  NoteData(data, spec, messages);
+  messages.Note(DataSummary(data, spec));
+  NoteLaws(spec, messages);
   SweepReport report;
   report.result = model::RunSweep(
       data, spec, options.sweep,
