@@ -405,7 +405,7 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   GenerateOptions check = options;
   if (in_memory) check.out = "-";  // no file is written
   if (!check.IsValid(&why)) core::ThrowInputError("generate options", why);
-  sim::Scene scene = sim::LoadScene(options.scene);
+  sim::Scene scene = options.loaded_scene ? *options.loaded_scene : sim::LoadScene(options.scene);
   if (options.extra_layout) {
     for (const sim::AnchorLayout& l : scene.layouts) {
       if (l.name == options.extra_layout->name) {

@@ -3,6 +3,7 @@
 // NodeFrame2 stream, with the run metadata sidecar `<out>.meta.json` beside it (io/run_metadata.h).
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -38,6 +39,9 @@ struct GenerateOptions {
   // A planned layout added to the scene's own before the run (sim::LoadAnchorLayoutFile reads and checks
   // one); `layout` selects it by name. Its name must not be one of the scene's layouts.
   std::optional<sim::AnchorLayout> extra_layout;
+  // The scene already parsed (the Python module's Scene, which pickles as its YAML text); when set, it is
+  // the run's scene and `scene` only names it in the run metadata.
+  std::shared_ptr<const sim::Scene> loaded_scene;
   std::string trajectory;            // empty = the scene's default_trajectory
   double duration_s = 0.0;           // 0 = one lap of the trajectory
   double rate_hz = 50.0;             // tick rate; the paper's LinkTrack ranges at 50 Hz (Section IV-A1)

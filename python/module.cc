@@ -1,12 +1,15 @@
 // uwbsim._uwbsim: the Python bindings, a thin shell over pipeline/ and the libraries (python/README.md).
 // Tables go out as numpy arrays that own the C++ column buffers (no copy, no Python loop), and come back
 // in as any mapping of column name to array-like (a dict, a uwbsim.Table, a pandas DataFrame). Bad input
-// raises ValueError with the library's one-line message; long calls release the GIL.
+// raises ValueError with the library's one-line message (a CLI flag it names given as the keyword that
+// sets it); long calls release the GIL.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cctype>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -14,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/atomic_file.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/estimate.h"
 #include "core/measurement.h"
@@ -25,15 +30,53 @@
 #include "localization/error_statistics.h"
 #include "model/classifier.h"
 #include "model/features.h"
+#include "model/trainer.h"
 #include "pipeline/generate.h"
+#include "pipeline/jobs.h"
 #include "pipeline/localize.h"
+#include "pipeline/messages.h"
 #include "pipeline/models.h"
+#include "sim/generator.h"
 #include "sim/scene.h"
 
 namespace py = pybind11;
 
 namespace uwb::python {
 namespace {
+
+// The library's messages name a few CLI flags (where a LinkTrack stream's anchors go, which bag topic to
+// read) and a few options by their field; from Python each is the keyword that sets it. Flags and fields
+// are replaced where they stand as a word, as apps/ WithFlagNames replaces fields by flags.
+std::string WithPythonNames(std::string s) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"--anchors FILE.yaml", "anchors='FILE.yaml' (read_linktrack, read_mcap)"}, {"--anchors", "anchors="}, {"--topic", "topic="},
+      {"anchor_position_error_m", "anchor_error_m"},  {"file_labels", "labels"}};
+  auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  for (const auto& [from, to] : kNames) {
+    const std::string name = from, keyword = to;
+    for (size_t at = s.find(name); at != std::string::npos; at = s.find(name, at)) {
+      const bool starts = at == 0 || (!is_word(s[at - 1]) && s[at - 1] != '\'');
+      const size_t end = at + name.size();
+      const bool ends = end == s.size() || (!is_word(s[end]) && s[end] != '\'');
+      if (starts && ends) {
+        s.replace(at, name.size(), keyword);
+        at += keyword.size();
+      } else {
+        at = end;
+      }
+    }
+  }
+  return s;
+}
+
+// A numpy masked array would reach the library as its data with the mask dropped: refused, naming `where`.
+void RefuseMasked(const py::handle& values, const std::string& where) {
+  static const py::handle masked = py::object(py::module_::import("numpy.ma").attr("MaskedArray")).release();
+  if (py::isinstance(values, masked)) {
+    throw py::type_error(where + ": expected plain values, got a numpy masked array (its mask would be ignored); "
+                                 "fill it first, e.g. .filled(numpy.nan), or drop the masked rows");
+  }
+}
 
 // A numpy array owning `values` (moved to the heap; freed when the array is).
 template <typename Vector>
@@ -97,6 +140,7 @@ core::MeasurementTable TableFrom(const py::handle& mapping, const std::string& s
     c.name = py::str(pair[0]);
     if (!core::IsMeasurementTableColumn(c.name)) continue;
     const std::string where = source + ": column '" + c.name + "'";
+    RefuseMasked(pair[1], where);
     py::object values;
     try {
       values = numpy.attr("asarray")(pair[1], py::arg("dtype") = c.name == "condition" ? "O" : "f8");
@@ -151,7 +195,7 @@ pipeline::Messages PythonWarnings() {
   pipeline::Messages messages;
   messages.warning = [](const std::string& text) {
     py::gil_scoped_acquire gil;
-    if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) PyErr_Clear();
+    if (PyErr_WarnEx(PyExc_UserWarning, WithPythonNames(text).c_str(), 1) != 0) PyErr_Clear();
   };
   return messages;
 }
@@ -176,12 +220,21 @@ py::dict MaterialDict(const sim::Material& m) {
                   py::arg("reflection_loss_db") = m.reflection_loss_db);
 }
 
+// A uwbsim.Scene: the scene parsed from `yaml_text`, which it pickles as (with `given` and its source).
 struct PyScene {
-  std::string given;  // the name or path, as GenerateOptions::scene takes it
-  sim::Scene scene;
+  std::string given;  // the name or path, as GenerateOptions::scene takes it (for the run metadata)
+  std::shared_ptr<const sim::Scene> scene;
+  std::string yaml_text;  // the scene file's text, as read
 };
 
-PyScene LoadScene(const std::string& name_or_path) { return {name_or_path, sim::LoadScene(name_or_path)}; }
+PyScene SceneFromText(const std::string& given, const std::string& source, const std::string& yaml_text) {
+  return {given, std::make_shared<const sim::Scene>(sim::ParseScene(yaml_text, source)), yaml_text};
+}
+
+PyScene LoadScene(const std::string& name_or_path) {
+  auto scene = std::make_shared<const sim::Scene>(sim::LoadScene(name_or_path));
+  return {name_or_path, scene, core::ReadWholeFile(sim::ScenePath(name_or_path))};
+}
 
 py::tuple Generate(const PyScene& s, const std::optional<std::string>& trajectory, double duration_s, uint64_t seed,
                    const std::vector<std::pair<std::string, std::string>>& sets, bool randomize,
@@ -189,6 +242,7 @@ py::tuple Generate(const PyScene& s, const std::optional<std::string>& trajector
                    double anchor_error_m, int jobs) {
   pipeline::GenerateOptions options;
   options.scene = s.given;
+  options.loaded_scene = s.scene;  // the Scene's own text, even when the file has changed (or is elsewhere)
   options.trajectory = trajectory.value_or("");
   options.layout = layout.value_or("");
   options.duration_s = duration_s;
@@ -251,6 +305,7 @@ py::array_t<double> ProbaColumns(const std::vector<double>& p_los) {
 // features computed as `classify` computes them; from an (N, F) array, the model's raw features in order.
 py::array_t<double> PredictProba(const model::Classifier& clf, const py::object& data) {
   std::vector<double> p_los;
+  RefuseMasked(data, "features");
   if (py::isinstance<py::array>(data) && data.cast<py::array>().ndim() == 2) {
     auto x = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(data);
     if (!x) core::ThrowInputError("features", "expected an (N, F) array of numbers");
@@ -320,8 +375,10 @@ model::Classifier Train(const py::list& tables, const std::vector<std::string>& 
 
 // ---- localization ---------------------------------------------------------------------------------
 
-// The results CSV's columns (core/estimate_csv.h), one row per epoch and method.
-py::dict EstimatesDict(const std::vector<core::EpochEstimate>& estimates) {
+// The results CSV's columns in its order (core/estimate_csv.h: t_s,method,x,y,z,status,n_anchors,error_m, and
+// with `condition_column` condition_number, as --cond-column), one row per epoch and method, each value
+// rounded as the CSV writes it (core::RoundFixed), so that they equal the CSV read back.
+py::dict EstimatesDict(const std::vector<core::EpochEstimate>& estimates, bool condition_column) {
   const size_t n = estimates.size();
   std::vector<double> t(n), x(n), y(n), z(n), err(n), cond(n);
   std::vector<int64_t> anchors(n);
@@ -337,13 +394,13 @@ py::dict EstimatesDict(const std::vector<core::EpochEstimate>& estimates) {
   auto* sc = static_cast<PyObject**>(statuses.mutable_data());
   for (size_t i = 0; i < n; ++i) {
     const core::EpochEstimate& e = estimates[i];
-    t[i] = e.t_s;
-    x[i] = e.p_WT.x();
-    y[i] = e.p_WT.y();
-    z[i] = e.p_WT.z();
+    t[i] = core::RoundFixed(e.t_s, 6);
+    x[i] = core::RoundFixed(e.p_WT.x(), 6);
+    y[i] = core::RoundFixed(e.p_WT.y(), 6);
+    z[i] = core::RoundFixed(e.p_WT.z(), 6);
     anchors[i] = e.n_anchors;
-    err[i] = e.error_m;
-    cond[i] = e.condition_number;
+    err[i] = core::RoundFixed(e.error_m, 6);
+    cond[i] = core::RoundFixed(std::isfinite(e.condition_number) ? e.condition_number : core::kNaN, 3);
     for (auto [cells, word] : {std::pair{mc, method_names[static_cast<int>(e.method)].ptr()},
                                std::pair{sc, status_names[static_cast<int>(e.status)].ptr()}}) {
       Py_INCREF(word);
@@ -354,13 +411,13 @@ py::dict EstimatesDict(const std::vector<core::EpochEstimate>& estimates) {
   py::dict d;
   d["t_s"] = Own(std::move(t));
   d["method"] = methods;
-  d["status"] = statuses;
   d["x"] = Own(std::move(x));
   d["y"] = Own(std::move(y));
   d["z"] = Own(std::move(z));
+  d["status"] = statuses;
   d["n_anchors"] = Own(std::move(anchors));
   d["error_m"] = Own(std::move(err));
-  d["condition_number"] = Own(std::move(cond));
+  if (condition_column) d["condition_number"] = Own(std::move(cond));
   return d;
 }
 
@@ -388,7 +445,8 @@ py::dict SummaryDict(const std::vector<localization::MethodSummary>& summaries) 
 }
 
 py::dict Localize(const py::object& table, const py::object& metadata_json, const std::vector<std::string>& methods,
-                  const model::Classifier* classifier, std::optional<double> tag_z, int dims, double epoch_window_s) {
+                  const model::Classifier* classifier, std::optional<double> tag_z, int dims, double epoch_window_s,
+                  bool condition_column) {
   pipeline::LocalizeJobOptions options;
   for (const std::string& name : methods) {
     core::Method m;
@@ -408,7 +466,7 @@ py::dict Localize(const py::object& table, const py::object& metadata_json, cons
     py::gil_scoped_release release;
     report = pipeline::LocalizeLog(log, meta, classifier, options, PythonWarnings());
   }
-  py::dict out = EstimatesDict(report.estimates);
+  py::dict out = EstimatesDict(report.estimates, condition_column);
   return py::dict(py::arg("columns") = out, py::arg("summary") = SummaryDict(report.summaries),
                   py::arg("table") = localization::FormatSummaryTable(report.summaries),
                   py::arg("estimates") = Estimates{std::move(report.estimates)});
@@ -439,17 +497,32 @@ PYBIND11_MODULE(_uwbsim, m) {
   namespace model = uwb::model;
   namespace pipeline = uwb::pipeline;
   m.doc() = "uwbsim's C++ library: scenes, generation, the NLOS classifier and localization";
-  py::register_exception<uwb::core::InputError>(m, "InputError", PyExc_ValueError);
+  // uwbsim.InputError (a ValueError) for the library's bad-input errors, its message in Python's names.
+  static py::exception<uwb::core::InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr e) {
+    try {
+      if (e) std::rethrow_exception(e);
+    } catch (const uwb::core::InputError& error) {
+      PyErr_SetString(input_error.ptr(), WithPythonNames(error.what()).c_str());
+    }
+  });
+  m.attr("__version__") = pipeline::Version();
+  // The library's limits the CLI's flags check against (uwbsim/__init__.py checks the keywords with them).
+  m.attr("_limits") = py::dict(py::arg("max_duration_s") = uwb::sim::kMaxDurationS,
+                               py::arg("max_rate_hz") = uwb::sim::kMaxRateHz, py::arg("max_jobs") = pipeline::kMaxJobs,
+                               py::arg("max_epochs") = model::kMaxEpochs, py::arg("max_batch") = model::kMaxBatch);
 
   py::class_<PyScene>(m, "SceneData")
-      .def_property_readonly("name", [](const PyScene& s) { return s.scene.name; })
-      .def_property_readonly("source", [](const PyScene& s) { return s.scene.source; })
-      .def_property_readonly("default_layout", [](const PyScene& s) { return s.scene.default_layout; })
-      .def_property_readonly("default_trajectory", [](const PyScene& s) { return s.scene.default_trajectory; })
+      .def_readonly("given", &PyScene::given)
+      .def_property_readonly("yaml_text", [](const PyScene& s) { return py::bytes(s.yaml_text); })
+      .def_property_readonly("name", [](const PyScene& s) { return s.scene->name; })
+      .def_property_readonly("source", [](const PyScene& s) { return s.scene->source; })
+      .def_property_readonly("default_layout", [](const PyScene& s) { return s.scene->default_layout; })
+      .def_property_readonly("default_trajectory", [](const PyScene& s) { return s.scene->default_trajectory; })
       .def_property_readonly("layouts",
                              [](const PyScene& s) {
                                py::dict d;
-                               for (const uwb::sim::AnchorLayout& l : s.scene.layouts) {
+                               for (const uwb::sim::AnchorLayout& l : s.scene->layouts) {
                                  py::list anchors;
                                  for (const uwb::core::Anchor& a : l.anchors) anchors.append(AnchorDict(a));
                                  d[py::str(l.name)] = anchors;
@@ -459,25 +532,28 @@ PYBIND11_MODULE(_uwbsim, m) {
       .def_property_readonly("trajectories",
                              [](const PyScene& s) {
                                py::dict d;
-                               for (const uwb::sim::Trajectory& t : s.scene.trajectories) d[py::str(t.name)] = TrajectoryDict(t);
+                               for (const uwb::sim::Trajectory& t : s.scene->trajectories) d[py::str(t.name)] = TrajectoryDict(t);
                                return d;
                              })
       .def_property_readonly("materials",
                              [](const PyScene& s) {
                                py::dict d;
-                               for (const uwb::sim::Material& mat : s.scene.materials) d[py::str(mat.name)] = MaterialDict(mat);
+                               for (const uwb::sim::Material& mat : s.scene->materials) d[py::str(mat.name)] = MaterialDict(mat);
                                return d;
                              })
       .def_property_readonly("people", [](const PyScene& s) {
         py::list names;
-        for (const uwb::sim::Person& p : s.scene.people) names.append(p.name);
+        for (const uwb::sim::Person& p : s.scene->people) names.append(p.name);
         return names;
       });
   m.def("load_scene", &LoadScene, py::arg("name_or_path"), py::call_guard<py::gil_scoped_release>());
+  m.def("scene_from_text", &SceneFromText, py::arg("given"), py::arg("source"), py::arg("yaml_text"),
+        py::call_guard<py::gil_scoped_release>());
   m.def("builtin_scenes", &uwb::sim::BuiltInSceneNames);
   m.def("generate", &Generate, py::arg("scene"), py::arg("trajectory"), py::arg("duration_s"), py::arg("seed"),
         py::arg("sets"), py::arg("randomize"), py::arg("layout"), py::arg("rate_hz"), py::arg("people"),
         py::arg("escort"), py::arg("anchor_error_m"), py::arg("jobs"));
+  m.def("refuse_masked", &RefuseMasked, py::arg("values"), py::arg("where"));
   m.def("read_csv", &ReadCsv, py::arg("path"));
   m.def("read_linktrack", &ReadLinkTrack, py::arg("path"), py::arg("anchors") = py::none());
   m.def("read_mcap", &ReadMcap, py::arg("path"), py::arg("topic") = py::none(), py::arg("anchors") = py::none());
@@ -501,7 +577,7 @@ PYBIND11_MODULE(_uwbsim, m) {
         py::arg("patience"), py::arg("balance"), py::arg("std_window_s"), py::arg("recompute_std"),
         py::arg("max_rows"), py::arg("labels"), py::arg("out"));
   m.def("localize", &Localize, py::arg("table"), py::arg("metadata"), py::arg("methods"), py::arg("model"),
-        py::arg("tag_z"), py::arg("dims"), py::arg("epoch_window_s"));
+        py::arg("tag_z"), py::arg("dims"), py::arg("epoch_window_s"), py::arg("condition_column"));
   py::class_<Estimates>(m, "Estimates");
   m.def("evaluate", &Evaluate, py::arg("results"));
 }

@@ -1,7 +1,8 @@
 #!/bin/sh
 # pip_install_test.sh PYTHON SOURCE BUILD: `pip install --no-build-isolation SOURCE` into a fresh venv made
 # with --system-site-packages (Debian's Python is externally managed, and there is no PyPI here), reusing
-# the configured CMake build BUILD (UWBSIM_CMAKE_BUILD_DIR, setup.py); then, from outside the source tree,
+# the configured CMake build BUILD: found by itself when it is SOURCE/build (setup.py's fast path, which
+# must say so), else named by UWBSIM_CMAKE_BUILD_DIR; then, from outside the source tree,
 # the installed package must be the one imported, carry its scenes, and generate.
 set -eu
 python=$1
@@ -12,10 +13,19 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "python_pip_install: $*" >&2; exit 1; }
 "$python" -m venv --system-site-packages "$work/venv" || fail "cannot make a venv (python3-venv)"
 log="$work/pip.log"
-if ! UWBSIM_CMAKE_BUILD_DIR="$build" "$work/venv/bin/pip" install --no-build-isolation --no-index --no-deps \
-    "$src" > "$log" 2>&1; then
-  tail -20 "$log" >&2
-  fail "pip install --no-build-isolation $src failed"
+pip_install() {
+  if ! "$work/venv/bin/pip" install -v --no-build-isolation --no-index --no-deps "$src" > "$log" 2>&1; then
+    tail -20 "$log" >&2
+    fail "pip install --no-build-isolation $src failed"
+  fi
+}
+if [ "$(cd "$build" && pwd -P)" = "$(cd "$src" && pwd -P)/build" ]; then
+  # The README's fast path: the source tree's configured build/ is found without UWBSIM_CMAKE_BUILD_DIR.
+  (unset UWBSIM_CMAKE_BUILD_DIR; pip_install)
+  grep -q "uwbsim setup.py: reusing the CMake build in" "$log" || \
+    { grep "uwbsim setup.py" "$log" >&2; fail "setup.py did not reuse $build"; }
+else
+  (UWBSIM_CMAKE_BUILD_DIR="$build"; export UWBSIM_CMAKE_BUILD_DIR; pip_install)
 fi
 cd "$work"
 env -u PYTHONPATH -u UWBSIM_DATA_DIR "$work/venv/bin/python" - "$work/venv" <<'PY' || fail "the installed package does not work"
