@@ -49,8 +49,11 @@ namespace {
 // are replaced where they stand as a word, as apps/ WithFlagNames replaces fields by flags.
 std::string WithPythonNames(std::string s) {
   static const std::pair<const char*, const char*> kNames[] = {
-      {"--anchors FILE.yaml", "anchors='FILE.yaml' (read_linktrack, read_mcap)"}, {"--anchors", "anchors="}, {"--topic", "topic="},
-      {"anchor_position_error_m", "anchor_error_m"},  {"file_labels", "labels"}};
+      {"--anchors FILE.yaml", "anchors='FILE.yaml' (read_linktrack, read_mcap)"},
+      {"--anchors", "anchors="},
+      {"--topic", "topic="},
+      {"anchor_position_error_m", "anchor_error_m"},
+      {"file_labels", "labels"}};
   auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
   for (const auto& [from, to] : kNames) {
     const std::string name = from, keyword = to;
@@ -499,6 +502,8 @@ PYBIND11_MODULE(_uwbsim, m) {
   m.doc() = "uwbsim's C++ library: scenes, generation, the NLOS classifier and localization";
   // uwbsim.InputError (a ValueError) for the library's bad-input errors, its message in Python's names.
   static py::exception<uwb::core::InputError> input_error(m, "InputError", PyExc_ValueError);
+  input_error.attr("__doc__") = "Bad input (a file, a table, an option), as the CLI refuses it: a ValueError whose "
+                                "message names the file, row, column or keyword and what was expected.";
   py::register_exception_translator([](std::exception_ptr e) {
     try {
       if (e) std::rethrow_exception(e);

@@ -1,7 +1,11 @@
 """The Python module against the CLI on the same inputs: the same rows, the same model bytes, the same
 localization results, and bad input raising ValueError with the library's message."""
+import copy
 import json
 import math
+import os
+import pickle
+import re
 import threading
 import time
 
@@ -78,7 +82,7 @@ def test_generate_rows_do_not_depend_on_jobs():
     one, two = (scene.generate(duration_s=12, layout="9", seed=2, escort=True, jobs=j).to_pandas() for j in (1, 2))
     assert len(one) > 3000
     pd.testing.assert_frame_equal(one, two, check_exact=True)
-    with pytest.raises(ValueError, match="jobs: expected 0 \\(one per core\\) to 64, got -1"):
+    with pytest.raises(ValueError, match=r"jobs: expected an integer in \[0, 64\], got '-1'"):
         scene.generate(duration_s=1, jobs=-1)
 
 
@@ -161,9 +165,11 @@ def test_localize_and_evaluate_match_the_cli(run, cli, tmp_path):
     for method, stats in uwbsim.evaluate(results).items():
         for key in ("epochs", "availability", "mean_m", "median_m", "rmse_m", "p95_m"):
             assert stats[key] == pytest.approx(expected[method][key], rel=1e-9, abs=1e-12), (method, key)
-    cli_rows = pd.read_csv(tmp_path / "r.csv")
-    assert len(cli_rows) == len(results["t_s"])
-    assert list(cli_rows["method"]) == list(results["method"])
+    # The results are the CLI's results CSV: its columns, in its order, its values as it rounds them.
+    pd.testing.assert_frame_equal(results.to_pandas(), pd.read_csv(tmp_path / "r.csv"), check_exact=True)
+    cli("localize", "--data", csv, "--model", model, "--out", tmp_path / "c.csv", "--cond-column")
+    with_condition = uwbsim.localize(table, model=model, condition_column=True).to_pandas()
+    pd.testing.assert_frame_equal(with_condition, pd.read_csv(tmp_path / "c.csv"), check_exact=True)
 
 
 def test_bad_input_raises_value_error_with_the_cli_message(cli, tmp_path):
@@ -188,15 +194,16 @@ def test_bad_input_raises_value_error_with_the_cli_message(cli, tmp_path):
     (lambda: uwbsim.train([], epochs=1), "expected at least one table"),
     (lambda: uwbsim.train([{"range_m": [1.0]}], hidden="three"), "hidden"),
     (lambda: uwbsim.train([{"range_m": [1.0]}], balance="maybe"), "balance"),
-    # The CLI flags' ranges are the library's, so the module refuses what the CLI refuses.
-    (lambda: uwbsim.train([{"range_m": [1.0]}], std_window_s=4000), r"std_window_s: expected a window in \(0, 3600\] s"),
-    (lambda: uwbsim.train([{"range_m": [1.0]}], max_rows=2_000_000_000), r"max_rows: expected a number of rows in \[0, 10\^9\]"),
-    (lambda: uwbsim.localize({"range_m": [1.0]}, tag_z=5000.0), r"tag_z_m: expected a height in \[-1000, 1000\] m"),
+    # The keywords are checked as the CLI's flags are (test_keyword_checks_are_the_cli_flags_checks).
+    (lambda: uwbsim.train([{"range_m": [1.0]}], std_window_s=4000), r"std_window_s: expected a number in \(0, 3600\]"),
+    (lambda: uwbsim.train([{"range_m": [1.0]}], max_rows=2_000_000_000),
+     r"max_rows: expected an integer in \[0, 1000000000\], got '2000000000'"),
+    (lambda: uwbsim.localize({"range_m": [1.0]}, tag_z=5000.0), r"tag_z: expected a number in \[-1000, 1000\]"),
     (lambda: uwbsim.localize({"range_m": [1.0]}, tag_z=1.0, epoch_window_s=7200),
-     r"epoch_window_s: expected a window in \[0, 3600\] s"),
+     r"epoch_window_s: expected a number in \[0, 3600\], got '7200'"),
     (lambda: uwbsim.localize({"range_m": [1.0]}, methods=["teleport"]), "teleport"),
-    (lambda: uwbsim.Scene.load("office").generate(duration_s=1e7), r"duration_s: expected a duration in \[0, 86400\]"),
-    (lambda: uwbsim.Scene.load("office").generate(duration_s=float("nan")), "duration_s"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1e7), r"duration_s: expected a number in \[0, 86400\]"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=float("nan")), "duration_s: expected a finite number"),
     (lambda: uwbsim.evaluate({"t_s": [0.0]}), "expected what uwbsim.localize returned, or a results CSV"),
     (lambda: uwbsim.evaluate("/no/such/results.csv"), "/no/such/results.csv"),
     (lambda: uwbsim.localize([1.0, 2.0]), "expected a table: a mapping of column name"),
@@ -300,3 +307,247 @@ def test_read_mcap_of_a_file_that_is_not_a_bag_raises(tmp_path):
     bad.write_bytes(b"\x89MCAP0\r\n" + b"\0" * 20)
     with pytest.raises(ValueError, match="x.mcap"):
         uwbsim.read_mcap(bad)
+
+
+def test_to_pandas_is_a_read_only_view_and_copy_is_writable(run):
+    _, table = run
+    df = table.to_pandas()
+    before = table["range_m"][0]
+    column = df.columns.get_loc("range_m")
+    with pytest.raises(ValueError, match="read-only"):
+        df.iloc[0, column] = 99.0
+    with pytest.raises(ValueError, match="read-only"):
+        df.loc[0, "range_m"] = 99.0
+    with pytest.raises(ValueError, match="read-only"):
+        df["range_m"].to_numpy()[0] = 99.0
+    assert table["range_m"][0] == before and table.to_pandas()["range_m"][0] == before
+    assert np.shares_memory(df["range_m"].to_numpy(), table["range_m"])  # still no copy
+    mine = table.to_pandas().copy()
+    mine.loc[0, "range_m"] = 99.0
+    assert mine["range_m"][0] == 99.0 and table["range_m"][0] == before
+    assert table["range_m"].flags["WRITEABLE"]  # the Table's own arrays are not frozen
+
+
+def _cli_error(cli, *args):
+    r = cli(*args, check=False)
+    assert r.returncode == 2, r.stderr
+    line = r.stderr.strip().splitlines()[-1]
+    m = re.fullmatch(r"uwbsim: error: (--[a-z-]+): (.*) \(see `uwbsim --help`\)", line)
+    assert m, line
+    return m.group(1), m.group(2)
+
+
+# Each row: a keyword, a bad value, its CLI command and flag given the same value as text.
+KEYWORD_CHECKS = [
+    ("generate", "seed", -1, "--seed", "-1"),
+    ("generate", "seed", 2**64, "--seed", str(2**64)),
+    ("generate", "duration_s", float("nan"), "--duration", "nan"),
+    ("generate", "duration_s", 86401, "--duration", "86401"),
+    ("generate", "rate_hz", 0, "--rate", "0"),
+    ("generate", "people", -2, "--people", "-2"),
+    ("generate", "anchor_error_m", 1001, "--anchor-error", "1001"),
+    ("generate", "jobs", 65, "--jobs", "65"),
+    ("train", "seed", -1, "--seed", "-1"),
+    ("train", "epochs", 0, "--epochs", "0"),
+    ("train", "batch", 0, "--batch", "0"),
+    ("train", "lr", 2, "--lr", "2"),
+    ("train", "threads", 257, "--threads", "257"),
+    ("train", "val_fraction", 0.95, "--val-fraction", "0.95"),
+    ("train", "patience", -1, "--patience", "-1"),
+    ("train", "std_window_s", 0, "--std-window", "0"),
+    ("train", "max_rows", -1, "--max-rows", "-1"),
+    ("localize", "tag_z", float("nan"), "--tag-z", "nan"),
+    ("localize", "tag_z", 5000, "--tag-z", "5000"),
+    ("localize", "dims", 4, "--dims", "4"),
+    ("localize", "epoch_window_s", -1, "--epoch-window", "-1"),
+]
+
+
+@pytest.mark.parametrize("command, keyword, value, flag, text", KEYWORD_CHECKS,
+                         ids=[f"{c}-{k}={t}" for c, k, _, _, t in KEYWORD_CHECKS])
+def test_keyword_checks_are_the_cli_flags_checks(run, cli, tmp_path, command, keyword, value, flag, text):
+    csv, table = run
+    args = {"generate": ["generate", "--scene", SCENE, "--out", tmp_path / "o.csv"],
+            "train": ["train", "--data", csv, "--out", tmp_path / "m.uwbmodel"],
+            "localize": ["localize", "--data", csv, "--out", tmp_path / "r.csv"]}[command]
+    named, cli_message = _cli_error(cli, *args, flag, text)
+    assert named == flag
+    call = {"generate": lambda: uwbsim.Scene.load(SCENE).generate(**{"duration_s": 1, keyword: value}),
+            "train": lambda: uwbsim.train([table], **{"epochs": 1, keyword: value}),
+            "localize": lambda: uwbsim.localize(table, **{keyword: value})}[command]
+    with pytest.raises(ValueError) as e:
+        call()
+    assert isinstance(e.value, uwbsim.InputError)
+    assert str(e.value) == f"{keyword}: {cli_message}"  # the CLI's words, the keyword for the flag
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda s: s.generate(duration_s=1, seed=1.9), r"seed: expected a decimal integer in \[0, 18446744073709551615\], "
+                                                   r"got 1.9 \(a float\)"),
+    (lambda s: s.generate(duration_s=1, seed=2.0), r"seed: .* got 2.0 \(a float\)"),
+    (lambda s: s.generate(duration_s=1, seed=True), r"seed: .* got True \(a bool\)"),
+    (lambda s: s.generate(duration_s=1, seed="1"), r"seed: .* got '1' \(a str\)"),
+    (lambda s: s.generate(duration_s="10"), r"duration_s: expected a number in \[0, 86400\], got '10' \(a str\)"),
+    (lambda s: s.generate(duration_s=1, jobs=1.0), r"jobs: expected an integer in \[0, 64\], got 1.0 \(a float\)"),
+    (lambda s: s.generate(duration_s=1, people=None), r"people: expected an integer in \[-1, 10000\], got None"),
+    (lambda s: s.generate(duration_s=1, randomize="no"), r"randomize: expected True or False, got 'no' \(a str\)"),
+    (lambda s: s.generate(duration_s=1, layout=9), r"layout: expected a str or None, got 9 \(a int\)"),
+    (lambda s: uwbsim.train([{"range_m": [1.0]}], epochs=2.5), r"epochs: expected an integer in \[1, 100000\], got 2.5"),
+    (lambda s: uwbsim.train([{"range_m": [1.0]}], lr="0.1"), r"lr: expected a number in \(0, 1\], got '0.1'"),
+    (lambda s: uwbsim.train([{"range_m": [1.0]}], labels=[0.5]), r"labels\[0\]: expected an integer in \[-1, 1\]"),
+    (lambda s: uwbsim.localize({"range_m": [1.0]}, dims=2.0), r"dims: expected an integer in \[2, 3\], got 2.0"),
+    (lambda s: uwbsim.localize({"range_m": [1.0]}, tag_z="0.8"), r"tag_z: expected a number in \[-1000, 1000\], got"),
+])
+def test_a_keyword_of_the_wrong_type_raises_type_error_with_the_cli_range(call, message):
+    with pytest.raises(TypeError, match=message):
+        call(uwbsim.Scene.load(SCENE))
+
+
+def test_numpy_numbers_are_taken_as_python_numbers():
+    scene = uwbsim.Scene.load(SCENE)
+    a = scene.generate(duration_s=np.float32(2), seed=np.uint64(7), jobs=np.int8(1), escort=np.bool_(False))
+    b = scene.generate(duration_s=2, seed=7, jobs=1, escort=False)
+    pd.testing.assert_frame_equal(a.to_pandas(), b.to_pandas(), check_exact=True)
+    top = scene.generate(duration_s=1, seed=2**64 - 1)  # the largest seed is a seed
+    assert top.metadata["seed"] == 2**64 - 1
+
+
+def test_localize_refuses_a_nan_tag_height_instead_of_using_the_metadata(run):
+    _, table = run
+    assert table.metadata["tag_z_m"] > 0  # what a NaN used to fall back to
+    with pytest.raises(ValueError, match="tag_z: expected a finite number, got 'nan'"):
+        uwbsim.localize(table, tag_z=float("nan"))
+    with pytest.raises(ValueError, match="tag_z: expected a finite number, got 'inf'"):
+        uwbsim.localize(table, tag_z=np.inf)
+
+
+def test_masked_arrays_are_refused_not_read_without_their_mask(run):
+    _, table = run
+    clf = uwbsim.train([table], hidden="4", epochs=1)
+    masked = dict(table, range_m=np.ma.masked_array(table["range_m"], mask=np.arange(table.rows) % 2 == 0))
+    with pytest.raises(TypeError, match="table: column 'range_m': expected plain values, got a numpy masked array"):
+        uwbsim.localize(masked)
+    with pytest.raises(TypeError, match="column 'range_m': .*masked array"):
+        uwbsim.train([masked], epochs=1)
+    x = np.ma.masked_invalid(np.column_stack([table["rx_rssi_dbm"], table["fp_rssi_dbm"], table["rssd_db"],
+                                              table["range_std_m"]]))
+    with pytest.raises(TypeError, match="features: expected plain values, got a numpy masked array"):
+        clf.predict_proba(x)
+    with pytest.raises(TypeError, match="y: expected plain values, got a numpy masked array"):
+        uwbsim.Classifier(hidden="4", epochs=1).fit(table.to_pandas(), np.ma.masked_array(table["los"]))
+    # Filled, the rows are plain again (NaN range is refused by row, as the CSV reader refuses it).
+    with pytest.raises(ValueError, match="row 1: column 'range_m': expected a finite number"):
+        uwbsim.localize(dict(masked, range_m=masked["range_m"].filled(np.nan)), tag_z=0.8)
+
+
+def test_errors_name_the_keyword_not_the_cli_flag(cli, tmp_path):
+    stream = tmp_path / "run.bin"
+    cli("generate", "--scene", SCENE, "--duration", 5, "--format", "linktrack", "--out", stream)
+    os.remove(f"{stream}.anchors.yaml")  # a real stream carries no anchor positions
+    r = cli("localize", "--data", stream, "--tag-z", 0.8, "--out", tmp_path / "r.csv", check=False)
+    assert "--anchors FILE.yaml" in r.stderr
+    with pytest.raises(ValueError) as e:
+        uwbsim.localize(uwbsim.read_linktrack(stream), tag_z=0.8)
+    assert "anchors='FILE.yaml' (read_linktrack, read_mcap)" in str(e.value)
+    assert "--" not in str(e.value)
+
+
+def _same_rows(a, b):
+    pd.testing.assert_frame_equal(a.to_pandas(), b.to_pandas(), check_exact=True)
+
+
+def test_scene_pickles_as_its_yaml_text(tmp_path):
+    scene = uwbsim.Scene.load(SCENE)
+    data = pickle.dumps(scene)
+    again = pickle.loads(data)
+    assert pickle.dumps(again) == data  # byte-identical round trip
+    assert again.name == scene.name and again.layouts == scene.layouts and again.source == scene.source
+    _same_rows(again.generate(duration_s=3, seed=4), scene.generate(duration_s=3, seed=4))
+    _same_rows(copy.deepcopy(scene).generate(duration_s=3, seed=4), scene.generate(duration_s=3, seed=4))
+    # A scene file that has changed or gone since: the pickle still holds the scene it was.
+    path = tmp_path / "mine.yaml"
+    path.write_bytes(open(scene.source, "rb").read())
+    mine = uwbsim.Scene.load(path)
+    first = mine.generate(duration_s=3, seed=4)
+    data = pickle.dumps(mine)
+    path.write_text("not: a scene\n")
+    _same_rows(mine.generate(duration_s=3, seed=4), first)
+    path.unlink()
+    back = pickle.loads(data)
+    _same_rows(back.generate(duration_s=3, seed=4), first)
+    assert back.generate(duration_s=1).metadata["scene_source"] == str(path)
+
+
+def test_classifier_pickles_as_its_model_bytes(run):
+    _, table = run
+    clf = uwbsim.train([table], hidden="4", epochs=1, seed=3)
+    data = pickle.dumps(clf)
+    again = pickle.loads(data)
+    assert pickle.dumps(again) == data
+    assert again.to_bytes() == clf.to_bytes() and copy.deepcopy(clf).to_bytes() == clf.to_bytes()
+    np.testing.assert_array_equal(again.predict_proba(table), clf.predict_proba(table))
+    unfitted = pickle.loads(pickle.dumps(uwbsim.Classifier(hidden="4", epochs=2)))
+    assert unfitted.get_params()["epochs"] == 2 and unfitted._data is None
+
+
+def _repo():
+    return os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def test_version_is_the_cli_and_cmake_project_version(cli):
+    assert cli("--version").stdout.strip() == f"uwbsim {uwbsim.__version__}"
+    cmake = open(os.path.join(_repo(), "CMakeLists.txt")).read()
+    assert re.search(r"project\(uwbsim VERSION (\S+)", cmake).group(1) == uwbsim.__version__
+    pyproject = open(os.path.join(_repo(), "pyproject.toml")).read()
+    assert re.search(r'^version = "([^"]+)"', pyproject, re.M).group(1) == uwbsim.__version__
+
+
+def test_every_public_function_and_method_has_a_docstring():
+    missing = []
+    for name in uwbsim.__all__:
+        obj = getattr(uwbsim, name)
+        if callable(obj) and not (obj.__doc__ or "").strip():
+            missing.append(name)
+        if isinstance(obj, type) and obj.__module__ == "uwbsim":
+            for attr, member in vars(obj).items():
+                if attr.startswith("_"):
+                    continue
+                target = member.__func__ if isinstance(member, (classmethod, staticmethod)) else member
+                if (callable(target) or isinstance(target, property)) and not (target.__doc__ or "").strip():
+                    missing.append(f"{name}.{attr}")
+    assert not missing, missing
+
+
+def test_classifier_is_a_scikit_learn_estimator(run):
+    sklearn = pytest.importorskip("sklearn")
+    from sklearn.base import clone, is_classifier
+    from sklearn.exceptions import NotFittedError
+    from sklearn.model_selection import cross_val_score
+    from sklearn.pipeline import Pipeline
+    from sklearn.preprocessing import FunctionTransformer
+    assert sklearn.__version__
+    _, table = run
+    df = table.to_pandas()
+    est = uwbsim.Classifier(hidden="4", epochs=2, seed=5)
+    assert is_classifier(est)
+    assert est.get_params()["hidden"] == "4" and est.set_params(epochs=3) is est and est.epochs == 3
+    with pytest.raises(ValueError, match="Invalid parameter 'depth'"):
+        est.set_params(depth=2)
+    with pytest.raises(NotFittedError, match="not fitted yet"):
+        est.predict(df)
+    fresh = clone(est)
+    assert fresh is not est and fresh.get_params() == est.get_params()
+    # fit(X, y) trains as uwbsim.train does on the same rows and options, y in place of the los column.
+    assert est.fit(df.drop(columns=["los"]), df["los"]) is est
+    assert est.to_bytes() == uwbsim.train([table], hidden="4", epochs=3, seed=5).to_bytes()
+    proba = est.predict_proba(df)
+    np.testing.assert_array_equal(est.predict(df), (proba[:, 1] >= 0.5).astype(np.int64))
+    assert est.score(df, df["los"]) == pytest.approx(np.mean(est.predict(df) == df["los"]))
+    assert est.score(df) == est.score(df, df["los"])  # y defaults to X's los column
+    with pytest.raises(ValueError, match="y: expected a label 0 or 1"):
+        est.score(df, np.full(len(df), 0.5))
+    pipe = Pipeline([("rows", FunctionTransformer(None)), ("clf", clone(est))]).fit(df, df["los"])
+    np.testing.assert_array_equal(pipe.predict_proba(df), proba)
+    scores = cross_val_score(clone(est), df, df["los"], cv=3)
+    assert len(scores) == 3 and all(0.0 <= s <= 1.0 for s in scores)
+    assert pickle.loads(pickle.dumps(pipe)).predict(df).tolist() == pipe.predict(df).tolist()
