@@ -3,8 +3,10 @@
 A thin layer over uwbsim's C++ library (python/module.cc): every call is the library call the `uwbsim`
 command makes, so the same seed gives the same rows and the same model bytes. Tables are dicts of numpy
 arrays named and typed as the measurement CSV's columns; bad input raises ValueError with the library's
-message. See python/README.md.
+message (a keyword of the wrong type: TypeError), checked as the CLI checks its flags and naming the
+keyword. Scenes and classifiers pickle; Classifier is also a scikit-learn estimator. See python/README.md.
 """
+import inspect as _inspect
 import json as _json
 import math as _math
 import numbers as _numbers
@@ -347,6 +349,8 @@ class Classifier:
 
     def score(self, X, y=None):
         """The accuracy of predict(X) against y (or X's `los` column), as scikit-learn's score."""
+        if y is None and not (hasattr(X, "items") and "los" in X):
+            raise InputError("y: expected the labels (1 = LOS), as X has no 'los' column")
         labels = _np.asarray(_plain("y", X["los"] if y is None else y), dtype=float)
         predicted = self.predict(X)
         if labels.shape != predicted.shape or not _np.all((labels == 0) | (labels == 1)):
@@ -355,8 +359,8 @@ class Classifier:
 
     def __repr__(self):
         if self._data is None:
-            given = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items()
-                              if v != Classifier.__init__.__defaults__[Classifier._PARAMS.index(k)])
+            defaults = _inspect.signature(Classifier).parameters
+            given = ", ".join(f"{k}={v!r}" for k, v in self.get_params().items() if v != defaults[k].default)
             return f"Classifier({given})"
         return f"Classifier({self._data.hidden} MLP on {','.join(self.feature_names)})"
 

@@ -450,6 +450,9 @@ def test_errors_name_the_keyword_not_the_cli_flag(cli, tmp_path):
         uwbsim.localize(uwbsim.read_linktrack(stream), tag_z=0.8)
     assert "anchors='FILE.yaml' (read_linktrack, read_mcap)" in str(e.value)
     assert "--" not in str(e.value)
+    # The library's field file_labels is train()'s labels.
+    with pytest.raises(ValueError, match=r"^labels: expected one label per data file"):
+        uwbsim.train([{"range_m": [1.0]}], labels=[1, 0], epochs=1)
 
 
 def _same_rows(a, b):
@@ -546,6 +549,9 @@ def test_classifier_is_a_scikit_learn_estimator(run):
     assert est.score(df) == est.score(df, df["los"])  # y defaults to X's los column
     with pytest.raises(ValueError, match="y: expected a label 0 or 1"):
         est.score(df, np.full(len(df), 0.5))
+    with pytest.raises(ValueError, match="y: expected the labels"):
+        est.score(np.zeros((3, 4)))
+    assert repr(uwbsim.Classifier(hidden="4", epochs=2)) == "Classifier(hidden='4', epochs=2)"
     pipe = Pipeline([("rows", FunctionTransformer(None)), ("clf", clone(est))]).fit(df, df["los"])
     np.testing.assert_array_equal(pipe.predict_proba(df), proba)
     scores = cross_val_score(clone(est), df, df["los"], cv=3)
