@@ -52,6 +52,7 @@ std::string WithPythonNames(std::string s) {
       {"--anchors FILE.yaml", "anchors='FILE.yaml' (read_linktrack, read_mcap)"},
       {"--anchors", "anchors="},
       {"--topic", "topic="},
+      {"tag_z_m", "tag_z"},
       {"anchor_position_error_m", "anchor_error_m"},
       {"file_labels", "labels"}};
   auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };

@@ -192,6 +192,8 @@ class Scene:
         numbers are checked as the CLI's flags check them (TypeError for a wrong type, ValueError for a
         value out of range, naming the keyword).
         """
+        if set is not None and not hasattr(set, "items"):
+            _refuse_type("set", set, "a mapping of channel or material key to value")
         sets = [(str(k), str(v)) for k, v in (set or {}).items()]
         return _table(_uwbsim.generate(
             self._data, _text("trajectory", trajectory),
@@ -376,7 +378,7 @@ def _train_model(tables, options, labels, out):
     o = options
     max_epochs = _LIMITS["max_epochs"]
     return _uwbsim.train(
-        tables, _names(o["features"]), _text("hidden", o["hidden"]), _optional(_integer, "epochs", o["epochs"], 1, max_epochs),
+        tables, _names("features", o["features"]), _text("hidden", o["hidden"]), _optional(_integer, "epochs", o["epochs"], 1, max_epochs),
         _optional(_integer, "batch", o["batch"], 1, _LIMITS["max_batch"]),
         _optional(_number, "lr", o["lr"], 0.0, 1.0, True), None if o["seed"] is None else _seed("seed", o["seed"]),
         _optional(_integer, "threads", o["threads"], 1, 256),
@@ -405,9 +407,18 @@ def train(tables, features=("rx", "fp", "rssd", "std"), hidden=None, epochs=None
     return Classifier._of(data, **{k: v for k, v in options.items() if k not in ("features", "hidden")})
 
 
-def _names(value):
+def _names(name, value):
     """A list of names from a list or one comma-separated string ("wls" is one method, not three)."""
-    return [n for n in value.split(",") if n] if isinstance(value, str) else list(value)
+    if isinstance(value, str):
+        return [n for n in value.split(",") if n]
+    expected = "a list of names or one comma-separated string"
+    if not hasattr(value, "__iter__"):
+        _refuse_type(name, value, expected)
+    names = list(value)
+    for n in names:
+        if not isinstance(n, str):
+            _refuse_type(name, n, expected)
+    return names
 
 
 def localize(table, methods=(), model=None, tag_z=None, dims=2, epoch_window_s=0.0, condition_column=False):
@@ -421,9 +432,11 @@ def localize(table, methods=(), model=None, tag_z=None, dims=2, epoch_window_s=0
     table's run metadata's. The numbers are checked as the CLI's flags check them.
     """
     if model is not None and not isinstance(model, Classifier):
+        if not isinstance(model, (str, _os.PathLike)):
+            _refuse_type("model", model, "a Classifier or a model file")
         model = Classifier.load(model)
     meta = getattr(table, "_metadata_json", None)
-    out = _uwbsim.localize(table, meta, _names(methods), None if model is None else model._model(),
+    out = _uwbsim.localize(table, meta, _names("methods", methods), None if model is None else model._model(),
                            _optional(_number, "tag_z", tag_z, -1000.0, 1000.0), _integer("dims", dims, 2, 3),
                            _number("epoch_window_s", epoch_window_s, 0.0, 3600.0),
                            _flag("condition_column", condition_column))

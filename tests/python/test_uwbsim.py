@@ -397,6 +397,11 @@ def test_keyword_checks_are_the_cli_flags_checks(run, cli, tmp_path, command, ke
     (lambda s: uwbsim.train([{"range_m": [1.0]}], labels=[0.5]), r"labels\[0\]: expected an integer in \[-1, 1\]"),
     (lambda s: uwbsim.localize({"range_m": [1.0]}, dims=2.0), r"dims: expected an integer in \[2, 3\], got 2.0"),
     (lambda s: uwbsim.localize({"range_m": [1.0]}, tag_z="0.8"), r"tag_z: expected a number in \[-1000, 1000\], got"),
+    (lambda s: uwbsim.localize({"range_m": [1.0]}, methods=3), r"methods: expected a list of names or one comma"),
+    (lambda s: uwbsim.localize({"range_m": [1.0]}, methods=["nwls", 2]), r"methods: expected a list of names .* got 2"),
+    (lambda s: uwbsim.localize({"range_m": [1.0]}, model=7), r"model: expected a Classifier or a model file, got 7"),
+    (lambda s: uwbsim.train([{"range_m": [1.0]}], features=None), r"features: expected a list of names"),
+    (lambda s: s.generate(duration_s=1, set=[("sigma_los_m", 0.1)]), r"set: expected a mapping of channel or material"),
 ])
 def test_a_keyword_of_the_wrong_type_raises_type_error_with_the_cli_range(call, message):
     with pytest.raises(TypeError, match=message):
@@ -450,6 +455,10 @@ def test_errors_name_the_keyword_not_the_cli_flag(cli, tmp_path):
         uwbsim.localize(uwbsim.read_linktrack(stream), tag_z=0.8)
     assert "anchors='FILE.yaml' (read_linktrack, read_mcap)" in str(e.value)
     assert "--" not in str(e.value)
+    # A warning names the keyword too (the library's field tag_z_m is localize()'s tag_z).
+    table = uwbsim.Scene.load(SCENE).generate(duration_s=10, seed=7)
+    with pytest.warns(UserWarning, match=r"solve 2-D with the tag height known \(tag_z\)$"):
+        uwbsim.localize(dict(table, anchor_z=np.full(table.rows, 2.0)), dims=3, methods="nwls")  # anchors in a plane
     # The library's field file_labels is train()'s labels.
     with pytest.raises(ValueError, match=r"^labels: expected one label per data file"):
         uwbsim.train([{"range_m": [1.0]}], labels=[1, 0], epochs=1)
