@@ -240,7 +240,7 @@ class Classifier:
     pickles as its options and its model file's bytes (copy.deepcopy, joblib and multiprocessing work).
     """
 
-    classes_ = (0, 1)  # 0 NLOS, 1 LOS: predict_proba's columns, as scikit-learn orders them
+    classes_ = _np.array([0, 1])  # 0 NLOS, 1 LOS: predict_proba's columns, as scikit-learn orders them
     _estimator_type = "classifier"  # scikit-learn's is_classifier (stratified folds in cross_val_score)
     _PARAMS = ("features", "hidden", "epochs", "seed", "batch", "lr", "threads", "val_fraction", "patience",
                "balance", "std_window_s", "recompute_std", "max_rows")

@@ -565,4 +565,7 @@ def test_classifier_is_a_scikit_learn_estimator(run):
     np.testing.assert_array_equal(pipe.predict_proba(df), proba)
     scores = cross_val_score(clone(est), df, df["los"], cv=3)
     assert len(scores) == 3 and all(0.0 <= s <= 1.0 for s in scores)
+    # classes_ is an array, as scikit-learn's scorers index it to find the LOS column.
+    auc = cross_val_score(clone(est), df, df["los"], cv=2, scoring="roc_auc")
+    assert np.all(np.isfinite(auc)) and np.all((auc > 0) & (auc <= 1))
     assert pickle.loads(pickle.dumps(pipe)).predict(df).tolist() == pipe.predict(df).tolist()
