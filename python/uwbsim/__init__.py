@@ -378,7 +378,8 @@ def _train_model(tables, options, labels, out):
     o = options
     max_epochs = _LIMITS["max_epochs"]
     return _uwbsim.train(
-        tables, _names("features", o["features"]), _text("hidden", o["hidden"]), _optional(_integer, "epochs", o["epochs"], 1, max_epochs),
+        tables, _names("features", o["features"]), _text("hidden", o["hidden"]),
+        _optional(_integer, "epochs", o["epochs"], 1, max_epochs),
         _optional(_integer, "batch", o["batch"], 1, _LIMITS["max_batch"]),
         _optional(_number, "lr", o["lr"], 0.0, 1.0, True), None if o["seed"] is None else _seed("seed", o["seed"]),
         _optional(_integer, "threads", o["threads"], 1, 256),
