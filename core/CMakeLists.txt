@@ -12,9 +12,12 @@ add_library(uwb_core
   measurement_csv.cc
   measurement_table.cc
   range_std.cc
+  sha256.cc
   text.cc
   text_table.cc
 )
 add_library(uwb::core ALIAS uwb_core)
 uwb_setup_library(uwb_core)  # includes, PIC, export as uwb::core, install (cmake/uwb_install.cmake)
-target_link_libraries(uwb_core PUBLIC Eigen3::Eigen)
+# libcrypto: SHA-256 (sha256.cc) of model training data and of the files records vouch for.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(uwb_core PUBLIC Eigen3::Eigen PRIVATE OpenSSL::Crypto)

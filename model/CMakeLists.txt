@@ -1,10 +1,9 @@
 # uwb::model: features, the MLP, training, metrics, model files and the ONNX export. Depends on uwb::core
-# (+ libcrypto, libonnx_proto and libprotobuf PRIVATE).
+# (+ libonnx_proto and libprotobuf PRIVATE).
 add_library(uwb_model
   classifier.cc
   features.cc
   internal/dense_kernels.cc
-  internal/sha256.cc
   internal/thread_pool.cc
   metrics.cc
   mlp.cc
@@ -15,13 +14,11 @@ add_library(uwb_model
 )
 add_library(uwb::model ALIAS uwb_model)
 uwb_setup_library(uwb_model)  # includes, PIC, export as uwb::model, install (cmake/uwb_install.cmake)
-# libcrypto: SHA-256 of the training data in the model header (internal/sha256.cc).
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # ONNX's own protobuf messages (Debian's libonnx-dev: onnx/onnx-ml.pb.h and libonnx_proto) for onnx_export.cc;
 # its CMake package links protobuf::libprotobuf, which FindProtobuf defines (libprotobuf-dev).
 find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED)
-target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads OpenSSL::Crypto onnx_proto)
+target_link_libraries(uwb_model PUBLIC uwb::core PRIVATE Threads::Threads onnx_proto)
 target_compile_options(uwb_model PRIVATE -O3)
 # The GEMM kernels, and only they, can be built for the build machine with -DUWB_NATIVE=ON (-march=native).
 # Off by default: shards run on other hosts must merge to the same bytes, and a -march=native binary gives

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "model/internal/sha256.h"
+#include "core/sha256.h"
 
 namespace uwb::model {
 namespace {
@@ -140,7 +140,7 @@ std::string ExportOnnx(const Classifier& classifier, const OnnxExportOptions& op
   if (Has(names, "std") || Has(names, "std_dt")) AddMetadata(&model, "std_window_s", FieldValue(fields, "std_window_s"));
   AddMetadata(&model, "uwbsim_version", options.producer_version);
   AddMetadata(&model, "train_options", FieldValue(fields, "train_options"));
-  Sha256 sha;
+  core::Sha256 sha;
   sha.Update(classifier.Serialize());
   AddMetadata(&model, "source_model_sha256", sha.HexDigest());
   // Every header field of the source model file, under "uwbsim_model.<key>"; the payload's own fields

@@ -13,7 +13,7 @@
 
 #include "core/error.h"
 #include "model/internal/dense_kernels.h"
-#include "model/internal/sha256.h"
+#include "core/sha256.h"
 #include "model/internal/thread_pool.h"
 #include "model/standardizer.h"
 
@@ -159,7 +159,7 @@ void LabelledDataBuilder::Reserve(long rows) {
 }
 
 TrainingDataFingerprint::TrainingDataFingerprint(const core::MeasurementColumns& c)
-    : hash_(std::make_unique<Sha256>()) {
+    : hash_(std::make_unique<core::Sha256>()) {
   const std::pair<bool, const char*> columns[] = {{c.t_s, "t_s"},
                                                   {c.anchor_id, "anchor_id"},
                                                   {c.range_m, "range_m"},

@@ -14,13 +14,12 @@
 
 #include "core/measurement.h"
 #include "core/range_std.h"
+#include "core/sha256.h"
 #include "model/classifier.h"
 #include "model/features.h"
 #include "model/mlp.h"
 
 namespace uwb::model {
-
-class Sha256;  // internal/sha256.h: kept out of this installed header (libcrypto stays PRIVATE)
 
 // The limits of TrainOptions (README.md "Limits"): far above the paper's 10x300 network, 300 epochs and
 // batches of 64, and low enough that a typo cannot ask for terabytes.
@@ -115,7 +114,7 @@ class TrainingDataFingerprint {
  private:
   std::string columns_;
   long rows_ = 0;
-  std::unique_ptr<Sha256> hash_;
+  std::unique_ptr<core::Sha256> hash_;
 };
 
 // Computes features (per log, so std windows never span two files) and labels. Throws core::InputError

@@ -1,10 +1,14 @@
-#include "model/internal/sha256.h"
+#include "core/sha256.h"
 
 #include <openssl/evp.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
 #include "core/error.h"
 
-namespace uwb::model {
+namespace uwb::core {
 
 struct Sha256::Context {
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
@@ -41,4 +45,30 @@ std::string Sha256::HexDigest() const {
   return hex;
 }
 
-}  // namespace uwb::model
+FileDigest DigestFile(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) ThrowInputError(path, std::string("cannot open the file (") + std::strerror(errno) + ")");
+  Sha256 sha;
+  FileDigest d;
+  char buffer[1 << 16];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) {
+    sha.Update(std::string_view(buffer, n));
+    d.bytes += n;
+  }
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) ThrowInputError(path, "cannot read the file");
+  d.sha256 = sha.HexDigest();
+  return d;
+}
+
+bool IsSha256Hex(std::string_view text) {
+  if (text.size() != 64) return false;
+  for (char c : text) {
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  }
+  return true;
+}
+
+}  // namespace uwb::core
