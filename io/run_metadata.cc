@@ -76,6 +76,10 @@ std::string FormatRunMetadata(const RunMetadata& m) {
   j["escort"] = m.escort;
   j["people"] = m.people;
   j["anchor_position_error_m"] = m.anchor_position_error_m;
+  if (m.data) {
+    j["data_bytes"] = m.data->bytes;
+    j["data_sha256"] = m.data->sha256;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -158,7 +162,28 @@ RunMetadata ParseRunMetadata(const std::string& text, const std::string& path) {
     m.anchor_position_error_m = Number(j, path, "anchor_position_error_m");
     if (m.anchor_position_error_m < 0.0) Bad(path, "anchor_position_error_m", "a distance >= 0 m");
   }
+  if (j.contains("data_bytes") || j.contains("data_sha256")) {
+    const Json& bytes = Field(j, path, "data_bytes");
+    if (!bytes.is_number_unsigned()) Bad(path, "data_bytes", "the data file's size, an unsigned integer");
+    const std::string sha256 = String(j, path, "data_sha256");
+    if (!core::IsSha256Hex(sha256)) Bad(path, "data_sha256", "64 lowercase hex digits (the data file's SHA-256)");
+    m.data = core::FileDigest{bytes.get<uint64_t>(), sha256};
+  }
   return m;
+}
+
+bool DataMatchesRunMetadata(const RunMetadata& meta, const std::string& data_path) {
+  if (!meta.data) return false;
+  struct stat st {};
+  if (::stat(data_path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) ||
+      static_cast<uint64_t>(st.st_size) != meta.data->bytes) {
+    return false;  // the size first: a truncated file is found without reading it
+  }
+  try {
+    return core::DigestFile(data_path) == *meta.data;
+  } catch (const core::InputError&) {
+    return false;
+  }
 }
 
 bool CanHaveRunMetadata(const std::string& path) {
@@ -170,7 +195,9 @@ void SetRunMetadataFor(const std::string& data_path, const std::optional<RunMeta
   if (!CanHaveRunMetadata(data_path)) return;
   const std::string path = RunMetadataPath(data_path);
   if (meta) {
-    WriteRunMetadata(path, *meta);
+    RunMetadata vouched = *meta;
+    vouched.data = core::DigestFile(data_path);
+    WriteRunMetadata(path, vouched);
     return;
   }
   if (std::remove(path.c_str()) != 0 && errno != ENOENT) {

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/sha256.h"
+
 namespace uwb::io {
 
 struct RunMetadata {
@@ -40,6 +42,11 @@ struct RunMetadata {
   // written in the data, metres (the simulation used the true ones; sim::SurveyedAnchors). Absent: -1, 0.
   int people = -1;
   double anchor_position_error_m = 0.0;
+  // The data file as it was written, which the sidecar vouches for: its size and SHA-256 (JSON
+  // "data_bytes", "data_sha256"). Set by whoever writes the sidecar after the data (generate,
+  // SetRunMetadataFor). Absent (nullopt) in sidecars written before it existed and in the copy a bag
+  // carries inside itself (written before the bag's last byte); resume and merge then redo or refuse the run.
+  std::optional<core::FileDigest> data;
 };
 
 // "<data path>.meta.json".
@@ -61,9 +68,15 @@ RunMetadata ParseRunMetadata(const std::string& text, const std::string& path);
 
 // Keeps a data file's sidecar true to it after `data_path` was (re)written by a command: writes `meta`
 // as its sidecar, or, when there is none (the data came from a real log), removes a sidecar left there
-// by an earlier run so it cannot describe the new data. Nothing for a device or pipe (/dev/null).
+// by an earlier run so it cannot describe the new data. Nothing for a device or pipe (/dev/null). The
+// sidecar written records the digest of `data_path` as it is now (meta.data is replaced), never the one
+// of the file `meta` was read from.
 // Throws core::InputError when the sidecar cannot be written or removed.
 void SetRunMetadataFor(const std::string& data_path, const std::optional<RunMetadata>& meta);
+
+// True when `meta` records the data's digest and the file at `data_path` has exactly that size and SHA-256
+// (a truncated, extended or altered file does not). False, never a throw, for a file that cannot be read.
+bool DataMatchesRunMetadata(const RunMetadata& meta, const std::string& data_path);
 
 // True when a sidecar can sit beside `path`: it does not exist yet or is a regular file (not a device,
 // pipe or directory).

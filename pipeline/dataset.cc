@@ -24,6 +24,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/sha256.h"
 #include "io/measurement_log.h"
 #include "io/run_metadata.h"
 #include "sim/channel_model.h"
@@ -112,6 +113,9 @@ std::string PartialName(const ShardSpec& s) {
   return "partial-" + std::to_string(s.index) + "-of-" + std::to_string(s.count) + ".json";
 }
 
+// "shard K/N" or "the whole recipe", for messages.
+std::string ShardWhat(const ShardSpec& s) { return s.whole() ? "the whole recipe" : "shard " + s.ToString(); }
+
 bool IsPartialName(const std::string& name) { return name.rfind("partial-", 0) == 0 && name.size() > 13 && name.substr(name.size() - 5) == ".json"; }
 
 std::vector<std::string> Entries(const std::string& dir) {
@@ -123,7 +127,10 @@ std::vector<std::string> Entries(const std::string& dir) {
 }
 
 // What the manifest says about a run (also what a partial manifest carries).
-Json RunEntry(const DatasetRun& run, const io::RunMetadata& meta, const RowCounts& counts, long bytes) {
+// `meta` carries the run file's digest (its sidecar was written with it); `meta_digest` is the sidecar's own.
+Json RunEntry(const DatasetRun& run, const io::RunMetadata& meta, const RowCounts& counts,
+              const core::FileDigest& meta_digest) {
+  UWB_CHECK(meta.data.has_value());
   Json sets = Json::array();
   for (const auto& [k, v] : run.generate.sets) sets.push_back(Json{{"key", k}, {"value", v}});
   return Json{{"index", run.index},
@@ -139,7 +146,9 @@ Json RunEntry(const DatasetRun& run, const io::RunMetadata& meta, const RowCount
                 {"rate_hz", run.generate.rate_hz},
                 {"randomize", run.generate.randomize},
                 {"sets", sets}}},
-              {"bytes", bytes},
+              {"bytes", meta.data->bytes},
+              {"sha256", meta.data->sha256},
+              {"meta_sha256", meta_digest.sha256},
               {"rows", counts.rows},
               {"rows_by_class", {{"los", counts.los}, {"nlos", counts.nlos}}},
               {"rows_by_condition",
@@ -253,6 +262,16 @@ RowCounts CountLogRows(const std::string& path) {
 bool SameFile(const std::string& a, const std::string& b) {
   std::error_code ec;
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
+// The partial manifest read from folder `dir` (each input holds one).
+const std::string& PartialManifestOf(const std::vector<std::pair<Manifest, std::string>>& partials,
+                                     const std::string& dir) {
+  for (const auto& [m, d] : partials) {
+    if (d == dir) return m.path;
+  }
+  UWB_CHECK_MSG(false, "a run of a folder without a partial manifest");
+  return partials.front().first.path;
 }
 
 }  // namespace
@@ -385,6 +404,8 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
   }
   const std::string& dir = options.out;
   const std::string manifest_path = Join(dir, options.shard.whole() ? kManifestName : PartialName(options.shard));
+  // The sidecar digests the folder's own manifest records (a resumed complete folder), by run file name.
+  std::map<std::string, std::string> recorded_meta_sha256;
   if (IsDirectory(dir)) {
     const std::vector<std::string> names = Entries(dir);
     if (!options.resume && !names.empty()) {
@@ -397,6 +418,38 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
       if (m.fingerprint != plan.fingerprint) {
         core::ThrowInputError(Join(dir, name), "fingerprint " + m.fingerprint + " is another recipe's (this one is " +
                                                    plan.fingerprint + "): expected a folder of the same recipe");
+      }
+      if (Join(dir, name) != manifest_path) {
+        core::ThrowInputError(Join(dir, name), "was written by a run of " + ShardWhat(m.shard) + ", this one is of " +
+                                                   ShardWhat(options.shard) +
+                                                   ": expected a folder of the same --shard (or a new --out)");
+      }
+      for (const Json& r : m.runs) {
+        if (r.contains("meta_sha256") && r["meta_sha256"].is_string()) {
+          recorded_meta_sha256[r.at("file").get<std::string>()] = r["meta_sha256"].get<std::string>();
+        }
+      }
+    }
+    // Runs of another recipe, or of another shard, would be left beside this run's as stale files.
+    std::set<std::string> planned;
+    for (const DatasetRun& run : plan.runs) {
+      planned.insert(run.file);
+      planned.insert(io::RunMetadataPath(run.file));
+    }
+    for (const std::string& name : names) {
+      if (name.rfind("run-", 0) == 0 && !planned.count(name)) {
+        core::ThrowInputError(Join(dir, name), "is not a run of this recipe: the folder was made with other "
+                                               "settings; expected a folder of this recipe (or a new --out)");
+      }
+    }
+    for (const DatasetRun& run : plan.runs) {
+      if (options.shard.Contains(run.index)) continue;
+      for (const std::string& name : {run.file, io::RunMetadataPath(run.file)}) {
+        if (IsFile(Join(dir, name))) {
+          core::ThrowInputError(Join(dir, name), "is run " + std::to_string(run.index) + ", which " +
+                                                     ShardWhat(options.shard) + " does not hold: the folder was made "
+                                                     "with other --shard settings; expected the same --shard (or a new --out)");
+        }
       }
     }
   } else if (fs::exists(dir)) {
@@ -429,14 +482,38 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
     io::RunMetadata meta;
     RowCounts counts;
     if (options.resume && IsFile(path) && IsFile(meta_path)) {
+      bool parsed = false;
       try {
         meta = io::ReadRunMetadata(meta_path);
-        if (MatchesPlan(run, meta)) {
+        parsed = true;
+      } catch (const core::InputError&) {
+        // damaged: generated again
+      }
+      // A run this plan's own manifest lists is of this recipe: a sidecar that does not match is damaged.
+      const auto recorded = recorded_meta_sha256.find(run.file);
+      if (parsed && recorded != recorded_meta_sha256.end() && core::DigestFile(meta_path).sha256 != recorded->second) {
+        parsed = false;
+        messages.Note("dataset: " + io::RunMetadataPath(run.file) + " is not the SHA-256 " + manifest_path +
+                      " records: generated again");
+      }
+      if (parsed && !MatchesPlan(run, meta)) {
+        core::ThrowInputError(meta_path, "describes another run (scene " + meta.scene + ", layout " + meta.layout +
+                                             ", trajectory " + meta.trajectory + ", seed " + std::to_string(meta.seed) +
+                                             ", uwbsim " + meta.uwbsim_version +
+                                             "): the folder was made with other settings; expected a folder of this "
+                                             "recipe (or a new --out)");
+      }
+      // Kept only when the file is exactly what its sidecar vouches for: a truncated or altered run (or one
+      // whose sidecar has no digest) is generated again.
+      if (parsed && io::DataMatchesRunMetadata(meta, path)) {
+        try {
           counts = CountRows(path);
           kept = true;
+        } catch (const core::InputError&) {
+          kept = false;
         }
-      } catch (const core::InputError&) {
-        kept = false;  // incomplete or another run's: generated again
+      } else if (parsed) {
+        messages.Note("dataset: " + run.file + " is not the size and SHA-256 its sidecar records: generated again");
       }
     }
     const auto t0 = std::chrono::steady_clock::now();
@@ -452,7 +529,7 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
       ++report.runs_kept;
     }
     report.rows += counts.rows;
-    entries.push_back(RunEntry(run, meta, counts, FileSize(path)));
+    entries.push_back(RunEntry(run, meta, counts, core::DigestFile(meta_path)));
     char line[512];
     std::snprintf(line, sizeof line, "dataset: [%d/%d] %s: %ld rows (%ld LOS, %ld NLOS), %s in %.1f s", done,
                   report.runs_in_shard, run.file.c_str(), counts.rows, counts.los, counts.nlos,
@@ -524,25 +601,41 @@ DatasetReport MergeDatasets(const MergeOptions& options, const Messages& message
     core::ThrowInputError("out", "folder '" + options.out + "' is not empty: expected a new or empty folder, or one of "
                                  "the partial folders");
   }
-  std::error_code ec;
-  fs::create_directories(options.out, ec);
-  if (!IsDirectory(options.out)) core::ThrowInputError("out", "cannot create folder '" + options.out + "'");
   DatasetReport report;
   report.runs_planned = first.runs_planned;
   std::vector<Json> entries;
+  // Every run is checked in its shard before anything is written: the run file and its sidecar must have
+  // the size and SHA-256 the partial manifest records (the sidecar vouching for the same run file).
   for (size_t i = 0; i < runs.size(); ++i) {
     const Json& r = runs[i].first;
     if (r.at("index").get<int>() != static_cast<int>(i)) {
       core::ThrowInputError(runs[i].second, "run " + std::to_string(i) + " is missing or given twice");
     }
-    const std::string file = r.at("file").get<std::string>();
-    const std::string meta = r.at("meta").get<std::string>();
-    const std::string from = Join(runs[i].second, file);
-    if (FileSize(from) != GetLong(r, "bytes") || !IsFile(Join(runs[i].second, meta))) {
-      core::ThrowInputError(from, "missing, or not the size its partial manifest records (" +
-                                      std::to_string(GetLong(r, "bytes")) + " bytes); run that shard again");
+    const std::string& manifest = PartialManifestOf(partials, runs[i].second);
+    const std::string from = Join(runs[i].second, r.at("file").get<std::string>());
+    const std::string meta = Join(runs[i].second, r.at("meta").get<std::string>());
+    if (!r.contains("sha256") || !r["sha256"].is_string() || !r.contains("meta_sha256") || !r["meta_sha256"].is_string()) {
+      core::ThrowInputError(manifest, "run " + std::to_string(i) + ": no sha256 and meta_sha256 (written by an "
+                                      "older uwbsim): run that shard again");
     }
-    for (const std::string& name : {file, meta}) {
+    const core::FileDigest recorded{static_cast<uint64_t>(GetLong(r, "bytes")), r["sha256"].get<std::string>()};
+    const auto damaged = [&](const std::string& path, const std::string& what) {
+      core::ThrowInputError(path, "is missing or not the " + what + " that " + manifest +
+                                      " records: the shard is damaged (run that shard again with --resume)");
+    };
+    if (!IsFile(from) || FileSize(from) != GetLong(r, "bytes") || core::DigestFile(from) != recorded) {
+      damaged(from, "size (" + std::to_string(recorded.bytes) + " bytes) and SHA-256");
+    }
+    if (!IsFile(meta) || core::DigestFile(meta).sha256 != r["meta_sha256"].get<std::string>()) {
+      damaged(meta, "SHA-256");
+    }
+  }
+  std::error_code ec;
+  fs::create_directories(options.out, ec);
+  if (!IsDirectory(options.out)) core::ThrowInputError("out", "cannot create folder '" + options.out + "'");
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Json& r = runs[i].first;
+    for (const std::string& name : {r.at("file").get<std::string>(), r.at("meta").get<std::string>()}) {
       const std::string src = Join(runs[i].second, name);
       const std::string dst = Join(options.out, name);
       if (!SameFile(src, dst)) core::CopyFileAtomically(src, dst);
@@ -554,6 +647,10 @@ DatasetReport MergeDatasets(const MergeOptions& options, const Messages& message
   report.runs_in_shard = report.runs_planned;
   report.manifest = Join(options.out, kManifestName);
   core::WriteFileAtomically(report.manifest, FormatManifest(first.fingerprint, first.runs_planned, ShardSpec{}, entries));
+  // The merged folder is whole now: an input's partial manifest left in it would describe a shard.
+  for (const auto& [m, dir] : partials) {
+    if (SameFile(dir, options.out)) std::remove(m.path.c_str());
+  }
   messages.Note("merge: " + std::to_string(partials.size()) + " partial output(s), " + std::to_string(entries.size()) +
                 " runs, " + std::to_string(report.rows) + " rows; wrote " + report.manifest);
   return report;

@@ -24,7 +24,8 @@
 //              "seed": 1,
 //              "parameters": {"duration_s": 120.0, "rate_hz": 50.0, "randomize": false,
 //                             "sets": [{"key": "nlos_bias_scale", "value": "1.137"}]},
-//              "bytes": 3039804, "rows": 29997,
+//              "bytes": 3039804, "sha256": "<64 hex: the run file's>", "meta_sha256": "<64 hex: the sidecar's>",
+//              "rows": 29997,
 //              "rows_by_class": {"los": 28937, "nlos": 1060},
 //              "rows_by_condition": {"los": 28937, "nlos_soft": 1060, "nlos_hard": 0}}, ...],
 //    "totals": {"runs": 27, "rows": ..., "bytes": ..., "rows_by_class": {...}, "rows_by_condition": {...}}}
@@ -100,7 +101,10 @@ struct DatasetReport {
 // file is written atomically, so a killed run leaves complete files only (and hidden temporaries, which
 // --resume removes). Throws core::InputError for a bad recipe (as ReadRecipe / PlanDataset, before
 // anything is written), invalid bag options with format mcap ("dataset options: mcap.<why>", likewise before
-// anything is written), a non-empty out without resume, or a folder holding another recipe's manifest.
+// anything is written), a non-empty out without resume, or (resume) a folder made with other settings: a
+// manifest of another recipe or shard, a run file of another shard or not of this recipe, or a sidecar
+// describing another run. With resume a run is kept only when its file has the size and SHA-256 its
+// sidecar records (and the sidecar the SHA-256 the folder's manifest records); the others are generated again.
 // One progress note per run.
 DatasetReport Dataset(const DatasetOptions& options, const Messages& messages = {});
 
@@ -111,8 +115,10 @@ struct MergeOptions {
 
 // Combines partial outputs into exactly what an unsharded run writes (the same files, the same
 // manifest.json bytes). Throws core::InputError naming the folder for a missing partial manifest, partials
-// of different recipes (fingerprints), counts or versions, a shard given twice or missing, a run file
-// missing or of another size than its partial manifest records, or a non-empty out that is not an input.
+// of different recipes (fingerprints), counts or versions, a shard given twice or missing, a run file or
+// sidecar missing or not of the size and SHA-256 its partial manifest records (naming the shard's file; every
+// run is checked before anything is written), or a non-empty out that is not an input. An input used as out
+// loses its partial manifest once the manifest is written.
 DatasetReport MergeDatasets(const MergeOptions& options, const Messages& messages = {});
 
 // Training inputs: every path that is a dataset folder (with manifest.json) or a manifest.json is replaced

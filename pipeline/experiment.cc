@@ -22,6 +22,7 @@
 #include "core/estimate_csv.h"
 #include "core/measurement_csv.h"
 #include "core/text.h"
+#include "io/run_metadata.h"
 #include "localization/error_statistics.h"
 #include "model/classifier.h"
 #include "model/features.h"
@@ -299,12 +300,13 @@ class Runner {
   Runner(const Plan& plan, const std::string& out, bool resume, const Messages& messages)
       : plan_(plan), out_(out), resume_(resume), messages_(messages) {}
 
-  std::string Run(const Job& job) {
+  // Runs `job`; every file it writes or uses goes into `files`, which its record vouches for.
+  std::string Run(const Job& job, JobFiles& files) {
     switch (job.kind) {
-      case JobKind::kBaseline: return Baseline(job).dump();
-      case JobKind::kModel: return ModelJob(job).dump();
-      case JobKind::kSweep: return SweepJob(job).dump();
-      case JobKind::kVideo: return VideoJob(job).dump();
+      case JobKind::kBaseline: return Baseline(job, files).dump();
+      case JobKind::kModel: return ModelJob(job, files).dump();
+      case JobKind::kSweep: return SweepJob(job, files).dump();
+      case JobKind::kVideo: return VideoJob(job, files).dump();
     }
     return "{}";
   }
@@ -317,16 +319,16 @@ class Runner {
  private:
   std::string Path(const std::string& rel) const { return (fs::path(out_) / rel).string(); }
 
-  // Whether `path` may be reused: made earlier in this process, or complete from a killed run (--resume;
-  // files are renamed into place only when complete, and a run's sidecar is written after its data).
-  bool Reusable(const std::string& path, bool needs_sidecar) {
+  // Whether `path` may be reused: made earlier in this process, or (--resume) vouched for by a job record
+  // of this plan and still of the size and SHA-256 recorded, with its sidecar when it needs one. A file no
+  // record vouches for (its job was killed), or a damaged one, is made again.
+  bool Reusable(const std::string& path, bool needs_sidecar, const JobFiles& files) {
     {
       std::lock_guard<std::mutex> lock(mu_);
       if (made_.count(path)) return true;
     }
     if (!resume_) return false;
-    std::error_code ec;
-    return fs::is_regular_file(path, ec) && (!needs_sidecar || fs::is_regular_file(path + ".meta.json", ec));
+    return files.Verified(path) && (!needs_sidecar || files.Verified(io::RunMetadataPath(path)));
   }
 
   // The lock of one file that jobs running at once may both need (a training run, a test run, a model):
@@ -341,9 +343,12 @@ class Runner {
   }
 
   void EnsureRun(const std::string& path, const std::string& scene, const std::string& layout,
-                 const std::string& trajectory, double duration_s, uint64_t seed, DataFormat format) {
+                 const std::string& trajectory, double duration_s, uint64_t seed, DataFormat format,
+                 JobFiles& files) {
+    files.Add(path);
+    files.Add(io::RunMetadataPath(path));
     std::lock_guard<std::mutex> file_lock(FileLock(path));
-    if (Reusable(path, true)) return;
+    if (Reusable(path, true, files)) return;
     fs::create_directories(fs::path(path).parent_path());
     GenerateOptions g;
     g.scene = SceneSource(plan_, scene);
@@ -359,25 +364,27 @@ class Runner {
     MarkMade(path);
   }
 
-  std::pair<std::string, std::string> EnsureTrainingData(const std::string& training) {
+  std::pair<std::string, std::string> EnsureTrainingData(const std::string& training, JobFiles& files) {
     const io::ExperimentTraining& t = *plan_.config.Training(training);
     const std::string los = Path("data/" + training + "-los.csv");
     const std::string nlos = Path("data/" + training + "-nlos.csv");
-    EnsureRun(los, t.scene, t.layout, t.los_trajectory, plan_.profile.train_duration_s, plan_.seed, DataFormat::kCsv);
-    EnsureRun(nlos, t.scene, t.layout, t.nlos_trajectory, plan_.profile.train_duration_s, plan_.seed, DataFormat::kCsv);
+    EnsureRun(los, t.scene, t.layout, t.los_trajectory, plan_.profile.train_duration_s, plan_.seed, DataFormat::kCsv,
+              files);
+    EnsureRun(nlos, t.scene, t.layout, t.nlos_trajectory, plan_.profile.train_duration_s, plan_.seed, DataFormat::kCsv,
+              files);
     return {los, nlos};
   }
 
-  std::string EnsureTestRun(const std::string& test) {
+  std::string EnsureTestRun(const std::string& test, JobFiles& files) {
     const io::ExperimentTest& t = *plan_.config.Test(test);
     const std::string path = TestRunPath(test);
     EnsureRun(path, t.scene, t.layout, t.trajectory, plan_.profile.test_duration_s, plan_.seed + 1,
-              plan_.runs_format);
+              plan_.runs_format, files);
     return path;
   }
 
-  TrainJobOptions TrainOptionsFor(const std::string& training, const std::string& feature_set) {
-    const auto [los, nlos] = EnsureTrainingData(training);
+  TrainJobOptions TrainOptionsFor(const std::string& training, const std::string& feature_set, JobFiles& files) {
+    const auto [los, nlos] = EnsureTrainingData(training, files);
     TrainJobOptions t;
     t.data = {los, nlos};
     t.file_labels = {1, 0};
@@ -392,12 +399,14 @@ class Runner {
 
   // Trains the model unless it is reusable; returns its path and its validation accuracy as the model file
   // stores it (so a kept model reports the same figure as a new one).
-  std::string EnsureModel(const std::string& training, const std::string& feature_set, double* val_accuracy) {
+  std::string EnsureModel(const std::string& training, const std::string& feature_set, double* val_accuracy,
+                          JobFiles& files) {
     const std::string path = Path("models/" + ModelName(training, feature_set) + ".uwbmodel");
+    files.Add(path);
     std::lock_guard<std::mutex> file_lock(FileLock(path));
-    if (!Reusable(path, false)) {
+    if (!Reusable(path, false, files)) {
       fs::create_directories(fs::path(path).parent_path());
-      TrainJobOptions t = TrainOptionsFor(training, feature_set);
+      TrainJobOptions t = TrainOptionsFor(training, feature_set, files);
       t.out = path;
       messages_.Note("  train " + ModelName(training, feature_set) + " (" + plan_.profile.hidden + ", " +
                      std::to_string(plan_.profile.epochs) + " epochs)");
@@ -412,8 +421,9 @@ class Runner {
 
   // Localizes a test run with `methods` (and the model, for the weighted ones) into `results`.
   Json Localize(const std::string& run, const std::string& model_path, const std::vector<Method>& methods,
-                const std::string& results) {
+                const std::string& results, JobFiles& files) {
     fs::create_directories(fs::path(results).parent_path());
+    files.Add(results);
     LocalizeJobOptions l;
     l.data = run;
     l.model = model_path;
@@ -439,12 +449,12 @@ class Runner {
     return methods_json;
   }
 
-  Json Baseline(const Job& job) {
-    const std::string run = EnsureTestRun(job.test);
+  Json Baseline(const Job& job, JobFiles& files) {
+    const std::string run = EnsureTestRun(job.test, files);
     return {{"test", job.test},
             {"results", "results/" + job.test + "--baseline.csv"},
             {"methods", Localize(run, "", {Method::kNwls, Method::kRobust, Method::kOracle},
-                                 ResultsPath(job.test, "baseline"))}};
+                                 ResultsPath(job.test, "baseline"), files)}};
   }
 
   // How often the recording-level labels disagree with the rows' geometric labels.
@@ -493,17 +503,17 @@ class Runner {
             {"confusion", {{"los_as_los", m.tp}, {"nlos_as_los", m.fp}, {"nlos_as_nlos", m.tn}, {"los_as_nlos", m.fn}}}};
   }
 
-  Json ModelJob(const Job& job) {
+  Json ModelJob(const Job& job, JobFiles& files) {
     double val_accuracy = core::kNaN;
-    const std::string model_path = EnsureModel(job.training, job.feature_set, &val_accuracy);
-    const auto [los, nlos] = EnsureTrainingData(job.training);
+    const std::string model_path = EnsureModel(job.training, job.feature_set, &val_accuracy, files);
+    const auto [los, nlos] = EnsureTrainingData(job.training, files);
     Json tests = Json::object();
     for (const std::string& test : job.tests) {
-      const std::string run = EnsureTestRun(test);
+      const std::string run = EnsureTestRun(test, files);
       const std::string what = ModelName(job.training, job.feature_set);
       messages_.Note("  localize " + test + " with " + what);
       tests[test] = {{"results", "results/" + test + "--" + what + ".csv"},
-                     {"methods", Localize(run, model_path, {Method::kWlsPaper, Method::kWls}, ResultsPath(test, what))},
+                     {"methods", Localize(run, model_path, {Method::kWlsPaper, Method::kWls}, ResultsPath(test, what), files)},
                      {"classifier", ClassifierMetrics(model_path, run)}};
     }
     return {{"training", job.training},
@@ -514,8 +524,8 @@ class Runner {
             {"tests", tests}};
   }
 
-  Json SweepJob(const Job& job) {
-    TrainJobOptions t = TrainOptionsFor(job.training, job.feature_set);
+  Json SweepJob(const Job& job, JobFiles& files) {
+    TrainJobOptions t = TrainOptionsFor(job.training, job.feature_set, files);
     SweepJobOptions s;
     s.data = t.data;
     s.file_labels = t.file_labels;
@@ -535,11 +545,11 @@ class Runner {
             {"accuracy", row.accuracy}, {"precision", NumberOrNull(row.precision)}};
   }
 
-  Json VideoJob(const Job& job) {
-    const std::string run = EnsureTestRun(job.test);
-    const std::string model_path = EnsureModel(job.training, job.feature_set, nullptr);
+  Json VideoJob(const Job& job, JobFiles& files) {
+    const std::string run = EnsureTestRun(job.test, files);
+    const std::string model_path = EnsureModel(job.training, job.feature_set, nullptr, files);
     const std::string results = ResultsPath(job.test, "video");
-    Localize(run, model_path, {Method::kNwls, Method::kWls}, results);
+    Localize(run, model_path, {Method::kNwls, Method::kWls}, results, files);
     // The run with the model's P(LOS) per range, so the video shows what the classifier said.
     ClassifyOptions c;
     c.model = model_path;
@@ -547,6 +557,8 @@ class Runner {
     c.out = Path("video/" + job.test + "-p_los.csv");
     fs::create_directories(fs::path(c.out).parent_path());
     Classify(c, Messages{});
+    files.Add(c.out);
+    if (fs::exists(io::RunMetadataPath(c.out))) files.Add(io::RunMetadataPath(c.out));
     const io::ExperimentTest& t = *plan_.config.Test(job.test);
     RenderJobOptions r;
     r.scene = SceneSource(plan_, t.scene);
@@ -557,6 +569,7 @@ class Runner {
     fs::create_directories(fs::path(r.playback.out_path).parent_path());
     messages_.Note("  render " + fs::path(r.playback.out_path).filename().string());
     const renders::PlaybackSummary summary = Render(r, Messages{});
+    files.Add(r.playback.out_path);
     return {{"test", job.test}, {"video", "video/" + job.test + ".mp4"}, {"frames", summary.n_frames}};
   }
 
@@ -961,7 +974,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& options, const Messages&
   jobs_options.resume = options.resume;
   jobs_options.parallel = plan.parallel;
   const JobsRun run = RunJobs(
-      plan.jobs_plan, jobs_options, [&](size_t i, const std::string&) { return runner.Run(plan.jobs[i]); },
+      plan.jobs_plan, jobs_options, [&](size_t i, const std::string&, JobFiles& files) { return runner.Run(plan.jobs[i], files); },
       serialized);
   ExperimentReport report;
   report.jobs_planned = static_cast<int>(plan.jobs.size());

@@ -16,6 +16,7 @@
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "core/measurement_table.h"
+#include "core/sha256.h"
 #include "core/text.h"
 #include "io/linktrack_log.h"
 #include "io/ros2_bag.h"
@@ -520,6 +521,7 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   sink->Commit(messages);
   if (in_memory) *table = builder->Finish();
   if (meta_file) {  // none beside a device or pipe (/dev/null, a FIFO)
+    meta.data = core::DigestFile(options.out);  // the sidecar vouches for these bytes (resume, merge)
     meta_file->Write(io::FormatRunMetadata(meta));
     meta_file->Commit();
   }

@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -19,6 +20,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/sha256.h"
 
 namespace uwb::pipeline {
 
@@ -44,22 +46,133 @@ std::string PartialName(const ShardSpec& shard) {
   return "partial-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json";
 }
 
-// The result of a complete job file with `fingerprint`, or empty when absent, partial or of another plan.
-std::string ReadJobResult(const std::string& path, const std::string& fingerprint, const std::string& id) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return "";
-  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, /*allow_exceptions=*/false);
-  if (!j.is_object() || j.value("format", "") != kJobFormat || j.value("fingerprint", "") != fingerprint ||
-      j.value("job", "") != id || !j.contains("result") || !j["result"].is_object()) {
-    return "";
+// A job record as read back: its result and the files it vouches for.
+struct JobRecord {
+  std::string result;  // JSON text of the result object
+  std::map<std::string, core::FileDigest> files;  // relative path -> size and SHA-256
+};
+
+// A file path a record may list: relative, inside the folder, no "." / ".." parts.
+bool IsInsidePath(const std::string& rel) {
+  const fs::path p(rel);
+  if (rel.empty() || p.is_absolute()) return false;
+  for (const fs::path& part : p) {
+    if (part == "." || part == ".." || part.empty()) return false;
   }
-  return j["result"].dump();
+  return true;
 }
 
-bool SameBytes(const fs::path& a, const fs::path& b) {
+// The job file at `path` when it is a complete record of job `id` with `fingerprint` (files well formed),
+// else nothing: absent, damaged or of another plan.
+std::optional<JobRecord> ReadJobRecord(const std::string& path, const std::string& fingerprint, const std::string& id) {
   std::error_code ec;
-  if (fs::file_size(a, ec) != fs::file_size(b, ec)) return false;
-  return core::ReadWholeFile(a.string()) == core::ReadWholeFile(b.string());
+  if (!fs::is_regular_file(path, ec)) return std::nullopt;
+  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || j.value("format", "") != kJobFormat || j.value("fingerprint", "") != fingerprint ||
+      j.value("job", "") != id || !j.contains("result") || !j["result"].is_object() || !j.contains("files") ||
+      !j["files"].is_array()) {
+    return std::nullopt;
+  }
+  JobRecord record;
+  record.result = j["result"].dump();
+  for (const Json& f : j["files"]) {
+    if (!f.is_object() || !f.contains("path") || !f["path"].is_string() || !f.contains("bytes") ||
+        !f["bytes"].is_number_unsigned() || !f.contains("sha256") || !f["sha256"].is_string() ||
+        !IsInsidePath(f["path"].get<std::string>()) || !core::IsSha256Hex(f["sha256"].get<std::string>())) {
+      return std::nullopt;
+    }
+    record.files[f["path"].get<std::string>()] = {f["bytes"].get<uint64_t>(), f["sha256"].get<std::string>()};
+  }
+  return record;
+}
+
+// True when `path` is a regular file of exactly `digest`'s size and SHA-256 (the size is checked first).
+bool Intact(const std::string& path, const core::FileDigest& digest) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) != digest.bytes) return false;
+  try {
+    return core::DigestFile(path) == digest;
+  } catch (const core::InputError&) {
+    return false;
+  }
+}
+
+// The first file of `record` under `dir` that is missing or not the size and SHA-256 recorded, or empty.
+std::string FirstDamagedFile(const std::string& dir, const JobRecord& record) {
+  for (const auto& [rel, digest] : record.files) {
+    const std::string path = (fs::path(dir) / rel).string();
+    if (!Intact(path, digest)) return path;
+  }
+  return "";
+}
+
+// The partial manifests (partial-*.json) directly in `dir`, by name.
+std::vector<std::string> PartialNamesIn(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("partial-", 0) == 0 && e.path().extension() == ".json") names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// --resume: refuses a folder made with other settings (InputError naming the file), and returns the kept
+// jobs' records by job index and the files found intact (relative paths).
+std::map<size_t, JobRecord> CheckResumedFolder(const JobsPlan& plan, const JobsOptions& options,
+                                               std::set<std::string>* verified, const Messages& messages) {
+  const std::string own_partial = options.shard.whole() ? "" : PartialName(options.shard);
+  for (const std::string& name : PartialNamesIn(options.out)) {
+    if (name == own_partial) continue;
+    core::ThrowInputError((fs::path(options.out) / name).string(),
+                          "was written by a run of other --shard settings (this run is " +
+                              (options.shard.whole() ? std::string("the whole plan") : "shard " + options.shard.ToString()) +
+                              "): expected a folder of the same settings (or a new --out)");
+  }
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < plan.job_ids.size(); ++i) index[plan.job_ids[i]] = i;
+  std::vector<std::string> records;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(fs::path(options.out) / "jobs", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name[0] != '.' && e.path().extension() == ".json" && e.is_regular_file(ec)) records.push_back(e.path().string());
+  }
+  std::sort(records.begin(), records.end());
+  std::map<size_t, JobRecord> kept;
+  for (const std::string& path : records) {
+    const Json j = Json::parse(core::ReadWholeFile(path), nullptr, /*allow_exceptions=*/false);
+    if (!j.is_object() || j.value("format", "") != kJobFormat) continue;  // damaged: its job runs again
+    const std::string kind = j.value("kind", ""), fingerprint = j.value("fingerprint", ""), id = j.value("job", "");
+    if (kind != plan.kind || fingerprint != plan.fingerprint) {
+      core::ThrowInputError(path, "was written with other settings (" + kind + " fingerprint " + fingerprint + "; this " +
+                                      plan.kind + " run's is " + plan.fingerprint +
+                                      "): expected a folder of the same settings and uwbsim version (or a new --out)");
+    }
+    const auto it = index.find(id);
+    if (it == index.end() || fs::path(path).filename() != id + ".json") continue;  // not a record of this plan's
+    if (!options.shard.Contains(it->second)) {
+      core::ThrowInputError(path, "is job " + id + ", which shard " + options.shard.ToString() +
+                                      " does not hold: the folder was made with other --shard settings; expected "
+                                      "the same --shard (or a new --out)");
+    }
+    std::optional<JobRecord> record = ReadJobRecord(path, plan.fingerprint, id);
+    if (!record) continue;
+    const std::string damaged = FirstDamagedFile(options.out, *record);
+    if (!damaged.empty()) {
+      messages.Note(plan.kind + ": job " + id + ": " + damaged +
+                    " is missing or not the size and SHA-256 its record holds: the job runs again");
+      // The job's other files may still be intact and shared with kept jobs; only those checked count.
+      for (const auto& [rel, digest] : record->files) {
+        const std::string file = (fs::path(options.out) / rel).string();
+        if (file != damaged && Intact(file, digest)) verified->insert(rel);
+      }
+      continue;
+    }
+    for (const auto& [rel, digest] : record->files) verified->insert(rel);
+    kept[it->second] = std::move(*record);
+  }
+  return kept;
 }
 
 }  // namespace
@@ -69,6 +182,20 @@ void JobsPlan::Fingerprint() {
   for (const std::string& id : job_ids) canonical += id + "\n";
   fingerprint = core::Hex64(core::Fnv1a64(canonical));
 }
+
+std::string JobFiles::Relative(const std::string& path) const {
+  return fs::path(path).lexically_normal().lexically_relative(fs::path(out_dir_).lexically_normal()).generic_string();
+}
+
+void JobFiles::Add(const std::string& path) {
+  const std::string rel = Relative(path);
+  UWB_CHECK_MSG(IsInsidePath(rel), "a job vouches for a file outside its output folder");
+  added_.insert(rel);
+}
+
+bool JobFiles::Verified(const std::string& path) const { return verified_->count(Relative(path)) > 0; }
+
+std::vector<std::string> JobFiles::Added() const { return {added_.begin(), added_.end()}; }
 
 std::string JobResultPath(const std::string& out_dir, const std::string& id) {
   return (fs::path(out_dir) / "jobs" / (id + ".json")).string();
@@ -87,6 +214,12 @@ bool JobsOptions::IsValid(std::string* why) const {
 }
 
 JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& run_job, const Messages& messages) {
+  return RunJobs(
+      plan, options, [&](size_t i, const std::string& out, JobFiles&) { return run_job(i, out); }, messages);
+}
+
+JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobWithFilesFn& run_job,
+                const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("jobs options", why);
   std::error_code ec;
@@ -96,6 +229,12 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
     const int removed = core::RemoveStaleTemporaries(options.out, /*recursive=*/true);
     if (removed > 0) messages.Note(plan.kind + ": removed " + std::to_string(removed) + " temporary file(s) a killed run left");
   }
+  std::set<std::string> verified;  // read-only once the jobs start
+  std::map<size_t, JobRecord> kept_records;
+  if (options.resume) kept_records = CheckResumedFolder(plan, options, &verified, messages);
+  // Digests of files jobs share (a training run): each is read once. A file is never rewritten after a
+  // job used it, so a digest stays true for the run.
+  std::map<std::string, core::FileDigest> digests;
   const auto t0 = std::chrono::steady_clock::now();
   JobsRun run;
   run.results.resize(plan.job_ids.size());
@@ -127,9 +266,9 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
       char line[512];
       try {
         if (options.resume) {
-          std::string kept_result = ReadJobResult(path, plan.fingerprint, id);
-          if (!kept_result.empty()) {
-            run.results[i] = std::move(kept_result);
+          const auto record = kept_records.find(i);
+          if (record != kept_records.end()) {
+            run.results[i] = record->second.result;
             ++kept;
             std::snprintf(line, sizeof line, "%s: job %zu/%zu %s: complete, kept (%.1f s elapsed)", plan.kind.c_str(),
                           n + 1, mine.size(), id.c_str(), elapsed());
@@ -141,11 +280,26 @@ JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& r
                       id.c_str(), elapsed());
         note(line);
         const auto job_t0 = std::chrono::steady_clock::now();
-        const std::string result = run_job(i, options.out);
+        JobFiles job_files(options.out, &verified);
+        const std::string result = run_job(i, options.out, job_files);
         run.seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - job_t0).count();
         Json parsed = Json::parse(result);
+        Json files = Json::array();
+        for (const std::string& rel : job_files.Added()) {
+          std::optional<core::FileDigest> digest;
+          {
+            std::lock_guard<std::mutex> lock(mu);
+            if (const auto it = digests.find(rel); it != digests.end()) digest = it->second;
+          }
+          if (!digest) {
+            digest = core::DigestFile((fs::path(options.out) / rel).string());
+            std::lock_guard<std::mutex> lock(mu);
+            digests.emplace(rel, *digest);
+          }
+          files.push_back({{"path", rel}, {"bytes", digest->bytes}, {"sha256", digest->sha256}});
+        }
         Json j = {{"format", kJobFormat}, {"kind", plan.kind}, {"fingerprint", plan.fingerprint}, {"job", id},
-                  {"result", parsed}};
+                  {"files", files}, {"result", parsed}};
         core::WriteFileAtomically(path, j.dump(2) + "\n");
         run.results[i] = parsed.dump();
         ++run_now;
@@ -279,49 +433,68 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
     const auto it = job_seconds.find(merged.job_ids[i]);
     if (it != job_seconds.end()) merged.seconds[i] = it->second;
   }
+  // Every job's record and every file it lists are checked in its shard before anything is written, so a
+  // damaged shard is named (not its copy) and leaves no merged folder behind.
+  struct Copy {
+    std::string from;  // the shard's file
+    core::FileDigest digest;
+  };
+  std::map<std::string, Copy> copies;  // relative path -> where it comes from
+  std::error_code ec;
   for (size_t i = 0; i < merged.job_ids.size(); ++i) {
     const std::string& id = merged.job_ids[i];
     const auto it = job_dir.find(id);
     if (it == job_dir.end()) core::ThrowInputError("inputs", "no partial holds job " + id);
-    merged.results[i] = ReadJobResult(JobResultPath(it->second, id), merged.fingerprint, id);
-    if (merged.results[i].empty()) {
-      core::ThrowInputError(JobResultPath(it->second, id), "missing or incomplete job result (rerun that shard with --resume)");
+    const std::string record_path = JobResultPath(it->second, id);
+    const std::optional<JobRecord> record = ReadJobRecord(record_path, merged.fingerprint, id);
+    if (!record) {
+      core::ThrowInputError(record_path, "missing or incomplete job result (rerun that shard with --resume)");
+    }
+    const std::string damaged = FirstDamagedFile(it->second, *record);
+    if (!damaged.empty()) {
+      core::ThrowInputError(damaged, "is missing or not the size and SHA-256 that " + record_path +
+                                         " records: the shard is damaged (rerun that shard with --resume)");
+    }
+    merged.results[i] = record->result;
+    std::vector<std::pair<std::string, Copy>> files;
+    for (const auto& [rel, digest] : record->files) files.push_back({rel, {(fs::path(it->second) / rel).string(), digest}});
+    files.push_back({fs::path("jobs").append(id + ".json").generic_string(), {record_path, core::DigestFile(record_path)}});
+    for (auto& [rel, copy] : files) {
+      const auto [at, inserted] = copies.emplace(rel, copy);
+      if (!inserted && at->second.digest != copy.digest) {
+        core::ThrowInputError(copy.from, "differs from " + at->second.from +
+                                             ": the shards did not run the same configuration deterministically");
+      }
     }
   }
-  // Copy every file (job results included) but the partial manifests and temporaries.
-  std::error_code ec;
+  // A file already in `out` (an input, or one a shard shares with it) must be the same bytes.
+  for (const auto& [rel, copy] : copies) {
+    const fs::path to = fs::path(out) / rel;
+    if (fs::exists(to, ec) && !fs::equivalent(copy.from, to, ec) && core::DigestFile(to.string()) != copy.digest) {
+      core::ThrowInputError(copy.from, "differs from " + to.string() +
+                                           ", which another partial wrote: the shards did not run the same "
+                                           "configuration deterministically");
+    }
+  }
   fs::create_directories(out, ec);
   if (ec) core::ThrowInputError(out, "cannot create the output folder (" + ec.message() + ")");
   long copied = 0;
-  for (const std::string& dir : dirs) {
-    if (fs::equivalent(dir, out, ec)) continue;
-    for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
-      if (!e.is_regular_file()) continue;
-      const std::string name = e.path().filename().string();
-      if (name[0] == '.' || (e.path().parent_path() == fs::path(dir) && name.rfind("partial-", 0) == 0)) continue;
-      const fs::path rel = fs::relative(e.path(), dir);
-      const fs::path to = fs::path(out) / rel;
-      if (fs::exists(to, ec)) {
-        if (!SameBytes(e.path(), to)) {
-          core::ThrowInputError(e.path().string(), "differs from " + to.string() +
-                                                       ", which another partial wrote: the shards did not run the same "
-                                                       "configuration deterministically");
-        }
-        continue;
-      }
-      fs::create_directories(to.parent_path(), ec);  // AtomicFile names the folder when it is missing
-      core::CopyFileAtomically(e.path().string(), to.string());
-      ++copied;
-    }
-  }
-  // The merged folder is whole now: a partial manifest left in it (when out is an input) would make it look
-  // like a shard.
-  for (const std::string& dir : dirs) {
-    if (fs::equivalent(dir, out, ec)) fs::remove(FindPartial(dir), ec);
+  for (const auto& [rel, copy] : copies) {
+    const fs::path to = fs::path(out) / rel;
+    if (fs::exists(to, ec)) continue;  // the same bytes (checked above)
+    fs::create_directories(to.parent_path(), ec);  // AtomicFile names the folder when it is missing
+    core::CopyFileAtomically(copy.from, to.string());
+    ++copied;
   }
   messages.Note("merge: " + std::to_string(dirs.size()) + " partial(s), " + std::to_string(merged.job_ids.size()) +
                 " job(s), " + std::to_string(copied) + " file(s) copied");
   return merged;
+}
+
+void RemoveJobsPartial(const std::string& dir) {
+  std::error_code ec;
+  const std::string path = FindPartial(dir);
+  if (!path.empty()) fs::remove(path, ec);
 }
 
 }  // namespace uwb::pipeline

@@ -174,7 +174,8 @@ Plan MakePlan(const LayoutCheckOptions& options) {
 
 // ---- one job: one seed -----------------------------------------------------------------------------
 
-Json RunSeed(const LayoutCheckOptions& options, const Plan& plan, uint64_t seed, const std::string& out) {
+Json RunSeed(const LayoutCheckOptions& options, const Plan& plan, uint64_t seed, const std::string& out,
+             JobFiles& files) {
   const std::string run = (fs::path(out) / RunRel(seed)).string();
   const std::string results = (fs::path(out) / ResultsRel(seed)).string();
   fs::create_directories(fs::path(run).parent_path());
@@ -196,6 +197,9 @@ Json RunSeed(const LayoutCheckOptions& options, const Plan& plan, uint64_t seed,
   l.localize.solver.dims = kDims;
   l.out = results;
   LocalizeAndEvaluate(l, Messages{});
+  files.Add(run);
+  files.Add(generated.metadata_path);
+  files.Add(results);
   // No wall time in the result: job files must be the same bytes whichever host or shard ran them.
   return {{"seed", seed}, {"ticks", TickCount(generated.metadata)}, {"results", ResultsRel(seed)}};
 }
@@ -643,7 +647,10 @@ LayoutCheckReport RunLayoutCheck(const LayoutCheckOptions& options, const Messag
   jobs_options.resume = options.resume;
   const JobsRun run = RunJobs(
       plan.jobs_plan, jobs_options,
-      [&](size_t i, const std::string& out) { return RunSeed(options, plan, plan.seeds[i], out).dump(); }, messages);
+      [&](size_t i, const std::string& out, JobFiles& files) {
+        return RunSeed(options, plan, plan.seeds[i], out, files).dump();
+      },
+      messages);
   LayoutCheckReport report;
   if (options.shard.whole()) {
     report = WriteSummary(BuildSummary(plan.config, run.results, options.out), options.out, options.json, options.junit);

@@ -10,7 +10,9 @@
 namespace uwb::pipeline {
 
 // Merges the partial folders and returns what to print: one line ("wrote DIR/summary.json: ..."), after the
-// limit table for a layout-check.
+// limit table for a layout-check. Every shard's files are checked against the SHA-256 their records hold
+// before any is copied; a merge that fails removes every file and folder it wrote (`out` too when it
+// created it), so it can simply be run again.
 // Throws core::InputError as MergeDatasets / MergeJobs do, and for partials of a kind this build does not
 // know.
 std::string Merge(const MergeOptions& options, const Messages& messages = {});

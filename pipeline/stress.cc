@@ -192,7 +192,7 @@ void CheckVaried(const sim::Scene& scene, const StressVary& v) {
 // ---- one job -------------------------------------------------------------------------------------
 
 Json RunJob(const StressOptions& options, const Plan& plan, const Job& job, const std::string& out,
-            const Messages& messages) {
+            const Messages& messages, JobFiles& files) {
   const std::vector<double>& values = plan.points[job.point];
   GenerateOptions g;
   g.scene = options.scene;
@@ -234,6 +234,9 @@ Json RunJob(const StressOptions& options, const Plan& plan, const Job& job, cons
       std::error_code ec;
       fs::remove(g.out, ec);
       fs::remove(generated.metadata_path, ec);
+    } else {
+      files.Add(g.out);
+      files.Add(generated.metadata_path);
     }
     return {{"point", job.point}, {"seed", g.seed}, {"values", values_json}, {"ranges", 0}, {"methods", methods}};
   }
@@ -267,6 +270,10 @@ Json RunJob(const StressOptions& options, const Plan& plan, const Job& job, cons
     fs::remove(g.out, ec);
     fs::remove(generated.metadata_path, ec);
     fs::remove(l.out, ec);
+  } else {
+    files.Add(g.out);
+    files.Add(generated.metadata_path);
+    files.Add(l.out);
   }
   return {{"point", job.point}, {"seed", g.seed}, {"values", values_json}, {"ranges", generated.rows},
           {"methods", methods}};
@@ -669,7 +676,9 @@ StressReport RunStress(const StressOptions& options, const Messages& messages) {
   jobs_options.resume = options.resume;
   const JobsRun run = RunJobs(
       plan.jobs_plan, jobs_options,
-      [&](size_t i, const std::string& out) { return RunJob(options, plan, plan.jobs[i], out, messages).dump(); },
+      [&](size_t i, const std::string& out, JobFiles& files) {
+        return RunJob(options, plan, plan.jobs[i], out, messages, files).dump();
+      },
       messages);
   if (!options.keep_runs) {
     std::error_code ec;

@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/sha256.h"
 #include "core/text.h"
 #include "core/text_table.h"
 #include "pipeline/messages.h"
@@ -21,7 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'U', 'W', 'B', 'C', 'E', 'L', 'L', 'S'};
-constexpr uint32_t kVersion = 1;
+// 2: a SHA-256 of the payload after the header (version 1 had none, so 27 of 30 corrupted files were read).
+constexpr uint32_t kVersion = 2;
+constexpr size_t kDigestChars = 64;  // the payload's SHA-256, lowercase hex
 constexpr uint32_t kByteOrderMark = 0x01020304;
 
 // A file's bytes by their hash ("" for no file).
@@ -52,6 +55,19 @@ class Writer {
 class Reader {
  public:
   Reader(const std::string& path, std::string bytes) : path_(path), bytes_(std::move(bytes)) {}
+  // The next `n` bytes as they are.
+  std::string GetBytes(size_t n, const char* what) {
+    if (bytes_.size() - at_ < n) Fail(std::string("truncated in ") + what);
+    std::string s = bytes_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
+  // The SHA-256 of every byte from here to the end.
+  std::string RestDigest() const {
+    core::Sha256 sha;
+    sha.Update(std::string_view(bytes_).substr(at_));
+    return sha.HexDigest();
+  }
   template <typename T>
   T Get(const char* what) {
     if (bytes_.size() - at_ < sizeof(T)) Fail(std::string("truncated in ") + what);
@@ -127,10 +143,11 @@ std::string CellFingerprint(const CoverageOptions& s, const std::string& mounts_
 }
 
 void WriteCellSamples(const std::string& path, const CellSamplesFile& file) {
-  Writer w;
-  for (char c : kMagic) w.Put(c);
-  w.Put(kVersion);
-  w.Put(kByteOrderMark);
+  Writer header;
+  for (char c : kMagic) header.Put(c);
+  header.Put(kVersion);
+  header.Put(kByteOrderMark);
+  Writer w;  // the payload, after its digest
   w.PutText(file.fingerprint);
   w.Put<int32_t>(file.shard.index);
   w.Put<int32_t>(file.shard.count);
@@ -160,7 +177,9 @@ void WriteCellSamples(const std::string& path, const CellSamplesFile& file) {
       }
     }
   }
-  core::WriteFileAtomically(path, w.bytes());
+  core::Sha256 sha;
+  sha.Update(w.bytes());
+  core::WriteFileAtomically(path, header.bytes() + sha.HexDigest() + w.bytes());
 }
 
 CellSamplesFile ReadCellSamples(const std::string& path) {
@@ -171,9 +190,19 @@ CellSamplesFile ReadCellSamples(const std::string& path) {
     if (r.Get<char>("the header") != c) r.Fail("expected the header UWBCELLS (a file `layout-optimize --shard` wrote)");
   }
   if (const uint32_t v = r.Get<uint32_t>("the version"); v != kVersion) {
+    if (v == 1) {
+      r.Fail("version 1, written by an older uwbsim without a payload checksum; expected version " +
+             std::to_string(kVersion) + ": simulate the cells again (layout-optimize --shard K/N)");
+    }
     r.Fail("version " + std::to_string(v) + ", expected " + std::to_string(kVersion));
   }
   if (r.Get<uint32_t>("the byte order mark") != kByteOrderMark) r.Fail("written on a host of the other byte order");
+  // Nothing of the payload is trusted, nor anything allocated for it, before its checksum holds.
+  const std::string digest = r.GetBytes(kDigestChars, "the payload checksum");
+  if (const std::string actual = r.RestDigest(); actual != digest) {
+    r.Fail("the payload's SHA-256 is " + actual.substr(0, 16) + "..., the header records " +
+           digest.substr(0, 16) + "...: the file is damaged");
+  }
   CellSamplesFile f;
   f.fingerprint = r.GetText("the fingerprint");
   f.shard.index = r.Get<int32_t>("the shard");
@@ -213,6 +242,10 @@ CellSamplesFile ReadCellSamples(const std::string& path) {
         d.conditions[i] = static_cast<core::Condition>(condition);
       }
       const uint64_t ticks = r.Count("tag positions", 3 * sizeof(double));
+      // One tag position per tick: the tick count sizes the evaluation's per-tick tables.
+      if (ticks != static_cast<uint64_t>(d.ticks.count)) {
+        r.Fail(std::to_string(ticks) + " tag positions for a tick schedule of " + std::to_string(d.ticks.count) + " ticks");
+      }
       d.p_WT.resize(ticks);
       for (Eigen::Vector3d& p : d.p_WT) {
         for (int k = 0; k < 3; ++k) p[k] = r.Get<double>("a tag position");

@@ -3,7 +3,8 @@
 // every candidate mount) can run as shards on several hosts (`--shard K/N` writes one file) and be searched
 // once, or several times with other counts and objectives, from the files (`--cells a,b,...`).
 //
-// The file: "UWBCELLS" and a format version, the simulation's fingerprint (key=value lines: every input that
+// The file: "UWBCELLS", a format version (2) and a byte-order mark, then the SHA-256 of everything after it
+// (64 lowercase hex digits), then that payload: the simulation's fingerprint (key=value lines: every input that
 // changes the rows, each file by the hash of its bytes), the shard K/N, the number of cells of the whole
 // simulation, then each of this shard's cells: its index, and per draw its tick schedule, rows (time, anchor,
 // range, powers, range STD, anchor position, condition, P(LOS)) and true tag positions. Numbers are written in
@@ -30,8 +31,10 @@ std::string CellFingerprint(const CoverageOptions& sampling, const std::string& 
 
 void WriteCellSamples(const std::string& path, const CellSamplesFile& file);
 
-// Throws core::InputError naming the file for a file that is not a cells file, of another version or byte
-// order, or truncated or corrupt (a count beyond the bytes left).
+// Throws core::InputError naming the file for a file that is not a cells file, of another version (version 1,
+// which had no checksum, by name) or byte order, whose payload is not the SHA-256 its header records (any
+// corrupted byte), or inconsistent (a count beyond the bytes left, a tick count other than its tag positions).
+// Nothing is allocated for the payload before its checksum holds.
 CellSamplesFile ReadCellSamples(const std::string& path);
 
 // The cells of all `paths` (the shards of one simulation, in any order), in cell order. Throws

@@ -132,6 +132,96 @@ TEST_F(DatasetCli, AKilledRunLeavesCompleteFilesAndResumeFinishesIt) {
   EXPECT_EQ(Files(killed), Files(dir_ + "/whole")) << "no temporaries left, every file as an unkilled run writes it";
 }
 
+TEST_F(DatasetCli, ResumeGeneratesAgainRunsDamagedUnderTheirFinalNames) {
+  const std::string recipe = Recipe(kRecipe);
+  std::string out;
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/whole", &out), 0) << out;
+  const auto whole = Files(dir_ + "/whole");
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/ds", &out), 0) << out;
+  const std::string truncated = dir_ + "/ds/run-0000-office-default-train_los-s1.csv";
+  const std::string altered = dir_ + "/ds/run-0003-corridor-5-test-s4.csv";
+  const std::string text = ReadFile(truncated);
+  testing::WriteFile(truncated, text.substr(0, text.size() - 100));  // a whole row and more lost
+  testing::ChangeOneDigit(altered);
+  ASSERT_EQ(Run("dataset --recipe " + recipe + " --out " + dir_ + "/ds --resume", &out), 0) << out;
+  EXPECT_NE(out.find("run-0000-office-default-train_los-s1.csv is not the size and SHA-256 its sidecar records"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("run-0003-corridor-5-test-s4.csv is not the size and SHA-256 its sidecar records"),
+            std::string::npos) << out;
+  EXPECT_EQ(Files(dir_ + "/ds"), whole) << "the damaged runs generated again, the manifest as a whole run writes it";
+  // The manifest vouches for every run by its SHA-256 too.
+  EXPECT_NE(whole.at("manifest.json").find("\"sha256\": \""), std::string::npos);
+  EXPECT_NE(whole.at("manifest.json").find("\"meta_sha256\": \""), std::string::npos);
+  EXPECT_NE(whole.at("run-0000-office-default-train_los-s1.csv.meta.json").find("\"data_sha256\": \""),
+            std::string::npos);
+}
+
+TEST_F(DatasetCli, ResumeRefusesAFolderOfOtherShardsOrAnotherRecipe) {
+  const std::string recipe = Recipe(kRecipe);
+  std::string out;
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/ds", &out), 0) << out;
+  const auto before = Files(dir_ + "/ds");
+  // A complete folder resumed as one shard would get a partial manifest and keep the other shards' runs.
+  EXPECT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/ds --resume --shard 1/2", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/ds/manifest.json: was written by a run of the whole recipe, this one is of shard 1/2"),
+            std::string::npos) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << "one line: " << out;
+  // A killed run (no manifest yet) resumed as another shard: another shard's run is in the folder.
+  std::remove((dir_ + "/ds/manifest.json").c_str());
+  EXPECT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/ds --resume --shard 2/2", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/ds/run-0000-office-default-train_los-s1.csv: is run 0, which shard 2/2 does not hold"),
+            std::string::npos) << out;
+  // ... or with another recipe: its runs' sidecars describe other runs, or its file names are others.
+  const std::string other = dir_ + "/other.yaml";
+  std::string text = kRecipe;
+  testing::WriteFile(other, text.replace(text.find("duration_s: 3"), 13, "duration_s: 4"));
+  EXPECT_EQ(Run("dataset --quiet --recipe " + other + " --out " + dir_ + "/ds --resume", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/ds/run-0000-office-default-train_los-s1.csv.meta.json: describes another run"),
+            std::string::npos) << out;
+  text = kRecipe;
+  testing::WriteFile(other, text.replace(text.find("seeds: [1, 2]"), 13, "seeds: [5, 6]"));
+  EXPECT_EQ(Run("dataset --quiet --recipe " + other + " --out " + dir_ + "/ds --resume", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/ds/run-0000-office-default-train_los-s1.csv: is not a run of this recipe"),
+            std::string::npos) << out;
+  auto after = Files(dir_ + "/ds");
+  after["manifest.json"] = before.at("manifest.json");
+  EXPECT_EQ(after, before) << "nothing recomputed in place";
+}
+
+TEST_F(DatasetCli, MergeChecksContentsAndAFailedMergeLeavesNothing) {
+  const std::string recipe = Recipe(kRecipe);
+  std::string out;
+  for (int k = 1; k <= 2; ++k) {
+    ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/part" + std::to_string(k) + " --shard " +
+                      std::to_string(k) + "/2", &out), 0) << out;
+  }
+  const std::string parts = dir_ + "/part1 " + dir_ + "/part2";
+  const std::string run = dir_ + "/part2/run-0001-office-default-train_nlos-s1.csv";
+  const std::string good = ReadFile(run);
+  testing::ChangeOneDigit(run);  // same size: the old size check passed it
+  EXPECT_EQ(Run("merge " + parts + " --out " + dir_ + "/merged", &out), 2) << out;
+  EXPECT_NE(out.find(run + ": is missing or not the size (" + std::to_string(good.size()) + " bytes) and SHA-256 that " +
+                     dir_ + "/part2/partial-2-of-2.json records"), std::string::npos) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << "one line: " << out;
+  EXPECT_FALSE(testing::FileExists(dir_ + "/merged")) << "a failed merge leaves nothing";
+  const auto part1 = Files(dir_ + "/part1");
+  EXPECT_EQ(Run("merge " + parts + " --out " + dir_ + "/part1", &out), 2) << out;
+  EXPECT_EQ(Files(dir_ + "/part1"), part1) << "merged into an input: the input as it was";
+  // A damaged sidecar is found too.
+  testing::WriteFile(run, good);
+  std::string sidecar = ReadFile(run + ".meta.json");
+  ASSERT_NE(sidecar.find("\"tag_link\": \"uwb_tag\""), std::string::npos) << sidecar;
+  sidecar.replace(sidecar.find("\"uwb_tag\""), 9, "\"uwb_tah\"");  // a field resume's plan check does not cover
+  testing::WriteFile(run + ".meta.json", sidecar);
+  EXPECT_EQ(Run("merge " + parts + " --out " + dir_ + "/merged", &out), 2) << out;
+  EXPECT_NE(out.find(run + ".meta.json: is missing or not the SHA-256 that"), std::string::npos) << out;
+  // Repaired, the same merge runs (nothing of the failed one is in the way).
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/part2 --shard 2/2 --resume", &out), 0) << out;
+  ASSERT_EQ(Run("merge " + parts + " --out " + dir_ + "/part1", &out), 0) << out;
+  ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/whole", &out), 0) << out;
+  EXPECT_EQ(Files(dir_ + "/part1"), Files(dir_ + "/whole")) << "merged in place: exactly the whole run's files";
+}
+
 TEST_F(DatasetCli, TrainReadsADatasetFolderOrItsManifest) {
   const std::string recipe = Recipe("defaults: {duration_s: 4}\nruns:\n  - {scene: office, trajectories: [train_los, train_nlos]}\n");
   std::string out;

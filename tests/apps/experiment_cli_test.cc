@@ -137,5 +137,29 @@ TEST_F(ExperimentCli, AKilledRunLeavesCompleteFilesAndResumeFinishesIt) {
   }
 }
 
+TEST_F(ExperimentCli, ResumeRefusesOtherSettingsAndTrainsAgainADamagedModel) {
+  const std::string config = Config(kConfig);
+  const std::string dir = dir_ + "/exp";
+  std::string out;
+  ASSERT_EQ(Run("experiment" + Common(config) + " --out " + dir, &out), 0) << out;
+  const std::string summary = ReadFile(dir + "/summary.json");
+  // Another seed into the same folder would recompute every job in place.
+  EXPECT_EQ(Run("experiment" + Common(config) + " --out " + dir + " --resume --seed 5", &out), 2) << out;
+  EXPECT_NE(out.find(dir + "/jobs/baseline-t.json: was written with other settings (experiment fingerprint"),
+            std::string::npos) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << "one line: " << out;
+  EXPECT_EQ(ReadFile(dir + "/summary.json"), summary);
+  // A model with one byte changed (its CRC fails): the jobs using it run again and train it again.
+  const std::string model = dir + "/models/office-all.uwbmodel";
+  const std::string good = ReadFile(model);
+  std::string bad = good;
+  bad[bad.size() / 2] = static_cast<char>(bad[bad.size() / 2] ^ 0x10);
+  testing::WriteFile(model, bad);
+  ASSERT_EQ(Run("experiment --config " + config + " --profile tiny --out " + dir + " --resume 2>&1", &out), 0) << out;
+  EXPECT_NE(out.find(model + " is missing or not the size and SHA-256 its record holds"), std::string::npos) << out;
+  EXPECT_EQ(ReadFile(model), good);
+  EXPECT_EQ(ReadFile(dir + "/summary.json"), summary);
+}
+
 }  // namespace
 }  // namespace uwb

@@ -195,6 +195,53 @@ TEST_F(LayoutCheckCli, ThreeShardsThroughGnuParallelMergeToTheUnshardedSummary) 
   ASSERT_EQ(Junit(dir_ + "/merged/junit.xml", "--tests 2 --failures 0", &out), 0) << out;
 }
 
+TEST_F(LayoutCheckCli, ResumeRefusesOtherSettingsAndRunsAgainADamagedSeed) {
+  std::string out;
+  const std::string loud = "layout-check --scene office --anchors default --model " + *model_ +
+                           " --seeds 2 --duration 10 --max-mean-m 5 --out " + dir_ + "/lc";
+  const std::string check = loud + " --quiet";
+  ASSERT_EQ(Run(check, &out), 0) << out;
+  const std::string summary = ReadFile(dir_ + "/lc/summary.json");
+  const std::string results = dir_ + "/lc/results/seed-2.csv";
+  const std::string good = ReadFile(results);
+  // Other seeds into the same folder would recompute in place and leave seed-1 and seed-2 behind.
+  EXPECT_EQ(Run(check + " --resume --first-seed 7", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/lc/jobs/seed-1.json: was written with other settings (layout-check fingerprint"),
+            std::string::npos) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << "one line: " << out;
+  EXPECT_EQ(Run(check + " --resume --shard 1/2", &out), 2) << out;
+  EXPECT_NE(out.find(dir_ + "/lc/jobs/seed-2.json: is job seed-2, which shard 1/2 does not hold"), std::string::npos)
+      << out;
+  EXPECT_FALSE(testing::FileExists(dir_ + "/lc/partial-1-of-2.json"));
+  // A same-size change to a seed's results: that seed runs again, the other is kept.
+  testing::ChangeOneDigit(results);
+  ASSERT_EQ(Run(loud + " --resume", &out), 0) << out;
+  EXPECT_NE(out.find("seed-2: " + results + " is missing or not the size and SHA-256 its record holds"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("seed-1: complete, kept"), std::string::npos) << out;
+  EXPECT_EQ(ReadFile(results), good);
+  EXPECT_EQ(ReadFile(dir_ + "/lc/summary.json"), summary);
+}
+
+TEST_F(LayoutCheckCli, MergeRefusesADamagedShardAndLeavesNothing) {
+  std::string out;
+  for (int k = 1; k <= 2; ++k) {
+    ASSERT_EQ(Run(Check("--out " + dir_ + "/part" + std::to_string(k) + " --shard " + std::to_string(k) + "/2"), &out), 0)
+        << out;
+  }
+  const std::string parts = dir_ + "/part1 " + dir_ + "/part2";
+  const std::string run = dir_ + "/part2/runs/seed-2.csv";
+  const std::string good = ReadFile(run);
+  testing::ChangeOneDigit(run);
+  EXPECT_EQ(Run("merge " + parts + " --out " + dir_ + "/merged", &out), 2) << out;
+  EXPECT_NE(out.find(run + ": is missing or not the size and SHA-256 that " + dir_ + "/part2/jobs/seed-2.json records"),
+            std::string::npos) << out;
+  EXPECT_FALSE(testing::FileExists(dir_ + "/merged")) << "a failed merge leaves nothing";
+  testing::WriteFile(run, good);
+  ASSERT_EQ(Run("merge " + parts + " --out " + dir_ + "/merged", &out), 0) << out;
+  EXPECT_TRUE(testing::FileExists(dir_ + "/merged/summary.json"));
+}
+
 TEST_F(LayoutCheckCli, HelpShowsExamples) {
   std::string out;
   ASSERT_EQ(Run("layout-check --help", &out), 0);

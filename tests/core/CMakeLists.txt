@@ -8,6 +8,7 @@ uwb_add_test(NAME core_tests
     measurement_csv_test.cc
     measurement_table_test.cc
     range_std_test.cc
+    sha256_test.cc
     text_test.cc
     text_table_test.cc
   LIBS uwb::core)

@@ -30,6 +30,7 @@ RunMetadata Sample() {
   m.people = 2;
   m.anchor_position_error_m = 0.35;
   m.randomization = {{"fp_slope", 1.0123456789012345}, {"anchor_offset.3", -0.0215}};
+  m.data = core::FileDigest{81234, std::string(64, 'a')};
   return m;
 }
 
@@ -147,6 +148,9 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       {replace("\"anchor_position_error_m\": 0.35", "\"anchor_position_error_m\": -1"), "field 'anchor_position_error_m'"},
       {replace("\"value\": -0.0215", "\"value\": \"small\""), "randomization.draws[1]"},
       {replace("\"draws\": [", "\"draws\": 5, \"x\": ["), "field 'randomization.draws'"},
+      {replace("\"data_bytes\": 81234", "\"data_bytes\": -4"), "field 'data_bytes'"},
+      {replace("\"data_bytes\": 81234,", ""), "field 'data_bytes'"},
+      {replace(std::string(64, 'a'), std::string(63, 'a') + "A"), "field 'data_sha256': expected 64 lowercase hex digits"},
   };
   const std::string dir = testing::MakeTempDir();
   for (size_t i = 0; i < table.size(); ++i) {
@@ -161,6 +165,40 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       EXPECT_NE(what.find(table[i].second), std::string::npos) << "row " << i << ": " << what;
     }
   }
+}
+
+TEST(RunMetadata, RoundTripsTheDataDigest) {
+  const std::string path = testing::MakeTempDir() + "/run.csv.meta.json";
+  WriteRunMetadata(path, Sample());
+  const RunMetadata m = ReadRunMetadata(path);
+  ASSERT_TRUE(m.data.has_value());
+  EXPECT_EQ(m.data->bytes, 81234u);
+  EXPECT_EQ(m.data->sha256, std::string(64, 'a'));
+  RunMetadata none = Sample();
+  none.data.reset();
+  EXPECT_EQ(FormatRunMetadata(none).find("data_sha256"), std::string::npos);
+  EXPECT_FALSE(ParseRunMetadata(FormatRunMetadata(none), "none").data.has_value());
+}
+
+TEST(RunMetadata, TheDataMatchesOnlyAtItsExactSizeAndSha256) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string data = dir + "/a.csv";
+  testing::WriteFile(data, "t_s,range_m\n0.0,1.5\n");
+  // SetRunMetadataFor records the file as it is now, never the digest `meta` was read with.
+  SetRunMetadataFor(data, Sample());
+  const RunMetadata m = ReadRunMetadata(RunMetadataPath(data));
+  ASSERT_TRUE(m.data.has_value());
+  EXPECT_EQ(m.data->bytes, 20u);
+  EXPECT_TRUE(DataMatchesRunMetadata(m, data));
+  testing::WriteFile(data, "t_s,range_m\n0.0,1.6\n");  // same size, one byte changed
+  EXPECT_FALSE(DataMatchesRunMetadata(m, data));
+  testing::WriteFile(data, "t_s,range_m\n0.0,1.5");  // truncated
+  EXPECT_FALSE(DataMatchesRunMetadata(m, data));
+  EXPECT_FALSE(DataMatchesRunMetadata(m, dir + "/missing.csv"));
+  RunMetadata none = m;
+  none.data.reset();
+  testing::WriteFile(data, "t_s,range_m\n0.0,1.5\n");
+  EXPECT_FALSE(DataMatchesRunMetadata(none, data)) << "a sidecar without a digest vouches for nothing";
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 find_package(nlohmann_json REQUIRED)
 uwb_add_test(NAME pipeline_tests
   SOURCES
+    cell_samples_file_test.cc
     coverage_test.cc
     dataset_test.cc
     experiment_test.cc

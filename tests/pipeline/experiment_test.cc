@@ -212,12 +212,18 @@ TEST_F(ExperimentTest, McapTestRunsGiveTheCsvExperimentsTablesAndResults) {
   for (const char* file : {"results/t--baseline.csv", "results/t--office-all.csv", "results/t--office-no_std.csv"}) {
     ExpectNear(CsvFields(ReadFile(o.out + "/" + file)), CsvFields(ReadFile(dir_ + "/csv/" + file)), 1e-3, file);
   }
-  // The format is part of the plan's identity: resuming the CSV folder with bag runs keeps no job.
+  // The format is part of the plan's identity: resuming the CSV folder with bag runs is refused (it would
+  // recompute every job in place beside the CSV runs).
   ExperimentOptions other = Options("csv");
   other.runs_format = DataFormat::kMcap;
   other.resume = true;
-  EXPECT_EQ(RunExperiment(other).jobs_kept, 0);
-  EXPECT_TRUE(std::filesystem::is_regular_file(other.out + "/runs/t.mcap"));
+  try {
+    RunExperiment(other);
+    ADD_FAILURE() << "resumed a CSV folder with bag runs";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("was written with other settings"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(other.out + "/runs/t.mcap"));
 }
 
 TEST_F(ExperimentTest, RefusesUnknownProfilesScenesAndMixedPartials) {

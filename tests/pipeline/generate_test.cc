@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
+#include "core/sha256.h"
 #include "io/run_metadata.h"
 #include "sim/channel_model.h"
 #include "sim/scene.h"
@@ -42,6 +43,10 @@ TEST(Generate, WritesTheRunMetadataBesideTheCsv) {
   EXPECT_EQ(m.seed, 4u);
   EXPECT_DOUBLE_EQ(m.duration_s, 2.0);
   EXPECT_DOUBLE_EQ(m.rate_hz, 50.0);
+  // The sidecar vouches for the CSV's bytes (resume and merge check them).
+  ASSERT_TRUE(m.data.has_value());
+  EXPECT_EQ(*m.data, core::DigestFile(dir + "/run.csv"));
+  EXPECT_TRUE(io::DataMatchesRunMetadata(m, dir + "/run.csv"));
   // The generator's tick schedule: 2 s at 50 Hz is ticks 0 .. 99 at k / 50 s.
   ASSERT_TRUE(m.tick_count.has_value());
   EXPECT_EQ(*m.tick_count, 100);

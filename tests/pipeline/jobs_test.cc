@@ -18,6 +18,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/sha256.h"
 #include "tests/testing/testing.h"
 
 namespace uwb::pipeline {
@@ -127,14 +128,19 @@ int StatusOfMergeKilledMidCopy(const std::vector<std::string>& dirs, const std::
 TEST(MergeJobs, AKilledCopysTemporaryIsRemovedByTheNextRunAndAnotherHostsIsKept) {
   const std::string dir = testing::MakeTempDir();
   const JobsPlan plan = Plan(2);
+  const std::string big(1 << 20, 'x');
   for (int k = 1; k <= 2; ++k) {
     JobsOptions o;
     o.out = dir + "/part" + std::to_string(k);
     o.shard = {k, 2};
-    RunJobs(plan, o, [](size_t i, const std::string&) { return Square(i); });
+    RunJobs(plan, o, [&](size_t i, const std::string& out, JobFiles& files) {
+      if (i == 0) {  // job 0 (shard 1) writes big.bin and vouches for it
+        core::WriteFileAtomically(out + "/big.bin", big);
+        files.Add(out + "/big.bin");
+      }
+      return Square(i);
+    });
   }
-  const std::string big(1 << 20, 'x');
-  testing::WriteFile(dir + "/part1/big.bin", big);
   const std::string out = dir + "/merged";
   std::filesystem::create_directories(out);
   const std::string other_host = ".big.bin.tmp.otherhost.999999999.0";
@@ -158,6 +164,131 @@ TEST(MergeJobs, AKilledCopysTemporaryIsRemovedByTheNextRunAndAnotherHostsIsKept)
   EXPECT_FALSE(testing::FileExists(out + "/" + left[0]));
   EXPECT_TRUE(testing::FileExists(out + "/" + other_host));
   EXPECT_EQ(testing::ReadFile(out + "/big.bin"), big);
+}
+
+// Two jobs, each writing runs/<id>.csv (its index as text) and vouching for it.
+std::string WriteRun(size_t i, const std::string& out, JobFiles& files) {
+  const std::string path = out + "/runs/job" + std::to_string(i) + ".csv";
+  std::filesystem::create_directories(out + "/runs");
+  core::WriteFileAtomically(path, "t_s,value\n0," + std::to_string(i * 1000 + 1) + "\n");
+  files.Add(path);
+  return Square(i);
+}
+
+TEST(RunJobs, RecordsListTheirFilesWithSizeAndSha256) {
+  JobsOptions o;
+  o.out = testing::MakeTempDir();
+  RunJobs(Plan(2), o, WriteRun);
+  const std::string record = testing::ReadFile(JobResultPath(o.out, "job1"));
+  EXPECT_NE(record.find("\"path\": \"runs/job1.csv\""), std::string::npos) << record;
+  EXPECT_NE(record.find("\"bytes\": 17"), std::string::npos) << record;
+  EXPECT_NE(record.find("\"sha256\": \"" + core::DigestFile(o.out + "/runs/job1.csv").sha256 + "\""), std::string::npos);
+  EXPECT_EQ(core::DigestFile(o.out + "/runs/job1.csv").bytes, 17u);
+}
+
+TEST(RunJobs, ResumeRunsAgainAJobWhoseFileWasTruncatedOrAltered) {
+  const JobsPlan plan = Plan(3);
+  JobsOptions o;
+  o.out = testing::MakeTempDir();
+  RunJobs(plan, o, WriteRun);
+  const std::string run0 = o.out + "/runs/job0.csv", run2 = o.out + "/runs/job2.csv";
+  const std::string good0 = testing::ReadFile(run0), good2 = testing::ReadFile(run2);
+  testing::WriteFile(run0, good0.substr(0, good0.size() - 3));  // truncated under its final name
+  std::string same_size = good2;
+  same_size[same_size.size() - 2] = '9';  // one byte changed, same size
+  testing::WriteFile(run2, same_size);
+  o.resume = true;
+  std::vector<std::string> notes;
+  Messages messages;
+  messages.note = [&](const std::string& n) { notes.push_back(n); };
+  std::atomic<int> calls{0};
+  const JobsRun r = RunJobs(plan, o, [&](size_t i, const std::string& out, JobFiles& files) {
+    ++calls;
+    return WriteRun(i, out, files);
+  }, messages);
+  EXPECT_EQ(r.kept, 1);
+  EXPECT_EQ(r.run, 2);
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(testing::ReadFile(run0), good0);
+  EXPECT_EQ(testing::ReadFile(run2), good2);
+  int damaged = 0;
+  for (const std::string& n : notes) damaged += n.find("not the size and SHA-256 its record holds") != std::string::npos;
+  EXPECT_EQ(damaged, 2);
+}
+
+TEST(RunJobs, ResumeRefusesAFolderOfOtherSettingsOrShards) {
+  const std::string dir = testing::MakeTempDir();
+  JobsOptions o;
+  o.out = dir + "/whole";
+  RunJobs(Plan(4), o, WriteRun);
+  o.resume = true;
+  // Another configuration (a --seed, a --first-seed): another fingerprint.
+  JobsPlan other = Plan(4);
+  other.config_json = "{\"seed\": 5}";
+  other.Fingerprint();
+  const std::string before = testing::ReadFile(o.out + "/runs/job0.csv");
+  int calls = 0;
+  const auto counted = [&](size_t i, const std::string& out, JobFiles& files) {
+    ++calls;
+    return WriteRun(i, out, files);
+  };
+  std::string error = testing::WhatOf<core::InputError>([&] { RunJobs(other, o, counted); });
+  EXPECT_EQ(error.rfind(JobResultPath(o.out, "job0") + ": was written with other settings (test fingerprint", 0), 0u) << error;
+  // A whole run's folder resumed as one shard: the other shards' jobs would stay as stale files.
+  JobsOptions shard = o;
+  shard.shard = {1, 2};
+  error = testing::WhatOf<core::InputError>([&] { RunJobs(Plan(4), shard, counted); });
+  EXPECT_EQ(error.rfind(JobResultPath(o.out, "job1") + ": is job job1, which shard 1/2 does not hold", 0), 0u) << error;
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(testing::ReadFile(o.out + "/runs/job0.csv"), before);
+  // A shard's folder resumed as the whole plan, or as another shard.
+  JobsOptions part = o;
+  part.out = dir + "/part";
+  part.shard = {2, 2};
+  part.resume = false;
+  RunJobs(Plan(4), part, WriteRun);
+  part.resume = true;
+  part.shard = {};
+  error = testing::WhatOf<core::InputError>([&] { RunJobs(Plan(4), part, counted); });
+  EXPECT_EQ(error.rfind(part.out + "/partial-2-of-2.json: was written by a run of other --shard settings", 0), 0u) << error;
+  // The same settings resume.
+  part.shard = {2, 2};
+  EXPECT_EQ(RunJobs(Plan(4), part, counted).kept, 2);
+  EXPECT_EQ(calls, 0);
+}
+
+TEST(MergeJobs, ADamagedShardFileIsNamedAndNothingIsWritten) {
+  const std::string dir = testing::MakeTempDir();
+  const JobsPlan plan = Plan(2);
+  std::vector<std::string> parts;
+  for (int k = 1; k <= 2; ++k) {
+    JobsOptions o;
+    o.out = dir + "/part" + std::to_string(k);
+    o.shard = {k, 2};
+    RunJobs(plan, o, WriteRun);
+    parts.push_back(o.out);
+  }
+  const std::string run1 = parts[1] + "/runs/job1.csv";
+  const std::string good = testing::ReadFile(run1);
+  std::string bad = good;
+  bad[bad.size() - 2] = '7';
+  testing::WriteFile(run1, bad);
+  const std::string out = dir + "/merged";
+  std::string error = testing::WhatOf<core::InputError>([&] { MergeJobs(parts, out); });
+  EXPECT_EQ(error.rfind(run1 + ": is missing or not the size and SHA-256 that " + JobResultPath(parts[1], "job1") +
+                            " records", 0),
+            0u)
+      << error;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Merged into one of the inputs: the input is left as it was, still a shard, so the merge can run again.
+  error = testing::WhatOf<core::InputError>([&] { MergeJobs(parts, parts[0]); });
+  EXPECT_NE(error.find(run1), std::string::npos) << error;
+  EXPECT_FALSE(std::filesystem::exists(parts[0] + "/runs/job1.csv"));
+  EXPECT_TRUE(IsJobsPartial(parts[0]));
+  testing::WriteFile(run1, good);
+  const MergedJobs merged = MergeJobs(parts, out);
+  EXPECT_EQ(merged.results[1], "{\"square\":1}");
+  EXPECT_EQ(testing::ReadFile(out + "/runs/job1.csv"), good);
 }
 
 }  // namespace

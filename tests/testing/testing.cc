@@ -96,6 +96,14 @@ void WriteFile(const std::string& path, const std::string& contents) {
   out << contents;
 }
 
+void ChangeOneDigit(const std::string& path) {
+  std::string bytes = ReadFile(path);
+  const size_t at = bytes.find_first_of("123456789", bytes.size() / 2);
+  if (at == std::string::npos) throw std::runtime_error("no digit 1-9 in the second half of " + path);
+  bytes[at] = bytes[at] == '1' ? '2' : '1';
+  WriteFile(path, bytes);
+}
+
 std::vector<std::string> ListDir(const std::string& dir) {
   std::vector<std::string> names;
   if (DIR* d = ::opendir(dir.c_str())) {

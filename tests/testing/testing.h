@@ -71,6 +71,21 @@ std::string ReadFile(const std::string& path);
 // Writes bytes to a file; throws std::runtime_error on failure.
 void WriteFile(const std::string& path, const std::string& contents);
 
+// Changes one digit of the file in place (the first of 1-9 from its middle on becomes another), keeping its
+// size: a damaged file a size check cannot find. Throws std::runtime_error when the file has no such digit.
+void ChangeOneDigit(const std::string& path);
+
+// The what() of the `E` that `f()` throws, or empty when it throws none.
+template <typename E, typename F>
+std::string WhatOf(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // Running mean and population standard deviation, for statistical assertions.
 struct RunningMoments {
   double n = 0, sum = 0, sum2 = 0;
