@@ -139,14 +139,14 @@ TEST_F(DatasetCli, ResumeGeneratesAgainRunsDamagedUnderTheirFinalNames) {
   const auto whole = Files(dir_ + "/whole");
   ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/ds", &out), 0) << out;
   const std::string truncated = dir_ + "/ds/run-0000-office-default-train_los-s1.csv";
-  const std::string altered = dir_ + "/ds/run-0003-corridor-5-test-s4.csv";
+  const std::string altered = dir_ + "/ds/run-0004-corridor-5-test-s4.csv";
   const std::string text = ReadFile(truncated);
   testing::WriteFile(truncated, text.substr(0, text.size() - 100));  // a whole row and more lost
   testing::ChangeOneDigit(altered);
   ASSERT_EQ(Run("dataset --recipe " + recipe + " --out " + dir_ + "/ds --resume", &out), 0) << out;
   EXPECT_NE(out.find("run-0000-office-default-train_los-s1.csv is not the size and SHA-256 its sidecar records"),
             std::string::npos) << out;
-  EXPECT_NE(out.find("run-0003-corridor-5-test-s4.csv is not the size and SHA-256 its sidecar records"),
+  EXPECT_NE(out.find("run-0004-corridor-5-test-s4.csv is not the size and SHA-256 its sidecar records"),
             std::string::npos) << out;
   EXPECT_EQ(Files(dir_ + "/ds"), whole) << "the damaged runs generated again, the manifest as a whole run writes it";
   // The manifest vouches for every run by its SHA-256 too.
@@ -196,7 +196,7 @@ TEST_F(DatasetCli, MergeChecksContentsAndAFailedMergeLeavesNothing) {
                       std::to_string(k) + "/2", &out), 0) << out;
   }
   const std::string parts = dir_ + "/part1 " + dir_ + "/part2";
-  const std::string run = dir_ + "/part2/run-0001-office-default-train_nlos-s1.csv";
+  const std::string run = dir_ + "/part2/run-0001-office-default-train_los-s2.csv";
   const std::string good = ReadFile(run);
   testing::ChangeOneDigit(run);  // same size: the old size check passed it
   EXPECT_EQ(Run("merge " + parts + " --out " + dir_ + "/merged", &out), 2) << out;

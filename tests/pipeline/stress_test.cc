@@ -273,5 +273,32 @@ TEST_F(StressTest, ResumeKeepsTheCompleteJobs) {
   EXPECT_EQ(testing::ReadFile(out + "/table.csv"), table);
 }
 
+TEST_F(StressTest, ResumeRefusesAFolderOfAnotherSeedAndRedoesADamagedRun) {
+  const std::string out = testing::MakeTempDir() + "/sweep";
+  StressOptions o = Tiny(out);
+  o.plots = false;
+  o.keep_runs = true;
+  RunStress(o);
+  const std::string table = testing::ReadFile(out + "/table.csv");
+  // Another --seed would recompute every job in place.
+  StressOptions other = o;
+  other.seed = 5;
+  other.resume = true;
+  const std::string error = testing::WhatOf<core::InputError>([&] { RunStress(other); });
+  EXPECT_NE(error.find("/jobs/p00-s0.json: was written with other settings (stress fingerprint"), std::string::npos)
+      << error;
+  EXPECT_EQ(testing::ReadFile(out + "/table.csv"), table);
+  // A kept run's CSV changed in place: its job runs again, the others are kept.
+  const std::string run = out + "/runs/p01-s1.csv";
+  const std::string good = testing::ReadFile(run);
+  testing::ChangeOneDigit(run);
+  o.resume = true;
+  const StressReport r = RunStress(o);
+  EXPECT_EQ(r.jobs_kept, 3);
+  EXPECT_EQ(r.jobs_run, 1);
+  EXPECT_EQ(testing::ReadFile(run), good);
+  EXPECT_EQ(testing::ReadFile(out + "/table.csv"), table);
+}
+
 }  // namespace
 }  // namespace uwb::pipeline
