@@ -597,9 +597,19 @@ DatasetReport MergeDatasets(const MergeOptions& options, const Messages& message
   }
   bool out_is_input = false;
   for (const std::string& dir : options.inputs) out_is_input = out_is_input || SameFile(dir, options.out);
-  if (IsDirectory(options.out) && !out_is_input && !Entries(options.out).empty()) {
-    core::ThrowInputError("out", "folder '" + options.out + "' is not empty: expected a new or empty folder, or one of "
-                                 "the partial folders");
+  if (IsDirectory(options.out) && !out_is_input) {
+    // What a killed merge of these partials leaves (some of their run files, temporaries) may be merged
+    // into again; anything else is another dataset's.
+    std::set<std::string> ours;
+    for (const auto& [r, dir] : runs) {
+      ours.insert(r.at("file").get<std::string>());
+      ours.insert(r.at("meta").get<std::string>());
+    }
+    for (const std::string& name : Entries(options.out)) {
+      if (ours.count(name) || core::IsStaleTemporaryName(name)) continue;
+      core::ThrowInputError("out", "folder '" + options.out + "' is not empty: expected a new or empty folder, or one "
+                                   "of the partial folders");
+    }
   }
   DatasetReport report;
   report.runs_planned = first.runs_planned;

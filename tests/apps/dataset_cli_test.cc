@@ -215,11 +215,26 @@ TEST_F(DatasetCli, MergeChecksContentsAndAFailedMergeLeavesNothing) {
   testing::WriteFile(run + ".meta.json", sidecar);
   EXPECT_EQ(Run("merge " + parts + " --out " + dir_ + "/merged", &out), 2) << out;
   EXPECT_NE(out.find(run + ".meta.json: is missing or not the SHA-256 that"), std::string::npos) << out;
+  // What a merge killed mid-copy leaves (some run files of these partials) does not stop the next one.
+  ASSERT_EQ(testing::RunCommand("mkdir " + dir_ + "/killed && cp " + dir_ + "/part1/run-0000-* " + dir_ + "/killed/", &out),
+            0) << out;
+  EXPECT_EQ(Run("merge " + parts + " --out " + dir_ + "/killed", &out), 2) << out;
+  EXPECT_NE(out.find(run + ".meta.json: is missing or not the SHA-256 that"), std::string::npos) << out;
   // Repaired, the same merge runs (nothing of the failed one is in the way).
   ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/part2 --shard 2/2 --resume", &out), 0) << out;
   ASSERT_EQ(Run("merge " + parts + " --out " + dir_ + "/part1", &out), 0) << out;
   ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/whole", &out), 0) << out;
   EXPECT_EQ(Files(dir_ + "/part1"), Files(dir_ + "/whole")) << "merged in place: exactly the whole run's files";
+  for (int k = 1; k <= 2; ++k) {
+    ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/again" + std::to_string(k) + " --shard " +
+                      std::to_string(k) + "/2", &out), 0) << out;
+  }
+  ASSERT_EQ(Run("merge " + dir_ + "/again1 " + dir_ + "/again2 --out " + dir_ + "/killed", &out), 0) << out;
+  EXPECT_EQ(Files(dir_ + "/killed"), Files(dir_ + "/whole")) << "a killed merge's folder merged into again";
+  // A folder holding anything else is another dataset's: refused.
+  ASSERT_EQ(testing::RunCommand("mkdir " + dir_ + "/other && echo x > " + dir_ + "/other/notes.txt", &out), 0) << out;
+  EXPECT_EQ(Run("merge " + dir_ + "/again1 " + dir_ + "/again2 --out " + dir_ + "/other", &out), 2) << out;
+  EXPECT_NE(out.find("is not empty"), std::string::npos) << out;
 }
 
 TEST_F(DatasetCli, TrainReadsADatasetFolderOrItsManifest) {
