@@ -78,7 +78,8 @@ void AddDatasetCommand(CLI::App& app) {
       "The same recipe gives the same bytes. The recipe is checked whole before anything is written.\n"
       "--shard K/N writes only runs K, K+N, K+2N, ... (1-based) and partial-K-of-N.json instead of manifest.json;\n"
       "`uwbsim merge` combines the N folders into exactly what one unsharded run writes. Every file is written\n"
-      "atomically; after a kill, --resume keeps the runs that are complete and generates the rest.\n"
+      "atomically; after a kill, --resume keeps the runs that are complete (the size and SHA-256 their sidecar\n"
+      "records) and generates the rest; a folder of another recipe or --shard is refused.\n"
       "Progress goes to stderr. `uwbsim train --data DIR` trains on a dataset folder (or its manifest.json).\n"
       "Examples:\n"
       "  uwbsim dataset --recipe scenes/recipes/training.yaml --out data/training\n"
@@ -97,7 +98,8 @@ void AddDatasetCommand(CLI::App& app) {
       ->capture_default_str()
       ->type_name("N");
   cmd->add_flag("--resume", args->options.resume,
-                "Finish a killed run in --out: keep runs whose file and sidecar are complete and match the recipe");
+                "Finish a killed run in --out: keep runs whose file and sidecar are complete (size and SHA-256) "
+                "and match the recipe");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { RunDataset(*args); });
 
