@@ -615,7 +615,7 @@ DatasetReport MergeDatasets(const MergeOptions& options, const Messages& message
   report.runs_planned = first.runs_planned;
   std::vector<Json> entries;
   // Every run is checked in its shard before anything is written: the run file and its sidecar must have
-  // the size and SHA-256 the partial manifest records (the sidecar vouching for the same run file).
+  // the size and SHA-256 the partial manifest records.
   for (size_t i = 0; i < runs.size(); ++i) {
     const Json& r = runs[i].first;
     if (r.at("index").get<int>() != static_cast<int>(i)) {
