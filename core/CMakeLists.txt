@@ -11,6 +11,7 @@ add_library(uwb_core
   measurement.cc
   measurement_csv.cc
   measurement_table.cc
+  plain_name.cc
   range_std.cc
   text.cc
   text_table.cc

@@ -132,7 +132,7 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of training sets, got " + Describe(v));
                  for (const auto& t : v) {
                    ExperimentTraining tr;
-                   tr.name = t.first.Scalar();
+                   tr.name = internal::PlainName(c, t.first, key, "a training set name");
                    tr.line = LineOf(t.second);
                    const std::string where = key + "." + tr.name;
                    ForEachKey(c, t.second, where, {"scene", "layout", "los", "nlos"},
@@ -152,7 +152,7 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of feature sets, got " + Describe(v));
                  for (const auto& f : v) {
                    ExperimentFeatureSet fs;
-                   fs.name = f.first.Scalar();
+                   fs.name = internal::PlainName(c, f.first, key, "a feature set name");
                    fs.line = LineOf(f.second);
                    const std::string where = key + "." + fs.name;
                    ForEachKey(c, f.second, where, {"label", "features"},
@@ -168,7 +168,7 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of test runs, got " + Describe(v));
                  for (const auto& t : v) {
                    ExperimentTest te;
-                   te.name = t.first.Scalar();
+                   te.name = internal::PlainName(c, t.first, key, "a test name");
                    te.line = LineOf(t.second);
                    const std::string where = key + "." + te.name;
                    ForEachKey(c, t.second, where, {"scene", "layout", "trajectory", "label"},
@@ -191,9 +191,9 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                    const std::string where = key + "[" + std::to_string(i) + "]";
                    ForEachKey(c, v[i], where, {"id", "caption", "training", "feature_sets", "tests", "paper"},
                               [&](const std::string& f, const YAML::Node& fv, const std::string& fk) {
-                                if (f == "id") t.id = Scalar(c, fv, fk, "a table id");
+                                if (f == "id") t.id = internal::PlainName(c, fv, fk, "a table id");
                                 else if (f == "caption") t.caption = Scalar(c, fv, fk, "a caption");
-                                else if (f == "training") t.training = Scalar(c, fv, fk, "a training set name");
+                                else if (f == "training") t.training = internal::PlainName(c, fv, fk, "a training set name");
                                 else if (f == "feature_sets") t.feature_sets = NameList(c, fv, fk);
                                 else if (f == "tests") t.tests = NameList(c, fv, fk);
                                 else t.paper = ParsePaperRows(c, fv, fk);

@@ -19,6 +19,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/hash.h"
+#include "core/plain_name.h"
 
 namespace uwb::pipeline {
 
@@ -244,6 +245,9 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
       merged.fingerprint = fingerprint;
       merged.config_json = j["config"].dump();
       merged.job_ids = j["job_ids"].get<std::vector<std::string>>();
+      for (const std::string& id : merged.job_ids) {
+        if (!core::IsPlainName(id)) core::ThrowInputError(path, "job_ids: " + core::PlainNameProblem(id));
+      }
       version = j.value("uwbsim_version", "");
     } else if (kind != merged.kind) {
       core::ThrowInputError(path, "is a partial " + kind + " result; the first folder holds a partial " + merged.kind);
@@ -259,7 +263,11 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
     if (!shards_seen.insert(shard.index).second) {
       core::ThrowInputError(path, "shard " + shard.ToString() + " is given twice");
     }
-    for (const std::string& id : j["jobs"].get<std::vector<std::string>>()) job_dir[id] = dir;
+    for (const std::string& id : j["jobs"].get<std::vector<std::string>>()) {
+      // Job ids name the result files read and copied: a partial's are input like any file's.
+      if (!core::IsPlainName(id)) core::ThrowInputError(path, "jobs: " + core::PlainNameProblem(id));
+      job_dir[id] = dir;
+    }
     if (j.contains("seconds") && j["seconds"].is_object()) {
       for (const auto& [id, v] : j["seconds"].items()) {
         if (v.is_number()) job_seconds[id] = v.get<double>();

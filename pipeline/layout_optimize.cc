@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/plain_name.h"
 #include "core/text_table.h"
 #include "localization/error_statistics.h"
 #include "pipeline/internal/cell_samples_file.h"
@@ -151,7 +152,7 @@ bool LayoutOptimizeOptions::IsValid(std::string* why) const {
   if (count < 3) return fail("count: expected at least 3 anchors (a 2-D fix needs 3), got " + std::to_string(count));
   if (!(budget_s > 0.0) || !std::isfinite(budget_s)) return fail("budget: expected a positive number of seconds");
   if (out.empty()) return fail("out: expected a layout file to write");
-  if (name.empty()) return fail("name: expected a layout name");
+  if (!core::IsPlainName(name)) return fail("name: " + core::PlainNameProblem(name));  // a key of the YAML written
   if (!shard.whole() && !cells.empty()) return fail("shard: expected either --shard (simulate) or --cells (search), not both");
   if (!shard.whole() && out.size() >= 5 && out.compare(out.size() - 5, 5, ".yaml") == 0) {
     return fail("out: a shard writes a cells file, not a layout: expected a name like part1.uwbcells, got '" + out + "'");

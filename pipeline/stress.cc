@@ -14,9 +14,10 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
-#include "localization/method.h"
 #include "core/hash.h"
+#include "core/plain_name.h"
 #include "core/text.h"
+#include "localization/method.h"
 #include "model/classifier.h"
 #include "pipeline/generate.h"
 #include "pipeline/internal/json_numbers.h"
@@ -99,6 +100,8 @@ Plan MakePlan(const Json& config) {
   for (const Json& v : config.at("vary")) {
     StressVary s;
     s.key = v.at("key").get<std::string>();
+    // A key names the plot files; merge rebuilds the plan from a partial's config, which is input.
+    if (!core::IsPlainName(s.key)) core::ThrowInputError("vary " + s.key, core::PlainNameProblem(s.key));
     s.start = v.at("start").get<double>();
     s.stop = v.at("stop").get<double>();
     s.steps = v.at("steps").get<int>();

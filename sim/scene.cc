@@ -13,6 +13,7 @@
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/plain_name.h"
 #include "core/text.h"
 #include "sim/trajectory.h"
 
@@ -68,6 +69,14 @@ struct Ctx {
   std::string String(const YAML::Node& node, const std::string& field) const {
     if (!node.IsScalar()) Fail(node, field, "expected a string");
     return node.Scalar();
+  }
+
+  // A name that may name files (a layout's, a zone's): core::IsPlainName.
+  std::string PlainName(const YAML::Node& node, const std::string& field) const {
+    const std::string name = String(node, field);
+    const std::string problem = core::PlainNameProblem(name);
+    if (!problem.empty()) Fail(node, field, problem);
+    return name;
   }
 
   bool Bool(const YAML::Node& node, const std::string& field) const {
@@ -558,8 +567,7 @@ Zone ParseZone(const Ctx& ctx, const YAML::Node& z, const std::string& f) {
   if (!z.IsMap()) ctx.Fail(z, f, "expected a map {name, rect: [[x0, y0], [x1, y1]]} or {name, polygon: [[x, y], ...]}");
   RefuseUnknownKeys(ctx, z, f, {"name", "rect", "polygon"});
   Zone zone;
-  zone.name = ctx.String(ctx.Require(z, "name", f), f + ".name");
-  if (zone.name.empty()) ctx.Fail(z["name"], f + ".name", "expected a non-empty name");
+  zone.name = ctx.PlainName(ctx.Require(z, "name", f), f + ".name");
   if (static_cast<bool>(z["rect"]) == static_cast<bool>(z["polygon"])) {
     ctx.Fail(z, f, "zone '" + zone.name + "': expected exactly one of rect: [[x0, y0], [x1, y1]] or polygon: [[x, y], ...]");
   }
@@ -681,7 +689,7 @@ void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
   if (!layouts.IsMap() || layouts.size() == 0) ctx.Fail(layouts, "anchor_layouts", "expected a non-empty map of layout name: [anchors]");
   for (const auto& item : layouts) {
-    scene->layouts.push_back(ParseLayout(ctx, item.first.as<std::string>(), item.second, *scene));
+    scene->layouts.push_back(ParseLayout(ctx, ctx.PlainName(item.first, "anchor_layouts"), item.second, *scene));
   }
 }
 
@@ -908,7 +916,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
                                       "default_trajectory", "zones", "people"});
     Scene scene;
     scene.source = source;
-    scene.name = ctx.String(ctx.Require(root, "name", ""), "name");
+    scene.name = ctx.PlainName(ctx.Require(root, "name", ""), "name");
     ParseMaterials(ctx, root, library, &scene);
     if (root["walls"]) {
       const YAML::Node walls = ctx.Sequence(root["walls"], "walls");
@@ -942,7 +950,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
     const YAML::Node trajectories = ctx.Require(root, "trajectories", "");
     if (!trajectories.IsMap() || trajectories.size() == 0) ctx.Fail(trajectories, "trajectories", "expected a non-empty map of name: {waypoints, speed, loop}");
     for (const auto& item : trajectories) {
-      const std::string name = item.first.as<std::string>();
+      const std::string name = ctx.PlainName(item.first, "trajectories");
       const std::string f = "trajectories." + name;
       scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
       CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(),
@@ -1025,7 +1033,7 @@ AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& 
       ctx.Fail(layouts, "anchor_layouts", "expected a map with exactly one layout name: [anchors]");
     }
     const auto item = *layouts.begin();
-    const std::string name = ctx.String(item.first, "anchor_layouts");
+    const std::string name = ctx.PlainName(item.first, "anchor_layouts");
     const std::string f = "anchor_layouts." + name;
     if (item.second.IsSequence()) {
       for (size_t i = 0; i < item.second.size(); ++i) {

@@ -4,6 +4,7 @@
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/plain_name.h"
 #include "core/text.h"
 
 namespace uwb::io::internal {
@@ -37,6 +38,13 @@ YAML::Node LoadYaml(const YamlContext& c, const std::string& text) {
 std::string Scalar(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected) {
   if (!node.IsScalar() || node.Scalar().empty()) c.Fail(node, key, "expected " + expected + ", got " + Describe(node));
   return node.Scalar();
+}
+
+std::string PlainName(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected) {
+  const std::string name = Scalar(c, node, key, expected);
+  const std::string problem = core::PlainNameProblem(name);
+  if (!problem.empty()) c.Fail(node, key, problem);
+  return name;
 }
 
 std::string OneOf(const YamlContext& c, const YAML::Node& node, const std::string& key,
@@ -85,10 +93,10 @@ bool Bool(const YamlContext& c, const YAML::Node& node, const std::string& key) 
 std::vector<std::string> Names(const YamlContext& c, const YAML::Node& node, const std::string& key) {
   std::vector<std::string> names;
   if (node.IsScalar()) {
-    names.push_back(Scalar(c, node, key, "a name or a list of names"));
+    names.push_back(PlainName(c, node, key, "a name or a list of names"));
   } else if (node.IsSequence() && node.size() > 0) {
     for (size_t i = 0; i < node.size(); ++i) {
-      names.push_back(Scalar(c, node[i], key + "[" + std::to_string(i) + "]", "a name"));
+      names.push_back(PlainName(c, node[i], key + "[" + std::to_string(i) + "]", "a name"));
     }
   } else {
     c.Fail(node, key, "expected a name or a non-empty list of names, got " + Describe(node));

@@ -43,7 +43,10 @@ long Integer(const YamlContext& c, const YAML::Node& node, const std::string& ke
 uint64_t Seed(const YamlContext& c, const YAML::Node& node, const std::string& key);
 // true or false.
 bool Bool(const YamlContext& c, const YAML::Node& node, const std::string& key);
-// A name, or a non-empty list of names.
+// A scalar that is a plain name (core::IsPlainName: it may name files), else "expected <expected>" or
+// core::PlainNameProblem's message. For a mapping's key, pass the key's node (its line is the key's).
+std::string PlainName(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected);
+// A plain name, or a non-empty list of them.
 std::vector<std::string> Names(const YamlContext& c, const YAML::Node& node, const std::string& key);
 
 }  // namespace uwb::io::internal

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/csv.h"
+#include "core/plain_name.h"
 #include "core/error.h"
 #include "tests/testing/testing.h"
 
@@ -53,6 +54,23 @@ TEST(ParseInteger, RefusesFractionsAndOverflow) {
 std::string AppendedPLos(const std::string& path, const std::vector<double>& values) {
   return CsvWithAppendedColumns(path, {"p_los"}, values.size(),
                                 [&](size_t row, std::string* out) { AppendFixed(out, values[row], 6); });
+}
+
+TEST(IsPlainName, AcceptsIdentifiersAndRefusesAnythingThatCouldLeaveItsFolder) {
+  for (const char* ok : {"II", "office_los", "corridor-9", "v1.2", "a", "9", "-x", "a..b"}) {
+    EXPECT_TRUE(IsPlainName(ok)) << ok;
+    EXPECT_EQ(PlainNameProblem(ok), "") << ok;
+  }
+  for (const char* bad : {"", ".", "..", "../../ESCAPED", "a/b", "/abs", ".hidden", ".x.tmp.host.1.2", "a b", "a\\b",
+                          "tab\tname", "new\nline", "caf\xc3\xa9", "a:b", "*", "~"}) {
+    EXPECT_FALSE(IsPlainName(bad)) << bad;
+  }
+  EXPECT_TRUE(IsPlainName(std::string(kMaxPlainNameLength, 'a')));
+  EXPECT_FALSE(IsPlainName(std::string(kMaxPlainNameLength + 1, 'a')));
+  EXPECT_FALSE(IsPlainName(std::string("a\0b", 3)));
+  EXPECT_EQ(PlainNameProblem("../x"),
+            "expected a plain name (letters, digits, '_', '-' and '.', not starting with '.', at most 128 characters; "
+            "it names files), got '../x'");
 }
 
 TEST(CsvWithAppendedColumns, KeepsEveryColumnAndRecordVerbatim) {

@@ -85,6 +85,18 @@ TEST(ExperimentConfig, RefusesBadConfigsNamingLineAndKey) {
       {"invalid yaml", m + "  - id: [\n", "invalid YAML"},
       {"bad version", "version: 2\n" + m, "version: expected 1"},
       {"bad runs_format", "runs_format: xml\n" + m, "x.yaml:1: runs_format: expected csv or mcap, got 'xml'"},
+      // Every name that becomes a path part (plots/<id>-<test>/, results/<test>--..., models/<training>-<set>)
+      // is a plain name, refused at its line before anything is written.
+      {"table id leaves --out", Replace(m, "id: A", "id: \"../../ESCAPED\""),
+       "x.yaml:6: tables[0].id: expected a plain name (letters, digits, '_', '-' and '.', not starting with '.'"},
+      {"absolute table id", Replace(m, "id: A", "id: /tmp/x"), "x.yaml:6: tables[0].id: expected a plain name"},
+      {"test name leaves --out", Replace(Replace(m, "tests: {t:", "tests: {../../../T_ESC:"), "tests: [t]", "tests: [../../../T_ESC]"),
+       "x.yaml:4: tests: expected a plain name"},
+      {"training name with a slash", Replace(Replace(m, "training: {office:", "training: {a/b:"), "training: office\n", "training: a/b\n"),
+       "x.yaml:2: training: expected a plain name"},
+      {"hidden feature set name", Replace(Replace(m, "feature_sets: {all:", "feature_sets: {.all:"), "[all]", "[.all]"),
+       "x.yaml:3: feature_sets: expected a plain name"},
+      {"table names a test by a path", Replace(m, "tests: [t]", "tests: [../t]"), "x.yaml:9: tables[0].tests[0]: expected a plain name"},
   };
   for (const BadConfig& c : cases) {
     try {

@@ -116,6 +116,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadRecipe{"MissingRuns", "defaults: {seeds: 1}\n", "r.yaml: runs: expected a list of runs"},
         BadRecipe{"EmptyRuns", "runs: []\n", "r.yaml:1: runs: expected a non-empty list"},
         BadRecipe{"EmptyTrajectories", "runs:\n  - {scene: office, trajectories: []}\n", "r.yaml:2: runs[0].trajectories: expected a name or a non-empty list"},
+        BadRecipe{"LayoutNameIsAPath", "runs:\n  - {scene: office, layouts: [default, ../x]}\n", "r.yaml:2: runs[0].layouts[1]: expected a plain name (letters, digits"},
+        BadRecipe{"TrajectoryNameIsHidden", "runs:\n  - {scene: office, trajectories: .tmp}\n", "r.yaml:2: runs[0].trajectories: expected a plain name"},
         BadRecipe{"BadRandomize", "runs:\n  - {scene: office, randomize: maybe}\n", "r.yaml:2: runs[0].randomize: expected true or false"},
         BadRecipe{"UnknownFormat", "format: xml\nruns: [{scene: office}]\n", "r.yaml:1: format: expected csv or mcap, got 'xml'"},
         BadRecipe{"FormatList", "format: [mcap]\nruns: [{scene: office}]\n", "r.yaml:1: format: expected csv or mcap, got a list"},

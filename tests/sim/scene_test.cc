@@ -257,6 +257,14 @@ INSTANTIATE_TEST_SUITE_P(
                  "robot_radius: expected a positive number, got '-0.3'"},
         BadScene{"robot_height_zero", "trajectories:", "robot_height: 0\ntrajectories:",
                  "robot_height: expected a positive number, got '0'"},
+        // Names that name files (coverage zones, layouts, the scene's and trajectories' in dataset runs) are
+        // plain names: never a path, a hidden file or a temporary's name.
+        BadScene{"scene_name_is_a_path", "name: box_room", "name: ../box_room",
+                 "bad.yaml:2: name: expected a plain name (letters, digits, '_', '-' and '.', not starting with '.'"},
+        BadScene{"layout_name_is_a_path", "  four:", "  \"../../ESCAPED\":", "bad.yaml:13: anchor_layouts: expected a plain name"},
+        BadScene{"trajectory_name_has_a_space", "  square:", "  \"my square\":", "bad.yaml:19: trajectories: expected a plain name"},
+        BadScene{"zone_name_is_hidden", "people:", "zones:\n  - {name: .z, rect: [[1, 1], [2, 2]]}\npeople:",
+                 "bad.yaml:21: zones[0].name: expected a plain name"},
         BadScene{"zone_duplicate_name", "people:", "zones:\n  - {name: a, rect: [[1, 1], [2, 2]]}\n  - {name: a, rect: [[3, 3], [4, 4]]}\npeople:",
                  "bad.yaml:22: zones[1].name: duplicate zone name 'a', expected unique names"},
         BadScene{"zone_flat_rect", "people:", "zones:\n  - {name: a, rect: [[1, 1], [4, 1]]}\npeople:",
@@ -781,6 +789,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadLayout{"other_scene", "scene: box_room", "scene: office",
                   "plan.yaml:1: scene: the layout is planned for scene 'office', expected 'box_room'"},
         BadLayout{"name_of_a_scene_layout", "  plan:", "  four:", "anchor_layouts.four: scene box_room has a layout 'four'"},
+        BadLayout{"name_is_a_path", "  plan:", "  ../plan:", "plan.yaml:3: anchor_layouts: expected a plain name"},
         BadLayout{"two_layouts", "    - {id: 9, position: [8, 7, 2.8]}\n",
                   "    - {id: 9, position: [8, 7, 2.8]}\n  other:\n    - {id: 1, position: [2, 3, 2]}\n",
                   "anchor_layouts: expected a map with exactly one layout"},
