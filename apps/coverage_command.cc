@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/commands.h"
 #include "core/error.h"
@@ -41,6 +42,13 @@ void RunCoverage(CoverageArgs& args) {
     core::ThrowInputError("coverage", FieldAsFlag(why, kFlags));
   }
   pipeline::CheckOutputDir(o.out, "--out");
+  std::vector<std::string> files = {"coverage.csv", "zones.csv", "summary.json"};
+  for (const char* stem : {"coverage_p_fix", "coverage_error", "coverage_heard", "coverage_los", "coverage_hdop"}) {
+    for (const char* ext : {".png", ".csv", ".gp"}) files.push_back(std::string(stem) + ext);
+  }
+  std::vector<pipeline::PathUse> inputs = {{o.scene, "--scene"}, {o.model, "--model"}};
+  for (const std::string& layout : o.layouts) inputs.push_back({layout, "--anchors"});
+  pipeline::CheckOutputsDistinct(inputs, pipeline::FolderOutputs(o.out, "--out", files));
   const auto t0 = std::chrono::steady_clock::now();
   const pipeline::CoverageReport r = pipeline::RunCoverage(o, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -30,6 +30,8 @@ void RunDataset(DatasetArgs& args) {
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
   if (args.format_flag->count() > 0) args.options.format = args.format;
   pipeline::CheckOutputDir(args.options.out, "--out");
+  pipeline::CheckOutputsDistinct({{args.options.recipe, "--recipe"}},
+                                 pipeline::FolderOutputs(args.options.out, "--out", {"manifest.json"}));
   pipeline::DatasetReport r;
   RunResumable(args.options.out, "runs", [&] { r = pipeline::Dataset(args.options, StderrMessages(args.quiet)); });
   std::printf("wrote %s: %d of %d run(s) (%d generated, %d kept), %ld rows\n", r.manifest.c_str(), r.runs_in_shard,

@@ -25,6 +25,11 @@ struct ExperimentArgs {
 void RunExperiment(ExperimentArgs& args) {
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
   pipeline::CheckOutputDir(args.options.out, "--out");
+  // pipeline/experiment.h's layout of --out.
+  pipeline::CheckOutputsDistinct({{args.options.config, "--config"}},
+                                 pipeline::FolderOutputs(args.options.out, "--out",
+                                                         {"report.md", "summary.json", "data/", "models/", "runs/",
+                                                          "results/", "plots/", "video/", "jobs/"}));
   if (args.format_flag->count() > 0) args.options.runs_format = args.runs_format;
   if (!args.seed.empty()) {
     uint64_t seed = 0;

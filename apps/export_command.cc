@@ -41,6 +41,7 @@ void AddExportCommand(CLI::App& app) {
   cmd->add_option("--out", options->out, "file to write (atomically), e.g. model.onnx")->required();
   cmd->callback([options] {
     pipeline::CheckOutputFile(options->out, "--out");
+    pipeline::CheckOutputsDistinct({{options->model, "--model"}}, {{options->out, "--out"}});
     const pipeline::ExportReport r = pipeline::Export(*options);
     std::printf("wrote %s (%s, %ld bytes)\n", options->out.c_str(), r.model_description.c_str(), r.bytes);
   });

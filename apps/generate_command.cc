@@ -30,7 +30,11 @@ struct GenerateArgs {
 void RunGenerate(GenerateArgs& args) {
   args.options.sets.clear();
   for (const std::string& kv : args.sets) args.options.sets.push_back(pipeline::ParseSet(kv));
-  pipeline::CheckOutputFile(args.options.out, "--out");
+  const pipeline::GenerateOptions& o = args.options;
+  pipeline::CheckOutputFile(o.out, "--out");
+  // OUT and the sidecars written beside it (<out>.meta.json; <out>.anchors.yaml for linktrack).
+  pipeline::CheckOutputsDistinct({{o.scene, "--scene"}, {o.layout, "--anchors"}, {o.robot_urdf, "--robot"}},
+                                 pipeline::Uses({{{o.out, "--out"}}, pipeline::Sidecars(o.out, "--out")}));
   const pipeline::GenerateReport report = pipeline::Generate(args.options, StderrMessages(args.quiet));
   if (!args.quiet) std::fprintf(stderr, "%s\n", report.summary.c_str());
 }

@@ -52,6 +52,10 @@ void RunLayoutCheck(LayoutCheckArgs& args) {
   pipeline::CheckOutputDir(o.out, "--out");
   pipeline::CheckOutputFile(o.junit, "--junit");
   pipeline::CheckOutputFile(o.json, "--json");
+  pipeline::CheckOutputsDistinct(
+      {{o.scene, "--scene"}, {o.anchors_file, "--anchors-file"}, {o.model, "--model"}, {o.baseline, "--baseline"}},
+      pipeline::Uses({pipeline::FolderOutputs(o.out, "--out", {"summary.json", "junit.xml", "runs/", "results/", "jobs/"}),
+                      {{o.junit, "--junit"}, {o.json, "--json"}}}));
   const auto t0 = std::chrono::steady_clock::now();
   pipeline::LayoutCheckReport r;
   RunResumable(o.out, "seeds", [&] { r = pipeline::RunLayoutCheck(o, StderrMessages(args.quiet)); });

@@ -1,8 +1,10 @@
 // `uwbsim layout-optimize`: flags into pipeline::LayoutOptimizeOptions, then pipeline/layout_optimize.h.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/commands.h"
 #include "core/error.h"
@@ -42,6 +44,17 @@ void RunLayoutOptimize(LayoutOptimizeArgs& args) {
   }
   pipeline::CheckOutputFile(o.out, "--out", pipeline::Parent::kCreated);
   pipeline::CheckOutputDir(o.report, "--report");
+  std::vector<pipeline::PathUse> inputs = {{o.scene, "--scene"}, {o.mounts, "--mounts"}, {o.model, "--model"}};
+  for (const std::string& cells : o.cells) inputs.push_back({cells, "--cells"});
+  // The report folder as pipeline::RunLayoutOptimize names it when --report is not given.
+  const std::string report =
+      !o.report.empty() ? o.report
+                        : (std::filesystem::path(o.out).parent_path() / (std::filesystem::path(o.out).stem().string() + "-report")).string();
+  pipeline::CheckOutputsDistinct(
+      inputs, pipeline::Uses({{{o.out, "--out"}, {o.save_cells, "--save-cells"}},
+                              pipeline::FolderOutputs(report, "--report",
+                                                      {"report.md", "coverage/", "search_progress.png",
+                                                       "search_progress.csv", "search_progress.gp"})}));
   const auto t0 = std::chrono::steady_clock::now();
   const pipeline::LayoutOptimizeReport r = pipeline::RunLayoutOptimize(o, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

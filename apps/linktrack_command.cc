@@ -23,6 +23,9 @@ void AddFramesCommand(CLI::App& app) {
   cmd->add_option("--out", options->out, "Write the rows as a measurement CSV (t_s, anchor_id, range_m, ...)");
   cmd->callback([options] {
     pipeline::CheckOutputFile(options->out, "--out");
+    pipeline::CheckOutputsDistinct(pipeline::Uses({{{options->in, "--in"}, {options->source.anchors_path, "--anchors"}},
+                                                   pipeline::Sidecars(options->in, "--in")}),
+                                   {{options->out, "--out"}});
     std::fputs(pipeline::Frames(*options).text.c_str(), stdout);
   });
 }

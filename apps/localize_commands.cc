@@ -39,6 +39,10 @@ void RunLocalize(LocalizeArgs& args) {
   if (!args.start.empty()) job.localize.p_WT_start = ParseStart(args.start);
   pipeline::CheckOutputFile(job.out, "--out");
   pipeline::CheckOutputFile(job.summary_json, "--summary");
+  pipeline::CheckOutputsDistinct(pipeline::Uses({{{job.data, "--data"}, {job.model, "--model"},
+                                                  {job.source.anchors_path, "--anchors"}},
+                                                 pipeline::Sidecars(job.data, "--data")}),
+                                 {{job.out, "--out"}, {job.summary_json, "--summary"}});
   const pipeline::LocalizeReport r = pipeline::LocalizeAndEvaluate(job, StderrMessages(args.quiet));
   if (args.quiet) return;
   if (r.ticks) {
@@ -60,6 +64,8 @@ void RunLocalize(LocalizeArgs& args) {
 void RunEvaluate(const pipeline::EvaluateJobOptions& options) {
   pipeline::CheckOutputFile(options.cdf_out, "--cdf-out");
   pipeline::CheckOutputFile(options.summary_json, "--summary");
+  pipeline::CheckOutputsDistinct({{options.results, "--results"}},
+                                 {{options.cdf_out, "--cdf-out"}, {options.summary_json, "--summary"}});
   std::fputs(localization::FormatSummaryTable(pipeline::EvaluateResults(options).summaries).c_str(), stdout);
 }
 

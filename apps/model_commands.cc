@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "model/mlp.h"
 #include "model/sweep.h"
+#include "pipeline/dataset.h"
 #include "pipeline/models.h"
 #include "pipeline/preflight.h"
 
@@ -46,6 +47,8 @@ CLI::Validator FeatureName() {
 void RunFeatures(pipeline::FeaturesOptions& options) {
   if (!options.features.empty()) options.features = model::ResolveFeatureNames(options.features, "features");
   pipeline::CheckOutputFile(options.out, "--out");
+  pipeline::CheckOutputsDistinct(pipeline::Uses({{{options.data, "--data"}}, pipeline::Sidecars(options.data, "--data")}),
+                                 {{options.out, "--out"}});
   std::fputs(pipeline::Features(options, StderrMessages()).table.c_str(), stdout);
 }
 
@@ -64,6 +67,13 @@ void RunTrain(TrainArgs& args) {
   job.train.hidden = model::ParseHidden(args.hidden, "hidden");
   job.features.names = model::ResolveFeatureNames(job.features.names, "features");
   pipeline::CheckOutputFile(job.out, "--out");
+  // A dataset folder (or its manifest.json) stands for its runs: each is an input too.
+  std::vector<pipeline::PathUse> inputs;
+  for (const std::string& data : job.data) inputs.push_back({data, "--data"});
+  for (const std::string& data : pipeline::ExpandDatasetPaths(job.data)) {
+    inputs = pipeline::Uses({inputs, {{data, "--data"}}, pipeline::Sidecars(data, "--data")});
+  }
+  pipeline::CheckOutputsDistinct(inputs, {{job.out, "--out"}});
   const pipeline::Messages messages = StderrMessages();
   if (args.sweep) {
     pipeline::SweepJobOptions sweep;
@@ -86,6 +96,10 @@ void RunTrain(TrainArgs& args) {
 
 void RunClassify(const pipeline::ClassifyOptions& options) {
   pipeline::CheckOutputFile(options.out, "--out");
+  pipeline::CheckOutputsDistinct(pipeline::Uses({{{options.model, "--model"}, {options.data, "--data"},
+                                                  {options.source.anchors_path, "--anchors"}},
+                                                 pipeline::Sidecars(options.data, "--data")}),
+                                 {{options.out, "--out"}});
   const pipeline::ClassifyReport r = pipeline::Classify(options, StderrMessages());
   std::fprintf(stderr, "classified %ld rows with %s (%s) in %.3f s (%.0f samples/s)\n", r.rows, options.model.c_str(),
                r.model_description.c_str(), r.seconds, r.rows / std::max(r.seconds, 1e-9));

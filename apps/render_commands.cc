@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "apps/commands.h"
 #include "apps/data_flags.h"
@@ -32,6 +33,11 @@ void RunRender(RenderArgs& args) {
   renders::ParseSize(args.size, "--size", &p.frame.width_px, &p.frame.height_px);
   // FILE.mp4, FILE.png or a folder of frames: whichever it is, its parent must exist or be creatable.
   pipeline::CheckOutputFile(p.out_path, "--out", pipeline::Parent::kCreated);
+  const pipeline::RenderJobOptions& job = args.job;
+  pipeline::CheckOutputsDistinct(pipeline::Uses({{{job.scene, "--scene"}, {job.layout, "--anchors"}, {job.robot_urdf, "--robot"},
+                                                  {job.data, "--data"}, {job.results, "--results"}},
+                                                 pipeline::Sidecars(job.data, "--data")}),
+                                 {{p.out_path, "--out"}});
   const renders::PlaybackSummary s = pipeline::Render(args.job, StderrMessages(args.quiet));
   if (args.quiet) return;
   if (std::isfinite(p.snapshot_s)) {
@@ -62,6 +68,17 @@ void RunPlot(PlotArgs& args) {
   renders::ParseSize(args.size, "--size", &args.job.plot.width_px, &args.job.plot.height_px);
   pipeline::CheckOutputDir(args.job.plot.out_dir, "--out");
   const std::vector<std::string> results = core::SplitList(args.results, ',');
+  // Each figure is <stem>.png beside its <stem>.csv and <stem>.gp; a comparison adds summary.md and .csv.
+  std::vector<std::string> files = {"summary.md", "summary.csv"};
+  for (const char* stem : {"error_cdf", "error_cdf_compare", "trajectory", "error_over_time", "spearman"}) {
+    for (const char* ext : {".png", ".csv", ".gp"}) files.push_back(std::string(stem) + ext);
+  }
+  std::vector<pipeline::PathUse> inputs = pipeline::Uses(
+      {{{args.job.data, "--data"}, {args.job.spearman, "--spearman"}, {args.job.scene, "--scene"},
+        {args.job.layout, "--anchors"}},
+       pipeline::Sidecars(args.job.data, "--data")});
+  for (const std::string& r : results) inputs.push_back({r, "--results"});
+  pipeline::CheckOutputsDistinct(inputs, pipeline::FolderOutputs(args.job.plot.out_dir, "--out", files));
   if (results.size() > 1 || !args.labels.empty()) {
     // A comparison: several runs (or one, labelled) on one CDF and one table.
     args.job.compare_results = results;

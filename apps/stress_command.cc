@@ -32,6 +32,10 @@ void RunStress(StressArgs& args) {
   if (!args.shard.empty()) args.options.shard = pipeline::ParseShard(args.shard);
   args.options.plots = !args.no_plots;
   pipeline::CheckOutputDir(args.options.out, "--out");
+  pipeline::CheckOutputsDistinct({{args.options.scene, "--scene"}, {args.options.model, "--model"}},
+                                 pipeline::FolderOutputs(args.options.out, "--out",
+                                                         {"table.csv", "table.md", "summary.json", "runs/", "results/",
+                                                          "plots/", "jobs/"}));
   const auto t0 = std::chrono::steady_clock::now();
   pipeline::StressReport r;
   RunResumable(args.options.out, "jobs", [&] { r = pipeline::RunStress(args.options, StderrMessages(args.quiet)); });

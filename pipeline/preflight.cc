@@ -1,6 +1,7 @@
 #include "pipeline/preflight.h"
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -13,6 +14,8 @@
 #include <utility>
 
 #include "core/error.h"
+#include "io/linktrack_log.h"
+#include "io/run_metadata.h"
 
 namespace uwb::pipeline {
 namespace fs = std::filesystem;
@@ -62,7 +65,127 @@ double AddressSpaceLeftBytes() {
   return std::max(0.0, static_cast<double>(limit.rlim_cur) - mapped);
 }
 
+// Where a path leads: the file itself (device and inode) when it exists, and its absolute path with the
+// symlinks of its existing part resolved.
+struct Resolved {
+  bool exists = false;
+  bool regular_or_dir = false;
+  dev_t dev = 0;
+  ino_t ino = 0;
+  fs::path path;
+};
+
+Resolved Resolve(const std::string& path) {
+  Resolved r;
+  std::error_code ec;
+  r.path = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  if (ec || r.path.empty()) r.path = fs::absolute(path, ec).lexically_normal();
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    r.exists = true;
+    r.regular_or_dir = S_ISREG(st.st_mode) || S_ISDIR(st.st_mode);
+    r.dev = st.st_dev;
+    r.ino = st.st_ino;
+  }
+  return r;
+}
+
+bool SameFile(const Resolved& a, const Resolved& b) {
+  if (a.exists && b.exists) return a.dev == b.dev && a.ino == b.ino;
+  return a.path == b.path;
+}
+
+// Whether `p` is `tree` or lies below it.
+bool Below(const Resolved& p, const Resolved& tree) {
+  if (SameFile(p, tree)) return true;
+  auto t = tree.path.begin();
+  auto q = p.path.begin();
+  for (; t != tree.path.end(); ++t, ++q) {
+    if (t->empty()) continue;  // a trailing separator
+    if (q == p.path.end() || *q != *t) return false;
+  }
+  return true;
+}
+
+// The sidecar suffixes of Sidecars, with what each is called in messages.
+const std::pair<const char*, const char*> kSidecarKinds[] = {{".meta.json", "run metadata"},
+                                                             {".anchors.yaml", "anchors"}};
+
+bool Skipped(const std::string& path) { return path.empty() || path == "-"; }
+
 }  // namespace
+
+std::vector<PathUse> Sidecars(const std::string& path, const std::string& flag) {
+  if (Skipped(path)) return {};
+  return {{io::RunMetadataPath(path), flag + "'s run metadata"}, {io::LinkTrackAnchorsPath(path), flag + "'s anchors"}};
+}
+
+std::vector<PathUse> Uses(std::initializer_list<std::vector<PathUse>> lists) {
+  std::vector<PathUse> all;
+  for (const std::vector<PathUse>& list : lists) all.insert(all.end(), list.begin(), list.end());
+  return all;
+}
+
+std::vector<PathUse> FolderOutputs(const std::string& dir, const std::string& flag, const std::vector<std::string>& names) {
+  std::vector<PathUse> uses;
+  if (Skipped(dir)) return uses;
+  for (const std::string& name : names) {
+    const bool tree = !name.empty() && name.back() == '/';
+    uses.push_back({(fs::path(dir) / (tree ? name.substr(0, name.size() - 1) : name)).string(), flag, tree});
+  }
+  return uses;
+}
+
+void CheckOutputsDistinct(const std::vector<PathUse>& inputs, const std::vector<PathUse>& outputs) {
+  std::vector<std::pair<const PathUse*, Resolved>> ins, outs;
+  for (const PathUse& in : inputs) {
+    if (Skipped(in.path)) continue;
+    Resolved r = Resolve(in.path);
+    if (r.exists) ins.emplace_back(&in, std::move(r));
+  }
+  for (const PathUse& out : outputs) {
+    if (Skipped(out.path)) continue;
+    Resolved r = Resolve(out.path);
+    if (!r.exists || r.regular_or_dir) outs.emplace_back(&out, std::move(r));
+  }
+  for (size_t i = 0; i < outs.size(); ++i) {
+    const auto& [out, o] = outs[i];
+    for (const auto& [in, n] : ins) {
+      // An output folder (not a tree) may hold inputs: only what is named in it is written.
+      const bool hit = out->tree ? Below(n, o) : SameFile(n, o) && !(n.exists && fs::is_directory(n.path));
+      if (hit) {
+        core::ThrowInputError(out->flag, "'" + out->path + "' is the input of " + in->flag + " ('" + in->path +
+                                             "'): writing it would destroy it, expected another path");
+      }
+    }
+    for (size_t k = 0; k < i; ++k) {
+      const auto& [other, p] = outs[k];
+      const bool hit = (other->tree && Below(o, p)) || (out->tree && Below(p, o)) ||
+                       (!other->tree && !out->tree && SameFile(o, p));
+      if (hit) {
+        core::ThrowInputError(out->flag, "'" + out->path + "' is also the output of " + other->flag + " ('" +
+                                             other->path + "'), expected a path of its own");
+      }
+    }
+    if (out->tree) continue;
+    for (const auto& [suffix, kind] : kSidecarKinds) {
+      const std::string name = o.path.string();
+      const size_t n = std::char_traits<char>::length(suffix);
+      if (name.size() <= n || name.compare(name.size() - n, n, suffix) != 0) continue;
+      const std::string file = name.substr(0, name.size() - n);
+      std::error_code ec;
+      if (!fs::is_regular_file(file, ec)) continue;
+      bool own = false;  // the sidecar of one of this command's outputs: written with it
+      for (const auto& [other, p] : outs) own |= !other->tree && p.path == fs::path(file);
+      if (!own) {
+        const std::string given = out->path.substr(0, out->path.size() - std::min(n, out->path.size()));
+        core::ThrowInputError(out->flag, "'" + out->path + "' is the " + kind + " of '" + given +
+                                             "', another file's sidecar: writing it would destroy it, expected "
+                                             "another path");
+      }
+    }
+  }
+}
 
 void CheckOutputDir(const std::string& path, const std::string& flag) {
   if (path.empty()) return;

@@ -11,4 +11,5 @@ uwb_add_test(NAME experiment_cli_test SOURCES experiment_cli_test.cc LIBS uwb::i
 uwb_add_test(NAME layout_check_cli_test SOURCES layout_check_cli_test.cc LIBS uwb::io)
 uwb_add_test(NAME stress_cli_test SOURCES stress_cli_test.cc LIBS uwb::io)
 uwb_add_test(NAME reliability_cli_test SOURCES reliability_cli_test.cc LIBS uwb::io)
+uwb_add_test(NAME output_paths_cli_test SOURCES output_paths_cli_test.cc LIBS uwb::io)
 uwb_add_test(NAME warehouse_example_test SOURCES warehouse_example_test.cc LIBS uwb::io)
