@@ -40,6 +40,11 @@ void RunDataset(DatasetArgs& args) {
 
 void RunMerge(const pipeline::MergeOptions& options) {
   pipeline::CheckOutputDir(options.out, "--out");
+  // --out may be one of the inputs (nothing is copied onto itself), but not inside one: that copy would
+  // copy itself.
+  std::vector<pipeline::PathUse> inputs;
+  for (const std::string& in : options.inputs) inputs.push_back({in, "inputs", /*tree=*/true});
+  pipeline::CheckOutputsDistinct(inputs, {{options.out, "--out"}});
   std::printf("%s\n", pipeline::Merge(options, StderrMessages()).c_str());
 }
 

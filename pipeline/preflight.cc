@@ -151,6 +151,11 @@ void CheckOutputsDistinct(const std::vector<PathUse>& inputs, const std::vector<
   for (size_t i = 0; i < outs.size(); ++i) {
     const auto& [out, o] = outs[i];
     for (const auto& [in, n] : ins) {
+      if (in->tree && !SameFile(n, o) && Below(o, n)) {
+        core::ThrowInputError(out->flag, "'" + out->path + "' is inside the input folder of " + in->flag + " ('" +
+                                             in->path + "'): writing it would change that input, expected a path "
+                                             "outside it");
+      }
       // An output folder (not a tree) may hold inputs: only what is named in it is written.
       const bool hit = out->tree ? Below(n, o) : SameFile(n, o) && !(n.exists && fs::is_directory(n.path));
       if (hit) {

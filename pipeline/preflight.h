@@ -23,7 +23,8 @@ void CheckOutputFile(const std::string& path, const std::string& flag, Parent pa
 void CheckOutputDir(const std::string& path, const std::string& flag);
 
 // A path a command reads or writes and the flag that gave it (for messages). `tree`: an output folder whose
-// every file the command may write (an experiment's runs/), so an input anywhere below it is overwritten too.
+// every file the command may write (an experiment's runs/), so an input anywhere below it is overwritten too;
+// or an input folder read whole (merge's partials), so an output below it would change it.
 struct PathUse {
   std::string path;
   std::string flag;
@@ -46,6 +47,8 @@ std::vector<PathUse> FolderOutputs(const std::string& dir, const std::string& fl
 //   "<flag>: '<path>' is the input of <flag> ('<path>'): writing it would destroy it, expected another path"
 //     when an output is an existing input (the same file, by device and inode, through any link or spelling),
 //     or an input lies below an output tree;
+//   "<flag>: '<path>' is inside the input folder of <flag> ('<path>'): ..." when an output lies below (not at)
+//     an input tree;
 //   "<flag>: '<path>' is also the output of <flag> ('<path>'), expected a path of its own" when two outputs
 //     resolve to one path (std::filesystem::weakly_canonical: symlinks of the existing part resolved), or one
 //     lies below an output tree;

@@ -193,7 +193,11 @@ INSTANTIATE_TEST_SUITE_P(
             "--save-cells: '{d}/c.uwbcells' is the input of --cells \\('{d}/c.uwbcells'\\)" + kDestroys},
         Row{"LayoutOptimizeReportHoldsTheModel", {"o-report/report.md", "mounts.yaml"},
             "layout-optimize --scene office --mounts {d}/mounts.yaml --count 3 --model {d}/o-report/report.md --out {d}/o.yaml",
-            "--report: '{d}/o-report/report.md' is the input of --model \\('{d}/o-report/report.md'\\)" + kDestroys}),
+            "--report: '{d}/o-report/report.md' is the input of --model \\('{d}/o-report/report.md'\\)" + kDestroys},
+        // merge: --out may be an input folder (nothing is copied onto itself) but not inside one
+        Row{"MergeOutInsideAnInput", {"p1/partial-1-of-1.json"}, "merge {d}/p1 --out {d}/p1/merged",
+            "--out: '{d}/p1/merged' is inside the input folder of inputs \\('{d}/p1'\\): writing it would change that "
+            "input, expected a path outside it"}),
     [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
 
 class OutputLinksCli : public testing::UwbsimCliTest {};

@@ -124,6 +124,29 @@ int StatusOfMergeKilledMidCopy(const std::vector<std::string>& dirs, const std::
 // Issue 13, item 5: a merge killed while copying leaves its temporary under core::TemporaryPathFor's name
 // (this host, a gone PID), so the next run into the folder removes it and says so in one line; another
 // host's temporary in the same folder (a shard still being written on a shared disk) is kept.
+// Job ids name the result files merge reads and copies: a partial's ids are input, and one that is a path
+// is refused naming the partial.
+TEST(MergeJobs, RefusesAPartialWhoseJobIdsAreNotPlainNames) {
+  const std::string dir = testing::MakeTempDir();
+  for (const char* field : {"job_ids", "jobs"}) {
+    const std::string part = dir + "/" + field;
+    std::filesystem::create_directories(part);
+    const std::string ids = std::string(field) == "job_ids" ? R"(["../../x"], "jobs": ["a"])" : R"(["a"], "jobs": ["../../x"])";
+    testing::WriteFile(part + "/partial-1-of-1.json",
+                       R"({"format": "uwbsim-partial", "kind": "test", "fingerprint": "f", "uwbsim_version": "v",)"
+                       R"( "shard": "1/1", "config": {}, "job_ids": )" + ids + "}");
+    try {
+      MergeJobs({part}, dir + "/out-" + field);
+      ADD_FAILURE() << field << ": accepted";
+    } catch (const core::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(part + "/partial-1-of-1.json: " + field + ": expected a plain name"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(testing::FileExists(dir + "/out-" + field));
+  }
+}
+
 TEST(MergeJobs, AKilledCopysTemporaryIsRemovedByTheNextRunAndAnotherHostsIsKept) {
   const std::string dir = testing::MakeTempDir();
   const JobsPlan plan = Plan(2);

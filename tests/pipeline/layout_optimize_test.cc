@@ -71,6 +71,23 @@ TEST_F(LayoutOptimizeTest, ChosenFiveBeatTheBuiltInFiveOnTheCorridor) {
   for (size_t i = 0; i < 5; ++i) EXPECT_EQ(layout.anchors[i].id, r.chosen_ids[i]);
 }
 
+// --name is the layout's key in the YAML written (and a name the layout's files go by): a plain name.
+TEST(LayoutOptimizeOptions, NameIsAPlainName) {
+  LayoutOptimizeOptions o;
+  o.scene = "corridor";
+  o.mounts = "mounts.yaml";
+  o.count = 5;
+  o.model = "m.uwbmodel";  // wls needs one
+  o.out = "o.yaml";
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  for (const char* bad : {"../x", "a: b", "a\nb", ".hidden", ""}) {
+    o.name = bad;
+    EXPECT_FALSE(o.IsValid(&why)) << bad;
+    EXPECT_EQ(why.rfind("name: expected a plain name", 0), 0u) << why;
+  }
+}
+
 TEST_F(LayoutOptimizeTest, RefusesBadMountsCountsAndGrids) {
   auto expect_error = [&](const LayoutOptimizeOptions& o, const std::string& text) {
     try {

@@ -113,6 +113,17 @@ TEST(Preflight, AnOutputTreeCoversEverythingBelowIt) {
   EXPECT_NE(Collision({}, Uses({out, {{d + "/out/summary.json", "--json"}}})), "");
 }
 
+TEST(Preflight, AnOutputInsideAnInputTreeIsRefusedButTheTreeItselfMayBeWritten) {
+  const std::string d = testing::MakeTempDir();
+  fs::create_directories(d + "/part1");
+  const PathUse input{d + "/part1", "inputs", /*tree=*/true};
+  EXPECT_EQ(Collision({input}, {{d + "/part1/merged", "--out"}}),
+            "--out: '" + d + "/part1/merged' is inside the input folder of inputs ('" + d +
+                "/part1'): writing it would change that input, expected a path outside it");
+  EXPECT_EQ(Collision({input}, {{d + "/part1", "--out"}}), "");
+  EXPECT_EQ(Collision({input}, {{d + "/part2", "--out"}}), "");
+}
+
 TEST(Preflight, AnOutputMayNotBeAnotherFilesSidecar) {
   const std::string d = testing::MakeTempDir();
   testing::WriteFile(d + "/b.csv", "x");

@@ -107,6 +107,23 @@ TEST(StressVary, MalformedSpecNamesTheFlagAndWhatIsWrong) {
   }
 }
 
+// merge rebuilds the plan from a partial's configuration, which is input: a key naming a plot file outside
+// the folder is refused before anything is written.
+TEST(StressVary, AMergedPartialsKeyThatIsAPathIsRefused) {
+  MergedJobs merged;
+  merged.kind = "stress";
+  merged.config_json = R"({"vary": [{"key": "../../x", "start": 0, "stop": 1, "steps": 2}], "methods": ["nwls"],)"
+                       R"( "seeds": 1, "seed": 1})";
+  const std::string out = testing::MakeTempDir() + "/merged";
+  try {
+    FinishMergedStress(merged, out);
+    FAIL() << "accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("vary ../../x: expected a plain name"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(testing::FileExists(out));
+}
+
 TEST(StressOptions, RejectsTooManyJobsAndBadCounts) {
   StressOptions o;
   o.scene = "office";
