@@ -6,6 +6,8 @@
 
 #include "apps/commands.h"
 #include "apps/data_flags.h"
+#include "io/linktrack_log.h"
+#include "io/run_metadata.h"
 #include "pipeline/generate.h"
 #include "pipeline/jobs.h"
 #include "pipeline/preflight.h"
@@ -32,9 +34,13 @@ void RunGenerate(GenerateArgs& args) {
   for (const std::string& kv : args.sets) args.options.sets.push_back(pipeline::ParseSet(kv));
   const pipeline::GenerateOptions& o = args.options;
   pipeline::CheckOutputFile(o.out, "--out");
-  // OUT and the sidecars written beside it (<out>.meta.json; <out>.anchors.yaml for linktrack).
-  pipeline::CheckOutputsDistinct({{o.scene, "--scene"}, {o.layout, "--anchors"}, {o.robot_urdf, "--robot"}},
-                                 pipeline::Uses({{{o.out, "--out"}}, pipeline::Sidecars(o.out, "--out")}));
+  // OUT and the sidecars written beside it: <out>.meta.json (not beside a device), <out>.anchors.yaml (linktrack).
+  std::vector<pipeline::PathUse> outputs = {{o.out, "--out"}};
+  for (const pipeline::PathUse& sidecar : pipeline::Sidecars(o.out, "--out")) {
+    const bool anchors = sidecar.path == io::LinkTrackAnchorsPath(o.out);
+    if (anchors ? o.format == pipeline::DataFormat::kLinkTrack : io::CanHaveRunMetadata(o.out)) outputs.push_back(sidecar);
+  }
+  pipeline::CheckOutputsDistinct({{o.scene, "--scene"}, {o.layout, "--anchors"}, {o.robot_urdf, "--robot"}}, outputs);
   const pipeline::GenerateReport report = pipeline::Generate(args.options, StderrMessages(args.quiet));
   if (!args.quiet) std::fprintf(stderr, "%s\n", report.summary.c_str());
 }

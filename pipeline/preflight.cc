@@ -180,8 +180,13 @@ void CheckOutputsDistinct(const std::vector<PathUse>& inputs, const std::vector<
       const std::string file = name.substr(0, name.size() - n);
       std::error_code ec;
       if (!fs::is_regular_file(file, ec)) continue;
-      bool own = false;  // the sidecar of one of this command's outputs: written with it
-      for (const auto& [other, p] : outs) own |= !other->tree && p.path == fs::path(file);
+      // The sidecar of one of this command's outputs (by its resolved or its given path): written with it.
+      const std::string given_sidecar = fs::absolute(out->path, ec).lexically_normal().string();
+      bool own = false;
+      for (const auto& [other, p] : outs) {
+        own |= !other->tree && (p.path == fs::path(file) ||
+                                fs::absolute(other->path, ec).lexically_normal().string() + suffix == given_sidecar);
+      }
       if (!own) {
         const std::string given = out->path.substr(0, out->path.size() - std::min(n, out->path.size()));
         core::ThrowInputError(out->flag, "'" + out->path + "' is the " + kind + " of '" + given +
