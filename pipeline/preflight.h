@@ -1,8 +1,8 @@
 #pragma once
 // Checks a command makes before its work starts, so that it fails early and leaves nothing behind: that
 // every output path can be written and destroys none of the command's inputs, that the disk has room for an
-// output whose size is known up front, and that the machine has the memory a job needs. Each throws core::InputError naming `flag` (the CLI
-// flag or options field that gave the path).
+// output whose size is known up front, and that the machine has the memory a job needs. Each throws
+// core::InputError naming `flag` (the CLI flag or options field that gave the path).
 #include <initializer_list>
 #include <string>
 #include <utility>
