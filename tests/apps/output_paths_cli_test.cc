@@ -234,5 +234,39 @@ TEST_F(OutputLinksCli, TrainOutOntoARunOfItsDatasetFolderIsRefused) {
   EXPECT_EQ(testing::ReadFile(dir_ + "/ds/run.csv"), "victim\n");
 }
 
+// A name from a file that would leave --out (a table id, a test name) is refused at its line before
+// anything is written: no --out folder, nothing beside or above it.
+TEST_F(OutputLinksCli, ExperimentNamesThatArePathsWriteNothing) {
+  if (IsSkipped()) return;
+  const std::string minimal =
+      "profiles: {quick: {train_duration_s: 1, hidden: 1x4, epochs: 1}}\n"
+      "training: {office: {scene: office, los: train_los, nlos: train_nlos}}\n"
+      "feature_sets: {all: {features: [rx, fp]}}\n"
+      "tests: {t: {scene: office, trajectory: test}}\n"
+      "tables:\n"
+      "  - id: A\n"
+      "    training: office\n"
+      "    feature_sets: [all]\n"
+      "    tests: [t]\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"id: A", "id: \"../../ESCAPED\""}, {"tests: {t:", "tests: {../../../T_ESC:"}};
+  for (const auto& [from, to] : cases) {
+    fs::create_directories(dir_ + "/w/x");
+    std::string yaml = minimal;
+    yaml.replace(yaml.find(from), from.size(), to);
+    if (from == "tests: {t:") yaml.replace(yaml.find("tests: [t]"), 10, "tests: [../../../T_ESC]");
+    testing::WriteFile(dir_ + "/w/x/c.yaml", yaml);
+    const std::vector<std::string> before = Listing(dir_);
+    std::string out;
+    EXPECT_EQ(Run("experiment --config " + ShellQuote(dir_ + "/w/x/c.yaml") + " --out " + ShellQuote(dir_ + "/w/x/o"),
+                  &out),
+              2)
+        << out;
+    EXPECT_NE(out.find(dir_ + "/w/x/c.yaml:"), std::string::npos) << out;
+    EXPECT_NE(out.find("expected a plain name"), std::string::npos) << out;
+    EXPECT_EQ(Listing(dir_), before) << to;
+  }
+}
+
 }  // namespace
 }  // namespace uwb
