@@ -7,6 +7,7 @@ add_library(uwb_core
   estimate.cc
   estimate_csv.cc
   find_executable.cc
+  input_file.cc
   linktrack.cc
   measurement.cc
   measurement_csv.cc

@@ -272,6 +272,7 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
 }
 
 void CopyFileAtomically(const std::string& from, const std::string& to) {
+  ThrowIfNotRegularFile(from);
   std::FILE* in = std::fopen(from.c_str(), "rb");
   if (in == nullptr) ThrowInputError(from, "cannot open the file to copy");
   AtomicFile out(to);
@@ -285,7 +286,7 @@ void CopyFileAtomically(const std::string& from, const std::string& to) {
 }
 
 std::string ReadWholeFile(const std::string& path, const std::string& missing) {
-  ThrowIfDirectory(path);
+  ThrowIfNotRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) ThrowInputError(path, missing);
   std::stringstream s;

@@ -94,7 +94,7 @@ std::string_view Trim(std::string_view s) {
 }  // namespace
 
 CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
-  ThrowIfDirectory(path_);
+  ThrowIfNotRegularFile(path_);
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) ThrowInputError(path_, std::string("cannot open file: ") + std::strerror(errno));
   buffer_.resize(kBlockBytes);

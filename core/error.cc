@@ -1,19 +1,12 @@
 #include "core/error.h"
-#include "core/input_file.h"
 
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 
 namespace uwb::core {
 
 void ThrowInputError(const std::string& where, const std::string& message) {
   throw InputError(where + ": " + message);
-}
-
-void ThrowIfDirectory(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) ThrowInputError(path, "is a directory, expected a file");
 }
 
 void CheckFailed(const char* file, int line, const char* condition, const std::string& message) {

@@ -313,7 +313,7 @@ std::vector<NodeFrame2> DecodeNodeFrame2Stream(std::string_view bytes, NodeFrame
 }
 
 std::vector<NodeFrame2> ReadNodeFrame2File(const std::string& path, NodeFrame2StreamStats* stats) {
-  ThrowIfDirectory(path);
+  ThrowIfNotRegularFile(path);
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) ThrowInputError(path, std::string("cannot open: ") + std::strerror(errno));
   NodeFrame2StreamReader reader;
@@ -341,6 +341,7 @@ std::vector<NodeFrame2> ReadNodeFrame2File(const std::string& path, NodeFrame2St
 }
 
 bool LooksLikeNodeFrame2File(const std::string& path) {
+  if (!IsRegularFile(path)) return false;
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) return false;
   unsigned char head[2] = {0, 0};

@@ -1,12 +1,11 @@
 #include "io/experiment_config.h"
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "io/internal/yaml_fields.h"
 
 namespace uwb::io {
@@ -267,11 +266,8 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
 }
 
 ExperimentConfig ReadExperimentConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, "cannot open the experiment config");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseExperimentConfig(text.str(), path);
+  const std::string text = core::ReadConfigFile(path, "cannot open the experiment config");
+  return ParseExperimentConfig(text, path);
 }
 
 }  // namespace uwb::io

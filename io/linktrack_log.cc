@@ -1,15 +1,18 @@
 #include "io/linktrack_log.h"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/measurement_csv.h"
+#include "io/internal/yaml_fields.h"
 
 namespace uwb::io {
 
@@ -46,20 +49,13 @@ std::string Where(const std::string& path, const YAML::Node& node) { return Wher
 }  // namespace
 
 std::vector<Anchor> ReadLinkTrackAnchors(const std::string& yaml_path) {
-  YAML::Node loaded;
-  try {
-    loaded = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    ThrowInputError(yaml_path, "cannot open LinkTrack anchor sidecar");
-  } catch (const YAML::Exception& e) {
-    ThrowInputError(WhereMark(yaml_path, e.mark), "invalid YAML: " + e.msg);
-  }
+  const YAML::Node loaded = internal::LoadYaml(internal::YamlContext{yaml_path},
+                                               core::ReadConfigFile(yaml_path, "cannot open LinkTrack anchor sidecar"));
   const YAML::Node& root = loaded;  // const: lookups never insert keys
   std::vector<Anchor> anchors;
   std::set<int> ids;
   try {
     if (!root.IsMap()) ThrowInputError(yaml_path, "expected a map with key 'anchors'");
-    core::RefuseDuplicateKeysIn(yaml_path, root);
     core::RefuseUnknownKeysIn(yaml_path, root, "", {"format", "version", "frame", "anchors"});
     if (const YAML::Node format = root["format"]; format && format.as<std::string>() != "uwbsim-linktrack-anchors") {
       ThrowInputError(Where(yaml_path, format), "format: expected 'uwbsim-linktrack-anchors', got '" +
@@ -86,7 +82,10 @@ std::vector<Anchor> ReadLinkTrackAnchors(const std::string& yaml_path) {
       if (!ids.insert(a.id).second) ThrowInputError(where, "anchors: id: duplicate id " + std::to_string(a.id));
       for (int k = 0; k < 3; ++k) {
         a.p_WA[k] = p[k].as<double>();
-        if (!std::isfinite(a.p_WA[k])) ThrowInputError(where, "anchors: p_WA: expected finite numbers");
+        if (!(a.p_WA[k] >= core::kCoordinateRange.lo && a.p_WA[k] <= core::kCoordinateRange.hi)) {
+          ThrowInputError(where, std::string("anchors: p_WA: expected values in ") + core::kCoordinateRange.text + ", got " +
+                                     p[k].Scalar());
+        }
       }
       anchors.push_back(a);
     }
@@ -168,10 +167,8 @@ MeasurementLog ReadLinkTrackLog(const std::string& path, NodeFrame2StreamStats* 
   if (local.bytes_total == 0) ThrowInputError(path, "empty file, expected LinkTrack NodeFrame2 frames");
   std::vector<Anchor> anchors;
   const std::string sidecar = LinkTrackAnchorsPath(path);
-  if (std::FILE* probe = std::fopen(sidecar.c_str(), "rb"); probe != nullptr) {
-    std::fclose(probe);
-    anchors = ReadLinkTrackAnchors(sidecar);
-  }
+  // Optional: a sidecar that exists is read (and refused when it is a device or FIFO).
+  if (::access(sidecar.c_str(), F_OK) == 0) anchors = ReadLinkTrackAnchors(sidecar);
   if (stats != nullptr) *stats = local;
   MeasurementLog log = NodeFramesToLog(frames, anchors, path);
   if (log.measurements.empty()) {

@@ -2,6 +2,7 @@
 
 #include <map>
 
+#include "core/input_file.h"
 #include "core/linktrack.h"
 #include "core/measurement_csv.h"
 #include "io/linktrack_log.h"
@@ -30,6 +31,7 @@ bool IsLinkTrackFile(const std::string& path) {
 core::MeasurementLog LoadMeasurementLog(const std::string& path, std::string* note,
                                         const core::InvalidRowOptions& invalid_rows, core::InvalidRowTally* tally,
                                         const BagReadOptions& source) {
+  core::ThrowIfNotRegularFile(path);
   if (IsMcapFile(path)) return ReadRos2BagLog(path, source, note);
   if (!IsLinkTrackFile(path)) return core::ReadMeasurementCsv(path, invalid_rows, tally);
   core::NodeFrame2StreamStats stats;

@@ -3,11 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/text.h"
 #include "io/internal/yaml_fields.h"
 
@@ -160,12 +159,9 @@ Recipe ParseRecipe(const std::string& yaml_text, const std::string& source, cons
 }
 
 Recipe ReadRecipe(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, "cannot open the recipe file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = core::ReadConfigFile(path, "cannot open the recipe file");
   const size_t slash = path.find_last_of('/');
-  return ParseRecipe(text.str(), path, slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash));
+  return ParseRecipe(text, path, slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash));
 }
 
 }  // namespace uwb::io

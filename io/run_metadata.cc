@@ -6,12 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/measurement_csv.h"
 #include "io/ros2_bag.h"
 
 namespace uwb::io {
@@ -84,11 +84,8 @@ void WriteRunMetadata(const std::string& path, const RunMetadata& meta) {
 }
 
 RunMetadata ReadRunMetadata(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, "cannot open the run metadata sidecar");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseRunMetadata(text.str(), path);
+  const std::string text = core::ReadConfigFile(path, "cannot open the run metadata sidecar");
+  return ParseRunMetadata(text, path);
 }
 
 RunMetadata ParseRunMetadata(const std::string& text, const std::string& path) {
@@ -129,6 +126,9 @@ RunMetadata ParseRunMetadata(const std::string& text, const std::string& path) {
   m.robot_urdf = String(j, path, "robot_urdf");
   m.tag_link = String(j, path, "tag_link");
   m.tag_z_m = Number(j, path, "tag_z_m");
+  if (!(m.tag_z_m >= core::kCoordinateRange.lo && m.tag_z_m <= core::kCoordinateRange.hi)) {
+    Bad(path, "tag_z_m", std::string("a height in ") + core::kCoordinateRange.text);
+  }
   m.data_format = String(j, path, "data_format");
   const auto r = j.find("randomization");
   if (r != j.end()) {

@@ -364,7 +364,7 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
 }
 
 Classifier Classifier::Load(const std::string& path) {
-  core::ThrowIfDirectory(path);
+  core::ThrowIfNotRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) core::ThrowInputError(path, std::string("cannot open model file: ") + std::strerror(errno));
   std::ostringstream ss;

@@ -23,6 +23,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/hash.h"
 #include "io/measurement_log.h"
 #include "io/run_metadata.h"
@@ -191,7 +192,7 @@ Manifest ReadManifest(const std::string& path) {
   m.path = path;
   Json j;
   try {
-    j = Json::parse(core::ReadWholeFile(path));
+    j = Json::parse(core::ReadConfigFile(path));
   } catch (const Json::parse_error& e) {
     core::ThrowInputError(path, std::string("invalid JSON: ") + e.what());
   }

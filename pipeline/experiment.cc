@@ -19,6 +19,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/estimate_csv.h"
 #include "core/measurement_csv.h"
 #include "core/text.h"
@@ -949,7 +950,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& options, const Messages&
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("experiment options", why);
   const std::string path = options.config.empty() ? BuiltInExperimentConfig() : options.config;
-  const std::string text = core::ReadWholeFile(path, "cannot open the experiment config");
+  const std::string text = core::ReadConfigFile(path, "cannot open the experiment config");
   const io::ExperimentConfig config = io::ParseExperimentConfig(text, path);
   Plan plan = MakePlan(config, text, options);
   plan.parallel = ThreadsForJobs(options.jobs);

@@ -18,6 +18,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/hash.h"
 
 namespace uwb::pipeline {
@@ -48,7 +49,7 @@ std::string PartialName(const ShardSpec& shard) {
 std::string ReadJobResult(const std::string& path, const std::string& fingerprint, const std::string& id) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return "";
-  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, /*allow_exceptions=*/false);
+  const Json j = Json::parse(core::ReadConfigFile(path), nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || j.value("format", "") != kJobFormat || j.value("fingerprint", "") != fingerprint ||
       j.value("job", "") != id || !j.contains("result") || !j["result"].is_object()) {
     return "";
@@ -216,7 +217,7 @@ bool IsJobsPartial(const std::string& dir) {
     return false;
   }
   if (path.empty()) return false;
-  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, false);
+  const Json j = Json::parse(core::ReadConfigFile(path), nullptr, false);
   return j.is_object() && j.value("format", "") == kPartialFormat;
 }
 
@@ -232,7 +233,7 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
   for (const std::string& dir : dirs) {
     const std::string path = FindPartial(dir);
     if (path.empty()) core::ThrowInputError(dir, "no partial-K-of-N.json: not the output of a --shard K/N run");
-    const Json j = Json::parse(core::ReadWholeFile(path), nullptr, false);
+    const Json j = Json::parse(core::ReadConfigFile(path), nullptr, false);
     if (!j.is_object() || j.value("format", "") != kPartialFormat || !j.contains("config") ||
         !j.contains("jobs") || !j.contains("job_ids") || !j.contains("shard")) {
       core::ThrowInputError(path, "expected a uwbsim-partial manifest (format, kind, fingerprint, shard, config, jobs)");

@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/text_table.h"
 #include "core/estimate_csv.h"
 #include "core/hash.h"
@@ -66,7 +67,7 @@ struct Plan {
 
 // The checked methods' statistics of a baseline (an earlier --json), or throws naming the file.
 Json LoadBaseline(const std::string& path, const std::vector<core::Method>& methods) {
-  const std::string text = core::ReadWholeFile(path, "cannot open the baseline");
+  const std::string text = core::ReadConfigFile(path, "cannot open the baseline");
   const Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || j.value("format", "") != kSummaryFormat || !j.contains("methods") || !j["methods"].is_array()) {
     core::ThrowInputError(path, std::string("baseline: expected the JSON of an earlier layout-check (--json or its "
@@ -110,7 +111,7 @@ Plan MakePlan(const LayoutCheckOptions& options) {
   std::string anchors_yaml;
   if (!options.anchors_file.empty()) {
     plan.layout = sim::LoadAnchorLayoutFile(options.anchors_file, scene);
-    anchors_yaml = core::ReadWholeFile(options.anchors_file, "cannot read the anchors file");
+    anchors_yaml = core::ReadConfigFile(options.anchors_file, "cannot read the anchors file");
     plan.planned_layout = true;
   } else {
     plan.layout = scene.Layout(options.layout);

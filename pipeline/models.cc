@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/measurement_csv.h"
 #include "core/text.h"
 #include "io/measurement_log.h"
@@ -40,6 +41,7 @@ std::string Fixed(double v, int decimals) {
 
 // About how many data rows a CSV has, from its size and its first 64 KiB (for reserving the matrix).
 long EstimateCsvRows(const std::string& path) {
+  if (!core::IsRegularFile(path)) return 0;  // the reader refuses it
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return 0;
   std::vector<char> head(1 << 16);

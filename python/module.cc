@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/estimate.h"
 #include "core/measurement.h"
 #include "core/measurement_csv.h"
@@ -219,6 +220,7 @@ py::tuple WithMetadata(core::MeasurementLog&& log, const std::string& path) {
 py::tuple ReadCsv(const std::string& path) { return WithMetadata(core::ReadMeasurementCsv(path), path); }
 
 py::tuple ReadLinkTrack(const std::string& path, const std::optional<std::string>& anchors) {
+  core::ThrowIfNotRegularFile(path);
   if (!io::IsLinkTrackFile(path)) {
     core::ThrowInputError(path, "expected a LinkTrack NodeFrame2 stream (a .bin file, or one starting 0x55 0x04)");
   }

@@ -4,11 +4,10 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cstdio>
-#include <fstream>
 #include <functional>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "sim/scene.h"
 
 namespace uwb::sim {
@@ -62,14 +61,11 @@ Eigen::Isometry3d BasePose(const Eigen::Vector2d& p_W, double yaw_rad) {
 }
 
 RobotModel LoadRobot(const std::string& urdf_path, const std::string& tag_link) {
-  std::ifstream in(urdf_path);
-  if (!in) core::ThrowInputError(urdf_path, "cannot open URDF file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = core::ReadConfigFile(urdf_path, "cannot open URDF file");
   // urdfdom logs its findings to stderr through console_bridge; a bad file comes back as a null model and
   // is reported below in one line, so its own lines are silenced.
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   if (!model) core::ThrowInputError(urdf_path, "not a valid URDF (urdfdom could not parse it)");
   if (!model->getRoot()) core::ThrowInputError(urdf_path, "URDF has no root link");
 

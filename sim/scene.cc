@@ -1,5 +1,6 @@
 #include "sim/scene.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -9,11 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/input_file.h"
+#include "core/measurement_csv.h"
 #include "core/text.h"
+#include "sim/generator.h"
 #include "sim/trajectory.h"
 
 namespace uwb::sim {
@@ -65,9 +68,20 @@ struct Ctx {
     return v;
   }
 
+  // A non-empty string: a name, a material, an axis ("" names nothing).
   std::string String(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) Fail(node, field, "expected a string");
+    if (!node.IsScalar() || node.Scalar().empty()) Fail(node, field, "expected a non-empty string");
     return node.Scalar();
+  }
+
+  // A coordinate or extent in metres, within core::kCoordinateRange: what the measurement CSV's reader
+  // accepts for the positions a run writes.
+  double Coordinate(const YAML::Node& node, const std::string& field) const {
+    const double v = Number(node, field);
+    if (!(v >= core::kCoordinateRange.lo && v <= core::kCoordinateRange.hi)) {
+      Fail(node, field, std::string("expected a value in ") + core::kCoordinateRange.text + ", got '" + node.Scalar() + "'");
+    }
+    return v;
   }
 
   bool Bool(const YAML::Node& node, const std::string& field) const {
@@ -83,7 +97,7 @@ struct Ctx {
       Fail(node, field, "expected a list of " + std::to_string(n) + " numbers");
     }
     Eigen::VectorXd v(n);
-    for (int i = 0; i < n; ++i) v[i] = Number(node[i], field + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < n; ++i) v[i] = Coordinate(node[i], field + "[" + std::to_string(i) + "]");
     return v;
   }
 
@@ -198,7 +212,7 @@ Solid ParseWall(const Ctx& ctx, Scene* scene, const std::vector<Material>& libra
     const double height = ctx.Positive(ctx.Require(w, "height", f), f + ".height");
     const double length = (b - a).norm();
     if (length <= 0.0) ctx.Fail(w, f, "expected 'from' and 'to' to differ");
-    const double z0 = w["z"] ? ctx.Number(w["z"], f + ".z") : 0.0;
+    const double z0 = w["z"] ? ctx.Coordinate(w["z"], f + ".z") : 0.0;
     s.center_W << 0.5 * (a + b), z0 + 0.5 * height;
     s.yaw_rad = std::atan2(b.y() - a.y(), b.x() - a.x());
     s.size_m << length, thickness, height;
@@ -292,7 +306,7 @@ Rack ParseRack(const Ctx& ctx, Scene* scene, const std::vector<Material>& librar
                        " bay-levels (check bay_width and the units of from/to)");
   }
   rack.bays = static_cast<int>(bays);
-  if (r["bottom"]) rack.bottom_m = ctx.Number(r["bottom"], f + ".bottom");
+  if (r["bottom"]) rack.bottom_m = ctx.Coordinate(r["bottom"], f + ".bottom");
   if (rack.bottom_m < kRackBeamHeightM || rack.bottom_m >= height) {
     ctx.Fail(r["bottom"] ? r["bottom"] : r, f + ".bottom",
              "expected the bottom deck's top at >= " + Metres(kRackBeamHeightM) + " (the beam under it) and below height " +
@@ -446,11 +460,20 @@ Trajectory ParseTrajectory(const Ctx& ctx, const YAML::Node& t, const std::strin
       }
     }
   }
-  traj.speed_mps = ctx.Positive(ctx.Require(t, "speed", f), f + ".speed");
+  const YAML::Node speed = ctx.Require(t, "speed", f);
+  traj.speed_mps = ctx.Positive(speed, f + ".speed");
   traj.loop = force_loop ? true : (t["loop"] ? ctx.Bool(t["loop"], f + ".loop") : false);
   if (!force_loop && t["sweep"]) {
     // A looping sweep drives back along its lanes: the straight way home would cut across what they go round.
     if (traj.loop) traj.waypoints_W = Retraced(traj.waypoints_W);
+  }
+  // A lap is what `--duration 0` runs: no longer than any run may be (and its tick count then fits).
+  const double lap_s = TrajectoryFollower(traj).LapDuration();
+  if (!(lap_s <= kMaxDurationS)) {
+    char what[160];
+    std::snprintf(what, sizeof what, "expected a speed for a lap of at most %g s, got %g m/s (a lap of %.4g m: %.3g s)",
+                  kMaxDurationS, traj.speed_mps, lap_s * traj.speed_mps, lap_s);
+    ctx.Fail(speed, f + ".speed", what);
   }
   return traj;
 }
@@ -681,7 +704,7 @@ void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
   if (!layouts.IsMap() || layouts.size() == 0) ctx.Fail(layouts, "anchor_layouts", "expected a non-empty map of layout name: [anchors]");
   for (const auto& item : layouts) {
-    scene->layouts.push_back(ParseLayout(ctx, item.first.as<std::string>(), item.second, *scene));
+    scene->layouts.push_back(ParseLayout(ctx, ctx.String(item.first, "anchor_layouts"), item.second, *scene));
   }
 }
 
@@ -693,11 +716,13 @@ void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   ThrowInputError(where, "unexpected YAML structure: " + e.msg);
 }
 
-// The YAML document of `text`; throws core::InputError "<source>:<line>: not valid YAML: ..." or for a key
-// given twice in any mapping (core::RefuseDuplicateKeysIn).
+// The YAML document of `text`; throws core::InputError "<source>:<line>: not valid YAML: ...", as
+// core::RefuseOutsideConfigYaml does (a second document, an anchor, alias or tag), or for a key given twice
+// in any mapping (core::RefuseDuplicateKeysIn).
 YAML::Node LoadYaml(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
+    core::RefuseOutsideConfigYaml<YAML::Parser, YAML::EventHandler, YAML::Mark, YAML::EmitterStyle::value>(source, text);
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     ThrowInputError(source + ":" + std::to_string(e.mark.line + 1), "not valid YAML: " + e.msg);
@@ -884,14 +909,9 @@ std::vector<Material> ParseMaterialLibrary(const std::string& yaml_text, const s
 
 std::vector<Material> LoadMaterialLibrary() {
   const std::string path = MaterialLibraryPath();
-  std::ifstream in(path);
-  if (!in) {
-    ThrowInputError(path, "no such file, expected the built-in material library (set UWBSIM_DATA_DIR to the folder "
-                          "holding scenes/)");
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseMaterialLibrary(text.str(), path);
+  return ParseMaterialLibrary(core::ReadConfigFile(path, "no such file, expected the built-in material library (set "
+                                                         "UWBSIM_DATA_DIR to the folder holding scenes/)"),
+                              path);
 }
 
 Scene ParseScene(const std::string& yaml_text, const std::string& source) {
@@ -942,7 +962,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
     const YAML::Node trajectories = ctx.Require(root, "trajectories", "");
     if (!trajectories.IsMap() || trajectories.size() == 0) ctx.Fail(trajectories, "trajectories", "expected a non-empty map of name: {waypoints, speed, loop}");
     for (const auto& item : trajectories) {
-      const std::string name = item.first.as<std::string>();
+      const std::string name = ctx.String(item.first, "trajectories");
       const std::string f = "trajectories." + name;
       scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
       CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(),
@@ -997,15 +1017,28 @@ std::string ScenePath(const std::string& name_or_path) {
 
 Scene LoadScene(const std::string& name_or_path) {
   const std::string path = ScenePath(name_or_path);
-  std::ifstream in(path);
-  if (!in) {
+  core::ThrowIfNotRegularFile(path);
+  if (!std::ifstream(path)) {
     ThrowInputError(name_or_path, "no such scene file, expected a YAML path or a built-in scene (" +
                                       core::JoinList(BuiltInSceneNames(), ", ") + ")");
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseScene(text.str(), path);
+  return ParseScene(core::ReadConfigFile(path), path);
 }
+
+namespace {
+
+// A layout or mounts file's optional `scene:`, the scene it was planned for: refused when it is not `scene`.
+// `what` starts the message ("the layout is").
+void RefuseOtherScene(const Ctx& ctx, const YAML::Node& root, const Scene& scene, const std::string& what) {
+  if (!root["scene"]) return;
+  const std::string planned_for = ctx.String(root["scene"], "scene");
+  if (planned_for != scene.name) {
+    ctx.Fail(root["scene"], "scene", what + " planned for scene '" + planned_for + "', expected '" + scene.name +
+                                         "' (the scene it is checked in)");
+  }
+}
+
+}  // namespace
 
 AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& source, const Scene& scene) {
   try {
@@ -1013,13 +1046,7 @@ AnchorLayout ParseAnchorLayout(const std::string& yaml_text, const std::string& 
     const Ctx ctx{source};
     if (!root.IsMap()) ThrowInputError(source, "expected a YAML map with anchor_layouts: {name: [anchors]} (scenes/README.md)");
     RefuseUnknownKeys(ctx, root, "", {"anchor_layouts", "scene"});
-    if (root["scene"]) {
-      const std::string planned_for = ctx.String(root["scene"], "scene");
-      if (planned_for != scene.name) {
-        ctx.Fail(root["scene"], "scene", "the layout is planned for scene '" + planned_for + "', expected '" + scene.name +
-                                             "' (the scene it is checked in)");
-      }
-    }
+    RefuseOtherScene(ctx, root, scene, "the layout is");
     const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
     if (!layouts.IsMap() || layouts.size() != 1) {
       ctx.Fail(layouts, "anchor_layouts", "expected a map with exactly one layout name: [anchors]");
@@ -1066,6 +1093,7 @@ std::vector<Mount> ParseMounts(const std::string& yaml_text, const std::string& 
                               "spacing, cost}] (scenes/README.md, \"Candidate mounts\")");
     }
     RefuseUnknownKeys(ctx, root, "", {"mounts", "segments", "scene"});
+    RefuseOtherScene(ctx, root, scene, "the mounts are");
     const Eigen::AlignedBox3d bounds = scene.Bounds();
     std::vector<Mount> mounts;
     std::set<int> ids;
@@ -1123,8 +1151,12 @@ std::vector<Mount> ParseMounts(const std::string& yaml_text, const std::string& 
         const Eigen::Vector3d b = ctx.Vector(ctx.Require(list[i], "to", f), f + ".to", 3);
         const double spacing = ctx.Positive(ctx.Require(list[i], "spacing", f), f + ".spacing");
         const double cost = cost_of(list[i], f);
-        const int steps = static_cast<int>(std::floor((b - a).norm() / spacing + 1e-9));
-        if (steps > 255) ctx.Fail(list[i]["spacing"], f + ".spacing", "more than 256 points: expected a larger spacing");
+        // In double: a tiny spacing's quotient does not fit an int.
+        const double intervals = std::floor((b - a).norm() / spacing + 1e-9);
+        if (!(intervals <= 255.0)) {
+          ctx.Fail(list[i]["spacing"], f + ".spacing", "more than 256 points: expected a larger spacing");
+        }
+        const int steps = static_cast<int>(intervals);
         for (int k = 0; k <= steps; ++k) {
           Mount m;
           m.source = f + " point " + std::to_string(k);
@@ -1142,19 +1174,14 @@ std::vector<Mount> ParseMounts(const std::string& yaml_text, const std::string& 
 }
 
 std::vector<Mount> LoadMountsFile(const std::string& path, const Scene& scene) {
-  std::ifstream in(path);
-  if (!in) ThrowInputError(path, "no such mounts file, expected a YAML file with mounts: and/or segments:");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseMounts(text.str(), path, scene);
+  return ParseMounts(core::ReadConfigFile(path, "no such mounts file, expected a YAML file with mounts: and/or segments:"),
+                     path, scene);
 }
 
 AnchorLayout LoadAnchorLayoutFile(const std::string& path, const Scene& scene) {
-  std::ifstream in(path);
-  if (!in) ThrowInputError(path, "no such anchor layout file, expected a YAML file with anchor_layouts: {name: [anchors]}");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseAnchorLayout(text.str(), path, scene);
+  return ParseAnchorLayout(core::ReadConfigFile(path, "no such anchor layout file, expected a YAML file with "
+                                                     "anchor_layouts: {name: [anchors]}"),
+                           path, scene);
 }
 
 bool ApplySceneOverride(Scene* scene, const std::string& key, const std::string& value) {

@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "io/internal/mcap_compression.h"
 #include "io/internal/mcap_format.h"
 #include "io/mcap.h"
@@ -469,6 +470,7 @@ McapFile ReadMcap(const std::string& path) {
 bool IsMcapFile(const std::string& path) {
   const std::string suffix = ".mcap";
   if (path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) return true;
+  if (!core::IsRegularFile(path)) return false;
   std::ifstream in(path, std::ios::binary);
   char head[mcap::kMagicSize] = {};
   return in.read(head, sizeof(head)) && std::memcmp(head, mcap::kMagic, mcap::kMagicSize) == 0;

@@ -1,5 +1,7 @@
 #include "io/internal/yaml_fields.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 
 #include "core/config_keys.h"
@@ -26,6 +28,7 @@ void YamlContext::Fail(const YAML::Node& node, const std::string& key, const std
 YAML::Node LoadYaml(const YamlContext& c, const std::string& text) {
   YAML::Node root;
   try {
+    core::RefuseOutsideConfigYaml<YAML::Parser, YAML::EventHandler, YAML::Mark, YAML::EmitterStyle::value>(c.source, text);
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     core::ThrowInputError(c.Where(e.mark.line >= 0 ? e.mark.line + 1 : 0), "invalid YAML: " + e.msg);
@@ -88,7 +91,13 @@ std::vector<std::string> Names(const YamlContext& c, const YAML::Node& node, con
     names.push_back(Scalar(c, node, key, "a name or a list of names"));
   } else if (node.IsSequence() && node.size() > 0) {
     for (size_t i = 0; i < node.size(); ++i) {
-      names.push_back(Scalar(c, node[i], key + "[" + std::to_string(i) + "]", "a name"));
+      const std::string field = key + "[" + std::to_string(i) + "]";
+      names.push_back(Scalar(c, node[i], field, "a name"));
+      const auto first = std::find(names.begin(), names.end() - 1, names.back());
+      if (first != names.end() - 1) {
+        c.Fail(node[i], field, "duplicate name '" + names.back() + "' (first at " + key + "[" +
+                                   std::to_string(first - names.begin()) + "]), expected each name once");
+      }
     }
   } else {
     c.Fail(node, key, "expected a name or a non-empty list of names, got " + Describe(node));

@@ -24,7 +24,8 @@ struct YamlContext {
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& what) const;
 };
 
-// Parses YAML text; throws "<source>:<line>: invalid YAML: ..." on a syntax error, and
+// Parses YAML text; throws "<source>:<line>: invalid YAML: ..." on a syntax error, as
+// core::RefuseOutsideConfigYaml does (a second document, an anchor, alias or tag), and
 // "<source>:<line>: duplicate key 'k' (first at line N)" for a key given twice in any mapping.
 YAML::Node LoadYaml(const YamlContext& c, const std::string& text);
 
@@ -43,7 +44,7 @@ long Integer(const YamlContext& c, const YAML::Node& node, const std::string& ke
 uint64_t Seed(const YamlContext& c, const YAML::Node& node, const std::string& key);
 // true or false.
 bool Bool(const YamlContext& c, const YAML::Node& node, const std::string& key);
-// A name, or a non-empty list of names.
+// A name, or a non-empty list of names, each given once.
 std::vector<std::string> Names(const YamlContext& c, const YAML::Node& node, const std::string& key);
 
 }  // namespace uwb::io::internal

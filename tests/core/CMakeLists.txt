@@ -4,6 +4,7 @@ uwb_add_test(NAME core_tests
     csv_reader_test.cc
     estimate_csv_test.cc
     find_executable_test.cc
+    input_file_test.cc
     linktrack_test.cc
     measurement_csv_test.cc
     measurement_table_test.cc

@@ -121,6 +121,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadRecipe{"FormatList", "format: [mcap]\nruns: [{scene: office}]\n", "r.yaml:1: format: expected csv or mcap, got a list"},
         BadRecipe{"BadVersion", "version: 2\nruns: [{scene: office}]\n", "r.yaml:1: version: expected 1"},
         BadRecipe{"InvalidYaml", "runs: [{scene: office\n", "r.yaml:"},
+        BadRecipe{"DuplicateTrajectory", "runs:\n  - scene: office\n    trajectories: [test, survey, test]\n",
+                  "r.yaml:3: runs[0].trajectories[2]: duplicate name 'test' (first at runs[0].trajectories[0]), expected each name once"},
+        BadRecipe{"DuplicateLayout", "runs:\n  - {scene: office, layouts: [default, default]}\n",
+                  "r.yaml:2: runs[0].layouts[1]: duplicate name 'default'"},
+        BadRecipe{"SecondDocument", "runs: [{scene: office}]\n---\nruns: [{scene: lobby}]\n",
+                  "r.yaml:2: a second YAML document (after '---'), expected one document per file"},
+        BadRecipe{"CustomTag", "runs:\n  - scene: !custom office\n", "r.yaml:2: YAML tag '!custom' is not supported, expected a plain value"},
+        BadRecipe{"Anchor", "defaults: &d {seeds: 1}\nruns: [{scene: office}]\n", "r.yaml:1: YAML anchor '&d' is not supported"},
         BadRecipe{"NotAMapping", "- scene: office\n", "r.yaml: expected a recipe mapping"}),
     [](const ::testing::TestParamInfo<BadRecipe>& info) { return info.param.name; });
 

@@ -134,6 +134,7 @@ TEST(RunMetadata, BadSidecarNamesTheFileAndField) {
       {replace("\"uwbsim-run-metadata\"", "\"something-else\""), "field 'format'"},
       {replace("\"version\": 1", "\"version\": 2"), "field 'version'"},
       {replace("\"tag_z_m\": 0.8375", "\"tag_z_m\": \"high\""), "field 'tag_z_m': expected a finite number"},
+      {replace("\"tag_z_m\": 0.8375", "\"tag_z_m\": 1e308"), "field 'tag_z_m': expected a height in [-1e5, 1e5] m"},
       {replace("\"layout\": \"9\",", ""), "field 'layout'"},
       {replace("\"seed\": 18446744073709551615", "\"seed\": -1"), "field 'seed'"},
       {replace("\"key\": \"nlos_bias_scale\"", "\"key\": 3"), "sets[0]"},

@@ -2,6 +2,8 @@
 localization results, and bad input raising ValueError with the library's message."""
 import json
 import math
+import subprocess
+import sys
 import threading
 import time
 
@@ -300,3 +302,20 @@ def test_read_mcap_of_a_file_that_is_not_a_bag_raises(tmp_path):
     bad.write_bytes(b"\x89MCAP0\r\n" + b"\0" * 20)
     with pytest.raises(ValueError, match="x.mcap"):
         uwbsim.read_mcap(bad)
+
+
+# Issue "Reliability and ecosystem fixes", item 7: every reader refuses a device, whose read never ends (the
+# readers are the CLI's; the subprocess's timeout only guards against a hang).
+@pytest.mark.parametrize("call", [
+    "uwbsim.read_csv('/dev/zero')",
+    "uwbsim.read_linktrack('/dev/zero')",
+    "uwbsim.read_mcap('/dev/zero')",
+    "uwbsim.Scene.load('/dev/zero')",
+    "uwbsim.Model.load('/dev/urandom')",
+    "uwbsim.evaluate('/dev/zero')",
+])
+def test_a_device_given_as_a_file_raises_at_once(call):
+    script = ("import uwbsim\ntry:\n    " + call + "\nexcept ValueError as e:\n    print(e)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "is not a regular file (a device, FIFO or socket), expected a file" in done.stdout, done.stdout

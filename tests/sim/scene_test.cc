@@ -229,6 +229,32 @@ INSTANTIATE_TEST_SUITE_P(
                  "walls[0].height: expected a number, got 'tall'"},
         BadScene{"bad_vector", "center: [8, 8, 1.5]", "center: [8, 8]", "obstacles[0].center: expected a list of 3 numbers"},
         BadScene{"invalid_yaml", "walls:", "walls: [", "not valid YAML"},
+        // Issue "Reliability and ecosystem fixes", items 8, 13, 18: the YAML subset, one position range, names.
+        BadScene{"anchor", "  square: {waypoints", "  other: &path {waypoints: [[2, 2], [8, 2]], speed: 1}\n  square: {waypoints",
+                 "bad.yaml:19: YAML anchor '&path' is not supported, expected every value written out"},
+        BadScene{"custom_tag", "thickness: 0.2,", "thickness: !custom 0.2,",
+                 "bad.yaml:7: YAML tag '!custom' is not supported, expected a plain value"},
+        BadScene{"standard_tag", "name: box_room", "name: !!str box_room", "bad.yaml:2: YAML tag 'tag:yaml.org,2002:str' is not supported"},
+        BadScene{"second_document", "people:\n", "people:\n---\nname: other\n",
+                 "a second YAML document (after '---'), expected one document per file"},
+        BadScene{"empty_name", "name: box_room", "name: \"\"", "bad.yaml:2: name: expected a non-empty string"},
+        BadScene{"empty_wall_name", "{from: [0, 0], to: [10, 0],", "{name: '', from: [0, 0], to: [10, 0],",
+                 "bad.yaml:7: walls[0].name: expected a non-empty string"},
+        BadScene{"empty_trajectory_name", "  square: {waypoints", "  \"\": {waypoints", "bad.yaml:19: trajectories: expected a non-empty string"},
+        BadScene{"position_beyond_1e5", "{id: 1, position: [1, 1, 2.5]}", "{id: 1, position: [1e6, 1, 2.5]}",
+                 "bad.yaml:14: anchor_layouts.four[0].position[0]: expected a value in [-1e5, 1e5] m, got '1e6'"},
+        BadScene{"waypoint_beyond_1e5", "[[2, 2], [8, 2], [8, 2.5]]", "[[2, 2], [8, 2], [8, -1e308]]",
+                 "trajectories.square.waypoints[2][1]: expected a value in [-1e5, 1e5] m, got '-1e308'"},
+        BadScene{"wall_z_beyond_1e5", "thickness: 0.2, height: 3.0,", "thickness: 0.2, height: 3.0, z: 2e5,",
+                 "walls[0].z: expected a value in [-1e5, 1e5] m, got '2e5'"},
+        // Item 11: a lap is at most 86400 s, the longest run (square: 12.5 m a lap).
+        BadScene{"lap_longer_than_a_day", "speed: 0.5, loop: true", "speed: 1e-5, loop: true",
+                 "bad.yaml:19: trajectories.square.speed: expected a speed for a lap of at most 86400 s, got 1e-05 m/s (a lap "
+                 "of 12.52 m: 1.25e+06 s)"},
+        BadScene{"speed_whose_lap_overflows", "speed: 0.5, loop: true", "speed: 1e-300, loop: true",
+                 "trajectories.square.speed: expected a speed for a lap of at most 86400 s, got 1e-300 m/s (a lap of 12.52 m: "
+                 "1.25e+301 s)"},
+        BadScene{"person_lap_longer_than_a_day", "speed: 1.0}", "speed: 1e-5}", "people[0].speed: expected a speed for a lap"},
         // Found by tests/fuzz/fuzz_scene: a list item of another kind than a map ended in an uncaught
         // YAML::BadSubscript (terminate, exit 134); now one line naming the file and line.
         BadScene{"wall_not_a_map", "walls:\n", "walls:\n  - just text\n", "unexpected YAML structure: "},
@@ -785,8 +811,82 @@ INSTANTIATE_TEST_SUITE_P(
                   "    - {id: 9, position: [8, 7, 2.8]}\n  other:\n    - {id: 1, position: [2, 3, 2]}\n",
                   "anchor_layouts: expected a map with exactly one layout"},
         BadLayout{"no_layouts", "anchor_layouts:", "layouts:", "unknown key 'layouts' in the top level"},
-        BadLayout{"invalid_yaml", "anchor_layouts:", "anchor_layouts: [", "not valid YAML"}),
+        BadLayout{"invalid_yaml", "anchor_layouts:", "anchor_layouts: [", "not valid YAML"},
+        BadLayout{"position_beyond_1e5", "[8, 7, 2.8]", "[8, 7, 1e300]",
+                  "plan.yaml:6: anchor_layouts.plan[2].position[2]: expected a value in [-1e5, 1e5] m, got '1e300'"},
+        BadLayout{"empty_scene", "scene: box_room", "scene: ''", "plan.yaml:1: scene: expected a non-empty string"}),
     [](const ::testing::TestParamInfo<BadLayout>& info) { return std::string(info.param.name); });
+
+// 9 levels of aliases, each a list of 9 of the one before: 1 kB of YAML, 9^9 (387 million) nodes for any walk
+// of its tree. Refused at the first anchor, before the tree is walked.
+std::string AliasBomb(const std::string& key) {
+  std::string text = key + ":\n  a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 9; ++level) {
+    text += "  a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) text += std::string(k ? ", " : "") + "*a" + std::to_string(level - 1);
+    text += "]\n";
+  }
+  return text;
+}
+
+TEST(SceneYaml, AnAliasBombIsRefusedAtItsFirstAnchorInEveryLoader) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  const std::string expected = ":2: YAML anchor '&a0' is not supported, expected every value written out";
+  const auto message = [](const auto& load) {
+    try {
+      load();
+    } catch (const core::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message([&] { ParseScene(AliasBomb("walls"), "bomb.yaml"); }), "bomb.yaml" + expected);
+  EXPECT_EQ(message([&] { ParseAnchorLayout(AliasBomb("anchor_layouts"), "plan.yaml", scene); }), "plan.yaml" + expected);
+  EXPECT_EQ(message([&] { ParseMounts(AliasBomb("mounts"), "mounts.yaml", scene); }), "mounts.yaml" + expected);
+  EXPECT_EQ(message([&] { ParseMaterialLibrary(AliasBomb("materials"), "materials.yaml"); }), "materials.yaml" + expected);
+}
+
+TEST(SceneYaml, AnAliasIsRefusedAtItsLine) {
+  // yaml-cpp reports an alias of an anchor it never saw as a syntax error: either way the line is named.
+  try {
+    ParseScene(std::string(kGoodScene) + "zones: *nowhere\n", "bad.yaml");
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:22: ", 0), 0u) << e.what();
+  }
+}
+
+// The box room of kGoodScene spans x, y 0..10 (its walls), z 0..3.
+const char* kMounts = R"(scene: box_room
+segments:
+  - {from: [1, 1, 2.5], to: [1, 6, 2.5], spacing: 1.0}
+)";
+
+TEST(Mounts, ASegmentsPointsAreCountedWithoutOverflow) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  EXPECT_EQ(ParseMounts(kMounts, "mounts.yaml", scene).size(), 6u);
+  std::string tiny = kMounts;
+  tiny.replace(tiny.find("spacing: 1.0"), 12, "spacing: 3e-9");
+  try {
+    ParseMounts(tiny, "mounts.yaml", scene);
+    FAIL() << "expected InputError: a spacing of 3e-9 m over 5 m is 1.7e9 points";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "mounts.yaml:3: segments[0].spacing: more than 256 points: expected a larger spacing");
+  }
+}
+
+TEST(Mounts, AFilePlannedForAnotherSceneIsRefused) {
+  const Scene scene = ParseScene(kGoodScene, "good.yaml");
+  std::string other = kMounts;
+  other.replace(0, std::string("scene: box_room").size(), "scene: office");
+  try {
+    ParseMounts(other, "mounts.yaml", scene);
+    FAIL() << "expected InputError";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "mounts.yaml:1: scene: the mounts are planned for scene 'office', expected 'box_room' "
+                                     "(the scene it is checked in)");
+  }
+}
 
 TEST(PlannedLayout, AMissingFileIsNamed) {
   const Scene scene = ParseScene(kGoodScene, "good.yaml");
