@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -224,6 +225,9 @@ int FailForCurrentException() {
 
 int main(int argc, char** argv) {
   std::set_terminate(OnTerminate);
+  // Past `ulimit -f`, a write fails with EFBIG instead of killing the process, so the output's writer reports
+  // it in one line (exit 2) and its temporary is removed. Children (ffmpeg) inherit the ignored signal.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "uwbsim: a UWB ranging testbench. Simulates LOS/NLOS-labelled ranges and RSSI in a Bullet world,\n"
       "trains the NLOS classifier (MLP) and localizes with weighted least squares.\n"

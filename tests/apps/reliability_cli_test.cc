@@ -53,7 +53,8 @@ class ReliabilityCli : public testing::UwbsimCliTest {
   int RunSplit(const std::string& args, std::string* err) const {
     const std::string err_file = dir_ + "/stderr.txt";
     std::string ignored;
-    const int rc = testing::RunCommand("( " + ShellQuote(bin_) + " " + args + " >/dev/null 2>" + ShellQuote(err_file) +
+    // `timeout`: a guard against a hang only (a read that never ends), far beyond any row's time.
+    const int rc = testing::RunCommand("( timeout 300 " + ShellQuote(bin_) + " " + args + " >/dev/null 2>" + ShellQuote(err_file) +
                                            " )",
                                        &ignored);
     *err = testing::ReadFile(err_file);
@@ -170,6 +171,86 @@ TEST_F(ReliabilityCli, EveryRefusedCommandPrintsOneLineAndLeavesNoOutput) {
   };
   testing::WriteFile(dir_ + "/bad.urdf", "<robot name='r'><link name='a'/><joint name='j' type='fixed'><parent link='a'/>");
   for (const Row& row : rows) Check(row);
+}
+
+// Issue "Reliability and ecosystem fixes", item 7: reading a device or a FIFO never ends, so every input
+// flag refuses what is not a regular file before it reads a byte (a hang is caught by RunSplit's timeout).
+TEST_F(ReliabilityCli, EveryInputFlagRefusesADeviceOrFifo) {
+  const std::string fifo = dir_ + "/fifo";
+  ASSERT_EQ(testing::RunCommand("mkfifo " + ShellQuote(fifo), nullptr), 0);
+  const std::string model = dir_ + "/m.uwbmodel";
+  std::string out;
+  ASSERT_EQ(Run("train --data " + data_ + " --features rx,fp,rssd --hidden 4 --epochs 1 --out " + model, &out), 0)
+      << out;
+  const std::vector<std::string> commands = {
+      "generate --scene {in} --duration 1 --out {dir}/g.csv",
+      "generate --scene corridor --duration 1 --robot {in} --tag-link tag --out {dir}/g.csv",
+      "dataset --recipe {in} --out {dir}/ds",
+      "experiment --config {in} --out {dir}/e",
+      "classify --model {in} --data {data} --out {dir}/c.csv",
+      "classify --model " + model + " --data {in} --out {dir}/c.csv",
+      "train --data {in} --features rx,fp,rssd --out {dir}/m2.uwbmodel",
+      "features --data {in}",
+      "localize --data {in} --tag-z 0.3 --out {dir}/o.csv",
+      "frames --in {in}",
+      "bag-info {in}",
+      "evaluate --results {in}",
+      "layout-optimize --scene office --mounts {in} --count 3 --model " + model + " --out {dir}/l.yaml",
+      "layout-check --scene office --anchors-file {in} --model " + model + " --out {dir}/lc",
+      "layout-check --scene office --anchors default --model " + model + " --baseline {in} --max-regression-pct 5 --out {dir}/lc",
+      "render --scene office --data {in} --out {dir}/r.png",
+      "plot --results {in} --out {dir}/p",
+  };
+  for (const std::string& in : {std::string("/dev/zero"), std::string("/dev/urandom"), fifo}) {
+    for (const std::string& command : commands) {
+      std::string args = Expand(command, dir_, data_);
+      args.replace(args.find("{in}"), 4, in);
+      Check({args, 2, "uwbsim: error: (--[a-z-]+: )?" + std::regex_replace(in, std::regex("[.]"), "\\.") +
+                          R"(: is not a regular file \(a device, FIFO or socket\), expected a file)",
+             {"{dir}/g.csv", "{dir}/ds", "{dir}/e", "{dir}/c.csv", "{dir}/m2.uwbmodel", "{dir}/o.csv", "{dir}/l.yaml",
+              "{dir}/lc", "{dir}/r.png", "{dir}/p"}});
+    }
+  }
+}
+
+// Item 9: past `ulimit -f` a write fails with EFBIG instead of SIGXFSZ killing the process without a word:
+// one line, exit 2, and no temporary left (a resumable run keeps only its completed jobs).
+TEST_F(ReliabilityCli, AnOutputPastUlimitFIsOneLineAndLeavesNoTemporary) {
+  testing::WriteFile(dir_ + "/recipe.yaml", "runs:\n  - {scene: corridor, seeds: 1, duration_s: 30}\n");
+  testing::WriteFile(dir_ + "/experiment.yaml",
+                     "profiles:\n"
+                     "  tiny: {train_duration_s: 20, test_duration_s: 20, hidden: 1x8, epochs: 2}\n"
+                     "training:\n"
+                     "  office: {scene: office, los: train_los, nlos: train_nlos}\n"
+                     "feature_sets:\n"
+                     "  all: {features: [rx, fp, rssd, std]}\n"
+                     "tests: {t: {scene: corridor, layout: '5', trajectory: test}}\n"
+                     "tables:\n"
+                     "  - {id: A, training: office, feature_sets: [all], tests: [t]}\n");
+  const std::vector<std::pair<std::string, std::string>> rows = {
+      // (arguments, the output that must not exist)
+      {"generate --scene corridor --duration 30 --out {dir}/out/g.csv", "{dir}/out/g.csv"},
+      {"train --data {data} --features rx,fp,rssd --hidden 2x300 --epochs 1 --out {dir}/out/m.uwbmodel",
+       "{dir}/out/m.uwbmodel"},
+      {"dataset --quiet --recipe {dir}/recipe.yaml --out {dir}/out/ds", "{dir}/out/ds/manifest.json"},
+      {"experiment --quiet --config {dir}/experiment.yaml --profile tiny --out {dir}/out/e", "{dir}/out/e/summary.json"},
+  };
+  for (const auto& [command, output] : rows) {
+    ASSERT_EQ(testing::RunCommand("rm -rf " + ShellQuote(dir_ + "/out") + " && mkdir " + ShellQuote(dir_ + "/out"), nullptr), 0);
+    const std::string err_file = dir_ + "/stderr.txt";
+    // 64 KiB: more than every small file (a sidecar, a manifest), less than each command's main output.
+    const std::string script = "ulimit -f 64; exec timeout 600 " + ShellQuote(bin_) + " " + Expand(command, dir_, data_) +
+                               " >/dev/null 2>" + ShellQuote(err_file);
+    std::string ignored;
+    EXPECT_EQ(testing::RunCommand("bash -c " + ShellQuote(script), &ignored), 2) << command;
+    const std::string err = testing::ReadFile(err_file);
+    EXPECT_EQ(err.find('\n'), err.size() - 1) << "expected exactly one stderr line: " << command << "\n" << err;
+    EXPECT_TRUE(std::regex_match(err, std::regex("uwbsim: error: .*: write failed: File too large(; .*)?\n"))) << command << "\n" << err;
+    EXPECT_FALSE(testing::FileExists(Expand(output, dir_, data_))) << command;
+    std::string temporaries;
+    testing::RunCommand("find " + ShellQuote(dir_ + "/out") + " -name '*.tmp.*'", &temporaries);
+    EXPECT_EQ(temporaries, "") << command;
+  }
 }
 
 TEST_F(ReliabilityCli, ANoteBeforeAFailureIsDroppedAndQuietSilencesLinkTrack) {
