@@ -8,6 +8,7 @@
 #include "apps/commands.h"
 #include "apps/data_flags.h"
 #include "core/error.h"
+#include "core/measurement_csv.h"
 #include "core/text.h"
 #include "pipeline/localize.h"
 #include "pipeline/preflight.h"
@@ -29,8 +30,13 @@ Eigen::Vector3d ParseStart(const std::string& text) {
   const std::vector<std::string> items = core::SplitList(text);
   double v[3] = {0.0, 0.0, core::kNaN};
   bool ok = items.size() == 2 || items.size() == 3;
-  for (size_t i = 0; ok && i < items.size(); ++i) ok = core::ParseFiniteDouble(items[i], &v[i]);
-  if (!ok) core::ThrowInputError("--start", "expected x,y or x,y,z in metres, got '" + text + "'");
+  for (size_t i = 0; ok && i < items.size(); ++i) {
+    ok = core::ParseFiniteDouble(items[i], &v[i]) && v[i] >= core::kCoordinateRange.lo && v[i] <= core::kCoordinateRange.hi;
+  }
+  if (!ok) {
+    core::ThrowInputError("--start", std::string("expected x,y or x,y,z in metres, each in ") + core::kCoordinateRange.text +
+                                         ", got '" + text + "'");
+  }
   return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 

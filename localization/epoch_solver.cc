@@ -2,11 +2,13 @@
 
 #include <ceres/ceres.h>
 #include <ceres/tiny_solver.h>
+#include <glog/logging.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <utility>
 
 #include "core/error.h"
@@ -262,9 +264,18 @@ bool SolveTiny(ceres::TinySolver<TinyRanges<kDims>>* tiny, const TinyRanges<kDim
   return summary.status != ceres::TinySolver<TinyRanges<kDims>>::HIT_MAX_ITERATIONS;
 }
 
+// Ceres reports through glog, which writes to stderr while nobody called InitGoogleLogging: a start far
+// from the anchors (1e308 m) made it warn on every residual evaluation, 12,949 lines under `--quiet`. What
+// it finds is in the Summary the solver reads, so only FATAL (a failed internal check) is left on.
+void SilenceCeresLogOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] { FLAGS_minloglevel = google::GLOG_FATAL; });
+}
+
 }  // namespace
 
 EpochSolver::EpochSolver(const SolverOptions& options) : impl_(std::make_unique<Impl>()) {
+  SilenceCeresLogOnce();
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("solver options", why);
   impl_->options = options;

@@ -196,6 +196,21 @@ TEST(Localize, ThreeDimensionalRunUsesFullError) {
   EXPECT_NEAR((run.results[0].p_WT - p).norm(), 0.0, 1e-6);
 }
 
+// Issue "Reliability and ecosystem fixes", item 13: Ceres logs through glog, which writes to stderr; a start
+// 1e308 m away made it warn on every residual evaluation (12,949 lines under `localize --quiet`).
+TEST(Localize, CeresNeverWritesToStderrEvenFromAStartAtInfinity) {
+  core::MeasurementLog log = EmptyLog();
+  AddEpoch(&log, 0.0, Eigen::Vector3d(4.0, 3.0, 1.0), RoomAnchors(), {0, 1, 2, 3, 4});
+  AddEpoch(&log, 1.0, Eigen::Vector3d(5.0, 3.0, 1.0), RoomAnchors(), {0, 1, 2, 3, 4});
+  LocalizeOptions options = Options2d(1.0);
+  options.p_WT_start = Eigen::Vector3d(1e308, 1e308, 1.0);
+  ::testing::internal::CaptureStderr();
+  const Evaluated run = LocalizeAndEvaluate(log, {Method::kNwls, Method::kRobust}, {}, options);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(run.results.size(), 4u);
+  EXPECT_EQ(err, "");
+}
+
 // Table of bad inputs: each row breaks a good log, or the call, and names the message it must produce.
 struct BadInput {
   const char* name;
