@@ -213,6 +213,30 @@ TEST_F(ReliabilityCli, EveryInputFlagRefusesADeviceOrFifo) {
   }
 }
 
+// Items 8 and 13: one position range, [-1e5, 1e5] m, on every reader and flag (uwbsim must not write a CSV
+// its own reader refuses), and a 1 kB alias bomb refused at its first anchor instead of 119 s of CPU.
+TEST_F(ReliabilityCli, PositionsBeyond1e5AndYamlAliasesAreRefusedWithTheirLine) {
+  testing::WriteFile(dir_ + "/far.yaml", "anchor_layouts:\n  far:\n    - {id: 1, position: [1, 1, 2]}\n"
+                                         "    - {id: 2, position: [1e6, 1, 2]}\n    - {id: 3, position: [2, 2, 2]}\n");
+  std::string bomb = "name: bomb\nwalls:\n  a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 9; ++level) {
+    bomb += "  a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) bomb += std::string(k ? ", " : "") + "*a" + std::to_string(level - 1);
+    bomb += "]\n";
+  }
+  testing::WriteFile(dir_ + "/bomb.yaml", bomb);
+  const std::vector<Row> rows = {
+      {"localize --data {data} --tag-z 0.3 --start 1e308,1e308 --out {dir}/o.csv", 2,
+       R"(uwbsim: error: --start: expected x,y or x,y,z in metres, each in \[-1e5, 1e5\] m, got '1e308,1e308')", {"{dir}/o.csv"}},
+      {"layout-check --scene office --anchors-file {dir}/far.yaml --method nwls --out {dir}/lc", 2,
+       R"(uwbsim: error: .*/far\.yaml:4: anchor_layouts\.far\[1\]\.position\[0\]: expected a value in \[-1e5, 1e5\] m, got '1e6')",
+       {"{dir}/lc"}},
+      {"generate --scene {dir}/bomb.yaml --out {dir}/g.csv", 2,
+       R"(uwbsim: error: .*/bomb\.yaml:3: YAML anchor '&a0' is not supported, expected every value written out)", {"{dir}/g.csv"}},
+  };
+  for (const Row& row : rows) Check(row);
+}
+
 // Item 9: past `ulimit -f` a write fails with EFBIG instead of SIGXFSZ killing the process without a word:
 // one line, exit 2, and no temporary left (a resumable run keeps only its completed jobs).
 TEST_F(ReliabilityCli, AnOutputPastUlimitFIsOneLineAndLeavesNoTemporary) {
