@@ -311,7 +311,7 @@ def test_read_mcap_of_a_file_that_is_not_a_bag_raises(tmp_path):
     "uwbsim.read_linktrack('/dev/zero')",
     "uwbsim.read_mcap('/dev/zero')",
     "uwbsim.Scene.load('/dev/zero')",
-    "uwbsim.Model.load('/dev/urandom')",
+    "uwbsim.Classifier.load('/dev/urandom')",
     "uwbsim.evaluate('/dev/zero')",
 ])
 def test_a_device_given_as_a_file_raises_at_once(call):
