@@ -126,12 +126,15 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  config.runs_format = internal::RunFormat(c, v, key);
                } else if (k == "profiles") {
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of profiles, got " + Describe(v));
-                 for (const auto& p : v) config.profiles.push_back(ParseProfile(c, p.first.Scalar(), p.second, key + "." + p.first.Scalar()));
+                 for (const auto& p : v) {
+                   const std::string name = Scalar(c, p.first, key, "a profile name");
+                   config.profiles.push_back(ParseProfile(c, name, p.second, key + "." + name));
+                 }
                } else if (k == "training") {
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of training sets, got " + Describe(v));
                  for (const auto& t : v) {
                    ExperimentTraining tr;
-                   tr.name = t.first.Scalar();
+                   tr.name = Scalar(c, t.first, key, "a training set name");
                    tr.line = LineOf(t.second);
                    const std::string where = key + "." + tr.name;
                    ForEachKey(c, t.second, where, {"scene", "layout", "los", "nlos"},
@@ -151,7 +154,7 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of feature sets, got " + Describe(v));
                  for (const auto& f : v) {
                    ExperimentFeatureSet fs;
-                   fs.name = f.first.Scalar();
+                   fs.name = Scalar(c, f.first, key, "a feature set name");
                    fs.line = LineOf(f.second);
                    const std::string where = key + "." + fs.name;
                    ForEachKey(c, f.second, where, {"label", "features"},
@@ -167,7 +170,7 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of test runs, got " + Describe(v));
                  for (const auto& t : v) {
                    ExperimentTest te;
-                   te.name = t.first.Scalar();
+                   te.name = Scalar(c, t.first, key, "a test run name");
                    te.line = LineOf(t.second);
                    const std::string where = key + "." + te.name;
                    ForEachKey(c, t.second, where, {"scene", "layout", "trajectory", "label"},

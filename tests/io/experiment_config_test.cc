@@ -85,6 +85,14 @@ TEST(ExperimentConfig, RefusesBadConfigsNamingLineAndKey) {
       {"invalid yaml", m + "  - id: [\n", "invalid YAML"},
       {"bad version", "version: 2\n" + m, "version: expected 1"},
       {"bad runs_format", "runs_format: xml\n" + m, "x.yaml:1: runs_format: expected csv or mcap, got 'xml'"},
+      // Issue "Reliability and ecosystem fixes", item 18: names are non-empty, listed once; the YAML subset.
+      {"empty training name", Replace(m, "training: {office:", "training: {'':"), "x.yaml:2: training: expected a training set name"},
+      {"empty test name", Replace(m, "tests: {t:", "tests: {\"\":"), "x.yaml:4: tests: expected a test run name"},
+      {"test listed twice", Replace(m, "tests: [t]", "tests: [t, t]"),
+       "x.yaml:9: tables[0].tests[1]: duplicate name 't' (first at tables[0].tests[0])"},
+      {"custom tag", Replace(m, "scene: office, trajectory", "scene: !custom office, trajectory"),
+       "x.yaml:4: YAML tag '!custom' is not supported"},
+      {"second document", m + "---\n" + m, "x.yaml:10: a second YAML document (after '---')"},
   };
   for (const BadConfig& c : cases) {
     try {
