@@ -1,12 +1,11 @@
 #include "io/experiment_config.h"
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "io/internal/yaml_fields.h"
 
 namespace uwb::io {
@@ -127,7 +126,10 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
                  config.runs_format = internal::RunFormat(c, v, key);
                } else if (k == "profiles") {
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of profiles, got " + Describe(v));
-                 for (const auto& p : v) config.profiles.push_back(ParseProfile(c, p.first.Scalar(), p.second, key + "." + p.first.Scalar()));
+                 for (const auto& p : v) {
+                   const std::string name = Scalar(c, p.first, key, "a profile name");
+                   config.profiles.push_back(ParseProfile(c, name, p.second, key + "." + name));
+                 }
                } else if (k == "training") {
                  if (!v.IsMap() || v.size() == 0) c.Fail(v, key, "expected a mapping of training sets, got " + Describe(v));
                  for (const auto& t : v) {
@@ -267,11 +269,8 @@ ExperimentConfig ParseExperimentConfig(const std::string& yaml_text, const std::
 }
 
 ExperimentConfig ReadExperimentConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) core::ThrowInputError(path, "cannot open the experiment config");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseExperimentConfig(text.str(), path);
+  const std::string text = core::ReadConfigFile(path, "cannot open the experiment config");
+  return ParseExperimentConfig(text, path);
 }
 
 }  // namespace uwb::io

@@ -19,6 +19,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/hash.h"
 #include "core/plain_name.h"
 #include "core/sha256.h"
@@ -68,7 +69,7 @@ bool IsInsidePath(const std::string& rel) {
 std::optional<JobRecord> ReadJobRecord(const std::string& path, const std::string& fingerprint, const std::string& id) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return std::nullopt;
-  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, /*allow_exceptions=*/false);
+  const Json j = Json::parse(core::ReadConfigFile(path), nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || j.value("format", "") != kJobFormat || j.value("fingerprint", "") != fingerprint ||
       j.value("job", "") != id || !j.contains("result") || !j["result"].is_object() || !j.contains("files") ||
       !j["files"].is_array()) {
@@ -142,7 +143,7 @@ std::map<size_t, JobRecord> CheckResumedFolder(const JobsPlan& plan, const JobsO
   std::sort(records.begin(), records.end());
   std::map<size_t, JobRecord> kept;
   for (const std::string& path : records) {
-    const Json j = Json::parse(core::ReadWholeFile(path), nullptr, /*allow_exceptions=*/false);
+    const Json j = Json::parse(core::ReadConfigFile(path), nullptr, /*allow_exceptions=*/false);
     if (!j.is_object() || j.value("format", "") != kJobFormat) continue;  // damaged: its job runs again
     const std::string kind = j.value("kind", ""), fingerprint = j.value("fingerprint", ""), id = j.value("job", "");
     if (kind != plan.kind || fingerprint != plan.fingerprint) {
@@ -371,7 +372,7 @@ bool IsJobsPartial(const std::string& dir) {
     return false;
   }
   if (path.empty()) return false;
-  const Json j = Json::parse(core::ReadWholeFile(path), nullptr, false);
+  const Json j = Json::parse(core::ReadConfigFile(path), nullptr, false);
   return j.is_object() && j.value("format", "") == kPartialFormat;
 }
 
@@ -387,7 +388,7 @@ MergedJobs MergeJobs(const std::vector<std::string>& dirs, const std::string& ou
   for (const std::string& dir : dirs) {
     const std::string path = FindPartial(dir);
     if (path.empty()) core::ThrowInputError(dir, "no partial-K-of-N.json: not the output of a --shard K/N run");
-    const Json j = Json::parse(core::ReadWholeFile(path), nullptr, false);
+    const Json j = Json::parse(core::ReadConfigFile(path), nullptr, false);
     if (!j.is_object() || j.value("format", "") != kPartialFormat || !j.contains("config") ||
         !j.contains("jobs") || !j.contains("job_ids") || !j.contains("shard")) {
       core::ThrowInputError(path, "expected a uwbsim-partial manifest (format, kind, fingerprint, shard, config, jobs)");

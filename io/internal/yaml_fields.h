@@ -24,7 +24,8 @@ struct YamlContext {
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& what) const;
 };
 
-// Parses YAML text; throws "<source>:<line>: invalid YAML: ..." on a syntax error, and
+// Parses YAML text; throws "<source>:<line>: invalid YAML: ..." on a syntax error, as
+// core::RefuseOutsideConfigYaml does (a second document, an anchor, alias or tag), and
 // "<source>:<line>: duplicate key 'k' (first at line N)" for a key given twice in any mapping.
 YAML::Node LoadYaml(const YamlContext& c, const std::string& text);
 
@@ -46,7 +47,7 @@ bool Bool(const YamlContext& c, const YAML::Node& node, const std::string& key);
 // A scalar that is a plain name (core::IsPlainName: it may name files), else "expected <expected>" or
 // core::PlainNameProblem's message. For a mapping's key, pass the key's node (its line is the key's).
 std::string PlainName(const YamlContext& c, const YAML::Node& node, const std::string& key, const std::string& expected);
-// A plain name, or a non-empty list of them.
+// A plain name, or a non-empty list of them, each given once.
 std::vector<std::string> Names(const YamlContext& c, const YAML::Node& node, const std::string& key);
 
 }  // namespace uwb::io::internal

@@ -6,6 +6,8 @@ import math
 import os
 import pickle
 import re
+import subprocess
+import sys
 import threading
 import time
 
@@ -569,3 +571,20 @@ def test_classifier_is_a_scikit_learn_estimator(run):
     auc = cross_val_score(clone(est), df, df["los"], cv=2, scoring="roc_auc")
     assert np.all(np.isfinite(auc)) and np.all((auc > 0) & (auc <= 1))
     assert pickle.loads(pickle.dumps(pipe)).predict(df).tolist() == pipe.predict(df).tolist()
+
+
+# Issue "Reliability and ecosystem fixes", item 7: every reader refuses a device, whose read never ends (the
+# readers are the CLI's; the subprocess's timeout only guards against a hang).
+@pytest.mark.parametrize("call", [
+    "uwbsim.read_csv('/dev/zero')",
+    "uwbsim.read_linktrack('/dev/zero')",
+    "uwbsim.read_mcap('/dev/zero')",
+    "uwbsim.Scene.load('/dev/zero')",
+    "uwbsim.Classifier.load('/dev/urandom')",
+    "uwbsim.evaluate('/dev/zero')",
+])
+def test_a_device_given_as_a_file_raises_at_once(call):
+    script = ("import uwbsim\ntry:\n    " + call + "\nexcept ValueError as e:\n    print(e)\n")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "is not a regular file (a device, FIFO or socket), expected a file" in done.stdout, done.stdout
