@@ -8,6 +8,7 @@
 
 #include "core/csv.h"
 #include "core/measurement_csv.h"
+#include "examples/onnx_node/nlos_features.h"
 #include "tests/model/model_test_util.h"
 #include "tests/testing/testing.h"
 
@@ -164,6 +165,91 @@ TEST_F(ModelCli, ExportWritesOnnxAndTheSameModelGivesTheSameBytes) {
   std::vector<std::string> files = uwb::testing::ListDir(dir_);
   std::sort(files.begin(), files.end());
   EXPECT_EQ(files, (std::vector<std::string>{"a.onnx", "b.onnx", "m.uwbmodel", "train.csv"}));  // no temporaries
+}
+
+// The ROS 2 node of README.md computes its features with examples/onnx_node/nlos_features.h from the ONNX
+// metadata alone: for a model whose laws are lines and one whose laws are bent under a ceiling (the form the
+// recommended models store), its rows are classify --with-features's, bit for bit, from the float32 fields
+// the LinkTrack driver publishes. The README shows that header as it is.
+TEST_F(ModelCli, OnnxNodeFeaturesHeaderGivesClassifyWithFeaturesRowsForBothLawForms) {
+  std::string out;
+  ASSERT_EQ(Run("generate --scene office --duration 8 --seed 1 --quiet --out " + dir_ + "/run.csv", &out), 0) << out;
+  ASSERT_EQ(Run("train --data " + dir_ + "/run.csv --features rx,fp_rel,rssd,rx_rel,range --hidden 1x8 --epochs 1 "
+                "--out " + dir_ + "/fitted.uwbmodel", &out), 0) << out;
+  const std::string fitted = uwb::testing::ReadFile(dir_ + "/fitted.uwbmodel");
+  // The header's law lines replaced by chosen ones (the ceilings inside the run's powers, so the bend shows).
+  auto with_laws = [&](const std::string& fp_law, const std::string& rx_law) {
+    std::string bytes = fitted;
+    for (const auto& [key, law] : {std::pair<std::string, std::string>{"\nfp_law: ", fp_law}, {"\nrx_law: ", rx_law}}) {
+      const size_t at = bytes.find(key);
+      EXPECT_NE(at, std::string::npos) << key;
+      if (at == std::string::npos) return bytes;
+      bytes.replace(at + key.size(), bytes.find('\n', at + 1) - at - key.size(), law);
+    }
+    return testing::Reseal(bytes);
+  };
+  struct Case {
+    const char* name;
+    std::string fp_law, rx_law;
+  };
+  for (const Case& c : {Case{"line", "-70.5,1.25", "-66,1.5"}, Case{"bent", "-70.5,1.25,-84,3.25", "-66,1.5,-81,2"}}) {
+    SCOPED_TRACE(c.name);
+    const std::string model = dir_ + "/" + c.name + ".uwbmodel";
+    uwb::testing::WriteFile(model, with_laws(c.fp_law, c.rx_law));
+    ASSERT_EQ(Run("classify --model " + model + " --data " + dir_ + "/run.csv --with-features --out " + dir_ + "/" +
+                      c.name + ".csv", &out), 0) << out;
+    ASSERT_EQ(Run("export --model " + model + " --out " + dir_ + "/" + c.name + ".onnx", &out), 0) << out;
+    onnx::ModelProto onnx_model;
+    ASSERT_TRUE(onnx_model.ParseFromString(uwb::testing::ReadFile(dir_ + "/" + c.name + ".onnx")));
+    auto metadata = [&](const std::string& key) {
+      for (const auto& entry : onnx_model.metadata_props()) {
+        if (entry.key() == key) return entry.value();
+      }
+      return std::string();
+    };
+    EXPECT_EQ(metadata("uwbsim_model.fp_law"), c.fp_law);
+    const uwb_nlos::Features node(metadata("feature_names"), metadata);
+    ASSERT_EQ(node.size(), 5u);
+    // The line alone, as the README's node computed fp_rel and rx_rel before: wrong for the bent laws.
+    const uwb_nlos::Features line_only(metadata("feature_names"), [&](const std::string& key) {
+      const std::vector<std::string> parts = uwb_nlos::SplitCommas(metadata(key));
+      return parts.size() < 2 ? std::string() : parts[0] + "," + parts[1];
+    });
+    core::CsvReader rows(dir_ + "/" + c.name + ".csv");
+    const char* columns[] = {"feature_rx", "feature_fp_rel", "feature_rssd", "feature_rx_rel", "feature_range"};
+    int n = 0, differ_from_line = 0;
+    while (rows.Next()) {
+      // What the driver publishes: float32 fields.
+      const uwb_nlos::Node node_fields = uwb_nlos::Node::FromDriver(
+          static_cast<float>(rows.Number(rows.ColumnIndex("range_m"))),
+          static_cast<float>(rows.Number(rows.ColumnIndex("fp_rssi_dbm"))),
+          static_cast<float>(rows.Number(rows.ColumnIndex("rx_rssi_dbm"))));
+      std::vector<float> x, line_x;
+      node.Row(node_fields, &x);
+      line_only.Row(node_fields, &line_x);
+      ASSERT_EQ(x.size(), 5u);
+      for (int j = 0; j < 5; ++j) {
+        ASSERT_EQ(x[j], static_cast<float>(rows.Number(rows.ColumnIndex(columns[j])))) << "row " << n << " " << columns[j];
+      }
+      differ_from_line += std::fabs(x[1] - line_x[1]) > 0.5f || std::fabs(x[3] - line_x[3]) > 0.5f;
+      ++n;
+    }
+    EXPECT_GT(n, 1000);
+    if (std::string(c.name) == "line") EXPECT_EQ(differ_from_line, 0);
+    else EXPECT_GT(differ_from_line, n / 10) << "the ceilings must matter on this run for the test to mean anything";
+  }
+  // Bad metadata is one clear error, naming the key.
+  try {
+    uwb_nlos::Features("rx,fp_rel", [](const std::string&) { return std::string("-70.5,1.25,-84"); });
+    ADD_FAILURE() << "a three-number law was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "uwbsim_model.fp_law: expected ref,slope or ref,slope,ceiling,knee (knee > 0), "
+                                     "got '-70.5,1.25,-84'");
+  }
+  // README.md shows the header whole, so what it shows is what this test compiled.
+  const std::string header = uwb::testing::ReadFile(uwb::testing::RepoPath("examples/onnx_node/nlos_features.h"));
+  EXPECT_NE(uwb::testing::ReadFile(uwb::testing::RepoPath("README.md")).find("```cpp\n" + header + "```\n"),
+            std::string::npos) << "README.md must show examples/onnx_node/nlos_features.h verbatim";
 }
 
 TEST_F(ModelCli, ExportOfBadInputExitsTwoWithOneLineAndWritesNothing) {
