@@ -88,6 +88,11 @@ struct McapMetadata {
   std::string name;
   std::map<std::string, std::string> entries;
 };
+struct McapAttachment {
+  std::string name, media_type;
+  uint64_t log_time_ns = 0, create_time_ns = 0;
+  std::vector<uint8_t> data;
+};
 
 // What reading found and skipped.
 struct McapReadStats {
@@ -99,6 +104,7 @@ struct McapReadStats {
   long truncated_tail_bytes = 0;    // bytes after the last whole record that do not form one
   long bad_records = 0;             // Schema/Channel/Message/Metadata records outside chunks that did not parse
   long unknown_records = 0;         // records with an opcode this reader does not know (ignored, as the spec says)
+  bool ends_before_data_end = false;  // a linear scan reached the end of the file before a DataEnd record
   bool summary_used = false;        // read through footer -> summary -> ChunkIndex; false: a linear scan
   std::string summary_problem;      // why the summary was not used ("no footer", "summary CRC mismatch", ...)
   // One line, only the parts that apply, e.g. "read 3000 messages in 4 chunks; skipped: 1 chunk with a bad
@@ -111,7 +117,8 @@ struct McapFile {
   std::map<uint16_t, McapSchema> schemas;
   std::map<uint16_t, McapChannel> channels;
   std::vector<McapMessage> messages;   // every intact message, ordered by log_time (stable)
-  std::vector<McapMetadata> metadata;
+  std::vector<McapMetadata> metadata;       // in file order
+  std::vector<McapAttachment> attachments;  // in file order
   McapReadStats stats;
 };
 
@@ -122,11 +129,15 @@ constexpr uint64_t kMcapMaxCompressionRatio = 100;
 
 // Parses a whole MCAP file held in memory; `source` names it in errors. With an intact footer and summary
 // the chunks are found through the ChunkIndex records; otherwise by a linear scan of the records from byte 8.
-// Either way the messages are the same. Throws core::InputError "<source>: not an MCAP file: bad magic ...",
-// "<source>: byte <offset>: <what was expected>" (a bad or truncated Header record, a record running past the
-// end of the file) when the damage comes before any intact message, and "<source>: no intact MCAP message
-// (<stats>)" when damage left none. Damage after intact messages is counted in stats, never thrown: a chunk
-// with a bad CRC or one that does not decode is skipped whole; a truncated tail ends the scan.
+// Either way the messages are the same. Metadata and Attachment records are read through the summary's
+// MetadataIndex / AttachmentIndex records, or, when the summary indexes none of a kind (writers may index
+// chunks but not metadata), by a walk over the data section's records that skips chunks undecoded.
+// Throws core::InputError "<source>: not an MCAP file: bad magic ...", "<source>: byte <offset>: <what was
+// expected>" (a bad or truncated Header record, a record running past the end of the file) when the damage
+// comes before any intact message, and "<source>: no intact MCAP message (<stats>)" when damage left none,
+// or when the file ends before any message and before its DataEnd record (a bag cut short). Damage after
+// intact messages is counted in stats, never thrown: a chunk with a bad CRC or one that does not decode is
+// skipped whole; a truncated tail ends the scan.
 McapFile ParseMcap(const uint8_t* data, size_t size, const std::string& source);
 
 // Reads a whole file (ParseMcap on its bytes). Throws core::InputError naming the file when it cannot be

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -22,6 +23,7 @@ using core::ThrowInputError;
 namespace {
 
 constexpr char kTfStaticTopic[] = "/tf_static";
+constexpr char kTfTopic[] = "/tf";
 constexpr char kMapFrame[] = "map";
 constexpr char kAnchorFramePrefix[] = "uwb_anchor_";
 constexpr char kMetadataName[] = "uwbsim";
@@ -102,7 +104,7 @@ std::string AnchorFrameName(int anchor_id) { return kAnchorFramePrefix + std::to
 bool BagTopics::IsValid(std::string* why) const {
   const std::pair<const char*, const std::string*> topics[] = {
       {"nodeframe topic", &nodeframe}, {"ground-truth topic", &ground_truth}, {"labels topic", &labels}};
-  std::set<std::string> seen{kTfStaticTopic};
+  std::set<std::string> seen{kTfStaticTopic, kTfTopic};
   for (const auto& [what, topic] : topics) {
     std::string reason;
     if (!IsValidTopicName(*topic, &reason)) {
@@ -134,6 +136,18 @@ bool Ros2BagWriterOptions::IsValid(std::string* why) const {
     *why = "voltage_v: expected 0..65.535 V";
     return false;
   }
+  for (const auto& [what, frame] : {std::pair<const char*, const std::string*>{"base_frame", &base_frame},
+                                    {"tag_frame", &tag_frame}}) {
+    if (frame->empty() || *frame == kMapFrame || frame->find_first_of(" /") != std::string::npos) {
+      *why = std::string(what) + ": expected a tf2 frame name (not empty, no '/' or space, not 'map'), got '" +
+             *frame + "'";
+      return false;
+    }
+  }
+  if (base_frame == tag_frame) {
+    *why = "tag_frame: '" + tag_frame + "' is the base frame too; expected distinct frames";
+    return false;
+  }
   return topics.IsValid(why);
 }
 
@@ -155,8 +169,9 @@ struct Ros2BagWriter::State {
   Ros2BagWriterOptions options;
   std::string path;
   McapWriter mcap;
-  uint16_t nodeframe = 0, ground_truth = 0, labels = 0, tf_static = 0;
-  uint32_t nodeframe_seq = 0, ground_truth_seq = 0, labels_seq = 0;
+  uint16_t nodeframe = 0, ground_truth = 0, labels = 0, tf_static = 0, tf = 0;
+  uint32_t nodeframe_seq = 0, ground_truth_seq = 0, labels_seq = 0, tf_seq = 0;
+  std::optional<Eigen::Isometry3d> X_WB;  // SetRobotPose's, for the next tick's /tf
   std::vector<core::Anchor> anchors;
   bool anchors_set = false;
   bool tf_written = false;
@@ -205,8 +220,9 @@ Ros2BagWriter::Ros2BagWriter(const std::string& path, const Ros2BagWriterOptions
                                 options.topics.ground_truth, "cdr", volatile_qos);
   s.labels = w.AddChannel(w.AddSchema(ros2::RangeLabelsSchemaName(), "ros2msg", ros2::RangeLabelsDefinition()),
                           options.topics.labels, "cdr", volatile_qos);
-  s.tf_static = w.AddChannel(w.AddSchema(ros2::TfMessageSchemaName(), "ros2msg", ros2::TfMessageDefinition()),
-                             kTfStaticTopic, "cdr", latched_qos);
+  const uint16_t tf_schema = w.AddSchema(ros2::TfMessageSchemaName(), "ros2msg", ros2::TfMessageDefinition());
+  s.tf_static = w.AddChannel(tf_schema, kTfStaticTopic, "cdr", latched_qos);
+  s.tf = w.AddChannel(tf_schema, kTfTopic, "cdr", volatile_qos);
   s.frame.role = static_cast<uint8_t>(core::LinkTrackRole::kTag);
   s.frame.id = options.tag_id;
   s.frame.voltage = static_cast<float>(options.voltage_v);
@@ -234,6 +250,8 @@ void Ros2BagWriter::SetAnchors(const std::vector<core::Anchor>& anchors) {
   state_->anchors = anchors;
   state_->anchors_set = true;
 }
+
+void Ros2BagWriter::SetRobotPose(const Eigen::Isometry3d& X_WB) { state_->X_WB = X_WB; }
 
 void Ros2BagWriter::WriteTick(double t_s, const Eigen::Vector3d& p_WT_reported,
                               const std::vector<core::Measurement>& measurements,
@@ -306,6 +324,29 @@ void Ros2BagWriter::WriteTick(double t_s, const Eigen::Vector3d& p_WT_reported,
   l.header.stamp = stamp;
   ros2::Encode(l, &s.buffer);
   s.Write(s.labels, &s.labels_seq, time_ns);
+  // The robot's frames, as a robot's state publisher gives them: map -> base_link (the base's true pose) and
+  // base_link -> the tag link (the tag's true position in the base frame; the base's orientation).
+  if (s.X_WB && s.X_WB->matrix().allFinite() && p_WT_true.allFinite()) {
+    const Eigen::Isometry3d& X_WB = *s.X_WB;
+    const Eigen::Quaterniond q_WB(X_WB.rotation());
+    const Eigen::Vector3d p_BT = X_WB.inverse() * p_WT_true;
+    ros2::TfMessage tf;
+    ros2::TransformStamped base;
+    base.header.stamp = stamp;
+    base.header.frame_id = kMapFrame;
+    base.child_frame_id = s.options.base_frame;
+    base.translation = {X_WB.translation().x(), X_WB.translation().y(), X_WB.translation().z()};
+    base.rotation_xyzw = {q_WB.x(), q_WB.y(), q_WB.z(), q_WB.w()};
+    ros2::TransformStamped tag;
+    tag.header.stamp = stamp;
+    tag.header.frame_id = s.options.base_frame;
+    tag.child_frame_id = s.options.tag_frame;
+    tag.translation = {p_BT.x(), p_BT.y(), p_BT.z()};
+    tf.transforms = {base, tag};
+    ros2::Encode(tf, &s.buffer);
+    s.Write(s.tf, &s.tf_seq, time_ns);
+  }
+  s.X_WB.reset();
   ++s.ticks;
 }
 
@@ -584,6 +625,22 @@ std::optional<std::string> BagRunMetadataJson(const std::string& path) {
 
 // ---- bag-info ---------------------------------------------------------------------------------------
 
+namespace {
+
+// Nanoseconds since the epoch as exact decimal seconds ("1700000000.123456789"): a double holds today's
+// times only to about 0.24 us.
+std::string SecondsText(uint64_t ns) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%llu.%09llu", static_cast<unsigned long long>(ns / 1000000000),
+                static_cast<unsigned long long>(ns % 1000000000));
+  return text;
+}
+
+// The first second of 2000 (UTC), ns: stamps before it are times since the start of a run, not wall-clock time.
+constexpr uint64_t kYear2000Ns = uint64_t{946684800} * 1000000000;
+
+}  // namespace
+
 std::string FormatBagInfo(const std::string& path) {
   const McapFile bag = ReadMcap(path);
   struct TopicCount {
@@ -610,17 +667,21 @@ std::string FormatBagInfo(const std::string& path) {
   std::snprintf(line, sizeof line, "file:      %s (%llu bytes)\nprofile:   %s\nlibrary:   %s\n", path.c_str(),
                 static_cast<unsigned long long>(ec ? 0 : bytes), bag.profile.c_str(), bag.library.c_str());
   text += line;
-  std::snprintf(line, sizeof line, "messages:  %ld\nduration:  %.3f s\nstart:     %.9f s\nend:       %.9f s\n",
-                static_cast<long>(bag.messages.size()), bag.messages.empty() ? 0.0 : (last - first) * 1e-9,
-                first * 1e-9, last * 1e-9);
-  text += line;
+  text += "messages:  " + std::to_string(bag.messages.size()) + "\n";
+  text += "duration:  " + SecondsText(bag.messages.empty() ? 0 : last - first) + " s\n";
+  text += "start:     " + SecondsText(first) + " s\n";
+  text += "end:       " + SecondsText(last) + " s\n";
+  if (!bag.messages.empty() && last < kYear2000Ns) {
+    text += "times:     since the start of the run, not wall-clock time (uwbsim's default --epoch-ns 0); for tools "
+            "that compare stamps with the clock, generate with --epoch-ns $(date +%s%N)\n";
+  }
   text += "topics:\n";
   for (const auto& [id, channel] : bag.channels) {
     const McapSchema* schema = SchemaOf(bag, channel);
     const TopicCount t = counts.count(id) ? counts.at(id) : TopicCount{};
-    std::snprintf(line, sizeof line, "  %-30s %-52s %8ld msgs  %.9f .. %.9f s  (%s)\n", channel.topic.c_str(),
-                  schema ? schema->name.c_str() : "(no schema)", t.messages, t.first_ns * 1e-9, t.last_ns * 1e-9,
-                  channel.message_encoding.c_str());
+    std::snprintf(line, sizeof line, "  %-30s %-52s %8ld msgs  %s .. %s s  (%s)\n", channel.topic.c_str(),
+                  schema ? schema->name.c_str() : "(no schema)", t.messages, SecondsText(t.first_ns).c_str(),
+                  SecondsText(t.last_ns).c_str(), channel.message_encoding.c_str());
     text += line;
   }
   for (const McapMetadata& m : bag.metadata) {
@@ -635,6 +696,11 @@ std::string FormatBagInfo(const std::string& path) {
       std::snprintf(line, sizeof line, "  %-22s %s\n", key.c_str(), shown.c_str());
       text += line;
     }
+  }
+  for (const McapAttachment& a : bag.attachments) {
+    text += "attachment " + a.name + ": " + (a.media_type.empty() ? "(no media type)" : a.media_type) + ", " +
+            std::to_string(a.data.size()) + " bytes, log time " + SecondsText(a.log_time_ns) + " s, created " +
+            SecondsText(a.create_time_ns) + " s\n";
   }
   text += "read:      " + bag.stats.Summary();
   return text;

@@ -9,9 +9,12 @@
 //   /uwb/ground_truth            geometry_msgs/msg/PoseStamped, frame "map": the true tag pose per tick
 //   /uwb/labels                  uwbsim_msgs/msg/RangeLabels: per anchor heard, LOS, condition, true range
 //   /tf_static                   tf2_msgs/msg/TFMessage, once at the start: "map" -> "uwb_anchor_<id>"
+//   /tf                          tf2_msgs/msg/TFMessage, per tick with a robot pose (SetRobotPose):
+//                                "map" -> "base_link" -> the tag frame (the URDF's tag link)
 // Every message's log time = publish time = header stamp (when it has one) = epoch_ns + the simulated
 // time. A metadata record "uwbsim" carries the run (seed, scene, channel parameters, version, epoch_ns).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -30,7 +33,7 @@ struct BagTopics {
   std::string ground_truth = "/uwb/ground_truth";
   std::string labels = "/uwb/labels";
   // False with *why unless each is a ROS 2 topic name: '/' then [A-Za-z0-9_/], no "//", no trailing '/',
-  // no token starting with a digit; and all distinct and not /tf_static.
+  // no token starting with a digit; and all distinct and neither /tf_static nor /tf.
   bool IsValid(std::string* why) const;
 };
 
@@ -45,6 +48,8 @@ struct Ros2BagWriterOptions {
   std::string ros_msg_package = "nlink_parser_ros2_interfaces";
   BagTopics topics;
   uint64_t epoch_ns = 0;              // bag time of simulated t = 0, ns since the Unix epoch
+  std::string base_frame = "base_link";  // the robot's frame on /tf (REP-105)
+  std::string tag_frame = "uwb_tag";     // the tag's frame on /tf, child of base_frame: the URDF's tag link
   std::string library = "uwbsim";     // the MCAP header's library field (e.g. "uwbsim 0.1.0")
   uint8_t tag_id = 0;                 // NodeFrame2 id
   double voltage_v = 5.0;             // NodeFrame2 voltage
@@ -65,6 +70,10 @@ class Ros2BagWriter {
   // before the first WriteTick; without it /tf_static lists the anchors of the first tick's measurements.
   void SetAnchors(const std::vector<core::Anchor>& anchors);
 
+  // The robot base's true pose X_WB (W = "map", metres) at the next WriteTick, which then also writes /tf:
+  // map -> base_frame = X_WB, base_frame -> tag_frame = p_WT_true in the base frame (no rotation). A tick
+  // without it has no /tf message.
+  void SetRobotPose(const Eigen::Isometry3d& X_WB);
   // One tick at t_s (seconds >= 0): a NodeFrame2 with a node per measurement with a finite range (range,
   // powers as float32; pos_3d = p_WT_reported, the tag's own estimate), the true pose p_WT_true / yaw_rad
   // on the ground-truth topic (skipped when not finite), and the labels of `truth` (same size as
@@ -114,9 +123,11 @@ core::MeasurementLog ReadRos2BagLog(const std::string& path, const BagReadOption
 core::MeasurementLog Ros2BagLogOf(const McapFile& bag, const std::string& path, const BagReadOptions& options = {},
                                   std::string* note = nullptr);
 
-// What `uwbsim bag-info` prints: the file's size, profile, library, compression, message count and time
-// range, then one line per topic (type, message count, first and last time), then the metadata records'
-// names and keys, then what reading skipped. Throws as io::ReadMcap.
+// What `uwbsim bag-info` prints: the file's size, profile, library, message count and time range (exact:
+// seconds with 9 decimals, from the integer nanoseconds), a line saying how to set --epoch-ns when the
+// times lie before 2000, one line per topic (type, message count, first and last time), the metadata
+// records' names and keys, the attachments (name, media type, size, log and create times), then what
+// reading skipped. Throws as io::ReadMcap (a bag cut before its first message included).
 std::string FormatBagInfo(const std::string& path);
 
 }  // namespace uwb::io

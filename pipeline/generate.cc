@@ -201,6 +201,7 @@ class McapSink : public TickSink {
     }
     const Eigen::Matrix3d R_WR = tick.X_WR.rotation();
     const double yaw_rad = std::atan2(R_WR(1, 0), R_WR(0, 0));
+    writer_.SetRobotPose(tick.X_WR);
     writer_.WriteTick(tick.t_s, reported_.Next(measurements_), measurements_, truth_, tick.p_WT, yaw_rad);
   }
   void Commit(const Messages& messages) override {
@@ -502,6 +503,7 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   } else if (options.format == DataFormat::kMcap) {
     io::Ros2BagWriterOptions bag = options.mcap;
     bag.library = std::string("uwbsim ") + Version();
+    bag.tag_frame = meta.tag_link;
     bag.metadata = BagMetadata(meta, channel);
     sink = std::make_unique<McapSink>(options.out, bag, gen.surveyed_anchors(), options.linktrack_pos, meta.tag_z_m);
   } else {

@@ -72,6 +72,17 @@ bool ParseMessage(Cursor c, McapMessage* m) {
 
 bool ParseMetadata(Cursor c, McapMetadata* m) { return c.ReadString(&m->name) && ParseStringMap(&c, &m->entries); }
 
+bool ParseAttachment(Cursor c, McapAttachment* a) {
+  uint64_t size = 0;
+  Cursor data(nullptr, nullptr);
+  if (!(c.Read(&a->log_time_ns) && c.Read(&a->create_time_ns) && c.ReadString(&a->name) &&
+        c.ReadString(&a->media_type) && c.Read(&size) && c.Take(size, &data))) {
+    return false;
+  }
+  a->data.assign(data.position(), data.position() + data.left());
+  return true;
+}
+
 // The number of entries of a MessageIndex record's content, or -1 when it does not parse.
 long MessageIndexEntries(Cursor c) {
   uint16_t channel = 0;
@@ -98,11 +109,16 @@ class Parser {
   McapFile Run() {
     ReadMagicAndHeader();
     std::vector<ChunkIndexEntry> chunks;
-    std::vector<std::pair<uint64_t, uint64_t>> metadata_records;
-    if (ReadSummary(&chunks, &metadata_records)) {
+    std::vector<std::pair<uint64_t, uint64_t>> metadata_records, attachment_records;
+    if (ReadSummary(&chunks, &metadata_records, &attachment_records)) {
       file_.stats.summary_used = true;
       for (const ChunkIndexEntry& chunk : chunks) ReadIndexedChunk(chunk);
-      for (const auto& [offset, length] : metadata_records) ReadIndexedMetadata(offset, length);
+      for (const auto& [offset, length] : metadata_records) ReadIndexedRecord(offset, length, mcap::kMetadata);
+      for (const auto& [offset, length] : attachment_records) ReadIndexedRecord(offset, length, mcap::kAttachment);
+      // A summary without an index of a kind does not say there is none: look for them between the chunks.
+      if (metadata_records.empty() || attachment_records.empty()) {
+        WalkDataSection(metadata_records.empty(), attachment_records.empty());
+      }
     } else {
       LinearScan();
     }
@@ -110,7 +126,8 @@ class Parser {
                      [](const McapMessage& a, const McapMessage& b) { return a.log_time_ns < b.log_time_ns; });
     McapReadStats& stats = file_.stats;
     stats.messages = static_cast<long>(file_.messages.size());
-    if (stats.messages == 0 && (stats.chunks_bad_crc + stats.chunks_undecodable > 0 || stats.truncated_tail_bytes > 0)) {
+    if (stats.messages == 0 && (stats.chunks_bad_crc + stats.chunks_undecodable > 0 || stats.truncated_tail_bytes > 0 ||
+                                stats.ends_before_data_end)) {
       core::ThrowInputError(source_, "no intact MCAP message (" + stats.Summary() + ")");
     }
     return std::move(file_);
@@ -152,7 +169,8 @@ class Parser {
 
   // Finds the chunks and metadata through footer -> summary. False, with stats.summary_problem set, when the
   // footer or summary is missing, damaged or does not match the file: the caller then scans linearly.
-  bool ReadSummary(std::vector<ChunkIndexEntry>* chunks, std::vector<std::pair<uint64_t, uint64_t>>* metadata) {
+  bool ReadSummary(std::vector<ChunkIndexEntry>* chunks, std::vector<std::pair<uint64_t, uint64_t>>* metadata,
+                   std::vector<std::pair<uint64_t, uint64_t>>* attachments) {
     std::string& problem = file_.stats.summary_problem;
     const uint64_t footer_size = mcap::kRecordPrefixSize + mcap::kFooterContentSize;
     if (size_ < data_start_ + footer_size + mcap::kMagicSize ||
@@ -186,8 +204,9 @@ class Parser {
       problem = "summary CRC mismatch";
       return false;
     }
+    summary_start_ = summary_start;
     const uint64_t summary_end = summary_offset_start != 0 ? summary_offset_start : footer_at;
-    if (!ParseSummaryRecords(summary_start, summary_end, chunks, metadata)) {
+    if (!ParseSummaryRecords(summary_start, summary_end, chunks, metadata, attachments)) {
       problem = "a summary record does not parse";
       return false;
     }
@@ -205,7 +224,8 @@ class Parser {
   }
 
   bool ParseSummaryRecords(uint64_t begin, uint64_t end, std::vector<ChunkIndexEntry>* chunks,
-                           std::vector<std::pair<uint64_t, uint64_t>>* metadata) {
+                           std::vector<std::pair<uint64_t, uint64_t>>* metadata,
+                           std::vector<std::pair<uint64_t, uint64_t>>* attachments) {
     Cursor c(data_ + begin, data_ + end);
     while (c.left() > 0) {
       Record r;
@@ -227,6 +247,10 @@ class Parser {
         uint64_t offset = 0, record_length = 0;
         if (!r.content.Read(&offset) || !r.content.Read(&record_length)) return false;
         metadata->emplace_back(offset, record_length);
+      } else if (r.opcode == mcap::kAttachmentIndex) {
+        uint64_t offset = 0, record_length = 0;
+        if (!r.content.Read(&offset) || !r.content.Read(&record_length)) return false;
+        attachments->emplace_back(offset, record_length);
       }
     }
     std::stable_sort(chunks->begin(), chunks->end(),
@@ -275,16 +299,30 @@ class Parser {
     }
   }
 
-  void ReadIndexedMetadata(uint64_t offset, uint64_t length) {
+  // A Metadata or Attachment record (`opcode`) that the summary indexes at `offset`, `length` bytes long.
+  void ReadIndexedRecord(uint64_t offset, uint64_t length, uint8_t opcode) {
     Record r;
     uint64_t content_length = 0;
     Cursor c = offset < size_ && length <= size_ - offset ? Cursor(data_ + offset, data_ + offset + length)
                                                            : Cursor(nullptr, nullptr);
-    McapMetadata m;
-    if (NextRecord(&c, offset, &r, &content_length) && r.opcode == mcap::kMetadata && ParseMetadata(r.content, &m)) {
-      file_.metadata.push_back(std::move(m));
-    } else {
+    if (!NextRecord(&c, offset, &r, &content_length) || r.opcode != opcode || !ReadLooseRecord(r)) {
       ++file_.stats.bad_records;
+    }
+  }
+
+  // The Metadata (`metadata`) and Attachment (`attachments`) records of the data section, by a walk over its
+  // records from the Header to DataEnd or the summary; chunks are stepped over, not decoded.
+  void WalkDataSection(bool metadata, bool attachments) {
+    Cursor c(data_ + data_start_, data_ + summary_start_);
+    while (c.left() > 0) {
+      Record r;
+      uint64_t length = 0;
+      if (!NextRecord(&c, static_cast<uint64_t>(c.position() - data_), &r, &length) || r.opcode == mcap::kDataEnd) {
+        return;
+      }
+      if ((metadata && r.opcode == mcap::kMetadata) || (attachments && r.opcode == mcap::kAttachment)) {
+        if (!ReadLooseRecord(r)) ++file_.stats.bad_records;
+      }
     }
   }
 
@@ -305,6 +343,7 @@ class Parser {
                            " bytes left)");
         }
         stats.truncated_tail_bytes = static_cast<long>(c.left());
+        stats.ends_before_data_end = true;
         return;
       }
       if (r.opcode == mcap::kDataEnd || r.opcode == mcap::kFooter) return;  // the data section is over
@@ -319,6 +358,7 @@ class Parser {
         ++stats.bad_records;
       }
     }
+    stats.ends_before_data_end = true;  // the last record was whole, but the data section never ended: cut
   }
 
   // A record outside chunks; false when it is one this reader knows and it does not parse.
@@ -330,8 +370,13 @@ class Parser {
         file_.metadata.push_back(std::move(m));
         return true;
       }
+      case mcap::kAttachment: {
+        McapAttachment a;
+        if (!ParseAttachment(r.content, &a)) return false;
+        file_.attachments.push_back(std::move(a));
+        return true;
+      }
       case mcap::kHeader:
-      case mcap::kAttachment:
       case mcap::kAttachmentIndex:
       case mcap::kChunkIndex:
       case mcap::kStatistics:
@@ -429,7 +474,8 @@ class Parser {
   const uint8_t* data_;
   size_t size_;
   const std::string& source_;
-  uint64_t data_start_ = 0;  // just after the Header record
+  uint64_t data_start_ = 0;     // just after the Header record
+  uint64_t summary_start_ = 0;  // of a usable summary section (ReadSummary)
   McapFile file_;
   std::string chunk_bytes_;  // the chunk being decoded, reused
   McapFile chunk_;            // its records until the whole chunk is known intact
@@ -451,6 +497,7 @@ std::string McapReadStats::Summary() const {
     skipped.push_back(Plural(unknown_records, "record", "records") + " with an unknown opcode");
   }
   for (size_t i = 0; i < skipped.size(); ++i) s += (i == 0 ? "; skipped: " : ", ") + skipped[i];
+  if (messages == 0 && ends_before_data_end) s += "; the file ends before its first message (cut short: no DataEnd record)";
   if (!summary_used) {
     s += summary_problem.empty() ? "; read by a linear scan" : "; no usable summary: " + summary_problem + " (read by a linear scan)";
   }

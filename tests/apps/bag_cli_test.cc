@@ -37,6 +37,38 @@ TEST_F(BagCli, ABagLocalizesToTheSameBytesAsTheCsvOfItsRun) {
   EXPECT_NE(out.find("seed                   4"), std::string::npos) << out;
 }
 
+// bag-info prints times exactly (a double would round 1700000000.123456789 to ...123456716) and says how to
+// move the default epoch (1970) to wall-clock time; a bag cut before its first message is refused.
+TEST_F(BagCli, BagInfoTimesAreExactAndTheDefaultEpochIsExplained) {
+  const std::string gen = "generate --scene office --duration 2 --seed 5 --quiet --format mcap ";
+  ASSERT_EQ(Run(gen + "--out " + dir_ + "/zero.mcap"), 0);
+  ASSERT_EQ(Run(gen + "--epoch-ns 1700000000123456789 --out " + dir_ + "/epoch.mcap"), 0);
+  std::string out;
+  ASSERT_EQ(Run("bag-info " + dir_ + "/zero.mcap", &out), 0) << out;
+  EXPECT_NE(out.find("\nstart:     0.000000000 s\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("\ntimes:     since the start of the run, not wall-clock time (uwbsim's default --epoch-ns 0); "
+                     "for tools that compare stamps with the clock, generate with --epoch-ns $(date +%s%N)\n"),
+            std::string::npos) << out;
+  ASSERT_EQ(Run("bag-info " + dir_ + "/epoch.mcap", &out), 0) << out;
+  EXPECT_NE(out.find("\nstart:     1700000000.123456789 s\n"), std::string::npos) << out;
+  EXPECT_NE(out.find(" msgs  1700000000.123456789 .. 17000000"), std::string::npos) << out;
+  EXPECT_EQ(out.find("\ntimes:"), std::string::npos) << out;
+  // The bag up to its first chunk: the header and the metadata record, whole, then nothing.
+  const std::string bytes = testing::ReadFile(dir_ + "/epoch.mcap");
+  size_t at = 8;
+  while (at + 9 <= bytes.size() && bytes[at] != 0x06) {
+    uint64_t length = 0;
+    for (int k = 7; k >= 0; --k) length = length << 8 | static_cast<unsigned char>(bytes[at + 1 + k]);
+    at += 9 + length;
+  }
+  ASSERT_LT(at, bytes.size()) << "no chunk found";
+  testing::WriteFile(dir_ + "/cut.mcap", bytes.substr(0, at));
+  EXPECT_EQ(Run("bag-info " + dir_ + "/cut.mcap", &out), 2) << out;
+  EXPECT_EQ(out.rfind("uwbsim: error: " + dir_ + "/cut.mcap: no intact MCAP message (read 0 messages in 0 chunks; "
+                      "the file ends before its first message", 0), 0u) << out;
+  EXPECT_EQ(out.find('\n'), out.size() - 1) << "one line: " << out;
+}
+
 TEST_F(BagCli, SameSeedSameBagBytes) {
   const std::string gen = "generate --scene office --duration 3 --seed 9 --quiet --format mcap ";
   ASSERT_EQ(Run(gen + "--out " + dir_ + "/a.mcap"), 0);

@@ -504,6 +504,11 @@ INSTANTIATE_TEST_SUITE_P(
         Refused("AbsurdRecordLengthBeforeAnyMessage", McapCompression::kNone,
                 [](std::string* b, const Layout& l) { StoreU64(b, l.chunks[0].offset + 1, uint64_t{1} << 62); },
                 "bad.mcap: byte 88: record (opcode 0x06) length 4611686018427387904 runs past the end of the file (5664 bytes left)"),
+        // Cut on a record boundary before the first message: whole records, but no message and no DataEnd.
+        Refused("CutBeforeChunk1", McapCompression::kNone,
+                [](std::string* b, const Layout& l) { b->resize(l.chunks[0].offset); },
+                "bad.mcap: no intact MCAP message (read 0 messages in 0 chunks; the file ends before its first "
+                "message (cut short: no DataEnd record); no usable summary: no closing magic (read by a linear scan))"),
         Refused("EveryChunkBad", McapCompression::kNone,
                 [](std::string* b, const Layout& l) {
                   for (int n = 1; n <= 4; ++n) CorruptChunk(b, l, n);

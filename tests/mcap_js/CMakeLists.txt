@@ -8,8 +8,12 @@ add_test(NAME mcap_js_self_test
 add_test(NAME mcap_js_uwbsim_bags
          COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/uwbsim_bags_test.sh" "${CMAKE_BINARY_DIR}/apps/uwbsim"
                  "${CMAKE_CURRENT_BINARY_DIR}/node" "${CMAKE_CURRENT_BINARY_DIR}/uwbsim_bags")
-# Both install into the same node folder: one at a time.
-set_tests_properties(mcap_js_self_test mcap_js_uwbsim_bags PROPERTIES RESOURCE_LOCK mcap_js_node)
+# `uwbsim bag-info` on every layout @mcap/core's writer produces (bag_info_layouts_test.sh says what it checks).
+add_test(NAME mcap_js_bag_info_layouts
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/bag_info_layouts_test.sh" "${CMAKE_BINARY_DIR}/apps/uwbsim"
+                 "${CMAKE_CURRENT_BINARY_DIR}/node" "${CMAKE_CURRENT_BINARY_DIR}/bag_info_layouts")
+# They install into the same node folder: one at a time.
+set_tests_properties(mcap_js_self_test mcap_js_uwbsim_bags mcap_js_bag_info_layouts PROPERTIES RESOURCE_LOCK mcap_js_node)
 # The bag's message definitions through ROS 2's own IDL parser (rosidl_test.sh says what it checks).
 add_test(NAME mcap_js_rosidl_definitions
          COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/rosidl_test.sh" "${CMAKE_BINARY_DIR}/apps/uwbsim"

@@ -19,7 +19,7 @@ import { parse } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
 import { McapIndexedReader } from "@mcap/core";
 import {
-  CONDITION_CODES, DEFAULT_PACKAGE, Failure, TOPICS, WORLD_FRAME, decompressHandlers, fileReadable, main, parseArgs,
+  BASE_FRAME, CONDITION_CODES, DEFAULT_PACKAGE, Failure, TF_TOPIC, TOPICS, WORLD_FRAME, decompressHandlers, fileReadable, main, parseArgs,
   parseEpochNs, readTicks, tickTimeNs,
 } from "./common.mjs";
 
@@ -179,6 +179,34 @@ function checkTfStatic(messages, ticks) {
   return frames.size;
 }
 
+// /tf, when the bag has it (uwbsim's do): one message per tick, map -> base_link -> the tag frame, composing
+// to the CSV's tag position; the tag frame named the same throughout. Returns the tag frame ("" without /tf).
+function checkTf(messages, ticks, epochNs) {
+  if (messages === undefined) return "";
+  checkTimes(TF_TOPIC, messages, (m) => m.transforms.map((t) => t.header.stamp));
+  let tagFrame;
+  for (const [tick, tf, what] of pairWithTicks(TF_TOPIC, messages, ticks, epochNs)) {
+    expect(tf.transforms.length === 2, `${what}: ${tf.transforms.length} transforms, expected 2`);
+    const [base, tag] = tf.transforms;
+    expect(base.header.frame_id === WORLD_FRAME && base.child_frame_id === BASE_FRAME,
+           `${what}: first transform ${base.header.frame_id} -> ${base.child_frame_id}, expected ${WORLD_FRAME} -> ${BASE_FRAME}`);
+    expect(tag.header.frame_id === BASE_FRAME, `${what}: second transform's parent ${tag.header.frame_id}, expected ${BASE_FRAME}`);
+    tagFrame ??= tag.child_frame_id;
+    expect(tag.child_frame_id === tagFrame, `${what}: tag frame ${tag.child_frame_id}, expected ${tagFrame} as before`);
+    // p_WT = t_WB + R(q_WB) p_BT, with R(q) v = v + 2 w (u x v) + 2 u x (u x v) for q = (u, w).
+    const q = base.transform.rotation, t = base.transform.translation, v = tag.transform.translation;
+    const cross = (a, b) => ({ x: a.y * b.z - a.z * b.y, y: a.z * b.x - a.x * b.z, z: a.x * b.y - a.y * b.x });
+    const uv = cross(q, v), uuv = cross(q, uv);
+    const p = { x: t.x + v.x + 2 * (q.w * uv.x + uuv.x), y: t.y + v.y + 2 * (q.w * uv.y + uuv.y),
+                z: t.z + v.z + 2 * (q.w * uv.z + uuv.z) };
+    const row = tick.rows[0];
+    expectNear(`${what} tag x`, p.x, row.tag_x, RANGE_TOLERANCE_M);
+    expectNear(`${what} tag y`, p.y, row.tag_y, RANGE_TOLERANCE_M);
+    expectNear(`${what} tag z`, p.z, row.tag_z, RANGE_TOLERANCE_M);
+  }
+  return tagFrame;
+}
+
 await main("check_bag", async () => {
   const args = parseArgs(process.argv.slice(2), USAGE, ["bag", "csv"], { package: DEFAULT_PACKAGE, "epoch-ns": "0" });
   const epochNs = parseEpochNs(args["epoch-ns"]);
@@ -188,6 +216,7 @@ await main("check_bag", async () => {
     [TOPICS.groundTruth]: "geometry_msgs/msg/PoseStamped",
     [TOPICS.labels]: "uwbsim_msgs/msg/RangeLabels",
     [TOPICS.tfStatic]: "tf2_msgs/msg/TFMessage",
+    [TF_TOPIC]: "tf2_msgs/msg/TFMessage",
   };
   try {
     const { byTopic, count, compression } = await readBag(args.bag, expectedSchemas);
@@ -195,9 +224,11 @@ await main("check_bag", async () => {
     checkGroundTruth(byTopic[TOPICS.groundTruth], ticks, epochNs);
     const labels = checkLabels(byTopic[TOPICS.labels], ticks, epochNs);
     const anchors = checkTfStatic(byTopic[TOPICS.tfStatic], ticks);
+    const tagFrame = checkTf(byTopic[TF_TOPIC], ticks, epochNs);
+    const tf = tagFrame ? `, ${ticks.length} ${TF_TOPIC} ${WORLD_FRAME} -> ${BASE_FRAME} -> ${tagFrame}` : `, no ${TF_TOPIC}`;
     return `check_bag: OK ${args.bag}: ${count} messages (chunks ${compression.join("+")}): ${frames.heard} NodeFrame2 ` +
            `with nodes (+${frames.empty} empty), ${ticks.length} poses, ${labels} labels, ${anchors} anchors in ` +
-           `${TOPICS.tfStatic}; all match ${args.csv}`;
+           `${TOPICS.tfStatic}${tf}; all match ${args.csv}`;
   } catch (error) {
     throw new Failure(`FAIL ${args.bag}: ${error.message}`);
   }

@@ -11,6 +11,9 @@ export const TOPICS = {
   labels: "/uwb/labels",
   tfStatic: "/tf_static",
 };
+// Written by uwbsim (not by every recorder): the robot's frames per tick, map -> base_link -> the tag frame.
+export const TF_TOPIC = "/tf";
+export const BASE_FRAME = "base_link";
 export const DEFAULT_PACKAGE = "nlink_parser_ros2_interfaces";
 export const WORLD_FRAME = "map";
 // core::Condition's values, by the names the CSV's condition column uses ("" is unknown).

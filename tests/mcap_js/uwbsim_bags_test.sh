@@ -24,6 +24,7 @@ run $gen --format linktrack --out run.bin
 for compression in zstd lz4 none; do
   run $gen --format mcap --mcap-compression $compression --out "$compression.mcap"
   run $check "$compression.mcap" run.csv
+  grep -q ", [0-9]* /tf map -> base_link -> uwb_tag;" run.log || fail "$compression.mcap: no /tf robot frames: $(cat run.log)"
   cat run.log
 done
 epoch=1765800000123456789
