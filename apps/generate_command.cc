@@ -32,7 +32,7 @@ void RunGenerate(GenerateArgs& args) {
   for (const std::string& kv : args.sets) args.options.sets.push_back(pipeline::ParseSet(kv));
   pipeline::CheckOutputFile(args.options.out, "--out");
   const pipeline::GenerateReport report = pipeline::Generate(args.options, StderrMessages(args.quiet));
-  if (!args.quiet) std::fprintf(stderr, "%s\n", report.summary.c_str());
+  if (!args.quiet) std::fprintf(stderr, "%s\n", EscapeNonPrintable(report.summary).c_str());
 }
 
 }  // namespace

@@ -41,19 +41,24 @@ void RunLocalize(LocalizeArgs& args) {
   pipeline::CheckOutputFile(job.summary_json, "--summary");
   const pipeline::LocalizeReport r = pipeline::LocalizeAndEvaluate(job, StderrMessages(args.quiet));
   if (args.quiet) return;
+  char text[256];
+  std::string line = "localize: " + job.data + ": ";
   if (r.ticks) {
-    std::fprintf(stderr, "localize: %s: %ld ranges, %d epochs (one per tick at %g Hz, heard or not), %d-D",
-                 job.data.c_str(), r.ranges, r.epochs, r.ticks->rate_hz, job.localize.solver.dims);
+    std::snprintf(text, sizeof text, "%ld ranges, %d epochs (one per tick at %g Hz, heard or not), %d-D", r.ranges,
+                  r.epochs, r.ticks->rate_hz, job.localize.solver.dims);
   } else {
-    std::fprintf(stderr, "localize: %s: %ld ranges, %d epochs (window %g s), %d-D", job.data.c_str(), r.ranges,
-                 r.epochs, job.localize.epoch_window_s, job.localize.solver.dims);
+    std::snprintf(text, sizeof text, "%ld ranges, %d epochs (window %g s), %d-D", r.ranges, r.epochs,
+                  job.localize.epoch_window_s, job.localize.solver.dims);
   }
+  line += text;
   if (job.localize.solver.dims == 2) {
-    std::fprintf(stderr, ", tag z %.3f m%s", r.tag_z_m,
-                 r.tag_z_source == pipeline::TagZSource::kRunMetadata ? " (from the run metadata)" : "");
+    std::snprintf(text, sizeof text, ", tag z %.3f m%s", r.tag_z_m,
+                  r.tag_z_source == pipeline::TagZSource::kRunMetadata ? " (from the run metadata)" : "");
+    line += text;
   }
-  if (r.p_los_from_column) std::fprintf(stderr, ", P(LOS) from its p_los column");
-  std::fprintf(stderr, "; wrote %s\n", job.out.c_str());
+  if (r.p_los_from_column) line += ", P(LOS) from its p_los column";
+  line += "; wrote " + job.out;
+  std::fprintf(stderr, "%s\n", EscapeNonPrintable(line).c_str());  // names are a user's: escaped as in errors
   std::fputs(localization::FormatSummaryTable(r.summaries).c_str(), stdout);
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text.h"
 
@@ -224,6 +225,11 @@ int FailForCurrentException() {
 
 int main(int argc, char** argv) {
   std::set_terminate(OnTerminate);
+  // The sweep's line names a folder: its control characters are escaped as in every other line. (Called from
+  // any thread, under the sweep's lock: straight to stderr, not through the held notes.)
+  uwb::core::SetStaleTemporaryReporter([](const std::string& line) {
+    std::fprintf(stderr, "%s\n", uwb::apps::EscapeNonPrintable(line).c_str());
+  });
   CLI::App app{
       "uwbsim: a UWB ranging testbench. Simulates LOS/NLOS-labelled ranges and RSSI in a Bullet world,\n"
       "trains the NLOS classifier (MLP) and localizes with weighted least squares.\n"

@@ -87,8 +87,10 @@ void RunTrain(TrainArgs& args) {
 void RunClassify(const pipeline::ClassifyOptions& options) {
   pipeline::CheckOutputFile(options.out, "--out");
   const pipeline::ClassifyReport r = pipeline::Classify(options, StderrMessages());
-  std::fprintf(stderr, "classified %ld rows with %s (%s) in %.3f s (%.0f samples/s)\n", r.rows, options.model.c_str(),
-               r.model_description.c_str(), r.seconds, r.rows / std::max(r.seconds, 1e-9));
+  char rate[96];
+  std::snprintf(rate, sizeof rate, ") in %.3f s (%.0f samples/s)", r.seconds, r.rows / std::max(r.seconds, 1e-9));
+  std::fprintf(stderr, "%s\n", EscapeNonPrintable("classified " + std::to_string(r.rows) + " rows with " + options.model +
+                                                  " (" + r.model_description + rate).c_str());
   std::printf("wrote %s (%ld rows, p_los column added%s)\n", options.out.c_str(), r.rows,
               options.with_features ? " with the model's feature columns" : "");
   if (r.labelled) std::fputs(pipeline::FormatMetrics(r.metrics, "labelled data: " + r.source).c_str(), stdout);

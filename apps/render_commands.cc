@@ -35,12 +35,13 @@ void RunRender(RenderArgs& args) {
   const renders::PlaybackSummary s = pipeline::Render(args.job, StderrMessages(args.quiet));
   if (args.quiet) return;
   if (std::isfinite(p.snapshot_s)) {
-    std::fprintf(stderr, "render: snapshot at t = %.3f s -> %s\n", p.snapshot_s, p.out_path.c_str());
+    std::fprintf(stderr, "render: snapshot at t = %.3f s -> %s\n", p.snapshot_s, EscapeNonPrintable(p.out_path).c_str());
     return;
   }
   std::fprintf(stderr, "render: %ld frames (%.2f s of data at %gx, %g fps, view %s, %dx%d) -> %s in %.1f s (%.1f fps)\n",
                s.n_frames, s.t_end_s - s.t_begin_s, p.speed, p.video.fps, renders::ViewName(p.frame.view),
-               p.frame.width_px, p.frame.height_px, s.final_path.c_str(), s.wall_s, s.n_frames / std::max(s.wall_s, 1e-9));
+               p.frame.width_px, p.frame.height_px, EscapeNonPrintable(s.final_path).c_str(), s.wall_s,
+               s.n_frames / std::max(s.wall_s, 1e-9));
 }
 
 struct PlotArgs {
@@ -79,9 +80,9 @@ void RunPlot(PlotArgs& args) {
   }
   const std::vector<std::string> written = pipeline::Plot(args.job, StderrMessages());
   if (args.quiet) return;
-  for (const auto& w : written) std::fprintf(stderr, "plot: %s (+ .csv, .gp)\n", w.c_str());
+  for (const auto& w : written) std::fprintf(stderr, "plot: %s (+ .csv, .gp)\n", EscapeNonPrintable(w).c_str());
   if (!args.job.compare_results.empty()) {
-    std::fprintf(stderr, "plot: %s/summary.md (+ summary.csv)\n", args.job.plot.out_dir.c_str());
+    std::fprintf(stderr, "plot: %s/summary.md (+ summary.csv)\n", EscapeNonPrintable(args.job.plot.out_dir).c_str());
   }
 }
 

@@ -86,16 +86,35 @@ bool JobsOptions::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Removes what killed runs left in `dir` and every folder below it, with the one line per folder that every
+// sweep prints ("removed N stale temp files of killed runs in DIR"). A stale temporary folder (a killed PNG
+// render's frames) goes whole, not entered.
+void SweepStaleTemporariesBelow(const std::string& dir) {
+  std::vector<std::string> dirs = {dir};
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_directory(ec)) continue;
+    if (core::IsStaleTemporaryName(it->path().filename().string())) {
+      it.disable_recursion_pending();
+    } else {
+      dirs.push_back(it->path().string());
+    }
+  }
+  for (const std::string& d : dirs) core::SweepStaleTemporariesOnce(d);
+}
+
+}  // namespace
+
 JobsRun RunJobs(const JobsPlan& plan, const JobsOptions& options, const JobFn& run_job, const Messages& messages) {
   std::string why;
   if (!options.IsValid(&why)) core::ThrowInputError("jobs options", why);
   std::error_code ec;
   fs::create_directories(fs::path(options.out) / "jobs", ec);
   if (ec) core::ThrowInputError(options.out, "cannot create the output folder (" + ec.message() + ")");
-  if (options.resume) {
-    const int removed = core::RemoveStaleTemporaries(options.out, /*recursive=*/true);
-    if (removed > 0) messages.Note(plan.kind + ": removed " + std::to_string(removed) + " temporary file(s) a killed run left");
-  }
+  if (options.resume) SweepStaleTemporariesBelow(options.out);
   const auto t0 = std::chrono::steady_clock::now();
   JobsRun run;
   run.results.resize(plan.job_ids.size());

@@ -17,6 +17,7 @@
 #include "localization/method.h"
 #include "core/hash.h"
 #include "core/text.h"
+#include "io/run_metadata.h"
 #include "model/classifier.h"
 #include "pipeline/generate.h"
 #include "pipeline/internal/json_numbers.h"
@@ -220,6 +221,20 @@ Json RunJob(const StressOptions& options, const Plan& plan, const Job& job, cons
   fs::create_directories(fs::path(out) / "runs");
   fs::create_directories(fs::path(out) / "results");
   g.out = (fs::path(out) / "runs" / (job.id + ".csv")).string();
+  const std::string results_path = (fs::path(out) / "results" / (job.id + ".csv")).string();
+  // Without keep_runs the run and its results are scratch, removed when the job is done: until then they are
+  // registered like temporaries, so SIGTERM, SIGINT or SIGHUP mid-job removes them too (core/atomic_file.h).
+  struct Scratch {
+    std::vector<int> slots;
+    ~Scratch() {
+      for (const int slot : slots) core::UnregisterTemporary(slot);
+    }
+  } scratch;
+  if (!options.keep_runs) {
+    for (const std::string& path : {g.out, io::RunMetadataPath(g.out), results_path}) {
+      scratch.slots.push_back(core::RegisterTemporary(path, /*is_directory=*/false));
+    }
+  }
   const GenerateReport generated = Generate(g, Messages{});
 
   Json methods = Json::array();
@@ -246,7 +261,7 @@ Json RunJob(const StressOptions& options, const Plan& plan, const Job& job, cons
     core::ParseMethodName(name, &m);
     l.methods.push_back(m);
   }
-  l.out = (fs::path(out) / "results" / (job.id + ".csv")).string();
+  l.out = results_path;
   Messages warnings;
   warnings.warning = messages.warning;
   const LocalizeReport r = LocalizeAndEvaluate(l, warnings);

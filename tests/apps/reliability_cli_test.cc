@@ -5,12 +5,15 @@
 // ranges), 19 (one line: urdfdom, held notes, escaped bytes). Item 10 (undefined metrics) has its own tests.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <regex>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/measurement_csv.h"
 #include "tests/model/model_test_util.h"
 #include "tests/testing/testing.h"
@@ -196,6 +199,32 @@ TEST_F(ReliabilityCli, ANoteBeforeAFailureIsDroppedAndQuietSilencesLinkTrack) {
   std::string out;
   ASSERT_EQ(Run("localize --data " + dir_ + "/run.bin --tag-z 0.8 --out " + dir_ + "/o.csv", &out), 0) << out;
   EXPECT_NE(out.find("LinkTrack NodeFrame2:"), std::string::npos) << out;
+}
+
+// A name with control characters (an escape sequence, a line break) in a note is escaped as \xNN, as errors
+// escape it: the terminal gets no raw escape sequence, and the note stays one line. generate, localize and
+// classify name their files in their last line; the sweep of a killed run's temporaries names its folder.
+TEST_F(ReliabilityCli, ControlCharactersInNamesAreEscapedInNotes) {
+  const std::string odd = dir_ + "/a\x1b[31m\nb";  // ESC [31m (red), then a line break
+  ASSERT_EQ(::mkdir(odd.c_str(), 0755), 0);
+  const std::string run = odd + "/run.csv";
+  std::string out;
+  ASSERT_EQ(Run("generate --scene corridor --duration 3 --out " + ShellQuote(run), &out), 0) << out;
+  ASSERT_EQ(Run("localize --data " + ShellQuote(run) + " --out " + ShellQuote(odd + "/fix.csv"), &out), 0) << out;
+  const std::string escaped = dir_ + "/a\\x1b[31m\\x0ab";
+  EXPECT_NE(out.find("localize: " + escaped + "/run.csv: "), std::string::npos) << out;
+  EXPECT_NE(out.find("; wrote " + escaped + "/fix.csv\n"), std::string::npos) << out;
+  ASSERT_EQ(Run("train --data " + ShellQuote(run) + " --features rx,fp,rssd --hidden 1x4 --epochs 1 --out " +
+                    ShellQuote(odd + "/m.uwbmodel"), &out), 0) << out;
+  // A killed run's temporary in that folder: the next run's sweep names the folder, escaped.
+  testing::WriteFile(odd + "/.c.csv.tmp." + core::TemporaryHostName() + ".2147483646.0", "half");
+  std::string err;
+  ASSERT_EQ(RunSplit("classify --model " + ShellQuote(odd + "/m.uwbmodel") + " --data " + ShellQuote(run) + " --out " +
+                         ShellQuote(odd + "/c.csv"), &err), 0) << err;
+  EXPECT_NE(err.find("classified "), std::string::npos) << err;
+  EXPECT_NE(err.find(" rows with " + escaped + "/m.uwbmodel ("), std::string::npos) << err;
+  EXPECT_NE(err.find("removed 1 stale temp file of killed runs in " + escaped + "\n"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\x1b'), std::string::npos) << "a raw escape character reached stderr: " << err;
 }
 
 TEST_F(ReliabilityCli, ANetworkBeyondUlimitVIsRefusedBeforeTraining) {

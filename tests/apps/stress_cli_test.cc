@@ -1,10 +1,17 @@
-// `uwbsim stress` end to end: bad input is one line naming the flag and exit 2 with nothing written, and
-// 3 shards run through GNU parallel merge to the unsharded table and summary bytes.
+// `uwbsim stress` end to end: bad input is one line naming the flag and exit 2 with nothing written,
+// 3 shards run through GNU parallel merge to the unsharded table and summary bytes, and SIGTERM mid-job
+// leaves none of the job's scratch files.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "tests/testing/testing.h"
 
 namespace uwb {
@@ -70,6 +77,60 @@ TEST_F(StressCli, ThreeShardsThroughGnuParallelMergeToTheUnshardedBytes) {
   EXPECT_EQ(ReadFile(dir_ + "/merged/table.csv"), ReadFile(dir_ + "/whole/table.csv"));
   EXPECT_EQ(ReadFile(dir_ + "/merged/summary.json"), ReadFile(dir_ + "/whole/summary.json"));
   EXPECT_NE(ReadFile(dir_ + "/whole/table.csv").find("\n0.4,wls,1,"), std::string::npos);
+}
+
+// Without --keep-runs a job's run CSV, its sidecar and its results are scratch: SIGTERM while they exist under
+// their final names (the run written, being localized) removes them with the temporaries.
+TEST_F(StressCli, TerminatedMidJobLeavesNoneOfTheJobsFilesAndResumeSaysWhatItRemoved) {
+  std::string out;
+  ASSERT_EQ(Run("generate --quiet --scene corridor --duration 4 --out " + dir_ + "/run.csv", &out), 0) << out;
+  ASSERT_EQ(Run("train --data " + dir_ + "/run.csv --features rx,fp,rssd --hidden 1x4 --epochs 1 --out " + dir_ +
+                    "/m.uwbmodel", &out), 0) << out;
+  const std::string stress_out = dir_ + "/s";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) ::signal(sig, SIG_DFL);  // as from a terminal
+    const std::string model = dir_ + "/m.uwbmodel";
+    ::execl(bin_.c_str(), bin_.c_str(), "stress", "--quiet", "--no-plots", "--scene", "office", "--model",
+            model.c_str(), "--vary", "people=0:1:2", "--seeds", "3", "--duration", "600", "--methods", "nwls,wls",
+            "--out", stress_out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for a job's run under its final name (written, now being localized), the stress still running.
+  std::string seen;
+  int status = 0;
+  bool ended = false;
+  for (int i = 0; i < 60000 && seen.empty() && !ended; ++i) {  // up to 10 minutes on a loaded machine
+    ended = ::waitpid(pid, &status, WNOHANG) == pid;
+    if (testing::FileExists(stress_out + "/runs")) {
+      for (const std::string& name : testing::ListDir(stress_out + "/runs")) {
+        if (name[0] != '.' && name.size() > 4 && name.substr(name.size() - 4) == ".csv") seen = name;
+      }
+    }
+    if (seen.empty()) ::usleep(10 * 1000);
+  }
+  if (!ended) {
+    ::kill(pid, SIGTERM);
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  }
+  ASSERT_FALSE(ended) << "stress ended by itself (status " << status << ") before a run appeared";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "status " << status;
+  EXPECT_EQ(WTERMSIG(status), SIGTERM) << "still ends killed by the signal";
+  for (const char* sub : {"/runs", "/results"}) {
+    if (!testing::FileExists(stress_out + sub)) continue;
+    const std::vector<std::string> left = testing::ListDir(stress_out + sub);
+    EXPECT_TRUE(left.empty()) << sub << " kept " << left.size() << " files after SIGTERM, e.g. " << left.front()
+                              << " (" << seen << " was in flight)";
+  }
+  // A SIGKILLed job's temporary in runs/ (this host, a process that is gone): --resume removes it, saying so in
+  // the line every sweep prints, for the folder it was in.
+  std::filesystem::create_directories(stress_out + "/runs");
+  testing::WriteFile(stress_out + "/runs/.p00-s1.csv.tmp." + core::TemporaryHostName() + ".2147483646.0", "half");
+  ASSERT_EQ(Run("stress --no-plots --scene office --model " + dir_ + "/m.uwbmodel --vary people=0:1:2 --seeds 3 "
+                "--duration 2 --methods nwls,wls --resume --out " + stress_out, &out), 0) << out;
+  EXPECT_NE(out.find("removed 1 stale temp file of killed runs in " + stress_out + "/runs\n"), std::string::npos) << out;
+  EXPECT_TRUE(testing::ListDir(stress_out + "/runs").empty());
 }
 
 }  // namespace
