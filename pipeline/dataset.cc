@@ -406,11 +406,8 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
     fs::create_directories(dir, ec);
     if (ec) core::ThrowInputError("out", "cannot create folder '" + dir + "': " + ec.message());
   }
-  if (options.resume) {
-    for (const std::string& name : Entries(dir)) {
-      if (core::IsStaleTemporaryName(name)) std::remove(Join(dir, name).c_str());
-    }
-  }
+  // What a killed run left is removed with the one line every sweep prints (core/atomic_file.h).
+  if (options.resume) core::SweepStaleTemporariesOnce(dir);
 
   DatasetReport report;
   report.runs_planned = static_cast<int>(plan.runs.size());

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "core/measurement_csv.h"
 #include "tests/testing/testing.h"
 
@@ -126,8 +127,17 @@ TEST_F(DatasetCli, AKilledRunLeavesCompleteFilesAndResumeFinishesIt) {
   EXPECT_LT(csvs, 6);
   EXPECT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + killed, &out), 2) << "not empty: needs --resume";
   EXPECT_NE(out.find("is not empty"), std::string::npos) << out;
+  // A killed run's temporary under this host's name and a process that is gone (whether the kill also left
+  // one of its own depends on where it landed): --resume removes them with the documented line.
+  testing::WriteFile(killed + "/.run-0005-office-default-test-s6.csv.tmp." + core::TemporaryHostName() +
+                         ".2147483646.0", "half");
+  int stale = 0;
+  for (const std::string& name : testing::ListDir(killed)) stale += core::IsStaleTemporaryName(name);
   ASSERT_EQ(Run("dataset --recipe " + recipe + " --out " + killed + " --resume", &out), 0) << out;
   EXPECT_NE(out.find("complete, kept"), std::string::npos) << out;
+  EXPECT_NE(out.find("removed " + std::to_string(stale) + " stale temp file" + (stale == 1 ? "" : "s") +
+                     " of killed runs in " + killed + "\n"),
+            std::string::npos) << out;
   ASSERT_EQ(Run("dataset --quiet --recipe " + recipe + " --out " + dir_ + "/whole", &out), 0) << out;
   EXPECT_EQ(Files(killed), Files(dir_ + "/whole")) << "no temporaries left, every file as an unkilled run writes it";
 }
