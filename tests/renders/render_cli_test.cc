@@ -418,5 +418,46 @@ TEST_F(StuckRenderCli, KilledRunsFfmpegDiesWithItAndTheNextRunRemovesOnlyItsOwnH
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), (std::set<std::string>{"s.png", other_host}));
 }
 
+// gnuplot is started as ffmpeg is: a stand-in gnuplot, first on PATH, that never ends, dies with a SIGKILLed
+// `uwbsim plot` (PR_SET_PDEATHSIG), and the PNG it was to draw never appears under its final name.
+TEST_F(RenderCli, KilledPlotsGnuplotDiesWithIt) {
+  const std::string bin_dir = dir_ + "/bin", pid_file = dir_ + "/gnuplot.pid";
+  ASSERT_EQ(::mkdir(bin_dir.c_str(), 0755), 0);
+  uwb::testing::WriteFile(bin_dir + "/gnuplot", "#!/bin/sh\necho $$ > " + uwb::testing::ShellQuote(pid_file) +
+                                                    "\nexec sleep 600\n");
+  ASSERT_EQ(::chmod((bin_dir + "/gnuplot").c_str(), 0755), 0);
+  const std::string path = bin_dir + ":" + std::getenv("PATH");
+  const std::string plots = out_dir_ + "/plots";
+  const pid_t plot_pid = ::fork();
+  ASSERT_GE(plot_pid, 0);
+  if (plot_pid == 0) {
+    ::setenv("PATH", path.c_str(), 1);
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, STDOUT_FILENO);
+    ::dup2(devnull, STDERR_FILENO);
+    ::execl(bin_.c_str(), bin_.c_str(), "plot", "--results", results_.c_str(), "--data", data_.c_str(), "--scene",
+            "office", "--out", plots.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  pid_t gnuplot_pid = -1;
+  for (int i = 0; i < 6000 && gnuplot_pid < 0; ++i) {  // up to 60 s on a loaded machine
+    int status = 0;
+    ASSERT_NE(::waitpid(plot_pid, &status, WNOHANG), plot_pid) << "plot ended by itself: " << status;
+    const std::string text = uwb::testing::FileExists(pid_file) ? uwb::testing::ReadFile(pid_file) : "";
+    if (!text.empty() && text.back() == '\n') gnuplot_pid = std::atoi(text.c_str());
+    if (gnuplot_pid < 0) ::usleep(10 * 1000);
+  }
+  ::kill(plot_pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(plot_pid, &status, 0), plot_pid);
+  ASSERT_GT(gnuplot_pid, 0) << "the stand-in gnuplot never started";
+  const bool ended = ProcessEnds(gnuplot_pid);
+  ::kill(gnuplot_pid, SIGKILL);  // whatever the test found, no sleeper stays
+  EXPECT_TRUE(ended) << "gnuplot " << gnuplot_pid << " outlived the SIGKILLed uwbsim";
+  for (const std::string& name : uwb::testing::ListDir(plots)) {
+    EXPECT_TRUE(name.size() < 4 || name.substr(name.size() - 4) != ".png" || name[0] == '.') << "a PNG under its final name: " << name;
+  }
+}
+
 }  // namespace
 }  // namespace uwb::renders
