@@ -42,7 +42,7 @@ void RunGenerate(GenerateArgs& args) {
   }
   pipeline::CheckOutputsDistinct({{o.scene, "--scene"}, {o.layout, "--anchors"}, {o.robot_urdf, "--robot"}}, outputs);
   const pipeline::GenerateReport report = pipeline::Generate(args.options, StderrMessages(args.quiet));
-  if (!args.quiet) std::fprintf(stderr, "%s\n", report.summary.c_str());
+  if (!args.quiet) std::fprintf(stderr, "%s\n", EscapeNonPrintable(report.summary).c_str());
 }
 
 }  // namespace

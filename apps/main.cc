@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/text.h"
 
@@ -228,6 +229,11 @@ int main(int argc, char** argv) {
   // Past `ulimit -f`, a write fails with EFBIG instead of killing the process, so the output's writer reports
   // it in one line (exit 2) and its temporary is removed. Children (ffmpeg) inherit the ignored signal.
   std::signal(SIGXFSZ, SIG_IGN);
+  // The sweep's line names a folder: its control characters are escaped as in every other line. (Called from
+  // any thread, under the sweep's lock: straight to stderr, not through the held notes.)
+  uwb::core::SetStaleTemporaryReporter([](const std::string& line) {
+    std::fprintf(stderr, "%s\n", uwb::apps::EscapeNonPrintable(line).c_str());
+  });
   CLI::App app{
       "uwbsim: a UWB ranging testbench. Simulates LOS/NLOS-labelled ranges and RSSI in a Bullet world,\n"
       "trains the NLOS classifier (MLP) and localizes with weighted least squares.\n"
