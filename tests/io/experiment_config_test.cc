@@ -99,7 +99,7 @@ TEST(ExperimentConfig, RefusesBadConfigsNamingLineAndKey) {
       {"table names a test by a path", Replace(m, "tests: [t]", "tests: [../t]"), "x.yaml:9: tables[0].tests[0]: expected a plain name"},
       // Issue "Reliability and ecosystem fixes", item 18: names are non-empty, listed once; the YAML subset.
       {"empty training name", Replace(m, "training: {office:", "training: {'':"), "x.yaml:2: training: expected a training set name"},
-      {"empty test name", Replace(m, "tests: {t:", "tests: {\"\":"), "x.yaml:4: tests: expected a test run name"},
+      {"empty test name", Replace(m, "tests: {t:", "tests: {\"\":"), "x.yaml:4: tests: expected a test name, got ''"},
       {"test listed twice", Replace(m, "tests: [t]", "tests: [t, t]"),
        "x.yaml:9: tables[0].tests[1]: duplicate name 't' (first at tables[0].tests[0])"},
       {"custom tag", Replace(m, "scene: office, trajectory", "scene: !custom office, trajectory"),
