@@ -47,8 +47,11 @@ struct CommandExit {
 };
 
 // Library messages name options by their field (tag_z_m, epoch_window_s, set <key>, ...); the CLI says
-// which flag sets each. Returns `message` with those names replaced by their flags.
+// which flag sets each. Returns `message` with those names replaced by their flags; a path is never
+// rewritten (a word with '/' in it, or a value the command line gave: SetCommandLine).
 std::string WithFlagNames(const std::string& message);
+// Records argv for WithFlagNames (main() calls it first).
+void SetCommandLine(int argc, char** argv);
 
 // The flag checks of every command, one family: each takes the flag's text before CLI11 converts it, so
 // that a bad value is refused by its flag with a readable range ("--rate: expected a number in (0, 10000],
@@ -149,7 +152,8 @@ void ClearStatusLine();
 // then prints the held notes and streams the rest live, so a log shows its progress; its error, if it fails
 // later, is still the last line.
 void PrintNote(const std::string& text);
-// 10 s, or $UWBSIM_NOTE_HOLD_S (a number of seconds >= 0; tests set 0 to see notes stream).
+// 10 s, or $UWBSIM_NOTE_HOLD_S (a number of seconds >= 0, main() refuses anything else; tests set 0 to see
+// notes stream).
 double NoteHoldSeconds();
 void FlushNotes();
 

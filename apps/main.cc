@@ -1,6 +1,7 @@
 // uwbsim: UWB NLOS simulation, classification and localization testbench.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -16,6 +17,14 @@
 #include "core/text.h"
 
 namespace uwb::apps {
+
+namespace {
+std::vector<std::string> command_line_values;  // argv[1..], which may be paths (SetCommandLine)
+}  // namespace
+
+void SetCommandLine(int argc, char** argv) {
+  command_line_values.assign(argv + std::min(argc, 1), argv + argc);
+}
 
 std::string WithFlagNames(const std::string& message) {
   // Distinctive field names, replaced wherever they stand as a word.
@@ -43,13 +52,37 @@ std::string WithFlagNames(const std::string& message) {
       {"shard", "--shard"},       {"recipe", "--recipe"},   {"people", "--people"},
       {"anchor_position_error_m", "--anchor-error"},
       {"vary", "--vary"},         {"cells", "--cells"},         {"seeds", "--seeds"},     {"model", "--model"}};
-  auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
+  // A path's characters count as a word's, so that no part of a path ("data/x", "out/duration_s.csv") is
+  // ever taken for a field.
+  auto is_word = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '/' || c == '\\' ||
+           c == '~';
+  };
+  // A message located in a file ("recipe.yaml:5: runs[0].duration_s: ...") names that file's keys, and
+  // its lists of known keys are keys, not flags: it is left as it is.
+  const size_t first_colon_space = message.find(": ");
+  if (first_colon_space != std::string::npos) {
+    const std::string where = message.substr(0, first_colon_space);
+    const size_t colon = where.find_last_of(':');
+    if (colon != std::string::npos && colon + 1 < where.size() &&
+        where.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+      return message;
+    }
+  }
   std::string s = message;
   for (const std::string& prefix : kStructs) {
     if (s.rfind(prefix, 0) == 0) s = s.substr(prefix.size());
   }
+  // A message that starts with a path the command line gave ("data: no such file" for `--data data`) is
+  // about that file: its leading word is the path, not a field.
+  std::string leading_word = s.substr(0, s.find_first_of(": "));
+  bool starts_with_path = false;
+  for (const std::string& arg : command_line_values) starts_with_path = starts_with_path || arg == leading_word;
   for (const auto& [prefix, flag] : kLeading) {
-    if (s.rfind(prefix, 0) == 0 && (prefix.back() == ' ' || s.size() == prefix.size() || !is_word(s[prefix.size()]))) {
+    if (starts_with_path) break;
+    // A field is followed by ':' or ' ' (or ends the message); anything else makes the word longer.
+    if (s.rfind(prefix, 0) == 0 &&
+        (prefix.back() == ' ' || s.size() == prefix.size() || s[prefix.size()] == ':' || s[prefix.size()] == ' ')) {
       s = flag + s.substr(prefix.size());
       break;
     }
@@ -61,7 +94,10 @@ std::string WithFlagNames(const std::string& message) {
       const bool starts = at == 0 || (!is_word(s[at - 1]) && s[at - 1] != '\'');
       const bool ends = at + field.size() == s.size() ||
                         (!is_word(s[at + field.size()]) && s[at + field.size()] != '\'');
-      if (starts && ends) {
+      const bool is_path = (at == 0 && starts_with_path) ||
+                           std::find(command_line_values.begin(), command_line_values.end(), field) !=
+                               command_line_values.end();
+      if (starts && ends && !is_path) {
         s.replace(at, field.size(), flag);
         at = s.find(field, at + flag.size());
       } else {
@@ -83,18 +119,6 @@ namespace {
 // On a terminal, progress redraws one status line in place ("\r", then erase to the end of the line); a
 // note, warning or error first erases it, so lines never mix.
 bool status_shown = false;
-
-// The length of the well-formed UTF-8 sequence at s[i] (2..4), or 0.
-size_t Utf8Length(const std::string& s, size_t i) {
-  const auto byte = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
-  const unsigned char c = byte(i);
-  const size_t n = c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
-  if (n == 0 || i + n > s.size()) return 0;
-  for (size_t k = 1; k < n; ++k) {
-    if ((byte(i + k) & 0xc0) != 0x80) return 0;
-  }
-  return n;
-}
 
 }  // namespace
 
@@ -153,7 +177,7 @@ std::string EscapeNonPrintable(const std::string& text) {
       out += text[i++];
       continue;
     }
-    const size_t n = c >= 0x80 ? Utf8Length(text, i) : 0;
+    const size_t n = c >= 0x80 ? core::Utf8SequenceLength(text, i) : 0;
     if (n > 0) {
       out.append(text, i, n);
       i += n;
@@ -220,10 +244,99 @@ int FailForCurrentException() {
   std::_Exit(code);
 }
 
+// Edit distance, for "did you mean" (commands are short: the quadratic table is nothing).
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// What is wrong with the command line before CLI11 sees it, or "": an unknown command (CLI11 would say "A
+// subcommand is required", or show the top-level help for `nosuchcmd --help`), an empty value (CLI11 takes
+// `--seed ''` as not given) or an unreadable UWBSIM_NOTE_HOLD_S.
+std::string CheckCommandLine(const CLI::App& app, int argc, char** argv) {
+  if (const char* hold = std::getenv("UWBSIM_NOTE_HOLD_S")) {
+    double v = 0.0;
+    if (!uwb::core::ParseFiniteDouble(hold, &v) || v < 0.0) {
+      return std::string("UWBSIM_NOTE_HOLD_S: expected a number of seconds >= 0, got '") + hold + "'";
+    }
+  }
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string command = argv[1];
+    std::string closest;
+    size_t best = 3;  // suggest only a near miss: at most 2 edits, or a prefix ("gen")
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      const std::string& name = sub->get_name();
+      known = known || name == command;
+      const size_t d = name.rfind(command, 0) == 0 ? 1 : EditDistance(command, name);
+      if (d < best) {
+        best = d;
+        closest = name;
+      }
+    }
+    if (!known) {
+      return "unknown command '" + command + "'" + (closest.empty() ? "" : " (did you mean '" + closest + "'?)") +
+             "; see `uwbsim --help`";
+    }
+  }
+  // CLI11 drops the empty items of a delimited list (`--features rx,` is rx): every list flag refuses them.
+  if (argc > 1 && argv[1][0] != '-') {
+    for (const CLI::Option* opt : app.get_subcommand(argv[1])->get_options()) {
+      const char delimiter = opt->get_delimiter();
+      if (delimiter == '\0') continue;
+      std::vector<std::string> names;
+      for (const std::string& n : opt->get_lnames()) names.push_back("--" + n);
+      for (const std::string& n : opt->get_snames()) names.push_back("-" + n);
+      for (int i = 2; i < argc; ++i) {
+        const std::string arg = argv[i];
+        for (const std::string& name : names) {
+          std::string value;
+          if (arg == name && i + 1 < argc) {
+            value = argv[i + 1];
+          } else if (arg.rfind(name + "=", 0) == 0) {
+            value = arg.substr(name.size() + 1);
+          } else {
+            continue;
+          }
+          const std::vector<std::string> items = uwb::core::SplitList(value, delimiter);
+          if (!value.empty() && std::find(items.begin(), items.end(), "") != items.end()) {
+            return name + ": expected a list separated by '" + std::string(1, delimiter) +
+                   "' without empty items, got '" + value + "'";
+          }
+        }
+      }
+    }
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const size_t eq = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && eq != std::string::npos && eq + 1 == arg.size()) {
+      return arg.substr(0, eq) + ": expected a value, got an empty one";
+    }
+    if (arg.empty()) {
+      const std::string before = argv[i - 1];
+      if (i > 1 && before.size() > 1 && before[0] == '-') return before + ": expected a value, got an empty one";
+      return "argument " + std::to_string(i) + " is empty, expected a value";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::set_terminate(OnTerminate);
+  uwb::apps::SetCommandLine(argc, argv);
   CLI::App app{
       "uwbsim: a UWB ranging testbench. Simulates LOS/NLOS-labelled ranges and RSSI in a Bullet world,\n"
       "trains the NLOS classifier (MLP) and localizes with weighted least squares.\n"
@@ -247,6 +360,7 @@ int main(int argc, char** argv) {
   uwb::apps::AddStressCommand(app);
   uwb::apps::AddCoverageCommand(app);
   uwb::apps::AddLayoutOptimizeCommand(app);
+  if (const std::string why = CheckCommandLine(app, argc, argv); !why.empty()) return Fail(kExitBadInput, "error: " + why);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -7,6 +7,19 @@
 
 namespace uwb::core {
 
+std::string InputError::WithoutNul(const std::string& text) {
+  if (text.find('\0') == std::string::npos) return text;
+  std::string out;
+  for (char c : text) {
+    if (c == '\0') {
+      out += "\\x00";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 void ThrowInputError(const std::string& where, const std::string& message) {
   throw InputError(where + ": " + message);
 }

@@ -8,9 +8,15 @@ namespace uwb::core {
 // Bad user input: a scene file, URDF, CSV, model file or CLI flag that is not what was expected.
 // what() is one line: "<where>: <field>: expected <...>, got <...>" (the pieces that apply).
 // The CLI prints it on stderr and exits with code 2.
+// A NUL byte in the message (a file's bytes quoted in it) is stored as the text \x00, so that what(), a C
+// string, carries the whole message.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(WithoutNul(what)) {}
+  explicit InputError(const char* what) : std::runtime_error(what) {}
+
+ private:
+  static std::string WithoutNul(const std::string& text);
 };
 
 // Throws InputError("<where>: <message>"). `where` is usually "file:line" or "file: field".

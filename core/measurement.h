@@ -8,6 +8,13 @@
 namespace uwb::core {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Anchor ids are one byte, 0..255 (a LinkTrack node id is a u8): every reader and layout checks this range.
+inline constexpr int kMaxAnchorId = 255;
+// The longest simulated run (s) and the fastest tick rate (Hz) anything takes (flags, recipes, experiment
+// configs, the Python module): a day of ticks at 50 Hz is 4.3M ticks, far beyond any recording, and a rate
+// above 10 kHz is no UWB module's.
+inline constexpr double kMaxRunDurationS = 86400.0;
+inline constexpr double kMaxTickRateHz = 10000.0;
 
 // A fixed anchor: its id and position p_WA in the world frame W (REP-103: x forward, y left, z up), metres.
 struct Anchor {

@@ -52,8 +52,10 @@ Eigen::Vector3d ReadXyz(const CsvReader& csv, const int xyz[3]) {
 
 // The column indices a read uses (-1 when absent or outside the scope), and the flags they give.
 struct ColumnMap {
+  // Every column is found and checked in every scope (a row one command refuses, every command refuses);
+  // the scope only decides which of them the flags report.
   ColumnMap(const CsvReader& csv, MeasurementCsvScope scope) {
-    const bool all = scope == MeasurementCsvScope::kAll;
+    all = scope == MeasurementCsvScope::kAll;
     c_range = csv.ColumnIndex("range_m");
     if (c_range < 0) ThrowInputError(csv.path() + ":1", "missing required column 'range_m'");
     c_t = csv.ColumnIndex("t_s");
@@ -63,13 +65,13 @@ struct ColumnMap {
     c_std = csv.ColumnIndex("range_std_m");
     c_los = csv.ColumnIndex("los");
     c_nlos = c_los >= 0 ? -1 : csv.ColumnIndex("nlos");
-    c_cond = all ? csv.ColumnIndex("condition") : -1;
-    c_true = all ? FindColumn(csv, {"true_range_m", "gt_range_m"}) : -1;
-    c_yaw = all ? csv.ColumnIndex("tag_yaw") : -1;
-    c_p_los = all ? csv.ColumnIndex("p_los") : -1;
-    has_anchor = FindXyz(csv, "anchor_", c_anchor) && all;
-    has_tag = (FindXyz(csv, "tag_", c_tag) || FindXyz(csv, "gt_", c_tag)) && all;
-    has_refl = FindXyz(csv, "refl_", c_refl) && all;
+    c_cond = csv.ColumnIndex("condition");
+    c_true = FindColumn(csv, {"true_range_m", "gt_range_m"});
+    c_yaw = csv.ColumnIndex("tag_yaw");
+    c_p_los = csv.ColumnIndex("p_los");
+    has_anchor = FindXyz(csv, "anchor_", c_anchor);
+    has_tag = FindXyz(csv, "tag_", c_tag) || FindXyz(csv, "gt_", c_tag);
+    has_refl = FindXyz(csv, "refl_", c_refl);
   }
   MeasurementColumns Flags() const {
     MeasurementColumns cols;
@@ -79,14 +81,14 @@ struct ColumnMap {
     cols.rx_rssi_dbm = c_rx >= 0;
     cols.fp_rssi_dbm = c_fp >= 0;
     cols.range_std_m = c_std >= 0;
-    cols.anchor_position = has_anchor;
+    cols.anchor_position = has_anchor && all;
     cols.los = c_los >= 0 || c_nlos >= 0;
-    cols.condition = c_cond >= 0;
-    cols.true_range_m = c_true >= 0;
-    cols.tag_position = has_tag;
-    cols.tag_yaw = c_yaw >= 0;
-    cols.reflection = has_refl;
-    cols.p_los = c_p_los >= 0;
+    cols.condition = c_cond >= 0 && all;
+    cols.true_range_m = c_true >= 0 && all;
+    cols.tag_position = has_tag && all;
+    cols.tag_yaw = c_yaw >= 0 && all;
+    cols.reflection = has_refl && all;
+    cols.p_los = c_p_los >= 0 && all;
     return cols;
   }
   // The highest column index a row read uses.
@@ -108,6 +110,7 @@ struct ColumnMap {
   int c_range, c_t, c_id, c_rx, c_fp, c_std, c_los, c_nlos, c_cond, c_true, c_yaw, c_p_los;
   int c_anchor[3], c_tag[3], c_refl[3];
   bool has_anchor, has_tag, has_refl;
+  bool all;  // the scope is kAll: every column's flag is reported
 };
 
 void ColumnMap::ParseRow(const CsvReader& csv, Measurement* m_out, GroundTruth* g_out, double* p_los) const {
@@ -115,7 +118,11 @@ void ColumnMap::ParseRow(const CsvReader& csv, Measurement* m_out, GroundTruth* 
   GroundTruth& g = *g_out;
   m.range_m = csv.NumberIn(c_range, kMeasuredRange);
   if (c_t >= 0) m.t_s = csv.NumberIn(c_t, kTimeRange);
-  if (c_id >= 0) m.anchor_id = static_cast<int>(csv.Integer(c_id));
+  if (c_id >= 0) {
+    const long id = csv.Integer(c_id);
+    if (id < 0 || id > kMaxAnchorId) csv.FailRow(c_id, "an anchor id in [0, 255]", "anchor_id out of range");
+    m.anchor_id = static_cast<int>(id);
+  }
   if (c_rx >= 0) m.rx_rssi_dbm = csv.NumberIn(c_rx, kPowerRange);
   if (c_fp >= 0) m.fp_rssi_dbm = csv.NumberIn(c_fp, kPowerRange);
   if (c_std >= 0) m.range_std_m = csv.NumberOrEmptyIn(c_std, kDistanceRange);

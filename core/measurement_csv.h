@@ -47,8 +47,8 @@ MeasurementLog ReadMeasurementCsv(const std::string& path, const InvalidRowOptio
 enum class MeasurementCsvScope {
   kAll,               // everything ReadMeasurementCsv keeps
   kFeaturesAndLabels  // t_s, anchor_id, range_m, rx/fp_rssi_dbm, range_std_m and los/nlos only: what training
-                      // needs. The other columns are not parsed (nor checked), and their MeasurementColumns
-                      // flags are false, as if the file did not have them.
+                      // needs. The other columns are still checked (a row is valid or not whatever reads it),
+                      // but their MeasurementColumns flags are false, as if the file did not have them.
 };
 
 // Called once with the columns found (after the header), then once per data row in file order with the
@@ -64,7 +64,7 @@ MeasurementColumns ReadMeasurementCsvColumns(const std::string& path,
                                              MeasurementCsvScope scope = MeasurementCsvScope::kAll);
 
 // Streams a measurement CSV with constant memory. Same columns, errors and invalid-row handling as
-// ReadMeasurementCsv (within `scope`: a column outside it is not checked); ReadMeasurementCsv is this with
+// ReadMeasurementCsv (every column checked in every scope); ReadMeasurementCsv is this with
 // kAll and the rows collected. Returns the number of data rows given to callbacks.row.
 long ReadMeasurementCsvRows(const std::string& path, const MeasurementCsvCallbacks& callbacks,
                             MeasurementCsvScope scope = MeasurementCsvScope::kAll,

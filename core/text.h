@@ -17,6 +17,13 @@ bool ParseFiniteDouble(std::string_view text, double* value);
 // Parses the whole of `text` as a base-10 integer that fits a long. Returns false otherwise.
 bool ParseInteger(std::string_view text, long* value);
 
+// The length (2..4) of the well-formed multi-byte UTF-8 sequence that starts at text[i], or 0 (an ASCII
+// byte, a stray continuation byte, an overlong or truncated sequence).
+size_t Utf8SequenceLength(std::string_view text, size_t i);
+
+// Whether `text` is well-formed UTF-8 (ASCII included).
+bool IsUtf8(std::string_view text);
+
 // "a,b,c" from {"a", "b", "c"}.
 std::string JoinList(const std::vector<std::string>& items, std::string_view separator = ",");
 

@@ -7,6 +7,7 @@
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/measurement.h"
 #include "io/internal/yaml_fields.h"
 
 namespace uwb::io {
@@ -47,12 +48,17 @@ ExperimentProfile ParseProfile(const YamlContext& c, const std::string& name, co
              [&](const std::string& k, const YAML::Node& v, const std::string& key) {
                if (k == "train_duration_s") {
                  p.train_duration_s = Number(c, v, key);
-                 if (!(p.train_duration_s > 0.0)) c.Fail(v, key, "expected seconds > 0, got " + Describe(v));
+                 if (!(p.train_duration_s > 0.0 && p.train_duration_s <= core::kMaxRunDurationS)) {
+                   c.Fail(v, key, "expected seconds in (0, 86400], got " + Describe(v));
+                 }
                } else if (k == "test_duration_s") {
                  p.test_duration_s = Number(c, v, key);
-                 if (p.test_duration_s < 0.0) c.Fail(v, key, "expected seconds >= 0 (0 = one lap), got " + Describe(v));
+                 if (!(p.test_duration_s >= 0.0 && p.test_duration_s <= core::kMaxRunDurationS)) {
+                   c.Fail(v, key, "expected seconds in [0, 86400] (0 = one lap), got " + Describe(v));
+                 }
                } else if (k == "hidden") {
                  p.hidden = Scalar(c, v, key, "LAYERSxNEURONS, e.g. 3x100");
+                 p.hidden_where = c.Where(internal::LineOf(v)) + ": " + key;
                } else if (k == "epochs") {
                  p.epochs = static_cast<int>(internal::Integer(c, v, key, 1, 100000));
                } else if (k == "max_rows") {

@@ -14,6 +14,7 @@ struct ExperimentProfile {
   double train_duration_s = 300.0;  // per training recording
   double test_duration_s = 0.0;     // 0 = one lap of the test trajectory
   std::string hidden = "3x100";     // LAYERSxNEURONS, as train --hidden
+  std::string hidden_where;         // "<file>:<line>: profiles.<name>.hidden" when the file gives it (messages)
   int epochs = 10;
   long max_rows = 0;                // train on a seeded subset of at most this many rows (0 = all)
   bool hyperparameters = false;     // run the Table I grid

@@ -10,6 +10,7 @@
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace uwb::io {
 
@@ -46,6 +47,7 @@ std::string Where(const std::string& path, const YAML::Node& node) { return Wher
 }  // namespace
 
 std::vector<Anchor> ReadLinkTrackAnchors(const std::string& yaml_path) {
+  core::ThrowIfDirectory(yaml_path);  // yaml-cpp would fail reading it with a stream error
   YAML::Node loaded;
   try {
     loaded = YAML::LoadFile(yaml_path);

@@ -8,6 +8,7 @@
 
 #include "core/config_keys.h"
 #include "core/error.h"
+#include "core/measurement.h"
 #include "core/text.h"
 #include "io/internal/yaml_fields.h"
 
@@ -84,11 +85,15 @@ void ParseEntryKeys(const Context& c, const YAML::Node& node, const std::string&
     } else if (name == "duration_s") {
       e->duration_s = Value(c, v, key, true);
       const double lo = e->duration_s.is_range ? e->duration_s.min : std::stod(e->duration_s.text);
-      if (lo < 0.0) c.Fail(v, key, "expected seconds >= 0 (0 = one lap), got " + Describe(v));
+      const double hi = e->duration_s.is_range ? e->duration_s.max : lo;
+      if (lo < 0.0 || hi > core::kMaxRunDurationS) {
+        c.Fail(v, key, "expected seconds in [0, 86400] (0 = one lap), got " + Describe(v));
+      }
     } else if (name == "rate_hz") {
       e->rate_hz = Value(c, v, key, true);
       const double lo = e->rate_hz.is_range ? e->rate_hz.min : std::stod(e->rate_hz.text);
-      if (!(lo > 0.0)) c.Fail(v, key, "expected a positive rate in Hz, got " + Describe(v));
+      const double hi = e->rate_hz.is_range ? e->rate_hz.max : lo;
+      if (!(lo > 0.0) || hi > core::kMaxTickRateHz) c.Fail(v, key, "expected a rate in (0, 10000] Hz, got " + Describe(v));
     } else if (name == "randomize") {
       e->randomize = internal::Bool(c, v, key);
       e->randomize_line = LineOf(v);

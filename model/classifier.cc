@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "core/error.h"
 #include "core/input_file.h"
 #include "core/text.h"
+#include "model/trainer.h"
 
 namespace uwb::model {
 namespace {
@@ -282,30 +284,50 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
   FeatureSpec spec;
   spec.names = ParseFeatureList(header.Text("features"), header.Where("features"));
   spec.std_window_s = header.Number("std_window_s");
-  spec.recompute_std = header.Has("recompute_std") && header.Integer("recompute_std") != 0;
+  if (header.Has("recompute_std")) {
+    const long recompute = header.Integer("recompute_std");
+    if (recompute != 0 && recompute != 1) {
+      core::ThrowInputError(header.Where("recompute_std"), "expected 0 or 1, got '" + header.Text("recompute_std") + "'");
+    }
+    spec.recompute_std = recompute == 1;
+  }
   std::string why;
   if (!spec.IsValid(&why)) core::ThrowInputError(header.Where("features"), why);
-  if (spec.NeedsPowerLaws()) {
-    for (const char* key : {"fp_law", "rx_law"}) {
-      const std::vector<std::string> parts = core::SplitList(header.Text(key));
-      PowerLaw law;
-      // A line (ref_dbm,slope), or a line bent to a ceiling (and its knee, > 0).
-      const bool ok = (parts.size() == 2 || parts.size() == 4) && core::ParseFiniteDouble(parts[0], &law.ref_dbm) &&
-                      core::ParseFiniteDouble(parts[1], &law.slope) &&
-                      (parts.size() == 2 || (core::ParseFiniteDouble(parts[2], &law.ceiling_dbm) &&
-                                             core::ParseFiniteDouble(parts[3], &law.knee_db) && law.knee_db > 0.0));
-      if (!ok) {
-        core::ThrowInputError(header.Where(key), std::string(key) +
-                                                     ": expected ref_dbm,slope or ref_dbm,slope,ceiling_dbm,knee_db "
-                                                     "(knee > 0), got '" + header.Text(key) + "'");
-      }
-      law.fitted = true;
-      (std::string(key) == "fp_law" ? spec.fp_law : spec.rx_law) = law;
+  // A law a model carries is checked whether its features use it or not.
+  for (const char* key : {"fp_law", "rx_law"}) {
+    if (!spec.NeedsPowerLaws() && !header.Has(key)) continue;
+    const std::vector<std::string> parts = core::SplitList(header.Text(key));
+    PowerLaw law;
+    // A line (ref_dbm,slope), or a line bent to a ceiling (and its knee, > 0).
+    const bool ok = (parts.size() == 2 || parts.size() == 4) && core::ParseFiniteDouble(parts[0], &law.ref_dbm) &&
+                    core::ParseFiniteDouble(parts[1], &law.slope) &&
+                    (parts.size() == 2 || (core::ParseFiniteDouble(parts[2], &law.ceiling_dbm) &&
+                                           core::ParseFiniteDouble(parts[3], &law.knee_db) && law.knee_db > 0.0));
+    if (!ok) {
+      core::ThrowInputError(header.Where(key), std::string(key) +
+                                                   ": expected ref_dbm,slope or ref_dbm,slope,ceiling_dbm,knee_db "
+                                                   "(finite numbers, knee > 0), got '" + header.Text(key) + "'");
     }
+    law.fitted = true;
+    if (spec.NeedsPowerLaws()) (std::string(key) == "fp_law" ? spec.fp_law : spec.rx_law) = law;
   }
   const std::vector<int> layers = header.Ints("layers");
   if (layers.size() < 2 || layers.back() != 1) {
     core::ThrowInputError(header.Where("layers"), "expected input width, hidden widths..., 1");
+  }
+  // The sizes are checked before the network is allocated: a header's widths could otherwise ask for more
+  // memory than exists, or overflow the weight count.
+  if (layers.size() > static_cast<size_t>(kMaxHiddenLayers) + 2 ||
+      std::any_of(layers.begin() + 1, layers.end() - 1, [](int w) { return w > kMaxHiddenWidth; })) {
+    core::ThrowInputError(header.Where("layers"), "expected at most " + std::to_string(kMaxHiddenLayers) +
+                                                      " hidden layers of 1.." + std::to_string(kMaxHiddenWidth) +
+                                                      " neurons, got '" + header.Text("layers") + "'");
+  }
+  uint64_t needed = 0;
+  for (size_t l = 0; l + 1 < layers.size(); ++l) needed += (static_cast<uint64_t>(layers[l]) + 1) * static_cast<uint64_t>(layers[l + 1]);
+  if (needed != static_cast<uint64_t>(count)) {
+    core::ThrowInputError(header.Where("weights"), "layers " + header.Text("layers") + " need " + std::to_string(needed) +
+                                                       " weights, the file has " + std::to_string(count));
   }
   if (layers.front() != static_cast<int>(spec.names.size())) {
     core::ThrowInputError(header.Where("layers"), "input width " + std::to_string(layers.front()) + " does not match the " +
@@ -321,11 +343,7 @@ Classifier Classifier::Deserialize(const std::string& bytes, const std::string& 
   }
   if (!standardizer.IsValid(&why)) core::ThrowInputError(header.Where("norm_std"), why);
   Mlp mlp(layers.front(), std::vector<int>(layers.begin() + 1, layers.end() - 1));
-  if (mlp.params().size() != static_cast<size_t>(count)) {
-    core::ThrowInputError(header.Where("weights"), "layers " + header.Text("layers") + " need " +
-                                                       std::to_string(mlp.params().size()) + " weights, the file has " +
-                                                       std::to_string(count));
-  }
+  UWB_CHECK(mlp.params().size() == static_cast<size_t>(count));
   std::memcpy(mlp.params().data(), bytes.data() + pos, 4 * static_cast<size_t>(count));
   for (size_t i = 0; i < mlp.params().size(); ++i) {
     const float w = mlp.params()[i];

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/text.h"
 #include "model/internal/dense_kernels.h"
+#include "model/trainer.h"
 
 namespace uwb::model {
 namespace {
@@ -46,10 +47,14 @@ constexpr int kChunk = 1024;
 
 std::vector<int> ParseHidden(const std::string& text, const std::string& where) {
   std::vector<int> hidden;
-  if (text.empty() || text == "0") return hidden;
+  // "0" and "" once meant no hidden layer; a typo or an empty variable then trained a logistic regression.
+  if (text.empty() || text == "0") {
+    core::ThrowInputError(where, "expected LxN (e.g. 10x300) or comma-separated widths (e.g. 64,32), at least one "
+                                 "layer of 1..4096 neurons, got '" + text + "'");
+  }
   auto parse_int = [&](const std::string& s) {
     long value = 0;
-    if (!core::ParseInteger(s, &value) || value <= 0 || value > 100000) {
+    if (!core::ParseInteger(s, &value) || value <= 0 || value > kMaxHiddenWidth) {
       core::ThrowInputError(where, "expected LxN (e.g. 10x300) or comma-separated widths (e.g. 64,32), got '" +
                                        text + "'");
     }
@@ -59,7 +64,10 @@ std::vector<int> ParseHidden(const std::string& text, const std::string& where) 
   if (lxn.size() == 2) {
     const int layers = parse_int(lxn[0]);
     const int width = parse_int(lxn[1]);
-    if (layers > 1000) core::ThrowInputError(where, "at most 1000 hidden layers, got " + std::to_string(layers));
+    if (layers > kMaxHiddenLayers) {
+      core::ThrowInputError(where, "expected at most " + std::to_string(kMaxHiddenLayers) + " hidden layers of 1.." +
+                                       std::to_string(kMaxHiddenWidth) + " neurons, got '" + text + "'");
+    }
     hidden.assign(layers, width);
     return hidden;
   }

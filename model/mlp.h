@@ -29,7 +29,7 @@ struct AlignedAllocator {
 using FloatBuffer = std::vector<float, AlignedAllocator<float>>;
 
 // Parses "10x300" (10 hidden layers of 300 neurons) or "64,32" (explicit widths). Throws core::InputError
-// naming `where` on anything else. An empty string or "0" gives no hidden layer (logistic regression).
+// naming `where` on anything else, "" and "0" included (at least one hidden layer).
 std::vector<int> ParseHidden(const std::string& text, const std::string& where);
 // "10x300" when all widths are equal, else "64,32".
 std::string FormatHidden(const std::vector<int>& hidden);

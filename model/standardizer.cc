@@ -26,7 +26,7 @@ Standardizer Standardizer::Fit(const FeatureMatrix& x, const std::vector<int>& r
     const double sd = std::sqrt(var / static_cast<double>(n));
     s.mean[j] = static_cast<float>(mean);
     // A constant feature carries no information; mapping it to 0 beats dividing by zero.
-    s.stddev[j] = sd > 1e-12 ? static_cast<float>(sd) : 1.0f;
+    s.stddev[j] = sd >= kMinStd ? static_cast<float>(sd) : 1.0f;
   }
   return s;
 }
@@ -47,8 +47,9 @@ bool Standardizer::IsValid(std::string* why) const {
   if (mean.size() != stddev.size()) return fail("normalization: mean and std have different lengths");
   for (size_t j = 0; j < mean.size(); ++j) {
     if (!std::isfinite(mean[j])) return fail("normalization: mean[" + std::to_string(j) + "] is not finite");
-    if (!std::isfinite(stddev[j]) || !(stddev[j] > 0.0f)) {
-      return fail("normalization: std[" + std::to_string(j) + "] must be finite and > 0");
+    // Fit never gives less than kMinStd (a constant feature gets 1); a smaller one is a corrupt file.
+    if (!std::isfinite(stddev[j]) || !(stddev[j] >= kMinStd)) {
+      return fail("normalization: std[" + std::to_string(j) + "] must be finite and >= 1e-12");
     }
   }
   return true;

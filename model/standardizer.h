@@ -9,7 +9,8 @@ namespace uwb::model {
 
 struct Standardizer {
   std::vector<float> mean;    // per feature, in the feature's unit
-  std::vector<float> stddev;  // per feature, > 0 (a constant feature gets 1 so it maps to 0)
+  std::vector<float> stddev;  // per feature, >= kMinStd (a constant feature gets 1 so it maps to 0)
+  static constexpr float kMinStd = 1e-12f;  // the smallest std Fit keeps; IsValid refuses less
 
   // Fits mean and population stddev over the rows listed in `rows` (all rows when empty). Accumulates in
   // double. Precondition: x.rows > 0.

@@ -146,7 +146,9 @@ Plan MakePlan(const io::ExperimentConfig& config, const std::string& yaml_text, 
     core::ThrowInputError("profile", "no profile '" + options.profile + "' in " + source + " (it has " + names + ")");
   }
   plan.profile = *profile;
-  model::ParseHidden(plan.profile.hidden, source + ": profiles." + plan.profile.name + ".hidden");
+  model::ParseHidden(plan.profile.hidden, plan.profile.hidden_where.empty()
+                                             ? source + ": profiles." + plan.profile.name + ".hidden"
+                                             : plan.profile.hidden_where);
   plan.seed = options.seed.value_or(config.seed);
   plan.video = options.video;
   plan.runs_format = options.runs_format.value_or(RunFileFormat(config.runs_format));

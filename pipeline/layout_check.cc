@@ -584,6 +584,7 @@ ZoneLimits ParseZoneLimits(const std::string& text, const std::string& flag) {
   }
   ZoneLimits z;
   z.zone = text.substr(0, colon);
+  std::vector<std::string> seen;
   for (const std::string& item : core::SplitList(text.substr(colon + 1))) {
     const size_t eq = item.find('=');
     double v = 0.0;
@@ -591,6 +592,10 @@ ZoneLimits ParseZoneLimits(const std::string& text, const std::string& flag) {
       core::ThrowInputError(flag, "zone " + z.zone + ": expected key=number, got '" + item + "'");
     }
     const std::string key = item.substr(0, eq);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      core::ThrowInputError(flag, "zone " + z.zone + ": '" + key + "' is given twice, expected each limit once");
+    }
+    seen.push_back(key);
     if (key == "max_mean_m") {
       z.max_mean_m = v;
     } else if (key == "max_p95_m") {

@@ -10,6 +10,8 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/measurement.h"
+#include "core/text.h"
 
 namespace uwb::sim {
 namespace {
@@ -19,98 +21,100 @@ constexpr int kSmallIds = 1024;
 constexpr double kLn10Over10 = 0.23025850929940458;  // ln(10) / 10: 10^(x/10) == exp(x * kLn10Over10)
 constexpr double k10OverLn10 = 4.3429448190325175;   // 10 / ln(10): 10 log10(x) == k10OverLn10 * ln(x)
 
-enum class Range { kAny, kNonNegative, kPositive, kProbability };
-
+// A parameter's allowed values: [lo, hi], or (lo, hi] when lower_open. Each range is physical or sourced
+// (sim/README.md, "Parameters", column "range"), so that no allowed value can make a reported range or
+// power non-finite or put it outside what the readers accept (core/README.md).
 struct Field {
   const char* key;
   double ChannelOptions::*member;
-  Range range;
+  double lo;
+  double hi;
+  bool lower_open = false;
 };
+
+// Bounds shared by several keys (sim/README.md gives the reasons).
+constexpr double kMaxSigmaM = 10.0;          // 100x the NLOS noise assumption; more is not a ranging module
+constexpr double kMaxBiasMedianM = 100.0;    // the paper's LinkTrack range (100 m)
+constexpr double kMaxBiasShape = 3.0;        // log-normal sigma: p99 = 1000x the median
+constexpr double kMaxScale = 100.0;          // stress knobs: 100x the modelled NLOS delay and excess
+constexpr double kMaxTauS = 86400.0;         // one simulated run's longest duration (sim::kMaxDurationS)
+constexpr double kMinPowerDbm = -150.0;      // the readers' power range, [-150, 0] dBm (core/README.md)
+constexpr double kMaxPowerDbm = 0.0;
+constexpr double kMaxSigmaDb = 50.0;         // ~8x eWINE's largest shadowing SD (6.59 dB)
+constexpr double kMaxLossDb = 150.0;         // the whole reported power range
+constexpr double kMaxPathLossExponent = 10.0;  // indoor exponents are 1.6..6 (Rappaport, Table 4.2)
 
 // The one table behind Set, Keys and IsValid, so a new parameter cannot be settable but unchecked.
 const Field kFields[] = {
-    {"sigma_los_m", &ChannelOptions::sigma_los_m, Range::kNonNegative},
-    {"sigma_nlos_soft_m", &ChannelOptions::sigma_nlos_soft_m, Range::kNonNegative},
-    {"sigma_nlos_hard_m", &ChannelOptions::sigma_nlos_hard_m, Range::kNonNegative},
-    {"sigma_per_m", &ChannelOptions::sigma_per_m, Range::kNonNegative},
-    {"ar1_variance_fraction", &ChannelOptions::ar1_variance_fraction, Range::kProbability},
-    {"ar1_tau_s", &ChannelOptions::ar1_tau_s, Range::kPositive},
-    {"nlos_soft_bias_median_m", &ChannelOptions::nlos_soft_bias_median_m, Range::kNonNegative},
-    {"nlos_soft_bias_shape", &ChannelOptions::nlos_soft_bias_shape, Range::kNonNegative},
-    {"nlos_hard_bias_median_m", &ChannelOptions::nlos_hard_bias_median_m, Range::kNonNegative},
-    {"nlos_hard_bias_shape", &ChannelOptions::nlos_hard_bias_shape, Range::kNonNegative},
-    {"range_bias_m", &ChannelOptions::range_bias_m, Range::kAny},
-    {"anchor_bias_sd_m", &ChannelOptions::anchor_bias_sd_m, Range::kNonNegative},
-    {"slow_sigma_m", &ChannelOptions::slow_sigma_m, Range::kNonNegative},
-    {"slow_tau_s", &ChannelOptions::slow_tau_s, Range::kPositive},
-    {"gross_error_rate_hz", &ChannelOptions::gross_error_rate_hz, Range::kNonNegative},
-    {"gross_error_duration_s", &ChannelOptions::gross_error_duration_s, Range::kNonNegative},
-    {"gross_error_min_fraction", &ChannelOptions::gross_error_min_fraction, Range::kProbability},
-    {"gross_error_max_fraction", &ChannelOptions::gross_error_max_fraction, Range::kProbability},
-    {"nlos_bias_scale", &ChannelOptions::nlos_bias_scale, Range::kNonNegative},
-    {"material_delay_scale", &ChannelOptions::material_delay_scale, Range::kNonNegative},
-    {"range_quantum_m", &ChannelOptions::range_quantum_m, Range::kNonNegative},
-    {"max_range_m", &ChannelOptions::max_range_m, Range::kPositive},
-    {"fp_ref_dbm", &ChannelOptions::fp_ref_dbm, Range::kAny},
-    {"fp_slope", &ChannelOptions::fp_slope, Range::kNonNegative},
-    {"mp_ref_dbm", &ChannelOptions::mp_ref_dbm, Range::kAny},
-    {"mp_slope", &ChannelOptions::mp_slope, Range::kNonNegative},
-    {"mp_loss_fraction", &ChannelOptions::mp_loss_fraction, Range::kProbability},
-    {"nlos_fp_loss_db_per_m", &ChannelOptions::nlos_fp_loss_db_per_m, Range::kNonNegative},
-    {"hard_fp_extra_loss_db", &ChannelOptions::hard_fp_extra_loss_db, Range::kNonNegative},
-    {"carrier_frequency_hz", &ChannelOptions::carrier_frequency_hz, Range::kPositive},
-    {"material_loss_cv", &ChannelOptions::material_loss_cv, Range::kNonNegative},
-    {"mp_richness_db", &ChannelOptions::mp_richness_db, Range::kAny},
-    {"fp_sigma_los_db", &ChannelOptions::fp_sigma_los_db, Range::kNonNegative},
-    {"fp_sigma_nlos_db", &ChannelOptions::fp_sigma_nlos_db, Range::kNonNegative},
-    {"mp_sigma_los_db", &ChannelOptions::mp_sigma_los_db, Range::kNonNegative},
-    {"mp_sigma_nlos_db", &ChannelOptions::mp_sigma_nlos_db, Range::kNonNegative},
-    {"fp_ceiling_dbm", &ChannelOptions::fp_ceiling_dbm, Range::kAny},
-    {"fp_saturation_db", &ChannelOptions::fp_saturation_db, Range::kPositive},
-    {"rx_ceiling_dbm", &ChannelOptions::rx_ceiling_dbm, Range::kAny},
-    {"rx_saturation_db", &ChannelOptions::rx_saturation_db, Range::kPositive},
-    {"fp_floor_dbm", &ChannelOptions::fp_floor_dbm, Range::kAny},
-    {"rx_floor_dbm", &ChannelOptions::rx_floor_dbm, Range::kAny},
-    {"fp_detection_floor_dbm", &ChannelOptions::fp_detection_floor_dbm, Range::kAny},
-    {"power_quantum_db", &ChannelOptions::power_quantum_db, Range::kNonNegative},
-    {"min_distance_m", &ChannelOptions::min_distance_m, Range::kPositive},
-    {"packet_loss_probability", &ChannelOptions::packet_loss_probability, Range::kProbability},
+    {"sigma_los_m", &ChannelOptions::sigma_los_m, 0.0, kMaxSigmaM},
+    {"sigma_nlos_soft_m", &ChannelOptions::sigma_nlos_soft_m, 0.0, kMaxSigmaM},
+    {"sigma_nlos_hard_m", &ChannelOptions::sigma_nlos_hard_m, 0.0, kMaxSigmaM},
+    {"sigma_per_m", &ChannelOptions::sigma_per_m, 0.0, 0.1},
+    {"ar1_variance_fraction", &ChannelOptions::ar1_variance_fraction, 0.0, 1.0},
+    {"ar1_tau_s", &ChannelOptions::ar1_tau_s, 0.0, kMaxTauS, true},
+    {"nlos_soft_bias_median_m", &ChannelOptions::nlos_soft_bias_median_m, 0.0, kMaxBiasMedianM},
+    {"nlos_soft_bias_shape", &ChannelOptions::nlos_soft_bias_shape, 0.0, kMaxBiasShape},
+    {"nlos_hard_bias_median_m", &ChannelOptions::nlos_hard_bias_median_m, 0.0, kMaxBiasMedianM},
+    {"nlos_hard_bias_shape", &ChannelOptions::nlos_hard_bias_shape, 0.0, kMaxBiasShape},
+    {"range_bias_m", &ChannelOptions::range_bias_m, -kMaxBiasMedianM, kMaxBiasMedianM},
+    {"anchor_bias_sd_m", &ChannelOptions::anchor_bias_sd_m, 0.0, kMaxSigmaM},
+    {"slow_sigma_m", &ChannelOptions::slow_sigma_m, 0.0, kMaxSigmaM},
+    {"slow_tau_s", &ChannelOptions::slow_tau_s, 0.0, kMaxTauS, true},
+    {"gross_error_rate_hz", &ChannelOptions::gross_error_rate_hz, 0.0, 1000.0},
+    {"gross_error_duration_s", &ChannelOptions::gross_error_duration_s, 0.0, kMaxTauS},
+    {"gross_error_min_fraction", &ChannelOptions::gross_error_min_fraction, 0.0, 1.0},
+    {"gross_error_max_fraction", &ChannelOptions::gross_error_max_fraction, 0.0, 1.0},
+    {"nlos_bias_scale", &ChannelOptions::nlos_bias_scale, 0.0, kMaxScale},
+    {"material_delay_scale", &ChannelOptions::material_delay_scale, 0.0, kMaxScale},
+    {"range_quantum_m", &ChannelOptions::range_quantum_m, 0.0, 1.0},
+    {"max_range_m", &ChannelOptions::max_range_m, 0.0, ChannelOptions::kMaxReportedRangeM, true},
+    {"fp_ref_dbm", &ChannelOptions::fp_ref_dbm, kMinPowerDbm, kMaxPowerDbm},
+    {"fp_slope", &ChannelOptions::fp_slope, 0.0, kMaxPathLossExponent},
+    {"mp_ref_dbm", &ChannelOptions::mp_ref_dbm, kMinPowerDbm, kMaxPowerDbm},
+    {"mp_slope", &ChannelOptions::mp_slope, 0.0, kMaxPathLossExponent},
+    {"mp_loss_fraction", &ChannelOptions::mp_loss_fraction, 0.0, 1.0},
+    {"nlos_fp_loss_db_per_m", &ChannelOptions::nlos_fp_loss_db_per_m, 0.0, 10.0},
+    {"hard_fp_extra_loss_db", &ChannelOptions::hard_fp_extra_loss_db, 0.0, kMaxLossDb},
+    // The UWB band: 3.1-10.6 GHz (FCC 02-48); DW1000 channels 1-7 lie within it.
+    {"carrier_frequency_hz", &ChannelOptions::carrier_frequency_hz, 3.1e9, 10.6e9},
+    {"material_loss_cv", &ChannelOptions::material_loss_cv, 0.0, 10.0},
+    {"mp_richness_db", &ChannelOptions::mp_richness_db, -kMaxSigmaDb, kMaxSigmaDb},
+    {"fp_sigma_los_db", &ChannelOptions::fp_sigma_los_db, 0.0, kMaxSigmaDb},
+    {"fp_sigma_nlos_db", &ChannelOptions::fp_sigma_nlos_db, 0.0, kMaxSigmaDb},
+    {"mp_sigma_los_db", &ChannelOptions::mp_sigma_los_db, 0.0, kMaxSigmaDb},
+    {"mp_sigma_nlos_db", &ChannelOptions::mp_sigma_nlos_db, 0.0, kMaxSigmaDb},
+    {"fp_ceiling_dbm", &ChannelOptions::fp_ceiling_dbm, kMinPowerDbm, kMaxPowerDbm},
+    {"fp_saturation_db", &ChannelOptions::fp_saturation_db, 0.0, kMaxLossDb, true},
+    {"rx_ceiling_dbm", &ChannelOptions::rx_ceiling_dbm, kMinPowerDbm, kMaxPowerDbm},
+    {"rx_saturation_db", &ChannelOptions::rx_saturation_db, 0.0, kMaxLossDb, true},
+    {"fp_floor_dbm", &ChannelOptions::fp_floor_dbm, kMinPowerDbm, kMaxPowerDbm},
+    {"rx_floor_dbm", &ChannelOptions::rx_floor_dbm, kMinPowerDbm, kMaxPowerDbm},
+    {"fp_detection_floor_dbm", &ChannelOptions::fp_detection_floor_dbm, kMinPowerDbm, kMaxPowerDbm},
+    {"power_quantum_db", &ChannelOptions::power_quantum_db, 0.0, 10.0},
+    {"min_distance_m", &ChannelOptions::min_distance_m, 0.0, kMaxBiasMedianM, true},
+    {"packet_loss_probability", &ChannelOptions::packet_loss_probability, 0.0, 1.0},
 };
+
+// anchor_offset.<id> and anchor_gain_db.<id>: the same bounds as range_bias_m and mp_richness_db.
+constexpr double kMaxAnchorOffsetM = kMaxBiasMedianM;
+constexpr double kMaxAnchorGainDb = kMaxSigmaDb;
 
 constexpr const char kAnchorOffsetPrefix[] = "anchor_offset.";
 constexpr const char kAnchorGainPrefix[] = "anchor_gain_db.";
 
-// Parses the whole of `text` as a finite double.
-bool ParseDouble(const std::string& text, double* out) {
-  if (text.empty()) return false;
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(begin, &end);
-  if (end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value)) return false;
-  *out = value;
-  return true;
-}
-
-// Parses the whole of `text` as a decimal int.
-bool ParseInt(const std::string& text, int* out) {
-  if (text.empty()) return false;
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const long value = std::strtol(begin, &end, 10);
-  if (end == begin || *end != '\0' || errno == ERANGE || value < std::numeric_limits<int>::min() ||
-      value > std::numeric_limits<int>::max()) {
-    return false;
-  }
-  *out = static_cast<int>(value);
-  return true;
+bool InRange(double value, double lo, double hi, bool lower_open) {
+  return (lower_open ? value > lo : value >= lo) && value <= hi;
 }
 
 std::string Describe(double value) {
   std::ostringstream out;
   out << value;
   return out.str();
+}
+
+// "[0, 100]", "(0, 86400]", "[3.1e+09, 1.06e+10]".
+std::string RangeText(double lo, double hi, bool lower_open) {
+  return (lower_open ? "(" : "[") + Describe(lo) + ", " + Describe(hi) + "]";
 }
 
 // The module's compressing power estimate: ~p far under the ceiling, tends to the ceiling above it.
@@ -139,30 +143,22 @@ bool ChannelOptions::IsValid(std::string* why) const {
     const double value = this->*field.member;
     const std::string key = field.key;
     if (!std::isfinite(value)) return fail(key + ": expected a finite number, got " + Describe(value));
-    switch (field.range) {
-      case Range::kAny:
-        break;
-      case Range::kNonNegative:
-        if (value < 0.0) return fail(key + ": expected a value >= 0, got " + Describe(value));
-        break;
-      case Range::kPositive:
-        if (value <= 0.0) return fail(key + ": expected a value > 0, got " + Describe(value));
-        break;
-      case Range::kProbability:
-        if (value < 0.0 || value > 1.0) {
-          return fail(key + ": expected a probability in [0, 1], got " + Describe(value));
-        }
-        break;
+    if (!InRange(value, field.lo, field.hi, field.lower_open)) {
+      return fail(key + ": expected a value in " + RangeText(field.lo, field.hi, field.lower_open) + ", got " +
+                  Describe(value));
     }
   }
-  for (const auto& [id, offset] : anchor_offset_m) {
-    if (!std::isfinite(offset)) {
-      return fail(std::string(kAnchorOffsetPrefix) + std::to_string(id) + ": expected a finite number");
-    }
-  }
-  for (const auto& [id, gain] : anchor_gain_db) {
-    if (!std::isfinite(gain)) {
-      return fail(std::string(kAnchorGainPrefix) + std::to_string(id) + ": expected a finite number");
+  for (const auto& [prefix, map, bound] : {std::make_tuple(kAnchorOffsetPrefix, &anchor_offset_m, kMaxAnchorOffsetM),
+                                           std::make_tuple(kAnchorGainPrefix, &anchor_gain_db, kMaxAnchorGainDb)}) {
+    for (const auto& [id, value] : *map) {
+      const std::string key = prefix + std::to_string(id);
+      if (id < 0 || id > core::kMaxAnchorId) {
+        return fail(key + ": expected an anchor id in [0, " + std::to_string(core::kMaxAnchorId) + "]");
+      }
+      if (!std::isfinite(value)) return fail(key + ": expected a finite number, got " + Describe(value));
+      if (!InRange(value, -bound, bound, false)) {
+        return fail(key + ": expected a value in " + RangeText(-bound, bound, false) + ", got " + Describe(value));
+      }
     }
   }
   if (gross_error_min_fraction > gross_error_max_fraction) {
@@ -185,26 +181,29 @@ bool ChannelOptions::Set(const std::string& key, const std::string& value, std::
     if (why != nullptr) *why = message;
     return false;
   };
+  // Numbers are decimal (core::ParseFiniteDouble: "0x1", " 1", "nan" and "1e999" are not numbers).
   double number = 0.0;
   for (const auto& [prefix, map, unit] :
        {std::make_tuple(kAnchorOffsetPrefix, &anchor_offset_m, "metres"),
         std::make_tuple(kAnchorGainPrefix, &anchor_gain_db, "dB")}) {
     const std::string p = prefix;
     if (key.compare(0, p.size(), p) != 0) continue;
-    int id = 0;
     const std::string id_text = key.substr(p.size());
-    if (!ParseInt(id_text, &id)) {
-      return fail(key + ": expected " + p + "<integer anchor id>, got id '" + id_text + "'");
+    long id = 0;
+    const bool digits = !id_text.empty() && id_text.find_first_not_of("0123456789") == std::string::npos;
+    if (!digits || !core::ParseInteger(id_text, &id) || id > core::kMaxAnchorId) {
+      return fail(key + ": expected " + p + "<integer anchor id in [0, " + std::to_string(core::kMaxAnchorId) +
+                  "]>, got id '" + id_text + "'");
     }
-    if (!ParseDouble(value, &number)) {
+    if (!core::ParseFiniteDouble(value, &number)) {
       return fail(key + ": expected a number (" + unit + "), got '" + value + "'");
     }
-    (*map)[id] = number;
+    (*map)[static_cast<int>(id)] = number;
     return true;
   }
   for (const Field& field : kFields) {
     if (key == field.key) {
-      if (!ParseDouble(value, &number)) return fail(key + ": expected a number, got '" + value + "'");
+      if (!core::ParseFiniteDouble(value, &number)) return fail(key + ": expected a number, got '" + value + "'");
       this->*field.member = number;
       return true;
     }
@@ -502,7 +501,7 @@ std::optional<ChannelOutput> ChannelModel::Measure(double t_s, int anchor_id, co
   }
   out.gross = t_s < state.gross_until_s;
   if (out.gross) range_m -= state.gross_fraction * path_m;
-  out.range_m = Quantize(std::max(0.0, range_m), o.range_quantum_m);
+  out.range_m = Quantize(std::clamp(range_m, 0.0, ChannelOptions::kMaxReportedRangeM), o.range_quantum_m);
   return out;
 }
 

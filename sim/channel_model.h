@@ -72,6 +72,9 @@ struct ChannelOptions {
   // Constant power offset per anchor id, dB, added to the first path and the multipath energy (key
   // "anchor_gain_db.<id>"): the anchor antenna's gain relative to the calibrated one.
   std::map<int, double> anchor_gain_db;
+  // The largest range a module reports, metres: LinkTrack NodeFrame2's `dis` is an int24 of mm. Reported
+  // ranges are clamped to it (a heavy-tailed NLOS excess could otherwise exceed what readers accept).
+  static constexpr double kMaxReportedRangeM = 8388.607;
   // Reported range resolution, metres (LinkTrack: 1 mm).
   double range_quantum_m = 0.001;
   // Beyond this path length nothing is heard, metres (the paper: LinkTrack "measures up to 100 metres").
@@ -131,10 +134,12 @@ struct ChannelOptions {
   // Random packet loss probability per report, 0..1, on top of the floor (assumption: 0, none modelled).
   double packet_loss_probability = 0.0;
 
-  // Checks ranges (sigma >= 0, probabilities in [0, 1], ...). Returns false and sets *why.
+  // Checks every parameter against its range (sim/README.md, "Parameters"; e.g. sigma_los_m in [0, 10] m,
+  // probabilities in [0, 1]) and anchor ids in [0, 255]. Returns false and sets *why ("<key>: expected ...").
   bool IsValid(std::string* why) const;
   // Sets one parameter from text, e.g. Set("nlos_bias_scale", "2.0"). Returns false and sets *why
-  // for an unknown key or a value that is not a number. "anchor_offset.<id>" sets one anchor's offset.
+  // for an unknown key or a value that is not a decimal number ("0x1", "nan" are not); IsValid checks the
+  // range. "anchor_offset.<id>" sets one anchor's offset (id in 0..255).
   bool Set(const std::string& key, const std::string& value, std::string* why);
   // All keys Set accepts, for --help and error messages ("anchor_offset.<id>" as a pattern).
   static std::vector<std::string> Keys();

@@ -18,11 +18,9 @@
 
 namespace uwb::sim {
 
-// The longest run and the fastest tick rate a generator takes (every caller's limit: the CLI's flags, the
-// Python module): a day of ticks at 50 Hz is 4.3M ticks, far beyond any recording, and a rate above 10 kHz
-// is no UWB module's.
-inline constexpr double kMaxDurationS = 86400.0;
-inline constexpr double kMaxRateHz = 10000.0;
+// The longest run and the fastest tick rate a generator takes (every caller's limit: core/measurement.h).
+inline constexpr double kMaxDurationS = core::kMaxRunDurationS;
+inline constexpr double kMaxRateHz = core::kMaxTickRateHz;
 
 struct GeneratorOptions {
   std::string layout;        // anchor layout; empty = the scene's default_layout

@@ -19,4 +19,12 @@ struct Material {
   Eigen::Vector4f rgba = Eigen::Vector4f(0.7f, 0.7f, 0.7f, 0.5f);
 };
 
+// The ranges of a material's numbers, checked for a scene file and a --set material.<name>.<field>
+// alike (sim/README.md, "Parameters"): eps_r in [1, 100] (vacuum 1; water, the highest of common
+// materials, ~80, ITU-R P.2040 Table 3 gives 1..6.3 for building materials), attenuation in [0, 10000] dB/m
+// (our metal: 2000), a reflection loss in [0, 150] dB (the whole reported power range).
+inline constexpr double kMaxRelativePermittivity = 100.0;
+inline constexpr double kMaxAttenuationDbPerM = 10000.0;
+inline constexpr double kMaxReflectionLossDb = 150.0;
+
 }  // namespace uwb::sim

@@ -65,8 +65,10 @@ struct Ctx {
     return v;
   }
 
+  // Names go into JSON sidecars, bags and reports: they must be UTF-8 text.
   std::string String(const YAML::Node& node, const std::string& field) const {
     if (!node.IsScalar()) Fail(node, field, "expected a string");
+    if (!core::IsUtf8(node.Scalar())) Fail(node, field, "expected UTF-8 text, got bytes that are not");
     return node.Scalar();
   }
 
@@ -153,12 +155,22 @@ Material ParseMaterial(const Ctx& ctx, const std::string& name, const YAML::Node
     }
     return v[key];
   };
+  const auto number_in = [&](const YAML::Node& node, const char* key, double lo, double hi) {
+    const double value = ctx.Number(node, f + "." + key);
+    if (value < lo || value > hi) {
+      ctx.Fail(node, f + "." + key, "expected a number in [" + core::FormatG(lo, 6) + ", " + core::FormatG(hi, 6) + "]");
+    }
+    return value;
+  };
   if (const YAML::Node eps = field("relative_permittivity")) {
-    m.relative_permittivity = ctx.Number(eps, f + ".relative_permittivity");
-    if (m.relative_permittivity < 1.0) ctx.Fail(eps, f + ".relative_permittivity", "expected a number >= 1 (vacuum is 1)");
+    m.relative_permittivity = number_in(eps, "relative_permittivity", 1.0, kMaxRelativePermittivity);
   }
-  if (const YAML::Node a = field("attenuation_db_per_m")) m.attenuation_db_per_m = ctx.NonNegative(a, f + ".attenuation_db_per_m");
-  if (const YAML::Node r = field("reflection_loss_db")) m.reflection_loss_db = ctx.NonNegative(r, f + ".reflection_loss_db");
+  if (const YAML::Node a = field("attenuation_db_per_m")) {
+    m.attenuation_db_per_m = number_in(a, "attenuation_db_per_m", 0.0, kMaxAttenuationDbPerM);
+  }
+  if (const YAML::Node r = field("reflection_loss_db")) {
+    m.reflection_loss_db = number_in(r, "reflection_loss_db", 0.0, kMaxReflectionLossDb);
+  }
   if (v["color"]) {
     const Eigen::VectorXd c = ctx.Vector(v["color"], f + ".color", 4);
     for (int k = 0; k < 4; ++k) {
@@ -681,7 +693,7 @@ void ParseLayouts(const Ctx& ctx, const YAML::Node& root, Scene* scene) {
   const YAML::Node layouts = ctx.Require(root, "anchor_layouts", "");
   if (!layouts.IsMap() || layouts.size() == 0) ctx.Fail(layouts, "anchor_layouts", "expected a non-empty map of layout name: [anchors]");
   for (const auto& item : layouts) {
-    scene->layouts.push_back(ParseLayout(ctx, item.first.as<std::string>(), item.second, *scene));
+    scene->layouts.push_back(ParseLayout(ctx, ctx.String(item.first, "anchor_layouts"), item.second, *scene));
   }
 }
 
@@ -942,7 +954,7 @@ Scene ParseScene(const std::string& yaml_text, const std::string& source, const 
     const YAML::Node trajectories = ctx.Require(root, "trajectories", "");
     if (!trajectories.IsMap() || trajectories.size() == 0) ctx.Fail(trajectories, "trajectories", "expected a non-empty map of name: {waypoints, speed, loop}");
     for (const auto& item : trajectories) {
-      const std::string name = item.first.as<std::string>();
+      const std::string name = ctx.String(item.first, "trajectories");
       const std::string f = "trajectories." + name;
       scene.trajectories.push_back(ParseTrajectory(ctx, item.second, name, f, false));
       CheckPathAvoidsSolids(ctx, scene, scene.trajectories.back(),
@@ -1172,12 +1184,19 @@ bool ApplySceneOverride(Scene* scene, const std::string& key, const std::string&
     ThrowInputError("set " + key, "expected a finite number, got '" + value + "'");
   }
   Material& m = scene->materials[index];
+  const auto set_in = [&](double lo, double hi, double* member) {
+    if (v < lo || v > hi) {
+      ThrowInputError("set " + key, "expected a number in [" + core::FormatG(lo, 6) + ", " + core::FormatG(hi, 6) +
+                                        "], got '" + value + "'");
+    }
+    *member = v;
+  };
   if (field == "relative_permittivity") {
-    if (v < 1.0) ThrowInputError("set " + key, "expected a number >= 1, got '" + value + "'");
-    m.relative_permittivity = v;
-  } else if (field == "attenuation_db_per_m" || field == "reflection_loss_db") {
-    if (v < 0.0) ThrowInputError("set " + key, "expected a number >= 0, got '" + value + "'");
-    (field == "attenuation_db_per_m" ? m.attenuation_db_per_m : m.reflection_loss_db) = v;
+    set_in(1.0, kMaxRelativePermittivity, &m.relative_permittivity);
+  } else if (field == "attenuation_db_per_m") {
+    set_in(0.0, kMaxAttenuationDbPerM, &m.attenuation_db_per_m);
+  } else if (field == "reflection_loss_db") {
+    set_in(0.0, kMaxReflectionLossDb, &m.reflection_loss_db);
   } else {
     ThrowInputError("set " + key,
                     "unknown material field '" + field +

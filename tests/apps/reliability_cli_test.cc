@@ -172,6 +172,103 @@ TEST_F(ReliabilityCli, EveryRefusedCommandPrintsOneLineAndLeavesNoOutput) {
   for (const Row& row : rows) Check(row);
 }
 
+// Issue "Reliability and ecosystem fixes", items 10, 14, 16, 17, 18 and 19: values and files that were
+// accepted (or failed with exit 3, or late, or under a flag the user never passed) are refused up front,
+// with exit 2 and one line naming the key, field or file:line.
+TEST_F(ReliabilityCli, ParsingEdgesAreRefusedUpFrontNamingTheField) {
+  const std::string gen = "generate --scene corridor --duration 2 ";
+  const std::string train = "train --data {data} --features rx,fp,rssd ";
+  std::string out;
+  ASSERT_EQ(Run(gen + "--format linktrack --quiet --out " + dir_ + "/run.bin", &out), 0) << out;
+  std::string scene = testing::ReadFile(testing::RepoPath("scenes/corridor.yaml"));
+  scene.replace(scene.find("name: corridor"), 14, "name: corr\xff\xfeidor");
+  testing::WriteFile(dir_ + "/bad_name.yaml", scene);
+  testing::WriteFile(dir_ + "/long.yaml", "version: 1\nruns:\n  - scene: corridor\n    duration_s: 86401\n");
+  testing::WriteFile(dir_ + "/fast.yaml", "version: 1\nruns:\n  - scene: corridor\n    rate_hz: 1e9\n");
+  testing::WriteFile(dir_ + "/typo.yaml", "version: 1\nruns:\n  - scene: corridor\n    duration: 5\n");
+  std::string experiment = testing::ReadFile(testing::RepoPath("tests/sharding/small_experiment.yaml"));
+  experiment.replace(experiment.find("hidden: 1x8"), 11, "hidden: 33x8");
+  testing::WriteFile(dir_ + "/deep.yaml", experiment);
+  // A labelled log whose unused columns (for training) hold impossible values; and an anchor id of 256.
+  std::string labelled = testing::ReadFile(data_);
+  testing::WriteFile(dir_ + "/bad_truth.csv", labelled.substr(0, labelled.find('\n') + 1) + [&] {
+    std::string row = labelled.substr(labelled.find('\n') + 1);
+    row = row.substr(0, row.find('\n'));
+    // true_range_m is the tenth column of uwbsim's schema.
+    size_t at = 0;
+    for (int k = 0; k < 9; ++k) at = row.find(',', at) + 1;
+    return row.substr(0, at) + "-3" + row.substr(row.find(',', at)) + "\n";
+  }());
+  const std::vector<Row> rows = {
+      // 10: every --set key has a range; numbers are decimal.
+      {gen + "--set nlos_bias_scale=1e308 --out {dir}/g.csv", 2,
+       R"(uwbsim: error: --set: nlos_bias_scale: expected a value in \[0, 100\], got 1e\+308)", {"{dir}/g.csv"}},
+      {gen + "--set nlos_bias_scale=0x1 --out {dir}/g.csv", 2,
+       R"(uwbsim: error: --set nlos_bias_scale=0x1: nlos_bias_scale: expected a number, got '0x1')", {"{dir}/g.csv"}},
+      {gen + "--set anchor_offset.1=1e308 --out {dir}/g.csv", 2,
+       R"(uwbsim: error: --set: anchor_offset\.1: expected a value in \[-100, 100\], got 1e\+308)", {"{dir}/g.csv"}},
+      {gen + "--set material.concrete.relative_permittivity=1e308 --out {dir}/g.csv", 2,
+       R"(uwbsim: error: --set material\.concrete\.relative_permittivity: expected a number in \[1, 100\], got '1e308')",
+       {"{dir}/g.csv"}},
+      // 14: exit 2, not 3.
+      {"frames --in {dir}/run.bin --anchors {dir} --out {dir}/f.csv", 2, R"(uwbsim: error: .*: is a directory, expected a file)",
+       {"{dir}/f.csv"}},
+      {"generate --scene {dir}/bad_name.yaml --duration 2 --out {dir}/n.csv", 2,
+       R"(uwbsim: error: .*bad_name\.yaml:5: name: expected UTF-8 text, got bytes that are not)",
+       {"{dir}/n.csv", "{dir}/n.csv.meta.json"}},
+      // 16: recipe and experiment limits at their file:line, before --out exists; unknown keys named as keys.
+      {"dataset --recipe {dir}/long.yaml --out {dir}/d", 2,
+       R"(uwbsim: error: .*long\.yaml:4: .*duration_s: expected seconds in \[0, 86400\].*)", {"{dir}/d"}},
+      {"dataset --recipe {dir}/fast.yaml --out {dir}/d", 2,
+       R"(uwbsim: error: .*fast\.yaml:4: .*rate_hz: expected a rate in \(0, 10000\] Hz.*)", {"{dir}/d"}},
+      {"dataset --recipe {dir}/typo.yaml --out {dir}/d", 2,
+       R"(uwbsim: error: .*typo\.yaml:4: .*duration_s, rate_hz.*)", {"{dir}/d"}},
+      {"experiment --config {dir}/deep.yaml --profile tiny --out {dir}/e", 2,
+       R"(uwbsim: error: .*deep\.yaml:\d+: profiles\.tiny\.hidden: expected at most 32 hidden layers .*)", {"{dir}/e"}},
+      // 18: empty values, empty list items, a limit twice, a bad environment variable, a mistyped command.
+      {train + "--hidden '' --out {dir}/m.uwbmodel", 2, R"(uwbsim: error: --hidden: expected a value, got an empty one)",
+       {"{dir}/m.uwbmodel"}},
+      {train + "--hidden 0 --out {dir}/m.uwbmodel", 2, R"(uwbsim: error: --hidden: expected LxN .*got '0')",
+       {"{dir}/m.uwbmodel"}},
+      {"train --data {data} --features rx, --out {dir}/m.uwbmodel", 2,
+       R"(uwbsim: error: --features: expected a list separated by ',' without empty items, got 'rx,')", {"{dir}/m.uwbmodel"}},
+      {"localize --data {data} --tag-z 0.3 --methods nwls, --out {dir}/o.csv", 2,
+       R"(uwbsim: error: --methods: expected a list separated by ',' without empty items, got 'nwls,')", {"{dir}/o.csv"}},
+      {gen + "--seed '' --out {dir}/g.csv", 2, R"(uwbsim: error: --seed: expected a value, got an empty one)", {"{dir}/g.csv"}},
+      {"experiment --shard= --out {dir}/e", 2, R"(uwbsim: error: --shard: expected a value, got an empty one)", {"{dir}/e"}},
+      {"layout-check --scene office --anchors default --zone-limit west_room:max_p95_m=1,max_p95_m=2 --out {dir}/lc", 2,
+       R"(uwbsim: error: --zone-limit: zone west_room: 'max_p95_m' is given twice, expected each limit once)", {"{dir}/lc"}},
+      {"generat --scene corridor --out {dir}/g.csv", 2,
+       R"(uwbsim: error: unknown command 'generat' \(did you mean 'generate'\?\); see `uwbsim --help`)", {"{dir}/g.csv"}},
+      {"nosuchcmd --help", 2, R"(uwbsim: error: unknown command 'nosuchcmd'; see `uwbsim --help`)", {}},
+      // 19: the training read refuses what the others refuse.
+      {"train --data {dir}/bad_truth.csv --features rx,fp,rssd --out {dir}/m.uwbmodel", 2,
+       R"(uwbsim: error: .*bad_truth\.csv:2: column 'true_range_m': expected a value in \[0, 1e5\] m, got '-3')",
+       {"{dir}/m.uwbmodel"}},
+  };
+  for (const Row& row : rows) Check(row);
+
+  // 18: UWBSIM_NOTE_HOLD_S is a number of seconds, or the command is refused.
+  std::string ignored;
+  EXPECT_EQ(testing::RunCommand("( UWBSIM_NOTE_HOLD_S=nan " + ShellQuote(bin_) + " " + gen + "--out " + dir_ +
+                                    "/h.csv >/dev/null 2>" + ShellQuote(dir_ + "/hold.txt") + " )",
+                                &ignored),
+            2);
+  EXPECT_EQ(testing::ReadFile(dir_ + "/hold.txt"),
+            "uwbsim: error: UWBSIM_NOTE_HOLD_S: expected a number of seconds >= 0, got 'nan'\n");
+  EXPECT_FALSE(testing::FileExists(dir_ + "/h.csv"));
+
+  // 17: a relative path whose first folder is named like a flag stays the path in the message.
+  ASSERT_EQ(testing::RunCommand("cd " + ShellQuote(dir_) + " && mkdir -p data out && ( " + ShellQuote(bin_) +
+                                    " train --data data/x.csv --features rx,fp,rssd --out out/m.uwbmodel >/dev/null 2>" +
+                                    "path.txt )",
+                                &ignored),
+            2);
+  const std::string path_error = testing::ReadFile(dir_ + "/path.txt");
+  EXPECT_EQ(path_error.rfind("uwbsim: error: data/x.csv", 0), 0u) << path_error;
+  EXPECT_EQ(path_error.find("--data/"), std::string::npos) << path_error;
+}
+
 TEST_F(ReliabilityCli, ANoteBeforeAFailureIsDroppedAndQuietSilencesLinkTrack) {
   // A LinkTrack log without run metadata: localize prints the decoder's summary as a note, then fails for
   // want of the tag height. Only the error reaches stderr.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -146,23 +147,31 @@ TEST(MeasurementCsv, ReadsEwineConventionNlosColumn) {
 }
 
 struct BadCsv {
+  BadCsv(const char* name, const char* contents, const char* expected, size_t size = 0)
+      : name(name), contents(contents), expected(expected), size(size != 0 ? size : std::strlen(contents)) {}
   const char* name;
-  const char* contents;
+  const char* contents;  // `size` bytes (a NUL byte included)
   const char* expected;  // substring of the error
+  size_t size;
 };
 
 class MeasurementCsvBad : public ::testing::TestWithParam<BadCsv> {};
 
+// Every reader refuses the same rows: the training read (which keeps fewer columns) as the full one.
 TEST_P(MeasurementCsvBad, RejectsWithFileLineAndColumn) {
   const std::string path = testing::MakeTempDir() + "/bad.csv";
-  testing::WriteFile(path, GetParam().contents);
-  try {
-    ReadMeasurementCsv(path);
-    FAIL() << "expected InputError for " << GetParam().name;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path), std::string::npos) << what;
-    EXPECT_NE(what.find(GetParam().expected), std::string::npos) << what;
+  testing::WriteFile(path, std::string(GetParam().contents, GetParam().size));
+  for (const MeasurementCsvScope scope : {MeasurementCsvScope::kAll, MeasurementCsvScope::kFeaturesAndLabels}) {
+    MeasurementCsvCallbacks callbacks;
+    callbacks.row = [](const Measurement&, const GroundTruth&, double) {};
+    try {
+      ReadMeasurementCsvRows(path, callbacks, scope);
+      ADD_FAILURE() << "expected InputError for " << GetParam().name << " (scope " << static_cast<int>(scope) << ")";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(GetParam().expected), std::string::npos) << what;
+    }
   }
 }
 
@@ -195,7 +204,13 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCsv{"negative_true_range", "range_m,true_range_m\n1,-2\n",
                              ":2: column 'true_range_m': expected a value in [0, 1e5] m, got '-2'"},
                       BadCsv{"negative_time", "t_s,range_m\n-1,1\n",
-                             ":2: column 't_s': expected a value in [0, 1e10] s, got '-1'"}),
+                             ":2: column 't_s': expected a value in [0, 1e10] s, got '-1'"},
+                      BadCsv{"negative_anchor_id", "anchor_id,range_m\n-1,1\n",
+                             ":2: column 'anchor_id': expected an anchor id in [0, 255], got '-1'"},
+                      BadCsv{"anchor_id_beyond_a_byte", "anchor_id,range_m\n256,1\n",
+                             ":2: column 'anchor_id': expected an anchor id in [0, 255], got '256'"},
+                      // A NUL byte in a field: the message goes on past it (as the text \x00).
+                      BadCsv{"nul_byte", "range_m,rx_rssi_dbm\n1,-8\0x\n", "got '-8\\x00x'", 27}),
     [](const ::testing::TestParamInfo<BadCsv>& info) { return std::string(info.param.name); });
 
 TEST(MeasurementCsv, AcceptsTheEdgesOfEveryRange) {

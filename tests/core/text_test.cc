@@ -107,5 +107,16 @@ TEST(AppendShortestFloat, ReadsBackAsTheSameFloat32) {
   EXPECT_EQ(text, "");
 }
 
+TEST(Utf8, WellFormedTextPassesAndMalformedBytesDoNot) {
+  EXPECT_TRUE(IsUtf8("office"));
+  EXPECT_TRUE(IsUtf8("B\xc3\xbcro \xe2\x82\xac \xf0\x9f\x93\xa1"));  // Büro € and a 4-byte emoji
+  EXPECT_TRUE(IsUtf8(""));
+  for (const char* bad : {"\xff", "caf\xc3", "\xc0\xaf", "\x80", "\xe2\x82", "\xf5\x80\x80\x80"}) {
+    EXPECT_FALSE(IsUtf8(bad)) << bad;
+  }
+  EXPECT_EQ(Utf8SequenceLength("\xe2\x82\xac", 0), 3u);
+  EXPECT_EQ(Utf8SequenceLength("a", 0), 0u);
+}
+
 }  // namespace
 }  // namespace uwb::core

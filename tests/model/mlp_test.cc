@@ -22,10 +22,9 @@ std::vector<size_t> Offsets(const Mlp& mlp) {
 TEST(Hidden, ParsesLayersByWidthAndLists) {
   EXPECT_EQ(ParseHidden("10x300", "--hidden"), std::vector<int>(10, 300));
   EXPECT_EQ(ParseHidden("64,32", "--hidden"), (std::vector<int>{64, 32}));
-  EXPECT_TRUE(ParseHidden("0", "--hidden").empty());
   EXPECT_EQ(FormatHidden(std::vector<int>(3, 100)), "3x100");
   EXPECT_EQ(FormatHidden({64, 32}), "64,32");
-  for (const char* bad : {"10x", "x300", "ten", "10x-3", "3,,4", "10x300x2"}) {
+  for (const char* bad : {"10x", "x300", "ten", "10x-3", "3,,4", "10x300x2", "", "0", "64,", ",64", "0x300"}) {
     EXPECT_THROW(ParseHidden(bad, "--hidden"), core::InputError) << bad;
   }
 }

@@ -252,6 +252,27 @@ TEST(ModelFile, BadFilesAreRejectedWithClearMessages) {
          return Reseal(t);
        },
        "std[0]"},
+      // Header values refused before anything is allocated or used (export copied some of them on).
+      {"recompute_std not a flag", [](const std::string& s) { return Reseal(Replace(s, "recompute_std: 0", "recompute_std: 7")); },
+       "field 'recompute_std': expected 0 or 1, got '7'"},
+      {"a law that is not finite, on a paper-feature model",
+       [](const std::string& s) { return Reseal(Replace(s, "norm_mean: ", "fp_law: nan,nan\nnorm_mean: ")); },
+       "field 'fp_law': fp_law: expected ref_dbm,slope"},
+      {"denormal normalization std",
+       [](const std::string& s) {
+         const size_t a = s.find("norm_std: ") + 10;
+         const size_t b = s.find(',', a);
+         std::string t = s;
+         t.replace(a, b - a, "1e-45");
+         return Reseal(t);
+       },
+       "std[0] must be finite and >= 1e-12"},
+      {"layer sizes whose weight count overflows",
+       [](const std::string& s) { return Reseal(Replace(s, "layers: 4,12,8,1", "layers: 4,2147483647,2147483647,1")); },
+       "field 'layers': expected at most 32 hidden layers of 1..4096 neurons"},
+      {"layer sizes that would allocate gigabytes",
+       [](const std::string& s) { return Reseal(Replace(s, "layers: 4,12,8,1", "layers: 4,4096,4096,4096,1")); },
+       "need 33587201 weights, the file has"},
       {"missing field", [](const std::string& s) { return Reseal(Replace(s, "std_window_s: ", "std_window: ")); },
        "missing header field 'std_window_s'"},
       {"absurd weight",

@@ -117,6 +117,13 @@ TEST_F(LayoutCheck, ZoneLimitsCheckTheTicksSpentInTheZone) {
   for (const char* bad : {"west_room", "west_room:min_availability", "west_room:max_p99_m=1", ":max_p95_m=1"}) {
     EXPECT_THROW(ParseZoneLimits(bad, "--zone-limit"), core::InputError) << bad;
   }
+  // The same limit twice in one zone would silently keep the last.
+  try {
+    ParseZoneLimits("west_room:max_p95_m=1,max_p95_m=2", "--zone-limit");
+    ADD_FAILURE() << "accepted a limit given twice";
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--zone-limit: zone west_room: 'max_p95_m' is given twice, expected each limit once");
+  }
   o.zone_limits = {ParseZoneLimits("west_room:min_availability=1.5", "--zone-limit")};
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -709,6 +710,14 @@ TEST(ChannelOptions, SetRejectsUnknownKeysAndNonNumbers) {
       {"anchor_offset.3", "ten", "expected a number (metres)"},
       {"anchor_gain_db.x", "1", "anchor_gain_db.<integer anchor id>"},
       {"anchor_gain_db.2", "loud", "expected a number (dB)"},
+      // Numbers are decimal; anchor ids are one byte.
+      {"nlos_bias_scale", "0x1", "nlos_bias_scale: expected a number, got '0x1'"},
+      {"sigma_los_m", " 0.1", "expected a number, got ' 0.1'"},
+      {"anchor_offset.3", "0x1", "expected a number (metres), got '0x1'"},
+      {"anchor_offset.256", "0.1", "anchor_offset.<integer anchor id in [0, 255]>, got id '256'"},
+      {"anchor_offset.-1", "0.1", "got id '-1'"},
+      {"anchor_offset.0x3", "0.1", "got id '0x3'"},
+      {"anchor_gain_db.256", "1", "anchor_gain_db.<integer anchor id in [0, 255]>"},
   };
   for (const auto& row : rows) {
     ChannelOptions o;
@@ -724,24 +733,38 @@ TEST(ChannelOptions, IsValidRejectsOutOfRangeValues) {
     const char* value;
     const char* why_contains;
   } rows[] = {
-      {"sigma_los_m", "-0.01", "sigma_los_m: expected a value >= 0"},
-      {"sigma_nlos_hard_m", "-1", "sigma_nlos_hard_m: expected a value >= 0"},
-      {"fp_sigma_los_db", "-2", "fp_sigma_los_db: expected a value >= 0"},
-      {"packet_loss_probability", "1.5", "packet_loss_probability: expected a probability in [0, 1]"},
-      {"packet_loss_probability", "-0.1", "packet_loss_probability: expected a probability"},
-      {"ar1_variance_fraction", "1.01", "ar1_variance_fraction: expected a probability"},
-      {"mp_loss_fraction", "2", "mp_loss_fraction: expected a probability"},
-      {"ar1_tau_s", "0", "ar1_tau_s: expected a value > 0"},
-      {"max_range_m", "-5", "max_range_m: expected a value > 0"},
-      {"nlos_bias_scale", "-1", "nlos_bias_scale: expected a value >= 0"},
-      {"fp_saturation_db", "0", "fp_saturation_db: expected a value > 0"},
+      {"sigma_los_m", "-0.01", "sigma_los_m: expected a value in [0, 10], got -0.01"},
+      {"sigma_nlos_hard_m", "-1", "sigma_nlos_hard_m: expected a value in [0, 10]"},
+      {"fp_sigma_los_db", "-2", "fp_sigma_los_db: expected a value in [0, 50]"},
+      {"packet_loss_probability", "1.5", "packet_loss_probability: expected a value in [0, 1]"},
+      {"packet_loss_probability", "-0.1", "packet_loss_probability: expected a value in [0, 1]"},
+      {"ar1_variance_fraction", "1.01", "ar1_variance_fraction: expected a value in [0, 1]"},
+      {"mp_loss_fraction", "2", "mp_loss_fraction: expected a value in [0, 1]"},
+      {"ar1_tau_s", "0", "ar1_tau_s: expected a value in (0, 86400]"},
+      {"max_range_m", "-5", "max_range_m: expected a value in (0, 8388.61]"},
+      {"nlos_bias_scale", "-1", "nlos_bias_scale: expected a value in [0, 100]"},
+      {"fp_saturation_db", "0", "fp_saturation_db: expected a value in (0, 150]"},
       {"fp_floor_dbm", "-70", "fp_floor_dbm: expected a value below fp_ceiling_dbm"},
       {"rx_floor_dbm", "-60", "rx_floor_dbm: expected a value below rx_ceiling_dbm"},
       {"gross_error_min_fraction", "0.95", "gross_error_min_fraction: expected a value <= gross_error_max_fraction"},
-      {"gross_error_max_fraction", "1.5", "gross_error_max_fraction: expected a probability"},
-      {"material_loss_cv", "-0.1", "material_loss_cv: expected a value >= 0"},
-      {"carrier_frequency_hz", "0", "carrier_frequency_hz: expected a value > 0"},
-      {"slow_tau_s", "0", "slow_tau_s: expected a value > 0"},
+      {"gross_error_max_fraction", "1.5", "gross_error_max_fraction: expected a value in [0, 1]"},
+      {"material_loss_cv", "-0.1", "material_loss_cv: expected a value in [0, 10]"},
+      {"carrier_frequency_hz", "0", "carrier_frequency_hz: expected a value in [3.1e+09, 1.06e+10]"},
+      {"slow_tau_s", "0", "slow_tau_s: expected a value in (0, 86400]"},
+      // Finite values that made the data non-finite or unreadable before each key had an upper bound.
+      {"nlos_bias_scale", "1e308", "nlos_bias_scale: expected a value in [0, 100], got 1e+308"},
+      {"material_delay_scale", "1e300", "material_delay_scale: expected a value in [0, 100]"},
+      {"nlos_hard_bias_median_m", "1e200", "nlos_hard_bias_median_m: expected a value in [0, 100]"},
+      {"nlos_soft_bias_shape", "300", "nlos_soft_bias_shape: expected a value in [0, 3]"},
+      {"range_bias_m", "-1e308", "range_bias_m: expected a value in [-100, 100]"},
+      {"sigma_per_m", "1e308", "sigma_per_m: expected a value in [0, 0.1]"},
+      {"fp_ref_dbm", "1e308", "fp_ref_dbm: expected a value in [-150, 0]"},
+      {"mp_richness_db", "1e308", "mp_richness_db: expected a value in [-50, 50]"},
+      {"fp_slope", "1e308", "fp_slope: expected a value in [0, 10]"},
+      {"range_quantum_m", "1e308", "range_quantum_m: expected a value in [0, 1]"},
+      {"carrier_frequency_hz", "1e308", "carrier_frequency_hz: expected a value in [3.1e+09, 1.06e+10]"},
+      {"anchor_offset.3", "1e308", "anchor_offset.3: expected a value in [-100, 100], got 1e+308"},
+      {"anchor_gain_db.3", "-1e308", "anchor_gain_db.3: expected a value in [-50, 50]"},
   };
   for (const auto& row : rows) {
     ChannelOptions o;
@@ -750,6 +773,31 @@ TEST(ChannelOptions, IsValidRejectsOutOfRangeValues) {
     EXPECT_FALSE(o.IsValid(&why)) << row.key << "=" << row.value;
     EXPECT_NE(why.find(row.why_contains), std::string::npos) << "got: " << why;
   }
+}
+
+// The widest allowed NLOS excess (100x scale, 100 m median, shape 3) still reports a range a LinkTrack
+// frame and every reader accept: the range is clamped to NodeFrame2's int24 mm.
+TEST(ChannelModel, ExtremeAllowedNlosBiasStaysWithinTheReportableRange) {
+  ChannelOptions o = Opts();
+  std::string why;
+  for (const auto& [key, value] : {std::pair<const char*, const char*>{"nlos_bias_scale", "100"},
+                                   {"material_delay_scale", "100"},
+                                   {"nlos_soft_bias_median_m", "100"},
+                                   {"nlos_soft_bias_shape", "3"}}) {
+    ASSERT_TRUE(o.Set(key, value, &why)) << why;
+  }
+  ASSERT_TRUE(o.IsValid(&why)) << why;
+  ChannelModel model(o, Materials(), 5);
+  const DirectPath path = Path(6.0, {Cross(kDrywall, 0.1)});
+  double largest_m = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    const auto out = model.Measure(10.0 * i, 1, path, nullptr);
+    if (!out) continue;
+    ASSERT_TRUE(std::isfinite(out->range_m));
+    largest_m = std::max(largest_m, out->range_m);
+  }
+  EXPECT_LE(largest_m, ChannelOptions::kMaxReportedRangeM);
+  EXPECT_EQ(largest_m, ChannelOptions::kMaxReportedRangeM);  // the tail reaches the clamp
 }
 
 }  // namespace

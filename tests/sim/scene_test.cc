@@ -213,7 +213,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "unknown key 'permittivity' in materials.concrete; expected one of: relative_permittivity, "
                  "attenuation_db_per_m, reflection_loss_db, color"},
         BadScene{"material_override_out_of_range", "concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 97.6, ",
-                 "concrete: {relative_permittivity: 0.5, ", "materials.concrete.relative_permittivity: expected a number >= 1"},
+                 "concrete: {relative_permittivity: 0.5, ", "materials.concrete.relative_permittivity: expected a number in [1, 100]"},
+        BadScene{"material_attenuation_too_large", "concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 97.6, ",
+                 "concrete: {relative_permittivity: 5.24, attenuation_db_per_m: 1e308, ",
+                 "materials.concrete.attenuation_db_per_m: expected a number in [0, 10000]"},
         BadScene{"materials_not_a_map", "materials:\n", "materials: [concrete]\nzones:\n", "materials: expected a map of name: {...}"},
         BadScene{"anchor_in_wall", "{id: 1, position: [1, 1, 2.5]}", "{id: 1, position: [5, 5, 1.0]}",
                  "anchor_layouts.four[0].position: anchor 1 is inside walls[1]"},
