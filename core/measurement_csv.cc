@@ -151,6 +151,14 @@ void ColumnMap::ParseRow(const CsvReader& csv, Measurement* m_out, GroundTruth* 
     *p_los = csv.Number(c_p_los);
     if (*p_los < 0.0 || *p_los > 1.0) csv.FailRow(c_p_los, "a probability in [0, 1]", "p_los out of range");
   }
+  if (!all) {
+    // Checked, but outside the scope: the row carries only what the scope keeps.
+    const int los = g.los;
+    g = GroundTruth{};
+    g.los = los;
+    m.p_WA = Measurement{}.p_WA;
+    *p_los = kNaN;
+  }
 }
 
 }  // namespace

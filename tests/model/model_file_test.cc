@@ -205,6 +205,13 @@ struct BadFile {
 TEST(ModelFile, BadFilesAreRejectedWithClearMessages) {
   const std::string good = SmallModel().Serialize();
   const size_t header_end = good.find("end_header\n") + 11;
+  // The file with its first normalization std replaced by `value`.
+  const auto first_norm_std = [](const std::string& s, const std::string& value) {
+    const size_t a = s.find("norm_std: ") + 10;
+    std::string t = s;
+    t.replace(a, s.find(',', a) - a, value);
+    return Reseal(t);
+  };
   const std::vector<BadFile> table = {
       {"empty", [](const std::string&) { return std::string(); }, "expected a uwbsim model file"},
       {"not a model", [](const std::string&) { return std::string("t_s,range_m\n1,2\n"); }, "expected a uwbsim model file"},
@@ -243,29 +250,14 @@ TEST(ModelFile, BadFilesAreRejectedWithClearMessages) {
        "unknown feature 'snr'"},
       {"layer sizes disagree with the weight count",
        [](const std::string& s) { return Reseal(Replace(s, "layers: 4,12,8,1", "layers: 4,12,9,1")); }, "need"},
-      {"zero normalization std",
-       [](const std::string& s) {
-         const size_t a = s.find("norm_std: ") + 10;
-         const size_t b = s.find(',', a);
-         std::string t = s;
-         t.replace(a, b - a, "0");
-         return Reseal(t);
-       },
-       "std[0]"},
+      {"zero normalization std", [&](const std::string& s) { return first_norm_std(s, "0"); }, "std[0]"},
       // Header values refused before anything is allocated or used (export copied some of them on).
       {"recompute_std not a flag", [](const std::string& s) { return Reseal(Replace(s, "recompute_std: 0", "recompute_std: 7")); },
        "field 'recompute_std': expected 0 or 1, got '7'"},
       {"a law that is not finite, on a paper-feature model",
        [](const std::string& s) { return Reseal(Replace(s, "norm_mean: ", "fp_law: nan,nan\nnorm_mean: ")); },
        "field 'fp_law': fp_law: expected ref_dbm,slope"},
-      {"denormal normalization std",
-       [](const std::string& s) {
-         const size_t a = s.find("norm_std: ") + 10;
-         const size_t b = s.find(',', a);
-         std::string t = s;
-         t.replace(a, b - a, "1e-45");
-         return Reseal(t);
-       },
+      {"denormal normalization std", [&](const std::string& s) { return first_norm_std(s, "1e-45"); },
        "std[0] must be finite and >= 1e-12"},
       {"layer sizes whose weight count overflows",
        [](const std::string& s) { return Reseal(Replace(s, "layers: 4,12,8,1", "layers: 4,2147483647,2147483647,1")); },

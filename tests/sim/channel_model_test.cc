@@ -705,10 +705,10 @@ TEST(ChannelOptions, SetRejectsUnknownKeysAndNonNumbers) {
       {"sigma_los_m", "0.1m", "expected a number, got '0.1m'"},
       {"sigma_los_m", "nan", "expected a number"},
       {"sigma_los_m", "inf", "expected a number"},
-      {"anchor_offset.x", "0.1", "anchor_offset.<integer anchor id>"},
-      {"anchor_offset.", "0.1", "anchor_offset.<integer anchor id>"},
+      {"anchor_offset.x", "0.1", "anchor_offset.<integer anchor id in [0, 255]>"},
+      {"anchor_offset.", "0.1", "anchor_offset.<integer anchor id in [0, 255]>"},
       {"anchor_offset.3", "ten", "expected a number (metres)"},
-      {"anchor_gain_db.x", "1", "anchor_gain_db.<integer anchor id>"},
+      {"anchor_gain_db.x", "1", "anchor_gain_db.<integer anchor id in [0, 255]>"},
       {"anchor_gain_db.2", "loud", "expected a number (dB)"},
       // Numbers are decimal; anchor ids are one byte.
       {"nlos_bias_scale", "0x1", "nlos_bias_scale: expected a number, got '0x1'"},
