@@ -64,7 +64,8 @@ std::string WithFlagNames(const std::string& message) {
   if (first_colon_space != std::string::npos) {
     const std::string where = message.substr(0, first_colon_space);
     const size_t colon = where.find_last_of(':');
-    if (colon != std::string::npos && colon + 1 < where.size() &&
+    // "file:line" is one word ("vary people=0:1:0: ..." is a flag's value, not a place).
+    if (colon != std::string::npos && colon + 1 < where.size() && where.find_first_of(" =") == std::string::npos &&
         where.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
       return message;
     }
@@ -80,9 +81,8 @@ std::string WithFlagNames(const std::string& message) {
   for (const std::string& arg : command_line_values) starts_with_path = starts_with_path || arg == leading_word;
   for (const auto& [prefix, flag] : kLeading) {
     if (starts_with_path) break;
-    // A field is followed by ':' or ' ' (or ends the message); anything else makes the word longer.
-    if (s.rfind(prefix, 0) == 0 &&
-        (prefix.back() == ' ' || s.size() == prefix.size() || s[prefix.size()] == ':' || s[prefix.size()] == ' ')) {
+    // A field ends where the word ends ("vary people=...", "out: ..."); "data/x" and "out.csv" are longer words.
+    if (s.rfind(prefix, 0) == 0 && (prefix.back() == ' ' || s.size() == prefix.size() || !is_word(s[prefix.size()]))) {
       s = flag + s.substr(prefix.size());
       break;
     }

@@ -54,7 +54,7 @@ std::vector<int> ParseHidden(const std::string& text, const std::string& where) 
   }
   auto parse_int = [&](const std::string& s) {
     long value = 0;
-    if (!core::ParseInteger(s, &value) || value <= 0 || value > kMaxHiddenWidth) {
+    if (!core::ParseInteger(s, &value) || value <= 0 || value > 100000) {
       core::ThrowInputError(where, "expected LxN (e.g. 10x300) or comma-separated widths (e.g. 64,32), got '" +
                                        text + "'");
     }
@@ -64,15 +64,21 @@ std::vector<int> ParseHidden(const std::string& text, const std::string& where) 
   if (lxn.size() == 2) {
     const int layers = parse_int(lxn[0]);
     const int width = parse_int(lxn[1]);
-    if (layers > kMaxHiddenLayers) {
-      core::ThrowInputError(where, "expected at most " + std::to_string(kMaxHiddenLayers) + " hidden layers of 1.." +
-                                       std::to_string(kMaxHiddenWidth) + " neurons, got '" + text + "'");
-    }
     hidden.assign(layers, width);
-    return hidden;
+  } else {
+    for (const std::string& item : core::SplitList(text)) hidden.push_back(parse_int(item));
   }
-  for (const std::string& item : core::SplitList(text)) hidden.push_back(parse_int(item));
+  // The limits TrainOptions::IsValid holds, checked where the text is (a flag, a file's line).
+  const std::string why = HiddenLimitsWhy(hidden, text);
+  if (!why.empty()) core::ThrowInputError(where, why);
   return hidden;
+}
+
+std::string HiddenLimitsWhy(const std::vector<int>& hidden, const std::string& text) {
+  const bool widths_ok = std::all_of(hidden.begin(), hidden.end(), [](int w) { return w >= 1 && w <= kMaxHiddenWidth; });
+  if (hidden.size() <= static_cast<size_t>(kMaxHiddenLayers) && widths_ok) return "";
+  return "expected at most " + std::to_string(kMaxHiddenLayers) + " layers of 1.." + std::to_string(kMaxHiddenWidth) +
+         " neurons, got " + (text.empty() ? FormatHidden(hidden) : text);
 }
 
 std::string FormatHidden(const std::vector<int>& hidden) {

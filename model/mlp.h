@@ -31,6 +31,9 @@ using FloatBuffer = std::vector<float, AlignedAllocator<float>>;
 // Parses "10x300" (10 hidden layers of 300 neurons) or "64,32" (explicit widths). Throws core::InputError
 // naming `where` on anything else, "" and "0" included (at least one hidden layer).
 std::vector<int> ParseHidden(const std::string& text, const std::string& where);
+// "" when `hidden` is within the limits of model/trainer.h (at most kMaxHiddenLayers layers of
+// 1..kMaxHiddenWidth), else "expected at most 32 layers of 1..4096 neurons, got <text or hidden>".
+std::string HiddenLimitsWhy(const std::vector<int>& hidden, const std::string& text = "");
 // "10x300" when all widths are equal, else "64,32".
 std::string FormatHidden(const std::vector<int>& hidden);
 

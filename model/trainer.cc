@@ -54,11 +54,7 @@ bool TrainOptions::IsValid(std::string* why) const {
     if (why != nullptr) *why = m;
     return false;
   };
-  const bool widths_ok = std::all_of(hidden.begin(), hidden.end(), [](int w) { return w >= 1 && w <= kMaxHiddenWidth; });
-  if (hidden.size() > static_cast<size_t>(kMaxHiddenLayers) || !widths_ok) {
-    return fail("hidden: expected at most " + std::to_string(kMaxHiddenLayers) + " layers of 1.." +
-                std::to_string(kMaxHiddenWidth) + " neurons, got " + FormatHidden(hidden));
-  }
+  if (const std::string limits = HiddenLimitsWhy(hidden); !limits.empty()) return fail("hidden: " + limits);
   if (epochs < 1 || epochs > kMaxEpochs) {
     return fail("epochs: expected an integer in [1, " + std::to_string(kMaxEpochs) + "], got " + std::to_string(epochs));
   }

@@ -224,7 +224,7 @@ TEST_F(ReliabilityCli, ParsingEdgesAreRefusedUpFrontNamingTheField) {
       {"dataset --recipe {dir}/typo.yaml --out {dir}/d", 2,
        R"(uwbsim: error: .*typo\.yaml:4: .*duration_s, rate_hz.*)", {"{dir}/d"}},
       {"experiment --config {dir}/deep.yaml --profile tiny --out {dir}/e", 2,
-       R"(uwbsim: error: .*deep\.yaml:\d+: profiles\.tiny\.hidden: expected at most 32 hidden layers .*)", {"{dir}/e"}},
+       R"(uwbsim: error: .*deep\.yaml:\d+: profiles\.tiny\.hidden: expected at most 32 layers of 1\.\.4096 neurons, got 33x8)", {"{dir}/e"}},
       // 18: empty values, empty list items, a limit twice, a bad environment variable, a mistyped command.
       {train + "--hidden '' --out {dir}/m.uwbmodel", 2, R"(uwbsim: error: --hidden: expected a value, got an empty one)",
        {"{dir}/m.uwbmodel"}},
