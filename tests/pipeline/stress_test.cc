@@ -134,8 +134,11 @@ TEST_F(StressTest, BadKeysValuesSceneAndModelAreRefusedBeforeAnyJob) {
       {[](StressOptions* o) { o->vary = {ParseVary("no_such_key=0:1:2")}; }, "vary no_such_key=0: unknown key 'no_such_key': expected a stress knob (people, anchor_position_error_m"},
       {[](StressOptions* o) { o->vary = {ParseVary("people=0:3:4")}; }, "scene office has 1 walking person; expected 0..1"},
       {[](StressOptions* o) { o->vary = {ParseVary("people=0:1:3")}; }, "vary people=0.5: expected whole numbers"},
-      {[](StressOptions* o) { o->vary = {ParseVary("packet_loss=0:1.5:2")}; }, "vary packet_loss=1.5: packet_loss_probability: expected a probability"},
+      {[](StressOptions* o) { o->vary = {ParseVary("packet_loss=0:1.5:2")}; }, "vary packet_loss=1.5: packet_loss_probability: expected a value in [0, 1], got 1.5"},
       {[](StressOptions* o) { o->vary = {ParseVary("anchor_position_error_m=-1:0:2")}; }, "vary anchor_position_error_m=-1"},
+      // Finite but beyond the key's range: the run would write range_m=inf.
+      {[](StressOptions* o) { o->vary = {ParseVary("nlos_bias_scale=1:1e308:2")}; },
+       "nlos_bias_scale: expected a value in [0, 100], got 1e+308"},
       {[](StressOptions* o) { o->sets = {{"sigma_los_m", "-3"}}; }, "set sigma_los_m=-3: "},
       {[](StressOptions* o) { o->vary = {ParseVary("anchor_offset.99=0:0.1:2")}; }, "vary anchor_offset.99: no such anchor"},
       {[](StressOptions* o) { o->scene = "no_such_scene"; }, "no_such_scene"},
