@@ -274,6 +274,7 @@ MeasurementLog FromMeasurementTable(const MeasurementTable& table) {
     if (id != nullptr) {
       const double v = id->At(i);
       if (!(std::isfinite(v) && v == std::floor(v) && std::abs(v) < 2e9)) r.Fail(i, *id, "an integer", v);
+      if (v < 0 || v > kMaxAnchorId) r.Fail(i, *id, "an anchor id in [0, 255]", v);  // as the CSV readers
       m.anchor_id = static_cast<int>(v);
     }
     if (rx != nullptr) m.rx_rssi_dbm = r.In(i, *rx, kPowerRange);

@@ -211,6 +211,7 @@ def test_bad_input_raises_value_error_with_the_cli_message(cli, tmp_path):
     (lambda: uwbsim.localize({"range_m": [[1.0], [2.0]]}), "column 'range_m': expected a 1-D column"),
     (lambda: uwbsim.localize({"range_m": ["near", "far"]}), "column 'range_m': expected numbers"),
     (lambda: uwbsim.localize({"range_m": [1.0], "condition": [3]}), "column 'condition': expected los, nlos_soft"),
+    (lambda: uwbsim.localize({"range_m": [1.0], "anchor_id": [256]}), r"column 'anchor_id': expected an anchor id in \[0, 255\]"),
 ])
 def test_bad_calls_raise_value_error_naming_the_field(call, message):
     with pytest.raises(ValueError, match=message):
