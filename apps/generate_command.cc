@@ -62,8 +62,9 @@ void AddGenerateCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--set", args->sets,
                   "Override a parameter, key=value, repeatable: a channel key (e.g. nlos_bias_scale=2, sigma_los_m=0.05,\n"
-                  "anchor_offset.3=0.1; see sim/README.md) or material.<name>.<relative_permittivity|\n"
-                  "attenuation_db_per_m|reflection_loss_db>");
+                  "anchor_offset.3=0.1; each key's range is in sim/README.md, e.g. nlos_bias_scale [0, 100]) or\n"
+                  "material.<name>.<relative_permittivity [1, 100]|attenuation_db_per_m [0, 10000]|\n"
+                  "reflection_loss_db [0, 150]>; decimal numbers");
   cmd->add_flag("--randomize", o.randomize,
                 "Domain randomization: draw the parameters that differ between sites and modules (path-loss\n"
                 "slopes, multipath richness, noise, material losses, per-anchor antenna delay and gain) from the\n"

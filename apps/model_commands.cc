@@ -144,7 +144,9 @@ void AddTrainCommand(CLI::App& app) {
       ->delimiter(',')
       ->check(FeatureName())
       ->default_str(model::JoinNames(job.features.names));
-  cmd->add_option("--hidden", args->hidden, "hidden layers: LxN (e.g. 10x300) or widths (e.g. 64,32)")->capture_default_str();
+  cmd->add_option("--hidden", args->hidden,
+                  "hidden layers: LxN (e.g. 10x300) or widths (e.g. 64,32); 1 to 32 layers of 1..4096 neurons")
+      ->capture_default_str();
   cmd->add_option("--epochs", job.train.epochs, "training epochs")
       ->check(IntegerIn(1, model::kMaxEpochs))
       ->capture_default_str();
