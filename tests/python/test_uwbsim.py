@@ -206,12 +206,21 @@ def test_bad_input_raises_value_error_with_the_cli_message(cli, tmp_path):
     (lambda: uwbsim.localize({"range_m": [1.0]}, methods=["teleport"]), "teleport"),
     (lambda: uwbsim.Scene.load("office").generate(duration_s=1e7), r"duration_s: expected a number in \[0, 86400\]"),
     (lambda: uwbsim.Scene.load("office").generate(duration_s=float("nan")), "duration_s: expected a finite number"),
+    # Every channel key has a physical range, checked before the run (the CLI's --set refuses the same).
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1, set={"nlos_bias_scale": 1e308}),
+     r"nlos_bias_scale: expected a value in \[0, 100\], got 1e\+308"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1, set={"anchor_offset.300": 0.1}),
+     r"anchor id in \[0, 255\]"),
+    (lambda: uwbsim.Scene.load("office").generate(duration_s=1, set={"material.concrete.attenuation_db_per_m": 1e300}),
+     r"expected a number in \[0, 10000\]"),
+    (lambda: uwbsim.train([{"range_m": [1.0]}], hidden="0"), r"hidden: expected LxN .*got '0'"),
     (lambda: uwbsim.evaluate({"t_s": [0.0]}), "expected what uwbsim.localize returned, or a results CSV"),
     (lambda: uwbsim.evaluate("/no/such/results.csv"), "/no/such/results.csv"),
     (lambda: uwbsim.localize([1.0, 2.0]), "expected a table: a mapping of column name"),
     (lambda: uwbsim.localize({"range_m": [[1.0], [2.0]]}), "column 'range_m': expected a 1-D column"),
     (lambda: uwbsim.localize({"range_m": ["near", "far"]}), "column 'range_m': expected numbers"),
     (lambda: uwbsim.localize({"range_m": [1.0], "condition": [3]}), "column 'condition': expected los, nlos_soft"),
+    (lambda: uwbsim.localize({"range_m": [1.0], "anchor_id": [256]}), r"column 'anchor_id': expected an anchor id in \[0, 255\]"),
 ])
 def test_bad_calls_raise_value_error_naming_the_field(call, message):
     with pytest.raises(ValueError, match=message):
