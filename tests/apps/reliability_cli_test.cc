@@ -278,6 +278,7 @@ TEST_F(ReliabilityCli, AnOutputPastUlimitFIsOneLineAndLeavesNoTemporary) {
     testing::RunCommand("find " + ShellQuote(dir_ + "/out") + " -name '*.tmp.*'", &temporaries);
     EXPECT_EQ(temporaries, "") << command;
   }
+}
 
 // Issue "Reliability and ecosystem fixes", items 10, 14, 16, 17, 18 and 19: values and files that were
 // accepted (or failed with exit 3, or late, or under a flag the user never passed) are refused up front,
