@@ -202,8 +202,16 @@ void SetStaleTemporaryReporter(std::function<void(const std::string&)> reporter)
 }
 
 void SweepStaleTemporariesOnce(const std::string& dir) {
+  {
+    std::lock_guard<std::mutex> lock(g_sweep_mutex);
+    if (!g_swept_dirs.insert(dir).second) return;
+  }
+  SweepStaleTemporaries(dir);
+}
+
+void SweepStaleTemporaries(const std::string& dir) {
   std::lock_guard<std::mutex> lock(g_sweep_mutex);
-  if (!g_swept_dirs.insert(dir).second) return;
+  g_swept_dirs.insert(dir);
   const int removed = RemoveStaleTemporaries(dir, /*recursive=*/false);
   if (removed == 0) return;
   const std::string line = "removed " + std::to_string(removed) + " stale temp file" + (removed == 1 ? "" : "s") +

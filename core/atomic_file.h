@@ -61,6 +61,10 @@ int RemoveStaleTemporaries(const std::string& dir, bool recursive);
 // SetStaleTemporaryReporter replaced it). AtomicFile and the video sinks call it for their folder.
 void SweepStaleTemporariesOnce(const std::string& dir);
 
+// The same sweep and line, every time it is called (a --resume sweeps its folder even when this process
+// already wrote into it).
+void SweepStaleTemporaries(const std::string& dir);
+
 // Where SweepStaleTemporariesOnce's line goes (nullptr: back to stderr).
 void SetStaleTemporaryReporter(std::function<void(const std::string&)> reporter);
 

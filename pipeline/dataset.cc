@@ -461,7 +461,7 @@ DatasetReport Dataset(const DatasetOptions& options, const Messages& messages) {
     if (ec) core::ThrowInputError("out", "cannot create folder '" + dir + "': " + ec.message());
   }
   // What a killed run left is removed with the one line every sweep prints (core/atomic_file.h).
-  if (options.resume) core::SweepStaleTemporariesOnce(dir);
+  if (options.resume) core::SweepStaleTemporaries(dir);
 
   DatasetReport report;
   report.runs_planned = static_cast<int>(plan.runs.size());

@@ -232,7 +232,7 @@ void SweepStaleTemporariesBelow(const std::string& dir) {
       dirs.push_back(it->path().string());
     }
   }
-  for (const std::string& d : dirs) core::SweepStaleTemporariesOnce(d);
+  for (const std::string& d : dirs) core::SweepStaleTemporaries(d);
 }
 
 }  // namespace
