@@ -42,7 +42,10 @@ void RunGenerate(GenerateArgs& args) {
   }
   pipeline::CheckOutputsDistinct({{o.scene, "--scene"}, {o.layout, "--anchors"}, {o.robot_urdf, "--robot"}}, outputs);
   const pipeline::GenerateReport report = pipeline::Generate(args.options, StderrMessages(args.quiet));
-  if (!args.quiet) std::fprintf(stderr, "%s\n", EscapeNonPrintable(report.summary).c_str());
+  // Each line escaped on its own: a name's control bytes (a line break in --out) never break the summary.
+  if (!args.quiet) {
+    for (const std::string& line : report.summary_lines) std::fprintf(stderr, "%s\n", EscapeNonPrintable(line).c_str());
+  }
 }
 
 }  // namespace

@@ -243,7 +243,7 @@ std::string Format(const char* fmt, ...) {
   return buffer;
 }
 
-std::string Summary(const GenerateOptions& options, const sim::Scene& scene, const sim::Generator& gen, double wall_s) {
+std::vector<std::string> Summary(const GenerateOptions& options, const sim::Scene& scene, const sim::Generator& gen, double wall_s) {
   const sim::GeneratorSummary& s = gen.summary();
   const long attempts = s.rows + s.lost;
   auto pct = [&](long n) { return attempts > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(attempts) : 0.0; };
@@ -251,28 +251,31 @@ std::string Summary(const GenerateOptions& options, const sim::Scene& scene, con
     const auto it = s.rows_by_condition.find(c);
     return it == s.rows_by_condition.end() ? 0L : it->second;
   };
-  std::string text = Format("generate: scene %s, layout %s (%zu anchors), trajectory %s, %.2f s at %.0f Hz, seed %llu\n",
+  std::vector<std::string> lines;
+  lines.push_back(Format("generate: scene %s, layout %s (%zu anchors), trajectory %s, %.2f s at %.0f Hz, seed %llu",
                             scene.name.c_str(), gen.layout().name.c_str(), gen.layout().anchors.size(),
                             gen.trajectory().name.c_str(), gen.duration_s(), options.rate_hz,
-                            static_cast<unsigned long long>(options.seed));
-  text += Format("  ticks %ld, ranges written %ld, no signal %ld (%.1f %%)\n", s.ticks, s.rows, s.lost, pct(s.lost));
+                            static_cast<unsigned long long>(options.seed)));
+  lines.push_back(Format("  ticks %ld, ranges written %ld, no signal %ld (%.1f %%)", s.ticks, s.rows, s.lost, pct(s.lost)));
   // Availability is a share of time: ticks, not anchor-ticks (a tick with no row at all counts, as none).
   auto tick_pct = [&](long n) { return s.ticks > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(s.ticks) : 0.0; };
-  text += Format("  ticks with >= 3 anchors heard %ld (%.1f %%), with >= 3 LOS anchors heard %ld (%.1f %%)\n",
-                 s.ticks_3_heard, tick_pct(s.ticks_3_heard), s.ticks_3_los, tick_pct(s.ticks_3_los));
-  text += Format("  los %ld (%.1f %%), nlos_soft %ld (%.1f %%), nlos_hard %ld (%.1f %%)\n", count(core::Condition::kLos),
-                 pct(count(core::Condition::kLos)), count(core::Condition::kNlosSoft),
-                 pct(count(core::Condition::kNlosSoft)), count(core::Condition::kNlosHard),
-                 pct(count(core::Condition::kNlosHard)));
-  text += "  per anchor (heard / no signal):";
+  lines.push_back(Format("  ticks with >= 3 anchors heard %ld (%.1f %%), with >= 3 LOS anchors heard %ld (%.1f %%)",
+                        s.ticks_3_heard, tick_pct(s.ticks_3_heard), s.ticks_3_los, tick_pct(s.ticks_3_los)));
+  lines.push_back(Format("  los %ld (%.1f %%), nlos_soft %ld (%.1f %%), nlos_hard %ld (%.1f %%)", count(core::Condition::kLos),
+                        pct(count(core::Condition::kLos)), count(core::Condition::kNlosSoft),
+                        pct(count(core::Condition::kNlosSoft)), count(core::Condition::kNlosHard),
+                        pct(count(core::Condition::kNlosHard))));
+  std::string per_anchor = "  per anchor (heard / no signal):";
   for (const core::Anchor& a : gen.layout().anchors) {
     const auto heard = s.rows_by_anchor.count(a.id) ? s.rows_by_anchor.at(a.id) : 0L;
     const auto lost = s.lost_by_anchor.count(a.id) ? s.lost_by_anchor.at(a.id) : 0L;
-    text += Format(" %d:%ld/%ld", a.id, heard, lost);
+    per_anchor += Format(" %d:%ld/%ld", a.id, heard, lost);
   }
-  text += Format("\n  wrote %s in %.2f s (%.0f ranges/s, %.0fx real time)", options.out.c_str(), wall_s,
-                 wall_s > 0 ? static_cast<double>(s.rows) / wall_s : 0.0, wall_s > 0 ? gen.duration_s() / wall_s : 0.0);
-  return text;
+  lines.push_back(per_anchor);
+  lines.push_back(Format("  wrote %s in %.2f s (%.0f ranges/s, %.0fx real time)", options.out.c_str(), wall_s,
+                         wall_s > 0 ? static_cast<double>(s.rows) / wall_s : 0.0,
+                         wall_s > 0 ? gen.duration_s() / wall_s : 0.0));
+  return lines;
 }
 
 // A non-looping trajectory stops at its last waypoint; a longer run parks the robot there for the rest.
@@ -532,7 +535,7 @@ GenerateReport GenerateInto(const GenerateOptions& options, const Messages& mess
   report.ticks = gen.summary().ticks;
   report.ticks_3_heard = gen.summary().ticks_3_heard;
   report.ticks_3_los = gen.summary().ticks_3_los;
-  report.summary = Summary(options, scene, gen, report.wall_s);
+  report.summary_lines = Summary(options, scene, gen, report.wall_s);
   return report;
 }
 

@@ -84,7 +84,7 @@ struct GenerateOptions {
 struct GenerateReport {
   io::RunMetadata metadata;  // as written to <out>.meta.json
   std::string metadata_path;
-  std::string summary;       // multi-line human summary (counts per condition and anchor, speed)
+  std::vector<std::string> summary_lines;  // the human summary, a line each (counts per condition and anchor, speed)
   long rows = 0;
   // Ticks run, and of them those with >= 3 anchors heard and with >= 3 LOS anchors heard
   // (sim::GeneratorSummary::ticks_3_heard, ticks_3_los); the summary prints their shares.

@@ -412,8 +412,11 @@ TEST_F(ReliabilityCli, ControlCharactersInNamesAreEscapedInNotes) {
   const std::string run = odd + "/run.csv";
   std::string out;
   ASSERT_EQ(Run("generate --scene corridor --duration 3 --out " + ShellQuote(run), &out), 0) << out;
-  ASSERT_EQ(Run("localize --data " + ShellQuote(run) + " --out " + ShellQuote(odd + "/fix.csv"), &out), 0) << out;
   const std::string escaped = dir_ + "/a\\x1b[31m\\x0ab";
+  // generate's summary is several lines: each is escaped, and its own line breaks stay.
+  EXPECT_NE(out.find("\n  ticks "), std::string::npos) << out;
+  EXPECT_NE(out.find("\n  wrote " + escaped + "/run.csv in "), std::string::npos) << out;
+  ASSERT_EQ(Run("localize --data " + ShellQuote(run) + " --out " + ShellQuote(odd + "/fix.csv"), &out), 0) << out;
   EXPECT_NE(out.find("localize: " + escaped + "/run.csv: "), std::string::npos) << out;
   EXPECT_NE(out.find("; wrote " + escaped + "/fix.csv\n"), std::string::npos) << out;
   ASSERT_EQ(Run("train --data " + ShellQuote(run) + " --features rx,fp,rssd --hidden 1x4 --epochs 1 --out " +

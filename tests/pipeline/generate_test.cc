@@ -397,7 +397,8 @@ TEST(Generate, CountsTheShareOfTicksWithThreeAnchorsHeardAndThreeInLos) {
   char line[160];
   std::snprintf(line, sizeof line, "ticks with >= 3 anchors heard %ld (%.1f %%), with >= 3 LOS anchors heard %ld (%.1f %%)",
                 heard3, 100.0 * heard3 / 2000, los3, 100.0 * los3 / 2000);
-  EXPECT_NE(report.summary.find(line), std::string::npos) << report.summary;
+  ASSERT_GE(report.summary_lines.size(), 3u);
+  EXPECT_EQ(report.summary_lines[2], std::string("  ") + line);
 }
 
 TEST(Generate, BadSetNamesTheKeyWithoutCliWords) {
