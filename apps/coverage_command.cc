@@ -53,8 +53,10 @@ void RunCoverage(CoverageArgs& args) {
   const pipeline::CoverageReport r = pipeline::RunCoverage(o, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%s", r.table.c_str());
-  std::printf("wrote %s, %s, %s and %zu map(s) in %s: %d x %d grid, %d cells sampled (%.1f s)\n", r.csv.c_str(),
-              r.zones_csv.c_str(), r.summary_json.c_str(), r.pngs.size(), o.out.c_str(), r.nx, r.ny, r.cells_sampled, s);
+  std::printf("wrote %s, %s, %s and %zu map(s) in %s: %d x %d grid, %d cells sampled (%.1f s)\n",
+              EscapeNonPrintable(r.csv).c_str(), EscapeNonPrintable(r.zones_csv).c_str(),
+              EscapeNonPrintable(r.summary_json).c_str(), r.pngs.size(), EscapeNonPrintable(o.out).c_str(), r.nx, r.ny,
+              r.cells_sampled, s);
 }
 
 }  // namespace

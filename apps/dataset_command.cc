@@ -34,8 +34,8 @@ void RunDataset(DatasetArgs& args) {
                                  pipeline::FolderOutputs(args.options.out, "--out", {"manifest.json"}));
   pipeline::DatasetReport r;
   RunResumable(args.options.out, "runs", [&] { r = pipeline::Dataset(args.options, StderrMessages(args.quiet)); });
-  std::printf("wrote %s: %d of %d run(s) (%d generated, %d kept), %ld rows\n", r.manifest.c_str(), r.runs_in_shard,
-              r.runs_planned, r.runs_generated, r.runs_kept, r.rows);
+  std::printf("wrote %s: %d of %d run(s) (%d generated, %d kept), %ld rows\n", EscapeNonPrintable(r.manifest).c_str(),
+              r.runs_in_shard, r.runs_planned, r.runs_generated, r.runs_kept, r.rows);
 }
 
 void RunMerge(const pipeline::MergeOptions& options) {
@@ -45,7 +45,7 @@ void RunMerge(const pipeline::MergeOptions& options) {
   std::vector<pipeline::PathUse> inputs;
   for (const std::string& in : options.inputs) inputs.push_back({in, "inputs", /*tree=*/true});
   pipeline::CheckOutputsDistinct(inputs, {{options.out, "--out"}});
-  std::printf("%s\n", pipeline::Merge(options, StderrMessages()).c_str());
+  std::printf("%s\n", EscapeNonPrintable(pipeline::Merge(options, StderrMessages())).c_str());
 }
 
 }  // namespace

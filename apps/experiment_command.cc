@@ -46,8 +46,8 @@ void RunExperiment(ExperimentArgs& args) {
     return;
   }
   std::printf("%s", r.headline.c_str());
-  std::printf("wrote %s and %s: %d job(s), %d run, %d kept (%.1f s)\n", r.report_md.c_str(), r.summary_json.c_str(),
-              r.jobs_planned, r.jobs_run, r.jobs_kept, s);
+  std::printf("wrote %s and %s: %d job(s), %d run, %d kept (%.1f s)\n", EscapeNonPrintable(r.report_md).c_str(),
+              EscapeNonPrintable(r.summary_json).c_str(), r.jobs_planned, r.jobs_run, r.jobs_kept, s);
 }
 
 }  // namespace

@@ -43,7 +43,8 @@ void AddExportCommand(CLI::App& app) {
     pipeline::CheckOutputFile(options->out, "--out");
     pipeline::CheckOutputsDistinct({{options->model, "--model"}}, {{options->out, "--out"}});
     const pipeline::ExportReport r = pipeline::Export(*options);
-    std::printf("wrote %s (%s, %ld bytes)\n", options->out.c_str(), r.model_description.c_str(), r.bytes);
+    std::printf("wrote %s (%s, %ld bytes)\n", EscapeNonPrintable(options->out).c_str(),
+                EscapeNonPrintable(r.model_description).c_str(), r.bytes);
   });
 }
 

@@ -61,14 +61,15 @@ void RunLayoutCheck(LayoutCheckArgs& args) {
   RunResumable(o.out, "seeds", [&] { r = pipeline::RunLayoutCheck(o, StderrMessages(args.quiet)); });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.partial.empty()) {
-    std::printf("wrote %s: shard %s, %d seed(s) run, %d kept, of %d planned (%.1f s); merge the shards with "
-                "`uwbsim merge`\n", r.partial.c_str(), o.shard.ToString().c_str(), r.jobs_run, r.jobs_kept,
-                r.jobs_planned, s);
+    std::printf(
+        "wrote %s: shard %s, %d seed(s) run, %d kept, of %d planned (%.1f s); merge the shards with "
+        "`uwbsim merge`\n",
+        EscapeNonPrintable(r.partial).c_str(), o.shard.ToString().c_str(), r.jobs_run, r.jobs_kept, r.jobs_planned, s);
     return;
   }
   std::printf("%s", r.table.c_str());
-  std::printf("wrote %s and %s: %d seed(s), %d run, %d kept (%.1f s)\n", r.summary_json.c_str(), r.junit_xml.c_str(),
-              r.jobs_planned, r.jobs_run, r.jobs_kept, s);
+  std::printf("wrote %s and %s: %d seed(s), %d run, %d kept (%.1f s)\n", EscapeNonPrintable(r.summary_json).c_str(),
+              EscapeNonPrintable(r.junit_xml).c_str(), r.jobs_planned, r.jobs_run, r.jobs_kept, s);
   std::fflush(stdout);
   if (!r.pass) throw CommandExit{1};
 }

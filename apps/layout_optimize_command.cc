@@ -59,15 +59,17 @@ void RunLayoutOptimize(LayoutOptimizeArgs& args) {
   const pipeline::LayoutOptimizeReport r = pipeline::RunLayoutOptimize(o, StderrMessages(args.quiet));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.shard.whole()) {
-    std::printf("wrote %s: shard %s, %d cells simulated (%.1f s); search all the shards' files with `uwbsim "
-                "layout-optimize ... --cells FILE,FILE,...`\n", r.cells_written.c_str(), o.shard.ToString().c_str(),
-                r.cells_simulated, s);
+    std::printf(
+        "wrote %s: shard %s, %d cells simulated (%.1f s); search all the shards' files with `uwbsim "
+        "layout-optimize ... --cells FILE,FILE,...`\n",
+        EscapeNonPrintable(r.cells_written).c_str(), o.shard.ToString().c_str(), r.cells_simulated, s);
     return;
   }
   std::printf("%s", r.table.c_str());
-  if (!r.cells_written.empty()) std::printf("wrote %s: %d cells simulated\n", r.cells_written.c_str(), r.cells_simulated);
-  std::printf("wrote %s and %s: %d layouts scored%s (%.1f s)\n", r.layout_yaml.c_str(), r.report_md.c_str(),
-              r.evaluations, r.budget_hit ? ", the budget ran out" : "", s);
+  if (!r.cells_written.empty())
+    std::printf("wrote %s: %d cells simulated\n", EscapeNonPrintable(r.cells_written).c_str(), r.cells_simulated);
+  std::printf("wrote %s and %s: %d layouts scored%s (%.1f s)\n", EscapeNonPrintable(r.layout_yaml).c_str(),
+              EscapeNonPrintable(r.report_md).c_str(), r.evaluations, r.budget_hit ? ", the budget ran out" : "", s);
 }
 
 }  // namespace

@@ -112,8 +112,10 @@ std::string WithFlagNames(const std::string& message) {
 
 void PrintPartialWritten(const std::string& partial, const std::string& shard, int run, int kept, int planned,
                          double seconds) {
-  std::printf("wrote %s: shard %s, %d job(s) run, %d kept, of %d planned (%.1f s); merge the shards with "
-              "`uwbsim merge`\n", partial.c_str(), shard.c_str(), run, kept, planned, seconds);
+  std::printf(
+      "wrote %s: shard %s, %d job(s) run, %d kept, of %d planned (%.1f s); merge the shards with "
+      "`uwbsim merge`\n",
+      EscapeNonPrintable(partial).c_str(), shard.c_str(), run, kept, planned, seconds);
 }
 
 namespace {

@@ -105,7 +105,7 @@ void RunClassify(const pipeline::ClassifyOptions& options) {
   std::snprintf(rate, sizeof rate, ") in %.3f s (%.0f samples/s)", r.seconds, r.rows / std::max(r.seconds, 1e-9));
   std::fprintf(stderr, "%s\n", EscapeNonPrintable("classified " + std::to_string(r.rows) + " rows with " + options.model +
                                                   " (" + r.model_description + rate).c_str());
-  std::printf("wrote %s (%ld rows, p_los column added%s)\n", options.out.c_str(), r.rows,
+  std::printf("wrote %s (%ld rows, p_los column added%s)\n", EscapeNonPrintable(options.out).c_str(), r.rows,
               options.with_features ? " with the model's feature columns" : "");
   if (r.labelled) std::fputs(pipeline::FormatMetrics(r.metrics, "labelled data: " + r.source).c_str(), stdout);
 }

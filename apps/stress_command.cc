@@ -44,9 +44,10 @@ void RunStress(StressArgs& args) {
     PrintPartialWritten(r.partial, args.options.shard.ToString(), r.jobs_run, r.jobs_kept, r.jobs_planned, s);
     return;
   }
-  std::printf("wrote %s, %s and %s: %d point(s), %d job(s), %d run, %d kept (%.1f s)\n", r.table_csv.c_str(),
-              r.table_md.c_str(), r.summary_json.c_str(), r.points, r.jobs_planned, r.jobs_run, r.jobs_kept, s);
-  for (const std::string& png : r.plots) std::printf("  %s\n", png.c_str());
+  std::printf("wrote %s, %s and %s: %d point(s), %d job(s), %d run, %d kept (%.1f s)\n",
+              EscapeNonPrintable(r.table_csv).c_str(), EscapeNonPrintable(r.table_md).c_str(),
+              EscapeNonPrintable(r.summary_json).c_str(), r.points, r.jobs_planned, r.jobs_run, r.jobs_kept, s);
+  for (const std::string& png : r.plots) std::printf("  %s\n", EscapeNonPrintable(png).c_str());
 }
 
 }  // namespace

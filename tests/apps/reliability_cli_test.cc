@@ -430,6 +430,11 @@ TEST_F(ReliabilityCli, ControlCharactersInNamesAreEscapedInNotes) {
   EXPECT_NE(err.find(" rows with " + escaped + "/m.uwbmodel ("), std::string::npos) << err;
   EXPECT_NE(err.find("removed 1 stale temp file of killed runs in " + escaped + "\n"), std::string::npos) << err;
   EXPECT_EQ(err.find('\x1b'), std::string::npos) << "a raw escape character reached stderr: " << err;
+  // The stdout lines that name the files written escape them too.
+  ASSERT_EQ(Run("export --model " + ShellQuote(odd + "/m.uwbmodel") + " --out " + ShellQuote(odd + "/m.onnx"), &out), 0)
+      << out;
+  EXPECT_NE(out.find("wrote " + escaped + "/m.onnx ("), std::string::npos) << out;
+  EXPECT_EQ(out.find('\x1b'), std::string::npos) << "a raw escape character reached stdout: " << out;
 }
 
 TEST_F(ReliabilityCli, ANetworkBeyondUlimitVIsRefusedBeforeTraining) {
